@@ -1,0 +1,7 @@
+file(GLOB GRAFT_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp")
+foreach(src ${GRAFT_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE graft_core benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE GRAFT_SHARED_DIR="${GRAFT_SHARED_DIR}" GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}")
+endforeach()

@@ -1,0 +1,73 @@
+// The one error type core modules throw. The server maps it to the OpenAI-style
+// error body {"error": {"code", "type", "message", "details"?}} (GUIDE.md).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+
+namespace graft {
+
+enum class ErrorKind {
+  InvalidRequest,   // 400 invalid_request_error
+  Authentication,   // 401 authentication_error
+  NotFound,         // 404 not_found_error
+  PayloadTooLarge,  // 413 payload_too_large
+  Unprocessable,    // 422 unprocessable_error (question could not be parsed)
+  Internal,         // 500 server_error
+  Upstream,         // 502 upstream_error
+  UpstreamTimeout,  // 504 upstream_timeout
+  Unavailable,      // 503 unavailable_error
+};
+
+inline int http_status(ErrorKind kind) {
+  switch (kind) {
+    case ErrorKind::InvalidRequest: return 400;
+    case ErrorKind::Authentication: return 401;
+    case ErrorKind::NotFound: return 404;
+    case ErrorKind::PayloadTooLarge: return 413;
+    case ErrorKind::Unprocessable: return 422;
+    case ErrorKind::Internal: return 500;
+    case ErrorKind::Upstream: return 502;
+    case ErrorKind::UpstreamTimeout: return 504;
+    case ErrorKind::Unavailable: return 503;
+  }
+  return 500;
+}
+
+inline const char* error_type(ErrorKind kind) {
+  switch (kind) {
+    case ErrorKind::InvalidRequest: return "invalid_request_error";
+    case ErrorKind::Authentication: return "authentication_error";
+    case ErrorKind::NotFound: return "not_found_error";
+    case ErrorKind::PayloadTooLarge: return "payload_too_large";
+    case ErrorKind::Unprocessable: return "unprocessable_error";
+    case ErrorKind::Internal: return "server_error";
+    case ErrorKind::Upstream: return "upstream_error";
+    case ErrorKind::UpstreamTimeout: return "upstream_timeout";
+    case ErrorKind::Unavailable: return "unavailable_error";
+  }
+  return "server_error";
+}
+
+class Error : public std::runtime_error {
+ public:
+  Error(ErrorKind kind, const std::string& message, nlohmann::json details = nullptr)
+      : std::runtime_error(message), kind_(kind), details_(std::move(details)) {}
+  ErrorKind kind() const { return kind_; }
+  int status() const { return http_status(kind_); }
+  // Structured extras, e.g. the scene's classes for an unknown class.
+  const nlohmann::json& details() const { return details_; }
+
+  nlohmann::json to_json() const {
+    nlohmann::json body = {{"code", status()}, {"type", error_type(kind_)}, {"message", what()}};
+    if (!details_.is_null()) body["details"] = details_;
+    return {{"error", body}};
+  }
+
+ private:
+  ErrorKind kind_;
+  nlohmann::json details_;
+};
+
+}  // namespace graft

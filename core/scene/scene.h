@@ -1,0 +1,181 @@
+// The hierarchical 3D scene graph (building -> floor -> room -> object), posed
+// camera frames, class-name matching, loading (native graft.scene/1 JSON and
+// the VSI-Bench meta importer) and the immutable in-memory store.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/error.h"
+#include "geometry/geometry.h"
+
+namespace graft::scene {
+
+using geometry::Mat3;
+using geometry::OrientedBox;
+using geometry::Vec2;
+using geometry::Vec3;
+
+struct BuildingNode {
+  std::string id;
+  std::string label = "building";
+  OrientedBox box;
+};
+
+struct FloorNode {
+  std::string id;
+  std::string label = "floor";
+  std::string building_id;
+  OrientedBox box;
+};
+
+struct RoomNode {
+  std::string id;
+  std::string label = "room";
+  std::string floor_id;
+  OrientedBox box;
+  std::vector<Vec2> polygon;          // floor polygon in world xy, optional
+  std::optional<double> floor_area;   // given area (m^2), e.g. VSI-Bench room_size
+};
+
+struct ObjectNode {
+  std::string id;
+  std::string label;        // class label as written in the scene
+  std::string class_key;    // label folded by ClassVocabulary (filled by the store)
+  std::string room_id;      // may be empty when the scene has no rooms
+  OrientedBox box;
+  Vec3 normal = Vec3::UnitZ();  // unit surface normal
+  std::vector<int> visible_frames;  // frame indices (given, or computed at load)
+  bool visible_frames_given = false;
+  nlohmann::json attributes = nlohmann::json::object();
+};
+
+struct Frame {
+  int index = 0;
+  double timestamp = 0.0;
+  geometry::PinholeCamera camera;
+  std::string image_path;  // relative to the scene file's folder
+};
+
+// Folds class names so "Trash_Bins", "trash bin" and "trash can" meet:
+// lower case, '_'/'-' to spaces, simple plurals folded per word, then the
+// synonym table maps the folded name to its canonical one.
+class ClassVocabulary {
+ public:
+  ClassVocabulary() = default;
+  // synonyms: alias -> canonical (both folded on insertion).
+  explicit ClassVocabulary(const std::map<std::string, std::string>& synonyms);
+  static ClassVocabulary with_default_synonyms();
+
+  std::string fold(const std::string& name) const;  // the matching key
+  static std::string fold_spelling(const std::string& name);  // case/space/plural only
+  const std::map<std::string, std::string>& synonyms() const { return synonyms_; }
+
+ private:
+  std::map<std::string, std::string> synonyms_;
+};
+
+struct Scene {
+  std::string id;
+  std::string source_format;    // "graft.scene/1" or "vsibench.meta"
+  std::filesystem::path source_file;
+  std::filesystem::path base_dir;  // folder that image paths are relative to
+  std::string dataset;          // free text, e.g. "scannet"
+  std::optional<BuildingNode> building;
+  std::vector<FloorNode> floors;
+  std::vector<RoomNode> rooms;
+  std::vector<ObjectNode> objects;
+  std::vector<Frame> frames;    // chronological
+  std::map<std::string, int> declared_counts;  // class key -> count given by the source
+
+  // Filled by index(): class key -> object positions in `objects`.
+  std::map<std::string, std::vector<size_t>> class_index;
+  std::shared_ptr<const ClassVocabulary> vocabulary;
+
+  // Builds class_index with the vocabulary (call once, before sharing).
+  void index(std::shared_ptr<const ClassVocabulary> vocab);
+
+  const ObjectNode* find_object(const std::string& object_id) const;  // nullptr if absent
+  const ObjectNode& get_object(const std::string& object_id) const;   // throws NotFound
+  const RoomNode* find_room(const std::string& room_id) const;
+  const Frame* find_frame(int index) const;
+
+  bool has_class(const std::string& name) const;
+  // Every instance of a class; throws NotFound listing the scene's classes.
+  std::vector<const ObjectNode*> instances_of(const std::string& name) const;
+  // The single instance of a class, or of an object id; throws InvalidRequest
+  // listing the ids when the class has several instances.
+  const ObjectNode& single_instance(const std::string& name_or_id) const;
+  // Class labels (first spelling seen) with instance counts, sorted by label.
+  std::vector<std::pair<std::string, int>> class_counts() const;
+  // Count of a class key: the source's declared count when given, else instances.
+  int count_of(const std::string& class_key) const;
+  // Instance label as in the paper's prompts: "chair#2" (1-based within class),
+  // plain "stove" when the class has one instance.
+  std::string instance_label(const ObjectNode& object) const;
+};
+
+using ScenePtr = std::shared_ptr<const Scene>;
+
+// A scene file that could not be loaded: which file, where in it, and why.
+struct LoadFailure {
+  std::string file;
+  std::string json_path;  // e.g. "/objects/3/extents/1"
+  std::string problem;
+  std::string message() const;
+  nlohmann::json to_json() const;
+};
+
+// Thrown by the parsers; carries the LoadFailure.
+class SceneFormatError : public Error {
+ public:
+  explicit SceneFormatError(LoadFailure failure)
+      : Error(ErrorKind::InvalidRequest, failure.message()), failure_(std::move(failure)) {}
+  const LoadFailure& failure() const { return failure_; }
+
+ private:
+  LoadFailure failure_;
+};
+
+// Parses one JSON document; detects the format by content. One document may
+// hold many scenes (VSI-Bench meta). Throws SceneFormatError.
+std::vector<Scene> parse_scenes(const nlohmann::json& document, const std::filesystem::path& file);
+// Reads and parses a file. Throws SceneFormatError (including I/O and JSON syntax).
+std::vector<Scene> load_scene_file(const std::filesystem::path& file);
+// The native format, for writers such as the sample-scene generator.
+nlohmann::json to_native_json(const Scene& scene);
+
+struct StoreOptions {
+  std::shared_ptr<const ClassVocabulary> vocabulary;
+  // Called for scenes whose objects lack visible-frame sets (the ego module
+  // computes them); may be empty.
+  std::function<void(Scene&)> complete_scene;
+};
+
+// All loaded scenes, immutable once built. Shared read-only by requests.
+class SceneStore {
+ public:
+  // Loads every file given, and every *.json file under each folder given
+  // (recursively). One bad file never stops the others: it is listed in failures().
+  static std::shared_ptr<const SceneStore> load(const std::vector<std::filesystem::path>& paths,
+                                                const StoreOptions& options);
+
+  ScenePtr find(const std::string& scene_id) const;  // nullptr if absent
+  ScenePtr get(const std::string& scene_id) const;   // throws NotFound
+  const std::map<std::string, ScenePtr>& scenes() const { return scenes_; }
+  const std::vector<LoadFailure>& failures() const { return failures_; }
+  double load_seconds() const { return load_seconds_; }
+
+ private:
+  std::map<std::string, ScenePtr> scenes_;
+  std::vector<LoadFailure> failures_;
+  double load_seconds_ = 0.0;
+};
+
+}  // namespace graft::scene

@@ -1,0 +1,77 @@
+// The paper's five symbolic tools (count, size, distance, proximity, room):
+// pure functions of a scene and their arguments. Each returns numbers plus the
+// instances it used. Bad arguments throw graft::Error (400/404).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "scene/scene.h"
+
+namespace graft::tools {
+
+struct ClassCount {
+  std::string label;
+  int count = 0;
+  std::vector<std::string> instance_ids;
+};
+struct CountResult {
+  std::vector<ClassCount> classes;  // one entry when a class was asked for
+};
+CountResult count(const scene::Scene& scene, const std::optional<std::string>& class_name);
+
+struct SizeResult {
+  std::string object_id;
+  std::string label;
+  double width = 0, depth = 0, height = 0;  // box extents, metres
+  double longest = 0;
+};
+// `name_or_id`: a class with exactly one instance, or an object id.
+SizeResult size(const scene::Scene& scene, const std::string& name_or_id);
+
+struct DistanceResult {
+  double distance = 0;  // metres, surface to surface, 0 on overlap
+  std::string object_a, object_b;
+  geometry::Vec3 point_a, point_b;
+};
+DistanceResult distance(const scene::Scene& scene, const std::string& class_a,
+                        const std::string& class_b);
+
+struct ProximityEntry {
+  std::string candidate;  // the class as asked
+  DistanceResult closest;
+};
+struct ProximityResult {
+  std::string anchor;
+  std::vector<ProximityEntry> ranking;  // nearest first
+  std::string nearest, farthest;
+};
+ProximityResult proximity(const scene::Scene& scene, const std::string& anchor,
+                          const std::vector<std::string>& candidates);
+
+struct RoomMeasure {
+  std::string room_id;
+  std::string label;
+  double width = 0, depth = 0, height = 0;
+  double floor_area = 0;
+  std::string area_source;  // "given", "polygon" or "box"
+};
+struct RoomResult {
+  std::vector<RoomMeasure> rooms;
+  double total_floor_area = 0;
+};
+RoomResult room(const scene::Scene& scene, const std::optional<std::string>& room_id);
+
+// The tool names, and their definitions in the OpenAI function-calling format
+// ([{"type":"function","function":{"name","description","parameters"}}]).
+const std::vector<std::string>& tool_names();
+nlohmann::json tool_definitions();
+
+// Validates JSON arguments against the tool and runs it; the JSON result.
+// Unknown tool -> NotFound; wrong or missing arguments -> InvalidRequest naming the field.
+nlohmann::json run_tool(const scene::Scene& scene, const std::string& tool,
+                        const nlohmann::json& arguments);
+
+}  // namespace graft::tools

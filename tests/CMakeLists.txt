@@ -1,0 +1,7 @@
+include(GoogleTest)
+# Test folders mirror the modules; each adds its own executables.
+foreach(suite common geometry scene tools bev ego query answer mllm server clients)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt")
+    add_subdirectory(${suite})
+  endif()
+endforeach()
