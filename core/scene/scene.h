@@ -47,7 +47,7 @@ struct RoomNode {
 struct ObjectNode {
   std::string id;
   std::string label;        // class label as written in the scene
-  std::string class_key;    // label folded by ClassVocabulary (filled by the store)
+  std::string class_key;    // ClassVocabulary::fold_spelling(label), filled by Scene::index
   std::string room_id;      // may be empty when the scene has no rooms
   OrientedBox box;
   Vec3 normal = Vec3::UnitZ();  // unit surface normal
@@ -94,7 +94,7 @@ struct Scene {
   std::vector<Frame> frames;    // chronological
   std::map<std::string, int> declared_counts;  // class key -> count given by the source
 
-  // Filled by index(): class key -> object positions in `objects`.
+  // Filled by index(): class key (folded spelling) -> object positions in `objects`.
   std::map<std::string, std::vector<size_t>> class_index;
   std::shared_ptr<const ClassVocabulary> vocabulary;
 
@@ -106,6 +106,9 @@ struct Scene {
   const RoomNode* find_room(const std::string& room_id) const;
   const Frame* find_frame(int index) const;
 
+  // The class keys a name refers to: its folded spelling when the scene has it,
+  // else every scene class with the same canonical name under the synonyms.
+  std::vector<std::string> resolve_class_keys(const std::string& name) const;
   bool has_class(const std::string& name) const;
   // Every instance of a class; throws NotFound listing the scene's classes.
   std::vector<const ObjectNode*> instances_of(const std::string& name) const;
@@ -143,10 +146,20 @@ class SceneFormatError : public Error {
   LoadFailure failure_;
 };
 
-// Parses one JSON document; detects the format by content. One document may
-// hold many scenes (VSI-Bench meta). Throws SceneFormatError.
-std::vector<Scene> parse_scenes(const nlohmann::json& document, const std::filesystem::path& file);
-// Reads and parses a file. Throws SceneFormatError (including I/O and JSON syntax).
+// What one file yielded: the scenes that parsed and, for files holding many
+// scenes, the ones that did not (one bad scene never stops the others).
+struct ParsedFile {
+  std::vector<Scene> scenes;
+  std::vector<LoadFailure> failures;
+};
+// Parses one JSON document; detects the format by content (native "format":
+// "graft.scene/1", or VSI-Bench meta: scene id -> {object_bbox, ...}).
+// Throws SceneFormatError only when the document as a whole is unusable.
+ParsedFile parse_scenes(const nlohmann::json& document, const std::filesystem::path& file);
+// Reads and parses a file, collecting per-scene failures. Throws SceneFormatError
+// for I/O errors, JSON syntax errors and unknown formats.
+ParsedFile read_scene_file(const std::filesystem::path& file);
+// Strict: every scene in the file, or SceneFormatError for the first bad one.
 std::vector<Scene> load_scene_file(const std::filesystem::path& file);
 // The native format, for writers such as the sample-scene generator.
 nlohmann::json to_native_json(const Scene& scene);

@@ -1,0 +1,305 @@
+// The native "graft.scene/1" JSON format (schema: openapi/scene.schema.json).
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "scene/json_reader.h"
+#include "scene/scene.h"
+
+namespace graft::scene {
+namespace detail {
+
+// float32 round-trips and hand-typed values drift by far less than this.
+constexpr double kUnitTolerance = 1e-3;
+
+Eigen::Quaterniond read_unit_quaternion(const JsonReader& reader) {
+  const Eigen::Vector4d wxyz = reader.vector<4>();
+  const double norm = wxyz.norm();
+  if (norm < 1e-9) reader.fail("quaternion is zero");
+  if (std::abs(norm - 1.0) > kUnitTolerance) {
+    reader.fail("quaternion is not unit (norm " + std::to_string(norm) + ")");
+  }
+  return Eigen::Quaterniond(wxyz[0], wxyz[1], wxyz[2], wxyz[3]).normalized();
+}
+
+Vec3 read_unit_vector(const JsonReader& reader) {
+  const Vec3 v = reader.vector<3>();
+  const double norm = v.norm();
+  if (norm < 1e-9) reader.fail("vector is zero");
+  if (std::abs(norm - 1.0) > kUnitTolerance) {
+    reader.fail("vector is not unit (norm " + std::to_string(norm) + ")");
+  }
+  return v / norm;
+}
+
+namespace {
+
+OrientedBox read_box(const JsonReader& reader, bool rotation_required) {
+  reader.expect_object();
+  OrientedBox box;
+  box.center = reader.field("center").vector<3>();
+  const JsonReader extents = reader.field("extents");
+  box.extents = extents.vector<3>();
+  for (int i = 0; i < 3; ++i) {
+    if (!(box.extents[i] > 0)) extents.at(i).fail("extent must be positive");
+  }
+  if (rotation_required || reader.has("rotation")) {
+    box.world_from_box = read_unit_quaternion(reader.field("rotation"));
+  }
+  return box;
+}
+
+std::string read_label(const JsonReader& node, const std::string& fallback) {
+  return node.has("class") ? node.field("class").nonempty_string() : fallback;
+}
+
+// Ids must be unique within one scene, across every layer.
+void claim_id(std::set<std::string>& ids, const JsonReader& id_reader, const std::string& id) {
+  if (!ids.insert(id).second) id_reader.fail("duplicate id '" + id + "'");
+}
+
+std::vector<Vec2> read_polygon(const JsonReader& reader) {
+  const size_t n = reader.array_size();
+  if (n < 3) reader.fail("a polygon needs at least 3 points");
+  std::vector<Vec2> points;
+  for (size_t i = 0; i < n; ++i) points.push_back(reader.at(i).vector<2>());
+  if (geometry::polygon_area(points) <= 0) reader.fail("polygon has zero area");
+  return points;
+}
+
+Frame read_frame(const JsonReader& reader) {
+  reader.expect_object();
+  Frame frame;
+  frame.index = reader.field("index").integer();
+  if (frame.index < 0) reader.field("index").fail("frame index must be >= 0");
+  frame.timestamp = reader.field("timestamp").number();
+  const JsonReader pose = reader.field("world_from_cam");
+  const JsonReader rotation = pose.field("rotation");
+  if (rotation.array_size() != 3) rotation.fail("expected 3 rows of 3 numbers");
+  Mat3 r;
+  for (int row = 0; row < 3; ++row) r.row(row) = rotation.at(row).vector<3>().transpose();
+  if (!geometry::is_rotation(r, 1e-4)) rotation.fail("rotation is not orthonormal with det +1");
+  frame.camera.world_from_cam_rotation = r;
+  frame.camera.center = pose.field("translation").vector<3>();
+  const JsonReader intrinsics = reader.field("intrinsics");
+  frame.camera.fx = intrinsics.field("fx").positive_number();
+  frame.camera.fy = intrinsics.field("fy").positive_number();
+  frame.camera.cx = intrinsics.field("cx").number();
+  frame.camera.cy = intrinsics.field("cy").number();
+  frame.camera.width = intrinsics.field("width").integer();
+  frame.camera.height = intrinsics.field("height").integer();
+  if (frame.camera.width <= 0) intrinsics.field("width").fail("must be positive");
+  if (frame.camera.height <= 0) intrinsics.field("height").fail("must be positive");
+  if (reader.has("image")) frame.image_path = reader.field("image").nonempty_string();
+  return frame;
+}
+
+}  // namespace
+
+Scene parse_native(const nlohmann::json& document, const std::filesystem::path& file) {
+  const JsonReader root(document, file.string(), "");
+  const std::string format = root.field("format").string();
+  if (format != "graft.scene/1") {
+    root.field("format").fail("unsupported format '" + format + "' (expected graft.scene/1)");
+  }
+  Scene scene;
+  scene.source_format = format;
+  scene.source_file = file;
+  scene.base_dir = file.parent_path();
+  scene.id = root.field("scene_id").nonempty_string();
+  if (root.has("dataset")) scene.dataset = root.field("dataset").string();
+
+  std::set<std::string> ids;
+  if (root.has("building")) {
+    const JsonReader node = root.field("building");
+    node.expect_object();
+    BuildingNode building;
+    building.id = node.field("id").nonempty_string();
+    claim_id(ids, node.field("id"), building.id);
+    building.label = read_label(node, "building");
+    building.box = read_box(node.field("box"), false);
+    scene.building = building;
+  }
+  if (root.has("floors")) {
+    const JsonReader floors = root.field("floors");
+    for (size_t i = 0; i < floors.array_size(); ++i) {
+      const JsonReader node = floors.at(i);
+      node.expect_object();
+      FloorNode floor;
+      floor.id = node.field("id").nonempty_string();
+      claim_id(ids, node.field("id"), floor.id);
+      floor.label = read_label(node, "floor");
+      if (node.has("building")) {
+        floor.building_id = node.field("building").string();
+        if (!scene.building || scene.building->id != floor.building_id) {
+          node.field("building").fail("unknown building '" + floor.building_id + "'");
+        }
+      }
+      floor.box = read_box(node.field("box"), false);
+      scene.floors.push_back(floor);
+    }
+  }
+  if (root.has("rooms")) {
+    const JsonReader rooms = root.field("rooms");
+    for (size_t i = 0; i < rooms.array_size(); ++i) {
+      const JsonReader node = rooms.at(i);
+      node.expect_object();
+      RoomNode room;
+      room.id = node.field("id").nonempty_string();
+      claim_id(ids, node.field("id"), room.id);
+      room.label = read_label(node, "room");
+      if (node.has("floor")) {
+        room.floor_id = node.field("floor").string();
+        const bool known = std::any_of(scene.floors.begin(), scene.floors.end(),
+                                       [&](const FloorNode& f) { return f.id == room.floor_id; });
+        if (!known) node.field("floor").fail("unknown floor '" + room.floor_id + "'");
+      }
+      room.box = read_box(node.field("box"), false);
+      if (node.has("polygon")) room.polygon = read_polygon(node.field("polygon"));
+      if (node.has("floor_area")) room.floor_area = node.field("floor_area").positive_number();
+      scene.rooms.push_back(room);
+    }
+  }
+  const JsonReader objects = root.field("objects");
+  for (size_t i = 0; i < objects.array_size(); ++i) {
+    const JsonReader node = objects.at(i);
+    node.expect_object();
+    ObjectNode object;
+    object.id = node.field("id").nonempty_string();
+    claim_id(ids, node.field("id"), object.id);
+    object.label = node.field("class").nonempty_string();
+    if (node.has("room")) {
+      object.room_id = node.field("room").string();
+      if (!scene.find_room(object.room_id)) {
+        node.field("room").fail("unknown room '" + object.room_id + "'");
+      }
+    }
+    object.box = read_box(node.field("box"), true);
+    object.normal = read_unit_vector(node.field("normal"));
+    if (node.has("visible_frames")) {
+      const JsonReader frames = node.field("visible_frames");
+      for (size_t k = 0; k < frames.array_size(); ++k) {
+        object.visible_frames.push_back(frames.at(k).integer());
+      }
+      object.visible_frames_given = true;
+    }
+    if (node.has("attributes")) {
+      node.field("attributes").expect_object();
+      object.attributes = node.field("attributes").value();
+    }
+    scene.objects.push_back(std::move(object));
+  }
+  if (root.has("frames")) {
+    const JsonReader frames = root.field("frames");
+    for (size_t i = 0; i < frames.array_size(); ++i) {
+      Frame frame = read_frame(frames.at(i));
+      // Chronological order is what the de-duplication window and appearance
+      // order count in, so the file must already be in it.
+      if (!scene.frames.empty() && frame.index <= scene.frames.back().index) {
+        frames.at(i).field("index").fail("frame indices must increase (got " +
+                                         std::to_string(frame.index) + " after " +
+                                         std::to_string(scene.frames.back().index) + ")");
+      }
+      if (!scene.frames.empty() && frame.timestamp < scene.frames.back().timestamp) {
+        frames.at(i).field("timestamp").fail("frames must be in chronological order");
+      }
+      scene.frames.push_back(std::move(frame));
+    }
+  }
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    for (size_t k = 0; k < scene.objects[i].visible_frames.size(); ++k) {
+      const int index = scene.objects[i].visible_frames[k];
+      if (!scene.find_frame(index)) {
+        objects.at(i).field("visible_frames").at(k).fail("unknown frame index " +
+                                                         std::to_string(index));
+      }
+    }
+  }
+  if (root.has("object_counts")) {
+    const JsonReader counts = root.field("object_counts");
+    counts.expect_object();
+    for (const auto& [label, value] : counts.value().items()) {
+      const int n = counts.field(label).integer();
+      if (n < 0) counts.field(label).fail("count must be >= 0");
+      scene.declared_counts[label] = n;
+    }
+  }
+  return scene;
+}
+
+}  // namespace detail
+
+namespace {
+
+nlohmann::json box_json(const OrientedBox& box) {
+  const auto& q = box.world_from_box;
+  return {{"center", {box.center.x(), box.center.y(), box.center.z()}},
+          {"extents", {box.extents.x(), box.extents.y(), box.extents.z()}},
+          {"rotation", {q.w(), q.x(), q.y(), q.z()}}};
+}
+
+nlohmann::json vec_json(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+nlohmann::json to_native_json(const Scene& scene) {
+  nlohmann::json out = {{"format", "graft.scene/1"}, {"scene_id", scene.id}};
+  if (!scene.dataset.empty()) out["dataset"] = scene.dataset;
+  if (scene.building) {
+    out["building"] = {{"id", scene.building->id},
+                       {"class", scene.building->label},
+                       {"box", box_json(scene.building->box)}};
+  }
+  out["floors"] = nlohmann::json::array();
+  for (const auto& floor : scene.floors) {
+    nlohmann::json node = {{"id", floor.id}, {"class", floor.label}, {"box", box_json(floor.box)}};
+    if (!floor.building_id.empty()) node["building"] = floor.building_id;
+    out["floors"].push_back(node);
+  }
+  out["rooms"] = nlohmann::json::array();
+  for (const auto& room : scene.rooms) {
+    nlohmann::json node = {{"id", room.id}, {"class", room.label}, {"box", box_json(room.box)}};
+    if (!room.floor_id.empty()) node["floor"] = room.floor_id;
+    if (!room.polygon.empty()) {
+      node["polygon"] = nlohmann::json::array();
+      for (const auto& p : room.polygon) node["polygon"].push_back({p.x(), p.y()});
+    }
+    if (room.floor_area) node["floor_area"] = *room.floor_area;
+    out["rooms"].push_back(node);
+  }
+  out["objects"] = nlohmann::json::array();
+  for (const auto& object : scene.objects) {
+    nlohmann::json node = {{"id", object.id},
+                           {"class", object.label},
+                           {"box", box_json(object.box)},
+                           {"normal", vec_json(object.normal)}};
+    if (!object.room_id.empty()) node["room"] = object.room_id;
+    if (object.visible_frames_given) node["visible_frames"] = object.visible_frames;
+    if (!object.attributes.empty()) node["attributes"] = object.attributes;
+    out["objects"].push_back(node);
+  }
+  if (!scene.frames.empty()) {
+    out["frames"] = nlohmann::json::array();
+    for (const auto& frame : scene.frames) {
+      const auto& cam = frame.camera;
+      nlohmann::json rotation = nlohmann::json::array();
+      for (int row = 0; row < 3; ++row) {
+        rotation.push_back({cam.world_from_cam_rotation(row, 0), cam.world_from_cam_rotation(row, 1),
+                            cam.world_from_cam_rotation(row, 2)});
+      }
+      nlohmann::json node = {
+          {"index", frame.index},
+          {"timestamp", frame.timestamp},
+          {"world_from_cam", {{"rotation", rotation}, {"translation", vec_json(cam.center)}}},
+          {"intrinsics",
+           {{"fx", cam.fx}, {"fy", cam.fy}, {"cx", cam.cx}, {"cy", cam.cy},
+            {"width", cam.width}, {"height", cam.height}}}};
+      if (!frame.image_path.empty()) node["image"] = frame.image_path;
+      out["frames"].push_back(node);
+    }
+  }
+  if (!scene.declared_counts.empty()) out["object_counts"] = scene.declared_counts;
+  return out;
+}
+
+}  // namespace graft::scene

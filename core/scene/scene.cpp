@@ -1,0 +1,125 @@
+#include <algorithm>
+
+#include "scene/scene.h"
+
+namespace graft::scene {
+
+void Scene::index(std::shared_ptr<const ClassVocabulary> vocab) {
+  vocabulary = vocab ? std::move(vocab) : std::make_shared<const ClassVocabulary>();
+  class_index.clear();
+  for (size_t i = 0; i < objects.size(); ++i) {
+    objects[i].class_key = ClassVocabulary::fold_spelling(objects[i].label);
+    class_index[objects[i].class_key].push_back(i);
+  }
+  std::map<std::string, int> folded_counts;
+  for (const auto& [label, count] : declared_counts) {
+    folded_counts[ClassVocabulary::fold_spelling(label)] += count;
+  }
+  declared_counts = std::move(folded_counts);
+}
+
+const ObjectNode* Scene::find_object(const std::string& object_id) const {
+  for (const auto& object : objects) {
+    if (object.id == object_id) return &object;
+  }
+  return nullptr;
+}
+
+const ObjectNode& Scene::get_object(const std::string& object_id) const {
+  if (const ObjectNode* object = find_object(object_id)) return *object;
+  throw Error(ErrorKind::NotFound, "object '" + object_id + "' is not in scene '" + id + "'");
+}
+
+const RoomNode* Scene::find_room(const std::string& room_id) const {
+  for (const auto& room : rooms) {
+    if (room.id == room_id) return &room;
+  }
+  return nullptr;
+}
+
+const Frame* Scene::find_frame(int frame_index) const {
+  auto it = std::lower_bound(frames.begin(), frames.end(), frame_index,
+                             [](const Frame& f, int i) { return f.index < i; });
+  return it != frames.end() && it->index == frame_index ? &*it : nullptr;
+}
+
+std::vector<std::string> Scene::resolve_class_keys(const std::string& name) const {
+  const std::string spelled = ClassVocabulary::fold_spelling(name);
+  if (class_index.count(spelled)) return {spelled};
+  std::vector<std::string> keys;
+  if (!vocabulary || spelled.empty()) return keys;
+  const std::string canonical = vocabulary->fold(spelled);
+  for (const auto& entry : class_index) {
+    if (vocabulary->fold(entry.first) == canonical) keys.push_back(entry.first);
+  }
+  return keys;
+}
+
+bool Scene::has_class(const std::string& name) const { return !resolve_class_keys(name).empty(); }
+
+std::vector<const ObjectNode*> Scene::instances_of(const std::string& name) const {
+  const std::vector<std::string> keys = resolve_class_keys(name);
+  if (keys.empty()) {
+    nlohmann::json classes = nlohmann::json::array();
+    for (const auto& [label, count] : class_counts()) classes.push_back(label);
+    throw Error(ErrorKind::NotFound,
+                "class '" + name + "' is not in scene '" + id + "'; its classes are listed in details",
+                {{"class", name}, {"classes", classes}});
+  }
+  std::vector<const ObjectNode*> instances;
+  for (const auto& key : keys) {
+    for (size_t i : class_index.at(key)) instances.push_back(&objects[i]);
+  }
+  return instances;
+}
+
+const ObjectNode& Scene::single_instance(const std::string& name_or_id) const {
+  if (const ObjectNode* object = find_object(name_or_id)) return *object;
+  const auto instances = instances_of(name_or_id);
+  if (instances.size() > 1) {
+    nlohmann::json ids = nlohmann::json::array();
+    for (const auto* object : instances) ids.push_back(object->id);
+    throw Error(ErrorKind::InvalidRequest,
+                "class '" + name_or_id + "' has " + std::to_string(instances.size()) +
+                    " instances in scene '" + id + "'; name one by object_id",
+                {{"class", name_or_id}, {"instance_ids", ids}});
+  }
+  return *instances.front();
+}
+
+std::vector<std::pair<std::string, int>> Scene::class_counts() const {
+  std::vector<std::pair<std::string, int>> counts;
+  for (const auto& [key, positions] : class_index) {
+    counts.emplace_back(objects[positions.front()].label, count_of(key));
+  }
+  std::sort(counts.begin(), counts.end());
+  return counts;
+}
+
+int Scene::count_of(const std::string& class_key) const {
+  auto declared = declared_counts.find(class_key);
+  if (declared != declared_counts.end()) return declared->second;
+  auto it = class_index.find(class_key);
+  return it == class_index.end() ? 0 : static_cast<int>(it->second.size());
+}
+
+std::string Scene::instance_label(const ObjectNode& object) const {
+  auto it = class_index.find(object.class_key);
+  if (it == class_index.end() || it->second.size() <= 1) return object.label;
+  for (size_t k = 0; k < it->second.size(); ++k) {
+    if (&objects[it->second[k]] == &object) return object.label + "#" + std::to_string(k + 1);
+  }
+  return object.label;
+}
+
+std::string LoadFailure::message() const {
+  std::string where = file;
+  if (!json_path.empty()) where += " at " + json_path;
+  return where + ": " + problem;
+}
+
+nlohmann::json LoadFailure::to_json() const {
+  return {{"file", file}, {"json_path", json_path}, {"problem", problem}};
+}
+
+}  // namespace graft::scene

@@ -1,0 +1,123 @@
+#include <chrono>
+#include <fstream>
+#include <set>
+
+#include "scene/scene.h"
+
+namespace graft::scene {
+namespace detail {
+Scene parse_native(const nlohmann::json& document, const std::filesystem::path& file);
+bool looks_like_vsibench(const nlohmann::json& document);
+ParsedFile parse_vsibench(const nlohmann::json& document, const std::filesystem::path& file);
+}  // namespace detail
+
+namespace {
+
+[[noreturn]] void fail_file(const std::filesystem::path& file, const std::string& problem) {
+  throw SceneFormatError(LoadFailure{file.string(), "", problem});
+}
+
+}  // namespace
+
+ParsedFile parse_scenes(const nlohmann::json& document, const std::filesystem::path& file) {
+  if (document.is_object() && document.contains("format")) {
+    return ParsedFile{{detail::parse_native(document, file)}, {}};
+  }
+  if (detail::looks_like_vsibench(document)) return detail::parse_vsibench(document, file);
+  fail_file(file, "unknown scene format: expected \"format\": \"graft.scene/1\" or VSI-Bench meta");
+}
+
+ParsedFile read_scene_file(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) fail_file(file, "cannot open file");
+  nlohmann::json document;
+  try {
+    document = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    fail_file(file, std::string("invalid JSON: ") + e.what());
+  }
+  return parse_scenes(document, file);
+}
+
+std::vector<Scene> load_scene_file(const std::filesystem::path& file) {
+  ParsedFile parsed = read_scene_file(file);
+  if (!parsed.failures.empty()) throw SceneFormatError(parsed.failures.front());
+  return std::move(parsed.scenes);
+}
+
+namespace {
+
+std::vector<std::filesystem::path> scene_files(const std::vector<std::filesystem::path>& paths,
+                                               std::vector<LoadFailure>& failures) {
+  std::vector<std::filesystem::path> files;
+  for (const auto& path : paths) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) {
+      std::vector<std::filesystem::path> found;
+      for (auto it = std::filesystem::recursive_directory_iterator(path, ec);
+           !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
+        if (it->is_regular_file() && it->path().extension() == ".json") found.push_back(it->path());
+      }
+      std::sort(found.begin(), found.end());  // deterministic order for duplicate-id handling
+      files.insert(files.end(), found.begin(), found.end());
+    } else if (std::filesystem::is_regular_file(path, ec)) {
+      files.push_back(path);
+    } else {
+      failures.push_back(LoadFailure{path.string(), "", "no such file or folder"});
+    }
+  }
+  return files;
+}
+
+}  // namespace
+
+std::shared_ptr<const SceneStore> SceneStore::load(const std::vector<std::filesystem::path>& paths,
+                                                   const StoreOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  auto store = std::make_shared<SceneStore>();
+  auto vocabulary = options.vocabulary
+                        ? options.vocabulary
+                        : std::make_shared<const ClassVocabulary>(
+                              ClassVocabulary::with_default_synonyms());
+  for (const auto& file : scene_files(paths, store->failures_)) {
+    ParsedFile parsed;
+    try {
+      parsed = read_scene_file(file);
+    } catch (const SceneFormatError& e) {
+      store->failures_.push_back(e.failure());
+      continue;
+    }
+    store->failures_.insert(store->failures_.end(), parsed.failures.begin(), parsed.failures.end());
+    for (auto& scene : parsed.scenes) {
+      if (store->scenes_.count(scene.id)) {
+        store->failures_.push_back(
+            LoadFailure{file.string(), "", "duplicate scene id '" + scene.id + "' (already loaded)"});
+        continue;
+      }
+      scene.index(vocabulary);
+      try {
+        if (options.complete_scene) options.complete_scene(scene);
+      } catch (const std::exception& e) {
+        store->failures_.push_back(LoadFailure{file.string(), "", e.what()});
+        continue;
+      }
+      std::string id = scene.id;
+      store->scenes_.emplace(std::move(id), std::make_shared<const Scene>(std::move(scene)));
+    }
+  }
+  store->load_seconds_ =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return store;
+}
+
+ScenePtr SceneStore::find(const std::string& scene_id) const {
+  auto it = scenes_.find(scene_id);
+  return it == scenes_.end() ? nullptr : it->second;
+}
+
+ScenePtr SceneStore::get(const std::string& scene_id) const {
+  if (ScenePtr scene = find(scene_id)) return scene;
+  throw Error(ErrorKind::NotFound, "scene '" + scene_id + "' is not loaded");
+}
+
+}  // namespace graft::scene

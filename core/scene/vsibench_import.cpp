@@ -1,0 +1,135 @@
+// Importer for VSI-Bench scene metadata (one file, many scenes). Each scene
+// becomes one room holding its objects; room_size is the room's floor area and
+// object_counts the declared counts (a few scenes list duplicate boxes).
+#include <algorithm>
+
+#include "scene/json_reader.h"
+#include "scene/scene.h"
+
+namespace graft::scene {
+namespace detail {
+namespace {
+
+// "normalizedAxes" is row-major with one box axis per row, so the rotation
+// whose columns are the axes is its transpose (GUIDE.md).
+Mat3 read_axes(const JsonReader& reader) {
+  if (reader.array_size() != 9) reader.fail("expected 9 numbers");
+  Mat3 rows;
+  for (int i = 0; i < 9; ++i) rows(i / 3, i % 3) = reader.at(i).number();
+  Mat3 r = rows.transpose();
+  // A left-handed axis set describes the same solid box with one axis negated.
+  if (r.determinant() < 0) r.col(2) = -r.col(2);
+  if (!geometry::is_rotation(r, 1e-4)) reader.fail("box axes are not orthonormal");
+  return r;
+}
+
+// VSI-Bench gives no surface normals. Objects mostly face into the room, so we
+// take the horizontal box axis across the object's depth (the shorter
+// horizontal extent), pointed from the room centre's side: an estimate.
+Vec3 estimated_normal(const OrientedBox& box, const Vec3& room_center) {
+  const Mat3 axes = box.axes();
+  int best = -1;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(axes.col(k).z()) > 0.7) continue;  // vertical axis
+    if (best < 0 || box.extents[k] < box.extents[best]) best = k;
+  }
+  if (best < 0) return Vec3::UnitZ();
+  Vec3 n(axes(0, best), axes(1, best), 0.0);
+  n.normalize();
+  const Vec3 to_room(room_center.x() - box.center.x(), room_center.y() - box.center.y(), 0.0);
+  return n.dot(to_room) < 0 ? Vec3(-n) : n;
+}
+
+std::string dataset_from_file(const std::filesystem::path& file) {
+  const std::string stem = file.stem().string();
+  const auto cut = stem.find("_meta_info");
+  return cut == std::string::npos ? "vsibench" : stem.substr(0, cut);
+}
+
+Scene parse_one(const JsonReader& node, const std::string& scene_id,
+                const std::filesystem::path& file) {
+  node.expect_object();
+  Scene scene;
+  scene.id = scene_id;
+  scene.source_format = "vsibench.meta";
+  scene.source_file = file;
+  scene.base_dir = file.parent_path();
+  scene.dataset = node.has("dataset") ? node.field("dataset").string() : dataset_from_file(file);
+
+  RoomNode room;
+  room.id = "room_0";
+  room.label = "room";
+  room.floor_area = node.field("room_size").positive_number();
+  const Vec3 room_center =
+      node.has("room_center") ? node.field("room_center").vector<3>() : Vec3::Zero();
+
+  const JsonReader boxes = node.field("object_bbox");
+  boxes.expect_object();
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+  Vec3 hi = -lo;
+  for (const auto& item : boxes.value().items()) {
+    const std::string& label = item.key();
+    const JsonReader list = boxes.field(label);
+    for (size_t i = 0; i < list.array_size(); ++i) {
+      const JsonReader b = list.at(i);
+      b.expect_object();
+      ObjectNode object;
+      object.label = label;
+      object.id = ClassVocabulary::fold_spelling(label);
+      std::replace(object.id.begin(), object.id.end(), ' ', '_');
+      object.id += "_" + std::to_string(i + 1);
+      object.room_id = room.id;
+      object.box.center = b.field("centroid").vector<3>();
+      const JsonReader extents = b.field("axesLengths");
+      object.box.extents = extents.vector<3>();
+      for (int k = 0; k < 3; ++k) {
+        if (!(object.box.extents[k] > 0)) extents.at(k).fail("extent must be positive");
+      }
+      object.box.world_from_box = Eigen::Quaterniond(read_axes(b.field("normalizedAxes")));
+      object.normal = estimated_normal(object.box, room_center);
+      for (const Vec3& corner : object.box.corners()) {
+        lo = lo.cwiseMin(corner);
+        hi = hi.cwiseMax(corner);
+      }
+      scene.objects.push_back(std::move(object));
+    }
+  }
+  if (scene.objects.empty()) boxes.fail("scene has no objects");
+  // The room box is the objects' bounding box: VSI-Bench gives no walls.
+  room.box.center = 0.5 * (lo + hi);
+  room.box.extents = (hi - lo).cwiseMax(1e-3);
+  scene.rooms.push_back(room);
+
+  if (node.has("object_counts")) {
+    const JsonReader counts = node.field("object_counts");
+    counts.expect_object();
+    for (const auto& item : counts.value().items()) {
+      scene.declared_counts[item.key()] = counts.field(item.key()).integer();
+    }
+  }
+  return scene;
+}
+
+}  // namespace
+
+bool looks_like_vsibench(const nlohmann::json& document) {
+  if (!document.is_object() || document.empty() || document.contains("format")) return false;
+  const auto& first = document.begin().value();
+  return first.is_object() && first.contains("object_bbox");
+}
+
+ParsedFile parse_vsibench(const nlohmann::json& document, const std::filesystem::path& file) {
+  const JsonReader root(document, file.string(), "");
+  ParsedFile parsed;
+  for (const auto& item : document.items()) {
+    try {
+      parsed.scenes.push_back(parse_one(root.field(item.key()), item.key(), file));
+    } catch (const SceneFormatError& e) {
+      parsed.failures.push_back(e.failure());
+    }
+  }
+  return parsed;
+}
+
+}  // namespace detail
+}  // namespace graft::scene

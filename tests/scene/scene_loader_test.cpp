@@ -1,0 +1,282 @@
+// The native loader: a valid scene round-trips, and every validation rule
+// rejects its bad input with the file, the JSON path and the problem.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <unistd.h>
+
+#include "scene/scene.h"
+
+namespace fs = std::filesystem;
+using graft::scene::load_scene_file;
+using graft::scene::SceneFormatError;
+using graft::scene::SceneStore;
+using nlohmann::json;
+
+namespace {
+
+json valid_scene() {
+  return json::parse(R"({
+    "format": "graft.scene/1",
+    "scene_id": "flat",
+    "building": {"id": "b0", "box": {"center": [0, 0, 1.5], "extents": [10, 8, 3]}},
+    "floors": [{"id": "f0", "building": "b0", "box": {"center": [0, 0, 1.5], "extents": [10, 8, 3]}}],
+    "rooms": [
+      {"id": "kitchen", "class": "kitchen", "floor": "f0",
+       "box": {"center": [-2.5, 0, 1.5], "extents": [5, 8, 3]},
+       "polygon": [[-5, -4], [0, -4], [0, 4], [-5, 4]]},
+      {"id": "bedroom", "class": "bedroom", "floor": "f0",
+       "box": {"center": [2.5, 0, 1.5], "extents": [5, 8, 3], "rotation": [1, 0, 0, 0]}}
+    ],
+    "objects": [
+      {"id": "chair_1", "class": "chair", "room": "kitchen",
+       "box": {"center": [-3, 1, 0.45], "extents": [0.5, 0.5, 0.9], "rotation": [1, 0, 0, 0]},
+       "normal": [0, 1, 0], "attributes": {"color": "red"}},
+      {"id": "chair_2", "class": "Chairs", "room": "kitchen",
+       "box": {"center": [-2, 1, 0.45], "extents": [0.5, 0.5, 0.9], "rotation": [0.7071068, 0, 0, 0.7071068]},
+       "normal": [1, 0, 0]},
+      {"id": "bed_1", "class": "bed", "room": "bedroom", "visible_frames": [0],
+       "box": {"center": [3, 0, 0.3], "extents": [2, 1.6, 0.6], "rotation": [1, 0, 0, 0]},
+       "normal": [0, -1, 0]}
+    ],
+    "frames": [
+      {"index": 0, "timestamp": 0.0, "image": "frames/0.jpg",
+       "world_from_cam": {"rotation": [[1, 0, 0], [0, 0, 1], [0, -1, 0]], "translation": [0, -3, 1.5]},
+       "intrinsics": {"fx": 500, "fy": 500, "cx": 320, "cy": 240, "width": 640, "height": 480}},
+      {"index": 1, "timestamp": 0.5,
+       "world_from_cam": {"rotation": [[1, 0, 0], [0, 0, 1], [0, -1, 0]], "translation": [0, -2.5, 1.5]},
+       "intrinsics": {"fx": 500, "fy": 500, "cx": 320, "cy": 240, "width": 640, "height": 480}}
+    ]
+  })");
+}
+
+class LoaderTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("graft_scene_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path write(const std::string& name, const std::string& text) {
+    const fs::path path = dir_ / name;
+    std::ofstream(path) << text;
+    return path;
+  }
+  fs::path write(const std::string& name, const json& doc) { return write(name, doc.dump()); }
+
+  // Loads `doc` and returns the failure; fails the test when it loads.
+  graft::scene::LoadFailure failure_of(const json& doc) {
+    const fs::path path = write("bad.json", doc);
+    try {
+      load_scene_file(path);
+    } catch (const SceneFormatError& e) {
+      EXPECT_EQ(e.failure().file, path.string());
+      return e.failure();
+    }
+    ADD_FAILURE() << "scene loaded but should not have: " << doc.dump();
+    return {};
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(LoaderTest, LoadsEveryLayerOfAValidScene) {
+  const auto scenes = load_scene_file(write("flat.json", valid_scene()));
+  ASSERT_EQ(scenes.size(), 1u);
+  const auto& s = scenes[0];
+  EXPECT_EQ(s.id, "flat");
+  ASSERT_TRUE(s.building.has_value());
+  EXPECT_EQ(s.floors.size(), 1u);
+  ASSERT_EQ(s.rooms.size(), 2u);
+  EXPECT_EQ(s.rooms[0].polygon.size(), 4u);
+  ASSERT_EQ(s.objects.size(), 3u);
+  EXPECT_EQ(s.objects[0].attributes["color"], "red");
+  EXPECT_TRUE(s.objects[2].visible_frames_given);
+  EXPECT_FALSE(s.objects[0].visible_frames_given);
+  ASSERT_EQ(s.frames.size(), 2u);
+  EXPECT_EQ(s.frames[0].image_path, "frames/0.jpg");
+  EXPECT_DOUBLE_EQ(s.frames[1].camera.center.y(), -2.5);
+  // Optical axis is the rotation's third column: here world +y.
+  EXPECT_NEAR(s.frames[0].camera.optical_axis().y(), 1.0, 1e-12);
+}
+
+TEST_F(LoaderTest, NativeJsonRoundTrips) {
+  auto scenes = load_scene_file(write("flat.json", valid_scene()));
+  const json again = graft::scene::to_native_json(scenes[0]);
+  auto reloaded = load_scene_file(write("again.json", again));
+  EXPECT_EQ(graft::scene::to_native_json(reloaded[0]), again);
+}
+
+TEST_F(LoaderTest, IndexesClassesAndLabelsInstances) {
+  auto scenes = load_scene_file(write("flat.json", valid_scene()));
+  auto& s = scenes[0];
+  s.index(std::make_shared<graft::scene::ClassVocabulary>(
+      graft::scene::ClassVocabulary::with_default_synonyms()));
+  EXPECT_EQ(s.instances_of("CHAIRS").size(), 2u);  // "chair" and "Chairs" fold together
+  EXPECT_EQ(s.instance_label(s.objects[1]), "Chairs#2");
+  EXPECT_EQ(s.instance_label(s.objects[2]), "bed");
+  EXPECT_EQ(s.single_instance("bed").id, "bed_1");
+  EXPECT_EQ(s.single_instance("chair_2").id, "chair_2");
+  try {
+    s.single_instance("chair");
+    FAIL() << "expected 400";
+  } catch (const graft::Error& e) {
+    EXPECT_EQ(e.status(), 400);
+    EXPECT_EQ(e.details()["instance_ids"], json({"chair_1", "chair_2"}));
+  }
+  try {
+    s.instances_of("piano");
+    FAIL() << "expected 404";
+  } catch (const graft::Error& e) {
+    EXPECT_EQ(e.status(), 404);
+    EXPECT_EQ(e.details()["classes"], json({"bed", "chair"}));
+  }
+}
+
+TEST_F(LoaderTest, NormalisesSmallQuaternionDrift) {
+  json doc = valid_scene();
+  doc["objects"][0]["box"]["rotation"] = {1.0004, 0, 0, 0};
+  const auto scenes = load_scene_file(write("drift.json", doc));
+  EXPECT_NEAR(scenes[0].objects[0].box.world_from_box.norm(), 1.0, 1e-12);
+}
+
+struct BadCase {
+  const char* name;
+  std::function<void(json&)> corrupt;
+  const char* json_path;
+  const char* problem_part;
+};
+
+TEST_F(LoaderTest, EveryValidationRuleNamesPathAndProblem) {
+  const std::vector<BadCase> cases = {
+      {"missing objects", [](json& d) { d.erase("objects"); }, "/objects", "missing required field"},
+      {"missing scene id", [](json& d) { d.erase("scene_id"); }, "/scene_id", "missing"},
+      {"wrong format", [](json& d) { d["format"] = "graft.scene/9"; }, "/format", "unsupported format"},
+      {"mistyped class", [](json& d) { d["objects"][0]["class"] = 7; }, "/objects/0/class",
+       "expected a string"},
+      {"mistyped center", [](json& d) { d["objects"][1]["box"]["center"] = "here"; },
+       "/objects/1/box/center", "expected an array"},
+      {"short center", [](json& d) { d["objects"][1]["box"]["center"] = {1, 2}; },
+       "/objects/1/box/center", "expected 3 numbers"},
+      {"string in vector", [](json& d) { d["objects"][1]["box"]["center"][2] = "x"; },
+       "/objects/1/box/center/2", "expected a number"},
+      {"infinite", [](json& d) { d["objects"][0]["box"]["center"][0] = 1e308 * 10; },
+       "/objects/0/box/center/0", "expected a number"},
+      {"zero quaternion", [](json& d) { d["objects"][0]["box"]["rotation"] = {0, 0, 0, 0}; },
+       "/objects/0/box/rotation", "quaternion is zero"},
+      {"far from unit", [](json& d) { d["objects"][0]["box"]["rotation"] = {2, 0, 0, 0}; },
+       "/objects/0/box/rotation", "not unit"},
+      {"missing rotation", [](json& d) { d["objects"][0]["box"].erase("rotation"); },
+       "/objects/0/box/rotation", "missing"},
+      {"zero extent", [](json& d) { d["objects"][2]["box"]["extents"][1] = 0; },
+       "/objects/2/box/extents/1", "positive"},
+      {"negative extent", [](json& d) { d["objects"][2]["box"]["extents"][0] = -1; },
+       "/objects/2/box/extents/0", "positive"},
+      {"zero normal", [](json& d) { d["objects"][2]["normal"] = {0, 0, 0}; }, "/objects/2/normal",
+       "zero"},
+      {"duplicate object id", [](json& d) { d["objects"][1]["id"] = "chair_1"; }, "/objects/1/id",
+       "duplicate id"},
+      {"id shared across layers", [](json& d) { d["objects"][1]["id"] = "kitchen"; },
+       "/objects/1/id", "duplicate id"},
+      {"dangling room", [](json& d) { d["objects"][0]["room"] = "attic"; }, "/objects/0/room",
+       "unknown room 'attic'"},
+      {"dangling floor", [](json& d) { d["rooms"][1]["floor"] = "f9"; }, "/rooms/1/floor",
+       "unknown floor 'f9'"},
+      {"dangling building", [](json& d) { d["floors"][0]["building"] = "b9"; },
+       "/floors/0/building", "unknown building"},
+      {"bad polygon", [](json& d) { d["rooms"][0]["polygon"] = {{0, 0}, {1, 1}}; },
+       "/rooms/0/polygon", "at least 3"},
+      {"non-orthonormal frame",
+       [](json& d) { d["frames"][0]["world_from_cam"]["rotation"][0] = {2, 0, 0}; },
+       "/frames/0/world_from_cam/rotation", "not orthonormal"},
+      {"reflection frame",
+       [](json& d) { d["frames"][0]["world_from_cam"]["rotation"][0] = {-1, 0, 0}; },
+       "/frames/0/world_from_cam/rotation", "det +1"},
+      {"zero focal", [](json& d) { d["frames"][1]["intrinsics"]["fx"] = 0; },
+       "/frames/1/intrinsics/fx", "positive"},
+      {"negative height", [](json& d) { d["frames"][1]["intrinsics"]["height"] = -480; },
+       "/frames/1/intrinsics/height", "positive"},
+      {"frames out of order", [](json& d) { d["frames"][1]["index"] = 0; }, "/frames/1/index",
+       "must increase"},
+      {"unknown visible frame", [](json& d) { d["objects"][2]["visible_frames"] = {0, 7}; },
+       "/objects/2/visible_frames/1", "unknown frame index 7"},
+      {"object not an object", [](json& d) { d["objects"][0] = 3; }, "/objects/0",
+       "expected an object"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    json doc = valid_scene();
+    c.corrupt(doc);
+    const auto failure = failure_of(doc);
+    EXPECT_EQ(failure.json_path, c.json_path);
+    EXPECT_NE(failure.problem.find(c.problem_part), std::string::npos) << failure.problem;
+    EXPECT_NE(failure.message().find(failure.json_path), std::string::npos);
+  }
+}
+
+TEST_F(LoaderTest, RejectsBrokenFilesWithTheirName) {
+  const fs::path syntax = write("syntax.json", std::string("{\"format\": "));
+  const fs::path unknown = write("unknown.json", std::string("[1, 2]"));
+  for (const auto& path : {syntax, unknown, dir_ / "absent.json"}) {
+    try {
+      load_scene_file(path);
+      FAIL() << path;
+    } catch (const SceneFormatError& e) {
+      EXPECT_EQ(e.failure().file, path.string());
+      EXPECT_EQ(e.status(), 400);
+    }
+  }
+}
+
+TEST_F(LoaderTest, StoreLoadsGoodScenesAndListsBadOnes) {
+  fs::create_directories(dir_ / "scenes" / "nested");
+  write("scenes/flat.json", valid_scene());
+  json other = valid_scene();
+  other["scene_id"] = "flat_copy";
+  write("scenes/nested/copy.json", other);
+  json broken = valid_scene();
+  broken["objects"][0]["box"]["extents"][0] = 0;
+  write("scenes/broken.json", broken);
+  write("scenes/duplicate.json", valid_scene());
+  write("scenes/notes.txt", std::string("not a scene"));
+
+  const auto store =
+      SceneStore::load({dir_ / "scenes", dir_ / "missing_folder"}, graft::scene::StoreOptions{});
+  EXPECT_EQ(store->scenes().size(), 2u);
+  ASSERT_NE(store->find("flat"), nullptr);
+  ASSERT_NE(store->find("flat_copy"), nullptr);
+  EXPECT_EQ(store->find("nope"), nullptr);
+  EXPECT_THROW(store->get("nope"), graft::Error);
+  ASSERT_EQ(store->failures().size(), 3u);
+  std::string all;
+  for (const auto& f : store->failures()) all += f.message() + "\n";
+  EXPECT_NE(all.find("broken.json at /objects/0/box/extents/0"), std::string::npos) << all;
+  EXPECT_NE(all.find("duplicate scene id 'flat'"), std::string::npos) << all;
+  EXPECT_NE(all.find("missing_folder: no such file or folder"), std::string::npos) << all;
+  // The loaded scene is indexed and ready for class lookups.
+  EXPECT_EQ(store->get("flat")->instances_of("chair").size(), 2u);
+}
+
+TEST_F(LoaderTest, CompletionHookRunsAndItsFailureIsListed) {
+  write("flat.json", valid_scene());
+  json other = valid_scene();
+  other["scene_id"] = "second";
+  write("second.json", other);
+  graft::scene::StoreOptions options;
+  options.complete_scene = [](graft::scene::Scene& scene) {
+    if (scene.id == "second") throw std::runtime_error("cannot complete");
+    scene.objects[0].visible_frames = {1};
+  };
+  const auto store = SceneStore::load({dir_}, options);
+  ASSERT_EQ(store->scenes().size(), 1u);
+  EXPECT_EQ(store->get("flat")->objects[0].visible_frames, std::vector<int>({1}));
+  ASSERT_EQ(store->failures().size(), 1u);
+  EXPECT_EQ(store->failures()[0].problem, "cannot complete");
+}
+
+}  // namespace
