@@ -1,0 +1,41 @@
+// Writes the generated scene: scene.json (graft.scene/1) and one PNG per frame.
+// PNG because the flat-coloured renders compress well losslessly and keep the
+// exact colours the pixel tests compare against.
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <regex>
+
+#include "common/error.h"
+#include "scenegen.h"
+
+namespace graft::scenegen {
+
+namespace fs = std::filesystem;
+
+scene::Scene generate(const fs::path& out_dir, const GenerateOptions& options) {
+  Apartment apartment = build_apartment();
+  scene::Scene& scene = apartment.scene;
+  scene.id = options.scene_id;
+  scene.frames = plan_walk(apartment_tour(apartment), options.walk);
+  scene.base_dir = out_dir;
+
+  const fs::path frames_dir = out_dir / "frames";
+  fs::create_directories(frames_dir);
+  // A previous, longer walk may have left frames this one does not have.
+  static const std::regex frame_name(R"(\d{6}\.png)");
+  for (const auto& entry : fs::directory_iterator(frames_dir)) {
+    if (std::regex_match(entry.path().filename().string(), frame_name)) fs::remove(entry.path());
+  }
+  for (const scene::Frame& frame : scene.frames) {
+    const fs::path file = out_dir / frame.image_path;
+    if (!cv::imwrite(file.string(), render_frame(apartment.surfaces, frame.camera), {cv::IMWRITE_PNG_COMPRESSION, 9}))
+      throw Error(ErrorKind::Internal, "could not write frame image " + file.string());
+  }
+  const fs::path scene_file = out_dir / "scene.json";
+  std::ofstream out(scene_file);
+  out << scene::to_native_json(scene).dump(1) << "\n";
+  if (!out) throw Error(ErrorKind::Internal, "could not write " + scene_file.string());
+  return scene;
+}
+
+}  // namespace graft::scenegen
