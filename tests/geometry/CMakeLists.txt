@@ -1,0 +1,3 @@
+add_executable(geometry_test geometry_test.cpp box_distance_test.cpp)
+target_link_libraries(geometry_test PRIVATE graft_geometry GTest::gtest_main)
+gtest_discover_tests(geometry_test)
