@@ -43,6 +43,18 @@ const Frame* Scene::find_frame(int frame_index) const {
   return it != frames.end() && it->index == frame_index ? &*it : nullptr;
 }
 
+std::optional<std::filesystem::path> Scene::resolve_inside(const std::string& relative_path) const {
+  if (relative_path.empty()) return std::nullopt;
+  std::error_code ec;
+  const auto base = std::filesystem::canonical(base_dir.empty() ? "." : base_dir, ec);
+  if (ec) return std::nullopt;
+  const auto path = std::filesystem::canonical(base / relative_path, ec);
+  if (ec || !std::filesystem::is_regular_file(path, ec)) return std::nullopt;
+  const auto rel = path.lexically_relative(base);
+  if (rel.empty() || *rel.begin() == "..") return std::nullopt;
+  return path;
+}
+
 std::vector<std::string> Scene::resolve_class_keys(const std::string& name) const {
   const std::string spelled = ClassVocabulary::fold_spelling(name);
   if (class_index.count(spelled)) return {spelled};

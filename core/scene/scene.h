@@ -105,6 +105,10 @@ struct Scene {
   const ObjectNode& get_object(const std::string& object_id) const;   // throws NotFound
   const RoomNode* find_room(const std::string& room_id) const;
   const Frame* find_frame(int index) const;
+  // A file named relative to the scene's folder (e.g. a frame image), resolved
+  // through symlinks; nothing when it resolves outside that folder or is absent.
+  // Every reader of scene files goes through this, so none can escape the folder.
+  std::optional<std::filesystem::path> resolve_inside(const std::string& relative_path) const;
 
   // The class keys a name refers to: its folded spelling when the scene has it,
   // else every scene class with the same canonical name under the synonyms.

@@ -280,3 +280,26 @@ TEST_F(LoaderTest, CompletionHookRunsAndItsFailureIsListed) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(SceneFiles, ResolveInsideRefusesPathsOutsideTheSceneFolder) {
+  const fs::path root = fs::temp_directory_path() / ("graft_inside_" + std::to_string(::getpid()));
+  fs::create_directories(root / "scene" / "frames");
+  std::ofstream(root / "scene" / "frames" / "0.jpg") << "x";
+  std::ofstream(root / "secret.txt") << "y";
+  fs::create_symlink(root / "secret.txt", root / "scene" / "frames" / "link.jpg");
+  graft::scene::Scene scene;
+  scene.base_dir = root / "scene";
+  EXPECT_TRUE(scene.resolve_inside("frames/0.jpg").has_value());
+  EXPECT_TRUE(scene.resolve_inside("./frames/../frames/0.jpg").has_value());
+  EXPECT_FALSE(scene.resolve_inside("../secret.txt").has_value());
+  EXPECT_FALSE(scene.resolve_inside("frames/link.jpg").has_value());  // symlink out
+  EXPECT_FALSE(scene.resolve_inside((root / "secret.txt").string()).has_value());  // absolute
+  EXPECT_FALSE(scene.resolve_inside("frames/missing.jpg").has_value());
+  EXPECT_FALSE(scene.resolve_inside("frames").has_value());  // a folder is not a file
+  EXPECT_FALSE(scene.resolve_inside("").has_value());
+  fs::remove_all(root);
+}
+
+}  // namespace
