@@ -1,0 +1,186 @@
+#include "mllm/chat_client.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <random>
+#include <thread>
+
+#include "common/error.h"
+#include "http_post.h"
+#include "wire_format.h"
+
+namespace graft::mllm {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+void require(bool ok, const std::string& field, const std::string& problem) {
+  if (!ok) throw Error(ErrorKind::InvalidRequest, "mllm." + field + " " + problem);
+}
+
+long ms_until(Clock::time_point t) {
+  return static_cast<long>(
+      std::chrono::duration_cast<std::chrono::milliseconds>(t - Clock::now()).count());
+}
+
+// What one attempt ended with, when it did not yield a reply.
+struct Failure {
+  ErrorKind kind;
+  std::string message;
+  bool retryable;
+  long upstream_status = 0;
+  std::optional<long> retry_after_s;
+};
+
+Failure judge_transport(const detail::HttpResult& r, const std::string& endpoint) {
+  using detail::Transport;
+  const std::string who = "model endpoint " + endpoint;
+  Failure f{ErrorKind::Upstream, "request to " + who + " failed: " + r.curl_error, false, 0, {}};
+  switch (r.transport) {
+    case Transport::Unreachable:
+      // Nothing listens there: retrying within one request would only hold the worker.
+      f.message = who + " is unreachable: " + r.curl_error;
+      break;
+    case Transport::TimedOut:
+      f = {ErrorKind::UpstreamTimeout, who + " did not answer in time: " + r.curl_error, true, 0, {}};
+      break;
+    case Transport::Dropped:
+      f.message = who + " closed the connection without a complete reply: " + r.curl_error;
+      f.retryable = true;
+      break;
+    case Transport::TooLarge:
+      f.message = who + " sent a reply over mllm.max_reply_bytes";
+      break;
+    case Transport::Failed:
+    case Transport::Ok:
+      break;
+  }
+  return f;
+}
+
+Failure judge_status(const detail::HttpResult& r, const std::string& endpoint) {
+  const bool retryable = r.status == 429 || r.status >= 500;
+  return {ErrorKind::Upstream,
+          "model endpoint " + endpoint + " answered HTTP " + std::to_string(r.status) + ": " +
+              detail::upstream_error_message(r.body),
+          retryable, r.status, r.retry_after_s};
+}
+
+// Exponential backoff with equal jitter, so many workers retrying at once
+// spread out; a server's Retry-After wins when it sent one. Both capped.
+long backoff_ms(const ClientConfig& config, int attempt, const std::optional<long>& retry_after_s) {
+  if (retry_after_s) return std::min(config.backoff_max_ms, *retry_after_s * 1000);
+  const int doublings = std::min(attempt - 1, 20);
+  const long full = std::min(config.backoff_max_ms, config.backoff_base_ms << doublings);
+  thread_local std::mt19937 rng{std::random_device{}()};
+  return full / 2 + std::uniform_int_distribution<long>(0, full - full / 2)(rng);
+}
+
+}  // namespace
+
+ChatClient::ChatClient(ClientConfig config) : config_(std::move(config)) {
+  const std::string& url = config_.base_url;
+  require(url.rfind("http://", 0) == 0 || url.rfind("https://", 0) == 0, "base_url",
+          "must start with http:// or https://, got '" + url + "'");
+  require(!config_.model.empty(), "model", "must not be empty");
+  require(config_.connect_timeout_ms > 0, "connect_timeout_ms", "must be positive");
+  require(config_.request_timeout_ms > 0, "request_timeout_ms", "must be positive");
+  require(config_.deadline_ms > 0, "deadline_ms", "must be positive");
+  require(config_.max_retries >= 0, "max_retries", "must not be negative");
+  require(config_.backoff_base_ms >= 0, "backoff_base_ms", "must not be negative");
+  require(config_.backoff_max_ms >= 0, "backoff_max_ms", "must not be negative");
+  require(config_.max_images >= 0, "max_images", "must not be negative");
+  require(config_.max_reply_bytes > 0, "max_reply_bytes", "must be positive");
+  endpoint_ = url;
+  while (!endpoint_.empty() && endpoint_.back() == '/') endpoint_.pop_back();
+  endpoint_ += "/chat/completions";
+  if (!config_.api_key_env.empty()) {
+    const char* key = std::getenv(config_.api_key_env.c_str());
+    require(key != nullptr && *key != '\0', "api_key_env",
+            "names the environment variable '" + config_.api_key_env + "', which is not set");
+    api_key_ = key;
+  }
+}
+
+json ChatClient::request_body(const ChatRequest& request) const {
+  json messages = json::array();
+  if (!request.system.empty()) messages.push_back({{"role", "system"}, {"content", request.system}});
+  if (!request.history.is_array()) {
+    throw Error(ErrorKind::InvalidRequest, "chat request history must be an array of messages");
+  }
+  for (const json& message : request.history) messages.push_back(message);
+  if (!request.user.empty()) messages.push_back(user_message(request.user));
+  if (messages.empty()) throw Error(ErrorKind::InvalidRequest, "chat request has no messages");
+
+  const int images = detail::count_images(messages);
+  if (images > config_.max_images) {
+    throw Error(ErrorKind::InvalidRequest,
+                "chat request carries " + std::to_string(images) + " images, more than mllm.max_images = " +
+                    std::to_string(config_.max_images),
+                {{"images", images}, {"max_images", config_.max_images}});
+  }
+
+  json body = {{"model", config_.model}, {"messages", std::move(messages)}, {"stream", false}};
+  if (!request.tools.is_null()) {
+    if (!request.tools.is_array()) {
+      throw Error(ErrorKind::InvalidRequest, "chat request tools must be an array");
+    }
+    body["tools"] = request.tools;
+  }
+  if (!request.tool_choice.is_null()) body["tool_choice"] = request.tool_choice;
+  if (request.temperature) body["temperature"] = *request.temperature;
+  if (request.max_tokens) body["max_tokens"] = *request.max_tokens;
+  return body;
+}
+
+ChatReply ChatClient::complete(const ChatRequest& request) const {
+  const std::string body = request_body(request).dump();
+  std::vector<std::string> headers = {"Content-Type: application/json",
+                                      "Accept: application/json",
+                                      // Image bodies exceed 1 KiB; libcurl would wait for a
+                                      // 100-continue that many servers never send.
+                                      "Expect:"};
+  if (!api_key_.empty()) headers.push_back("Authorization: Bearer " + api_key_);
+
+  const auto start = Clock::now();
+  const auto deadline = start + std::chrono::milliseconds(config_.deadline_ms);
+  std::optional<Failure> last;
+  int attempt = 0;
+  for (;;) {
+    ++attempt;
+    // At least 1 ms: libcurl reads a timeout of 0 as "wait forever".
+    const long remaining = std::max(1L, ms_until(deadline));
+    detail::PostOptions options;
+    options.total_timeout_ms = std::min(config_.request_timeout_ms, remaining);
+    options.connect_timeout_ms = std::min(config_.connect_timeout_ms, options.total_timeout_ms);
+    options.max_reply_bytes = config_.max_reply_bytes;
+    const detail::HttpResult result = detail::http_post_json(endpoint_, body, headers, options);
+
+    if (result.transport == detail::Transport::Ok && result.status >= 200 && result.status < 300) {
+      ChatReply reply;
+      detail::parse_completion(result.body, endpoint_, reply);
+      reply.raw_body = result.body;
+      reply.attempts = attempt;
+      reply.latency_ms =
+          std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+      return reply;
+    }
+    last = result.transport == detail::Transport::Ok ? judge_status(result, endpoint_)
+                                                     : judge_transport(result, endpoint_);
+    if (!last->retryable || attempt > config_.max_retries) break;
+    const long wait = backoff_ms(config_, attempt, last->retry_after_s);
+    if (wait >= ms_until(deadline)) break;  // sleeping would overrun the deadline
+    std::this_thread::sleep_for(std::chrono::milliseconds(wait));
+  }
+
+  json details = {{"endpoint", endpoint_}, {"attempts", attempt}};
+  if (last->upstream_status) details["upstream_status"] = last->upstream_status;
+  std::string message = last->message;
+  if (attempt > 1) message += " (after " + std::to_string(attempt) + " attempts)";
+  throw Error(last->kind, message, details);
+}
+
+}  // namespace graft::mllm

@@ -1,0 +1,117 @@
+// Client for OpenAI-compatible chat-completions servers (OpenAI, vLLM,
+// llama.cpp, Ollama) over libcurl, plus the normaliser that turns a model's
+// free-text reply into an option letter or a number.
+//
+// Every failure is a graft::Error: the endpoint unreachable or dropping the
+// connection -> Upstream (502), no answer in time -> UpstreamTimeout (504),
+// an upstream error status or a reply that is not a chat completion ->
+// Upstream with the upstream's own message, a request that breaks our limits
+// -> InvalidRequest (400) before anything is sent. A call never takes longer
+// than ClientConfig::deadline_ms, retries included.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace graft::mllm {
+
+struct ClientConfig {
+  std::string base_url = "http://127.0.0.1:8000/v1";  // POSTs to <base_url>/chat/completions
+  std::string model;
+  // NAME of the environment variable holding the API key (the key itself is
+  // never stored in config files or written to logs). Empty: no Authorization.
+  std::string api_key_env;
+  long connect_timeout_ms = 2000;
+  long request_timeout_ms = 30000;  // one HTTP attempt
+  long deadline_ms = 60000;         // the whole call, retries and backoff included
+  int max_retries = 2;              // extra attempts after 429, 5xx, timeouts, drops
+  long backoff_base_ms = 250;       // doubled per retry
+  long backoff_max_ms = 4000;       // cap for the backoff and for Retry-After
+  int max_images = 8;               // image parts allowed in one request
+  size_t max_reply_bytes = 16u << 20;
+};
+
+// One piece of a user message: text, or an image sent as a base64 data: URL.
+struct ContentPart {
+  static ContentPart text(std::string text);
+  // `mime` is image/png or image/jpeg; `bytes` is the encoded file.
+  static ContentPart image(std::string bytes, std::string mime);
+
+  bool is_image = false;
+  std::string text_or_bytes;
+  std::string mime;
+};
+
+struct ToolCall {
+  std::string id;
+  std::string name;
+  nlohmann::json arguments = nlohmann::json::object();  // always a JSON object
+};
+
+struct ChatRequest {
+  std::string system;  // first message when not empty
+  // Prepared messages sent after the system message, e.g. an earlier user
+  // turn, assistant_tool_calls_message() and tool_result_message().
+  nlohmann::json history = nlohmann::json::array();
+  std::vector<ContentPart> user;  // the final user message; omitted when empty
+  nlohmann::json tools;           // null or OpenAI function definitions
+  nlohmann::json tool_choice;     // null, "auto", "none", "required" or {"type":"function",...}
+  std::optional<double> temperature;
+  std::optional<int> max_tokens;
+};
+
+struct ChatReply {
+  std::string text;  // assistant content ("" when the model only called tools)
+  std::vector<ToolCall> tool_calls;
+  std::string finish_reason;
+  std::string model;  // as the server reports it
+  std::optional<long> prompt_tokens;
+  std::optional<long> completion_tokens;
+  std::string raw_body;
+  double latency_ms = 0;  // the whole call, retries included
+  int attempts = 0;
+};
+
+// Message builders for ChatRequest::history.
+nlohmann::json user_message(const std::vector<ContentPart>& parts);
+// The assistant turn that made `calls`, echoed back before the tool results.
+nlohmann::json assistant_tool_calls_message(const std::vector<ToolCall>& calls,
+                                            const std::string& text = "");
+nlohmann::json tool_result_message(const std::string& tool_call_id, const std::string& content);
+
+class ChatClient {
+ public:
+  // Throws InvalidRequest naming the field for a bad config, or when
+  // api_key_env names a variable that is not set.
+  explicit ChatClient(ClientConfig config);
+
+  // Thread-safe; each call uses its own connection.
+  ChatReply complete(const ChatRequest& request) const;
+
+  // The JSON body complete() would send (validates the request the same way).
+  nlohmann::json request_body(const ChatRequest& request) const;
+
+  const ClientConfig& config() const { return config_; }
+  const std::string& endpoint() const { return endpoint_; }
+
+ private:
+  ClientConfig config_;
+  std::string endpoint_;
+  std::string api_key_;
+};
+
+// The option letter a reply chooses. `options` are the question's options,
+// either "A. left" style or bare texts (lettered A, B, ... in order).
+// Understands "B", "b.", "(B)", "Answer: B", "**B**", "B. left" and the
+// option text itself; nullopt when the reply names no single option.
+std::optional<std::string> normalize_choice(const std::string& reply,
+                                            const std::vector<std::string>& options);
+
+// The number a reply states: the first one after an "answer" marker, else
+// the first in the text. Units are not converted ("350 cm" is 350); thousands
+// separators and the words zero..twenty are understood.
+std::optional<double> normalize_number(const std::string& reply);
+
+}  // namespace graft::mllm

@@ -1,0 +1,27 @@
+// The OpenAI chat-completions wire format: what we send and how we read what
+// comes back, tolerant of the ways vLLM, llama.cpp and Ollama differ.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "mllm/chat_client.h"
+
+namespace graft::mllm::detail {
+
+std::string base64_encode(const std::string& bytes);
+
+// Number of image_url parts anywhere in a messages array.
+int count_images(const nlohmann::json& messages);
+
+// The human-readable message of an error body in either shape real servers
+// send: {"error": {"message": ...}} or vLLM's older {"object": "error",
+// "message": ...}; the (shortened) body itself when it is neither.
+std::string upstream_error_message(const std::string& body);
+
+// Reads a chat.completion body into `reply` (text, tool calls, finish reason,
+// usage, model). Throws graft::Error(Upstream, "malformed reply ...") naming
+// `endpoint` when the body is not JSON or not a chat completion.
+void parse_completion(const std::string& body, const std::string& endpoint, ChatReply& reply);
+
+}  // namespace graft::mllm::detail

@@ -1,0 +1,10 @@
+# The model client against the real mock-model-server process.
+add_executable(mllm_client_tests test_chat_client.cpp test_mock_model.cpp)
+target_link_libraries(mllm_client_tests PRIVATE graft_mllm GTest::gtest_main opencv_imgcodecs
+                                                 Threads::Threads)
+graft_use_mock_model(mllm_client_tests)
+gtest_discover_tests(mllm_client_tests DISCOVERY_TIMEOUT 30)
+
+add_executable(mllm_normalizer_tests test_reply_normalizer.cpp)
+target_link_libraries(mllm_normalizer_tests PRIVATE graft_mllm GTest::gtest_main)
+gtest_discover_tests(mllm_normalizer_tests)

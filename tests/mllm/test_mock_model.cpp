@@ -1,0 +1,117 @@
+// The mock model server itself: it must be as strict as a real
+// OpenAI-compatible server, or client tests against it prove little.
+#include <gtest/gtest.h>
+
+#include "mock_process.h"
+
+using nlohmann::json;
+
+namespace {
+
+class MockModelTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { mock_ = new mock_model::MockProcess({"--model", "served-vlm"}); }
+  static void TearDownTestSuite() {
+    delete mock_;
+    mock_ = nullptr;
+  }
+  void SetUp() override { mock_->reset(); }
+
+  httplib::Result post_chat(const json& body) {
+    httplib::Client client("127.0.0.1", mock_->port());
+    return client.Post("/v1/chat/completions", body.dump(), "application/json");
+  }
+
+  static mock_model::MockProcess* mock_;
+};
+
+mock_model::MockProcess* MockModelTest::mock_ = nullptr;
+
+const json kUser = {{"role", "user"}, {"content", "hi"}};
+
+TEST_F(MockModelTest, ListsItsModel) {
+  httplib::Client client("127.0.0.1", mock_->port());
+  const auto res = client.Get("/v1/models");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 200);
+  EXPECT_EQ(json::parse(res->body)["data"][0]["id"], "served-vlm");
+}
+
+TEST_F(MockModelTest, DefaultReplyWhenTheScriptIsEmpty) {
+  const auto res = post_chat({{"model", "m"}, {"messages", {kUser}}});
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 200);
+  const json body = json::parse(res->body);
+  EXPECT_EQ(body["object"], "chat.completion");
+  EXPECT_EQ(body["choices"][0]["message"]["content"], "mock reply");
+
+  mock_->set_default({{"text", "always this"}});
+  EXPECT_EQ(json::parse(post_chat({{"model", "m"}, {"messages", {kUser}}})->body)["choices"][0]["message"]
+                                                                               ["content"],
+            "always this");
+}
+
+TEST_F(MockModelTest, RejectsRequestsARealServerWouldReject) {
+  const std::vector<std::pair<json, std::string>> cases = {
+      {{{"messages", {kUser}}}, "model is required"},
+      {{{"model", "m"}, {"messages", json::array()}}, "messages must be a non-empty array"},
+      {{{"model", "m"}, {"messages", {{{"role", "robot"}, {"content", "x"}}}}}, "messages[0].role"},
+      {{{"model", "m"}, {"messages", {kUser, {{"role", "tool"}, {"content", "4"}}}}},
+       "messages[1].tool_call_id is required"},
+      {{{"model", "m"},
+        {"messages",
+         {{{"role", "assistant"},
+           {"content", nullptr},
+           {"tool_calls", {{{"id", "c1"}, {"type", "function"}, {"function", {{"name", "count"}, {"arguments", json::object()}}}}}}}}}},
+       "function.arguments must be a JSON string"},
+      {{{"model", "m"},
+        {"messages",
+         {{{"role", "user"},
+           {"content", {{{"type", "image_url"}, {"image_url", {{"url", "data:image/gif;base64,R0lG"}}}}}}}}}},
+       "messages[0].content[0].image_url.url"},
+      {{{"model", "m"}, {"messages", {kUser}}, {"tool_choice", {{"type", "function"}, {"function", {{"name", "bev"}}}}}},
+       "not in tools"},
+      {{{"model", "m"}, {"messages", {kUser}}, {"stream", true}}, "stream"},
+  };
+  mock_->script(json::array({{{"text", "kept for later"}}}));
+  for (const auto& [body, problem] : cases) {
+    const auto res = post_chat(body);
+    ASSERT_TRUE(res);
+    EXPECT_EQ(res->status, 400) << body.dump();
+    const std::string message = json::parse(res->body)["error"]["message"];
+    EXPECT_NE(message.find(problem), std::string::npos) << message;
+  }
+  EXPECT_EQ(mock_->pending_script(), 1u);  // rejected requests consume nothing
+  EXPECT_EQ(mock_->chat_requests().size(), cases.size());
+  EXPECT_EQ(mock_->chat_requests()[0]["outcome"], "rejected 400");
+}
+
+TEST_F(MockModelTest, RejectsBadScriptsNamingTheItem) {
+  const std::vector<std::pair<json, std::string>> cases = {
+      {json::array({{{"text", "ok"}}, {{"fault", "explode"}}}), "script[1].fault 'explode'"},
+      {json::array({{{"fault", "status"}, {"status", 200}}}), "script[0].status"},
+      {json::array({{{"fault", "delay"}}}), "script[0].ms"},
+      {json::array({{{"tool_call", {{"arguments", json::object()}}}}}), "script[0].tool_call.name"},
+      {json::array({json::object()}), "needs text, tool_call or fault"},
+  };
+  for (const auto& [script, problem] : cases) {
+    try {
+      mock_->script(script);
+      ADD_FAILURE() << "accepted " << script.dump();
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(problem), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(mock_->pending_script(), 0u);  // a bad script queues nothing
+}
+
+TEST_F(MockModelTest, ResetForgetsEverything) {
+  mock_->script(json::array({{{"text", "a"}}, {{"text", "b"}}}));
+  post_chat({{"model", "m"}, {"messages", {kUser}}});
+  EXPECT_EQ(mock_->chat_requests().size(), 1u);
+  mock_->reset();
+  EXPECT_EQ(mock_->chat_requests().size(), 0u);
+  EXPECT_EQ(mock_->pending_script(), 0u);
+}
+
+}  // namespace
