@@ -1,0 +1,135 @@
+// VSI-Bench scoring: MRA thresholds, answer reading, per-task aggregation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "common/error.h"
+#include "metrics/metrics.h"
+
+namespace graft::metrics {
+namespace {
+
+TEST(MeanRelativeAccuracy, CountsThePassedThresholds) {
+  EXPECT_DOUBLE_EQ(mean_relative_accuracy(2.0, 2.0), 1.0);
+  // 5 % off passes every threshold down to theta = 0.95 (the boundary counts).
+  EXPECT_DOUBLE_EQ(mean_relative_accuracy(2.1, 2.0), 1.0);
+  EXPECT_DOUBLE_EQ(mean_relative_accuracy(1.9, 2.0), 1.0);
+  // 7 % off misses only theta = 0.95; 10 % off too.
+  EXPECT_DOUBLE_EQ(mean_relative_accuracy(2.14, 2.0), 0.9);
+  EXPECT_DOUBLE_EQ(mean_relative_accuracy(2.2, 2.0), 0.9);
+  EXPECT_DOUBLE_EQ(mean_relative_accuracy(1.8, 2.0), 0.9);
+  EXPECT_DOUBLE_EQ(mean_relative_accuracy(2.5, 2.0), 0.6);  // 25 %: theta <= 0.75
+  EXPECT_DOUBLE_EQ(mean_relative_accuracy(3.0, 2.0), 0.1);  // 50 %: only theta = 0.5
+  EXPECT_DOUBLE_EQ(mean_relative_accuracy(3.02, 2.0), 0.0);
+  EXPECT_DOUBLE_EQ(mean_relative_accuracy(-2.0, 2.0), 0.0);
+}
+
+TEST(MeanRelativeAccuracy, ZeroTruthAndNonFiniteInput) {
+  EXPECT_DOUBLE_EQ(mean_relative_accuracy(0.0, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(mean_relative_accuracy(0.01, 0.0), 0.0);
+  EXPECT_DOUBLE_EQ(mean_relative_accuracy(NAN, 2.0), 0.0);
+  EXPECT_DOUBLE_EQ(mean_relative_accuracy(INFINITY, 2.0), 0.0);
+}
+
+TEST(ParseNumber, ReadsTheLeadingNumber) {
+  EXPECT_EQ(parse_number("2.1"), 2.1);
+  EXPECT_EQ(parse_number(" 228 cm"), 228.0);
+  EXPECT_EQ(parse_number("+3"), 3.0);
+  EXPECT_EQ(parse_number("-1.5"), -1.5);
+  EXPECT_EQ(parse_number("1e3"), 1000.0);
+  EXPECT_FALSE(parse_number("about 3").has_value());
+  EXPECT_FALSE(parse_number("").has_value());
+  EXPECT_FALSE(parse_number("inf").has_value());
+  EXPECT_FALSE(parse_number("nan").has_value());
+}
+
+TEST(OptionLetter, FirstWordWithoutTrailingDots) {
+  EXPECT_EQ(option_letter("B"), "B");
+  EXPECT_EQ(option_letter("B."), "B");
+  EXPECT_EQ(option_letter("  B. towel"), "B");
+  EXPECT_EQ(option_letter(""), "");
+}
+
+TEST(ScoreAnswer, NumericTasksUseMra) {
+  EXPECT_DOUBLE_EQ(score_answer("object_size_estimation", "227.6", "228"), 1.0);
+  EXPECT_DOUBLE_EQ(score_answer("object_abs_distance", "0.44", "0.4"), 0.9);
+  EXPECT_DOUBLE_EQ(score_answer("object_counting", "3", "2"), 0.1);
+  EXPECT_DOUBLE_EQ(score_answer("room_size_estimation", "no idea", "30.2"), 0.0);
+}
+
+TEST(ScoreAnswer, MultipleChoiceIsExactMatchOfTheLetter) {
+  EXPECT_DOUBLE_EQ(score_answer("object_rel_distance", "B. towel", "B"), 1.0);
+  EXPECT_DOUBLE_EQ(score_answer("route_planning", "C", "B"), 0.0);
+  EXPECT_DOUBLE_EQ(score_answer("obj_appearance_order", "b", "B"), 0.0);  // case-sensitive, as VSI-Bench
+}
+
+TEST(ScoreAnswer, BadQuestionDataIsInvalidRequest) {
+  try {
+    score_answer("object_volume", "1", "1");
+    FAIL() << "unknown question type accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::InvalidRequest);
+    EXPECT_NE(std::string(e.what()).find("'object_volume'"), std::string::npos);
+  }
+  try {
+    score_answer("object_counting", "2", "two");
+    FAIL() << "non-numeric ground truth accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::InvalidRequest);
+    EXPECT_EQ(e.details()["field"], "ground_truth");
+  }
+  EXPECT_THROW(score_answer("object_rel_distance", "A", " "), Error);
+}
+
+TEST(Scoreboard, RelativeDirectionVariantsWeighEqually) {
+  Scoreboard board;
+  board.add_answer("object_rel_direction_hard", "A", "A");
+  board.add_answer("object_rel_direction_hard", "B", "A");    // hard: 50
+  board.add_answer("object_rel_direction_medium", "C", "C");  // medium: 100
+  for (int i = 0; i < 3; ++i) board.add_answer("object_rel_direction_easy", "A", "B");  // easy: 0
+  const auto task = board.task("object_rel_direction");
+  ASSERT_TRUE(task.has_value());
+  EXPECT_DOUBLE_EQ(task->score, 50.0);  // (50 + 100 + 0) / 3, not 2 of 6 questions
+  EXPECT_EQ(task->questions, 6);
+  EXPECT_DOUBLE_EQ(task->variants.at("object_rel_direction_hard"), 50.0);
+  EXPECT_DOUBLE_EQ(task->variants.at("object_rel_direction_medium"), 100.0);
+  EXPECT_DOUBLE_EQ(task->variants.at("object_rel_direction_easy"), 0.0);
+}
+
+TEST(Scoreboard, OverallIsTheUnweightedMeanOfTasks) {
+  Scoreboard board;
+  for (int i = 0; i < 9; ++i) board.add_answer("object_counting", "2", "2");  // 100 over 9 questions
+  board.add_answer("object_abs_distance", "3.0", "2.0");                     // 10 over 1 question
+  board.add("route_planning", 0.0);                                          // 0
+  EXPECT_EQ(board.questions(), 11);
+  ASSERT_TRUE(board.overall().has_value());
+  EXPECT_NEAR(*board.overall(), (100.0 + 10.0 + 0.0) / 3, 1e-12);
+  const auto tasks = board.tasks();
+  ASSERT_EQ(tasks.size(), 3u);  // benchmark order, only the tasks present
+  EXPECT_EQ(tasks[0].task, "object_counting");
+  EXPECT_EQ(tasks[1].task, "object_abs_distance");
+  EXPECT_EQ(tasks[2].task, "route_planning");
+  EXPECT_FALSE(board.task("room_size_estimation").has_value());
+
+  const nlohmann::json report = board.to_json();
+  EXPECT_EQ(report["questions"], 11);
+  EXPECT_EQ(report["tasks"].size(), 3u);
+  EXPECT_DOUBLE_EQ(report["tasks"][1]["score"].get<double>(), 10.0);
+  const std::string table = board.table();
+  EXPECT_NE(table.find("object_counting"), std::string::npos);
+  EXPECT_NE(table.find("36.7"), std::string::npos);  // the overall row
+}
+
+TEST(Scoreboard, EightTasksAndBadInput) {
+  EXPECT_EQ(benchmark_tasks().size(), 8u);
+  Scoreboard board;
+  EXPECT_FALSE(board.overall().has_value());
+  EXPECT_TRUE(board.to_json()["overall"].is_null());
+  EXPECT_THROW(board.add("object_counting", 1.5), Error);
+  EXPECT_THROW(board.add("object_counting", NAN), Error);
+  EXPECT_THROW(board.add("counting", 1.0), Error);
+  EXPECT_EQ(board.questions(), 0);
+}
+
+}  // namespace
+}  // namespace graft::metrics
