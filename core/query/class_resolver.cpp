@@ -1,0 +1,273 @@
+#include "query/class_resolver.h"
+
+#include <algorithm>
+#include <memory>
+#include <set>
+
+namespace graft::query::detail {
+namespace {
+
+using scene::ClassVocabulary;
+
+bool one_of(const std::string& word, std::initializer_list<const char*> words) {
+  for (const char* candidate : words) {
+    if (word == candidate) return true;
+  }
+  return false;
+}
+
+bool is_determiner(const std::string& word) {
+  return one_of(word, {"the", "a", "an", "this", "that", "these", "those", "my", "your", "our", "his",
+                       "her", "its", "their", "some", "any", "each", "every", "all", "both", "of"});
+}
+
+// Words people append to an object phrase that do not name the object.
+bool is_filler(const std::string& word) {
+  return one_of(word, {"located", "placed", "situated", "positioned", "there", "here", "exactly"});
+}
+
+struct RelationMarker {
+  std::vector<std::string> words;
+  const char* relation;
+};
+
+// Spatial qualifiers, longest first so "in front of" wins over "in".
+const std::vector<RelationMarker>& relation_markers() {
+  static const std::vector<RelationMarker> markers = {
+      {{"to", "the", "left", "of"}, "left_of"},  {{"to", "the", "right", "of"}, "right_of"},
+      {{"on", "top", "of"}, "on"},               {{"in", "front", "of"}, "in_front_of"},
+      {{"across", "from"}, "across_from"},       {{"next", "to"}, "next_to"},
+      {{"close", "to"}, "near"},                 {{"left", "of"}, "left_of"},
+      {{"right", "of"}, "right_of"},             {{"on"}, "on"},
+      {{"nearby"}, "near"},                      {{"near"}, "near"},
+      {{"beside"}, "next_to"},                   {{"by"}, "near"},
+      {{"behind"}, "behind"},                    {{"under"}, "under"},
+      {{"underneath"}, "under"},                 {{"beneath"}, "under"},
+      {{"below"}, "under"},                      {{"above"}, "above"},
+      {{"over"}, "above"},                       {{"inside"}, "in"},
+      {{"within"}, "in"},                        {{"in"}, "in"},
+      {{"at"}, "at"},                            {{"against"}, "against"},
+      {{"along"}, "along"},                      {{"opposite"}, "across_from"},
+      {{"between"}, "between"},                  {{"with"}, "with"},
+  };
+  return markers;
+}
+
+// "X with a mirror on top of that": the mirror is on X, so X is under it.
+const std::vector<std::vector<std::string>>& on_top_tails() {
+  static const std::vector<std::vector<std::string>> tails = {
+      {"on", "top", "of", "that"}, {"on", "top", "of", "it"}, {"on", "top", "of", "this"},
+      {"on", "top", "of", "them"}, {"on", "top"},             {"on", "it"},
+  };
+  return tails;
+}
+
+// "in this room", "in the video": the whole scene, not a qualifier.
+bool is_scene_wide(const Mention& reference) {
+  const std::string folded = ClassVocabulary::fold_spelling(reference.head);
+  return one_of(folded, {"room", "scene", "video", "space", "house", "apartment", "combined space"});
+}
+
+std::string last_word(const std::string& folded) {
+  const size_t space = folded.rfind(' ');
+  return space == std::string::npos ? folded : folded.substr(space + 1);
+}
+
+std::vector<std::string> split_words(const std::string& folded) {
+  std::vector<std::string> words;
+  size_t start = 0;
+  while (start <= folded.size()) {
+    const size_t space = folded.find(' ', start);
+    const size_t end = space == std::string::npos ? folded.size() : space;
+    if (end > start) words.push_back(folded.substr(start, end - start));
+    if (space == std::string::npos) break;
+    start = space + 1;
+  }
+  return words;
+}
+
+std::string join_words(const std::vector<std::string>& words, size_t begin, size_t end) {
+  std::string joined;
+  for (size_t i = begin; i < end; ++i) {
+    if (!joined.empty()) joined.push_back(' ');
+    joined += words[i];
+  }
+  return joined;
+}
+
+bool starts_with(const std::vector<std::string>& words, size_t at, const std::vector<std::string>& prefix) {
+  if (at + prefix.size() > words.size()) return false;
+  return std::equal(prefix.begin(), prefix.end(), words.begin() + static_cast<std::ptrdiff_t>(at));
+}
+
+const char* relation_name(const std::vector<std::string>& words) {
+  for (const auto& marker : relation_markers()) {
+    if (marker.words == words) return marker.relation;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+ClassResolver::ClassResolver(const scene::Scene& scene, const std::string& text,
+                             const std::vector<Token>& tokens)
+    : scene_(scene), text_(text), tokens_(tokens) {}
+
+Mention ClassResolver::mention(Span span) const { return build(tokens_, text_, span, 0); }
+
+Mention ClassResolver::mention_of(const std::string& phrase) const {
+  const std::vector<Token> tokens = tokenize(phrase);
+  return build(tokens, phrase, Span{0, tokens.size()}, 0);
+}
+
+std::vector<Mention> ClassResolver::mentions(Span span) const {
+  std::vector<Mention> list;
+  size_t part_begin = span.begin;
+  for (size_t i = span.begin; i <= span.end; ++i) {
+    const bool separator =
+        i == span.end || one_of(tokens_[i].text, {",", "and", "or", "&", ";", "/", "then"});
+    if (!separator) continue;
+    if (i > part_begin) list.push_back(mention(Span{part_begin, i}));
+    part_begin = i + 1;
+  }
+  return list;
+}
+
+Mention ClassResolver::build(const std::vector<Token>& tokens, const std::string& text, Span span,
+                             int depth) const {
+  Mention mention;
+  mention.phrase = original_text(text, tokens, span);
+  // The word tokens of the phrase (an option's text may carry stray punctuation).
+  std::vector<size_t> positions;
+  for (size_t i = span.begin; i < span.end; ++i) {
+    if (tokens[i].is_word()) positions.push_back(i);
+  }
+  size_t first = 0, last = positions.size();
+  while (last - first > 1 && is_determiner(tokens[positions[first]].text)) ++first;
+  while (last - first > 1 && is_filler(tokens[positions[last - 1]].text)) --last;
+  std::vector<std::string> words;
+  for (size_t k = first; k < last; ++k) words.push_back(tokens[positions[k]].text);
+  if (words.empty()) return mention;
+
+  // A class whose name holds a qualifier word must still match as a whole.
+  const std::string whole = join_words(words, 0, words.size());
+  if (!scene_.resolve_class_keys(whole).empty()) {
+    mention.head = whole;
+    resolve_words(mention, words);
+    return mention;
+  }
+  // Qualifiers refer to other objects ("on the open shelving"); nesting is
+  // capped because real phrases qualify at most twice.
+  for (size_t i = 1; depth < 2 && i + 1 < words.size(); ++i) {
+    for (const auto& marker : relation_markers()) {
+      if (!starts_with(words, i, marker.words) || i + marker.words.size() >= words.size()) continue;
+      std::string relation = marker.relation;
+      size_t reference_end = last;
+      if (relation == "with") {
+        for (const auto& tail : on_top_tails()) {
+          const size_t tail_start = words.size() - tail.size();
+          if (tail_start > i + 1 && starts_with(words, tail_start, tail)) {
+            relation = "under";
+            reference_end = first + tail_start;
+            break;
+          }
+        }
+      }
+      const std::vector<std::string> head(words.begin(), words.begin() + static_cast<std::ptrdiff_t>(i));
+      mention.head = join_words(head, 0, head.size());
+      resolve_words(mention, head);
+      const size_t reference_begin = first + i + marker.words.size();
+      const Mention reference =
+          build(tokens, text,
+                Span{positions[reference_begin], positions[reference_end - 1] + 1}, depth + 1);
+      if (!((relation == "in" || relation == "at") && is_scene_wide(reference))) {
+        mention.relation = relation;
+        mention.reference = std::make_shared<const Mention>(reference);
+      }
+      return mention;
+    }
+  }
+  mention.head = whole;
+  resolve_words(mention, words);
+  return mention;
+}
+
+bool ClassResolver::names_room(Mention& mention, const std::string& folded) const {
+  for (const auto& room : scene_.rooms) {
+    if (ClassVocabulary::fold_spelling(room.label) == folded || ClassVocabulary::fold_spelling(room.id) == folded) {
+      mention.room_id = room.id;
+      mention.match = MatchRule::Room;
+      return true;
+    }
+  }
+  return false;
+}
+
+void ClassResolver::resolve_words(Mention& mention, const std::vector<std::string>& words) const {
+  const std::string folded = ClassVocabulary::fold_spelling(join_words(words, 0, words.size()));
+  if (folded.empty()) return;
+  const auto accept = [&](const std::string& name, std::vector<std::string> keys, MatchRule rule) {
+    mention.class_name = keys.size() == 1 ? keys.front() : name;
+    mention.class_keys = std::move(keys);
+    mention.match = rule;
+  };
+  // Rules 1-2: the whole words, by folded spelling or through a synonym.
+  std::vector<std::string> keys = scene_.resolve_class_keys(folded);
+  if (!keys.empty()) {
+    const bool spelled = keys.size() == 1 && keys.front() == folded;
+    accept(folded, std::move(keys), spelled ? MatchRule::Exact : MatchRule::Synonym);
+    return;
+  }
+  // Rule 3: a room of the scene.
+  if (names_room(mention, folded)) return;
+  // Rule 4: the longest class name ending the words ("kitchen counter" -> "counter").
+  const std::vector<std::string> folded_words = split_words(folded);
+  for (size_t length = folded_words.size() - 1; length >= 1; --length) {
+    const std::string suffix = join_words(folded_words, folded_words.size() - length, folded_words.size());
+    keys = scene_.resolve_class_keys(suffix);
+    if (!keys.empty()) {
+      accept(suffix, std::move(keys), MatchRule::Suffix);
+      return;
+    }
+  }
+  // Rule 5: the head noun shared with exactly one class ("disposal bin" -> "trash bin").
+  const std::string head_noun = folded_words.back();
+  std::set<std::string> sharing;
+  for (const auto& entry : scene_.class_index) {
+    if (last_word(entry.first) == head_noun) sharing.insert(entry.first);
+  }
+  if (scene_.vocabulary) {
+    for (const auto& [alias, canonical] : scene_.vocabulary->synonyms()) {
+      if (last_word(alias) != head_noun) continue;
+      for (auto& key : scene_.resolve_class_keys(alias)) sharing.insert(key);
+    }
+  }
+  if (sharing.empty()) return;
+  std::set<std::string> canonical_names;
+  for (const auto& key : sharing) {
+    canonical_names.insert(scene_.vocabulary ? scene_.vocabulary->fold(key) : key);
+  }
+  if (canonical_names.size() == 1) {
+    accept(*sharing.begin(), {sharing.begin(), sharing.end()}, MatchRule::HeadNoun);
+  } else {
+    mention.ambiguous.assign(sharing.begin(), sharing.end());
+  }
+}
+
+void ClassResolver::qualify(Mention& mention, Span relation_words, Span reference) const {
+  std::vector<std::string> words;
+  for (size_t i = relation_words.begin; i < relation_words.end; ++i) words.push_back(tokens_[i].text);
+  const Mention qualifier = build(tokens_, text_, reference, 1);
+  const char* relation = relation_name(words);
+  const std::string name = relation ? relation : join_words(words, 0, words.size());
+  if ((name == "in" || name == "at") && is_scene_wide(qualifier)) return;
+  mention.relation = name;
+  mention.reference = std::make_shared<const Mention>(qualifier);
+}
+
+bool ClassResolver::same_object(const Mention& a, const Mention& b) const {
+  if (a.resolved() && b.resolved()) return a.class_keys == b.class_keys;
+  return !a.head.empty() && ClassVocabulary::fold_spelling(a.head) == ClassVocabulary::fold_spelling(b.head);
+}
+
+}  // namespace graft::query::detail

@@ -1,0 +1,39 @@
+// Private to core/query: turns phrases of a question into Mentions resolved
+// against one scene's classes and rooms (rules in query.h).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "query/query.h"
+#include "query/text_pattern.h"
+
+namespace graft::query::detail {
+
+class ClassResolver {
+ public:
+  ClassResolver(const scene::Scene& scene, const std::string& text, const std::vector<Token>& tokens);
+
+  // The mention written as tokens[span], qualifiers ("on the shelf") split off.
+  Mention mention(Span span) const;
+  // A list "a, b and c" (also "or", ";", "/", "then") as mentions, in order.
+  std::vector<Mention> mentions(Span span) const;
+  // A mention of free text outside the question (an option's text).
+  Mention mention_of(const std::string& phrase) const;
+  // Attaches "in the kitchen" style qualifiers given apart from the phrase
+  // ("how many chairs are in the kitchen"); scene-wide ones ("in this room") are dropped.
+  void qualify(Mention& mention, Span relation_words, Span reference) const;
+  // Both name the same object: the same class keys, or the same folded words.
+  bool same_object(const Mention& a, const Mention& b) const;
+
+ private:
+  Mention build(const std::vector<Token>& tokens, const std::string& text, Span span, int depth) const;
+  void resolve_words(Mention& mention, const std::vector<std::string>& words) const;
+  bool names_room(Mention& mention, const std::string& folded) const;
+
+  const scene::Scene& scene_;
+  const std::string& text_;
+  const std::vector<Token>& tokens_;
+};
+
+}  // namespace graft::query::detail

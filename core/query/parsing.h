@@ -1,0 +1,34 @@
+// Private to core/query: the pieces parse_question() is assembled from.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "query/class_resolver.h"
+#include "query/query.h"
+#include "query/text_pattern.h"
+
+namespace graft::query::detail {
+
+// Throws Error(Unprocessable) saying what was not understood.
+[[noreturn]] void not_understood(const std::string& what);
+
+// Letters and texts ("A. left", "B) right", "(C) back", or bare texts lettered
+// in order). Throws Error(InvalidRequest) naming options[i] when one is empty or
+// repeats a letter.
+std::vector<Option> parse_options(const std::vector<std::string>& options);
+// The turns listed in an option's text ("Turn Left, Turn Back"); nullopt when a
+// part names no turn.
+std::optional<std::vector<Turn>> turns_of(const std::string& text);
+// "front-left", "front left", "Back" ... -> canonical name; "" when none.
+std::string direction_of(const std::string& text);
+
+// True when the text reads as a route-planning question (turn slots to fill,
+// or navigation with "go forward" steps).
+bool is_route_question(const std::vector<Token>& tokens);
+// The route's roles. Throws Error(Unprocessable) naming the missing part.
+RouteRoles parse_route(const scene::Scene& scene, const std::string& text, const std::vector<Token>& tokens,
+                       std::vector<std::string>& notes);
+
+}  // namespace graft::query::detail
