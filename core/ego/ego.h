@@ -1,0 +1,136 @@
+// The egocentric module (paper section "Egocentric Module: Frame Retrieval",
+// appendix Algorithm A3, Table A1): geometry-gated frame scores, top-k frame
+// retrieval with temporal de-duplication, appearance order, and the objects'
+// visible-frame sets. Pure functions of a scene; bad input throws graft::Error.
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/error.h"
+#include "geometry/geometry.h"
+#include "scene/scene.h"
+
+namespace graft::ego {
+
+using geometry::Vec2;
+using geometry::Vec3;
+
+// Table A1. The server's config supplies its own values; requests may override.
+struct Params {
+  double d_min = 0.5;                 // metres: depth band of the gate
+  double d_max = 4.0;
+  double cos_tau = 0.5;               // viewing-angle threshold
+  int min_corners = 2;                // n: corners in front and inside the image
+  int dedup_window = 15;              // chronological positions around a chosen frame
+  double visibility_threshold = 0.0;  // appearance order: first frame with score > this
+  int k = 2;                          // frame budget
+
+  // Throws InvalidRequest naming the parameter when a value is out of range.
+  void validate() const;
+  // `base` with the keys of `overrides` replaced (the JSON object a request
+  // sends as "params"); unknown keys and wrong types are InvalidRequest.
+  static Params from_json(const nlohmann::json& overrides, const Params& base);
+  nlohmann::json to_json() const;
+};
+
+// One object in one frame: every quantity of Eq. (1)-(5).
+struct ViewScore {
+  int corners_in_image = 0;  // n: corners in front of the camera and inside the image
+  double distance = 0;       // d = ||c - p||
+  double cos_angle = 0;      // <z, c - p> / d
+  bool corners_pass = false, depth_pass = false, angle_pass = false;
+  bool listed = true;        // in the object's given visible-frame set (true when none was given)
+  bool visible = false;      // v: all of the above
+  // u: the projected centre, or the centroid of the in-image corners when the
+  // centre falls outside the image; absent when neither exists.
+  std::optional<Vec2> anchor_pixel;
+  bool anchor_is_center = false;
+  double proximity = 0;   // 1 / max(d, 1)
+  double centrality = 0;  // max(0, 1 - ||u - u0|| / rho), rho the image half-diagonal
+  double coverage = 0;    // n / 8
+  double score = 0;       // v * prox * ctr * cov
+};
+
+// Scores a box in a camera with the gate of `params` (the listed flag stays true).
+ViewScore score_view(const geometry::OrientedBox& box, const geometry::PinholeCamera& camera,
+                     const Params& params);
+// Same, for a scene object in a scene frame: also applies the object's given
+// visible-frame set, so a frame the scene says does not show it is gated out.
+ViewScore score_object(const scene::ObjectNode& object, const scene::Frame& frame, const Params& params);
+
+// Algorithm A3's targets: every instance of each class, or the objects named
+// by id; exactly one of the two lists must be non-empty.
+std::vector<const scene::ObjectNode*> resolve_targets(const scene::Scene& scene,
+                                                      const std::vector<std::string>& classes,
+                                                      const std::vector<std::string>& object_ids);
+
+struct RankedFrame {
+  size_t position = 0;      // in scene.frames (chronological)
+  int visible_targets = 0;  // c_t
+  double score = 0;         // s_t: summed score of the visible targets
+  std::vector<ViewScore> targets;  // per target, in the ranking's target order
+};
+
+struct Ranking {
+  std::vector<const scene::ObjectNode*> targets;
+  Params params;
+  size_t candidate_frames = 0;      // frames where at least one target is visible
+  bool fallback = false;            // no candidate: k uniformly spaced frames instead
+  std::vector<RankedFrame> frames;  // best first; at most k
+};
+
+// Ranks the frames by (c_t, s_t) descending (earlier frame first on ties),
+// keeps the top k, skipping a frame within dedup_window positions of one
+// already kept. Throws InvalidRequest for a scene without frames, no targets,
+// or k outside [1, frame count].
+Ranking rank_frames(const scene::Scene& scene, const std::vector<const scene::ObjectNode*>& targets,
+                    const Params& params);
+
+struct ClassAppearance {
+  std::string query;                  // the class as asked
+  std::optional<size_t> first_position;  // first frame whose score passes the threshold
+  std::string first_object_id;        // the instance seen there
+  double first_score = 0;
+  int rank = 0;                       // 1-based, shared by ties; 0 when never seen
+  bool tied = false;                  // another class was first seen in the same frame
+};
+struct AppearanceOrder {
+  std::vector<ClassAppearance> classes;  // seen ones by first-visible time, then never-seen ones
+  bool has_ties = false;
+  std::vector<std::string> never_seen;
+};
+
+// For each class, the first frame (chronologically) in which any instance's
+// score exceeds params.visibility_threshold; classes ordered by those frames.
+// Throws InvalidRequest for an empty or repeated class list or a scene without
+// frames, NotFound for an unknown class.
+AppearanceOrder appearance_order(const scene::Scene& scene, const std::vector<std::string>& classes,
+                                 const Params& params);
+
+// Fills V_i (frames passing the gate) for every object whose set was not given
+// in the scene file. Meant for scene::StoreOptions::complete_scene.
+void compute_visible_frames(scene::Scene& scene, const Params& params);
+
+// Frame metadata (index, timestamp, pose, intrinsics, image) for frames
+// [offset, offset + limit). Throws InvalidRequest for a scene without frames
+// or a negative offset / non-positive limit.
+nlohmann::json frames_page(const scene::Scene& scene, long offset, long limit);
+
+// The image file of a frame, through Scene::resolve_inside (symlinks resolved,
+// never outside the scene file's folder). Throws NotFound for an unknown frame,
+// a missing file (details.reason "missing_file") or a path that leaves the
+// folder (details.reason "outside_scene_folder", so the caller can log it).
+std::filesystem::path frame_image_file(const scene::Scene& scene, int frame_index);
+// "image/png", "image/jpeg", ... from the file extension; NotFound for other types.
+std::string image_content_type(const std::filesystem::path& file);
+
+nlohmann::json to_json(const ViewScore& view);
+nlohmann::json to_json(const scene::Scene& scene, const Ranking& ranking);
+nlohmann::json to_json(const scene::Scene& scene, const AppearanceOrder& order);
+
+}  // namespace graft::ego

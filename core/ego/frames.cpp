@@ -1,0 +1,65 @@
+// Frame metadata pages and safe resolution of frame image files.
+#include <algorithm>
+
+#include "ego/ego.h"
+
+namespace graft::ego {
+
+namespace fs = std::filesystem;
+
+nlohmann::json frames_page(const scene::Scene& scene, long offset, long limit) {
+  if (scene.frames.empty()) {
+    throw Error(ErrorKind::InvalidRequest, "scene '" + scene.id + "' has no posed frames", {{"scene_id", scene.id}});
+  }
+  if (offset < 0) throw Error(ErrorKind::InvalidRequest, "offset: must be >= 0", {{"field", "offset"}});
+  if (limit < 1) throw Error(ErrorKind::InvalidRequest, "limit: must be >= 1", {{"field", "limit"}});
+  const size_t total = scene.frames.size();
+  const size_t begin = std::min(total, static_cast<size_t>(offset));
+  const size_t end = begin + std::min(total - begin, static_cast<size_t>(limit));
+  // The frames' JSON is the native format's, so a client reads one encoding.
+  scene::Scene page;
+  page.id = scene.id;
+  page.frames.assign(scene.frames.begin() + static_cast<std::ptrdiff_t>(begin),
+                     scene.frames.begin() + static_cast<std::ptrdiff_t>(end));
+  nlohmann::json frames = page.frames.empty() ? nlohmann::json::array() : scene::to_native_json(page)["frames"];
+  for (size_t i = 0; i < frames.size(); ++i) frames[i]["position"] = begin + i;
+  return {{"scene_id", scene.id}, {"total", total}, {"offset", offset}, {"limit", limit}, {"frames", frames}};
+}
+
+fs::path frame_image_file(const scene::Scene& scene, int frame_index) {
+  const scene::Frame* frame = scene.find_frame(frame_index);
+  if (!frame) {
+    throw Error(ErrorKind::NotFound, "scene '" + scene.id + "' has no frame " + std::to_string(frame_index),
+                {{"scene_id", scene.id}, {"frame", frame_index}});
+  }
+  if (frame->image_path.empty()) {
+    throw Error(ErrorKind::NotFound, "frame " + std::to_string(frame_index) + " has no image",
+                {{"scene_id", scene.id}, {"frame", frame_index}});
+  }
+  if (auto file = scene.resolve_inside(frame->image_path)) return *file;
+  // Refused: say whether the path tried to leave the folder (lexically, or
+  // through a symlink to an existing file outside) or is simply missing.
+  const fs::path relative = fs::path(frame->image_path).lexically_normal();
+  std::error_code ec;
+  const bool escapes = relative.is_absolute() || (!relative.empty() && *relative.begin() == "..") ||
+                       fs::is_regular_file(scene.base_dir / relative, ec);
+  throw Error(ErrorKind::NotFound,
+              "frame " + std::to_string(frame_index) +
+                  (escapes ? " image is not available" : " image file is missing"),
+              {{"scene_id", scene.id},
+               {"frame", frame_index},
+               {"reason", escapes ? "outside_scene_folder" : "missing_file"},
+               {"path", frame->image_path}});
+}
+
+std::string image_content_type(const fs::path& file) {
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == ".png") return "image/png";
+  if (ext == ".jpg" || ext == ".jpeg") return "image/jpeg";
+  if (ext == ".webp") return "image/webp";
+  if (ext == ".bmp") return "image/bmp";
+  throw Error(ErrorKind::NotFound, "frame image '" + file.filename().string() + "' is not a served image type");
+}
+
+}  // namespace graft::ego

@@ -1,0 +1,196 @@
+// Algorithm A3 (frame ranking with de-duplication and fallback), appearance
+// order, and the objects' visible-frame sets.
+#include <algorithm>
+#include <cstdint>
+#include <map>
+#include <set>
+
+#include "ego/ego.h"
+#include "ego/score_internal.h"
+
+namespace graft::ego {
+namespace {
+
+void require_frames(const scene::Scene& scene) {
+  if (scene.frames.empty()) {
+    throw Error(ErrorKind::InvalidRequest,
+                "scene '" + scene.id + "' has no posed frames; frame retrieval and appearance order need them",
+                {{"scene_id", scene.id}});
+  }
+}
+
+// A target with what every frame needs precomputed.
+struct PreparedTarget {
+  std::array<Vec3, 8> corners;
+  Vec3 center;
+  std::vector<char> listed;  // per frame position; empty when the object has no given set
+};
+
+PreparedTarget prepare(const scene::Scene& scene, const scene::ObjectNode& object) {
+  PreparedTarget t{object.box.corners(), object.box.center, {}};
+  if (object.visible_frames_given) {
+    const std::set<int> given(object.visible_frames.begin(), object.visible_frames.end());
+    t.listed.resize(scene.frames.size());
+    for (size_t i = 0; i < scene.frames.size(); ++i) t.listed[i] = given.count(scene.frames[i].index) > 0;
+  }
+  return t;
+}
+
+ViewScore score_prepared(const PreparedTarget& target, const scene::Frame& frame, size_t position,
+                         const Params& params) {
+  ViewScore view = detail::score_corners(target.corners, target.center, frame.camera, params);
+  if (!target.listed.empty()) detail::apply_listing(view, target.listed[position] != 0);
+  return view;
+}
+
+}  // namespace
+
+std::vector<const scene::ObjectNode*> resolve_targets(const scene::Scene& scene,
+                                                      const std::vector<std::string>& classes,
+                                                      const std::vector<std::string>& object_ids) {
+  if (classes.empty() == object_ids.empty()) {
+    throw Error(ErrorKind::InvalidRequest, "give exactly one of 'classes' and 'object_ids', as a non-empty list",
+                {{"field", classes.empty() ? "classes" : "object_ids"}});
+  }
+  std::vector<const scene::ObjectNode*> targets;
+  auto add = [&](const scene::ObjectNode* object) {
+    if (std::find(targets.begin(), targets.end(), object) == targets.end()) targets.push_back(object);
+  };
+  for (const auto& name : classes)
+    for (const auto* object : scene.instances_of(name)) add(object);
+  for (const auto& id : object_ids) add(&scene.get_object(id));
+  return targets;
+}
+
+Ranking rank_frames(const scene::Scene& scene, const std::vector<const scene::ObjectNode*>& targets,
+                    const Params& params) {
+  params.validate();
+  require_frames(scene);
+  if (targets.empty()) throw Error(ErrorKind::InvalidRequest, "no target objects to rank frames for");
+  const size_t n_frames = scene.frames.size();
+  if (static_cast<size_t>(params.k) > n_frames) {
+    throw Error(ErrorKind::InvalidRequest,
+                "k: " + std::to_string(params.k) + " exceeds the scene's " + std::to_string(n_frames) + " frames",
+                {{"field", "k"}, {"max", n_frames}});
+  }
+  std::vector<PreparedTarget> prepared;
+  for (const auto* object : targets) prepared.push_back(prepare(scene, *object));
+
+  std::vector<int> count(n_frames, 0);   // c_t
+  std::vector<double> sum(n_frames, 0);  // s_t
+  std::vector<size_t> candidates;
+  for (size_t t = 0; t < n_frames; ++t) {
+    for (const auto& target : prepared) {
+      const ViewScore view = score_prepared(target, scene.frames[t], t, params);
+      if (view.visible) {
+        ++count[t];
+        sum[t] += view.score;
+      }
+    }
+    if (count[t] > 0) candidates.push_back(t);
+  }
+
+  Ranking ranking;
+  ranking.targets = targets;
+  ranking.params = params;
+  ranking.candidate_frames = candidates.size();
+  const size_t k = static_cast<size_t>(params.k);
+  const uint64_t window = static_cast<uint64_t>(params.dedup_window);
+  // Each kept frame blocks at most 2w others, so the greedy pass never reads
+  // past the first k(2w+1) candidates in rank order: sort only those.
+  const uint64_t needed = std::min<uint64_t>(candidates.size(), k * (2 * window + 1));
+  auto better = [&](size_t a, size_t b) {
+    if (count[a] != count[b]) return count[a] > count[b];
+    if (sum[a] != sum[b]) return sum[a] > sum[b];
+    return a < b;
+  };
+  std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(needed), candidates.end(),
+                    better);
+  std::vector<size_t> chosen;
+  std::set<size_t> chosen_sorted;
+  for (size_t i = 0; i < needed && chosen.size() < k; ++i) {
+    const size_t t = candidates[i];
+    auto next = chosen_sorted.lower_bound(t);
+    if (next != chosen_sorted.end() && *next - t <= window) continue;
+    if (next != chosen_sorted.begin() && t - *std::prev(next) <= window) continue;
+    chosen.push_back(t);
+    chosen_sorted.insert(t);
+  }
+  if (chosen.empty()) {  // nothing visible anywhere: k frames spread evenly over the walk
+    ranking.fallback = true;
+    for (size_t i = 0; i < k; ++i) chosen.push_back((2 * i + 1) * n_frames / (2 * k));
+  }
+  for (size_t t : chosen) {
+    RankedFrame frame{t, count[t], sum[t], {}};
+    for (const auto& target : prepared) frame.targets.push_back(score_prepared(target, scene.frames[t], t, params));
+    ranking.frames.push_back(std::move(frame));
+  }
+  return ranking;
+}
+
+AppearanceOrder appearance_order(const scene::Scene& scene, const std::vector<std::string>& classes,
+                                 const Params& params) {
+  params.validate();
+  if (classes.empty()) {
+    throw Error(ErrorKind::InvalidRequest, "classes: give at least one class", {{"field", "classes"}});
+  }
+  require_frames(scene);
+  AppearanceOrder order;
+  std::map<std::vector<std::string>, std::string> seen_keys;  // resolved class keys -> the query naming them
+  for (const auto& name : classes) {
+    const auto instances = scene.instances_of(name);  // NotFound for an unknown class
+    const auto keys = scene.resolve_class_keys(name);
+    const auto [it, fresh] = seen_keys.emplace(keys, name);
+    if (!fresh) {
+      throw Error(ErrorKind::InvalidRequest, "classes: '" + name + "' names the same class as '" + it->second + "'",
+                  {{"field", "classes"}});
+    }
+    std::vector<PreparedTarget> prepared;
+    for (const auto* object : instances) prepared.push_back(prepare(scene, *object));
+    ClassAppearance entry;
+    entry.query = name;
+    for (size_t t = 0; t < scene.frames.size() && !entry.first_position; ++t) {
+      for (size_t i = 0; i < prepared.size(); ++i) {
+        const ViewScore view = score_prepared(prepared[i], scene.frames[t], t, params);
+        if (view.score > params.visibility_threshold && view.score > entry.first_score) {
+          entry.first_position = t;
+          entry.first_object_id = instances[i]->id;
+          entry.first_score = view.score;
+        }
+      }
+    }
+    order.classes.push_back(entry);
+  }
+  std::stable_sort(order.classes.begin(), order.classes.end(), [](const ClassAppearance& a, const ClassAppearance& b) {
+    if (!a.first_position || !b.first_position) return a.first_position.has_value() && !b.first_position;
+    return *a.first_position < *b.first_position;
+  });
+  for (auto& entry : order.classes) {
+    if (!entry.first_position) {
+      order.never_seen.push_back(entry.query);
+      continue;
+    }
+    for (const auto& other : order.classes) {
+      if (!other.first_position) continue;
+      if (*other.first_position < *entry.first_position) ++entry.rank;
+      if (&other != &entry && *other.first_position == *entry.first_position) entry.tied = true;
+    }
+    ++entry.rank;
+    order.has_ties = order.has_ties || entry.tied;
+  }
+  return order;
+}
+
+void compute_visible_frames(scene::Scene& scene, const Params& params) {
+  params.validate();
+  for (auto& object : scene.objects) {
+    if (object.visible_frames_given) continue;
+    object.visible_frames.clear();
+    const PreparedTarget target = prepare(scene, object);
+    for (size_t t = 0; t < scene.frames.size(); ++t) {
+      if (score_prepared(target, scene.frames[t], t, params).visible) object.visible_frames.push_back(scene.frames[t].index);
+    }
+  }
+}
+
+}  // namespace graft::ego

@@ -1,0 +1,157 @@
+// Table A1 parameters and the per-object, per-frame score of Eq. (1)-(5).
+#include <algorithm>
+#include <cmath>
+
+#include "ego/ego.h"
+#include "ego/score_internal.h"
+
+namespace graft::ego {
+namespace {
+
+[[noreturn]] void bad_param(const std::string& name, const std::string& problem) {
+  throw Error(ErrorKind::InvalidRequest, "params." + name + ": " + problem, {{"field", "params." + name}});
+}
+
+double read_number(const nlohmann::json& value, const std::string& name) {
+  if (!value.is_number()) bad_param(name, std::string("expected a number, got ") + value.type_name());
+  const double x = value.get<double>();
+  if (!std::isfinite(x)) bad_param(name, "must be finite");
+  return x;
+}
+
+int read_integer(const nlohmann::json& value, const std::string& name) {
+  if (!value.is_number_integer()) bad_param(name, std::string("expected an integer, got ") + value.type_name());
+  const auto x = value.get<long long>();
+  if (x < -1000000000LL || x > 1000000000LL) bad_param(name, "out of range");
+  return static_cast<int>(x);
+}
+
+}  // namespace
+
+void Params::validate() const {
+  if (!(d_min >= 0)) bad_param("d_min", "must be >= 0");
+  if (!(d_max > d_min)) bad_param("d_max", "must be greater than d_min");
+  if (!(cos_tau >= -1 && cos_tau <= 1)) bad_param("cos_tau", "must be in [-1, 1]");
+  if (min_corners < 0 || min_corners > 8) bad_param("min_corners", "must be in [0, 8]");
+  if (dedup_window < 0) bad_param("dedup_window", "must be >= 0");
+  if (!std::isfinite(visibility_threshold) || visibility_threshold < 0)
+    bad_param("visibility_threshold", "must be a finite number >= 0");
+  if (k < 1) bad_param("k", "must be >= 1");
+}
+
+Params Params::from_json(const nlohmann::json& overrides, const Params& base) {
+  if (overrides.is_null()) return base;
+  if (!overrides.is_object()) {
+    throw Error(ErrorKind::InvalidRequest, std::string("params: expected an object, got ") + overrides.type_name(),
+                {{"field", "params"}});
+  }
+  Params p = base;
+  for (const auto& [key, value] : overrides.items()) {
+    if (key == "d_min") p.d_min = read_number(value, key);
+    else if (key == "d_max") p.d_max = read_number(value, key);
+    else if (key == "cos_tau") p.cos_tau = read_number(value, key);
+    else if (key == "min_corners") p.min_corners = read_integer(value, key);
+    else if (key == "dedup_window") p.dedup_window = read_integer(value, key);
+    else if (key == "visibility_threshold") p.visibility_threshold = read_number(value, key);
+    else if (key == "k") p.k = read_integer(value, key);
+    else bad_param(key, "unknown parameter (known: d_min, d_max, cos_tau, min_corners, dedup_window, "
+                        "visibility_threshold, k)");
+  }
+  p.validate();
+  return p;
+}
+
+nlohmann::json Params::to_json() const {
+  return {{"d_min", d_min},
+          {"d_max", d_max},
+          {"cos_tau", cos_tau},
+          {"min_corners", min_corners},
+          {"dedup_window", dedup_window},
+          {"visibility_threshold", visibility_threshold},
+          {"k", k}};
+}
+
+namespace detail {
+
+ViewScore score_corners(const std::array<Vec3, 8>& corners, const Vec3& center,
+                        const geometry::PinholeCamera& camera, const Params& params) {
+  ViewScore view;
+  Vec2 corner_sum = Vec2::Zero();
+  for (const Vec3& corner : corners) {
+    const auto pixel = camera.project(corner);
+    if (pixel && camera.in_image(*pixel)) {
+      ++view.corners_in_image;
+      corner_sum += *pixel;
+    }
+  }
+  const Vec3 offset = center - camera.center;
+  view.distance = offset.norm();
+  // A camera inside the object's centre has no direction to it; it faces nothing.
+  view.cos_angle = view.distance > 0 ? camera.optical_axis().dot(offset) / view.distance : -1.0;
+  view.corners_pass = view.corners_in_image >= params.min_corners;
+  view.depth_pass = view.distance >= params.d_min && view.distance <= params.d_max;
+  view.angle_pass = view.cos_angle >= params.cos_tau;
+  view.visible = view.corners_pass && view.depth_pass && view.angle_pass;
+
+  const auto center_pixel = camera.project(center);
+  if (center_pixel && camera.in_image(*center_pixel)) {
+    view.anchor_pixel = *center_pixel;
+    view.anchor_is_center = true;
+  } else if (view.corners_in_image > 0) {
+    view.anchor_pixel = corner_sum / view.corners_in_image;
+  }
+  const Vec2 image_center(camera.width / 2.0, camera.height / 2.0);
+  const double rho = image_center.norm();  // half-diagonal
+  if (view.anchor_pixel) view.centrality = std::max(0.0, 1.0 - (*view.anchor_pixel - image_center).norm() / rho);
+  view.proximity = 1.0 / std::max(view.distance, 1.0);
+  view.coverage = view.corners_in_image / 8.0;
+  view.score = view.visible ? view.proximity * view.centrality * view.coverage : 0.0;
+  return view;
+}
+
+void apply_listing(ViewScore& view, bool listed) {
+  view.listed = listed;
+  view.visible = view.visible && listed;
+  if (!view.visible) view.score = 0.0;
+}
+
+}  // namespace detail
+
+ViewScore score_view(const geometry::OrientedBox& box, const geometry::PinholeCamera& camera,
+                     const Params& params) {
+  return detail::score_corners(box.corners(), box.center, camera, params);
+}
+
+ViewScore score_object(const scene::ObjectNode& object, const scene::Frame& frame, const Params& params) {
+  ViewScore view = score_view(object.box, frame.camera, params);
+  if (object.visible_frames_given) {
+    const auto& v = object.visible_frames;
+    detail::apply_listing(view, std::find(v.begin(), v.end(), frame.index) != v.end());
+  }
+  return view;
+}
+
+nlohmann::json to_json(const ViewScore& view) {
+  nlohmann::json out = {
+      {"visible", view.visible},
+      {"n", view.corners_in_image},
+      {"d", view.distance},
+      {"cos_angle", view.cos_angle},
+      {"gate", {{"corners", view.corners_pass}, {"depth", view.depth_pass}, {"angle", view.angle_pass},
+                {"listed", view.listed}}},
+      {"prox", view.proximity},
+      {"ctr", view.centrality},
+      {"cov", view.coverage},
+      {"score", view.score},
+  };
+  if (view.anchor_pixel) {
+    out["pixel"] = {view.anchor_pixel->x(), view.anchor_pixel->y()};
+    out["pixel_source"] = view.anchor_is_center ? "center" : "corner_centroid";
+  } else {
+    out["pixel"] = nullptr;
+    out["pixel_source"] = nullptr;
+  }
+  return out;
+}
+
+}  // namespace graft::ego

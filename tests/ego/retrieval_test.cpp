@@ -1,0 +1,280 @@
+// Algorithm A3 on hand-built scenes whose scores are known: ranking by
+// (c_t, s_t), the de-duplication window, top-k, fallback, given visible-frame
+// sets, and every bad input.
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "ego/ego.h"
+
+namespace {
+
+using graft::ego::Params;
+using graft::geometry::Vec3;
+using graft::scene::Frame;
+using graft::scene::ObjectNode;
+using graft::scene::Scene;
+
+// A 320x240 camera at `eye` looking at `target` (world z up).
+Frame frame_looking(int index, const Vec3& eye, const Vec3& target) {
+  Frame f;
+  f.index = index;
+  f.timestamp = 0.5 * index;
+  const Vec3 z = (target - eye).normalized();
+  const Vec3 x = z.cross(Vec3::UnitZ()).normalized();
+  f.camera.world_from_cam_rotation.col(0) = x;
+  f.camera.world_from_cam_rotation.col(1) = z.cross(x);
+  f.camera.world_from_cam_rotation.col(2) = z;
+  f.camera.center = eye;
+  f.camera.fx = f.camera.fy = 265;
+  f.camera.cx = 160;
+  f.camera.cy = 120;
+  f.camera.width = 320;
+  f.camera.height = 240;
+  f.image_path = "frames/" + std::to_string(index) + ".png";
+  return f;
+}
+
+ObjectNode object(const std::string& id, const std::string& label, const Vec3& center) {
+  ObjectNode o;
+  o.id = id;
+  o.label = label;
+  o.box.center = center;
+  o.box.extents = Vec3::Constant(0.3);
+  return o;
+}
+
+void index_scene(Scene& s) {
+  s.index(std::make_shared<const graft::scene::ClassVocabulary>(
+      graft::scene::ClassVocabulary::with_default_synonyms()));
+}
+
+// A mug at (0, 0, 1) seen head-on from distance d(t): score = 1 / max(d, 1)
+// while d <= 4. Frame indices are 100 + 2t so indices and positions differ.
+Scene walk_scene() {
+  std::map<int, double> special = {{10, 1.0}, {12, 1.01}, {30, 1.5}, {40, 1.2}, {50, 2.0},
+                                   {57, 5.0}, {58, 5.0},  {59, 5.0}};
+  Scene s;
+  s.id = "walk";
+  s.objects.push_back(object("mug_1", "mug", {0, 0, 1}));
+  s.objects.push_back(object("ghost_1", "ghost", {0, 0, 30}));  // never within 4 m
+  for (int t = 0; t < 60; ++t) {
+    const double d = special.count(t) ? special[t] : 3.5;
+    s.frames.push_back(frame_looking(100 + 2 * t, {0, -d, 1}, {0, 0, 1}));
+  }
+  index_scene(s);
+  return s;
+}
+
+std::vector<size_t> positions(const graft::ego::Ranking& r) {
+  std::vector<size_t> out;
+  for (const auto& f : r.frames) out.push_back(f.position);
+  return out;
+}
+
+graft::ego::Ranking rank(const Scene& s, const std::string& cls, int k, int window) {
+  Params p;
+  p.k = k;
+  p.dedup_window = window;
+  return graft::ego::rank_frames(s, graft::ego::resolve_targets(s, {cls}, {}), p);
+}
+
+TEST(EgoRanking, ScoresFollowDistance) {
+  const Scene s = walk_scene();
+  const auto r = rank(s, "mug", 1, 15);
+  ASSERT_EQ(r.frames.size(), 1u);
+  EXPECT_EQ(r.frames[0].position, 10u);
+  EXPECT_EQ(r.frames[0].visible_targets, 1);
+  EXPECT_NEAR(r.frames[0].score, 1.0, 1e-9);
+  EXPECT_NEAR(r.frames[0].targets[0].distance, 1.0, 1e-12);
+  EXPECT_EQ(r.candidate_frames, 57u);  // the last three frames are 5 m away
+  EXPECT_FALSE(r.fallback);
+}
+
+TEST(EgoRanking, DeduplicationWindowSkipsNeighboursOfChosenFrames) {
+  const Scene s = walk_scene();
+  // Window 15: 12 and 30 and 50 fall near 10 or 40; then every remaining frame
+  // ties at 1/3.5 and the earliest free one is 56 (0-25 and 25-55 are blocked).
+  EXPECT_EQ(positions(rank(s, "mug", 4, 15)), (std::vector<size_t>{10, 40, 56}));
+  EXPECT_EQ(positions(rank(s, "mug", 2, 15)), (std::vector<size_t>{10, 40}));
+  // Without a window the raw score order shows.
+  EXPECT_EQ(positions(rank(s, "mug", 4, 0)), (std::vector<size_t>{10, 12, 40, 30}));
+  // |12 - 10| = 2: outside a window of 1, inside a window of 2 (the bound is inclusive).
+  EXPECT_EQ(positions(rank(s, "mug", 2, 1)), (std::vector<size_t>{10, 12}));
+  EXPECT_EQ(positions(rank(s, "mug", 4, 2)), (std::vector<size_t>{10, 40, 30, 50}));
+}
+
+TEST(EgoRanking, EqualScoresKeepChronologicalOrder) {
+  const Scene s = walk_scene();
+  const auto r = rank(s, "mug", 8, 0);
+  // After the five special frames come the 3.5 m frames, earliest first.
+  EXPECT_EQ(positions(r), (std::vector<size_t>{10, 12, 40, 30, 50, 0, 1, 2}));
+}
+
+TEST(EgoRanking, FallbackSpreadsKFramesWhenNothingIsVisible) {
+  const Scene s = walk_scene();
+  const auto r = rank(s, "ghost", 3, 15);
+  EXPECT_TRUE(r.fallback);
+  EXPECT_EQ(r.candidate_frames, 0u);
+  EXPECT_EQ(positions(r), (std::vector<size_t>{10, 30, 50}));
+  for (const auto& f : r.frames) {
+    EXPECT_EQ(f.visible_targets, 0);
+    EXPECT_EQ(f.score, 0.0);
+    EXPECT_FALSE(f.targets[0].depth_pass);
+  }
+  const auto json = graft::ego::to_json(s, r);
+  EXPECT_TRUE(json["fallback"].get<bool>());
+  EXPECT_EQ(json["frames"][0]["index"], 120);
+}
+
+TEST(EgoRanking, MoreVisibleTargetsBeatAHigherScore) {
+  Scene s;
+  s.id = "pair";
+  s.objects.push_back(object("a", "cup", {0, 0, 1}));
+  s.objects.push_back(object("b", "cup", {1.5, 0, 1}));
+  s.frames.push_back(frame_looking(0, {0, -1, 1}, {0, 0, 1}));        // a close and centred, b outside
+  s.frames.push_back(frame_looking(1, {0.75, -3, 1}, {0.75, 0, 1}));  // both, farther
+  index_scene(s);
+  const auto r = rank(s, "cup", 2, 0);
+  ASSERT_EQ(r.frames.size(), 2u);
+  EXPECT_EQ(r.frames[0].position, 1u);
+  EXPECT_EQ(r.frames[0].visible_targets, 2);
+  EXPECT_NEAR(r.frames[0].score, r.frames[0].targets[0].score + r.frames[0].targets[1].score, 1e-15);
+  EXPECT_EQ(r.frames[1].position, 0u);
+  EXPECT_EQ(r.frames[1].visible_targets, 1);
+  EXPECT_GT(r.frames[1].score, r.frames[0].score);  // c_t decides before s_t
+  EXPECT_FALSE(r.frames[1].targets[1].visible);
+  // Every score component is in the JSON, with the visible targets named.
+  const auto json = graft::ego::to_json(s, r);
+  const auto& first = json["frames"][0];
+  EXPECT_EQ(first["visible_targets"], nlohmann::json::array({"a", "b"}));
+  for (const char* key : {"n", "d", "cos_angle", "prox", "ctr", "cov", "score", "pixel", "gate"})
+    EXPECT_TRUE(first["targets"][0].contains(key)) << key;
+  EXPECT_EQ(json["frames"][1]["visible_targets"], nlohmann::json::array({"a"}));
+  EXPECT_EQ(json["targets"][1]["label"], "cup#2");
+}
+
+TEST(EgoRanking, ObjectIdsSelectSingleInstances) {
+  Scene s = walk_scene();
+  Params p;
+  const auto targets = graft::ego::resolve_targets(s, {}, {"mug_1"});
+  ASSERT_EQ(targets.size(), 1u);
+  EXPECT_EQ(graft::ego::rank_frames(s, targets, p).frames[0].position, 10u);
+}
+
+TEST(EgoRanking, AGivenVisibleFrameSetGatesOtherFramesOut) {
+  Scene s = walk_scene();
+  s.objects[0].visible_frames = {100 + 2 * 40, 100 + 2 * 50};
+  s.objects[0].visible_frames_given = true;
+  const auto r = rank(s, "mug", 4, 0);
+  EXPECT_EQ(positions(r), (std::vector<size_t>{40, 50}));
+  EXPECT_EQ(r.candidate_frames, 2u);
+  const auto view = graft::ego::score_object(s.objects[0], s.frames[10], Params());
+  EXPECT_FALSE(view.listed);
+  EXPECT_FALSE(view.visible);
+  EXPECT_TRUE(view.corners_pass && view.depth_pass && view.angle_pass);
+}
+
+TEST(EgoVisibleFrames, ComputedForObjectsWithoutAGivenSet) {
+  Scene s = walk_scene();
+  s.objects[1].visible_frames = {100};
+  s.objects[1].visible_frames_given = true;
+  graft::ego::compute_visible_frames(s, Params());
+  std::vector<int> expected;
+  for (int t = 0; t <= 56; ++t) expected.push_back(100 + 2 * t);
+  EXPECT_EQ(s.objects[0].visible_frames, expected);
+  EXPECT_FALSE(s.objects[0].visible_frames_given);
+  EXPECT_EQ(s.objects[1].visible_frames, std::vector<int>{100});  // given sets are kept
+}
+
+int status_of(const std::function<void()>& call) {
+  try {
+    call();
+  } catch (const graft::Error& e) {
+    return e.status();
+  }
+  return 0;
+}
+
+TEST(EgoErrors, BadInputGetsTheRightStatus) {
+  const Scene s = walk_scene();
+  Scene empty = s;
+  empty.frames.clear();
+  for (auto& o : empty.objects) o.visible_frames.clear();
+  Params p;
+  const auto mug = graft::ego::resolve_targets(s, {"mug"}, {});
+  EXPECT_EQ(status_of([&] { graft::ego::resolve_targets(s, {"piano"}, {}); }), 404);
+  EXPECT_EQ(status_of([&] { graft::ego::resolve_targets(s, {}, {"mug_9"}); }), 404);
+  EXPECT_EQ(status_of([&] { graft::ego::resolve_targets(s, {}, {}); }), 400);
+  EXPECT_EQ(status_of([&] { graft::ego::resolve_targets(s, {"mug"}, {"mug_1"}); }), 400);
+  p.k = 61;
+  EXPECT_EQ(status_of([&] { graft::ego::rank_frames(s, mug, p); }), 400);  // more than the 60 frames
+  p.k = 0;
+  EXPECT_EQ(status_of([&] { graft::ego::rank_frames(s, mug, p); }), 400);
+  p.k = 2;
+  EXPECT_EQ(status_of([&] { graft::ego::rank_frames(empty, mug, p); }), 400);
+  EXPECT_EQ(status_of([&] { graft::ego::rank_frames(s, {}, p); }), 400);
+  EXPECT_EQ(status_of([&] { graft::ego::appearance_order(s, {}, p); }), 400);
+  EXPECT_EQ(status_of([&] { graft::ego::appearance_order(s, {"piano"}, p); }), 404);
+  EXPECT_EQ(status_of([&] { graft::ego::appearance_order(s, {"mug", "Mugs"}, p); }), 400);
+  EXPECT_EQ(status_of([&] { graft::ego::appearance_order(empty, {"mug"}, p); }), 400);
+  EXPECT_EQ(status_of([&] { graft::ego::frames_page(empty, 0, 10); }), 400);
+  EXPECT_EQ(status_of([&] { graft::ego::frames_page(s, -1, 10); }), 400);
+  EXPECT_EQ(status_of([&] { graft::ego::frames_page(s, 0, 0); }), 400);
+  EXPECT_EQ(status_of([&] { graft::ego::frame_image_file(s, 101); }), 404);  // no such index
+  try {
+    graft::ego::rank_frames(empty, mug, p);
+  } catch (const graft::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no posed frames"), std::string::npos);
+  }
+}
+
+TEST(EgoFramesPage, PagesInChronologicalOrder) {
+  const Scene s = walk_scene();
+  const auto page = graft::ego::frames_page(s, 58, 10);
+  EXPECT_EQ(page["total"], 60);
+  ASSERT_EQ(page["frames"].size(), 2u);
+  EXPECT_EQ(page["frames"][0]["index"], 216);
+  EXPECT_EQ(page["frames"][0]["position"], 58);
+  EXPECT_EQ(page["frames"][1]["intrinsics"]["fx"], 265.0);
+  EXPECT_TRUE(page["frames"][1].contains("world_from_cam"));
+  EXPECT_EQ(graft::ego::frames_page(s, 60, 10)["frames"].size(), 0u);  // past the end: an empty page
+}
+
+TEST(EgoAppearanceOrder, OrdersByFirstVisibleFrameAndReportsTiesAndUnseen) {
+  // Frames 0-9 look at the mug from 3 m; frames 10-19 turn to a vase and a bowl
+  // standing side by side; the ghost is never within 4 m.
+  Scene s;
+  s.id = "order";
+  s.objects.push_back(object("mug_1", "mug", {0, 3, 1}));
+  s.objects.push_back(object("vase_1", "vase", {2.8, -0.2, 1}));
+  s.objects.push_back(object("bowl_1", "bowl", {2.8, 0.2, 1}));
+  s.objects.push_back(object("ghost_1", "ghost", {0, 0, 30}));
+  for (int t = 0; t < 20; ++t) s.frames.push_back(frame_looking(t, {0, 0, 1}, t < 10 ? Vec3(0, 3, 1) : Vec3(3, 0, 1)));
+  index_scene(s);
+  const auto order = graft::ego::appearance_order(s, {"vase", "ghost", "bowl", "mug"}, Params());
+  ASSERT_EQ(order.classes.size(), 4u);
+  EXPECT_EQ(order.classes[0].query, "mug");
+  EXPECT_EQ(order.classes[0].rank, 1);
+  EXPECT_EQ(*order.classes[0].first_position, 0u);
+  EXPECT_FALSE(order.classes[0].tied);
+  EXPECT_EQ(order.classes[1].query, "vase");  // ties keep the asked order
+  EXPECT_EQ(order.classes[2].query, "bowl");
+  EXPECT_EQ(*order.classes[1].first_position, 10u);
+  EXPECT_EQ(order.classes[1].rank, 2);
+  EXPECT_EQ(order.classes[2].rank, 2);
+  EXPECT_TRUE(order.classes[1].tied && order.classes[2].tied);
+  EXPECT_TRUE(order.has_ties);
+  EXPECT_EQ(order.classes[3].query, "ghost");
+  EXPECT_EQ(order.classes[3].rank, 0);
+  EXPECT_EQ(order.never_seen, std::vector<std::string>{"ghost"});
+  const auto json = graft::ego::to_json(s, order);
+  EXPECT_EQ(json["order"], nlohmann::json::array({"mug", "vase", "bowl"}));
+  EXPECT_EQ(json["classes"][3]["seen"], false);
+  // A threshold above a frame's score moves the first sighting later or removes it.
+  Params strict;
+  strict.visibility_threshold = 0.5;
+  EXPECT_EQ(graft::ego::appearance_order(s, {"mug"}, strict).never_seen, std::vector<std::string>{"mug"});
+}
+
+}  // namespace
