@@ -1,0 +1,230 @@
+// The five tools as OpenAI function definitions, and run_tool(), which checks
+// JSON arguments against those same schemas before calling the tool: the schema
+// a model is shown is the one its arguments are held to.
+#include <functional>
+
+#include "tools/tools.h"
+
+namespace graft::tools {
+namespace {
+
+using nlohmann::json;
+
+json string_property(const std::string& description) {
+  return {{"type", "string"}, {"minLength", 1}, {"description", description}};
+}
+
+json object_schema(json properties, json required) {
+  return {{"type", "object"},
+          {"properties", std::move(properties)},
+          {"required", std::move(required)},
+          {"additionalProperties", false}};
+}
+
+json point_json(const geometry::Vec3& p) { return json::array({p.x(), p.y(), p.z()}); }
+
+json distance_json(const DistanceResult& d) {
+  return {{"distance", d.distance},
+          {"object_a", d.object_a},
+          {"object_b", d.object_b},
+          {"point_a", point_json(d.point_a)},
+          {"point_b", point_json(d.point_b)}};
+}
+
+// Arguments already checked against the schema, so only absence needs care.
+std::optional<std::string> optional_string(const json& args, const char* field) {
+  if (!args.contains(field) || args[field].is_null()) return std::nullopt;
+  return args[field].get<std::string>();
+}
+
+json run_count(const scene::Scene& scene, const json& args) {
+  json classes = json::array();
+  for (const ClassCount& c : count(scene, optional_string(args, "class")).classes) {
+    classes.push_back({{"label", c.label}, {"count", c.count}, {"instance_ids", c.instance_ids}});
+  }
+  return {{"classes", classes}};
+}
+
+json run_size(const scene::Scene& scene, const json& args) {
+  const auto class_name = optional_string(args, "class");
+  const auto object_id = optional_string(args, "object_id");
+  if (class_name.has_value() == object_id.has_value()) {
+    throw Error(ErrorKind::InvalidRequest,
+                "tool 'size': give exactly one of the arguments 'class' and 'object_id'",
+                {{"tool", "size"}, {"field", "class"}});
+  }
+  // An object id must name an object, not fall back to a class of that name.
+  const SizeResult s = object_id ? size(scene, scene.get_object(*object_id).id) : size(scene, *class_name);
+  return {{"object_id", s.object_id}, {"label", s.label}, {"width", s.width},
+          {"depth", s.depth},         {"height", s.height}, {"longest", s.longest}};
+}
+
+json run_distance(const scene::Scene& scene, const json& args) {
+  json result = distance_json(
+      distance(scene, args["class_a"].get<std::string>(), args["class_b"].get<std::string>()));
+  result["class_a"] = args["class_a"];
+  result["class_b"] = args["class_b"];
+  return result;
+}
+
+json run_proximity(const scene::Scene& scene, const json& args) {
+  const ProximityResult p = proximity(scene, args["anchor"].get<std::string>(),
+                                      args["candidates"].get<std::vector<std::string>>());
+  json ranking = json::array();
+  for (const ProximityEntry& entry : p.ranking) {
+    json item = distance_json(entry.closest);
+    item["candidate"] = entry.candidate;
+    ranking.push_back(item);
+  }
+  return {{"anchor", p.anchor}, {"ranking", ranking}, {"nearest", p.nearest}, {"farthest", p.farthest}};
+}
+
+json run_room(const scene::Scene& scene, const json& args) {
+  const RoomResult r = room(scene, optional_string(args, "room_id"));
+  json rooms = json::array();
+  for (const RoomMeasure& m : r.rooms) {
+    rooms.push_back({{"room_id", m.room_id}, {"label", m.label}, {"width", m.width},
+                     {"depth", m.depth}, {"height", m.height}, {"floor_area", m.floor_area},
+                     {"area_source", m.area_source}});
+  }
+  return {{"rooms", rooms}, {"total_floor_area", r.total_floor_area}};
+}
+
+struct ToolSpec {
+  std::string name;
+  std::string description;
+  json parameters;
+  std::function<json(const scene::Scene&, const json&)> run;
+};
+
+const std::vector<ToolSpec>& specs() {
+  static const std::vector<ToolSpec> table = {
+      {"count",
+       "Count object instances in the scene. Without 'class': every class with its instance "
+       "count. With 'class': that class's count and instance ids.",
+       object_schema({{"class", string_property("Object class, e.g. \"chair\" (case, plurals and "
+                                                "common synonyms are folded).")}},
+                     json::array()),
+       run_count},
+      {"size",
+       "Size of one object from its 3D box: width, depth and height (box extents, metres) and "
+       "the longest of them. Name a class that has a single instance, or an object id.",
+       object_schema({{"class", string_property("Object class with exactly one instance.")},
+                      {"object_id", string_property("Object id, e.g. from the count tool.")}},
+                     json::array()),
+       run_size},
+      {"distance",
+       "Surface-to-surface distance in metres between the 3D boxes of two objects: the exact "
+       "minimum over all instance pairs of the two classes (0 when they touch or overlap), with "
+       "the closest points and the instance ids.",
+       object_schema({{"class_a", string_property("First object class (or object id).")},
+                      {"class_b", string_property("Second object class (or object id).")}},
+                     {"class_a", "class_b"}),
+       run_distance},
+      {"proximity",
+       "Rank candidate classes by their closest surface-to-surface distance (metres) to an "
+       "anchor object; returns the ranking with the nearest and the farthest candidate.",
+       object_schema({{"anchor", string_property("Anchor object class (or object id).")},
+                      {"candidates",
+                       {{"type", "array"},
+                        {"items", {{"type", "string"}, {"minLength", 1}}},
+                        {"minItems", 1},
+                        {"description", "Candidate object classes to rank."}}}},
+                     {"anchor", "candidates"}),
+       run_proximity},
+      {"room",
+       "Room measurements: width, depth, height (metres) and floor area (square metres). "
+       "Without 'room_id': every room and their combined floor area.",
+       object_schema({{"room_id", string_property("Room id; omit for all rooms.")}}, json::array()),
+       run_room},
+  };
+  return table;
+}
+
+Error argument_error(const std::string& tool, const std::string& field, const std::string& problem) {
+  return Error(ErrorKind::InvalidRequest, "tool '" + tool + "': argument '" + field + "' " + problem,
+               {{"tool", tool}, {"field", field}});
+}
+
+bool is_nonempty_string(const json& value) { return value.is_string() && !value.get<std::string>().empty(); }
+
+// Holds arguments to the subset of JSON Schema the definitions above use:
+// an object of non-empty strings and arrays of them, required fields, no
+// others. A null optional field counts as absent (some models send nulls).
+void validate_arguments(const ToolSpec& spec, const json& args) {
+  if (!args.is_object()) {
+    throw Error(ErrorKind::InvalidRequest,
+                "tool '" + spec.name + "': arguments must be a JSON object, got " + args.type_name(),
+                {{"tool", spec.name}});
+  }
+  const json& properties = spec.parameters["properties"];
+  for (const auto& item : args.items()) {
+    if (!properties.contains(item.key())) {
+      std::string known;
+      for (const auto& property : properties.items()) known += (known.empty() ? "" : ", ") + property.key();
+      throw argument_error(spec.name, item.key(),
+                           "is not an argument of this tool (its arguments: " +
+                               (known.empty() ? std::string("none") : known) + ")");
+    }
+  }
+  for (const auto& required : spec.parameters["required"]) {
+    const std::string field = required.get<std::string>();
+    if (!args.contains(field) || args[field].is_null()) {
+      throw argument_error(spec.name, field, "is required");
+    }
+  }
+  for (const auto& [field, schema] : properties.items()) {
+    if (!args.contains(field) || args[field].is_null()) continue;
+    const json& value = args[field];
+    if (schema["type"] == "string") {
+      if (!is_nonempty_string(value)) throw argument_error(spec.name, field, "must be a non-empty string");
+    } else if (schema["type"] == "array") {
+      if (!value.is_array() || value.empty()) {
+        throw argument_error(spec.name, field, "must be a non-empty array of strings");
+      }
+      for (size_t i = 0; i < value.size(); ++i) {
+        if (!is_nonempty_string(value[i])) {
+          throw argument_error(spec.name, field + "[" + std::to_string(i) + "]",
+                               "must be a non-empty string");
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
+const std::vector<std::string>& tool_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const ToolSpec& spec : specs()) out.push_back(spec.name);
+    return out;
+  }();
+  return names;
+}
+
+json tool_definitions() {
+  json definitions = json::array();
+  for (const ToolSpec& spec : specs()) {
+    definitions.push_back({{"type", "function"},
+                           {"function",
+                            {{"name", spec.name},
+                             {"description", spec.description},
+                             {"parameters", spec.parameters}}}});
+  }
+  return definitions;
+}
+
+json run_tool(const scene::Scene& scene, const std::string& tool, const json& arguments) {
+  for (const ToolSpec& spec : specs()) {
+    if (spec.name != tool) continue;
+    validate_arguments(spec, arguments);
+    return spec.run(scene, arguments);
+  }
+  std::string names;
+  for (const std::string& name : tool_names()) names += (names.empty() ? "" : ", ") + name;
+  throw Error(ErrorKind::NotFound, "unknown tool '" + tool + "'; tools are " + names,
+              {{"tool", tool}, {"tools", tool_names()}});
+}
+
+}  // namespace graft::tools

@@ -1,0 +1,183 @@
+#include "tools/tools.h"
+
+#include <algorithm>
+#include <limits>
+
+namespace graft::tools {
+namespace {
+
+using scene::ObjectNode;
+using scene::Scene;
+
+// What a distance argument names: one object by id (as single_instance
+// accepts), else every instance of a class (NotFound listing the classes).
+std::vector<const ObjectNode*> resolve_instances(const Scene& scene, const std::string& name) {
+  if (const ObjectNode* object = scene.find_object(name)) return {object};
+  return scene.instances_of(name);
+}
+
+ClassCount class_count(const Scene& scene, const std::vector<const ObjectNode*>& instances) {
+  ClassCount entry;
+  entry.label = instances.front()->label;
+  std::vector<std::string> keys;
+  for (const ObjectNode* object : instances) {
+    entry.instance_ids.push_back(object->id);
+    if (std::find(keys.begin(), keys.end(), object->class_key) == keys.end()) {
+      keys.push_back(object->class_key);
+    }
+  }
+  // Declared counts win over boxes: VSI-Bench lists a few duplicate boxes.
+  for (const std::string& key : keys) entry.count += scene.count_of(key);
+  return entry;
+}
+
+}  // namespace
+
+CountResult count(const Scene& scene, const std::optional<std::string>& class_name) {
+  CountResult result;
+  if (class_name) {
+    // A synonym may join several spellings present in the scene: one total.
+    result.classes.push_back(class_count(scene, scene.instances_of(*class_name)));
+    return result;
+  }
+  for (const auto& [key, positions] : scene.class_index) {
+    std::vector<const ObjectNode*> instances;
+    for (size_t i : positions) instances.push_back(&scene.objects[i]);
+    result.classes.push_back(class_count(scene, instances));
+  }
+  std::sort(result.classes.begin(), result.classes.end(),
+            [](const ClassCount& x, const ClassCount& y) { return x.label < y.label; });
+  return result;
+}
+
+SizeResult size(const Scene& scene, const std::string& name_or_id) {
+  const ObjectNode& object = scene.single_instance(name_or_id);
+  SizeResult result;
+  result.object_id = object.id;
+  result.label = object.label;
+  result.width = object.box.extents.x();
+  result.depth = object.box.extents.y();
+  result.height = object.box.extents.z();
+  result.longest = object.box.extents.maxCoeff();
+  return result;
+}
+
+DistanceResult distance(const Scene& scene, const std::string& class_a, const std::string& class_b) {
+  const auto instances_a = resolve_instances(scene, class_a);
+  const auto instances_b = resolve_instances(scene, class_b);
+
+  // Visit instance pairs by a cheap lower bound on their distance (centres
+  // apart minus bounding-sphere radii) and stop once no pair left can beat the
+  // best exact distance: most pairs of a big class never reach box_distance.
+  struct Pair {
+    double lower_bound;
+    const ObjectNode* a;
+    const ObjectNode* b;
+  };
+  std::vector<Pair> pairs;
+  pairs.reserve(instances_a.size() * instances_b.size());
+  for (const ObjectNode* a : instances_a) {
+    for (const ObjectNode* b : instances_b) {
+      if (a == b) continue;  // the same class on both sides: distinct instances only
+      const double radii = 0.5 * (a->box.extents.norm() + b->box.extents.norm());
+      pairs.push_back({(a->box.center - b->box.center).norm() - radii, a, b});
+    }
+  }
+  if (pairs.empty()) {
+    throw Error(ErrorKind::InvalidRequest,
+                "'" + class_a + "' and '" + class_b + "' are the same single object '" +
+                    instances_a.front()->id + "'; a distance needs two objects",
+                {{"class_a", class_a}, {"class_b", class_b}, {"object_id", instances_a.front()->id}});
+  }
+  std::stable_sort(pairs.begin(), pairs.end(),
+                   [](const Pair& x, const Pair& y) { return x.lower_bound < y.lower_bound; });
+
+  DistanceResult best;
+  best.distance = std::numeric_limits<double>::infinity();
+  for (const Pair& pair : pairs) {
+    if (pair.lower_bound >= best.distance) break;
+    const geometry::BoxDistance d = geometry::box_distance(pair.a->box, pair.b->box);
+    if (d.distance < best.distance) {
+      best.distance = d.distance;
+      best.object_a = pair.a->id;
+      best.object_b = pair.b->id;
+      best.point_a = d.point_a;
+      best.point_b = d.point_b;
+    }
+  }
+  return best;
+}
+
+ProximityResult proximity(const Scene& scene, const std::string& anchor,
+                          const std::vector<std::string>& candidates) {
+  if (candidates.empty()) {
+    throw Error(ErrorKind::InvalidRequest, "proximity needs at least one candidate",
+                {{"field", "candidates"}});
+  }
+  ProximityResult result;
+  result.anchor = anchor;
+  for (const std::string& candidate : candidates) {
+    result.ranking.push_back({candidate, distance(scene, anchor, candidate)});
+  }
+  // Stable: equal distances keep the order the candidates were given in.
+  std::stable_sort(result.ranking.begin(), result.ranking.end(),
+                   [](const ProximityEntry& x, const ProximityEntry& y) {
+                     return x.closest.distance < y.closest.distance;
+                   });
+  result.nearest = result.ranking.front().candidate;
+  result.farthest = result.ranking.back().candidate;
+  return result;
+}
+
+namespace {
+
+RoomMeasure measure(const scene::RoomNode& room) {
+  RoomMeasure m;
+  m.room_id = room.id;
+  m.label = room.label;
+  m.width = room.box.extents.x();
+  m.depth = room.box.extents.y();
+  m.height = room.box.extents.z();
+  // The most specific floor description the scene carries.
+  if (room.polygon.size() >= 3) {
+    m.floor_area = geometry::polygon_area(room.polygon);
+    m.area_source = "polygon";
+  } else if (room.floor_area) {
+    m.floor_area = *room.floor_area;
+    m.area_source = "given";
+  } else {
+    m.floor_area = m.width * m.depth;
+    m.area_source = "box";
+  }
+  return m;
+}
+
+}  // namespace
+
+RoomResult room(const Scene& scene, const std::optional<std::string>& room_id) {
+  auto room_ids = [&scene] {
+    nlohmann::json ids = nlohmann::json::array();
+    for (const auto& r : scene.rooms) ids.push_back(r.id);
+    return ids;
+  };
+  RoomResult result;
+  if (room_id) {
+    const scene::RoomNode* found = scene.find_room(*room_id);
+    if (!found) {
+      throw Error(ErrorKind::NotFound,
+                  "room '" + *room_id + "' is not in scene '" + scene.id +
+                      "'; its rooms are listed in details",
+                  {{"room_id", *room_id}, {"rooms", room_ids()}});
+    }
+    result.rooms.push_back(measure(*found));
+  } else {
+    if (scene.rooms.empty()) {
+      throw Error(ErrorKind::NotFound, "scene '" + scene.id + "' has no rooms", {{"rooms", room_ids()}});
+    }
+    for (const auto& r : scene.rooms) result.rooms.push_back(measure(r));
+  }
+  for (const RoomMeasure& m : result.rooms) result.total_floor_area += m.floor_area;
+  return result;
+}
+
+}  // namespace graft::tools
