@@ -72,6 +72,10 @@ Scene parse_one(const JsonReader& node, const std::string& scene_id,
     const JsonReader list = boxes.field(label);
     for (size_t i = 0; i < list.array_size(); ++i) {
       const JsonReader b = list.at(i);
+      // Some scenes list a class's boxes twice over, verbatim; object_counts
+      // counts them once, and so must the objects (else "the printer" is ambiguous).
+      const auto& boxes_json = list.value();
+      if (std::find(boxes_json.begin(), boxes_json.begin() + i, b.value()) != boxes_json.begin() + i) continue;
       b.expect_object();
       ObjectNode object;
       object.label = label;
