@@ -94,8 +94,13 @@ RelativeDirectionResult render_relative_direction(const scene::Scene& scene,
 
 // ---------------------------------------------------------------- A2 -----
 
+// "facing the window" looks toward the facing landmark; "with your back to
+// the fridge" looks the opposite way (whichever heading rule applies).
+enum class FacingMode { Toward, BackTo };
+
 struct RouteRequest {
   std::string start, facing;           // class names or object ids
+  FacingMode facing_mode = FacingMode::Toward;
   std::vector<std::string> waypoints;  // in walking order
   std::string target;
   int width = 640, height = 480;
@@ -131,7 +136,9 @@ struct RouteResult {
   std::vector<RouteStep> steps;
   std::vector<RouteTurn> turns;  // turns[0] at the start, turns[i] at waypoint i
   ObserverTransform transform;
-  std::string heading_source;  // start_to_facing | start_normal | away_from_scene_centroid
+  // start_to_facing | start_normal | away_from_scene_centroid | world_y, with
+  // the suffix "_reversed" for FacingMode::BackTo.
+  std::string heading_source;
   double route_cost = 0.0;     // what landmark resolution minimised (metres)
   std::string prompt;          // the instruction, marks and step list (paper appendix)
 };

@@ -216,8 +216,10 @@ Image draw(const View& view, const ObserverTransform& transform, int width, int 
   Image out;
   out.width = width;
   out.height = height;
-  // Level 1: the image is mostly flat colour, so stronger levels cost time for little size.
-  if (!cv::imencode(".png", img, out.png, {cv::IMWRITE_PNG_COMPRESSION, 1}))
+  // No parameters: OpenCV's fast path (SUB filter, zlib best speed, RLE),
+  // which suits flat colour; setting a level switches libpng to its slower
+  // adaptive filters for little gain in size.
+  if (!cv::imencode(".png", img, out.png))
     throw Error(ErrorKind::Internal, "PNG encoding of the BEV failed");
   return out;
 }

@@ -169,7 +169,12 @@ RouteResult render_route(const scene::Scene& scene, const RouteRequest& request,
   const std::vector<RoutePoint> route = resolve_route(scene, names, result.route_cost);
   RoutePoint facing;
   facing.asked = request.facing;
-  const auto [heading, source] = initial_heading(scene, request, route.front(), facing);
+  auto [heading, source] = initial_heading(scene, request, route.front(), facing);
+  const bool facing_distinct = source == "start_to_facing";
+  if (request.facing_mode == FacingMode::BackTo) {
+    heading = -heading;
+    source += "_reversed";
+  }
   result.heading_source = source;
   result.transform = detail::heading_up(route.front().world, heading);
 
@@ -192,7 +197,7 @@ RouteResult render_route(const scene::Scene& scene, const RouteRequest& request,
     return m.number;
   };
   for (const RoutePoint& p : route) route_marks.push_back(add_mark(p));
-  if (source == "start_to_facing") add_mark(facing);
+  if (facing_distinct) add_mark(facing);
   for (const scene::ObjectNode& o : scene.objects) add_mark({"", &o, o.box.center.head<2>(), ""});
 
   // Legs in the initial observer frame; the turn before each leg.

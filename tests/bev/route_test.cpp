@@ -117,6 +117,29 @@ TEST(Route, SameObjectFacingUsesTheNegatedNormal) {
   EXPECT_EQ(render_route(scene, r, kLimits).turns[0].turn, Turn::Right);
 }
 
+TEST(Route, BackToTheFacingObjectReversesTheHeading) {
+  // "Beginning at the refrigerator, with your back to the fridge": its front
+  // faces north (+y), so the walk starts northwards.
+  const scene::Scene scene = make_scene({at("fridge_1", "refrigerator", Vec2(0, 0), 0, geometry::Vec3(0, 1, 0)),
+                                         at("island_1", "island", Vec2(0, 3)), at("tv_1", "tv", Vec2(3, 0))});
+  RouteRequest r;
+  r.start = "refrigerator";
+  r.facing = "fridge";
+  r.facing_mode = FacingMode::BackTo;
+  r.target = "island";
+  const RouteResult same = render_route(scene, r, kLimits);
+  EXPECT_EQ(same.heading_source, "start_normal_reversed");
+  EXPECT_NEAR(same.turns[0].angle_deg, 0.0, 1e-9);
+
+  // With your back to the tv (east of you), you face west: the island (north) is to the right.
+  r.facing = "tv";
+  const RouteResult away = render_route(scene, r, kLimits);
+  EXPECT_EQ(away.heading_source, "start_to_facing_reversed");
+  EXPECT_NEAR(away.turns[0].angle_deg, -90.0, 1e-9);
+  EXPECT_EQ(away.turns[0].turn, Turn::Right);
+  EXPECT_TRUE(mark_named(away.marks, "tv").position.isApprox(Vec2(0, -3))) << "the tv is behind";
+}
+
 TEST(Route, SameObjectWithoutHorizontalNormalLooksAwayFromTheSceneCentroid) {
   const scene::Scene scene = make_scene({at("toilet_1", "toilet", Vec2(0, 0)), at("sink_1", "sink", Vec2(2, 0)),
                                          at("tub_1", "tub", Vec2(4, 0))});
