@@ -236,7 +236,8 @@ bool parse_size(const Context& context, ParsedQuestion& parsed) {
 
 bool parse_counting(const Context& context, ParsedQuestion& parsed) {
   static const std::vector<Pattern> patterns = {
-      Pattern("how many {x} [are|is|do|does|can|could|exist|exists|were|was|there|in|on|inside|appear|"
+      Pattern("how many {x} [are|is|do|does|can be|can you|can i|can we|could be|could you|exist|exists|were|"
+              "was|there|in|on|inside|appear|"
               "would|will|have|?|.|,|$]"),
       Pattern("count [the|all the|all of the|all|every|] {x} [in|on|inside|that|which|there|?|.|,|$]"),
       Pattern("number of {x} [in|on|inside|is|are|that|there|?|.|,|$]"),

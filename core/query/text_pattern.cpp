@@ -71,11 +71,11 @@ std::vector<Token> tokenize(const std::string& text) {
       tokens.push_back(std::move(word));
       continue;
     }
-    // "window(s)" is the VSI-Bench way of writing a plural.
+    // "window(s)" is the VSI-Bench way of writing "one or more windows": the
+    // word stays singular, since gluing the "s" on breaks "tv(s)" or "shoes(s)".
     if (c == '(' && !tokens.empty() && tokens.back().end == i && tokens.back().is_word() &&
         i + 2 < text.size() && std::tolower(static_cast<unsigned char>(text[i + 1])) == 's' &&
         text[i + 2] == ')') {
-      tokens.back().text.push_back('s');
       tokens.back().end = i + 3;
       i += 3;
       continue;

@@ -20,8 +20,8 @@ struct Token {
 };
 
 // Words are runs of letters, digits and non-ASCII bytes, joined by inner
-// apostrophes, hyphens ("front-left") and decimal points; "window(s)" becomes
-// "windows"; typographic quotes, dashes and no-break spaces count as ASCII.
+// apostrophes, hyphens ("front-left") and decimal points; the "(s)" of
+// "window(s)" is dropped; typographic quotes, dashes and no-break spaces count as ASCII.
 std::vector<Token> tokenize(const std::string& text);
 
 struct Span {

@@ -106,6 +106,11 @@ TEST(Paraphrases, Counting) {
   // "this room" is the whole scene, not a qualifier.
   EXPECT_FALSE(parse("How many lamp(s) are in this room?").target->reference);
   EXPECT_EQ(parse("What is the number of trash cans in this room?").target->class_name, "trash can");
+  // The "(s)" plural: "can" must not end the phrase, and "tv(s)" is not "tvs".
+  EXPECT_EQ(parse("How many trash can(s) are in this room?").target->class_name, "trash can");
+  const auto tvs = parse("How many tv(s) are in this room?").target;
+  EXPECT_EQ(tvs->class_name, "tv");
+  EXPECT_EQ(tvs->phrase, "tv(s)");
 }
 
 TEST(Paraphrases, AbsoluteDistance) {

@@ -8,7 +8,6 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
-#include <set>
 
 #include "query/query.h"
 
@@ -26,28 +25,24 @@ struct RealQuestion {
 };
 
 struct RealData {
-  std::map<std::string, scene::Scene> scenes;
+  std::map<std::string, scene::Scene> scenes;  // all 288 VSI-Bench scenes, indexed
   std::vector<RealQuestion> questions;
 };
 
-// Loads the question files and, from the meta files, only the scenes they use.
 const RealData& real_data() {
   static const RealData data = [] {
     RealData loaded;
-    std::set<std::string> wanted;
     for (const auto& entry : fs::directory_iterator(kVsiDir / "questions")) {
       std::ifstream in(entry.path());
       const auto file = nlohmann::json::parse(in);
       for (const auto& question : file.at("questions")) {
         loaded.questions.push_back({question.at("scene_name").get<std::string>(), question});
-        wanted.insert(loaded.questions.back().scene_id);
       }
     }
     const auto vocabulary = std::make_shared<const scene::ClassVocabulary>(
         scene::ClassVocabulary::with_default_synonyms());
     for (const auto& entry : fs::directory_iterator(kVsiDir / "meta")) {
       for (auto& parsed : scene::load_scene_file(entry.path())) {
-        if (!wanted.count(parsed.id)) continue;
         parsed.index(vocabulary);
         loaded.scenes.emplace(parsed.id, std::move(parsed));
       }
@@ -289,4 +284,42 @@ TEST(RealQuestions, RouteFromTheDollhouseKeepsNearbyAndOnTopQualifiers) {
   EXPECT_EQ(cabinet.reference->class_name, "mirror");
   EXPECT_EQ(route.goal.head, "hanging picture");
   EXPECT_EQ(route.turns_to_fill, 2);
+}
+
+// The benchmark's templates filled with every class of every one of the 288
+// scenes (labels such as "trash can", "tv", "shoes", "kitchen cabinet") must
+// resolve exactly to that class: the questions the shared files do not hold.
+TEST(RealQuestions, TemplatesResolveEveryClassOfEveryScene) {
+  SKIP_WITHOUT_SHARED_DATA();
+  size_t checked = 0;
+  for (const auto& [id, scene] : real_data().scenes) {
+    std::vector<std::string> labels;
+    for (const auto& [key, positions] : scene.class_index) labels.push_back(scene.objects[positions[0]].label);
+    std::vector<std::string> questions;
+    for (const auto& label : labels) {
+      questions.push_back("How many " + label + "(s) are in this room?");
+      questions.push_back("What is the length of the longest dimension (length, width, or height) of the " + label +
+                          ", measured in centimeters?");
+      questions.push_back("If I am standing by the " + label + " and facing the " + label + ", is the " + label +
+                          " to the left or the right of the " + label + "?");
+    }
+    for (size_t i = 0; i + 3 < labels.size(); ++i) {
+      const std::string list = labels[i] + ", " + labels[i + 1] + ", " + labels[i + 2];
+      questions.push_back("Measuring from the closest point of each object, which of these objects (" + list +
+                          ") is the closest to the " + labels[i + 3] + "?");
+      questions.push_back("What will be the first-time appearance order of the following categories in the video: " +
+                          list + ", " + labels[i + 3] + "?");
+      questions.push_back("Measuring from the closest point of each object, what is the distance between the " +
+                          labels[i] + " and the " + labels[i + 3] + " (in meters)?");
+    }
+    for (const auto& question : questions) {
+      const ParsedQuestion parsed = parse_question(question, {}, scene);
+      ASSERT_FALSE(parsed.mentions().empty()) << question;
+      for (const Mention* mention : parsed.mentions()) {
+        EXPECT_EQ(mention->match, MatchRule::Exact) << id << ": " << question << " -> " << mention->to_json().dump();
+      }
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 5000u);
 }
