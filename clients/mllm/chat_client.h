@@ -1,6 +1,5 @@
 // Client for OpenAI-compatible chat-completions servers (OpenAI, vLLM,
-// llama.cpp, Ollama) over libcurl, plus the normaliser that turns a model's
-// free-text reply into an option letter or a number.
+// llama.cpp, Ollama) over libcurl.
 //
 // Every failure is a graft::Error: the endpoint unreachable or dropping the
 // connection -> Upstream (502), no answer in time -> UpstreamTimeout (504),
@@ -101,17 +100,5 @@ class ChatClient {
   std::string endpoint_;
   std::string api_key_;
 };
-
-// The option letter a reply chooses. `options` are the question's options,
-// either "A. left" style or bare texts (lettered A, B, ... in order).
-// Understands "B", "b.", "(B)", "Answer: B", "**B**", "B. left" and the
-// option text itself; nullopt when the reply names no single option.
-std::optional<std::string> normalize_choice(const std::string& reply,
-                                            const std::vector<std::string>& options);
-
-// The number a reply states: the first one after an "answer" marker, else
-// the first in the text. Units are not converted ("350 cm" is 350); thousands
-// separators and the words zero..twenty are understood.
-std::optional<double> normalize_number(const std::string& reply);
 
 }  // namespace graft::mllm

@@ -4,7 +4,3 @@ target_link_libraries(mllm_client_tests PRIVATE graft_mllm GTest::gtest_main ope
                                                  Threads::Threads)
 graft_use_mock_model(mllm_client_tests)
 gtest_discover_tests(mllm_client_tests DISCOVERY_TIMEOUT 30)
-
-add_executable(mllm_normalizer_tests test_reply_normalizer.cpp)
-target_link_libraries(mllm_normalizer_tests PRIVATE graft_mllm GTest::gtest_main)
-gtest_discover_tests(mllm_normalizer_tests)

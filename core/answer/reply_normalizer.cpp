@@ -5,9 +5,9 @@
 #include <cctype>
 #include <regex>
 
-#include "mllm/chat_client.h"
+#include "answer/answer.h"
 
-namespace graft::mllm {
+namespace graft::answer {
 namespace {
 
 struct Option {
@@ -189,4 +189,4 @@ std::optional<double> normalize_number(const std::string& reply) {
   return first_number(low, 0);
 }
 
-}  // namespace graft::mllm
+}  // namespace graft::answer

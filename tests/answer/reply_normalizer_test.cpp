@@ -1,9 +1,9 @@
 #include <gtest/gtest.h>
 
-#include "mllm/chat_client.h"
+#include "answer/answer.h"
 
-using graft::mllm::normalize_choice;
-using graft::mllm::normalize_number;
+using graft::answer::normalize_choice;
+using graft::answer::normalize_number;
 
 namespace {
 

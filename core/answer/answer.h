@@ -1,0 +1,151 @@
+// Orchestration (paper Figure 1, right): a question is parsed, routed to ONE
+// module (symbolic tools, BEV, egocentric frames), that module's evidence is
+// gathered, and a backbone answers from it. The "rules" backbone answers
+// deterministically wherever the evidence determines the answer and otherwise
+// says needs_model; an MLLM backbone (any implementation of Backbone) reads
+// the evidence as text and images.
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ego/ego.h"
+#include "query/query.h"
+#include "scene/scene.h"
+
+namespace graft::answer {
+
+// ------------------------------------------------------------ backbone --
+
+// A protocol-neutral chat turn: the model client (OpenAI-compatible, libcurl)
+// implements Backbone outside core, so core stays free of HTTP.
+struct ModelImage {
+  std::string bytes;  // encoded PNG or JPEG
+  std::string mime;   // image/png | image/jpeg
+};
+
+struct ModelToolCall {
+  std::string id;
+  std::string name;
+  nlohmann::json arguments = nlohmann::json::object();
+};
+
+struct ModelMessage {
+  std::string role;  // system | user | assistant | tool
+  std::string text;
+  std::vector<ModelImage> images;            // user turns only
+  std::vector<ModelToolCall> tool_calls;     // assistant turns that called tools
+  std::string tool_call_id;                  // tool turns
+};
+
+struct ModelRequest {
+  std::vector<ModelMessage> messages;
+  nlohmann::json tools;  // null, or OpenAI function definitions offered to the model
+};
+
+struct ModelReply {
+  std::string text;
+  std::vector<ModelToolCall> tool_calls;
+  std::string model;
+  nlohmann::json usage = nlohmann::json::object();
+  std::string raw;
+  double latency_ms = 0;
+};
+
+class Backbone {
+ public:
+  virtual ~Backbone() = default;
+  // Throws graft::Error (Upstream 502, UpstreamTimeout 504, ...) on failure.
+  virtual ModelReply complete(const ModelRequest& request) const = 0;
+  virtual std::string name() const = 0;  // the model name, for the response
+};
+
+// ------------------------------------------------------------- request --
+
+enum class Module { Tools, Bev, Ego, SerializedGraph, Video };
+const char* module_name(Module module);
+
+struct Settings {
+  ego::Params ego;  // Table A1 defaults; a request's k overrides ego.k
+  int bev_width = 640, bev_height = 480, bev_max_width = 4096, bev_max_height = 4096;
+  int max_images = 8;       // images sent to the model in one request
+  int video_frames = 8;     // k for the "video" baseline
+  int max_k = 32;
+};
+
+struct AnswerRequest {
+  std::string question;
+  std::vector<std::string> options;
+  std::string backbone = "rules";  // rules | mllm
+  std::string routing = "rules";   // rules | model
+  std::string method = "graft";    // graft | serialized_graph | video | tools | bev | ego
+  std::optional<int> k;            // egocentric frame budget
+  bool include_evidence = true;
+};
+
+struct Timings {
+  double parse_ms = 0, evidence_ms = 0, model_ms = 0, total_ms = 0;
+};
+
+struct AnswerResult {
+  nlohmann::json answer;    // option letter, number, or null when needs_model
+  std::string answer_text;  // the option text, the number with its unit, or the model's reply
+  std::string family;
+  std::string module;
+  std::string backbone;
+  bool needs_model = false;
+  nlohmann::json evidence = nlohmann::json::object();
+  nlohmann::json model;     // null, or {name, raw_reply, usage, routing_call?}
+  Timings timings;
+
+  nlohmann::json to_json(bool include_evidence) const;
+};
+
+// Loads the scene's frame images (paths relative to scene.base_dir); a missing
+// image is skipped, never served from outside the scene folder.
+using ImageReader = std::function<std::optional<ModelImage>(const scene::Scene&, const scene::Frame&)>;
+ImageReader file_image_reader();
+
+class Orchestrator {
+ public:
+  // `model` may be null: then backbone "mllm" and routing "model" are 400s.
+  Orchestrator(Settings settings, std::shared_ptr<const Backbone> model,
+               ImageReader images = file_image_reader());
+
+  // Bad request fields -> InvalidRequest naming the field; unparseable
+  // question -> Unprocessable; model failures propagate (502/504).
+  AnswerResult answer(const scene::Scene& scene, const AnswerRequest& request) const;
+
+  // The module and tool definitions offered to the model for routing "model".
+  nlohmann::json routing_tools() const;
+
+ private:
+  Settings settings_;
+  std::shared_ptr<const Backbone> model_;
+  ImageReader images_;
+};
+
+// ------------------------------------------------------ reply reading --
+
+// The option letter a reply chooses. `options` are the question's options,
+// either "A. left" style or bare texts (lettered A, B, ... in order).
+// Understands "B", "b.", "(B)", "Answer: B", "**B**", "B. left" and the
+// option text itself; nullopt when the reply names no single option.
+std::optional<std::string> normalize_choice(const std::string& reply,
+                                            const std::vector<std::string>& options);
+
+// The number a reply states: the first one after an "answer" marker, else
+// the first in the text. Units are not converted ("350 cm" is 350); thousands
+// separators and the words zero..twenty are understood.
+std::optional<double> normalize_number(const std::string& reply);
+
+// The module the rules router picks for a family (paper: tools for metric
+// tasks, BEV for direction and routes, ego for appearance and attributes).
+Module route_family(query::Family family);
+
+}  // namespace graft::answer

@@ -1,0 +1,199 @@
+// Runs one module call and packages its result as evidence: JSON for the
+// response, images and text for a model.
+#include <algorithm>
+
+#include "answer/module_call.h"
+#include "bev/bev.h"
+#include "ego/ego.h"
+#include "tools/tools.h"
+
+namespace graft::answer::detail {
+namespace {
+
+using nlohmann::json;
+
+std::string required_string(const json& args, const std::string& field) {
+  if (!args.contains(field)) throw Error(ErrorKind::InvalidRequest, "'" + field + "' is required");
+  if (!args[field].is_string()) throw Error(ErrorKind::InvalidRequest, "'" + field + "' must be a string");
+  return args[field].get<std::string>();
+}
+
+std::vector<std::string> string_list(const json& args, const std::string& field) {
+  std::vector<std::string> out;
+  if (!args.contains(field)) return out;
+  if (!args[field].is_array()) throw Error(ErrorKind::InvalidRequest, "'" + field + "' must be an array of strings");
+  for (const auto& v : args[field]) {
+    if (!v.is_string()) throw Error(ErrorKind::InvalidRequest, "'" + field + "' must be an array of strings");
+    out.push_back(v.get<std::string>());
+  }
+  return out;
+}
+
+int int_or(const json& args, const std::string& field, int fallback) {
+  if (!args.contains(field)) return fallback;
+  if (!args[field].is_number_integer()) throw Error(ErrorKind::InvalidRequest, "'" + field + "' must be an integer");
+  return args[field].get<int>();
+}
+
+ModelImage png_image(const bev::Image& image) {
+  return {std::string(image.png.begin(), image.png.end()), "image/png"};
+}
+
+ego::Params ego_params(const Settings& s, const json& args) {
+  ego::Params params = ego::Params::from_json(args.value("params", json::object()), s.ego);
+  params.k = int_or(args, "k", params.k);
+  params.validate();
+  return params;
+}
+
+Evidence bev_relative_direction(const scene::Scene& scene, const ModuleCall& call, const Settings& s) {
+  bev::RelativeDirectionRequest r;
+  r.standing = required_string(call.arguments, "standing");
+  r.facing = required_string(call.arguments, "facing");
+  r.target = required_string(call.arguments, "target");
+  r.classes = string_list(call.arguments, "classes");
+  r.width = int_or(call.arguments, "width", s.bev_width);
+  r.height = int_or(call.arguments, "height", s.bev_height);
+  const auto result = bev::render_relative_direction(scene, r, {s.bev_max_width, s.bev_max_height});
+  return {Module::Bev, call, bev::to_json(result), {png_image(result.image)}, result.prompt};
+}
+
+Evidence bev_route(const scene::Scene& scene, const ModuleCall& call, const Settings& s) {
+  bev::RouteRequest r;
+  r.start = required_string(call.arguments, "start");
+  r.facing = required_string(call.arguments, "facing");
+  const std::string mode = call.arguments.value("facing_mode", "toward");
+  if (mode != "toward" && mode != "back_to") {
+    throw Error(ErrorKind::InvalidRequest, "'facing_mode' must be 'toward' or 'back_to'");
+  }
+  r.facing_mode = mode == "back_to" ? bev::FacingMode::BackTo : bev::FacingMode::Toward;
+  r.waypoints = string_list(call.arguments, "waypoints");
+  r.target = required_string(call.arguments, "target");
+  r.width = int_or(call.arguments, "width", s.bev_width);
+  r.height = int_or(call.arguments, "height", s.bev_height);
+  const auto result = bev::render_route(scene, r, {s.bev_max_width, s.bev_max_height});
+  return {Module::Bev, call, bev::to_json(result), {png_image(result.image)}, result.prompt};
+}
+
+Evidence ego_frames(const scene::Scene& scene, const ModuleCall& call, const Settings& s,
+                    const ImageReader& images) {
+  const auto targets = ego::resolve_targets(scene, string_list(call.arguments, "classes"),
+                                            string_list(call.arguments, "object_ids"));
+  const auto ranking = ego::rank_frames(scene, targets, ego_params(s, call.arguments));
+  Evidence evidence{Module::Ego, call, ego::to_json(scene, ranking), {}, ""};
+  std::string text = "The images are the egocentric video frames that show the queried objects best";
+  text += ranking.fallback ? " (none passed the visibility gate: evenly spaced frames instead).\n"
+                           : ", ranked by geometric visibility.\n";
+  for (const auto& ranked : ranking.frames) {
+    const auto& frame = scene.frames[ranked.position];
+    if (auto image = images(scene, frame)) {
+      evidence.images.push_back(std::move(*image));
+      text += "Image " + std::to_string(evidence.images.size()) + ": frame " +
+              std::to_string(frame.index) + " at t=" + std::to_string(frame.timestamp) + " s\n";
+    }
+  }
+  evidence.model_text = text;
+  return evidence;
+}
+
+Evidence appearance(const scene::Scene& scene, const ModuleCall& call, const Settings& s) {
+  const auto order =
+      ego::appearance_order(scene, string_list(call.arguments, "classes"), ego_params(s, call.arguments));
+  std::string text = "First appearance of each category in the video (frame positions):\n";
+  for (const auto& c : order.classes) {
+    text += "  " + c.query + ": " +
+            (c.first_position ? "frame position " + std::to_string(*c.first_position) : "never seen") +
+            "\n";
+  }
+  return {Module::Ego, call, ego::to_json(scene, order), {}, text};
+}
+
+}  // namespace
+
+json module_call_definitions() {
+  json defs = tools::tool_definitions();
+  auto function = [](const char* name, const char* description, json properties,
+                     std::vector<std::string> required) {
+    return json{{"type", "function"},
+                {"function",
+                 {{"name", name},
+                  {"description", description},
+                  {"parameters",
+                   {{"type", "object"}, {"properties", properties}, {"required", required},
+                    {"additionalProperties", false}}}}}};
+  };
+  const json name = {{"type", "string"}, {"description", "an object class in the scene, or an object id"}};
+  const json names = {{"type", "array"}, {"items", {{"type", "string"}}}};
+  defs.push_back(function("bev_relative_direction",
+                          "Render a heading-aligned bird's-eye view: standing at one object, facing "
+                          "another, with an arrow to the target. For relative-direction questions.",
+                          {{"standing", name}, {"facing", name}, {"target", name}, {"classes", names}},
+                          {"standing", "facing", "target"}));
+  defs.push_back(function("bev_route",
+                          "Render a bird's-eye view of a route from a start object through waypoints "
+                          "to a target, aligned to the initial heading. For route-planning questions.",
+                          {{"start", name},
+                           {"facing", name},
+                           {"facing_mode",
+                            {{"type", "string"},
+                             {"enum", {"toward", "back_to"}},
+                             {"description", "'back_to' when the question says 'with your back to' the facing object"}}},
+                           {"waypoints", names},
+                           {"target", name}},
+                          {"start", "facing", "target"}));
+  defs.push_back(function("ego_frames",
+                          "Retrieve the egocentric video frames that show the given objects best. "
+                          "For questions about what objects look like or where they are.",
+                          {{"classes", names}, {"k", {{"type", "integer"}, {"minimum", 1}}}},
+                          {"classes"}));
+  defs.push_back(function("appearance_order",
+                          "The order in which object categories first appear in the video.",
+                          {{"classes", names}}, {"classes"}));
+  return defs;
+}
+
+Evidence execute(const scene::Scene& scene, const ModuleCall& call, const Settings& settings,
+                 const ImageReader& images) {
+  if (!call.arguments.is_object()) {
+    throw Error(ErrorKind::InvalidRequest, "the arguments of '" + call.name + "' must be a JSON object");
+  }
+  if (call.name == "bev_relative_direction") return bev_relative_direction(scene, call, settings);
+  if (call.name == "bev_route") return bev_route(scene, call, settings);
+  if (call.name == "ego_frames") return ego_frames(scene, call, settings, images);
+  if (call.name == "appearance_order") return appearance(scene, call, settings);
+  const json result = tools::run_tool(scene, call.name, call.arguments);  // NotFound for unknown names
+  return {Module::Tools, call, result, {}, "Result of the geometric tool '" + call.name + "': " + result.dump()};
+}
+
+Evidence serialized_graph_evidence(const scene::Scene& scene) {
+  json graph = scene::to_native_json(scene);
+  graph.erase("frames");  // the baseline reasons over the graph as text alone
+  Evidence e{Module::SerializedGraph, {"serialized_graph", json::object()}, {{"objects", scene.objects.size()}}, {}, ""};
+  e.model_text = "The 3D scene graph of the room as JSON (metres, z up; boxes: center, full extents, "
+                 "rotation quaternion w,x,y,z):\n" + graph.dump();
+  return e;
+}
+
+Evidence video_evidence(const scene::Scene& scene, int frames, const ImageReader& images) {
+  if (scene.frames.empty()) {
+    throw Error(ErrorKind::InvalidRequest, "scene '" + scene.id + "' has no frames: the video baseline needs them");
+  }
+  Evidence e{Module::Video, {"video", {{"k", frames}}}, json::object(), {}, ""};
+  const size_t n = scene.frames.size();
+  const size_t k = std::min<size_t>(n, static_cast<size_t>(std::max(1, frames)));
+  json used = json::array();
+  for (size_t i = 0; i < k; ++i) {
+    // Evenly spaced, centred in each of k equal spans of the video.
+    const auto& frame = scene.frames[(2 * i + 1) * n / (2 * k)];
+    if (auto image = images(scene, frame)) {
+      e.images.push_back(std::move(*image));
+      used.push_back(frame.index);
+    }
+  }
+  e.data = {{"frames", used}};
+  e.model_text = "The images are " + std::to_string(e.images.size()) +
+                 " frames sampled uniformly from the video of the room, in time order.";
+  return e;
+}
+
+}  // namespace graft::answer::detail

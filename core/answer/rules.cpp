@@ -1,0 +1,227 @@
+// The rules backbone: the answer the evidence determines, and nothing else.
+// It also holds what a model is told and how its reply is read, since both
+// follow the same per-family answer formats.
+#include <cmath>
+#include <cstdio>
+
+#include "answer/module_call.h"
+
+
+namespace graft::answer::detail {
+namespace {
+
+using nlohmann::json;
+using query::Family;
+
+std::string format_number(double value, const char* unit) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.2f %s", value, unit);
+  return text;
+}
+
+std::string option_text(const query::ParsedQuestion& q, char letter) {
+  for (const auto& o : q.options) {
+    if (o.letter == letter) return std::string(1, letter) + ". " + o.text;
+  }
+  return std::string(1, letter);
+}
+
+json letter(const query::ParsedQuestion& q, char chosen, std::string& text) {
+  text = option_text(q, chosen);
+  return std::string(1, chosen);
+}
+
+bool same_class(const query::Mention& a, const query::Mention& b) {
+  return a.resolved() && b.resolved() && a.class_keys == b.class_keys;
+}
+
+// The option naming the candidate the proximity tool chose.
+json rel_distance_answer(const query::ParsedQuestion& q, const json& data, std::string& text,
+                         std::string& why_not) {
+  const std::string chosen =
+      data.value(q.extremum == query::Extremum::Closest ? "nearest" : "farthest", "");
+  const query::Mention* candidate = nullptr;
+  for (const auto& m : q.candidates) {
+    const std::string name = m.resolved() && !m.class_name.empty() ? m.class_name : m.head;
+    if (name == chosen) candidate = &m;
+  }
+  if (!candidate) {
+    why_not = "the tool's choice '" + chosen + "' is none of the question's candidates";
+    return nullptr;
+  }
+  for (const auto& o : q.options) {
+    if (!o.objects.empty() && same_class(o.objects.front(), *candidate)) return letter(q, o.letter, text);
+  }
+  why_not = "no option names '" + chosen + "'";
+  return nullptr;
+}
+
+json direction_answer(const query::ParsedQuestion& q, const json& data, std::string& text,
+                      std::string& why_not) {
+  const char* variant = q.family == Family::ObjectRelDirectionHard     ? "hard"
+                        : q.family == Family::ObjectRelDirectionMedium ? "medium"
+                                                                       : "easy";
+  const std::string direction = data.at("reading").value(variant, "");
+  for (const auto& o : q.options) {
+    if (o.direction == direction) return letter(q, o.letter, text);
+  }
+  why_not = "no option says '" + direction + "'";
+  return nullptr;
+}
+
+// Maps the question's [please fill in] slots onto the BEV's turns: a slot
+// before the j-th "go forward" is the turn made before leg j, which is the
+// BEV's turns[j] (turns[0] at the start, turns[i] at waypoint i).
+json route_answer(const query::ParsedQuestion& q, const json& data, std::string& text,
+                  std::string& why_not) {
+  for (const auto& step : data.at("steps")) {
+    if (step.value("estimated", false)) {
+      why_not = "landmark '" + step.value("name", "") + "' is not in the scene graph; its position is estimated";
+      return nullptr;
+    }
+  }
+  const json& turns = data.at("reading").at("turns");
+  std::vector<std::string> filled;
+  size_t legs = 0;
+  for (const auto& step : q.route->steps) {
+    if (step.kind == query::RouteStep::Kind::Forward) ++legs;
+    if (step.kind != query::RouteStep::Kind::FillTurn) continue;
+    if (legs >= turns.size()) {
+      why_not = "a turn to fill comes after the last leg of the route";
+      return nullptr;
+    }
+    filled.push_back(turns[legs].value("turn", ""));
+  }
+  for (const auto& o : q.options) {
+    if (o.turns.size() != filled.size()) continue;
+    bool same = true;
+    for (size_t i = 0; i < filled.size(); ++i) same = same && filled[i] == query::turn_name(o.turns[i]);
+    if (same) return letter(q, o.letter, text);
+  }
+  std::string sequence;
+  for (const auto& t : filled) sequence += (sequence.empty() ? "" : ", ") + t;
+  why_not = "no option lists the turns " + sequence;
+  return nullptr;
+}
+
+json appearance_answer(const query::ParsedQuestion& q, const json& data, std::string& text,
+                       std::string& why_not) {
+  if (data.value("has_ties", false) || !data.value("never_seen", json::array()).empty()) {
+    why_not = "some categories are never seen or first seen in the same frame";
+    return nullptr;
+  }
+  const std::vector<std::string> order = data.at("order").get<std::vector<std::string>>();
+  // Categories are passed to the module as their resolved class names.
+  auto position_of = [&](const query::Mention& m) -> int {
+    for (size_t i = 0; i < q.categories.size(); ++i) {
+      if (same_class(q.categories[i], m)) {
+        const std::string name = q.categories[i].class_name.empty() ? q.categories[i].head
+                                                                    : q.categories[i].class_name;
+        for (size_t k = 0; k < order.size(); ++k) {
+          if (order[k] == name) return static_cast<int>(k);
+        }
+      }
+    }
+    return -1;
+  };
+  for (const auto& o : q.options) {
+    if (o.objects.size() != order.size()) continue;
+    bool same = true;
+    for (size_t i = 0; i < o.objects.size(); ++i) same = same && position_of(o.objects[i]) == int(i);
+    if (same) return letter(q, o.letter, text);
+  }
+  why_not = "no option lists the observed order";
+  return nullptr;
+}
+
+}  // namespace
+
+json rules_answer(const query::ParsedQuestion& q, const Evidence& evidence, std::string& text,
+                  std::string& why_not) {
+  if (evidence.module != route_family(q.family)) {
+    why_not = std::string("the ") + module_name(evidence.module) + " evidence does not determine a " +
+              query::family_name(q.family) + " answer";
+    return nullptr;
+  }
+  const json& data = evidence.data;
+  switch (q.family) {
+    case Family::ObjectCounting: {
+      const int count = data.at("classes").at(0).at("count").get<int>();
+      text = std::to_string(count);
+      return count;
+    }
+    case Family::ObjectSizeEstimation: {
+      const double cm = data.at("longest").get<double>() * 100.0;
+      text = format_number(cm, "cm");
+      return cm;
+    }
+    case Family::ObjectAbsDistance: {
+      const double m = data.at("distance").get<double>();
+      text = format_number(m, "m");
+      return m;
+    }
+    case Family::RoomSizeEstimation: {
+      const double area = data.at("total_floor_area").get<double>();
+      text = format_number(area, "m²");
+      return area;
+    }
+    case Family::ObjectRelDistance: return rel_distance_answer(q, data, text, why_not);
+    case Family::ObjectRelDirectionHard:
+    case Family::ObjectRelDirectionMedium:
+    case Family::ObjectRelDirectionEasy: return direction_answer(q, data, text, why_not);
+    case Family::RoutePlanning: return route_answer(q, data, text, why_not);
+    case Family::ObjAppearanceOrder: return appearance_answer(q, data, text, why_not);
+    case Family::VisualAttribute:
+    case Family::ObjectLocation:
+      why_not = "what an object looks like or where it is must be read from the frames by a model";
+      return nullptr;
+  }
+  return nullptr;
+}
+
+namespace {
+
+const char* answer_format(const query::ParsedQuestion& q) {
+  if (!q.options.empty()) return "Answer with the letter of one option only.";
+  switch (q.family) {
+    case Family::ObjectCounting: return "Answer with a single integer only.";
+    case Family::ObjectSizeEstimation: return "Answer with a single number in centimetres only.";
+    case Family::ObjectAbsDistance: return "Answer with a single number in metres only.";
+    case Family::RoomSizeEstimation: return "Answer with a single number in square metres only.";
+    default: return "Answer in a few words.";
+  }
+}
+
+}  // namespace
+
+std::string model_instruction(const query::ParsedQuestion& q, const Evidence& evidence) {
+  std::string text = evidence.model_text;
+  if (!text.empty() && text.back() != '\n') text += "\n";
+  text += "\nQuestion: " + q.question + "\n";
+  if (!q.options.empty()) {
+    text += "Options:\n";
+    for (const auto& o : q.options) text += std::string(1, o.letter) + ". " + o.text + "\n";
+  }
+  return text + answer_format(q);
+}
+
+json normalise_reply(const query::ParsedQuestion& q, const std::string& reply) {
+  if (!q.options.empty()) {
+    std::vector<std::string> options;
+    for (const auto& o : q.options) options.push_back(std::string(1, o.letter) + ". " + o.text);
+    const auto choice = normalize_choice(reply, options);
+    return choice ? json(*choice) : json(nullptr);
+  }
+  switch (q.family) {
+    case Family::ObjectCounting:
+    case Family::ObjectSizeEstimation:
+    case Family::ObjectAbsDistance:
+    case Family::RoomSizeEstimation: {
+      const auto number = normalize_number(reply);
+      return number ? json(*number) : json(nullptr);
+    }
+    default: return reply.empty() ? json(nullptr) : json(reply);
+  }
+}
+
+}  // namespace graft::answer::detail

@@ -1,0 +1,297 @@
+// The orchestrator on the bundled sample apartment (posed frames included):
+// every module through the rules backbone, the MLLM backbone and model routing
+// against an in-process fake, and what each bad request gets.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "answer/answer.h"
+#include "ego/ego.h"
+#include "fake_backbone.h"
+#include "tools/tools.h"
+
+namespace {
+
+using graft::Error;
+using graft::answer::AnswerRequest;
+using graft::answer::Orchestrator;
+using graft::answer::testing::FakeBackbone;
+using nlohmann::json;
+
+const std::string kSample = std::string(GRAFT_SAMPLE_DIR) + "/apartment/scene.json";
+
+const graft::scene::Scene& sample() {
+  static const auto store = [] {
+    graft::scene::StoreOptions options;
+    options.complete_scene = [](graft::scene::Scene& s) { graft::ego::compute_visible_frames(s, {}); };
+    return graft::scene::SceneStore::load({kSample}, options);
+  }();
+  return *store->get("apartment");
+}
+
+AnswerRequest ask(const std::string& question, std::vector<std::string> options = {}) {
+  AnswerRequest r;
+  r.question = question;
+  r.options = std::move(options);
+  return r;
+}
+
+int status_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.status();
+  }
+  return 200;
+}
+
+const std::string kRoute =
+    "You are a robot beginning at the sofa and facing the tv. You want to navigate to the "
+    "refrigerator. You will perform the following actions (Note: for each [please fill in], choose "
+    "either 'turn back,' 'turn left,' or 'turn right.'): 1. Go forward until the bookshelf. 2. "
+    "[please fill in] 3. Go forward until the refrigerator. You have reached the final destination.";
+
+class OrchestratorTest : public ::testing::Test {
+ protected:
+  std::shared_ptr<FakeBackbone> model_ = std::make_shared<FakeBackbone>();
+  Orchestrator rules_only_{{}, nullptr};
+  Orchestrator with_model_{{}, model_};
+};
+
+TEST_F(OrchestratorTest, RulesAnswerMetricQuestionsWithTheTools) {
+  const auto& s = sample();
+  auto count = rules_only_.answer(s, ask("How many chair(s) are in this room?"));
+  EXPECT_EQ(count.module, "tools");
+  EXPECT_EQ(count.family, "object_counting");
+  EXPECT_FALSE(count.needs_model);
+  EXPECT_EQ(count.answer, 5);
+  EXPECT_EQ(count.evidence["call"]["name"], "count");
+
+  auto size = rules_only_.answer(
+      s, ask("What is the length of the longest dimension (length, width, or height) of the bed, "
+             "measured in centimeters?"));
+  const double longest = graft::tools::size(s, "bed").longest;
+  EXPECT_NEAR(size.answer.get<double>(), longest * 100, 1e-9);
+
+  auto distance = rules_only_.answer(
+      s, ask("Measuring from the closest point of each object, what is the distance between the "
+             "sofa and the tv (in meters)?"));
+  EXPECT_NEAR(distance.answer.get<double>(), graft::tools::distance(s, "sofa", "tv").distance, 1e-12);
+
+  auto room = rules_only_.answer(s, ask("What is the size of this room (in square meters)?"));
+  EXPECT_NEAR(room.answer.get<double>(), graft::tools::room(s, std::nullopt).total_floor_area, 1e-9);
+
+  auto rel = rules_only_.answer(
+      s, ask("Measuring from the closest point of each object, which of these objects (tv, stove, "
+             "bed, toilet) is the closest to the refrigerator?",
+             {"A. tv", "B. stove", "C. bed", "D. toilet"}));
+  EXPECT_EQ(rel.answer, "B");
+  EXPECT_EQ(rel.answer_text, "B. stove");
+}
+
+TEST_F(OrchestratorTest, RulesAnswerRelativeDirectionFromTheBev) {
+  // Standing at the sofa facing the tv (+x); the stove is ahead and to the left.
+  auto hard = rules_only_.answer(
+      sample(), ask("If I am standing by the sofa and facing the tv, is the stove to my front-left, "
+                    "front-right, back-left, or back-right?",
+                    {"A. back-right", "B. front-right", "C. front-left", "D. back-left"}));
+  EXPECT_EQ(hard.module, "bev");
+  EXPECT_EQ(hard.answer, "C");
+  EXPECT_EQ(hard.evidence["images"], 1);
+  EXPECT_EQ(hard.evidence["result"]["reading"]["hard"], "front-left");
+  auto medium = rules_only_.answer(
+      sample(), ask("If I am standing by the sofa and facing the tv, is the stove to my left, right, "
+                    "or back?",
+                    {"A. right", "B. left", "C. back"}));
+  EXPECT_EQ(medium.answer, "B");
+}
+
+TEST_F(OrchestratorTest, RulesAnswerRouteTurnsWhenEveryLandmarkResolves) {
+  auto route = rules_only_.answer(sample(), ask(kRoute, {"A. Turn Left", "B. Turn Back", "C. Turn Right"}));
+  EXPECT_EQ(route.module, "bev");
+  EXPECT_EQ(route.family, "route_planning");
+  EXPECT_FALSE(route.needs_model) << route.evidence.dump(2);
+  EXPECT_EQ(route.answer, "B");
+}
+
+TEST_F(OrchestratorTest, RouteWithAnAbsentLandmarkNeedsAModel) {
+  const std::string question =
+      "You are a robot beginning at the sofa and facing the tv. You want to navigate to the "
+      "refrigerator. You will perform the following actions (Note: for each [please fill in], "
+      "choose either 'turn back,' 'turn left,' or 'turn right.'): 1. Go forward until the piano. 2. "
+      "[please fill in] 3. Go forward until the refrigerator. You have reached the final destination.";
+  auto route = rules_only_.answer(sample(), ask(question, {"A. Turn Left", "B. Turn Back", "C. Turn Right"}));
+  EXPECT_TRUE(route.needs_model);
+  EXPECT_TRUE(route.answer.is_null());
+  EXPECT_NE(route.evidence["needs_model_reason"].get<std::string>().find("estimated"), std::string::npos);
+}
+
+TEST_F(OrchestratorTest, RulesAnswerAppearanceOrderFromTheFrames) {
+  const auto& s = sample();
+  const std::vector<std::string> classes = {"bed", "refrigerator", "toilet", "sofa"};
+  const auto order = graft::ego::appearance_order(s, classes, {});
+  ASSERT_FALSE(order.has_ties);
+  std::vector<std::string> seen;
+  for (const auto& c : order.classes) seen.push_back(c.query);
+  auto joined = [](const std::vector<std::string>& v) {
+    std::string out;
+    for (const auto& x : v) out += (out.empty() ? "" : ", ") + x;
+    return out;
+  };
+  std::vector<std::string> reversed(seen.rbegin(), seen.rend());
+  std::vector<std::string> rotated = {seen[1], seen[2], seen[3], seen[0]};
+  auto result = rules_only_.answer(
+      s, ask("What will be the first-time appearance order of the following categories in the "
+             "video: bed, refrigerator, toilet, sofa?",
+             {"A. " + joined(reversed), "B. " + joined(rotated), "C. " + joined(seen)}));
+  EXPECT_EQ(result.module, "ego");
+  EXPECT_EQ(result.answer, "C");
+}
+
+TEST_F(OrchestratorTest, VisualQuestionsNeedAModelAndCarryTheBestFrames) {
+  auto result = rules_only_.answer(sample(), ask("What color is the sofa?"));
+  EXPECT_EQ(result.family, "visual_attribute");
+  EXPECT_EQ(result.module, "ego");
+  EXPECT_TRUE(result.needs_model);
+  EXPECT_EQ(result.evidence["images"], 2);  // Table A1: k = 2
+  EXPECT_FALSE(result.evidence["result"]["fallback"].get<bool>());
+}
+
+TEST_F(OrchestratorTest, MllmBackboneGetsTheEvidenceAndItsReplyIsNormalised) {
+  model_->script_text("The answer is **C**.");
+  auto result = with_model_.answer(
+      sample(), [] {
+        auto r = ask("If I am standing by the sofa and facing the tv, is the stove to my front-left, "
+                     "front-right, back-left, or back-right?",
+                     {"A. back-right", "B. front-right", "C. front-left", "D. back-left"});
+        r.backbone = "mllm";
+        return r;
+      }());
+  EXPECT_EQ(result.answer, "C");
+  EXPECT_EQ(result.backbone, "mllm");
+  EXPECT_EQ(result.model["raw_reply"], "The answer is **C**.");
+  ASSERT_EQ(model_->requests().size(), 1u);
+  const auto& sent = model_->requests()[0].messages.back();
+  EXPECT_NE(sent.text.find("dashed dark-blue arrow"), std::string::npos);  // the paper's instruction
+  EXPECT_NE(sent.text.find("stove"), std::string::npos);
+  EXPECT_NE(sent.text.find("C. front-left"), std::string::npos);
+  ASSERT_EQ(sent.images.size(), 1u);
+  EXPECT_EQ(sent.images[0].mime, "image/png");
+  const cv::Mat png = cv::imdecode(std::vector<uchar>(sent.images[0].bytes.begin(), sent.images[0].bytes.end()),
+                                   cv::IMREAD_COLOR);
+  EXPECT_EQ(png.cols, 640);
+  EXPECT_EQ(png.rows, 480);
+}
+
+TEST_F(OrchestratorTest, MllmBackboneSendsDecodableFramesForVisualQuestions) {
+  model_->script_text("red");
+  auto r = ask("What color is the sofa?");
+  r.backbone = "mllm";
+  r.k = 3;
+  auto result = with_model_.answer(sample(), r);
+  EXPECT_EQ(result.answer, "red");
+  const auto& sent = model_->requests().back().messages.back();
+  // The sofa is seen from two stretches of the walk: de-duplication keeps one frame each.
+  ASSERT_EQ(sent.images.size(), result.evidence["result"]["frames"].size());
+  ASSERT_EQ(sent.images.size(), 2u);
+  for (const auto& image : sent.images) {
+    const cv::Mat m = cv::imdecode(std::vector<uchar>(image.bytes.begin(), image.bytes.end()), cv::IMREAD_COLOR);
+    EXPECT_FALSE(m.empty());
+  }
+}
+
+TEST_F(OrchestratorTest, ModelRoutingExecutesExactlyOneChosenCall) {
+  model_->script_call("distance", {{"class_a", "sofa"}, {"class_b", "tv"}});
+  model_->script_text("about 4.2 meters");
+  auto r = ask("Measuring from the closest point of each object, what is the distance between the "
+               "sofa and the tv (in meters)?");
+  r.routing = "model";
+  r.backbone = "mllm";
+  auto result = with_model_.answer(sample(), r);
+  EXPECT_EQ(result.module, "tools");
+  EXPECT_DOUBLE_EQ(result.answer.get<double>(), 4.2);
+  EXPECT_EQ(result.model["routing_call"]["name"], "distance");
+  ASSERT_EQ(model_->requests().size(), 2u);
+  // The first turn offers every module; the second echoes the call and its result.
+  const json& offered = model_->requests()[0].tools;
+  std::set<std::string> names;
+  for (const auto& t : offered) names.insert(t["function"]["name"].get<std::string>());
+  EXPECT_TRUE(names.count("count") && names.count("bev_relative_direction") && names.count("ego_frames"));
+  const auto& second = model_->requests()[1].messages;
+  ASSERT_GE(second.size(), 3u);
+  EXPECT_EQ(second[1].role, "assistant");
+  EXPECT_EQ(second[1].tool_calls.at(0).name, "distance");
+  EXPECT_EQ(second[2].role, "tool");
+  EXPECT_NE(second[2].text.find("\"distance\""), std::string::npos);
+}
+
+TEST_F(OrchestratorTest, ModelRoutingWithRulesBackboneAnswersDeterministically) {
+  model_->script_call("count", {{"class", "chairs"}});
+  auto r = ask("How many chair(s) are in this room?");
+  r.routing = "model";
+  auto result = with_model_.answer(sample(), r);
+  EXPECT_EQ(result.answer, 5);
+  EXPECT_EQ(model_->requests().size(), 1u);
+}
+
+TEST_F(OrchestratorTest, BaselinesAndAblationsUseTheirOwnEvidence) {
+  model_->script_text("5");
+  auto graph = ask("How many chair(s) are in this room?");
+  graph.method = "serialized_graph";
+  graph.backbone = "mllm";
+  auto result = with_model_.answer(sample(), graph);
+  EXPECT_EQ(result.module, "serialized_graph");
+  EXPECT_EQ(result.answer, 5.0);
+  EXPECT_NE(model_->requests().back().messages.back().text.find("\"chair_5\""), std::string::npos);
+
+  model_->script_text("3");
+  auto video = ask("How many chair(s) are in this room?");
+  video.method = "video";
+  video.backbone = "mllm";
+  video.k = 4;
+  result = with_model_.answer(sample(), video);
+  EXPECT_EQ(result.module, "video");
+  EXPECT_EQ(model_->requests().back().messages.back().images.size(), 4u);
+
+  auto forced = ask("How many chair(s) are in this room?");
+  forced.method = "bev";
+  EXPECT_EQ(status_of([&] { rules_only_.answer(sample(), forced); }), 422);  // one object: no view
+  forced.question = "Measuring from the closest point of each object, what is the distance between "
+                    "the sofa and the tv (in meters)?";
+  result = rules_only_.answer(sample(), forced);
+  EXPECT_EQ(result.module, "bev");
+  EXPECT_TRUE(result.needs_model);  // a view does not determine a metric answer
+}
+
+TEST_F(OrchestratorTest, BadRequestsGetClearErrors) {
+  auto r = ask("How many chair(s) are in this room?");
+  r.backbone = "gpt";
+  EXPECT_EQ(status_of([&] { rules_only_.answer(sample(), r); }), 400);
+  r = ask("How many chair(s) are in this room?");
+  r.backbone = "mllm";
+  EXPECT_EQ(status_of([&] { rules_only_.answer(sample(), r); }), 400);  // no model configured
+  r = ask("How many chair(s) are in this room?");
+  r.method = "telepathy";
+  EXPECT_EQ(status_of([&] { rules_only_.answer(sample(), r); }), 400);
+  r = ask("What color is the sofa?");
+  r.k = 0;
+  EXPECT_EQ(status_of([&] { rules_only_.answer(sample(), r); }), 400);
+  EXPECT_EQ(status_of([&] { rules_only_.answer(sample(), ask("")); }), 400);
+  EXPECT_EQ(status_of([&] { rules_only_.answer(sample(), ask("purple monkey dishwasher")); }), 422);
+}
+
+TEST_F(OrchestratorTest, ModelFailuresPropagateWithTheirStatus) {
+  model_->script_error(Error(graft::ErrorKind::UpstreamTimeout, "model at http://x timed out"));
+  auto r = ask("What color is the sofa?");
+  r.backbone = "mllm";
+  EXPECT_EQ(status_of([&] { with_model_.answer(sample(), r); }), 504);
+  model_->script_text("I would rather not say");
+  r.routing = "model";
+  EXPECT_EQ(status_of([&] { with_model_.answer(sample(), r); }), 502);  // chose no module
+  model_->script_call("teleport", json::object());
+  EXPECT_EQ(status_of([&] { with_model_.answer(sample(), r); }), 502);  // unusable call
+  model_->script_call("count", {{"class", "unicorn"}});
+  EXPECT_EQ(status_of([&] { with_model_.answer(sample(), r); }), 502);
+}
+
+}  // namespace
