@@ -34,6 +34,9 @@ struct RelationMarker {
 // Spatial qualifiers, longest first so "in front of" wins over "in".
 const std::vector<RelationMarker>& relation_markers() {
   static const std::vector<RelationMarker> markers = {
+      {{"on", "the", "left", "side", "of"}, "left_of"}, {{"on", "the", "right", "side", "of"}, "right_of"},
+      {{"to", "the", "left", "side", "of"}, "left_of"}, {{"to", "the", "right", "side", "of"}, "right_of"},
+      {{"on", "the", "left", "of"}, "left_of"},  {{"on", "the", "right", "of"}, "right_of"},
       {{"to", "the", "left", "of"}, "left_of"},  {{"to", "the", "right", "of"}, "right_of"},
       {{"on", "top", "of"}, "on"},               {{"in", "front", "of"}, "in_front_of"},
       {{"across", "from"}, "across_from"},       {{"next", "to"}, "next_to"},
@@ -98,13 +101,6 @@ std::string join_words(const std::vector<std::string>& words, size_t begin, size
 bool starts_with(const std::vector<std::string>& words, size_t at, const std::vector<std::string>& prefix) {
   if (at + prefix.size() > words.size()) return false;
   return std::equal(prefix.begin(), prefix.end(), words.begin() + static_cast<std::ptrdiff_t>(at));
-}
-
-const char* relation_name(const std::vector<std::string>& words) {
-  for (const auto& marker : relation_markers()) {
-    if (marker.words == words) return marker.relation;
-  }
-  return nullptr;
 }
 
 }  // namespace
@@ -254,15 +250,19 @@ void ClassResolver::resolve_words(Mention& mention, const std::vector<std::strin
   }
 }
 
-void ClassResolver::qualify(Mention& mention, Span relation_words, Span reference) const {
+bool ClassResolver::qualify(Mention& mention, Span qualifier) const {
   std::vector<std::string> words;
-  for (size_t i = relation_words.begin; i < relation_words.end; ++i) words.push_back(tokens_[i].text);
-  const Mention qualifier = build(tokens_, text_, reference, 1);
-  const char* relation = relation_name(words);
-  const std::string name = relation ? relation : join_words(words, 0, words.size());
-  if ((name == "in" || name == "at") && is_scene_wide(qualifier)) return;
-  mention.relation = name;
-  mention.reference = std::make_shared<const Mention>(qualifier);
+  for (size_t i = qualifier.begin; i < qualifier.end; ++i) words.push_back(tokens_[i].text);
+  for (const auto& marker : relation_markers()) {
+    if (!starts_with(words, 0, marker.words) || marker.words.size() >= words.size()) continue;
+    const Mention reference =
+        build(tokens_, text_, Span{qualifier.begin + marker.words.size(), qualifier.end}, 1);
+    if (is_scene_wide(reference)) return true;
+    mention.relation = marker.relation;
+    mention.reference = std::make_shared<const Mention>(reference);
+    return true;
+  }
+  return false;
 }
 
 bool ClassResolver::same_object(const Mention& a, const Mention& b) const {

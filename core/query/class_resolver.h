@@ -20,9 +20,11 @@ class ClassResolver {
   std::vector<Mention> mentions(Span span) const;
   // A mention of free text outside the question (an option's text).
   Mention mention_of(const std::string& phrase) const;
-  // Attaches "in the kitchen" style qualifiers given apart from the phrase
-  // ("how many chairs are in the kitchen"); scene-wide ones ("in this room") are dropped.
-  void qualify(Mention& mention, Span relation_words, Span reference) const;
+  // Attaches a qualifier written apart from the phrase ("how many chairs are
+  // | in the kitchen", "what color table is | on the left side of the cabinet").
+  // Returns false, leaving the mention alone, when the span does not start with
+  // a spatial relation; scene-wide ones ("in this room") are dropped.
+  bool qualify(Mention& mention, Span qualifier) const;
   // Both name the same object: the same class keys, or the same folded words.
   bool same_object(const Mention& a, const Mention& b) const;
 

@@ -242,16 +242,14 @@ bool parse_counting(const Context& context, ParsedQuestion& parsed) {
       Pattern("count [the|all the|all of the|all|every|] {x} [in|on|inside|that|which|there|?|.|,|$]"),
       Pattern("number of {x} [in|on|inside|is|are|that|there|?|.|,|$]"),
   };
-  static const Pattern scope(
-      "[are|is|were|was|exist|can be found|do you see|] [there|] "
-      "<rel:in|on|inside|under|near|next to|around|at|on top of|in front of|behind|beside> {scope} [?|.|,|$]");
+  static const Pattern scope("[are|is|were|was|exist|can be found|do you see|] [there|] {scope:14} [?|.|,|$]");
   const auto match = first_match(patterns, context.tokens);
   if (!match) return false;
   parsed.family = Family::ObjectCounting;
   parsed.target = context.mention((*match)["x"]);
   const size_t after = (*match)["x"].end;
   if (const auto where = scope.find(context.tokens, after); where && where->whole.begin == after) {
-    context.resolver.qualify(*parsed.target, (*where)["rel"], (*where)["scope"]);
+    context.resolver.qualify(*parsed.target, (*where)["scope"]);
   }
   return true;
 }
@@ -272,6 +270,7 @@ bool parse_attribute(const Context& context, ParsedQuestion& parsed) {
   static const std::vector<Pattern> patterns = {
       Pattern("[what|which] " + attribute + " [is|are|was|were] {x}" + end),
       Pattern("[what|which] " + attribute + " [does|do] {x} [have|has]" + end),
+      Pattern("[what|which] " + attribute + " {x} [is|are|was|were] [it|they|this|that|there]" + end),
       Pattern("what [is|are|'s] the " + attribute + " of {x}" + end),
       Pattern("what's the " + attribute + " of {x}" + end),
       Pattern("what [does|do] {x} look like" + end),
@@ -279,6 +278,19 @@ bool parse_attribute(const Context& context, ParsedQuestion& parsed) {
       Pattern("describe [the appearance of|how|] {x} [looks|look|]" + end),
       Pattern("what <attr:kind|type|sort> of {x} [is|are|do|does|can|?|.|$]"),
   };
+  // "What color table is on the left side of the cabinet?": the object is
+  // named between the attribute and the verb, its qualifier after the verb.
+  static const Pattern named_then_qualified("[what|which] " + attribute +
+                                            " {x} [is|are|was|were|sits|stands|hangs] {where:14}" + end);
+  if (const auto match = named_then_qualified.find(context.tokens)) {
+    Mention target = context.mention((*match)["x"]);
+    if (context.resolver.qualify(target, (*match)["where"])) {
+      parsed.family = Family::VisualAttribute;
+      parsed.attribute = attribute_name(group_text(context, *match, "attr"));
+      parsed.target = std::move(target);
+      return true;
+    }
+  }
   for (const auto& pattern : patterns) {
     const auto match = pattern.find(context.tokens);
     if (!match) continue;

@@ -76,6 +76,15 @@ TEST(VisualAttribute, OtherAttributesAndWordings) {
   EXPECT_EQ(looks.target->class_name, "lamp");
   EXPECT_EQ(parse("what is the bed made of").attribute, "material");
   EXPECT_EQ(parse("What shape is the coffee table?").target->class_name, "coffee table");
+  const auto left_of = parse("What color table is on the left side of the kitchen cabinets?");
+  EXPECT_EQ(left_of.family, Family::VisualAttribute);
+  EXPECT_EQ(left_of.target->head, "table");
+  EXPECT_FALSE(left_of.target->resolved());  // only "coffee table" and "side table" here
+  EXPECT_EQ(left_of.target->relation, "left_of");
+  EXPECT_EQ(left_of.target->reference->class_name, "kitchen cabinet");
+  // A qualifier inside the phrase, and one that is no relation at all.
+  EXPECT_EQ(parse("What color is the lamp next to the sofa?").target->reference->class_name, "sofa");
+  EXPECT_EQ(parse("What color sofa is it?").target->class_name, "sofa");
 }
 
 TEST(ObjectLocation, WhereIsAndWhereCanIFind) {
