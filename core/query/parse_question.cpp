@@ -53,7 +53,7 @@ bool parse_appearance(const Context& context, ParsedQuestion& parsed) {
       Pattern("order of [first|first-time|] appearance ... : {cats*} [?|.|$]"),
       Pattern("[order|sort|rank|list] ... by [their|the|] [first|first-time] appearance ... : {cats*} [?|.|$]"),
       Pattern("[what|which] order [do|does|did|will|would] {cats*} [first|] [appear|show up|become visible]"),
-      Pattern("appearance order of [the|these|] {cats*} <end:in the video|in this video|?|.|$>"),
+      Pattern("appearance order of [the|these|] {cats*} [in the video|in this video|?|.|$]"),
   };
   const auto match = first_match(patterns, context.tokens);
   if (!match) return false;
@@ -70,20 +70,19 @@ bool parse_appearance(const Context& context, ParsedQuestion& parsed) {
 
 // `worded`: whether the wording named the variant (else the options decide).
 bool parse_direction(const Context& context, ParsedQuestion& parsed, bool& worded) {
-  static const std::vector<Pattern> observer = {
-      Pattern("[standing|stand|stood|positioned|located|sitting|sit|am|i'm|be] "
-              "[by|at|next to|beside|near|in front of|on|close to] {standing} "
-              "[and|, and|,|while|, while|] [facing|face|looking at|looking toward|looking towards|facing toward|"
-              "facing towards|i face|i'm facing|i am facing|and face|turned toward|turned towards] {facing} "
-              "[,|and|, and|;|.|?|is|where|which|then|$]"),
-  };
+  static const Pattern observer(
+      "[standing|stand|stood|positioned|located|sitting|sit|am|i'm|be] "
+      "[by|at|next to|beside|near|in front of|on|close to] {standing} "
+      "[and|, and|,|while|, while|] [facing|face|looking at|looking toward|looking towards|facing toward|"
+      "facing towards|i face|i'm facing|i am facing|and face|turned toward|turned towards] {facing} "
+      "[,|and|, and|;|.|?|is|where|which|then|$]");
   static const std::vector<Pattern> queried = {
       Pattern("[is|are|would|will] {target} [be|] [to|on|at|in|relative|located|positioned|placed|in front|behind|"
               "left|right]"),
       Pattern("[where|where's] [is|are|] {target} [?|.|,|$|relative|located|from|with|positioned]"),
       Pattern("which [direction|side|quadrant|way] [is|are] {target} [in|on|to|at|?|$|from|relative]"),
   };
-  const auto place = first_match(observer, context.tokens);
+  const auto place = observer.find(context.tokens);
   if (!place) return false;
   const Span facing = (*place)["facing"];
   const auto asked = first_match(queried, context.tokens, facing.end);
