@@ -106,6 +106,18 @@ bool edge_on_faces(int edge, unsigned faces) {
   return false;
 }
 
+// A lower bound on the squared distance from a segment to a box, the segment
+// given by its ends in the box's coordinates: along each box axis, every point
+// of the segment is at least as far from the slab as the segment's span is.
+double segment_to_box_bound(const Vec3& p, const Vec3& q, const Vec3& half) {
+  double bound = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    const double gap = std::max({0.0, std::min(p[k], q[k]) - half[k], -half[k] - std::max(p[k], q[k])});
+    bound += gap * gap;
+  }
+  return bound;
+}
+
 struct Candidate {
   double squared = std::numeric_limits<double>::infinity();
   Vec3 point_a = Vec3::Zero(), point_b = Vec3::Zero();
@@ -141,15 +153,44 @@ Candidate closest_features(const PreparedBox& a, const PreparedBox& b, const Mat
   const unsigned faces_a = outward_faces(a.half, b_in_a, abs_a_from_b * b.half);
   const unsigned faces_b = outward_faces(b.half, a_in_b, abs_a_from_b.transpose() * a.half);
 
-  Candidate best;
+  // Each box's corners in the other's coordinates, where a corner's distance
+  // to the box is a clamp.
+  std::array<Vec3, 8> a_corners_in_b, b_corners_in_a;
   for (int i = 0; i < 8; ++i) {
-    if (corner_on_faces(i, faces_a)) best.offer(a.corners[i], b.closest_point(a.corners[i]));
-    if (corner_on_faces(i, faces_b)) best.offer(a.closest_point(b.corners[i]), b.corners[i]);
+    a_corners_in_b[i] = b.box_from_world * (a.corners[i] - b.center);
+    b_corners_in_a[i] = a.box_from_world * (b.corners[i] - a.center);
+  }
+  Candidate best;
+  auto corner_to_box = [&best](const Vec3& local, const PreparedBox& box, const Vec3& corner,
+                               bool corner_of_a) {
+    const Vec3 clamped = local.cwiseMax(-box.half).cwiseMin(box.half);
+    const double d2 = (local - clamped).squaredNorm();
+    if (d2 >= best.squared) return;
+    const Vec3 on_box = box.center + box.axes * clamped;
+    best.squared = d2;
+    best.point_a = corner_of_a ? corner : on_box;
+    best.point_b = corner_of_a ? on_box : corner;
+  };
+  for (int i = 0; i < 8; ++i) {
+    if (corner_on_faces(i, faces_a)) corner_to_box(a_corners_in_b[i], b, a.corners[i], true);
+    if (corner_on_faces(i, faces_b)) corner_to_box(b_corners_in_a[i], a, b.corners[i], false);
+  }
+
+  // The corners usually settle it; an edge pair is computed only when neither
+  // edge is provably farther from the other box than the best pair so far.
+  std::array<double, 12> bound_a, bound_b;
+  for (int e = 0; e < 12; ++e) {
+    bound_a[e] = edge_on_faces(e, faces_a)
+                     ? segment_to_box_bound(a_corners_in_b[kEdges[e][0]], a_corners_in_b[kEdges[e][1]], b.half)
+                     : std::numeric_limits<double>::infinity();
+    bound_b[e] = edge_on_faces(e, faces_b)
+                     ? segment_to_box_bound(b_corners_in_a[kEdges[e][0]], b_corners_in_a[kEdges[e][1]], a.half)
+                     : std::numeric_limits<double>::infinity();
   }
   for (int ea = 0; ea < 12; ++ea) {
-    if (!edge_on_faces(ea, faces_a)) continue;
     for (int eb = 0; eb < 12; ++eb) {
-      if (!edge_on_faces(eb, faces_b)) continue;
+      if (bound_a[ea] >= best.squared) break;
+      if (bound_b[eb] >= best.squared) continue;
       const auto [pa, pb] =
           closest_points_on_segments(a.corners[kEdges[ea][0]], a.corners[kEdges[ea][1]],
                                      b.corners[kEdges[eb][0]], b.corners[kEdges[eb][1]]);
@@ -239,7 +280,9 @@ BoxDistance box_distance(const OrientedBox& a, const OrientedBox& b) {
     // Not separated by the conservative SAT yet disjoint: a gap at rounding level.
   }
   const Candidate best = closest_features(pa, pb, abs_a_from_b);
-  return {std::sqrt(best.squared), best.point_a, best.point_b};
+  // Corner candidates were compared in box coordinates; report the distance
+  // of the world points themselves so the two always agree.
+  return {(best.point_a - best.point_b).norm(), best.point_a, best.point_b};
 }
 
 std::pair<Vec3, Vec3> closest_points_on_segments(const Vec3& p0, const Vec3& p1, const Vec3& q0,
