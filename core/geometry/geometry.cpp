@@ -17,6 +17,13 @@ std::array<Vec3, 8> corners_of(const Vec3& center, const Mat3& axes, const Vec3&
   return out;
 }
 
+// The point of the solid box (center, axes as columns, half extents) nearest
+// to p: clamped in box coordinates.
+Vec3 clamp_to_box(const Vec3& center, const Mat3& axes, const Vec3& half, const Vec3& p) {
+  const Vec3 local = axes.transpose() * (p - center);
+  return center + axes * local.cwiseMax(-half).cwiseMin(half);
+}
+
 // A box prepared for repeated queries: axes as rows so that a world offset maps
 // to box coordinates with one product, and its corners in world coordinates.
 struct PreparedBox {
@@ -32,12 +39,6 @@ struct PreparedBox {
         box_from_world(axes.transpose()),
         half(box.half_extents()),
         corners(corners_of(center, axes, half)) {}
-
-  Vec3 closest_point(const Vec3& p) const {
-    Vec3 local = box_from_world * (p - center);
-    for (int k = 0; k < 3; ++k) local[k] = std::clamp(local[k], -half[k], half[k]);
-    return center + axes * local;
-  }
 
   // Clips the segment [p0,p1] to the solid box (slab method in box
   // coordinates). Returns a point of the clipped piece, the middle of it so
@@ -140,13 +141,14 @@ struct Candidate {
 // along v keeps q - p, hence the distance, until one of them reaches the
 // boundary of its face, a face of lower dimension. Repeating ends with
 // da + db <= 2: a vertex of one box against the other box (covered exactly by
-// closest_point of each corner to the other solid box) or an edge against an
-// edge (covered by the segment pairs). Every candidate is a real pair of
+// the nearest point of the other solid box to each corner) or an edge against
+// an edge (covered by the segment pairs). Every candidate is a real pair of
 // points of the boxes, so the minimum over them is the distance.
 // Pruning: q - p lies in A's normal cone at p, spanned by the normals of the
 // faces meeting at p, and for at least one of them q is strictly beyond its
 // plane; so p's feature borders a face of A that B reaches beyond
-// (outward_faces), and likewise for q. Features bordering no such face are skipped.
+// (outward_faces), and likewise for q. Features bordering no such face are
+// skipped, and so are edge pairs that a lower bound shows cannot beat the best.
 Candidate closest_features(const PreparedBox& a, const PreparedBox& b, const Mat3& abs_a_from_b) {
   const Vec3 b_in_a = a.box_from_world * (b.center - a.center);
   const Vec3 a_in_b = b.box_from_world * (a.center - b.center);
@@ -253,7 +255,7 @@ std::array<Vec3, 8> OrientedBox::corners() const {
 }
 
 Vec3 OrientedBox::closest_point(const Vec3& p) const {
-  return PreparedBox(*this).closest_point(p);
+  return clamp_to_box(center, axes(), half_extents(), p);
 }
 
 bool OrientedBox::contains(const Vec3& p, double tolerance) const {
