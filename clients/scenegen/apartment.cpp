@@ -2,6 +2,7 @@
 // realistic sizes. Plan (metres, z up): living room with kitchen area
 // x[0,6] y[0,5.5]; bedroom x[6,10] y[0,3.6]; hallway x[6,8] y[3.6,5.5];
 // bathroom x[8,10] y[3.6,5.5]; ceiling at 2.6 m.
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -122,7 +123,9 @@ void add_wall(std::vector<Surface>& out, bool along_x, double at, double a, doub
   for (const auto& [lo, hi] : doors) {
     if (lo > start) {
       Surface wall;
-      wall.id = "wall_" + std::to_string(out.size());
+      const auto walls = std::count_if(out.begin(), out.end(),
+                                       [](const Surface& x) { return x.id.rfind("wall_", 0) == 0; });
+      wall.id = "wall_" + std::to_string(walls + 1);
       wall.colour_bgr = kWallColour;
       wall.box = along_x ? axis_box(start, at - kWall / 2, 0, lo, at + kWall / 2, kCeiling)
                          : axis_box(at - kWall / 2, start, 0, at + kWall / 2, lo, kCeiling);

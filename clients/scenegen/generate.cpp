@@ -12,6 +12,26 @@ namespace graft::scenegen {
 
 namespace fs = std::filesystem;
 
+void set_visible_frames(scene::Scene& scene, const std::vector<Surface>& surfaces) {
+  for (auto& object : scene.objects) {
+    object.visible_frames.clear();
+    object.visible_frames_given = true;
+  }
+  for (const scene::Frame& frame : scene.frames) {
+    const cv::Mat ids = render_surface_ids(surfaces, frame.camera);
+    std::vector<int> pixels(surfaces.size(), 0);
+    for (auto it = ids.begin<int>(); it != ids.end<int>(); ++it)
+      if (*it >= 0) ++pixels[static_cast<size_t>(*it)];
+    for (size_t i = 0; i < surfaces.size(); ++i) {
+      if (!surfaces[i].is_object || pixels[i] < kMinVisiblePixels) continue;
+      scene::ObjectNode* object = nullptr;
+      for (auto& o : scene.objects)
+        if (o.id == surfaces[i].id) object = &o;
+      if (object) object->visible_frames.push_back(frame.index);
+    }
+  }
+}
+
 scene::Scene generate(const fs::path& out_dir, const GenerateOptions& options) {
   Apartment apartment = build_apartment();
   scene::Scene& scene = apartment.scene;
@@ -31,6 +51,7 @@ scene::Scene generate(const fs::path& out_dir, const GenerateOptions& options) {
     if (!cv::imwrite(file.string(), render_frame(apartment.surfaces, frame.camera), {cv::IMWRITE_PNG_COMPRESSION, 9}))
       throw Error(ErrorKind::Internal, "could not write frame image " + file.string());
   }
+  set_visible_frames(scene, apartment.surfaces);
   const fs::path scene_file = out_dir / "scene.json";
   std::ofstream out(scene_file);
   out << scene::to_native_json(scene).dump(1) << "\n";

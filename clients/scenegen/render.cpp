@@ -65,17 +65,62 @@ int occlusion_side(const OrientedBox& a, const OrientedBox& b, const Vec3& eye) 
   return 0;
 }
 
-// Back-to-front order: Kahn's algorithm on "must be drawn before", taking the
-// farthest ready box first; overlapping boxes (and any cycle) fall back to distance.
+// The box's outline on the image: the convex hull of its part in front of
+// the near plane, projected (corners in front plus edge crossings of the plane).
+std::vector<Vec2> silhouette(const OrientedBox& box, const PinholeCamera& camera) {
+  const auto corners = box.corners();
+  std::array<Vec3, 8> cam;
+  for (int i = 0; i < 8; ++i) cam[i] = camera.cam_from_world(corners[i]);
+  std::vector<Vec3> kept;
+  for (int i = 0; i < 8; ++i) {
+    if (cam[i].z() >= kNear) kept.push_back(cam[i]);
+    for (int axis = 0; axis < 3; ++axis) {
+      const int j = i | (1 << axis);
+      if (j == i) continue;
+      const Vec3 &p = cam[i], &q = cam[j];
+      if ((p.z() >= kNear) != (q.z() >= kNear)) kept.push_back(p + (q - p) * ((kNear - p.z()) / (q.z() - p.z())));
+    }
+  }
+  std::vector<Vec2> pixels;
+  for (const Vec3& p : kept) pixels.emplace_back(camera.fx * p.x() / p.z() + camera.cx, camera.fy * p.y() / p.z() + camera.cy);
+  return geometry::convex_hull(pixels);
+}
+
+// True when two convex outlines share interior points (2D separating axes).
+bool outlines_overlap(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
+  if (a.size() < 3 || b.size() < 3) return false;
+  for (const auto* poly : {&a, &b}) {
+    for (size_t i = 0; i < poly->size(); ++i) {
+      const Vec2 edge = (*poly)[(i + 1) % poly->size()] - (*poly)[i];
+      const Vec2 normal(-edge.y(), edge.x());
+      double a0 = INFINITY, a1 = -INFINITY, b0 = INFINITY, b1 = -INFINITY;
+      for (const Vec2& p : a) a0 = std::min(a0, p.dot(normal)), a1 = std::max(a1, p.dot(normal));
+      for (const Vec2& p : b) b0 = std::min(b0, p.dot(normal)), b1 = std::max(b1, p.dot(normal));
+      if (a1 <= b0 || b1 <= a0) return false;
+    }
+  }
+  return true;
+}
+
+// Back-to-front order: Kahn's algorithm on "must be drawn before" between
+// boxes whose outlines overlap on the image (others may go in any order),
+// taking the farthest ready box first; overlapping boxes (and any cycle) fall
+// back to distance.
 std::vector<size_t> drawing_order(const std::vector<Surface>& surfaces, const std::vector<size_t>& live,
-                                  const Vec3& eye) {
+                                  const PinholeCamera& camera) {
+  const Vec3& eye = camera.center;
   const size_t n = live.size();
   std::vector<std::vector<size_t>> after(n);  // after[i]: boxes to draw after i
   std::vector<int> pending(n, 0);             // boxes that must precede i
   std::vector<double> distance(n);
-  for (size_t i = 0; i < n; ++i) distance[i] = (surfaces[live[i]].box.closest_point(eye) - eye).norm();
+  std::vector<std::vector<Vec2>> outline(n);
+  for (size_t i = 0; i < n; ++i) {
+    distance[i] = (surfaces[live[i]].box.closest_point(eye) - eye).norm();
+    outline[i] = silhouette(surfaces[live[i]].box, camera);
+  }
   for (size_t i = 0; i < n; ++i)
     for (size_t j = i + 1; j < n; ++j) {
+      if (!outlines_overlap(outline[i], outline[j])) continue;
       const int side = occlusion_side(surfaces[live[i]].box, surfaces[live[j]].box, eye);
       if (side == 0) continue;
       const size_t front = side > 0 ? i : j, back = side > 0 ? j : i;
@@ -121,8 +166,12 @@ cv::Vec3b face_colour(const Surface& surface, int face) {
   return c;
 }
 
-cv::Mat render_frame(const std::vector<Surface>& surfaces, const PinholeCamera& camera) {
-  cv::Mat image(camera.height, camera.width, CV_8UC3, cv::Scalar(0, 0, 0));
+namespace {
+
+// Draws every visible face, far to near, as paint(surface, face) says: a
+// colour for the frame image, the surface number for the id image.
+template <typename Paint>
+void rasterize(cv::Mat& image, const std::vector<Surface>& surfaces, const PinholeCamera& camera, Paint paint) {
   std::vector<size_t> live;  // boxes with some part in front of the camera
   for (size_t i = 0; i < surfaces.size(); ++i) {
     const auto corners = surfaces[i].box.corners();
@@ -130,7 +179,7 @@ cv::Mat render_frame(const std::vector<Surface>& surfaces, const PinholeCamera& 
                     [&](const Vec3& c) { return camera.cam_from_world(c).z() > kNear; }))
       live.push_back(i);
   }
-  for (size_t s : drawing_order(surfaces, live, camera.center)) {
+  for (size_t s : drawing_order(surfaces, live, camera)) {
     const Surface& surface = surfaces[s];
     const auto corners = surface.box.corners();
     for (int face = 0; face < 6; ++face) {
@@ -147,10 +196,23 @@ cv::Mat render_frame(const std::vector<Surface>& surfaces, const PinholeCamera& 
         pixels.emplace_back(static_cast<int>(std::lround(u * (1 << kShift))),
                             static_cast<int>(std::lround(v * (1 << kShift))));
       }
-      cv::fillConvexPoly(image, pixels, face_colour(surface, face), cv::LINE_8, kShift);
+      cv::fillConvexPoly(image, pixels, paint(s, face), cv::LINE_8, kShift);
     }
   }
+}
+
+}  // namespace
+
+cv::Mat render_frame(const std::vector<Surface>& surfaces, const PinholeCamera& camera) {
+  cv::Mat image(camera.height, camera.width, CV_8UC3, cv::Scalar(0, 0, 0));
+  rasterize(image, surfaces, camera, [&](size_t s, int face) { return cv::Scalar(face_colour(surfaces[s], face)); });
   return image;
+}
+
+cv::Mat render_surface_ids(const std::vector<Surface>& surfaces, const PinholeCamera& camera) {
+  cv::Mat ids(camera.height, camera.width, CV_32SC1, cv::Scalar(-1));
+  rasterize(ids, surfaces, camera, [](size_t s, int) { return cv::Scalar(static_cast<double>(s)); });
+  return ids;
 }
 
 std::optional<SurfaceHit> nearest_surface(const std::vector<Surface>& surfaces,

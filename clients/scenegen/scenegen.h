@@ -33,7 +33,7 @@ struct Surface {
 
 struct Apartment {
   scene::Scene scene;              // building, floor, rooms, objects; no frames
-  std::vector<Surface> surfaces;   // objects first (same order as scene.objects), then architecture
+  std::vector<Surface> surfaces;   // objects (ids as in the scene), then architecture
 };
 
 // The fixed furnished apartment: living room with a kitchen area, hallway,
@@ -80,6 +80,11 @@ cv::Vec3b face_colour(const Surface& surface, int face);
 // pixel shows the nearest surface along its ray.
 cv::Mat render_frame(const std::vector<Surface>& surfaces, const PinholeCamera& camera);
 
+// The same drawing with each pixel holding the position of the surface it
+// shows in `surfaces` (CV_32SC1, -1 where nothing is drawn): the render's
+// instance mask.
+cv::Mat render_surface_ids(const std::vector<Surface>& surfaces, const PinholeCamera& camera);
+
 struct SurfaceHit {
   size_t surface = 0;  // position in the surfaces list
   int face = 0;
@@ -94,8 +99,17 @@ struct GenerateOptions {
   WalkOptions walk;
   std::string scene_id = "apartment";
 };
+// An object is in a frame's visible set when it shows at least this many
+// pixels of the render, occlusion included (as instance masks of a
+// reconstruction would say); the box gate alone cannot see walls.
+constexpr int kMinVisiblePixels = 100;
+
+// Fills every object's visible_frames from the id renders of scene.frames.
+void set_visible_frames(scene::Scene& scene, const std::vector<Surface>& surfaces);
+
 // Builds the apartment, walks the tour, renders every frame and writes
-// out_dir/scene.json (graft.scene/1) and out_dir/frames/*.png. Returns the scene written.
+// out_dir/scene.json (graft.scene/1, with each object's visible_frames) and
+// out_dir/frames/*.png. Returns the scene written.
 scene::Scene generate(const std::filesystem::path& out_dir, const GenerateOptions& options);
 
 }  // namespace graft::scenegen

@@ -176,15 +176,15 @@ std::vector<Viewpoint> apartment_tour(const Apartment& apartment) {
       {at(5.0, 4.5), ahead(8.0, 4.5), 0.0},
       {at(6.6, 4.5), ahead(9.0, 4.7), 0.0},
       {at(7.3, 4.8), object("toilet"), 0.5},
-      // Bathroom.
-      {at(8.6, 4.75), object("bathtub"), 0.5},
+      // Bathroom: the tub from the doorway, then the basin from inside.
+      {at(7.6, 4.85), object("bathtub"), 0.5},
       {at(8.7, 4.7), object("sink_bathroom"), 0.5},
       // Back through the hallway into the bedroom.
       {at(7.2, 4.6), ahead(6.9, 2.0), 0.0},
       {at(6.95, 3.3), ahead(7.8, 1.5), 0.0},
       {at(7.3, 2.9), object("bed"), 1.0},
       {at(7.4, 2.6), object("lamp_bed_1"), 0.5},
-      {at(7.6, 2.0), object("wardrobe"), 0.5},
+      {at(7.4, 3.1), object("wardrobe"), 0.5},  // a step back frames all 2 m of it
       {at(7.7, 2.3), object("desk"), 0.5},
       {at(7.6, 2.8), object("plant_bedroom"), 0.5},
   };
