@@ -45,7 +45,8 @@ double brute_force_distance(const OrientedBox& a, const OrientedBox& b) {
     }
     Vec3 residual = a.center - b.center + directions * x;
     if (free_count > 0) {
-      Eigen::MatrixXd jacobian(3, free_count);
+      // At most 3 x 3, kept on the stack: this runs 729 times per pair.
+      Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, 3> jacobian(3, free_count);
       std::vector<int> free_index;
       for (int k = 0; k < 6; ++k) {
         if (state[k] == 2) {
@@ -53,10 +54,10 @@ double brute_force_distance(const OrientedBox& a, const OrientedBox& b) {
           free_index.push_back(k);
         }
       }
-      Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(jacobian);
+      Eigen::ColPivHouseholderQR<decltype(jacobian)> qr(jacobian);
       qr.setThreshold(1e-13);
       if (qr.rank() < free_count) continue;
-      const Eigen::VectorXd step = qr.solve(-residual);
+      const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1> step = qr.solve(-residual);
       for (int i = 0; i < free_count; ++i) {
         const int k = free_index[i];
         x[k] = std::clamp(step[i], -half[k], half[k]);
