@@ -45,7 +45,7 @@ std::string base64_decode(const std::string& text) {
     if (c == '=') break;
     const int v = value(c);
     if (v < 0) throw std::runtime_error("bad base64 character");
-    buffer = (buffer << 6) | v;
+    buffer = ((buffer << 6) | v) & 0xFFFFFF;  // only the last 24 bits matter
     bits += 6;
     if (bits >= 8) {
       bits -= 8;
@@ -75,10 +75,6 @@ int closed_port() {
   return ntohs(addr.sin_port);
 }
 
-double ms_since(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
 ChatRequest question(const std::string& text) {
   ChatRequest request;
   request.system = "You answer spatial questions about a 3D scene.";
@@ -96,6 +92,18 @@ Error expect_error(F&& call) {
   }
   ADD_FAILURE() << "expected a graft::Error";
   return Error(ErrorKind::Internal, "no error thrown");
+}
+
+struct TimedFailure {
+  Error error;
+  double elapsed_ms;
+};
+
+// A call expected to fail, with how long it took to fail.
+TimedFailure timed_failure(const ClientConfig& config, const ChatRequest& request) {
+  const auto start = Clock::now();
+  Error e = expect_error([&] { ChatClient(config).complete(request); });
+  return {e, std::chrono::duration<double, std::milli>(Clock::now() - start).count()};
 }
 
 class ChatClientTest : public ::testing::Test {
@@ -327,9 +335,7 @@ TEST_F(ChatClientTest, DelayBeyondTheTimeoutIs504WithinTheDeadline) {
   ClientConfig c = config();
   c.request_timeout_ms = 400;
   c.deadline_ms = 400;
-  const auto start = Clock::now();
-  const Error e = expect_error([&] { ChatClient(c).complete(question("Slow?")); });
-  const double elapsed = ms_since(start);
+  const auto [e, elapsed] = timed_failure(c, question("Slow?"));
   EXPECT_EQ(e.kind(), ErrorKind::UpstreamTimeout);
   EXPECT_EQ(e.status(), 504);
   EXPECT_NE(std::string(e.what()).find(mock_->base_url()), std::string::npos) << e.what();
@@ -342,9 +348,7 @@ TEST_F(ChatClientTest, TimeoutsAreRetriedButNeverPastTheDeadline) {
   c.request_timeout_ms = 300;
   c.deadline_ms = 1000;
   c.max_retries = 50;
-  const auto start = Clock::now();
-  const Error e = expect_error([&] { ChatClient(c).complete(question("Slow?")); });
-  const double elapsed = ms_since(start);
+  const auto [e, elapsed] = timed_failure(c, question("Slow?"));
   EXPECT_EQ(e.kind(), ErrorKind::UpstreamTimeout);
   EXPECT_GE(e.details()["attempts"].get<int>(), 2);  // a timeout is worth another try
   EXPECT_LT(e.details()["attempts"].get<int>(), 50);  // but the deadline cut the retries
