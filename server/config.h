@@ -1,0 +1,91 @@
+// Server configuration: config/graft.json parsed and validated, then the
+// command line applied on top. Every key of the file is required, and unknown
+// keys are refused, so the file is the one place where a default value lives
+// and a misspelt key is an error instead of a silently ignored setting.
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace graft::server {
+
+// "server": the HTTP layer.
+struct HttpSettings {
+  std::string host;
+  int port = 0;               // 0 = any free port (the chosen one is printed)
+  int threads = 0;            // fixed worker-pool size; one keep-alive connection holds one worker
+  std::size_t body_limit_bytes = 0;  // larger bodies get 413
+  int read_timeout_s = 0;
+  int write_timeout_s = 0;
+  int keep_alive_max_count = 0;  // requests per connection before it is closed
+  int keep_alive_timeout_s = 0;  // idle seconds before a keep-alive connection is closed
+  bool access_log = true;        // one line per request on stderr
+};
+
+// "ego": egocentric frame-retrieval defaults (paper Table A1); requests may override.
+struct EgoDefaults {
+  double d_min = 0, d_max = 0;  // metres
+  double cos_tau = 0;           // minimum cosine between optical axis and the object
+  int min_corners = 0;          // n: box corners that must be in the image
+  int dedup_window = 0;         // frames (chronological positions)
+  double visibility_threshold = 0;
+  int k = 0;                    // frames returned
+};
+
+// "bev": bird's-eye-view canvas defaults and limits (pixels).
+struct BevDefaults {
+  int width = 0, height = 0;
+  int max_width = 0, max_height = 0;
+};
+
+// "model": the OpenAI-compatible backbone.
+struct ModelSettings {
+  std::string base_url;     // e.g. http://127.0.0.1:8000/v1
+  std::string model;
+  std::string api_key_env;  // name of the environment variable holding the key
+  double timeout_s = 0;
+  int retries = 0;
+  int max_images = 0;
+};
+
+struct Config {
+  std::filesystem::path file;  // where it was read from
+  HttpSettings http;
+  // Scene files or folders; relative ones are resolved against the config
+  // file's folder. Empty: the bundled sample scene.
+  std::vector<std::filesystem::path> scenes;
+  std::map<std::string, std::string> synonyms;  // alias -> canonical class name
+  EgoDefaults ego;
+  BevDefaults bev;
+  ModelSettings model;
+};
+
+// Parses and validates; throws graft::Error (InvalidRequest) naming the file,
+// the JSON path and the problem.
+Config parse_config(const nlohmann::json& document, const std::filesystem::path& file);
+Config load_config(const std::filesystem::path& file);
+
+// What the command line asks for. Unset fields keep the config's values.
+struct CommandLine {
+  std::filesystem::path config_file;
+  std::vector<std::filesystem::path> scenes;
+  std::string host;
+  int port = -1;
+  bool help = false;
+};
+
+// `graft-server --config FILE --scenes PATH... --host H --port P`.
+// Throws graft::Error (InvalidRequest) naming the bad argument.
+CommandLine parse_command_line(int argc, const char* const* argv);
+const char* usage();
+
+// The config file (from the command line or the built-in default) with the
+// command line applied; scenes fall back to `sample_dir` when neither gives any.
+Config resolve_config(const CommandLine& command_line, const std::filesystem::path& default_config,
+                      const std::filesystem::path& sample_dir);
+
+}  // namespace graft::server

@@ -1,0 +1,81 @@
+#include "error_mapping.h"
+
+#include <cstdio>
+
+namespace graft::server {
+using nlohmann::json;
+
+namespace {
+
+// nlohmann prefixes its messages with "[json.exception.type_error.302] ";
+// the client needs only the sentence after it.
+std::string without_json_prefix(const char* what) {
+  std::string message(what);
+  if (!message.empty() && message.front() == '[') {
+    const auto end = message.find("] ");
+    if (end != std::string::npos) return message.substr(end + 2);
+  }
+  return message;
+}
+
+std::string join(const std::vector<std::string>& items, const char* separator) {
+  std::string out;
+  for (const auto& item : items) out += (out.empty() ? "" : separator) + item;
+  return out;
+}
+
+}  // namespace
+
+void send_json(httplib::Response& res, const json& body, int status) {
+  res.status = status;
+  // Messages may echo client text; replace invalid UTF-8 instead of throwing.
+  res.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
+}
+
+void send_error(httplib::Response& res, const Error& error) {
+  send_json(res, error.to_json(), error.status());
+}
+
+void send_exception(httplib::Response& res, std::exception_ptr error) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const Error& e) {
+    send_error(res, e);
+  } catch (const MethodNotAllowed& e) {
+    json body = {{"error",
+                  {{"code", 405}, {"type", "method_not_allowed_error"}, {"message", e.what()}}}};
+    send_json(res, body, 405);
+    res.set_header("Allow", join(e.allowed(), ", "));
+  } catch (const json::parse_error& e) {
+    send_error(res, Error(ErrorKind::InvalidRequest,
+                          "request body is not valid JSON: " + without_json_prefix(e.what())));
+  } catch (const json::exception& e) {
+    send_error(res, Error(ErrorKind::InvalidRequest,
+                          "invalid JSON value: " + without_json_prefix(e.what())));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: unhandled exception: %s\n", e.what());
+    send_error(res, Error(ErrorKind::Internal, "internal server error"));
+  } catch (...) {
+    std::fprintf(stderr, "error: unhandled non-standard exception\n");
+    send_error(res, Error(ErrorKind::Internal, "internal server error"));
+  }
+}
+
+void complete_http_layer_error(httplib::Response& res, std::size_t body_limit_bytes) {
+  if (!res.body.empty()) return;  // a handler already answered in the error shape
+  if (res.status == 413) {
+    send_error(res, Error(ErrorKind::PayloadTooLarge,
+                          "request body is larger than the limit of " +
+                              std::to_string(body_limit_bytes) +
+                              " bytes (server.body_limit_bytes)"));
+  } else if (res.status >= 500) {
+    send_error(res, Error(ErrorKind::Internal, "internal server error"));
+  } else {
+    const int status = res.status;
+    send_error(res, Error(ErrorKind::InvalidRequest,
+                          "malformed HTTP request (rejected with status " +
+                              std::to_string(status) + " by the HTTP layer)"));
+  }
+}
+
+}  // namespace graft::server

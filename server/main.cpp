@@ -1,0 +1,80 @@
+// graft-server: loads the scene graphs and serves the GraFT modules over HTTP.
+#include <pthread.h>
+
+#include <csignal>
+#include <cstdio>
+#include <thread>
+
+#include "config.h"
+#include "http_server.h"
+#include "routes.h"
+#include "scene_registry.h"
+
+using namespace graft;
+using namespace graft::server;
+
+namespace {
+
+// Blocks SIGINT/SIGTERM in every thread created afterwards, so only the
+// watcher below receives them and can call stop() outside a signal handler.
+sigset_t shutdown_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  return set;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const sigset_t signals = shutdown_signals();
+  std::signal(SIGPIPE, SIG_IGN);  // a client that hangs up must not kill the server
+
+  Config config;
+  try {
+    const CommandLine command_line = parse_command_line(argc, argv);
+    if (command_line.help) {
+      std::fputs(usage(), stdout);
+      return 0;
+    }
+    config = resolve_config(command_line, GRAFT_DEFAULT_CONFIG, GRAFT_SAMPLE_DIR);
+  } catch (const Error& e) {
+    std::fprintf(stderr, "graft-server: %s\n%s", e.what(), usage());
+    return 2;
+  }
+
+  SceneRegistry registry;
+  const ServerContext context{config, registry};
+  Router router;
+  register_all_routes(router, context);
+  HttpServer http(config.http, router);
+
+  int port = 0;
+  try {
+    port = http.bind();
+  } catch (const Error& e) {
+    std::fprintf(stderr, "graft-server: %s\n", e.what());
+    return 1;
+  }
+  std::printf("graft-server listening on http://%s:%d\n", config.http.host.c_str(), port);
+  std::fflush(stdout);
+
+  scene::StoreOptions options;
+  options.vocabulary = std::make_shared<scene::ClassVocabulary>(config.synonyms);
+  registry.start_loading(config.scenes, options);
+
+  std::thread watcher([&http, signals] {
+    int received = 0;
+    sigwait(&signals, &received);
+    std::fprintf(stderr, "graft-server: %s received, shutting down\n",
+                 received == SIGINT ? "SIGINT" : "SIGTERM");
+    http.stop();
+  });
+  http.run();
+  watcher.join();
+  registry.abandon_loading();
+  std::fprintf(stderr, "graft-server: stopped\n");
+  return 0;
+}

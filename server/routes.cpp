@@ -1,0 +1,11 @@
+#include "routes.h"
+
+namespace graft::server {
+
+void register_all_routes(Router& router, const ServerContext& context) {
+  register_health_routes(router, context);
+  register_scene_routes(router, context);
+  register_tool_routes(router, context);
+}
+
+}  // namespace graft::server

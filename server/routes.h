@@ -1,0 +1,101 @@
+// The server's flat route table and how a module plugs into it.
+//
+// Adding routes for a module (e.g. BEV):
+//   1. Write server/routes_bev.cpp (server/CMakeLists.txt picks up routes_*.cpp):
+//
+//        #include "routes.h"
+//        namespace graft::server {
+//        void register_bev_routes(Router& router, const ServerContext& context) {
+//          router.post("/v1/scenes/{scene_id}/bev/route",
+//                      [&context](const RouteRequest& req, httplib::Response& res) {
+//                        scene::ScenePtr scene = context.scene(req.param("scene_id"));
+//                        nlohmann::json body = req.json_object();
+//                        ... call core, then:
+//                        send_json(res, result);
+//                      });
+//        }
+//        }  // namespace graft::server
+//
+//   2. Declare register_bev_routes below and call it in register_all_routes()
+//      (routes.cpp), one line each.
+//
+// Rules for handlers:
+//   - Throw graft::Error for bad input (or let core throw it); never write an
+//     error body yourself. The one mapper (error_mapping.h) turns every
+//     exception into the GUIDE.md error shape; nlohmann exceptions become 400.
+//   - Capture `context` by reference: it outlives the router and the server.
+//   - context.scene(id) throws 503 while scenes load and 404 for an unknown id.
+//   - Scenes are immutable; hold the ScenePtr for the request, take no locks.
+//   - For bytes (PNG, JPEG) use res.set_content(bytes, "image/png").
+#pragma once
+
+#include "http.h"
+
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "config.h"
+#include "error_mapping.h"
+#include "scene/scene.h"
+#include "scene_registry.h"
+
+namespace graft::server {
+
+// What every route module may use. Built once in main, shared read-only.
+struct ServerContext {
+  const Config& config;
+  const SceneRegistry& registry;
+
+  // The loaded scene; throws Unavailable (503) while loading, NotFound (404).
+  scene::ScenePtr scene(const std::string& scene_id) const { return registry.scene(scene_id); }
+};
+
+// One matched request: the HTTP request plus the {name} parts of the path.
+struct RouteRequest {
+  const httplib::Request& http;
+  std::vector<std::pair<std::string, std::string>> params;
+
+  const std::string& param(const std::string& name) const;
+  // The body as a JSON object; an empty body is {}. Invalid JSON or another
+  // JSON type is a 400 naming the problem.
+  nlohmann::json json_object() const;
+};
+
+using RouteHandler = std::function<void(const RouteRequest&, httplib::Response&)>;
+
+// Patterns are literal segments and {name} segments: "/v1/scenes/{scene_id}".
+// A path that matches no pattern is a 404; one that matches under other
+// methods only is a 405 with an Allow header. HEAD is served by GET routes.
+class Router {
+ public:
+  void get(const std::string& pattern, RouteHandler handler);
+  void post(const std::string& pattern, RouteHandler handler);
+  void add(const std::string& method, const std::string& pattern, RouteHandler handler);
+
+  // Runs the matching handler; every exception goes through the one mapper.
+  void dispatch(const httplib::Request& http, httplib::Response& res) const;
+
+ private:
+  struct Route {
+    std::string method;
+    std::string pattern;
+    std::vector<std::string> segments;  // "{name}" marks a parameter
+    int literal_count = 0;
+    RouteHandler handler;
+  };
+  void run(const httplib::Request& http, httplib::Response& res) const;
+  std::vector<Route> routes_;
+};
+
+// One function per module, each in its own routes_<module>.cpp.
+void register_health_routes(Router& router, const ServerContext& context);
+void register_scene_routes(Router& router, const ServerContext& context);
+void register_tool_routes(Router& router, const ServerContext& context);
+
+// Calls every register_*_routes above.
+void register_all_routes(Router& router, const ServerContext& context);
+
+}  // namespace graft::server

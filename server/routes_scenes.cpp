@@ -1,0 +1,62 @@
+// GET /v1/scenes, GET /v1/scenes/{scene_id} and GET /v1/scenes/{scene_id}/graph:
+// what is loaded, what failed, and each scene's graph in the native format.
+#include "routes.h"
+#include "tools/tools.h"
+
+namespace graft::server {
+using nlohmann::json;
+
+namespace {
+
+json scene_summary(const scene::Scene& scene) {
+  return {{"id", scene.id},
+          {"format", scene.source_format},
+          {"dataset", scene.dataset},
+          {"objects", scene.objects.size()},
+          {"rooms", scene.rooms.size()},
+          {"frames", scene.frames.size()}};
+}
+
+json scene_detail(const scene::Scene& scene) {
+  json detail = scene_summary(scene);
+  json rooms = json::array();
+  for (const auto& room : scene.rooms) {
+    json entry = {{"id", room.id}, {"label", room.label}, {"floor_id", room.floor_id}};
+    if (room.floor_area) entry["floor_area"] = *room.floor_area;
+    rooms.push_back(std::move(entry));
+  }
+  // The counts the count tool answers with, so both routes always agree.
+  json classes = json::array();
+  for (const auto& c : tools::count(scene, std::nullopt).classes) {
+    classes.push_back({{"label", c.label}, {"count", c.count}, {"instances", c.instance_ids}});
+  }
+  detail["rooms"] = std::move(rooms);
+  detail["classes"] = std::move(classes);
+  return detail;
+}
+
+}  // namespace
+
+void register_scene_routes(Router& router, const ServerContext& context) {
+  router.get("/v1/scenes", [&context](const RouteRequest&, httplib::Response& res) {
+    const auto store = context.registry.require_store();
+    json scenes = json::array();
+    for (const auto& [id, scene] : store->scenes()) scenes.push_back(scene_summary(*scene));
+    json failed = json::array();
+    for (const auto& failure : store->failures()) failed.push_back(failure.to_json());
+    send_json(res, {{"scenes", std::move(scenes)},
+                    {"failed", std::move(failed)},
+                    {"load_seconds", store->load_seconds()}});
+  });
+
+  router.get("/v1/scenes/{scene_id}", [&context](const RouteRequest& req, httplib::Response& res) {
+    send_json(res, scene_detail(*context.scene(req.param("scene_id"))));
+  });
+
+  router.get("/v1/scenes/{scene_id}/graph",
+             [&context](const RouteRequest& req, httplib::Response& res) {
+               send_json(res, scene::to_native_json(*context.scene(req.param("scene_id"))));
+             });
+}
+
+}  // namespace graft::server

@@ -1,0 +1,25 @@
+// GET /v1/tools and POST /v1/scenes/{scene_id}/tools/{tool}: the five symbolic tools.
+#include "routes.h"
+#include "tools/tools.h"
+
+namespace graft::server {
+
+void register_tool_routes(Router& router, const ServerContext& context) {
+  // The definitions never change while the server runs: build the body once.
+  router.get("/v1/tools", [body = nlohmann::json{{"tools", tools::tool_definitions()}}](
+                              const RouteRequest&, httplib::Response& res) {
+    send_json(res, body);
+  });
+
+  // The body is the tool's arguments; run_tool validates them (400 naming the
+  // field) and answers 404 for an unknown tool or class.
+  router.post("/v1/scenes/{scene_id}/tools/{tool}",
+              [&context](const RouteRequest& req, httplib::Response& res) {
+                const scene::ScenePtr scene = context.scene(req.param("scene_id"));
+                const std::string& tool = req.param("tool");
+                nlohmann::json result = tools::run_tool(*scene, tool, req.json_object());
+                send_json(res, {{"scene_id", scene->id}, {"tool", tool}, {"result", std::move(result)}});
+              });
+}
+
+}  // namespace graft::server

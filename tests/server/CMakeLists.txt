@@ -1,0 +1,20 @@
+# Black-box tests start the real graft-server binary; the config tests link
+# the server library in process.
+add_executable(server_test server_test.cpp fixtures.cpp server_process.cpp)
+target_link_libraries(server_test PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(server_test PRIVATE
+  GRAFT_SERVER_BINARY="$<TARGET_FILE:graft-server>"
+  GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json")
+add_dependencies(server_test graft-server)
+gtest_discover_tests(server_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+
+add_executable(server_config_test config_test.cpp fixtures.cpp)
+target_link_libraries(server_config_test PRIVATE graft_server_lib GTest::gtest_main)
+target_compile_definitions(server_config_test PRIVATE
+  GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json")
+gtest_discover_tests(server_config_test DISCOVERY_TIMEOUT 30)
+
+# Lints openapi/openapi.yaml with the pinned @redocly/cli; skipped (77) until
+# `npm ci --prefix openapi` has installed it.
+add_test(NAME openapi_lint COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/openapi_lint.sh ${PROJECT_SOURCE_DIR}/openapi)
+set_tests_properties(openapi_lint PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)

@@ -1,0 +1,150 @@
+// The config loader and command line, in process.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "config.h"
+#include "fixtures.h"
+#include "scene/scene.h"
+
+namespace graft::server {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+json project_config() {
+  std::ifstream in(GRAFT_CONFIG_FILE);
+  return json::parse(in);
+}
+
+// The message of the graft::Error that parsing `patch` over the project's
+// config throws, or "" when it parses.
+std::string problem_with(const json& patch) {
+  json config = project_config();
+  config.merge_patch(patch);
+  try {
+    parse_config(config, "/etc/graft/test.json");
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::InvalidRequest);
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, ProjectConfigHasThePaperDefaults) {
+  const Config c = load_config(GRAFT_CONFIG_FILE);
+  EXPECT_EQ(c.http.host, "127.0.0.1");
+  EXPECT_GT(c.http.threads, 0);
+  EXPECT_TRUE(c.scenes.empty());  // the bundled sample
+  EXPECT_EQ(c.ego.d_min, 0.5);
+  EXPECT_EQ(c.ego.d_max, 4.0);
+  EXPECT_EQ(c.ego.cos_tau, 0.5);
+  EXPECT_EQ(c.ego.min_corners, 2);
+  EXPECT_EQ(c.ego.dedup_window, 15);
+  EXPECT_EQ(c.ego.visibility_threshold, 0.0);
+  EXPECT_EQ(c.ego.k, 2);
+  EXPECT_EQ(c.bev.width, 640);
+  EXPECT_EQ(c.bev.height, 480);
+  EXPECT_EQ(c.bev.max_width, 4096);
+  EXPECT_EQ(c.bev.max_height, 4096);
+  EXPECT_EQ(c.model.api_key_env, "GRAFT_MODEL_API_KEY");
+}
+
+// The served vocabulary must match the one the tools are tested with.
+TEST(Config, SynonymsMatchTheLibraryDefaults) {
+  const Config c = load_config(GRAFT_CONFIG_FILE);
+  EXPECT_EQ(scene::ClassVocabulary(c.synonyms).synonyms(),
+            scene::ClassVocabulary::with_default_synonyms().synonyms());
+}
+
+TEST(Config, EveryProblemNamesFileAndPath) {
+  EXPECT_EQ(problem_with(json::object()), "");
+  EXPECT_EQ(problem_with({{"server", {{"threads", 0}}}}),
+            "config /etc/graft/test.json: /server/threads: must be in [1, 256], got 0");
+  EXPECT_NE(problem_with({{"server", {{"port", "80"}}}}).find("/server/port: expected an integer"),
+            std::string::npos);
+  EXPECT_NE(problem_with({{"server", {{"host", nullptr}}}}).find("/server/host: missing"),
+            std::string::npos);  // merge_patch with null removes the key
+  EXPECT_NE(problem_with({{"server", {{"access_log", 1}}}}).find("/server/access_log: expected true"),
+            std::string::npos);
+  EXPECT_NE(problem_with({{"colour", "blue"}}).find("/colour: unknown setting"), std::string::npos);
+  EXPECT_NE(problem_with({{"ego", {{"d_max", 0.4}}}}).find("/ego/d_max: must be greater than d_min"),
+            std::string::npos);
+  EXPECT_NE(problem_with({{"ego", {{"cos_tau", 1.5}}}}).find("/ego/cos_tau"), std::string::npos);
+  EXPECT_NE(problem_with({{"ego", {{"min_corners", 9}}}}).find("/ego/min_corners"),
+            std::string::npos);
+  EXPECT_NE(problem_with({{"bev", {{"width", 5000}}}}).find("/bev/width: must be in [1, 4096]"),
+            std::string::npos);
+  EXPECT_NE(problem_with({{"model", {{"base_url", "localhost:8000"}}}}).find("/model/base_url"),
+            std::string::npos);
+  EXPECT_NE(problem_with({{"synonyms", {{"tv", 3}}}}).find("/synonyms/tv"), std::string::npos);
+  EXPECT_NE(problem_with({{"scenes", {"a", ""}}}).find("/scenes/1"), std::string::npos);
+  EXPECT_NE(problem_with({{"model", "x"}}).find("/model: expected an object"), std::string::npos);
+}
+
+TEST(Config, UnreadableOrInvalidFileIsNamed) {
+  const fs::path dir = testing::make_temp_dir("config");
+  try {
+    load_config(dir / "absent.json");
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("absent.json"), std::string::npos);
+  }
+  std::ofstream(dir / "bad.json") << "{\"server\": ";
+  try {
+    load_config(dir / "bad.json");
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.json: /: invalid JSON"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Config, RelativeScenePathsFollowTheConfigFile) {
+  json config = project_config();
+  config["scenes"] = {"scenes/a.json", "/abs/b"};
+  const Config c = parse_config(config, "/etc/graft/graft.json");
+  ASSERT_EQ(c.scenes.size(), 2u);
+  EXPECT_EQ(c.scenes[0], fs::path("/etc/graft/scenes/a.json"));
+  EXPECT_EQ(c.scenes[1], fs::path("/abs/b"));
+}
+
+TEST(CommandLineArgs, ParsesEveryFlag) {
+  const char* argv[] = {"graft-server", "--config", "c.json", "--scenes", "a", "b/",
+                        "--host",       "0.0.0.0",  "--port", "9000"};
+  const CommandLine cl = parse_command_line(10, argv);
+  EXPECT_EQ(cl.config_file, fs::path("c.json"));
+  EXPECT_EQ(cl.scenes, (std::vector<fs::path>{"a", "b/"}));
+  EXPECT_EQ(cl.host, "0.0.0.0");
+  EXPECT_EQ(cl.port, 9000);
+}
+
+TEST(CommandLineArgs, RefusesBadArguments) {
+  const char* port[] = {"graft-server", "--port", "99999"};
+  EXPECT_THROW(parse_command_line(3, port), Error);
+  const char* trailing[] = {"graft-server", "--port", "80x"};
+  EXPECT_THROW(parse_command_line(3, trailing), Error);
+  const char* missing[] = {"graft-server", "--host"};
+  EXPECT_THROW(parse_command_line(2, missing), Error);
+  const char* no_scenes[] = {"graft-server", "--scenes", "--port", "1"};
+  EXPECT_THROW(parse_command_line(4, no_scenes), Error);
+  const char* unknown[] = {"graft-server", "serve"};
+  EXPECT_THROW(parse_command_line(2, unknown), Error);
+}
+
+TEST(CommandLineArgs, OverridesConfigAndFallsBackToSample) {
+  CommandLine cl;
+  Config c = resolve_config(cl, GRAFT_CONFIG_FILE, "/sample");
+  EXPECT_EQ(c.scenes, (std::vector<fs::path>{"/sample"}));
+  cl.scenes = {"x.json"};
+  cl.host = "0.0.0.0";
+  cl.port = 0;
+  c = resolve_config(cl, GRAFT_CONFIG_FILE, "/sample");
+  EXPECT_EQ(c.scenes, (std::vector<fs::path>{"x.json"}));
+  EXPECT_EQ(c.http.host, "0.0.0.0");
+  EXPECT_EQ(c.http.port, 0);
+}
+
+}  // namespace
+}  // namespace graft::server
