@@ -28,6 +28,12 @@ class MockModelTest : public ::testing::Test {
 mock_model::MockProcess* MockModelTest::mock_ = nullptr;
 
 const json kUser = {{"role", "user"}, {"content", "hi"}};
+const json kAskCount = {
+    {"role", "assistant"},
+    {"content", nullptr},
+    {"tool_calls",
+     {{{"id", "c1"}, {"type", "function"}, {"function", {{"name", "count"}, {"arguments", "{}"}}}}}}};
+const json kCountResult = {{"role", "tool"}, {"tool_call_id", "c1"}, {"content", "4"}};
 
 TEST_F(MockModelTest, ListsItsModel) {
   httplib::Client client("127.0.0.1", mock_->port());
@@ -72,6 +78,12 @@ TEST_F(MockModelTest, RejectsRequestsARealServerWouldReject) {
       {{{"model", "m"}, {"messages", {kUser}}, {"tool_choice", {{"type", "function"}, {"function", {{"name", "bev"}}}}}},
        "not in tools"},
       {{{"model", "m"}, {"messages", {kUser}}, {"stream", true}}, "stream"},
+      // Tool results must directly follow the assistant turn that asked for them.
+      {{{"model", "m"}, {"messages", {kUser, {{"role", "tool"}, {"tool_call_id", "c9"}, {"content", "4"}}}}},
+       "messages[1] with role 'tool' must answer a tool_call id"},
+      {{{"model", "m"}, {"messages", {kAskCount, kUser, kCountResult}}},
+       "messages[0] has tool_calls without following tool messages for: c1"},
+      {{{"model", "m"}, {"messages", {kUser, kAskCount}}}, "without following tool messages"},
   };
   mock_->script(json::array({{{"text", "kept for later"}}}));
   for (const auto& [body, problem] : cases) {
@@ -84,6 +96,12 @@ TEST_F(MockModelTest, RejectsRequestsARealServerWouldReject) {
   EXPECT_EQ(mock_->pending_script(), 1u);  // rejected requests consume nothing
   EXPECT_EQ(mock_->chat_requests().size(), cases.size());
   EXPECT_EQ(mock_->chat_requests()[0]["outcome"], "rejected 400");
+}
+
+TEST_F(MockModelTest, AcceptsAToolTurnInOrder) {
+  const auto res = post_chat({{"model", "m"}, {"messages", {kUser, kAskCount, kCountResult}}});
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 200) << res->body;
 }
 
 TEST_F(MockModelTest, RejectsBadScriptsNamingTheItem) {

@@ -1,5 +1,6 @@
 #include "mock_replies.h"
 
+#include <algorithm>
 #include <ctime>
 #include <sstream>
 
@@ -79,6 +80,38 @@ std::string message_problem(const json& m, const std::string& at) {
   return "";
 }
 
+// OpenAI's ordering rule: an assistant message with tool_calls must be
+// followed directly by one tool message per call id, and a tool message must
+// answer such a call.
+std::string tool_turn_problem(const json& messages) {
+  std::vector<std::string> unanswered;
+  size_t asked_at = 0;
+  auto unanswered_problem = [&] {
+    std::string ids;
+    for (const auto& id : unanswered) ids += (ids.empty() ? "" : ", ") + id;
+    return "messages[" + std::to_string(asked_at) +
+           "] has tool_calls without following tool messages for: " + ids;
+  };
+  for (size_t i = 0; i < messages.size(); ++i) {
+    const json& m = messages[i];
+    if (m["role"] == "tool") {
+      const auto it = std::find(unanswered.begin(), unanswered.end(), m["tool_call_id"].get<std::string>());
+      if (it == unanswered.end()) {
+        return "messages[" + std::to_string(i) +
+               "] with role 'tool' must answer a tool_call id of the assistant message before it";
+      }
+      unanswered.erase(it);
+      continue;
+    }
+    if (!unanswered.empty()) return unanswered_problem();
+    if (m.contains("tool_calls")) {
+      for (const json& call : m["tool_calls"]) unanswered.push_back(call["id"]);
+      asked_at = i;
+    }
+  }
+  return unanswered.empty() ? "" : unanswered_problem();
+}
+
 std::string error_type_for(int status) {
   if (status == 401) return "authentication_error";
   if (status == 429) return "rate_limit_error";
@@ -110,6 +143,7 @@ std::string chat_request_problem(const json& body) {
       return p;
     }
   }
+  if (std::string p = tool_turn_problem(messages); !p.empty()) return p;
   json tool_names = json::array();
   if (body.contains("tools")) {
     const json& tools = body["tools"];
