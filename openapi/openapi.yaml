@@ -32,6 +32,8 @@ tags:
     description: The loaded scene graphs.
   - name: tools
     description: The five symbolic tools (count, size, distance, proximity, room).
+  - name: bev
+    description: Task-conditioned, heading-aligned bird's-eye views (relative direction, route planning).
 
 paths:
   /health:
@@ -309,6 +311,123 @@ paths:
                         $ref: '#/components/schemas/RoomResult'
         '400':
           $ref: '#/components/responses/BadRequest'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '413':
+          $ref: '#/components/responses/PayloadTooLarge'
+        '503':
+          $ref: '#/components/responses/Unavailable'
+
+  /v1/scenes/{scene_id}/bev/relative-direction:
+    parameters:
+      - $ref: '#/components/parameters/SceneId'
+    post:
+      tags: [bev]
+      operationId: renderRelativeDirectionBev
+      summary: Heading-aligned BEV for a relative-direction question (paper Algorithm A1).
+      description: |
+        Renders the relevant classes top-down, rotated about the standing
+        object so that standing -> facing points up (+y = forward, +x = right),
+        with a dashed dark-blue arrow from the standing object to the target,
+        and returns the textual key (observer-frame coordinates of every drawn
+        instance), the transform used, and the deterministic reading: the angle
+        counter-clockwise from (standing -> facing) to (standing -> target) and
+        the VSI-Bench answers for the hard, medium and easy wordings.
+        A role naming a class must name one object: a class with several
+        distinct instances is a 400 listing their ids (pass an object id).
+        With `Accept: image/png` the response is the bare PNG.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/BevRelativeDirectionRequest'
+            example: {standing: stove, facing: sofa, target: tv}
+      responses:
+        '200':
+          description: The view, its key and reading; or the PNG alone.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/BevRelativeDirectionResult'
+            image/png:
+              schema:
+                type: string
+                contentMediaType: image/png
+        '400':
+          description: |
+            Missing or mistyped field, unknown field, standing equal to facing
+            (no heading), target at the standing position, a class with several
+            distinct instances, or a canvas side outside [128, the configured maximum].
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+              example:
+                error:
+                  code: 400
+                  type: invalid_request_error
+                  message: "'standing' and 'facing' are the same object ('stove_1'): there is no facing direction"
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '413':
+          $ref: '#/components/responses/PayloadTooLarge'
+        '503':
+          $ref: '#/components/responses/Unavailable'
+
+  /v1/scenes/{scene_id}/bev/route:
+    parameters:
+      - $ref: '#/components/parameters/SceneId'
+    post:
+      tags: [bev]
+      operationId: renderRouteBev
+      summary: BEV, numbered marks and step list for a route (paper Algorithm A2).
+      description: |
+        Draws every object, numbered as marks in the order the route visits
+        them, rotated about the start so the initial heading points up. The
+        heading is start -> facing, or, when start and facing are the same
+        object, against the start object's floor-plane normal; `back_to`
+        reverses it ("with your back to the fridge"). Landmarks with several
+        instances resolve to the combination minimising the walked length plus
+        3 m for every leg that doubles back (a turn of 135 degrees or more) or
+        goes nowhere. A landmark absent from the graph is never an error: it
+        gets an estimated floor position (on the line between its resolved
+        neighbours, or the centroid of the scene's objects), flagged
+        `estimated`. The reading gives the signed turn before every leg (at the
+        start and at each waypoint): |angle| >= 135 back, > 0 left, else right.
+        With `Accept: image/png` the response is the bare PNG.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/BevRouteRequest'
+            example: {start: refrigerator, facing: refrigerator, facing_mode: back_to, waypoints: [counter, chair, column], target: shelf}
+      responses:
+        '200':
+          description: The view, marks, step list and turns; or the PNG alone.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/BevRouteResult'
+            image/png:
+              schema:
+                type: string
+                contentMediaType: image/png
+        '400':
+          description: |
+            Missing or mistyped start, facing or target (an empty route), an
+            empty waypoint, an unknown field or facing_mode, a scene without
+            objects, or a canvas side outside [128, the configured maximum].
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+              example:
+                error:
+                  code: 400
+                  type: invalid_request_error
+                  message: "'target' is required"
         '404':
           $ref: '#/components/responses/NotFound'
         '413':
@@ -729,3 +848,221 @@ components:
                 enum: [given, polygon, box]
         total_floor_area:
           type: number
+
+    BevCanvasSide:
+      type: integer
+      minimum: 128
+      description: Pixels; at most the configured `bev.max_width` / `bev.max_height`. Default from `bev.width` / `bev.height` (640 x 480).
+
+    BevRelativeDirectionRequest:
+      type: object
+      additionalProperties: false
+      required: [standing, facing, target]
+      properties:
+        standing:
+          $ref: '#/components/schemas/ClassName'
+        facing:
+          $ref: '#/components/schemas/ClassName'
+        target:
+          $ref: '#/components/schemas/ClassName'
+        classes:
+          type: array
+          description: Classes to draw besides the three roles; absent or empty draws every class.
+          items:
+            $ref: '#/components/schemas/ClassName'
+        width:
+          $ref: '#/components/schemas/BevCanvasSide'
+        height:
+          $ref: '#/components/schemas/BevCanvasSide'
+
+    BevRouteRequest:
+      type: object
+      additionalProperties: false
+      required: [start, facing, target]
+      properties:
+        start:
+          $ref: '#/components/schemas/ClassName'
+        facing:
+          $ref: '#/components/schemas/ClassName'
+        facing_mode:
+          type: string
+          enum: [toward, back_to]
+          default: toward
+        waypoints:
+          type: array
+          description: Landmarks in walking order; names absent from the graph are estimated.
+          items:
+            type: string
+            minLength: 1
+        target:
+          type: string
+          minLength: 1
+        width:
+          $ref: '#/components/schemas/BevCanvasSide'
+        height:
+          $ref: '#/components/schemas/BevCanvasSide'
+
+    BevImage:
+      type: object
+      required: [media_type, width, height, png_bytes, base64]
+      properties:
+        media_type:
+          const: image/png
+        width:
+          type: integer
+        height:
+          type: integer
+        png_bytes:
+          type: integer
+        base64:
+          type: string
+          contentEncoding: base64
+          contentMediaType: image/png
+
+    BevMark:
+      type: object
+      required: [mark, name, x, y, color, estimated]
+      properties:
+        mark:
+          type: integer
+          minimum: 1
+          description: The number drawn in the label "<mark> <name>".
+        name:
+          type: string
+          description: Instance label ("chair#2"), or the landmark as asked when estimated.
+        object_id:
+          type: string
+        x:
+          type: number
+          description: Observer frame, metres, +x = right.
+        y:
+          type: number
+          description: Observer frame, metres, +y = forward (image up).
+        color:
+          type: string
+          pattern: '^#[0-9a-f]{6}$'
+          description: The mark's fill colour in the image.
+        estimated:
+          type: boolean
+        estimate_note:
+          type: string
+
+    BevTransform:
+      type: object
+      description: observer = R(theta) (world_xy - origin_world); pixel = origin_pixel + scale (x, -y).
+      required: [theta_rad, theta_deg, origin_world, scale_px_per_m, origin_pixel]
+      properties:
+        theta_rad:
+          type: number
+        theta_deg:
+          type: number
+        origin_world:
+          type: array
+          items: {type: number}
+          minItems: 2
+          maxItems: 2
+        scale_px_per_m:
+          type: number
+        origin_pixel:
+          type: array
+          items: {type: number}
+          minItems: 2
+          maxItems: 2
+
+    BevRelativeDirectionResult:
+      type: object
+      required: [scene_id, image, instances, key, transform, reading, prompt]
+      properties:
+        scene_id:
+          type: string
+        image:
+          $ref: '#/components/schemas/BevImage'
+        instances:
+          type: object
+          required: [standing, facing, target]
+          properties:
+            standing: {type: string}
+            facing: {type: string}
+            target: {type: string}
+        key:
+          type: array
+          description: Marks 1, 2, 3 are standing, facing and target; then the other drawn instances in scene order.
+          items:
+            $ref: '#/components/schemas/BevMark'
+        transform:
+          $ref: '#/components/schemas/BevTransform'
+        reading:
+          type: object
+          required: [angle_deg, hard, medium, easy]
+          properties:
+            angle_deg:
+              type: number
+              minimum: 0
+              exclusiveMaximum: 360
+            hard:
+              enum: [front-left, back-left, back-right, front-right]
+            medium:
+              enum: [left, back, right]
+            easy:
+              enum: [left, right]
+        prompt:
+          type: string
+          description: The instruction for a model plus the textual key (paper appendix).
+
+    BevRouteResult:
+      type: object
+      required: [scene_id, image, marks, steps, heading_source, route_cost_m, transform, reading, prompt]
+      properties:
+        scene_id:
+          type: string
+        image:
+          $ref: '#/components/schemas/BevImage'
+        marks:
+          type: array
+          description: Route points in visiting order, then the facing landmark, then every other object.
+          items:
+            $ref: '#/components/schemas/BevMark'
+        steps:
+          type: array
+          items:
+            type: object
+            required: [step, mark, name, x, y, estimated, text]
+            properties:
+              step: {type: integer}
+              mark: {type: integer}
+              name: {type: string}
+              x: {type: number}
+              y: {type: number}
+              estimated: {type: boolean}
+              text:
+                type: string
+                example: 'Step 1: Go forward to mark 2 (fireplace) at (0.00, 2.41).'
+        heading_source:
+          type: string
+          enum: [start_to_facing, start_normal, away_from_scene_centroid, world_y,
+                 start_to_facing_reversed, start_normal_reversed, away_from_scene_centroid_reversed, world_y_reversed]
+        route_cost_m:
+          type: number
+          description: What landmark resolution minimised.
+        transform:
+          $ref: '#/components/schemas/BevTransform'
+        reading:
+          type: object
+          required: [turns]
+          properties:
+            turns:
+              type: array
+              description: The turn before each leg, at the start and then at each waypoint.
+              items:
+                type: object
+                required: [at_mark, at, angle_deg, turn]
+                properties:
+                  at_mark: {type: integer}
+                  at: {type: string}
+                  angle_deg:
+                    type: number
+                    description: Signed, counter-clockwise positive, (-180, 180].
+                  turn:
+                    enum: [left, right, back]
+        prompt:
+          type: string

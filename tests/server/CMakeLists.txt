@@ -8,6 +8,17 @@ target_compile_definitions(server_test PRIVATE
 add_dependencies(server_test graft-server)
 gtest_discover_tests(server_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 
+# The BEV routes (owned with core/bev); PNGs decoded with OpenCV, base64 from graft_mllm.
+add_executable(bev_routes_test bev_routes_test.cpp fixtures.cpp server_process.cpp)
+target_link_libraries(bev_routes_test PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
+  Threads::Threads graft_mllm opencv_core opencv_imgcodecs)
+target_include_directories(bev_routes_test PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(bev_routes_test PRIVATE
+  GRAFT_SERVER_BINARY="$<TARGET_FILE:graft-server>"
+  GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json")
+add_dependencies(bev_routes_test graft-server)
+gtest_discover_tests(bev_routes_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+
 add_executable(server_config_test config_test.cpp fixtures.cpp)
 target_link_libraries(server_config_test PRIVATE graft_server_lib GTest::gtest_main)
 target_compile_definitions(server_config_test PRIVATE
