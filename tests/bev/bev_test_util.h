@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
@@ -34,6 +35,27 @@ inline scene::Scene make_scene(std::vector<scene::ObjectNode> objects) {
   s.objects = std::move(objects);
   s.index(std::make_shared<const scene::ClassVocabulary>(scene::ClassVocabulary::with_default_synonyms()));
   return s;
+}
+
+inline RelativeDirectionRequest direction_request(const std::string& standing, const std::string& facing,
+                                                  const std::string& target) {
+  RelativeDirectionRequest r;
+  r.standing = standing;
+  r.facing = facing;
+  r.target = target;
+  return r;
+}
+
+inline RouteRequest route_request(const std::string& start, const std::string& facing,
+                                  std::vector<std::string> waypoints, const std::string& target,
+                                  FacingMode mode = FacingMode::Toward) {
+  RouteRequest r;
+  r.start = start;
+  r.facing = facing;
+  r.facing_mode = mode;
+  r.waypoints = std::move(waypoints);
+  r.target = target;
+  return r;
 }
 
 inline cv::Mat decode(const Image& image) {
@@ -69,15 +91,42 @@ inline const Mark& mark_named(const std::vector<Mark>& marks, const std::string&
   throw std::runtime_error("no mark named " + name);
 }
 
-// Runs `call` and returns the graft::Error kind it throws.
+// What a call did: status 0 when it returned, else the graft::Error's status
+// and message.
+struct Outcome {
+  int status = 0;
+  std::string message;
+};
 template <typename F>
-int error_status(F call) {
+Outcome outcome(F call) {
   try {
     call();
   } catch (const Error& e) {
-    return e.status();
+    return {e.status(), e.what()};
   }
-  return 0;
+  return {};
+}
+
+// One bad input: how it differs from a good request, and what it must get.
+template <typename Request>
+struct BadInput {
+  const char* what;
+  std::function<void(Request&)> change;
+  int status;
+  const char* message_part;  // the field or name the message must mention
+};
+
+// Applies each case to a fresh good request and checks status and message.
+template <typename Request, typename Render>
+void expect_errors(const Request& good, Render render, const std::vector<BadInput<Request>>& cases) {
+  EXPECT_EQ(outcome([&] { render(good); }).status, 0) << "the good request must succeed";
+  for (const auto& c : cases) {
+    Request request = good;
+    c.change(request);
+    const Outcome o = outcome([&] { render(request); });
+    EXPECT_EQ(o.status, c.status) << c.what;
+    EXPECT_NE(o.message.find(c.message_part), std::string::npos) << c.what << ": " << o.message;
+  }
 }
 
 }  // namespace graft::bev::testing

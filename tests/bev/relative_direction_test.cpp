@@ -18,13 +18,7 @@ scene::Scene living_room() {
                      floor_object("chair_2", "chair", 5.0, 2.0, 0.5, 0.5, 45)});
 }
 
-RelativeDirectionRequest stove_sofa_tv() {
-  RelativeDirectionRequest r;
-  r.standing = "stove";
-  r.facing = "sofa";
-  r.target = "tv";
-  return r;
-}
+RelativeDirectionRequest stove_sofa_tv() { return direction_request("stove", "sofa", "tv"); }
 
 const CanvasLimits kLimits{2000, 2000};
 
@@ -111,10 +105,7 @@ TEST(RelativeDirection, ProportionsSurviveRotation) {
                                          floor_object("door_1", "door", 1, 1, 0.9, 0.1, 45),
                                          floor_object("plant_1", "plant", -1, 0.5, 0.3, 0.3),
                                          floor_object("table_1", "table", 2.5, -2, 2.0, 1.0, 17)});
-  RelativeDirectionRequest request;
-  request.standing = "lamp";
-  request.facing = "door";
-  request.target = "plant";
+  RelativeDirectionRequest request = direction_request("lamp", "door", "plant");
   const RelativeDirectionResult r = render_relative_direction(scene, request, kLimits);
   const cv::Mat img = decode(r.image);
   const auto blob = pixels_of(img, bgr(mark_named(r.key, "table").fill_rgb));
@@ -188,61 +179,34 @@ TEST(RelativeDirection, AngleAndVariants) {
 
 TEST(RelativeDirection, BadInputGetsTheRightError) {
   const scene::Scene scene = living_room();
-  auto status = [&](RelativeDirectionRequest r, CanvasLimits limits = kLimits) {
-    return error_status([&] { render_relative_direction(scene, r, limits); });
-  };
-  RelativeDirectionRequest r = stove_sofa_tv();
-  EXPECT_EQ(status(r), 0);
-  r.target = "piano";
-  EXPECT_EQ(status(r), 404) << "unknown target class";
-  r = stove_sofa_tv();
-  r.standing = "piano";
-  EXPECT_EQ(status(r), 404) << "unknown standing class";
-  r = stove_sofa_tv();
-  r.classes = {"chair", "piano"};
-  EXPECT_EQ(status(r), 404) << "unknown class to draw";
-  r = stove_sofa_tv();
-  r.facing = "stove";
-  EXPECT_EQ(status(r), 400) << "standing equal to facing";
-  r = stove_sofa_tv();
-  r.facing = "stove_1";
-  EXPECT_EQ(status(r), 400) << "standing equal to facing, by id";
-  r = stove_sofa_tv();
-  r.target = "stove";
-  EXPECT_EQ(status(r), 400) << "target at the standing position";
-  r = stove_sofa_tv();
-  r.facing = "";
-  EXPECT_EQ(status(r), 400) << "missing facing";
-  r = stove_sofa_tv();
-  r.target = "chair";
-  EXPECT_EQ(status(r), 400) << "a class with two distinct instances";
-  r.target = "chair_2";
-  EXPECT_EQ(status(r), 0) << "an object id picks one instance";
-  r = stove_sofa_tv();
-  r.width = 0;
-  EXPECT_EQ(status(r), 400) << "zero width";
-  r = stove_sofa_tv();
-  r.height = 0;
-  EXPECT_EQ(status(r), 400) << "zero height";
-  r = stove_sofa_tv();
-  r.width = 2001;
-  EXPECT_EQ(status(r), 400) << "width over the configured maximum";
-  r = stove_sofa_tv();
-  EXPECT_EQ(status(r, CanvasLimits{640, 479}), 400) << "height over the configured maximum";
+  using Case = BadInput<RelativeDirectionRequest>;
+  using R = RelativeDirectionRequest;
+  auto render = [&](const R& r) { render_relative_direction(scene, r, kLimits); };
+  expect_errors<R>(stove_sofa_tv(), render,
+                   {Case{"unknown target class", [](R& r) { r.target = "piano"; }, 404, "piano"},
+                    Case{"unknown standing class", [](R& r) { r.standing = "piano"; }, 404, "piano"},
+                    Case{"unknown class to draw", [](R& r) { r.classes = {"chair", "harp"}; }, 404, "harp"},
+                    Case{"standing equal to facing", [](R& r) { r.facing = "stove"; }, 400, "same object"},
+                    Case{"standing equal to facing, by id", [](R& r) { r.facing = "stove_1"; }, 400, "same object"},
+                    Case{"target at the standing position", [](R& r) { r.target = "stove"; }, 400, "'target'"},
+                    Case{"missing facing", [](R& r) { r.facing = ""; }, 400, "'facing'"},
+                    Case{"a class with two distinct instances", [](R& r) { r.target = "chair"; }, 400,
+                         "chair_1, chair_2"},
+                    Case{"zero width", [](R& r) { r.width = 0; }, 400, "'width'"},
+                    Case{"zero height", [](R& r) { r.height = 0; }, 400, "'height'"},
+                    Case{"width over the configured maximum", [](R& r) { r.width = 2001; }, 400, "2000"},
+                    Case{"negative height", [](R& r) { r.height = -480; }, 400, "'height'"}});
+
+  RelativeDirectionRequest by_id = stove_sofa_tv();
+  by_id.target = "chair_2";
+  EXPECT_EQ(outcome([&] { render(by_id); }).status, 0) << "an object id picks one instance";
   try {
-    r = stove_sofa_tv();
-    r.width = 0;
-    render_relative_direction(scene, r, kLimits);
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("'width'"), std::string::npos) << e.what();
-  }
-  try {
-    r = stove_sofa_tv();
+    RelativeDirectionRequest r = stove_sofa_tv();
     r.target = "chair";
-    render_relative_direction(scene, r, kLimits);
+    render(r);
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("chair_1, chair_2"), std::string::npos) << e.what();
     EXPECT_EQ(e.details()["field"], "target");
+    EXPECT_EQ(e.details()["instance_ids"], nlohmann::json({"chair_1", "chair_2"}));
   }
 }
 
@@ -252,10 +216,7 @@ TEST(RelativeDirection, CoincidingDuplicateBoxesResolveToTheFirst) {
                                    floor_object("printer_2", "printer", 0, 0, 0.4, 0.3),
                                    floor_object("door_1", "door", 0, 3, 1, 0.1),
                                    floor_object("fan_1", "fan", -2, 1, 0.3, 0.3)});
-  RelativeDirectionRequest r;
-  r.standing = "printer";
-  r.facing = "door";
-  r.target = "fan";
+  RelativeDirectionRequest r = direction_request("printer", "door", "fan");
   const RelativeDirectionResult result = render_relative_direction(scene, r, kLimits);
   EXPECT_EQ(result.standing_id, "printer_1");
   EXPECT_EQ(result.reading.hard, "front-left");
@@ -267,10 +228,7 @@ TEST(RelativeDirection, ManyObjectsGetDistinctColours) {
     objects.push_back(floor_object("o" + std::to_string(i), "thing " + std::to_string(i), (i % 8) * 1.5,
                                    (i / 8) * 1.5, 0.6, 0.4, i * 9.0));
   const scene::Scene scene = make_scene(objects);
-  RelativeDirectionRequest r;
-  r.standing = "o0";
-  r.facing = "o7";
-  r.target = "o33";
+  RelativeDirectionRequest r = direction_request("o0", "o7", "o33");
   r.width = 1200;
   r.height = 900;
   const RelativeDirectionResult result = render_relative_direction(scene, r, kLimits);

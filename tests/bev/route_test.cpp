@@ -28,14 +28,7 @@ scene::Scene square(double yaw, bool clockwise) {
                      at("goal_1", "door", turned(0.6 * s, 0, yaw))});
 }
 
-RouteRequest square_route() {
-  RouteRequest r;
-  r.start = "bed";
-  r.facing = "lamp";
-  r.waypoints = {"lamp", "desk", "shelf"};
-  r.target = "door";
-  return r;
-}
+RouteRequest square_route() { return route_request("bed", "lamp", {"lamp", "desk", "shelf"}, "door"); }
 
 TEST(Route, SquareWalkTurnsTheSameWayThreeTimes) {
   for (bool clockwise : {true, false}) {
@@ -85,11 +78,7 @@ TEST(Route, EveryObjectIsDrawnAsAMarkWhereTheMarksSay) {
 TEST(Route, OutAndBackTurnsBack) {
   const scene::Scene scene = make_scene({at("sofa_1", "sofa", Vec2(1, 1)), at("tv_1", "tv", Vec2(3, 1.2)),
                                          at("rug_1", "rug", Vec2(-0.5, 0.9))});
-  RouteRequest r;
-  r.start = "sofa";
-  r.facing = "tv";
-  r.waypoints = {"tv"};
-  r.target = "rug";
+  RouteRequest r = route_request("sofa", "tv", {"tv"}, "rug");
   const RouteResult result = render_route(scene, r, kLimits);
   ASSERT_EQ(result.turns.size(), 2u);
   EXPECT_GE(std::fabs(result.turns[1].angle_deg), 135.0);
@@ -103,10 +92,7 @@ TEST(Route, SameObjectFacingUsesTheNegatedNormal) {
   const scene::Scene scene = make_scene({at("sofa_1", "sofa", Vec2(0, 0), 0, geometry::Vec3(1, 0, 0)),
                                          at("fire_1", "fireplace", Vec2(-2, 0)),
                                          at("stove_1", "stove", Vec2(0, 2))});
-  RouteRequest r;
-  r.start = "sofa";
-  r.facing = "Sofa";
-  r.target = "fireplace";
+  RouteRequest r = route_request("sofa", "Sofa", {}, "fireplace");
   const RouteResult result = render_route(scene, r, kLimits);
   EXPECT_EQ(result.heading_source, "start_normal");
   EXPECT_NEAR(result.turns[0].angle_deg, 0.0, 1e-9) << "the fireplace is straight ahead";
@@ -122,11 +108,7 @@ TEST(Route, BackToTheFacingObjectReversesTheHeading) {
   // faces north (+y), so the walk starts northwards.
   const scene::Scene scene = make_scene({at("fridge_1", "refrigerator", Vec2(0, 0), 0, geometry::Vec3(0, 1, 0)),
                                          at("island_1", "island", Vec2(0, 3)), at("tv_1", "tv", Vec2(3, 0))});
-  RouteRequest r;
-  r.start = "refrigerator";
-  r.facing = "fridge";
-  r.facing_mode = FacingMode::BackTo;
-  r.target = "island";
+  RouteRequest r = route_request("refrigerator", "fridge", {}, "island", FacingMode::BackTo);
   const RouteResult same = render_route(scene, r, kLimits);
   EXPECT_EQ(same.heading_source, "start_normal_reversed");
   EXPECT_NEAR(same.turns[0].angle_deg, 0.0, 1e-9);
@@ -143,10 +125,7 @@ TEST(Route, BackToTheFacingObjectReversesTheHeading) {
 TEST(Route, SameObjectWithoutHorizontalNormalLooksAwayFromTheSceneCentroid) {
   const scene::Scene scene = make_scene({at("toilet_1", "toilet", Vec2(0, 0)), at("sink_1", "sink", Vec2(2, 0)),
                                          at("tub_1", "tub", Vec2(4, 0))});
-  RouteRequest r;
-  r.start = "toilet";
-  r.facing = "toilet";
-  r.target = "tub";
+  RouteRequest r = route_request("toilet", "toilet", {}, "tub");
   const RouteResult result = render_route(scene, r, kLimits);
   EXPECT_EQ(result.heading_source, "away_from_scene_centroid");
   EXPECT_EQ(result.turns[0].turn, Turn::Back);
@@ -156,11 +135,7 @@ TEST(Route, AbsentLandmarkIsEstimatedNeverRejected) {
   const scene::Scene scene = make_scene({at("fridge_1", "refrigerator", Vec2(0, 0)),
                                          at("island_1", "counter", Vec2(0, 2)),
                                          at("shelf_1", "shelf", Vec2(4, 2))});
-  RouteRequest r;
-  r.start = "fridge";
-  r.facing = "counter";
-  r.waypoints = {"counter", "column"};
-  r.target = "shelf";
+  RouteRequest r = route_request("fridge", "counter", {"counter", "column"}, "shelf");
   const RouteResult result = render_route(scene, r, kLimits);
   const Mark& column = mark_named(result.marks, "column");
   EXPECT_TRUE(column.estimated);
@@ -190,11 +165,7 @@ TEST(Route, LandmarkInstancesFormACoherentRoute) {
                                          at("chair_1", "chair", Vec2(1.5, 0)),
                                          at("chair_2", "chair", Vec2(0.5, 1.0)),
                                          at("chair_3", "chair", Vec2(-3, -3))});
-  RouteRequest r;
-  r.start = "bed";
-  r.facing = "door";
-  r.waypoints = {"chairs"};
-  r.target = "door";
+  RouteRequest r = route_request("bed", "door", {"chairs"}, "door");
   const RouteResult result = render_route(scene, r, kLimits);
   EXPECT_EQ(result.marks[1].object_id, "chair_2");
   EXPECT_NEAR(result.route_cost, 2 * std::hypot(0.5, 1.0), 1e-9);
@@ -203,35 +174,18 @@ TEST(Route, LandmarkInstancesFormACoherentRoute) {
 
 TEST(Route, BadInputGetsTheRightError) {
   const scene::Scene scene = square(0, true);
-  auto status = [&](const RouteRequest& r) { return error_status([&] { render_route(scene, r, kLimits); }); };
-  RouteRequest r = square_route();
-  EXPECT_EQ(status(r), 0);
-  r.start = "";
-  EXPECT_EQ(status(r), 400) << "no start";
-  r = square_route();
-  r.target = "";
-  EXPECT_EQ(status(r), 400) << "no target";
-  r = square_route();
-  r.facing = "";
-  EXPECT_EQ(status(r), 400) << "no facing";
-  r = square_route();
-  r.waypoints = {"lamp", ""};
-  EXPECT_EQ(status(r), 400) << "an empty waypoint";
-  r = square_route();
-  r.width = 0;
-  EXPECT_EQ(status(r), 400) << "zero canvas";
-  r = square_route();
-  r.height = 5000;
-  EXPECT_EQ(status(r), 400) << "canvas over the maximum";
-  EXPECT_EQ(error_status([&] { render_route(make_scene({}), square_route(), kLimits); }), 400)
-      << "a scene with no objects";
-  try {
-    r = square_route();
-    r.waypoints = {"lamp", ""};
-    render_route(scene, r, kLimits);
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("'waypoints[1]'"), std::string::npos) << e.what();
-  }
+  using Case = BadInput<RouteRequest>;
+  using R = RouteRequest;
+  expect_errors<R>(square_route(), [&](const R& r) { render_route(scene, r, kLimits); },
+                   {Case{"no start", [](R& r) { r.start = ""; }, 400, "'start'"},
+                    Case{"no facing", [](R& r) { r.facing = ""; }, 400, "'facing'"},
+                    Case{"no target", [](R& r) { r.target = ""; }, 400, "'target'"},
+                    Case{"an empty waypoint", [](R& r) { r.waypoints = {"lamp", ""}; }, 400, "'waypoints[1]'"},
+                    Case{"zero canvas", [](R& r) { r.width = 0; }, 400, "'width'"},
+                    Case{"canvas over the maximum", [](R& r) { r.height = 5000; }, 400, "'height'"}});
+  const Outcome empty = outcome([&] { render_route(make_scene({}), square_route(), kLimits); });
+  EXPECT_EQ(empty.status, 400) << "a scene with no objects";
+  EXPECT_NE(empty.message.find("no objects"), std::string::npos) << empty.message;
 }
 
 }  // namespace

@@ -56,10 +56,7 @@ TEST(VsiBenchRelativeDirection, ReadingAnswersEveryQuestion) {
       const auto scene = scenes.find(q.at("scene_name"));
       ASSERT_NE(scene, scenes.end()) << q.at("scene_name");
 
-      RelativeDirectionRequest request;
-      request.standing = m[1];
-      request.facing = m[2];
-      request.target = m[3];
+      const RelativeDirectionRequest request = testing::direction_request(m[1], m[2], m[3]);
       const RelativeDirectionResult r = render_relative_direction(scene->second, request, CanvasLimits{});
       const std::string answer = variant == "hard"     ? r.reading.hard
                                  : variant == "medium" ? r.reading.medium
