@@ -1,5 +1,6 @@
 #include "bev/detail/landmarks.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -50,7 +51,40 @@ double signed_turn_deg(const geometry::Vec2& from, const geometry::Vec2& to) {
   return degrees <= -180.0 ? 180.0 : degrees;
 }
 
-RouteChoice choose_route_instances(const std::vector<std::vector<const scene::ObjectNode*>>& candidates) {
+namespace {
+
+// Keeps the kMaxCandidates instances of each long list nearest the mean
+// position of the closest short list on either side in the route.
+std::vector<std::vector<const scene::ObjectNode*>> trimmed(
+    std::vector<std::vector<const scene::ObjectNode*>> lists) {
+  const auto original = lists;
+  auto short_list = [&](size_t from, int step) -> const std::vector<const scene::ObjectNode*>* {
+    for (size_t j = from + step; j < original.size(); j += step)  // j wraps past 0 when step is -1
+      if (original[j].size() <= kMaxCandidates) return &original[j];
+    return nullptr;
+  };
+  for (size_t i = 0; i < lists.size(); ++i) {
+    if (lists[i].size() <= kMaxCandidates) continue;
+    geometry::Vec2 sum = geometry::Vec2::Zero();
+    size_t count = 0;
+    for (const auto* neighbour : {short_list(i, -1), short_list(i, +1)})
+      if (neighbour)
+        for (const scene::ObjectNode* o : *neighbour) sum += floor_position(o), ++count;
+    if (count == 0) continue;  // no short neighbour to steer by: keep the first ones
+    const geometry::Vec2 near = sum / static_cast<double>(count);
+    std::partial_sort(lists[i].begin(), lists[i].begin() + kMaxCandidates, lists[i].end(),
+                      [&](auto* a, auto* b) {
+                        return (floor_position(a) - near).norm() < (floor_position(b) - near).norm();
+                      });
+  }
+  for (auto& list : lists) list.resize(std::min(list.size(), kMaxCandidates));
+  return lists;
+}
+
+}  // namespace
+
+RouteChoice choose_route_instances(const std::vector<std::vector<const scene::ObjectNode*>>& all_candidates) {
+  const auto candidates = trimmed(all_candidates);
   const size_t n = candidates.size();
   RouteChoice best;
   if (n == 0) return best;

@@ -172,6 +172,16 @@ TEST(Route, LandmarkInstancesFormACoherentRoute) {
   EXPECT_NE(result.turns[1].turn, Turn::Back);
 }
 
+TEST(Route, ManyInstancesStayTractable) {
+  // 300 chairs: the search keeps those nearest the neighbouring landmarks.
+  std::vector<scene::ObjectNode> objects{at("s_1", "bed", Vec2(0, 0)), at("t_1", "door", Vec2(4, 0))};
+  for (int i = 0; i < 299; ++i) objects.push_back(at("far_" + std::to_string(i), "chair", Vec2(20 + i % 20, 20 + i / 20)));
+  objects.push_back(at("near_1", "chair", Vec2(2, 0.3)));
+  const RouteResult result = render_route(make_scene(objects), route_request("bed", "door", {"chair", "chair"}, "door"), kLimits);
+  EXPECT_EQ(result.marks[1].object_id, "near_1");
+  EXPECT_EQ(result.steps.size(), 3u);
+}
+
 TEST(Route, BadInputGetsTheRightError) {
   const scene::Scene scene = square(0, true);
   using Case = BadInput<RouteRequest>;

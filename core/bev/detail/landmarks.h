@@ -38,7 +38,11 @@ struct RouteChoice {
   double cost = 0.0;                             // metres, as minimised
 };
 // Exact minimum over every combination (dynamic programming over consecutive
-// pairs, since a turn depends on three consecutive points). Lists must be non-empty.
+// pairs, since a turn depends on three consecutive points). Lists must be
+// non-empty. The work grows with the cube of the list sizes, so a list longer
+// than kMaxCandidates keeps the instances nearest the closest short lists
+// before and after it (a route passes close to its neighbouring landmarks).
+constexpr size_t kMaxCandidates = 64;
 RouteChoice choose_route_instances(const std::vector<std::vector<const scene::ObjectNode*>>& candidates);
 
 }  // namespace graft::bev::detail
