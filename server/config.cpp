@@ -80,6 +80,12 @@ class Section {
     return out;
   }
 
+  // For sections that a module parses itself: the keys must all be there.
+  const json& require_all(const json& keys) {
+    for (const auto& [key, unused] : keys.items()) get(key);
+    return value_;
+  }
+
   [[noreturn]] void fail(const std::string& key, const std::string& problem) const {
     config_error(file_, path_ + "/" + key, problem);
   }
@@ -118,18 +124,20 @@ HttpSettings read_http(Section s) {
   return h;
 }
 
-EgoDefaults read_ego(Section s) {
-  EgoDefaults e;
-  e.d_min = s.number("d_min", 0, 1000);
-  e.d_max = s.number("d_max", 0, 1000);
-  if (e.d_max <= e.d_min) s.fail("d_max", "must be greater than d_min");
-  e.cos_tau = s.number("cos_tau", -1, 1);
-  e.min_corners = static_cast<int>(s.integer("min_corners", 1, 8));
-  e.dedup_window = static_cast<int>(s.integer("dedup_window", 0, 1000000));
-  e.visibility_threshold = s.number("visibility_threshold", 0, 1);
-  e.k = static_cast<int>(s.integer("k", 1, 1000));
+// The ego module owns these parameters' names, types and ranges.
+ego::Params read_ego(Section s) {
+  const ego::Params defaults;
+  const json& values = s.require_all(defaults.to_json());
   s.finish();
-  return e;
+  try {
+    ego::Params params = ego::Params::from_json(values, defaults);
+    params.validate();
+    return params;
+  } catch (const Error& e) {
+    // details.field is "params.<name>".
+    const std::string field = e.details().value("field", std::string("params."));
+    s.fail(field.substr(field.find('.') + 1), e.what());
+  }
 }
 
 BevDefaults read_bev(Section s) {

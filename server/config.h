@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "ego/ego.h"
+
 namespace graft::server {
 
 // "server": the HTTP layer.
@@ -24,16 +26,6 @@ struct HttpSettings {
   int keep_alive_max_count = 0;  // requests per connection before it is closed
   int keep_alive_timeout_s = 0;  // idle seconds before a keep-alive connection is closed
   bool access_log = true;        // one line per request on stderr
-};
-
-// "ego": egocentric frame-retrieval defaults (paper Table A1); requests may override.
-struct EgoDefaults {
-  double d_min = 0, d_max = 0;  // metres
-  double cos_tau = 0;           // minimum cosine between optical axis and the object
-  int min_corners = 0;          // n: box corners that must be in the image
-  int dedup_window = 0;         // frames (chronological positions)
-  double visibility_threshold = 0;
-  int k = 0;                    // frames returned
 };
 
 // "bev": bird's-eye-view canvas defaults and limits (pixels).
@@ -59,7 +51,9 @@ struct Config {
   // file's folder. Empty: the bundled sample scene.
   std::vector<std::filesystem::path> scenes;
   std::map<std::string, std::string> synonyms;  // alias -> canonical class name
-  EgoDefaults ego;
+  // "ego": frame-retrieval defaults (paper Table A1), checked by the ego module
+  // itself; requests override them with ego::Params::from_json(body, ego).
+  ego::Params ego;
   BevDefaults bev;
   ModelSettings model;
 };

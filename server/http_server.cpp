@@ -92,7 +92,7 @@ int HttpServer::bind() {
   return port;
 }
 
-void HttpServer::run() { server_.listen_after_bind(); }
+bool HttpServer::run() { return server_.listen_after_bind(); }
 
 void HttpServer::stop() { server_.stop(); }
 

@@ -18,8 +18,9 @@ class HttpServer {
   // Binds the socket (port 0 picks a free one) and returns the bound port;
   // throws graft::Error (Internal) when the address cannot be bound.
   int bind();
-  // Serves until stop(); returns once the workers have finished.
-  void run();
+  // Serves until stop(); returns once the workers have finished, false when
+  // the listener failed.
+  bool run();
   // Safe from any thread.
   void stop();
 

@@ -1,6 +1,8 @@
 // graft-server: loads the scene graphs and serves the GraFT modules over HTTP.
 #include <pthread.h>
 
+#include <atomic>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <thread>
@@ -63,18 +65,35 @@ int main(int argc, char** argv) {
 
   scene::StoreOptions options;
   options.vocabulary = std::make_shared<scene::ClassVocabulary>(config.synonyms);
+  // Objects without visible-frame sets get them from the ego module's gate.
+  options.complete_scene = [params = config.ego](scene::Scene& scene) {
+    ego::compute_visible_frames(scene, params);
+  };
   registry.start_loading(config.scenes, options);
 
-  std::thread watcher([&http, signals] {
+  std::atomic<bool> serving{true};
+  std::thread watcher([&http, &serving, signals] {
     int received = 0;
     sigwait(&signals, &received);
+    if (!serving) return;  // woken by main after run() ended by itself
     std::fprintf(stderr, "graft-server: %s received, shutting down\n",
                  received == SIGINT ? "SIGINT" : "SIGTERM");
-    http.stop();
+    // httplib ignores stop() until its listener runs, and a signal can come
+    // before that: repeat until run() has returned.
+    while (serving) {
+      http.stop();
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
   });
-  http.run();
+  const bool listened = http.run();
+  serving = false;
+  pthread_kill(watcher.native_handle(), SIGTERM);  // wakes the watcher if no signal came
   watcher.join();
   registry.abandon_loading();
+  if (!listened) {
+    std::fprintf(stderr, "graft-server: the listener failed\n");
+    return 1;
+  }
   std::fprintf(stderr, "graft-server: stopped\n");
   return 0;
 }

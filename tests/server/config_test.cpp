@@ -69,10 +69,16 @@ TEST(Config, EveryProblemNamesFileAndPath) {
   EXPECT_NE(problem_with({{"server", {{"access_log", 1}}}}).find("/server/access_log: expected true"),
             std::string::npos);
   EXPECT_NE(problem_with({{"colour", "blue"}}).find("/colour: unknown setting"), std::string::npos);
-  EXPECT_NE(problem_with({{"ego", {{"d_max", 0.4}}}}).find("/ego/d_max: must be greater than d_min"),
-            std::string::npos);
+  // The ego module checks its own parameters; the message still names the setting.
+  const std::string d_max = problem_with({{"ego", {{"d_max", 0.4}}}});
+  EXPECT_NE(d_max.find("/ego/d_max: "), std::string::npos) << d_max;
+  EXPECT_NE(d_max.find("greater than d_min"), std::string::npos) << d_max;
   EXPECT_NE(problem_with({{"ego", {{"cos_tau", 1.5}}}}).find("/ego/cos_tau"), std::string::npos);
   EXPECT_NE(problem_with({{"ego", {{"min_corners", 9}}}}).find("/ego/min_corners"),
+            std::string::npos);
+  EXPECT_NE(problem_with({{"ego", {{"k", "2"}}}}).find("/ego/k"), std::string::npos);
+  EXPECT_NE(problem_with({{"ego", {{"k", nullptr}}}}).find("/ego/k: missing"), std::string::npos);
+  EXPECT_NE(problem_with({{"ego", {{"kk", 2}}}}).find("/ego/kk: unknown setting"),
             std::string::npos);
   EXPECT_NE(problem_with({{"bev", {{"width", 5000}}}}).find("/bev/width: must be in [1, 4096]"),
             std::string::npos);
