@@ -34,6 +34,8 @@ tags:
     description: The five symbolic tools (count, size, distance, proximity, room).
   - name: bev
     description: Task-conditioned, heading-aligned bird's-eye views (relative direction, route planning).
+  - name: answer
+    description: Orchestration - a question in, one module's evidence, an answer out.
 
 paths:
   /health:
@@ -434,6 +436,84 @@ paths:
           $ref: '#/components/responses/PayloadTooLarge'
         '503':
           $ref: '#/components/responses/Unavailable'
+
+  /v1/answer:
+    post:
+      tags: [answer]
+      operationId: answerQuestion
+      summary: Answer a spatial question about a scene (paper Figure 1, right).
+      description: |
+        The question is parsed (family and roles against the scene's classes),
+        routed to exactly one module - symbolic tools for counting, distances,
+        sizes, room size and relative distance; the BEV for relative direction
+        and route planning; egocentric frames for appearance order and visual
+        questions - and that module's evidence is gathered.
+
+        `backbone: rules` (default) answers deterministically where the
+        evidence determines the answer and otherwise returns
+        `needs_model: true` with the evidence; it never guesses.
+        `backbone: mllm` sends the evidence (BEV and frames as PNG/JPEG image
+        parts, tool results as text) to the configured OpenAI-compatible model
+        and normalises its reply to an option letter or a number.
+        `routing: model` lets the model choose the one module call itself
+        (OpenAI function calling; never chained). `method` selects the
+        baselines (`serialized_graph`, `video`) or a single-module ablation
+        (`tools`, `bev`, `ego`).
+
+        For multiple choice `answer` is the option letter; for numeric
+        questions a number in the benchmark's unit (metres, centimetres, m^2,
+        count); null when a model is needed.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/AnswerRequest'
+            example:
+              scene_id: apartment
+              question: "If I am standing by the sofa and facing the tv, is the stove to my front-left, front-right, back-left, or back-right?"
+              options: [A. back-right, B. front-right, C. front-left, D. back-left]
+      responses:
+        '200':
+          description: The answer, the module used and its evidence.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/AnswerResult'
+        '400':
+          description: |
+            A missing or mistyped field, an unknown field, an unknown backbone,
+            routing or method, k out of range, `backbone: mllm` or
+            `routing: model` with no model configured, or a module that cannot
+            run on this scene (appearance order on a scene without frames).
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '413':
+          $ref: '#/components/responses/PayloadTooLarge'
+        '422':
+          description: The question matches no known question form, or a form lacks a part; the message says which.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+        '502':
+          description: The model server is unreachable, failed, sent a malformed reply, or (routing model) chose no usable module call; the message names the endpoint.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+        '503':
+          $ref: '#/components/responses/Unavailable'
+        '504':
+          description: The model did not answer within `model.timeout_s`.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
 
 components:
   parameters:
@@ -1066,3 +1146,65 @@ components:
                     enum: [left, right, back]
         prompt:
           type: string
+    AnswerRequest:
+      type: object
+      required: [scene_id, question]
+      additionalProperties: false
+      properties:
+        scene_id: {type: string, minLength: 1}
+        question: {type: string, minLength: 1, maxLength: 4000}
+        options:
+          type: array
+          items: {type: string}
+          description: Multiple-choice options, "A. left" style.
+        backbone: {type: string, enum: [rules, mllm], default: rules}
+        routing: {type: string, enum: [rules, model], default: rules}
+        method: {type: string, enum: [graft, serialized_graph, video, tools, bev, ego], default: graft}
+        k: {type: integer, minimum: 1, maximum: 32, description: Egocentric frame budget (video baseline frame count).}
+        include_evidence: {type: boolean, default: true}
+    AnswerResult:
+      type: object
+      required: [scene_id, answer, answer_text, family, module, backbone, needs_model, timings_ms]
+      properties:
+        scene_id: {type: string}
+        answer:
+          description: Option letter, number, free text (open questions), or null when a model is needed.
+          type: [string, number, 'null']
+        answer_text: {type: string}
+        family:
+          type: string
+          enum: [object_counting, object_abs_distance, object_size_estimation, room_size_estimation,
+                 object_rel_distance, object_rel_direction_hard, object_rel_direction_medium,
+                 object_rel_direction_easy, route_planning, obj_appearance_order, visual_attribute,
+                 object_location]
+        module: {type: string, enum: [tools, bev, ego, serialized_graph, video]}
+        backbone: {type: string, enum: [rules, mllm]}
+        needs_model: {type: boolean}
+        evidence:
+          type: object
+          description: The module call, its JSON result, the image count, the parsed question, and why a model is needed.
+          properties:
+            call:
+              type: object
+              properties:
+                name: {type: string}
+                arguments: {type: object}
+            result: {type: object}
+            images: {type: integer}
+            question: {type: object}
+            needs_model_reason: {type: string}
+        model:
+          type: object
+          properties:
+            name: {type: string}
+            raw_reply: {type: string}
+            usage: {type: object}
+            routing_call: {type: object}
+        timings_ms:
+          type: object
+          required: [parse, evidence, model, total]
+          properties:
+            parse: {type: number}
+            evidence: {type: number}
+            model: {type: number}
+            total: {type: number}

@@ -29,3 +29,14 @@ gtest_discover_tests(server_config_test DISCOVERY_TIMEOUT 30)
 # `npm ci --prefix openapi` has installed it.
 add_test(NAME openapi_lint COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/openapi_lint.sh ${PROJECT_SOURCE_DIR}/openapi)
 set_tests_properties(openapi_lint PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# /v1/answer end to end: the real server with a real mock model server behind it.
+add_executable(answer_routes_test answer_routes_test.cpp fixtures.cpp server_process.cpp)
+target_link_libraries(answer_routes_test PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(answer_routes_test PRIVATE
+  GRAFT_SERVER_BINARY="$<TARGET_FILE:graft-server>"
+  GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json"
+  GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}")
+graft_use_mock_model(answer_routes_test)
+add_dependencies(answer_routes_test graft-server)
+gtest_discover_tests(answer_routes_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)

@@ -1,0 +1,58 @@
+#include "model_backbone.h"
+
+namespace graft::server {
+namespace {
+
+std::vector<mllm::ContentPart> parts_of(const answer::ModelMessage& message) {
+  std::vector<mllm::ContentPart> parts;
+  if (!message.text.empty()) parts.push_back(mllm::ContentPart::text(message.text));
+  for (const auto& image : message.images) parts.push_back(mllm::ContentPart::image(image.bytes, image.mime));
+  return parts;
+}
+
+std::vector<mllm::ToolCall> calls_of(const answer::ModelMessage& message) {
+  std::vector<mllm::ToolCall> calls;
+  for (const auto& c : message.tool_calls) calls.push_back({c.id, c.name, c.arguments});
+  return calls;
+}
+
+}  // namespace
+
+answer::ModelReply ChatBackbone::complete(const answer::ModelRequest& request) const {
+  mllm::ChatRequest chat;
+  chat.temperature = 0.0;  // answers should be reproducible
+  chat.tools = request.tools;
+  if (!request.tools.is_null()) chat.tool_choice = "auto";
+  // A final user turn goes out as the client's `user` part (sent last, and
+  // where the image cap applies); anything earlier is history, in order.
+  const size_t last_user = !request.messages.empty() && request.messages.back().role == "user"
+                               ? request.messages.size() - 1
+                               : request.messages.size();
+  for (size_t i = 0; i < request.messages.size(); ++i) {
+    const auto& m = request.messages[i];
+    if (m.role == "system") {
+      chat.system += (chat.system.empty() ? "" : "\n") + m.text;
+    } else if (i == last_user) {
+      chat.user = parts_of(m);
+    } else if (m.role == "user") {
+      chat.history.push_back(mllm::user_message(parts_of(m)));
+    } else if (m.role == "assistant") {
+      chat.history.push_back(mllm::assistant_tool_calls_message(calls_of(m), m.text));
+    } else if (m.role == "tool") {
+      chat.history.push_back(mllm::tool_result_message(m.tool_call_id, m.text));
+    }
+  }
+  const mllm::ChatReply reply = client_.complete(chat);
+  answer::ModelReply out;
+  out.text = reply.text;
+  for (const auto& c : reply.tool_calls) out.tool_calls.push_back({c.id, c.name, c.arguments});
+  out.model = reply.model;
+  if (reply.prompt_tokens) out.usage["prompt_tokens"] = *reply.prompt_tokens;
+  if (reply.completion_tokens) out.usage["completion_tokens"] = *reply.completion_tokens;
+  out.usage["attempts"] = reply.attempts;
+  out.raw = reply.raw_body;
+  out.latency_ms = reply.latency_ms;
+  return out;
+}
+
+}  // namespace graft::server

@@ -1,0 +1,102 @@
+// POST /v1/answer: a question in, one module's evidence gathered, an answer out.
+#include <cstdio>
+#include <cstdlib>
+#include <set>
+
+#include "answer/answer.h"
+#include "model_backbone.h"
+#include "routes.h"
+
+namespace graft::server {
+namespace {
+
+answer::Settings answer_settings(const Config& config) {
+  answer::Settings s;
+  s.ego = config.ego;
+  s.bev_width = config.bev.width;
+  s.bev_height = config.bev.height;
+  s.bev_max_width = config.bev.max_width;
+  s.bev_max_height = config.bev.max_height;
+  s.max_images = config.model.max_images;
+  return s;
+}
+
+// The configured model server, or none when no base_url is set. A key variable
+// that is not set means no Authorization header: local servers need none.
+std::shared_ptr<const answer::Backbone> model_backbone(const ModelSettings& model) {
+  if (model.base_url.empty()) return nullptr;
+  mllm::ClientConfig c;
+  c.base_url = model.base_url;
+  c.model = model.model;
+  c.api_key_env = model.api_key_env;
+  if (!c.api_key_env.empty() && !std::getenv(c.api_key_env.c_str())) {
+    std::fprintf(stderr, "graft-server: %s is not set; calling %s without an API key\n",
+                 c.api_key_env.c_str(), c.base_url.c_str());
+    c.api_key_env.clear();
+  }
+  c.deadline_ms = static_cast<long>(model.timeout_s * 1000);
+  c.request_timeout_ms = c.deadline_ms;
+  c.max_retries = model.retries;
+  c.max_images = model.max_images;
+  return std::make_shared<ChatBackbone>(c);
+}
+
+answer::AnswerRequest parse_answer_request(const nlohmann::json& body) {
+  auto require_string = [&](const char* field) -> std::string {
+    if (!body.contains(field)) throw Error(ErrorKind::InvalidRequest, std::string("'") + field + "' is required");
+    if (!body[field].is_string()) throw Error(ErrorKind::InvalidRequest, std::string("'") + field + "' must be a string");
+    return body[field].get<std::string>();
+  };
+  auto optional_string = [&](const char* field, const std::string& fallback) -> std::string {
+    return body.contains(field) ? require_string(field) : fallback;
+  };
+  static const std::set<std::string> known = {"scene_id", "question", "options", "backbone", "routing",
+                                              "method", "k", "include_evidence"};
+  for (const auto& item : body.items()) {
+    if (!known.count(item.key())) throw Error(ErrorKind::InvalidRequest, "unknown field '" + item.key() + "'");
+  }
+  answer::AnswerRequest request;
+  request.question = require_string("question");
+  request.backbone = optional_string("backbone", request.backbone);
+  request.routing = optional_string("routing", request.routing);
+  request.method = optional_string("method", request.method);
+  if (body.contains("options")) {
+    if (!body["options"].is_array()) throw Error(ErrorKind::InvalidRequest, "'options' must be an array of strings");
+    for (size_t i = 0; i < body["options"].size(); ++i) {
+      if (!body["options"][i].is_string()) {
+        throw Error(ErrorKind::InvalidRequest, "'options[" + std::to_string(i) + "]' must be a string");
+      }
+      request.options.push_back(body["options"][i].get<std::string>());
+    }
+  }
+  if (body.contains("k")) {
+    if (!body["k"].is_number_integer()) throw Error(ErrorKind::InvalidRequest, "'k' must be an integer");
+    request.k = body["k"].get<int>();
+  }
+  if (body.contains("include_evidence")) {
+    if (!body["include_evidence"].is_boolean()) throw Error(ErrorKind::InvalidRequest, "'include_evidence' must be a boolean");
+    request.include_evidence = body["include_evidence"].get<bool>();
+  }
+  return request;
+}
+
+}  // namespace
+
+void register_answer_routes(Router& router, const ServerContext& context) {
+  auto orchestrator = std::make_shared<const answer::Orchestrator>(answer_settings(context.config),
+                                                                  model_backbone(context.config.model));
+  router.post("/v1/answer", [&context, orchestrator](const RouteRequest& req, httplib::Response& res) {
+    const nlohmann::json body = req.json_object();
+    if (!body.contains("scene_id") || !body["scene_id"].is_string()) {
+      throw Error(ErrorKind::InvalidRequest, "'scene_id' is required and must be a string");
+    }
+    const answer::AnswerRequest request = parse_answer_request(body);
+    const scene::ScenePtr scene = context.scene(body["scene_id"].get<std::string>());
+    const answer::AnswerResult result = orchestrator->answer(*scene, request);
+    nlohmann::json out = result.to_json(request.include_evidence);
+    out["scene_id"] = scene->id;
+    send_json(res, out);
+  });
+}
+
+}  // namespace graft::server
