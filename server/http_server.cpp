@@ -1,8 +1,6 @@
 #include "http_server.h"
 
 #include <chrono>
-#include <cstdio>
-#include <ctime>
 
 namespace graft::server {
 
@@ -13,27 +11,6 @@ using Clock = std::chrono::steady_clock;
 // A worker serves one connection at a time, so the time its current request
 // started can live in the thread. Zero: the request failed before routing.
 thread_local Clock::time_point request_started{};
-
-void write_access_log(const httplib::Request& req, const httplib::Response& res) {
-  char latency[32] = "-";
-  if (request_started != Clock::time_point{}) {
-    const double ms =
-        std::chrono::duration<double, std::milli>(Clock::now() - request_started).count();
-    std::snprintf(latency, sizeof latency, "%.3fms", ms);
-  }
-  request_started = Clock::time_point{};
-
-  char when[32];
-  const std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &utc);
-
-  // One fwrite per line keeps lines from different workers whole.
-  std::string line = std::string(when) + " " + req.method + " " + req.path + " " +
-                     std::to_string(res.status) + " " + latency + "\n";
-  std::fwrite(line.data(), 1, line.size(), stderr);
-}
 
 }  // namespace
 
@@ -76,7 +53,19 @@ HttpServer::HttpServer(const HttpSettings& settings, const Router& router)
         complete_http_layer_error(res, settings_.body_limit_bytes);
         return httplib::Server::HandlerResponse::Handled;
       }));
-  if (settings_.access_log) server_.set_logger(write_access_log);
+  if (settings_.access_log) {
+    access_log_ = std::make_unique<AccessLog>(stderr);
+    server_.set_logger([log = access_log_.get()](const httplib::Request& req,
+                                                 const httplib::Response& res) {
+      double latency_ms = -1;
+      if (request_started != Clock::time_point{}) {
+        latency_ms =
+            std::chrono::duration<double, std::milli>(Clock::now() - request_started).count();
+      }
+      request_started = Clock::time_point{};
+      log->record(req.method, req.path, res.status, latency_ms);
+    });
+  }
 }
 
 int HttpServer::bind() {

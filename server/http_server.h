@@ -6,6 +6,9 @@
 
 #include "http.h"
 
+#include <memory>
+
+#include "access_log.h"
 #include "config.h"
 #include "routes.h"
 
@@ -27,6 +30,7 @@ class HttpServer {
  private:
   const HttpSettings& settings_;
   const Router& router_;
+  std::unique_ptr<AccessLog> access_log_;  // outlives server_: declared before it
   httplib::Server server_;
 };
 

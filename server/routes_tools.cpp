@@ -17,8 +17,12 @@ void register_tool_routes(Router& router, const ServerContext& context) {
               [&context](const RouteRequest& req, httplib::Response& res) {
                 const scene::ScenePtr scene = context.scene(req.param("scene_id"));
                 const std::string& tool = req.param("tool");
-                nlohmann::json result = tools::run_tool(*scene, tool, req.json_object());
-                send_json(res, {{"scene_id", scene->id}, {"tool", tool}, {"result", std::move(result)}});
+                // Assigned key by key: a braced initializer list would deep-copy the result.
+                nlohmann::json body = nlohmann::json::object();
+                body["scene_id"] = scene->id;
+                body["tool"] = tool;
+                body["result"] = tools::run_tool(*scene, tool, req.json_object());
+                send_json(res, body);
               });
 }
 

@@ -318,9 +318,9 @@ TEST_F(ServerTest, WrongMethodIs405WithAllow) {
 TEST_F(ServerTest, AccessLogHasMethodPathStatusLatency) {
   ASSERT_EQ(get(*client_, "/health").status, 200);
   ASSERT_EQ(get(*client_, "/v2/logged-404").status, 404);
-  // The log line is written after the response; give the worker a moment.
+  // Lines are written after the response, in batches every 100 ms.
   std::string log;
-  for (int i = 0; i < 100 && log.find("/v2/logged-404") == std::string::npos; ++i) {
+  for (int i = 0; i < 300 && log.find("/v2/logged-404") == std::string::npos; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     log = server_->log();
   }
@@ -349,8 +349,11 @@ TEST(ServerLifecycle, SigtermExitsZero) {
   ServerProcess server(server_args(dir / "graft.json", {"--scenes", scene_folder(dir)}), dir / "log");
   httplib::Client client("127.0.0.1", server.port());
   ASSERT_TRUE(wait_until_ready(client)) << server.log();
+  ASSERT_EQ(get(client, "/v1/scenes/test_studio").status, 200);
   EXPECT_EQ(server.stop(SIGTERM, 20), 0) << server.log();
   EXPECT_NE(server.log().find("SIGTERM received"), std::string::npos) << server.log();
+  // The buffered access log is written out before the process exits.
+  EXPECT_NE(server.log().find("GET /v1/scenes/test_studio 200"), std::string::npos) << server.log();
 }
 
 TEST(ServerLifecycle, SigintExitsZero) {

@@ -1,0 +1,63 @@
+#include "access_log.h"
+
+#include <chrono>
+
+namespace graft::server {
+
+namespace {
+constexpr std::size_t kFlushBytes = 64 * 1024;
+constexpr auto kFlushInterval = std::chrono::milliseconds(100);
+}  // namespace
+
+AccessLog::AccessLog(std::FILE* out) : out_(out) {
+  writer_ = std::thread([this] {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!stopping_) {
+      wake_.wait_for(lock, kFlushInterval);
+      write_out(lock);
+    }
+  });
+}
+
+AccessLog::~AccessLog() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_one();
+  writer_.join();
+  std::unique_lock<std::mutex> lock(mutex_);
+  write_out(lock);
+}
+
+void AccessLog::record(const std::string& method, const std::string& path, int status,
+                       double latency_ms) {
+  char tail[64];
+  if (latency_ms >= 0) {
+    std::snprintf(tail, sizeof tail, " %d %.3fms\n", status, latency_ms);
+  } else {
+    std::snprintf(tail, sizeof tail, " %d -\n", status);
+  }
+  const std::time_t now = std::time(nullptr);
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (now != stamp_second_) {
+    std::tm utc{};
+    gmtime_r(&now, &utc);
+    std::strftime(stamp_, sizeof stamp_, "%Y-%m-%dT%H:%M:%SZ", &utc);
+    stamp_second_ = now;
+  }
+  buffer_.append(stamp_).append(" ").append(method).append(" ").append(path).append(tail);
+  if (buffer_.size() >= kFlushBytes) wake_.notify_one();
+}
+
+void AccessLog::write_out(std::unique_lock<std::mutex>& lock) {
+  if (buffer_.empty()) return;
+  std::string chunk;
+  chunk.swap(buffer_);
+  lock.unlock();  // workers keep appending while the chunk is written
+  std::fwrite(chunk.data(), 1, chunk.size(), out_);
+  std::fflush(out_);
+  lock.lock();
+}
+
+}  // namespace graft::server

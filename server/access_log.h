@@ -1,0 +1,39 @@
+// One line per request on stderr: "<UTC time> <method> <path> <status> <latency>".
+// Workers append to a buffer that a background thread writes out every
+// 100 ms (or at 64 KiB), so logging costs a few hundred nanoseconds per
+// request instead of a locked write(2) each; the destructor writes the rest.
+#pragma once
+
+#include <condition_variable>
+#include <cstdio>
+#include <ctime>
+#include <mutex>
+#include <string>
+#include <thread>
+
+namespace graft::server {
+
+class AccessLog {
+ public:
+  explicit AccessLog(std::FILE* out);
+  ~AccessLog();
+  AccessLog(const AccessLog&) = delete;
+  AccessLog& operator=(const AccessLog&) = delete;
+
+  // latency_ms < 0: unknown (the request failed before it was routed).
+  void record(const std::string& method, const std::string& path, int status, double latency_ms);
+
+ private:
+  void write_out(std::unique_lock<std::mutex>& lock);
+
+  std::FILE* out_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::string buffer_;
+  bool stopping_ = false;
+  std::time_t stamp_second_ = -1;  // the second `stamp_` was formatted for
+  char stamp_[32] = {};
+  std::thread writer_;
+};
+
+}  // namespace graft::server
