@@ -1,7 +1,8 @@
 // The server's flat route table and how a module plugs into it.
 //
 // Adding routes for a module (e.g. BEV):
-//   1. Write server/routes_bev.cpp (server/CMakeLists.txt picks up routes_*.cpp):
+//   1. Write server/routes_bev.cpp (server/CMakeLists.txt compiles every
+//      server/*.cpp, so no build change is needed):
 //
 //        #include "routes.h"
 //        namespace graft::server {
@@ -27,6 +28,9 @@
 //   - context.scene(id) throws 503 while scenes load and 404 for an unknown id.
 //   - Scenes are immutable; hold the ScenePtr for the request, take no locks.
 //   - For bytes (PNG, JPEG) use res.set_content(bytes, "image/png").
+//   - Settings come from context.config (config.h): bev, ego (ego::Params),
+//     model; add a key to config/graft.json and its reader in config.cpp.
+//   - Describe the route in openapi/openapi.yaml; tests go in tests/server/.
 #pragma once
 
 #include "http.h"
