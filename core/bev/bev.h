@@ -122,7 +122,8 @@ struct RouteStep {
 };
 
 // The turn made before walking a leg: at the start (from the initial heading)
-// and at every waypoint (from the leg just walked).
+// and at every waypoint (from the leg just walked). A leg of zero length (two
+// estimates at one spot) keeps the previous direction: angle 0.
 struct RouteTurn {
   int at_mark = 0;
   std::string at;
