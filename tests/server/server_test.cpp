@@ -343,26 +343,22 @@ std::string scene_folder(const fs::path& dir) {
   return (dir / "scenes").string();
 }
 
-TEST(ServerLifecycle, SigtermExitsZero) {
-  const fs::path dir = make_temp_dir("sigterm");
-  write_config(dir / "graft.json", json::object());
-  ServerProcess server(server_args(dir / "graft.json", {"--scenes", scene_folder(dir)}), dir / "log");
-  httplib::Client client("127.0.0.1", server.port());
-  ASSERT_TRUE(wait_until_ready(client)) << server.log();
-  ASSERT_EQ(get(client, "/v1/scenes/test_studio").status, 200);
-  EXPECT_EQ(server.stop(SIGTERM, 20), 0) << server.log();
-  EXPECT_NE(server.log().find("SIGTERM received"), std::string::npos) << server.log();
-  // The buffered access log is written out before the process exits.
-  EXPECT_NE(server.log().find("GET /v1/scenes/test_studio 200"), std::string::npos) << server.log();
-}
-
-TEST(ServerLifecycle, SigintExitsZero) {
-  const fs::path dir = make_temp_dir("sigint");
-  write_config(dir / "graft.json", json::object());
-  ServerProcess server(server_args(dir / "graft.json", {"--scenes", scene_folder(dir)}), dir / "log");
-  httplib::Client client("127.0.0.1", server.port());
-  ASSERT_TRUE(wait_until_ready(client)) << server.log();
-  EXPECT_EQ(server.stop(SIGINT, 20), 0) << server.log();
+// Both shutdown signals: exit status 0, and the buffered access log is
+// written out before the process exits.
+TEST(ServerLifecycle, SigtermAndSigintExitZero) {
+  for (const auto& [signal, name] : {std::pair{SIGTERM, "SIGTERM"}, std::pair{SIGINT, "SIGINT"}}) {
+    const fs::path dir = make_temp_dir(name);
+    write_config(dir / "graft.json", json::object());
+    ServerProcess server(server_args(dir / "graft.json", {"--scenes", scene_folder(dir)}),
+                         dir / "log");
+    httplib::Client client("127.0.0.1", server.port());
+    ASSERT_TRUE(wait_until_ready(client)) << server.log();
+    ASSERT_EQ(get(client, "/v1/scenes/test_studio").status, 200);
+    EXPECT_EQ(server.stop(signal, 20), 0) << server.log();
+    EXPECT_NE(server.log().find(std::string(name) + " received"), std::string::npos) << server.log();
+    EXPECT_NE(server.log().find("GET /v1/scenes/test_studio 200"), std::string::npos)
+        << server.log();
+  }
 }
 
 // A big scene file named many times keeps the loader busy (each copy is parsed
