@@ -89,6 +89,7 @@ class ServerClient {
     if (!client_.is_valid()) usage_error("bad --server URL '" + o.server + "'");
     client_.set_read_timeout(o.timeout_s, 0);
     client_.set_keep_alive(true);
+    client_.set_tcp_nodelay(true);  // headers and body go in two writes: no Nagle delay
   }
 
   // Returns the HTTP status and the JSON body; status 0 when the server is unreachable.

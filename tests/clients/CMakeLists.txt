@@ -1,0 +1,11 @@
+# `graft eval` end to end: the real CLI against the real server on the shared VSI-Bench scenes.
+add_executable(graft_eval_test graft_eval_test.cpp ${PROJECT_SOURCE_DIR}/tests/server/server_process.cpp)
+target_include_directories(graft_eval_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
+target_link_libraries(graft_eval_test PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(graft_eval_test PRIVATE
+  GRAFT_SERVER_BINARY="$<TARGET_FILE:graft-server>"
+  GRAFT_CLI_BINARY="$<TARGET_FILE:graft>"
+  GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json"
+  GRAFT_SHARED_DIR="${GRAFT_SHARED_DIR}")
+add_dependencies(graft_eval_test graft-server graft)
+gtest_discover_tests(graft_eval_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
