@@ -71,10 +71,9 @@ void complete_http_layer_error(httplib::Response& res, std::size_t body_limit_by
   } else if (res.status >= 500) {
     send_error(res, Error(ErrorKind::Internal, "internal server error"));
   } else {
-    const int status = res.status;
     send_error(res, Error(ErrorKind::InvalidRequest,
-                          "malformed HTTP request (rejected with status " +
-                              std::to_string(status) + " by the HTTP layer)"));
+                          "the HTTP request could not be read: malformed, or incomplete "
+                          "within server.read_timeout_s"));
   }
 }
 

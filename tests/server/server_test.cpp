@@ -1,6 +1,11 @@
 // Black-box tests of the real graft-server binary over loopback HTTP.
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <poll.h>
 #include <signal.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <memory>
 #include <regex>
@@ -394,6 +399,46 @@ TEST(ServerLifecycle, SigtermWhileLoadingExitsZero) {
   write_config(dir / "graft.json", json::object());
   ServerProcess server(server_args(dir / "graft.json", slow_scene_args(dir)), dir / "log");
   EXPECT_EQ(server.stop(SIGTERM, 20), 0) << server.log();
+}
+
+// A client that stops halfway through its body holds a worker only until the
+// read timeout: the server then answers or closes, and keeps serving others.
+TEST(ServerLifecycle, StalledClientIsCutOffByTheReadTimeout) {
+  const fs::path dir = make_temp_dir("read-timeout");
+  write_config(dir / "graft.json", {{"server", {{"read_timeout_s", 1}, {"threads", 1}}}});
+  ServerProcess server(server_args(dir / "graft.json", {"--scenes", scene_folder(dir)}), dir / "log");
+  httplib::Client client("127.0.0.1", server.port());
+  ASSERT_TRUE(wait_until_ready(client)) << server.log();
+
+  const int sock = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<uint16_t>(server.port()));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(connect(sock, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  const std::string partial =
+      "POST /v1/scenes/test_studio/tools/count HTTP/1.1\r\nHost: x\r\n"
+      "Content-Type: application/json\r\nContent-Length: 100\r\n\r\n{\"cla";
+  ASSERT_EQ(send(sock, partial.data(), partial.size(), 0), static_cast<ssize_t>(partial.size()));
+  // The one worker is now waiting for the rest; it must give up on its own.
+  std::string reply;
+  bool server_closed = false;
+  char buffer[4096];
+  pollfd p{sock, POLLIN, 0};
+  while (poll(&p, 1, 20000) > 0) {  // 20 s without a word: the worker is stuck
+    const ssize_t n = recv(sock, buffer, sizeof buffer, 0);
+    if (n <= 0) {
+      server_closed = true;
+      break;
+    }
+    reply.append(buffer, static_cast<size_t>(n));
+  }
+  close(sock);
+  EXPECT_TRUE(server_closed);
+  EXPECT_EQ(reply.rfind("HTTP/1.1 400", 0), 0u) << reply;
+  EXPECT_NE(reply.find("read_timeout_s"), std::string::npos) << reply;
+  // The freed worker serves the next client.
+  EXPECT_EQ(get(client, "/v1/scenes/test_studio").status, 200);
 }
 
 TEST(ServerLifecycle, ScenesFromConfigResolveAgainstItsFolder) {
