@@ -21,13 +21,12 @@ void require_frames(const scene::Scene& scene) {
 
 // A target with what every frame needs precomputed.
 struct PreparedTarget {
-  std::array<Vec3, 8> corners;
-  Vec3 center;
+  detail::PreparedBox box;
   std::vector<char> listed;  // per frame position; empty when the object has no given set
 };
 
 PreparedTarget prepare(const scene::Scene& scene, const scene::ObjectNode& object) {
-  PreparedTarget t{object.box.corners(), object.box.center, {}};
+  PreparedTarget t{detail::PreparedBox(object.box), {}};
   if (object.visible_frames_given) {
     const std::set<int> given(object.visible_frames.begin(), object.visible_frames.end());
     t.listed.resize(scene.frames.size());
@@ -36,9 +35,9 @@ PreparedTarget prepare(const scene::Scene& scene, const scene::ObjectNode& objec
   return t;
 }
 
-ViewScore score_prepared(const PreparedTarget& target, const scene::Frame& frame, size_t position,
-                         const Params& params) {
-  ViewScore view = detail::score_corners(target.corners, target.center, frame.camera, params);
+ViewScore score_prepared(const PreparedTarget& target, const geometry::PinholeCamera& camera, size_t position,
+                         const Params& params, detail::Detail detail = detail::Detail::GateOnly) {
+  ViewScore view = detail::score_box(target.box, camera, params, detail);
   if (!target.listed.empty()) detail::apply_listing(view, target.listed[position] != 0);
   return view;
 }
@@ -80,8 +79,9 @@ Ranking rank_frames(const scene::Scene& scene, const std::vector<const scene::Ob
   std::vector<double> sum(n_frames, 0);  // s_t
   std::vector<size_t> candidates;
   for (size_t t = 0; t < n_frames; ++t) {
+    const geometry::PinholeCamera& camera = scene.frames[t].camera;
     for (const auto& target : prepared) {
-      const ViewScore view = score_prepared(target, scene.frames[t], t, params);
+      const ViewScore view = score_prepared(target, camera, t, params);
       if (view.visible) {
         ++count[t];
         sum[t] += view.score;
@@ -122,7 +122,8 @@ Ranking rank_frames(const scene::Scene& scene, const std::vector<const scene::Ob
   }
   for (size_t t : chosen) {
     RankedFrame frame{t, count[t], sum[t], {}};
-    for (const auto& target : prepared) frame.targets.push_back(score_prepared(target, scene.frames[t], t, params));
+    const geometry::PinholeCamera& camera = scene.frames[t].camera;
+    for (const auto& target : prepared) frame.targets.push_back(score_prepared(target, camera, t, params, detail::Detail::Full));
     ranking.frames.push_back(std::move(frame));
   }
   return ranking;
@@ -150,8 +151,9 @@ AppearanceOrder appearance_order(const scene::Scene& scene, const std::vector<st
     ClassAppearance entry;
     entry.query = name;
     for (size_t t = 0; t < scene.frames.size() && !entry.first_position; ++t) {
+      const geometry::PinholeCamera& camera = scene.frames[t].camera;
       for (size_t i = 0; i < prepared.size(); ++i) {
-        const ViewScore view = score_prepared(prepared[i], scene.frames[t], t, params);
+        const ViewScore view = score_prepared(prepared[i], camera, t, params);
         if (view.score > params.visibility_threshold && view.score > entry.first_score) {
           entry.first_position = t;
           entry.first_object_id = instances[i]->id;
@@ -188,7 +190,8 @@ void compute_visible_frames(scene::Scene& scene, const Params& params) {
     object.visible_frames.clear();
     const PreparedTarget target = prepare(scene, object);
     for (size_t t = 0; t < scene.frames.size(); ++t) {
-      if (score_prepared(target, scene.frames[t], t, params).visible) object.visible_frames.push_back(scene.frames[t].index);
+      if (score_prepared(target, scene.frames[t].camera, t, params).visible)
+        object.visible_frames.push_back(scene.frames[t].index);
     }
   }
 }

@@ -1,5 +1,6 @@
 // Table A1 parameters and the per-object, per-frame score of Eq. (1)-(5).
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "ego/ego.h"
@@ -73,38 +74,55 @@ nlohmann::json Params::to_json() const {
 
 namespace detail {
 
-ViewScore score_corners(const std::array<Vec3, 8>& corners, const Vec3& center,
-                        const geometry::PinholeCamera& camera, const Params& params) {
+ViewScore score_box(const PreparedBox& box, const geometry::PinholeCamera& camera, const Params& params,
+                    Detail detail) {
   ViewScore view;
-  Vec2 corner_sum = Vec2::Zero();
-  for (const Vec3& corner : corners) {
-    const auto pixel = camera.project(corner);
-    if (pixel && camera.in_image(*pixel)) {
-      ++view.corners_in_image;
-      corner_sum += *pixel;
-    }
-  }
-  const Vec3 offset = center - camera.center;
+  const Vec3 offset = box.center - camera.center;
   view.distance = offset.norm();
   // A camera inside the object's centre has no direction to it; it faces nothing.
   view.cos_angle = view.distance > 0 ? camera.optical_axis().dot(offset) / view.distance : -1.0;
-  view.corners_pass = view.corners_in_image >= params.min_corners;
   view.depth_pass = view.distance >= params.d_min && view.distance <= params.d_max;
   view.angle_pass = view.cos_angle >= params.cos_tau;
-  view.visible = view.corners_pass && view.depth_pass && view.angle_pass;
+  view.proximity = 1.0 / std::max(view.distance, 1.0);
+  // The two cheap conditions first: when either fails the frame is gated out
+  // whatever the corners say, and ranking needs no more.
+  if (detail == Detail::GateOnly && !(view.depth_pass && view.angle_pass)) return view;
 
-  const auto center_pixel = camera.project(center);
-  if (center_pixel && camera.in_image(*center_pixel)) {
-    view.anchor_pixel = *center_pixel;
+  // Corners in camera coordinates by linearity, centre +- the rotated half
+  // axes; corner i takes + on axis k when bit k of i is set (OrientedBox::corners()).
+  const geometry::Mat3 cam_from_world = camera.world_from_cam_rotation.transpose();
+  const Vec3 center_cam = cam_from_world * offset;
+  const geometry::Mat3 axes_cam = cam_from_world * box.half_axes;
+  const Vec3 a = axes_cam.col(0), b = axes_cam.col(1), c = axes_cam.col(2);
+  const Vec3 low[4] = {center_cam - a - b - c, center_cam + a - b - c, center_cam - a + b - c, center_cam + a + b - c};
+  std::array<Vec3, 8> corners;
+  unsigned in_image = 0;  // bit i: corner i is in front of the camera and inside the image
+  int n = 0;
+  for (int i = 0; i < 8; ++i) {
+    corners[i] = i < 4 ? low[i] : Vec3(low[i - 4] + 2 * c);
+    const bool inside = camera.in_image_cam(corners[i]);
+    in_image |= static_cast<unsigned>(inside) << i;
+    n += inside;
+  }
+  view.corners_in_image = n;
+  view.corners_pass = n >= params.min_corners;
+  view.visible = view.corners_pass && view.depth_pass && view.angle_pass;
+  view.coverage = n / 8.0;
+  if (detail == Detail::GateOnly && !view.visible) return view;
+
+  // u: the projected centre, else the centroid of the in-image corners.
+  if (camera.in_image_cam(center_cam)) {
+    view.anchor_pixel = camera.project_cam(center_cam);
     view.anchor_is_center = true;
-  } else if (view.corners_in_image > 0) {
-    view.anchor_pixel = corner_sum / view.corners_in_image;
+  } else if (n > 0) {
+    Vec2 sum = Vec2::Zero();
+    for (int i = 0; i < 8; ++i)
+      if (in_image >> i & 1) sum += *camera.project_cam(corners[i]);
+    view.anchor_pixel = sum / n;
   }
   const Vec2 image_center(camera.width / 2.0, camera.height / 2.0);
   const double rho = image_center.norm();  // half-diagonal
   if (view.anchor_pixel) view.centrality = std::max(0.0, 1.0 - (*view.anchor_pixel - image_center).norm() / rho);
-  view.proximity = 1.0 / std::max(view.distance, 1.0);
-  view.coverage = view.corners_in_image / 8.0;
   view.score = view.visible ? view.proximity * view.centrality * view.coverage : 0.0;
   return view;
 }
@@ -119,7 +137,7 @@ void apply_listing(ViewScore& view, bool listed) {
 
 ViewScore score_view(const geometry::OrientedBox& box, const geometry::PinholeCamera& camera,
                      const Params& params) {
-  return detail::score_corners(box.corners(), box.center, camera, params);
+  return detail::score_box(detail::PreparedBox(box), camera, params, detail::Detail::Full);
 }
 
 ViewScore score_object(const scene::ObjectNode& object, const scene::Frame& frame, const Params& params) {

@@ -242,3 +242,30 @@ TEST(EgoParams, BadOverridesNameTheField) {
 }
 
 }  // namespace
+
+namespace {
+
+// The score counts corners with PinholeCamera::in_image_cam (no division);
+// it must agree with project() + in_image() away from the exact border.
+TEST(EgoScore, DivisionFreeImageTestAgreesWithProjection) {
+  PinholeCamera c = test_camera(80);
+  c.center = {0.3, -0.2, 0.1};
+  c.world_from_cam_rotation = Eigen::AngleAxisd(0.4, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+  uint64_t state = 12345;
+  auto next = [&] {  // xorshift: deterministic, no std distribution
+    state ^= state << 13, state ^= state >> 7, state ^= state << 17;
+    return static_cast<double>(state % 2000001) / 1000000.0 - 1.0;
+  };
+  int inside = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Vec3 x(3 * next(), 3 * next(), 3 * next());
+    const auto pixel = c.project(x);
+    const bool expected = pixel && c.in_image(*pixel);
+    EXPECT_EQ(c.in_image_cam(c.cam_from_world(x)), expected) << x.transpose();
+    inside += expected;
+  }
+  EXPECT_GT(inside, 1000);  // both outcomes are exercised
+  EXPECT_LT(inside, 19000);
+}
+
+}  // namespace
