@@ -365,9 +365,7 @@ double polygon_area(const std::vector<Vec2>& polygon) {
 }
 
 std::optional<Vec2> PinholeCamera::project(const Vec3& x_world) const {
-  const Vec3 x_cam = cam_from_world(x_world);
-  if (!(x_cam.z() > 0.0)) return std::nullopt;  // behind, on the camera plane, or NaN
-  return Vec2(fx * x_cam.x() / x_cam.z() + cx, fy * x_cam.y() / x_cam.z() + cy);
+  return project_cam(cam_from_world(x_world));
 }
 
 bool is_rotation(const Mat3& m, double tolerance) {

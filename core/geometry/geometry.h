@@ -72,8 +72,24 @@ struct PinholeCamera {
   }
   // Pixel of a world point, or nothing when it is not in front of the camera.
   std::optional<Vec2> project(const Vec3& x_world) const;
+  // The same for a point already in camera coordinates (inline: hot loops
+  // such as frame ranking project many camera-space points).
+  std::optional<Vec2> project_cam(const Vec3& x_cam) const {
+    if (!(x_cam.z() > 0.0)) return std::nullopt;  // behind, on the camera plane, or NaN
+    const double inv_z = 1.0 / x_cam.z();           // one division, not two
+    return Vec2(fx * x_cam.x() * inv_z + cx, fy * x_cam.y() * inv_z + cy);
+  }
   bool in_image(const Vec2& pixel) const {
     return pixel.x() >= 0 && pixel.y() >= 0 && pixel.x() < width && pixel.y() < height;
+  }
+  // project_cam(x_cam) exists and is in_image, tested without dividing by
+  // depth (pixel bounds times z), for loops that only count such points.
+  // Equal to the two-step test except possibly for rounding on the boundary.
+  bool in_image_cam(const Vec3& x_cam) const {
+    const double z = x_cam.z();
+    if (!(z > 0.0)) return false;
+    const double u = fx * x_cam.x() + cx * z, v = fy * x_cam.y() + cy * z;  // pixel * z
+    return u >= 0 && v >= 0 && u < width * z && v < height * z;
   }
 };
 
