@@ -124,7 +124,8 @@ nlohmann::json frames_page(const scene::Scene& scene, long offset, long limit);
 // The image file of a frame, through Scene::resolve_inside (symlinks resolved,
 // never outside the scene file's folder). Throws NotFound for an unknown frame,
 // a missing file (details.reason "missing_file") or a path that leaves the
-// folder (details.reason "outside_scene_folder", so the caller can log it).
+// folder (details.reason "outside_scene_folder", so the caller can log it);
+// InvalidRequest for a scene without frames.
 std::filesystem::path frame_image_file(const scene::Scene& scene, int frame_index);
 // "image/png", "image/jpeg", ... from the file extension; NotFound for other types.
 std::string image_content_type(const std::filesystem::path& file);

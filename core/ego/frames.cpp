@@ -2,15 +2,26 @@
 #include <algorithm>
 
 #include "ego/ego.h"
+#include "ego/score_internal.h"
 
 namespace graft::ego {
 
 namespace fs = std::filesystem;
 
-nlohmann::json frames_page(const scene::Scene& scene, long offset, long limit) {
+namespace detail {
+
+void require_frames(const scene::Scene& scene) {
   if (scene.frames.empty()) {
-    throw Error(ErrorKind::InvalidRequest, "scene '" + scene.id + "' has no posed frames", {{"scene_id", scene.id}});
+    throw Error(ErrorKind::InvalidRequest,
+                "scene '" + scene.id + "' has no posed frames; frame retrieval and appearance order need them",
+                {{"scene_id", scene.id}});
   }
+}
+
+}  // namespace detail
+
+nlohmann::json frames_page(const scene::Scene& scene, long offset, long limit) {
+  detail::require_frames(scene);
   if (offset < 0) throw Error(ErrorKind::InvalidRequest, "offset: must be >= 0", {{"field", "offset"}});
   if (limit < 1) throw Error(ErrorKind::InvalidRequest, "limit: must be >= 1", {{"field", "limit"}});
   const size_t total = scene.frames.size();
@@ -27,6 +38,7 @@ nlohmann::json frames_page(const scene::Scene& scene, long offset, long limit) {
 }
 
 fs::path frame_image_file(const scene::Scene& scene, int frame_index) {
+  detail::require_frames(scene);
   const scene::Frame* frame = scene.find_frame(frame_index);
   if (!frame) {
     throw Error(ErrorKind::NotFound, "scene '" + scene.id + "' has no frame " + std::to_string(frame_index),

@@ -11,14 +11,6 @@
 namespace graft::ego {
 namespace {
 
-void require_frames(const scene::Scene& scene) {
-  if (scene.frames.empty()) {
-    throw Error(ErrorKind::InvalidRequest,
-                "scene '" + scene.id + "' has no posed frames; frame retrieval and appearance order need them",
-                {{"scene_id", scene.id}});
-  }
-}
-
 // A target with what every frame needs precomputed.
 struct PreparedTarget {
   detail::PreparedBox box;
@@ -64,7 +56,7 @@ std::vector<const scene::ObjectNode*> resolve_targets(const scene::Scene& scene,
 Ranking rank_frames(const scene::Scene& scene, const std::vector<const scene::ObjectNode*>& targets,
                     const Params& params) {
   params.validate();
-  require_frames(scene);
+  detail::require_frames(scene);
   if (targets.empty()) throw Error(ErrorKind::InvalidRequest, "no target objects to rank frames for");
   const size_t n_frames = scene.frames.size();
   if (static_cast<size_t>(params.k) > n_frames) {
@@ -135,7 +127,7 @@ AppearanceOrder appearance_order(const scene::Scene& scene, const std::vector<st
   if (classes.empty()) {
     throw Error(ErrorKind::InvalidRequest, "classes: give at least one class", {{"field", "classes"}});
   }
-  require_frames(scene);
+  detail::require_frames(scene);
   AppearanceOrder order;
   std::map<std::vector<std::string>, std::string> seen_keys;  // resolved class keys -> the query naming them
   for (const auto& name : classes) {

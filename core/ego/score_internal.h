@@ -20,6 +20,8 @@ struct PreparedBox {
 enum class Detail { Full, GateOnly };
 ViewScore score_box(const PreparedBox& box, const geometry::PinholeCamera& camera, const Params& params,
                     Detail detail);
+// InvalidRequest naming the scene when it has no posed frames.
+void require_frames(const scene::Scene& scene);
 // Gates the view out when the object's given visible-frame set omits the frame.
 void apply_listing(ViewScore& view, bool listed);
 
