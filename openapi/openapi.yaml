@@ -34,6 +34,8 @@ tags:
     description: The five symbolic tools (count, size, distance, proximity, room).
   - name: bev
     description: Task-conditioned, heading-aligned bird's-eye views (relative direction, route planning).
+  - name: ego
+    description: Egocentric frames - ranked by how clearly they show objects, and appearance order.
   - name: answer
     description: Orchestration - a question in, one module's evidence, an answer out.
 
@@ -430,6 +432,201 @@ paths:
                   code: 400
                   type: invalid_request_error
                   message: "'target' is required"
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '413':
+          $ref: '#/components/responses/PayloadTooLarge'
+        '503':
+          $ref: '#/components/responses/Unavailable'
+
+  /v1/scenes/{scene_id}/frames:
+    parameters:
+      - $ref: '#/components/parameters/SceneId'
+    get:
+      tags: [ego]
+      operationId: listFrames
+      summary: The scene's posed frames, chronological, one page at a time.
+      description: |
+        Frame metadata as in the native format (index, timestamp,
+        world_from_cam rotation rows and camera centre, intrinsics, image path
+        relative to the scene file) plus each frame's `position` in the
+        chronological list. An offset past the end gives an empty page.
+      parameters:
+        - name: offset
+          in: query
+          required: false
+          description: First position of the page.
+          schema: {type: integer, minimum: 0, default: 0}
+        - name: limit
+          in: query
+          required: false
+          description: Frames per page.
+          schema: {type: integer, minimum: 1, default: 100}
+      responses:
+        '200':
+          description: One page of frames.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/FramePage'
+        '400':
+          description: The scene has no posed frames, or offset / limit is not an integer in range.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+              example:
+                error:
+                  code: 400
+                  type: invalid_request_error
+                  message: "scene 'test_studio' has no posed frames; frame retrieval and appearance order need them"
+                  details: {scene_id: test_studio}
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '503':
+          $ref: '#/components/responses/Unavailable'
+
+  /v1/scenes/{scene_id}/frames/{index}/image:
+    parameters:
+      - $ref: '#/components/parameters/SceneId'
+      - name: index
+        in: path
+        required: true
+        description: The frame's index (as in the frame list, not its position).
+        schema: {type: integer, minimum: 0}
+    get:
+      tags: [ego]
+      operationId: getFrameImage
+      summary: The frame's image bytes.
+      description: |
+        Only files inside the scene file's folder are served: the image path
+        is resolved through symlinks, and one that leaves the folder (`../`,
+        an absolute path, a symlink out) is refused with 404
+        (`details.reason: outside_scene_folder`) and logged on the server's
+        stderr. The content type follows the file extension.
+      responses:
+        '200':
+          description: The image.
+          content:
+            image/png:
+              schema: {type: string, contentMediaType: image/png}
+            image/jpeg:
+              schema: {type: string, contentMediaType: image/jpeg}
+        '400':
+          description: The index is not an integer, or the scene has no posed frames.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+        '404':
+          description: |
+            Unknown scene or frame, a missing image file (`details.reason:
+            missing_file`), or a path outside the scene folder
+            (`details.reason: outside_scene_folder`).
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+              example:
+                error:
+                  code: 404
+                  type: not_found_error
+                  message: frame 2 image is not available
+                  details: {scene_id: tricky, frame: 2, reason: outside_scene_folder, path: ../secret.png}
+        '503':
+          $ref: '#/components/responses/Unavailable'
+
+  /v1/scenes/{scene_id}/frames/rank:
+    parameters:
+      - $ref: '#/components/parameters/SceneId'
+    post:
+      tags: [ego]
+      operationId: rankFrames
+      summary: Frames ranked by how clearly they show the targets (paper Eq. 1-5, Algorithm A3).
+      description: |
+        Targets are every instance of the given classes, or the given objects.
+        A frame shows a target when at least `min_corners` of its 8 box
+        corners are in front of the camera and inside the image, its centre
+        is between `d_min` and `d_max` metres away, and the cosine between the
+        optical axis and the direction to it is at least `cos_tau` (and the
+        frame is in the object's visible-frame set, when the scene gives one).
+        Its score is 1/max(d, 1) x max(0, 1 - |u - u0| / rho) x n/8, with u
+        the projected centre (or the centroid of the in-image corners when the
+        centre is outside the image) and rho the image half-diagonal. Frames
+        rank by the number of targets shown, then the summed score; a frame
+        within `dedup_window` positions of one already chosen is skipped; the
+        top `k` are returned. When no frame shows any target, `k` uniformly
+        spaced frames are returned with `fallback: true`. Defaults (paper
+        Table A1) come from the `ego` section of the config.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/RankFramesRequest'
+            example: {classes: [sofa], k: 2}
+      responses:
+        '200':
+          description: The chosen frames, best first, with every score component per target.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/FrameRanking'
+        '400':
+          description: |
+            Neither or both of classes and object_ids, an empty or mistyped
+            list, k outside [1, the scene's frame count], an unknown or
+            out-of-range parameter, an unknown field, or a scene without frames.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+              example:
+                error:
+                  code: 400
+                  type: invalid_request_error
+                  message: "params.d_max: must be greater than d_min"
+                  details: {field: params.d_max}
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '413':
+          $ref: '#/components/responses/PayloadTooLarge'
+        '503':
+          $ref: '#/components/responses/Unavailable'
+
+  /v1/scenes/{scene_id}/appearance-order:
+    parameters:
+      - $ref: '#/components/parameters/SceneId'
+    post:
+      tags: [ego]
+      operationId: appearanceOrder
+      summary: The order in which classes first appear in the walk (paper appendix, appearance order).
+      description: |
+        For each class, the first frame (chronologically) in which any of its
+        instances scores above `visibility_threshold` (the score of
+        rankFrames); classes are ordered by those frames. Classes first seen
+        in the same frame share a rank and are marked `tied`; classes never
+        seen come last with `seen: false` and are listed in `never_seen`.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/AppearanceOrderRequest'
+            example: {classes: [bed, toilet, sofa]}
+      responses:
+        '200':
+          description: The classes in order of first appearance.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/AppearanceOrder'
+        '400':
+          description: An empty or mistyped class list, two names of the same class, a bad parameter, an unknown field, or a scene without frames.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
         '404':
           $ref: '#/components/responses/NotFound'
         '413':
@@ -1146,6 +1343,196 @@ components:
                     enum: [left, right, back]
         prompt:
           type: string
+    EgoParams:
+      type: object
+      description: Overrides of the egocentric defaults (paper Table A1; config section `ego`).
+      additionalProperties: false
+      properties:
+        d_min: {type: number, minimum: 0, description: 'Nearest object centre distance, metres (0.5).'}
+        d_max: {type: number, description: 'Farthest object centre distance, metres (4); above d_min.'}
+        cos_tau: {type: number, minimum: -1, maximum: 1, description: 'Minimum cosine between optical axis and object direction (0.5).'}
+        min_corners: {type: integer, minimum: 0, maximum: 8, description: 'Box corners required in the image (2).'}
+        dedup_window: {type: integer, minimum: 0, description: 'Chronological positions around a chosen frame that are skipped (15).'}
+        visibility_threshold: {type: number, minimum: 0, description: 'Appearance order counts a frame when the score exceeds this (0).'}
+        k: {type: integer, minimum: 1, description: 'Frames returned (2).'}
+
+    Frame:
+      type: object
+      required: [index, timestamp, world_from_cam, intrinsics, position]
+      properties:
+        index: {type: integer}
+        position: {type: integer, description: 'Place in the chronological frame list.'}
+        timestamp: {type: number, description: 'Seconds.'}
+        world_from_cam:
+          type: object
+          required: [rotation, translation]
+          properties:
+            rotation:
+              description: Rows of R (world_from_cam; the optical axis is its third column).
+              type: array
+              items: {type: array, items: {type: number}, minItems: 3, maxItems: 3}
+              minItems: 3
+              maxItems: 3
+            translation:
+              description: The camera centre in world coordinates.
+              type: array
+              items: {type: number}
+              minItems: 3
+              maxItems: 3
+        intrinsics:
+          type: object
+          required: [fx, fy, cx, cy, width, height]
+          properties:
+            fx: {type: number}
+            fy: {type: number}
+            cx: {type: number}
+            cy: {type: number}
+            width: {type: integer}
+            height: {type: integer}
+        image: {type: string, description: 'Path relative to the scene file''s folder.'}
+
+    FramePage:
+      type: object
+      required: [scene_id, total, offset, limit, frames]
+      properties:
+        scene_id: {type: string}
+        total: {type: integer}
+        offset: {type: integer}
+        limit: {type: integer}
+        frames:
+          type: array
+          items: {$ref: '#/components/schemas/Frame'}
+
+    RankFramesRequest:
+      type: object
+      additionalProperties: false
+      description: Exactly one of `classes` and `object_ids`.
+      properties:
+        classes:
+          type: array
+          items: {type: string, minLength: 1}
+        object_ids:
+          type: array
+          items: {type: string, minLength: 1}
+        k: {type: integer, minimum: 1}
+        params: {$ref: '#/components/schemas/EgoParams'}
+
+    ViewScore:
+      type: object
+      description: One target in one frame, every term of Eq. (1)-(5).
+      required: [object_id, visible, n, d, cos_angle, gate, prox, ctr, cov, score, pixel, pixel_source]
+      properties:
+        object_id: {type: string}
+        visible: {type: boolean, description: 'The gate v.'}
+        n: {type: integer, description: 'Corners in front of the camera and inside the image.'}
+        d: {type: number, description: 'Camera centre to box centre, metres.'}
+        cos_angle: {type: number}
+        gate:
+          type: object
+          properties:
+            corners: {type: boolean}
+            depth: {type: boolean}
+            angle: {type: boolean}
+            listed: {type: boolean, description: 'In the object''s visible-frame set (true when the scene gives none).'}
+        prox: {type: number}
+        ctr: {type: number}
+        cov: {type: number}
+        score: {type: number}
+        pixel:
+          description: u, the pixel centrality is measured at; null when neither the centre nor a corner is in the image.
+          oneOf:
+            - {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+            - {type: 'null'}
+        pixel_source:
+          oneOf:
+            - {type: string, enum: [center, corner_centroid]}
+            - {type: 'null'}
+
+    FrameRanking:
+      type: object
+      required: [scene_id, targets, params, total_frames, candidate_frames, fallback, frames]
+      properties:
+        scene_id: {type: string}
+        targets:
+          type: array
+          items:
+            type: object
+            properties:
+              object_id: {type: string}
+              class: {type: string}
+              label: {type: string, description: 'As in the paper''s prompts: "chair#2".'}
+        params: {$ref: '#/components/schemas/EgoParams'}
+        total_frames: {type: integer}
+        candidate_frames: {type: integer, description: 'Frames showing at least one target.'}
+        fallback: {type: boolean, description: 'No frame showed a target; the frames are uniformly spaced.'}
+        frames:
+          type: array
+          items:
+            type: object
+            required: [rank, index, position, timestamp, visible_count, score, visible_targets, targets]
+            properties:
+              rank: {type: integer}
+              index: {type: integer}
+              position: {type: integer}
+              timestamp: {type: number}
+              image: {type: string}
+              visible_count: {type: integer, description: 'c_t.'}
+              score: {type: number, description: 's_t, the summed score of the visible targets.'}
+              visible_targets:
+                type: array
+                items: {type: string}
+              targets:
+                type: array
+                items: {$ref: '#/components/schemas/ViewScore'}
+
+    AppearanceOrderRequest:
+      type: object
+      required: [classes]
+      additionalProperties: false
+      properties:
+        classes:
+          type: array
+          minItems: 1
+          items: {type: string, minLength: 1}
+        params: {$ref: '#/components/schemas/EgoParams'}
+
+    AppearanceOrder:
+      type: object
+      required: [scene_id, order, classes, has_ties, never_seen]
+      properties:
+        scene_id: {type: string}
+        order:
+          description: The seen classes, first appearance first.
+          type: array
+          items: {type: string}
+        classes:
+          type: array
+          items:
+            type: object
+            required: [class, seen, rank]
+            properties:
+              class: {type: string}
+              seen: {type: boolean}
+              rank:
+                description: 1-based, shared by ties; null when never seen.
+                oneOf:
+                  - {type: integer}
+                  - {type: 'null'}
+              tied: {type: boolean}
+              object_id: {type: string, description: 'The instance seen first.'}
+              score: {type: number}
+              first_frame:
+                type: object
+                properties:
+                  index: {type: integer}
+                  position: {type: integer}
+                  timestamp: {type: number}
+                  image: {type: string}
+        has_ties: {type: boolean}
+        never_seen:
+          type: array
+          items: {type: string}
+
     AnswerRequest:
       type: object
       required: [scene_id, question]
