@@ -7,6 +7,7 @@ void register_all_routes(Router& router, const ServerContext& context) {
   register_scene_routes(router, context);
   register_tool_routes(router, context);
   register_bev_routes(router, context);
+  register_ego_routes(router, context);
   register_answer_routes(router, context);
 }
 

@@ -99,6 +99,7 @@ void register_health_routes(Router& router, const ServerContext& context);
 void register_scene_routes(Router& router, const ServerContext& context);
 void register_tool_routes(Router& router, const ServerContext& context);
 void register_bev_routes(Router& router, const ServerContext& context);
+void register_ego_routes(Router& router, const ServerContext& context);
 void register_answer_routes(Router& router, const ServerContext& context);
 
 // Calls every register_*_routes above.

@@ -1,10 +1,10 @@
 // POST /v1/answer: a question in, one module's evidence gathered, an answer out.
 #include <cstdio>
 #include <cstdlib>
-#include <set>
 
 #include "answer/answer.h"
 #include "model_backbone.h"
+#include "request_fields.h"
 #include "routes.h"
 
 namespace graft::server {
@@ -42,37 +42,14 @@ std::shared_ptr<const answer::Backbone> model_backbone(const ModelSettings& mode
 }
 
 answer::AnswerRequest parse_answer_request(const nlohmann::json& body) {
-  auto require_string = [&](const char* field) -> std::string {
-    if (!body.contains(field)) throw Error(ErrorKind::InvalidRequest, std::string("'") + field + "' is required");
-    if (!body[field].is_string()) throw Error(ErrorKind::InvalidRequest, std::string("'") + field + "' must be a string");
-    return body[field].get<std::string>();
-  };
-  auto optional_string = [&](const char* field, const std::string& fallback) -> std::string {
-    return body.contains(field) ? require_string(field) : fallback;
-  };
-  static const std::set<std::string> known = {"scene_id", "question", "options", "backbone", "routing",
-                                              "method", "k", "include_evidence"};
-  for (const auto& item : body.items()) {
-    if (!known.count(item.key())) throw Error(ErrorKind::InvalidRequest, "unknown field '" + item.key() + "'");
-  }
+  check_keys(body, {"scene_id", "question", "options", "backbone", "routing", "method", "k", "include_evidence"});
   answer::AnswerRequest request;
-  request.question = require_string("question");
-  request.backbone = optional_string("backbone", request.backbone);
-  request.routing = optional_string("routing", request.routing);
-  request.method = optional_string("method", request.method);
-  if (body.contains("options")) {
-    if (!body["options"].is_array()) throw Error(ErrorKind::InvalidRequest, "'options' must be an array of strings");
-    for (size_t i = 0; i < body["options"].size(); ++i) {
-      if (!body["options"][i].is_string()) {
-        throw Error(ErrorKind::InvalidRequest, "'options[" + std::to_string(i) + "]' must be a string");
-      }
-      request.options.push_back(body["options"][i].get<std::string>());
-    }
-  }
-  if (body.contains("k")) {
-    if (!body["k"].is_number_integer()) throw Error(ErrorKind::InvalidRequest, "'k' must be an integer");
-    request.k = body["k"].get<int>();
-  }
+  request.question = required_string(body, "question");
+  request.backbone = optional_string(body, "backbone", request.backbone);
+  request.routing = optional_string(body, "routing", request.routing);
+  request.method = optional_string(body, "method", request.method);
+  request.options = string_list(body, "options");
+  if (const auto k = optional_integer(body, "k")) request.k = static_cast<int>(*k);
   if (body.contains("include_evidence")) {
     if (!body["include_evidence"].is_boolean()) throw Error(ErrorKind::InvalidRequest, "'include_evidence' must be a boolean");
     request.include_evidence = body["include_evidence"].get<bool>();
@@ -87,11 +64,8 @@ void register_answer_routes(Router& router, const ServerContext& context) {
                                                                   model_backbone(context.config.model));
   router.post("/v1/answer", [&context, orchestrator](const RouteRequest& req, httplib::Response& res) {
     const nlohmann::json body = req.json_object();
-    if (!body.contains("scene_id") || !body["scene_id"].is_string()) {
-      throw Error(ErrorKind::InvalidRequest, "'scene_id' is required and must be a string");
-    }
     const answer::AnswerRequest request = parse_answer_request(body);
-    const scene::ScenePtr scene = context.scene(body["scene_id"].get<std::string>());
+    const scene::ScenePtr scene = context.scene(required_string(body, "scene_id"));
     const answer::AnswerResult result = orchestrator->answer(*scene, request);
     nlohmann::json out = result.to_json(request.include_evidence);
     out["scene_id"] = scene->id;

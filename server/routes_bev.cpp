@@ -5,41 +5,13 @@
 
 #include "bev/bev.h"
 #include "mllm/wire_format.h"
+#include "request_fields.h"
 #include "routes.h"
 
 namespace graft::server {
 using nlohmann::json;
 
 namespace {
-
-// Refuses keys the route does not know, so a misspelt optional field is an
-// error instead of a silently ignored one.
-void check_keys(const json& body, const std::set<std::string>& known) {
-  for (const auto& item : body.items())
-    if (!known.count(item.key()))
-      throw Error(ErrorKind::InvalidRequest, "unknown field '" + item.key() + "'");
-}
-
-std::string required_string(const json& body, const std::string& field) {
-  if (!body.contains(field)) throw Error(ErrorKind::InvalidRequest, "'" + field + "' is required");
-  if (!body[field].is_string() || body[field].get_ref<const std::string&>().empty())
-    throw Error(ErrorKind::InvalidRequest, "'" + field + "' must be a non-empty string");
-  return body[field];
-}
-
-std::vector<std::string> string_list(const json& body, const std::string& field) {
-  std::vector<std::string> out;
-  if (!body.contains(field)) return out;
-  if (!body[field].is_array()) throw Error(ErrorKind::InvalidRequest, "'" + field + "' must be an array of strings");
-  for (size_t i = 0; i < body[field].size(); ++i) {
-    const json& item = body[field][i];
-    if (!item.is_string() || item.get_ref<const std::string&>().empty())
-      throw Error(ErrorKind::InvalidRequest,
-                  "'" + field + "[" + std::to_string(i) + "]' must be a non-empty string");
-    out.push_back(item);
-  }
-  return out;
-}
 
 int canvas_side(const json& body, const std::string& field, int fallback) {
   if (!body.contains(field)) return fallback;

@@ -1,0 +1,99 @@
+// The egocentric module's routes (core/ego): frame metadata and images, frames
+// ranked by the geometric visibility of the queried objects (paper Eq. 1-5,
+// Algorithm A3), and first-appearance order. Scenes without frames are 400s.
+#include <cstdio>
+#include <fstream>
+
+#include "ego/ego.h"
+#include "request_fields.h"
+#include "routes.h"
+
+namespace graft::server {
+namespace {
+
+using nlohmann::json;
+
+ego::Params request_params(const json& body, const ego::Params& defaults) {
+  if (body.contains("params") && !body["params"].is_object()) {
+    throw Error(ErrorKind::InvalidRequest, "'params' must be an object of egocentric parameters");
+  }
+  ego::Params params = ego::Params::from_json(body.value("params", json::object()), defaults);
+  if (const auto k = optional_integer(body, "k")) {
+    if (*k < 1 || *k > 1000) throw Error(ErrorKind::InvalidRequest, "'k' must be between 1 and 1000");
+    params.k = static_cast<int>(*k);
+  }
+  params.validate();
+  return params;
+}
+
+long query_long(const RouteRequest& req, const char* name, long fallback) {
+  if (!req.http.has_param(name)) return fallback;
+  const std::string text = req.http.get_param_value(name);
+  try {
+    size_t used = 0;
+    const long value = std::stol(text, &used);
+    if (used == text.size()) return value;
+  } catch (const std::exception&) {
+  }
+  throw Error(ErrorKind::InvalidRequest, std::string("query parameter '") + name + "' must be an integer");
+}
+
+int frame_index(const std::string& text) {
+  try {
+    size_t used = 0;
+    const int value = std::stoi(text, &used);
+    if (used == text.size()) return value;
+  } catch (const std::exception&) {
+  }
+  throw Error(ErrorKind::InvalidRequest, "frame index '" + text + "' must be an integer");
+}
+
+}  // namespace
+
+void register_ego_routes(Router& router, const ServerContext& context) {
+  router.get("/v1/scenes/{scene_id}/frames", [&context](const RouteRequest& req, httplib::Response& res) {
+    const scene::ScenePtr scene = context.scene(req.param("scene_id"));
+    send_json(res, ego::frames_page(*scene, query_long(req, "offset", 0), query_long(req, "limit", 100)));
+  });
+
+  router.get("/v1/scenes/{scene_id}/frames/{index}/image",
+             [&context](const RouteRequest& req, httplib::Response& res) {
+               const scene::ScenePtr scene = context.scene(req.param("scene_id"));
+               std::filesystem::path file;
+               try {
+                 file = ego::frame_image_file(*scene, frame_index(req.param("index")));
+               } catch (const Error& e) {
+                 // A path that escapes the scene folder is an attack or a broken scene file: log it.
+                 if (e.details().is_object() && e.details().value("reason", "") == "outside_scene_folder") {
+                   std::fprintf(stderr, "refused frame image outside scene folder: scene %s frame %s\n",
+                                scene->id.c_str(), req.param("index").c_str());
+                 }
+                 throw;
+               }
+               std::ifstream in(file, std::ios::binary);
+               if (!in) throw Error(ErrorKind::NotFound, "frame image of frame " + req.param("index") + " cannot be read");
+               const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+               res.set_content(bytes, ego::image_content_type(file).c_str());
+             });
+
+  router.post("/v1/scenes/{scene_id}/frames/rank", [&context](const RouteRequest& req, httplib::Response& res) {
+    const scene::ScenePtr scene = context.scene(req.param("scene_id"));
+    const json body = req.json_object();
+    check_keys(body, {"classes", "object_ids", "k", "params"});
+    const auto targets = ego::resolve_targets(*scene, string_list(body, "classes"), string_list(body, "object_ids"));
+    const auto ranking = ego::rank_frames(*scene, targets, request_params(body, context.config.ego));
+    send_json(res, ego::to_json(*scene, ranking));
+  });
+
+  router.post("/v1/scenes/{scene_id}/appearance-order",
+              [&context](const RouteRequest& req, httplib::Response& res) {
+                const scene::ScenePtr scene = context.scene(req.param("scene_id"));
+                const json body = req.json_object();
+                check_keys(body, {"classes", "params"});
+                const auto order = ego::appearance_order(*scene, string_list(body, "classes"),
+                                                         request_params(body, context.config.ego));
+                send_json(res, ego::to_json(*scene, order));
+              });
+}
+
+}  // namespace graft::server
