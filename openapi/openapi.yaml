@@ -461,7 +461,7 @@ paths:
           in: query
           required: false
           description: Frames per page.
-          schema: {type: integer, minimum: 1, default: 100}
+          schema: {type: integer, minimum: 1, maximum: 1000, default: 100}
       responses:
         '200':
           description: One page of frames.

@@ -117,8 +117,9 @@ AppearanceOrder appearance_order(const scene::Scene& scene, const std::vector<st
 void compute_visible_frames(scene::Scene& scene, const Params& params);
 
 // Frame metadata (index, timestamp, pose, intrinsics, image) for frames
-// [offset, offset + limit). Throws InvalidRequest for a scene without frames
-// or a negative offset / non-positive limit.
+// [offset, offset + limit). Throws InvalidRequest for a scene without frames,
+// a negative offset or a limit outside [1, kMaxFramesPage] (bounded replies).
+constexpr long kMaxFramesPage = 1000;
 nlohmann::json frames_page(const scene::Scene& scene, long offset, long limit);
 
 // The image file of a frame, through Scene::resolve_inside (symlinks resolved,

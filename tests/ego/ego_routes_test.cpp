@@ -112,6 +112,8 @@ TEST_F(EgoRoutesTest, FramesArePagedInOrder) {
 
 TEST_F(EgoRoutesTest, FramePagingErrors) {
   expect_error(get(*client_, "/v1/scenes/apartment/frames?limit=0"), 400, "invalid_request_error", "limit");
+  expect_error(get(*client_, "/v1/scenes/apartment/frames?limit=1001"), 400, "invalid_request_error", "limit");
+  EXPECT_EQ(get(*client_, "/v1/scenes/apartment/frames?limit=1000").status, 200);
   expect_error(get(*client_, "/v1/scenes/apartment/frames?offset=-1"), 400, "invalid_request_error", "offset");
   expect_error(get(*client_, "/v1/scenes/apartment/frames?offset=ten"), 400, "invalid_request_error", "offset");
   expect_error(get(*client_, "/v1/scenes/test_studio/frames"), 400, "invalid_request_error", "no posed frames");
@@ -221,6 +223,10 @@ TEST_F(EgoRoutesTest, RankErrors) {
   expect_error(post(*client_, path, json{{"classes", {"sofa"}}, {"params", {{"fov", 60}}}}), 400,
                "invalid_request_error", "params.fov");
   expect_error(post(*client_, path, json{{"classes", {"sofa"}}, {"params", {{"d_max", "far"}}}}), 400,
+               "invalid_request_error", "params.d_max");
+  expect_error(post(*client_, path, json{{"classes", {"sofa"}}, {"params", {1, 2}}}), 400, "invalid_request_error",
+               "params");
+  expect_error(post(*client_, path, json{{"classes", {"sofa"}}, {"params", {{"d_min", 2.0}, {"d_max", 1.0}}}}), 400,
                "invalid_request_error", "params.d_max");
   expect_error(post(*client_, path, json{{"classes", {"sofa"}}, {"top", 2}}), 400, "invalid_request_error", "top");
   expect_error(post(*client_, path, std::string("{\"classes\": [")), 400, "invalid_request_error", "");
