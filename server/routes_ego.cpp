@@ -13,13 +13,12 @@ namespace {
 
 using nlohmann::json;
 
+// The config's defaults with the request's "params" and top-level "k" on top;
+// the ego module checks names and ranges (k against the frame count too).
 ego::Params request_params(const json& body, const ego::Params& defaults) {
-  if (body.contains("params") && !body["params"].is_object()) {
-    throw Error(ErrorKind::InvalidRequest, "'params' must be an object of egocentric parameters");
-  }
-  ego::Params params = ego::Params::from_json(body.value("params", json::object()), defaults);
+  ego::Params params = ego::Params::from_json(body.value("params", json()), defaults);
   if (const auto k = optional_integer(body, "k")) {
-    if (*k < 1 || *k > 1000) throw Error(ErrorKind::InvalidRequest, "'k' must be between 1 and 1000");
+    if (*k < 1 || *k > 1000000) throw Error(ErrorKind::InvalidRequest, "'k' must be between 1 and 1000000");
     params.k = static_cast<int>(*k);
   }
   params.validate();
