@@ -1,11 +1,12 @@
 // Egocentric frame retrieval (Algorithm A3): ranking 10,000 posed frames for
-// 4 targets in process (4 x 10,000 x 9 = 360,000 point projections: 8 corners
-// plus the centre per target and frame). Also the score of one object in one
-// frame, appearance order and the load-time visible-frame sets.
+// 4 targets in process, on a dense synthetic walk (most object-frame pairs
+// reach the 8-corner test) and on the bundled apartment walk. Also the score
+// of one object in one frame, appearance order and the load-time V_i.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <memory>
+#include <string>
 
 #include "ego/ego.h"
 
@@ -69,6 +70,34 @@ void BM_Rank10000Frames4Targets(benchmark::State& state) {
   state.counters["projections"] = 4.0 * 10000 * 9;
 }
 BENCHMARK(BM_Rank10000Frames4Targets)->Unit(benchmark::kMicrosecond);
+
+// The bundled sample apartment's hand-held walk (231 frames through four
+// rooms) repeated to 10,000 frames: a walk where each target is out of range
+// or behind the camera most of the time, as in a real multi-room video.
+void BM_Rank10000FramesSampleWalk4Targets(benchmark::State& state) {
+  auto scenes = graft::scene::load_scene_file(std::string(GRAFT_SAMPLE_DIR) + "/apartment/scene.json");
+  graft::scene::Scene scene = std::move(scenes.front());
+  const std::vector<graft::scene::Frame> walk = scene.frames;
+  scene.frames.clear();
+  for (int t = 0; t < 10000; ++t) {
+    graft::scene::Frame f = walk[t % walk.size()];
+    f.index = t;
+    f.timestamp = 0.25 * t;
+    scene.frames.push_back(f);
+  }
+  for (auto& o : scene.objects) o.visible_frames_given = false;  // the geometric gate alone
+  scene.index(std::make_shared<const graft::scene::ClassVocabulary>());
+  const auto targets = graft::ego::resolve_targets(scene, {}, {"sofa", "tv", "bed", "fridge"});
+  const graft::ego::Params params;
+  size_t candidates = 0;
+  for (auto _ : state) {
+    const auto ranking = graft::ego::rank_frames(scene, targets, params);
+    candidates = ranking.candidate_frames;
+    benchmark::DoNotOptimize(ranking.frames.data());
+  }
+  state.counters["candidate_frames"] = static_cast<double>(candidates);
+}
+BENCHMARK(BM_Rank10000FramesSampleWalk4Targets)->Unit(benchmark::kMicrosecond);
 
 void BM_ScoreOneView(benchmark::State& state) {
   const auto scene = circling_scene(1);
