@@ -34,7 +34,8 @@ const std::vector<Question>& questions() {
     std::vector<Question> out;
     for (const auto& entry : fs::directory_iterator(kData / "questions")) {
       std::ifstream in(entry.path());
-      for (const auto& q : nlohmann::json::parse(in)["questions"]) {
+      const auto file = nlohmann::json::parse(in);  // kept alive: the loop borrows from it
+      for (const auto& q : file["questions"]) {
         Question item{q["scene_name"], {}};
         item.request.question = q["question"];
         if (q.contains("options")) item.request.options = q["options"].get<std::vector<std::string>>();
