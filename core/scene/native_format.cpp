@@ -178,6 +178,7 @@ Scene parse_native(const nlohmann::json& document, const std::filesystem::path& 
     }
     object.box = read_box(node.field("box"), true);
     object.normal = read_unit_vector(node.field("normal"));
+    object.normal_given = !(node.has("normal_estimated") && node.field("normal_estimated").boolean());
     if (node.has("visible_frames")) {
       const Reader frames = node.field("visible_frames");
       for (size_t k = 0; k < frames.size(); ++k) {
@@ -273,6 +274,7 @@ nlohmann::json to_native_json(const Scene& scene) {
                            {"box", box_json(object.box)},
                            {"normal", vec_json(object.normal)}};
     if (!object.room_id.empty()) node["room"] = object.room_id;
+    if (!object.normal_given) node["normal_estimated"] = true;
     if (object.visible_frames_given) node["visible_frames"] = object.visible_frames;
     if (!object.attributes.empty()) node["attributes"] = object.attributes;
     out["objects"].push_back(node);

@@ -52,6 +52,10 @@ struct ObjectNode {
   std::string room_id;      // may be empty when the scene has no rooms
   OrientedBox box;
   Vec3 normal = Vec3::UnitZ();  // unit surface normal
+  // Provenance of `normal`: true when the source file gives it, false when an
+  // importer estimated it (VSI-Bench boxes carry none). Only a given normal may
+  // decide an answer on its own (the rules backbone).
+  bool normal_given = false;
   std::vector<int> visible_frames;  // frame indices (given, or computed at load)
   bool visible_frames_given = false;
   nlohmann::json attributes = nlohmann::json::object();

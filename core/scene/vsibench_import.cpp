@@ -147,6 +147,7 @@ Scene parse_one(const Reader& node, const std::string& scene_id,
       if (!seen.keys.insert(key).second) continue;
       object.box.world_from_box = Eigen::Quaterniond(rotation_of(axis_numbers, axes));
       object.normal = estimated_normal(object.box, room_center);
+      object.normal_given = false;
       for (const Vec3& corner : object.box.corners()) {
         lo = lo.cwiseMin(corner);
         hi = hi.cwiseMax(corner);
