@@ -77,7 +77,7 @@ paths:
     get:
       tags: [health]
       operationId: getReady
-      summary: Scenes are loaded.
+      summary: Scenes are loaded (and, with model.check_ready, the model server serves model.model).
       responses:
         '200':
           description: Loading is done (some files may have failed; see `GET /v1/scenes`).
@@ -868,7 +868,11 @@ components:
               type: string
               description: What went wrong, naming the field, file or name at fault.
             details:
-              description: Structured extras, e.g. the scene's classes for an unknown class.
+              description: >-
+                Structured extras, e.g. the scene's classes for an unknown class, or for an
+                `upstream_error`/`upstream_timeout`: `endpoint`, `attempts`, `backoff_ms` (the waits
+                before each retry) and, when the model server answered with an error status,
+                `upstream_status`, `upstream_message`, `upstream_type` and `retry_after_ms`.
 
     Health:
       type: object
@@ -891,6 +895,11 @@ components:
           description: Load failures (files, or scenes inside a multi-scene file).
         load_seconds:
           type: number
+        model:
+          type: string
+          description: >-
+            Present when `model.check_ready` is on: the configured model, which the model server's
+            `GET <base_url>/models` lists. Until it does, this route is a 503 naming the cause.
 
     SceneSummary:
       type: object

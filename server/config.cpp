@@ -131,8 +131,12 @@ ModelSettings read_model(Section s) {
   m.model = s.text("model");
   m.api_key_env = s.text("api_key_env");
   m.timeout_s = s.number("timeout_s", 0.001, 3600);
+  m.attempt_timeout_s = s.number("attempt_timeout_s", 0.001, 3600);
   m.retries = static_cast<int>(s.integer("retries", 0, 10));
   m.max_images = static_cast<int>(s.integer("max_images", 0, 64));
+  m.max_tokens = static_cast<int>(s.integer("max_tokens", 1, 1000000));
+  m.tool_calls = s.flag("tool_calls");
+  m.check_ready = s.flag("check_ready");
   s.finish();
   return m;
 }

@@ -42,9 +42,13 @@ struct ModelSettings {
   std::string base_url;     // e.g. http://127.0.0.1:8000/v1
   std::string model;
   std::string api_key_env;  // name of the environment variable holding the key
-  double timeout_s = 0;
+  double timeout_s = 0;          // the whole call, retries and waits included
+  double attempt_timeout_s = 0;  // one HTTP attempt (the call deadline still bounds it)
   int retries = 0;
   int max_images = 0;
+  int max_tokens = 0;            // completion tokens asked for per call
+  bool tool_calls = true;        // the server supports tools/tool_choice (routing "model")
+  bool check_ready = false;      // /ready also asks the model server for its models
 };
 
 // "limits": what the one JSON reader (json_input) accepts, per origin of the

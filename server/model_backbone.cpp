@@ -1,5 +1,10 @@
 #include "model_backbone.h"
 
+#include <cstdio>
+#include <cstdlib>
+
+#include "common/error.h"
+
 namespace graft::server {
 namespace {
 
@@ -18,10 +23,47 @@ std::vector<mllm::ToolCall> calls_of(const answer::ModelMessage& message) {
 
 }  // namespace
 
+mllm::ClientConfig model_client_config(const ModelSettings& model, const json_input::Limits& reply_limits,
+                                       bool warn) {
+  mllm::ClientConfig c;
+  c.base_url = model.base_url;
+  c.model = model.model;
+  c.api_key_env = model.api_key_env;
+  const char* key = c.api_key_env.empty() ? nullptr : std::getenv(c.api_key_env.c_str());
+  if (!c.api_key_env.empty() && (key == nullptr || *key == '\0')) {
+    if (warn) {
+      std::fprintf(stderr, "graft-server: %s is not set or empty; calling %s without an API key\n",
+                   c.api_key_env.c_str(), c.base_url.c_str());
+    }
+    c.api_key_env.clear();
+  }
+  c.deadline_ms = static_cast<long>(model.timeout_s * 1000);
+  // Shorter attempts than the deadline leave room for the retry after a timeout.
+  c.request_timeout_ms = std::max(1L, static_cast<long>(model.attempt_timeout_s * 1000));
+  c.max_retries = model.retries;
+  c.max_images = model.max_images;
+  c.reply_limits = reply_limits;
+  return c;
+}
+
+std::shared_ptr<const ChatBackbone> make_chat_backbone(const ModelSettings& model,
+                                                       const json_input::Limits& reply_limits) {
+  if (model.base_url.empty()) return nullptr;
+  return std::make_shared<ChatBackbone>(model_client_config(model, reply_limits, true), model);
+}
+
 answer::ModelReply ChatBackbone::complete(const answer::ModelRequest& request) const {
+  if (!request.tools.is_null() && !tool_calls_) {
+    throw Error(ErrorKind::InvalidRequest,
+                "routing 'model' needs a model server with tool calling, which model.tool_calls = false "
+                "turns off; use routing 'rules'");
+  }
   mllm::ChatRequest chat;
   chat.temperature = 0.0;  // answers should be reproducible
+  chat.max_tokens = max_tokens_;  // servers default to unbounded: a rambling reply would burn the deadline
   chat.tools = request.tools;
+  // Only a routing call carries tools; tool_choice goes with them and never alone
+  // (vLLM needs --enable-auto-tool-choice for it, llama.cpp --jinja).
   if (!request.tools.is_null()) chat.tool_choice = "auto";
   // A final user turn goes out as the client's `user` part (sent last, and
   // where the image cap applies); anything earlier is history, in order.

@@ -32,20 +32,21 @@ struct Failure {
   std::string message;
   bool retryable;
   long upstream_status = 0;
-  std::optional<long> retry_after_s;
+  std::optional<long> retry_after_ms;
+  detail::UpstreamError upstream;  // what an error body said, when one came
 };
 
 Failure judge_transport(const detail::HttpResult& r, const std::string& endpoint) {
   using detail::Transport;
   const std::string who = "model endpoint " + endpoint;
-  Failure f{ErrorKind::Upstream, "request to " + who + " failed: " + r.curl_error, false, 0, {}};
+  Failure f{ErrorKind::Upstream, "request to " + who + " failed: " + r.curl_error, false, 0, {}, {}};
   switch (r.transport) {
     case Transport::Unreachable:
       // Nothing listens there: retrying within one request would only hold the worker.
       f.message = who + " is unreachable: " + r.curl_error;
       break;
     case Transport::TimedOut:
-      f = {ErrorKind::UpstreamTimeout, who + " did not answer in time: " + r.curl_error, true, 0, {}};
+      f = {ErrorKind::UpstreamTimeout, who + " did not answer in time: " + r.curl_error, true, 0, {}, {}};
       break;
     case Transport::Dropped:
       f.message = who + " closed the connection without a complete reply: " + r.curl_error;
@@ -63,21 +64,20 @@ Failure judge_transport(const detail::HttpResult& r, const std::string& endpoint
 
 Failure judge_status(const detail::HttpResult& r, const std::string& endpoint) {
   const bool retryable = r.status == 429 || r.status >= 500;
+  detail::UpstreamError upstream = detail::upstream_error(r.body);
   return {ErrorKind::Upstream,
           "model endpoint " + endpoint + " answered HTTP " + std::to_string(r.status) + ": " +
-              detail::upstream_error_message(r.body),
-          retryable, r.status, r.retry_after_s};
+              upstream.message,
+          retryable, r.status, r.retry_after_ms, std::move(upstream)};
 }
 
-// Exponential backoff with equal jitter, so many workers retrying at once
-// spread out; a server's Retry-After wins when it sent one. Both capped at
-// backoff_max_ms, in arithmetic that cannot overflow whatever the header said.
-long backoff_ms(const ClientConfig& config, int attempt, const std::optional<long>& retry_after_s) {
+// A server's Retry-After wins when it sent one, whatever its size: the caller
+// gives up at once when it does not fit in the deadline (retrying sooner than
+// asked only earns another 429). Otherwise exponential backoff with equal
+// jitter, capped at backoff_max_ms, so many workers retrying at once spread out.
+long backoff_ms(const ClientConfig& config, int attempt, const std::optional<long>& retry_after_ms) {
+  if (retry_after_ms) return std::clamp(*retry_after_ms, 0L, detail::kMaxRetryAfterMs);
   const long cap = config.backoff_max_ms;
-  if (retry_after_s) {
-    const long seconds = std::clamp(*retry_after_s, 0L, detail::kMaxRetryAfterSeconds);
-    return std::min(cap, seconds * 1000);
-  }
   long full = std::min(cap, config.backoff_base_ms);
   for (int doubling = 1; doubling < attempt && full < cap; ++doubling) full = full > cap / 2 ? cap : 2 * full;
   thread_local std::mt19937 rng{std::random_device{}()};
@@ -99,9 +99,9 @@ ChatClient::ChatClient(ClientConfig config) : config_(std::move(config)) {
   require(config_.backoff_max_ms >= 0, "backoff_max_ms", "must not be negative");
   require(config_.max_images >= 0, "max_images", "must not be negative");
   require(config_.max_reply_bytes > 0, "max_reply_bytes", "must be positive");
-  endpoint_ = url;
-  while (!endpoint_.empty() && endpoint_.back() == '/') endpoint_.pop_back();
-  endpoint_ += "/chat/completions";
+  base_url_ = url;
+  while (!base_url_.empty() && base_url_.back() == '/') base_url_.pop_back();
+  endpoint_ = base_url_ + "/chat/completions";
   if (!config_.api_key_env.empty()) {
     const char* key = std::getenv(config_.api_key_env.c_str());
     require(key != nullptr && *key != '\0', "api_key_env",
@@ -141,14 +141,47 @@ json ChatClient::request_body(const ChatRequest& request) const {
   return body;
 }
 
-ChatReply ChatClient::complete(const ChatRequest& request) const {
-  const std::string body = request_body(request).dump();
+std::vector<std::string> ChatClient::headers() const {
   std::vector<std::string> headers = {"Content-Type: application/json",
                                       "Accept: application/json",
                                       // Image bodies exceed 1 KiB; libcurl would wait for a
                                       // 100-continue that many servers never send.
                                       "Expect:"};
   if (!api_key_.empty()) headers.push_back("Authorization: Bearer " + api_key_);
+  return headers;
+}
+
+std::vector<std::string> ChatClient::list_models(long timeout_ms) const {
+  const std::string url = base_url_ + "/models";
+  detail::PostOptions options;
+  options.total_timeout_ms = std::max(1L, timeout_ms);
+  options.connect_timeout_ms = std::min(config_.connect_timeout_ms, options.total_timeout_ms);
+  options.max_reply_bytes = config_.max_reply_bytes;
+  const detail::HttpResult result = detail::http_get(url, headers(), options);
+  if (result.transport != detail::Transport::Ok) {
+    const Failure f = judge_transport(result, url);
+    throw Error(f.kind, f.message, {{"endpoint", url}});
+  }
+  if (result.status < 200 || result.status >= 300) {
+    const Failure f = judge_status(result, url);
+    throw Error(f.kind, f.message, {{"endpoint", url}, {"upstream_status", result.status}});
+  }
+  std::vector<std::string> ids;
+  try {
+    const json document = json_input::parse(result.body, config_.reply_limits);
+    const json_input::Reader list(document);  // a view: the document must outlive it
+    const json_input::Reader data = list.field("data");
+    for (size_t i = 0; i < data.size(); ++i) ids.push_back(data.at(i).field("id").string());
+  } catch (const json_input::InputError& e) {
+    throw Error(ErrorKind::Upstream, "malformed model list from " + url + ": " + e.what(),
+                {{"endpoint", url}});
+  }
+  return ids;
+}
+
+ChatReply ChatClient::complete(const ChatRequest& request) const {
+  const std::string body = request_body(request).dump();
+  const std::vector<std::string> headers = this->headers();
 
   const auto start = Clock::now();
   const auto deadline = start + std::chrono::milliseconds(config_.deadline_ms);
@@ -178,11 +211,11 @@ ChatReply ChatClient::complete(const ChatRequest& request) const {
     last = result.transport == detail::Transport::Ok ? judge_status(result, endpoint_)
                                                      : judge_transport(result, endpoint_);
     if (!last->retryable || attempt > config_.max_retries) break;
-    const long wait = backoff_ms(config_, attempt, last->retry_after_s);
+    const long wait = backoff_ms(config_, attempt, last->retry_after_ms);
     if (wait >= ms_until(deadline)) {  // sleeping would overrun the deadline: give up now
-      if (last->retry_after_s) {
-        last->message += "; its Retry-After of " + std::to_string(*last->retry_after_s) +
-                         " s leaves no retry within the call's deadline";
+      if (last->retry_after_ms) {
+        last->message += "; its Retry-After of " + std::to_string(*last->retry_after_ms) +
+                         " ms leaves no retry within the call's deadline";
       }
       break;
     }
@@ -191,7 +224,12 @@ ChatReply ChatClient::complete(const ChatRequest& request) const {
   }
 
   json details = {{"endpoint", endpoint_}, {"attempts", attempt}, {"backoff_ms", waits}};
-  if (last->upstream_status) details["upstream_status"] = last->upstream_status;
+  if (last->upstream_status) {
+    details["upstream_status"] = last->upstream_status;
+    details["upstream_message"] = last->upstream.message;
+    if (!last->upstream.type.empty()) details["upstream_type"] = last->upstream.type;
+  }
+  if (last->retry_after_ms) details["retry_after_ms"] = *last->retry_after_ms;
   std::string message = last->message;
   if (attempt > 1) message += " (after " + std::to_string(attempt) + " attempts)";
   throw Error(last->kind, message, details);

@@ -25,11 +25,11 @@ struct ClientConfig {
   // never stored in config files or written to logs). Empty: no Authorization.
   std::string api_key_env;
   long connect_timeout_ms = 2000;
-  long request_timeout_ms = 30000;  // one HTTP attempt
+  long request_timeout_ms = 30000;  // one HTTP attempt (shorter than the deadline, so a retry fits)
   long deadline_ms = 60000;         // the whole call, retries and backoff included
   int max_retries = 2;              // extra attempts after 429, 5xx, timeouts, drops
   long backoff_base_ms = 250;       // doubled per retry
-  long backoff_max_ms = 4000;       // cap for the backoff and for Retry-After
+  long backoff_max_ms = 4000;       // cap for our own backoff (a server's Retry-After is honoured as sent)
   int max_images = 8;               // image parts allowed in one request
   size_t max_reply_bytes = 16u << 20;
   json_input::Limits reply_limits;  // what a reply's JSON may hold (depth, sizes)
@@ -98,11 +98,19 @@ class ChatClient {
   // The JSON body complete() would send (validates the request the same way).
   nlohmann::json request_body(const ChatRequest& request) const;
 
+  // The model ids the server lists at <base_url>/models (one GET within
+  // timeout_ms, no retries): how a readiness check learns that the server is
+  // up and serves config.model. Fails like complete() does.
+  std::vector<std::string> list_models(long timeout_ms) const;
+
   const ClientConfig& config() const { return config_; }
   const std::string& endpoint() const { return endpoint_; }
 
  private:
+  std::vector<std::string> headers() const;
+
   ClientConfig config_;
+  std::string base_url_;  // without trailing '/'
   std::string endpoint_;
   std::string api_key_;
 };

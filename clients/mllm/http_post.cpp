@@ -21,7 +21,8 @@ struct Sink {
   std::string body;
   size_t max_bytes = 0;
   bool overflow = false;
-  std::optional<long> retry_after_s;
+  std::optional<long> retry_after_ms;      // from Retry-After
+  std::optional<long> retry_after_ms_hdr;  // from retry-after-ms, which wins
 };
 
 size_t on_body(char* data, size_t size, size_t count, void* user) {
@@ -35,29 +36,59 @@ size_t on_body(char* data, size_t size, size_t count, void* user) {
   return n;
 }
 
-// Retry-After as whole seconds from now (RFC 9110: digits, or an HTTP-date).
+std::string trimmed(const std::string& value) {
+  const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
+  size_t begin = 0, end = value.size();
+  while (begin < end && blank(value[begin])) ++begin;
+  while (end > begin && blank(value[end - 1])) --end;
+  return value.substr(begin, end - begin);
+}
+
+// Leading decimal digits as a saturating count; nothing when there are none.
+std::optional<long> saturating_digits(const std::string& digits, size_t& used, long max) {
+  used = 0;
+  long value = 0;
+  while (used < digits.size() && digits[used] >= '0' && digits[used] <= '9') {
+    const int d = digits[used++] - '0';
+    value = value > (max - d) / 10 ? max : value * 10 + d;
+  }
+  if (used == 0) return std::nullopt;
+  return value;
+}
+
+// Retry-After in ms from now (RFC 9110: whole seconds, or an HTTP-date).
 // Huge values saturate, dates in the past are 0, anything else (negative,
 // fractional, garbage) is absent: a header never overflows the wait.
-std::optional<long> parse_retry_after(std::string value) {
-  const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
-  while (!value.empty() && blank(value.back())) value.pop_back();
-  size_t start = 0;
-  while (start < value.size() && blank(value[start])) ++start;
-  value.erase(0, start);
+std::optional<long> parse_retry_after(const std::string& raw) {
+  const std::string value = trimmed(raw);
   if (value.empty()) return std::nullopt;
-  if (std::all_of(value.begin(), value.end(), [](char c) { return c >= '0' && c <= '9'; })) {
-    long seconds = 0;
-    for (char c : value) {
-      if (seconds > (kMaxRetryAfterSeconds - (c - '0')) / 10) return kMaxRetryAfterSeconds;
-      seconds = seconds * 10 + (c - '0');
-    }
-    return seconds;
+  size_t used = 0;
+  if (const auto seconds = saturating_digits(value, used, kMaxRetryAfterMs / 1000)) {
+    if (used != value.size()) return std::nullopt;
+    return *seconds * 1000;
   }
   const time_t when = curl_getdate(value.c_str(), nullptr);
   if (when == -1) return std::nullopt;
   const time_t now = std::time(nullptr);
   if (when <= now) return 0;
-  return when - now > kMaxRetryAfterSeconds ? kMaxRetryAfterSeconds : static_cast<long>(when - now);
+  const long max_seconds = kMaxRetryAfterMs / 1000;
+  return when - now > max_seconds ? kMaxRetryAfterMs : static_cast<long>(when - now) * 1000;
+}
+
+// retry-after-ms (as OpenAI's API and SDKs send it): milliseconds, possibly
+// with a fraction, which is dropped. Garbage is absent, as for Retry-After.
+std::optional<long> parse_retry_after_ms(const std::string& raw) {
+  const std::string value = trimmed(raw);
+  size_t used = 0;
+  const auto ms = saturating_digits(value, used, kMaxRetryAfterMs);
+  if (!ms) return std::nullopt;
+  if (used < value.size()) {
+    if (value[used] != '.') return std::nullopt;
+    for (size_t i = used + 1; i < value.size(); ++i) {
+      if (value[i] < '0' || value[i] > '9') return std::nullopt;
+    }
+  }
+  return ms;
 }
 
 size_t on_header(char* data, size_t size, size_t count, void* user) {
@@ -69,7 +100,8 @@ size_t on_header(char* data, size_t size, size_t count, void* user) {
     std::string name = line.substr(0, colon);
     std::transform(name.begin(), name.end(), name.begin(),
                    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (name == "retry-after") sink->retry_after_s = parse_retry_after(line.substr(colon + 1));
+    if (name == "retry-after") sink->retry_after_ms = parse_retry_after(line.substr(colon + 1));
+    if (name == "retry-after-ms") sink->retry_after_ms_hdr = parse_retry_after_ms(line.substr(colon + 1));
   }
   return n;
 }
@@ -89,10 +121,9 @@ Transport classify(CURLcode code) {
   }
 }
 
-}  // namespace
-
-HttpResult http_post_json(const std::string& url, const std::string& body,
-                          const std::vector<std::string>& headers, const PostOptions& options) {
+// body: the JSON to POST, or nothing for a GET.
+HttpResult perform(const std::string& url, const std::string* body,
+                   const std::vector<std::string>& headers, const PostOptions& options) {
   init_curl_once();
   HttpResult result;
   std::unique_ptr<CURL, decltype(&curl_easy_cleanup)> curl(curl_easy_init(), curl_easy_cleanup);
@@ -110,9 +141,11 @@ HttpResult http_post_json(const std::string& url, const std::string& body,
 
   CURL* h = curl.get();
   curl_easy_setopt(h, CURLOPT_URL, url.c_str());
-  curl_easy_setopt(h, CURLOPT_POST, 1L);
-  curl_easy_setopt(h, CURLOPT_POSTFIELDS, body.data());
-  curl_easy_setopt(h, CURLOPT_POSTFIELDSIZE_LARGE, static_cast<curl_off_t>(body.size()));
+  if (body) {
+    curl_easy_setopt(h, CURLOPT_POST, 1L);
+    curl_easy_setopt(h, CURLOPT_POSTFIELDS, body->data());
+    curl_easy_setopt(h, CURLOPT_POSTFIELDSIZE_LARGE, static_cast<curl_off_t>(body->size()));
+  }
   curl_easy_setopt(h, CURLOPT_HTTPHEADER, header_list.get());
   curl_easy_setopt(h, CURLOPT_CONNECTTIMEOUT_MS, options.connect_timeout_ms);
   curl_easy_setopt(h, CURLOPT_TIMEOUT_MS, options.total_timeout_ms);
@@ -138,8 +171,20 @@ HttpResult http_post_json(const std::string& url, const std::string& body,
   }
   curl_easy_getinfo(h, CURLINFO_RESPONSE_CODE, &result.status);
   result.body = std::move(sink.body);
-  result.retry_after_s = sink.retry_after_s;
+  result.retry_after_ms = sink.retry_after_ms_hdr ? sink.retry_after_ms_hdr : sink.retry_after_ms;
   return result;
+}
+
+}  // namespace
+
+HttpResult http_post_json(const std::string& url, const std::string& body,
+                          const std::vector<std::string>& headers, const PostOptions& options) {
+  return perform(url, &body, headers, options);
+}
+
+HttpResult http_get(const std::string& url, const std::vector<std::string>& headers,
+                    const PostOptions& options) {
+  return perform(url, nullptr, headers, options);
 }
 
 }  // namespace graft::mllm::detail

@@ -1,5 +1,6 @@
-// One HTTP POST over libcurl, reporting transport failures as data (not
-// exceptions) so the retry loop can decide what is worth another attempt.
+// One HTTP request over libcurl (a JSON POST, or a GET), reporting transport
+// failures as data (not exceptions) so the retry loop can decide what is worth
+// another attempt.
 #pragma once
 
 #include <optional>
@@ -18,14 +19,17 @@ enum class Transport {
 };
 
 // Retry-After values saturate at a year: any larger wait means the same
-// (longer than any call's deadline), and seconds this size never overflow as ms.
-constexpr long kMaxRetryAfterSeconds = 365L * 24 * 3600;
+// (longer than any call's deadline), and a year in ms never overflows a long.
+constexpr long kMaxRetryAfterMs = 365L * 24 * 3600 * 1000;
 
 struct HttpResult {
   Transport transport = Transport::Failed;
   long status = 0;
   std::string body;
-  std::optional<long> retry_after_s;  // Retry-After in seconds from now (0..kMaxRetryAfterSeconds), when usable
+  // The wait the server asked for, in ms from now (0..kMaxRetryAfterMs), when
+  // usable: OpenAI's `retry-after-ms` when sent, else RFC 9110 `Retry-After`
+  // (seconds or an HTTP-date).
+  std::optional<long> retry_after_ms;
   std::string curl_error;             // libcurl's description on failure
 };
 
@@ -37,5 +41,7 @@ struct PostOptions {
 
 HttpResult http_post_json(const std::string& url, const std::string& body,
                           const std::vector<std::string>& headers, const PostOptions& options);
+HttpResult http_get(const std::string& url, const std::vector<std::string>& headers,
+                    const PostOptions& options);
 
 }  // namespace graft::mllm::detail

@@ -112,25 +112,53 @@ int count_images(const json& messages) {
   return images;
 }
 
-std::string upstream_error_message(const std::string& body, const json_input::Limits& limits) {
+UpstreamError upstream_error(const std::string& body, const json_input::Limits& limits) {
   json parsed;
   try {
     parsed = json_input::parse(body, limits);
   } catch (const json_input::InputError&) {
     // Not JSON we accept: the (shortened) body below says what it was.
   }
+  const auto text_of = [](const json& object, const char* key) {
+    const auto it = object.find(key);
+    if (it == object.end()) return std::string();
+    if (it->is_string()) return shortened(it->get<std::string>());
+    return it->is_number_integer() ? std::to_string(it->get<long long>()) : std::string();
+  };
   if (parsed.is_object()) {
     const auto error = parsed.find("error");
-    if (error != parsed.end()) {
-      if (error->is_object() && error->contains("message") && (*error)["message"].is_string()) {
-        return (*error)["message"].get<std::string>();
-      }
-      if (error->is_string()) return error->get<std::string>();  // llama.cpp's older servers
+    if (error != parsed.end() && error->is_object() && error->contains("message") &&
+        (*error)["message"].is_string()) {
+      std::string type = text_of(*error, "type");
+      return {(*error)["message"].get<std::string>(), type.empty() ? text_of(*error, "code") : type};
     }
+    if (error != parsed.end() && error->is_string()) return {error->get<std::string>(), ""};  // older llama.cpp
     const auto message = parsed.find("message");
-    if (message != parsed.end() && message->is_string()) return message->get<std::string>();
+    if (message != parsed.end() && message->is_string()) {
+      return {message->get<std::string>(), text_of(parsed, "type")};
+    }
   }
-  return shortened(body);
+  return {shortened(body), ""};
+}
+
+std::string without_think_blocks(const std::string& text) {
+  static const std::string kOpen = "<think>", kClose = "</think>";
+  std::string out;
+  size_t at = 0;
+  for (;;) {
+    const size_t open = text.find(kOpen, at);
+    if (open == std::string::npos) {
+      out.append(text, at, std::string::npos);
+      break;
+    }
+    out.append(text, at, open - at);
+    const size_t close = text.find(kClose, open + kOpen.size());
+    if (close == std::string::npos) break;
+    at = close + kClose.size();
+  }
+  // A model that thought first usually starts its answer on a new line.
+  const size_t first = out.find_first_not_of(" \t\r\n");
+  return first == std::string::npos ? std::string() : out.substr(first);
 }
 
 namespace {
@@ -205,7 +233,7 @@ void parse_completion(const std::string& body, const std::string& endpoint, Chat
     malformed(endpoint, "choices[0].message is missing");
   }
   const json& message = choice["message"];
-  reply.text = content_text(message.value("content", json(nullptr)), endpoint);
+  reply.text = without_think_blocks(content_text(message.value("content", json(nullptr)), endpoint));
 
   reply.tool_calls.clear();
   if (message.contains("tool_calls") && !message["tool_calls"].is_null()) {

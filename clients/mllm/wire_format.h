@@ -15,11 +15,22 @@ std::string base64_encode(const std::string& bytes);
 // Number of image_url parts anywhere in a messages array.
 int count_images(const nlohmann::json& messages);
 
-// The human-readable message of an error body in either shape real servers
-// send: {"error": {"message": ...}} or vLLM's older {"object": "error",
-// "message": ...}; the (shortened) body itself when it is neither or when the
-// one reader refuses it within `limits`.
-std::string upstream_error_message(const std::string& body, const json_input::Limits& limits = {});
+// What an upstream error body says, in either shape real servers send:
+// {"error": {"message", "type" or "code"}} (OpenAI, vLLM, llama.cpp) or vLLM's
+// older {"object": "error", "message", "type"}. `message` is the (shortened)
+// body itself when it is neither or when the one reader refuses it within
+// `limits`; `type` is empty when the body names none.
+struct UpstreamError {
+  std::string message;
+  std::string type;
+};
+UpstreamError upstream_error(const std::string& body, const json_input::Limits& limits = {});
+
+// Reasoning models (Qwen3, DeepSeek-R1 and their llama.cpp/vLLM builds without
+// a reasoning parser) put their thinking in <think>...</think> before the
+// answer: the text without those blocks. An unclosed block (the reply was cut
+// off while thinking) leaves only what came before it.
+std::string without_think_blocks(const std::string& text);
 
 // Reads a chat.completion body into `reply` (text, tool calls, finish reason,
 // usage, model). The body, and tool-call arguments sent as a JSON string, are

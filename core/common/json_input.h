@@ -57,6 +57,8 @@ class Reader {
  public:
   explicit Reader(const nlohmann::json& value, std::string pointer = "")
       : value_(&value), pointer_(std::move(pointer)) {}
+  // A view of a temporary would dangle at the end of the statement.
+  explicit Reader(const nlohmann::json&& value, std::string pointer = "") = delete;
 
   const nlohmann::json& value() const { return *value_; }
   const std::string& pointer() const { return pointer_; }

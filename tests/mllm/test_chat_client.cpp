@@ -359,26 +359,25 @@ TEST_F(ChatClientTest, RateLimitedThenSuccess) {
   EXPECT_EQ(mock_->chat_requests().size(), 2u);
 }
 
-TEST_F(ChatClientTest, RetryAfterIsHonouredAndCapped) {
+TEST_F(ChatClientTest, RetryAfterIsHonouredAsSent) {
   mock_->script(json::array({{{"fault", "status"}, {"status", 429}, {"retry_after", 1}},
                              {{"text", "A"}},
                              {{"fault", "status"}, {"status", 503}, {"retry_after", 3600}},
                              {{"text", "B"}}}));
   ClientConfig c = config();
   c.backoff_base_ms = 1;
-  c.backoff_max_ms = 2000;
+  c.backoff_max_ms = 50;
   const ChatReply honoured = ChatClient(c).complete(question("Which?"));
   EXPECT_EQ(honoured.text, "A");
-  // Waited the second the server asked for, not the 1 ms backoff.
+  // Waited the second the server asked for, not the 1 ms backoff nor the 50 ms cap.
   EXPECT_EQ(honoured.backoff_ms, std::vector<long>{1000});
   EXPECT_EQ(mock_->chat_requests().size(), 2u);
 
-  // An hour is capped at backoff_max_ms, so the retry still fits the deadline.
-  c.backoff_max_ms = 50;
-  const ChatReply reply = ChatClient(c).complete(question("Which?"));
-  EXPECT_EQ(reply.text, "B");
-  EXPECT_EQ(reply.attempts, 2);
-  EXPECT_EQ(reply.backoff_ms, std::vector<long>{50});
+  // An hour does not fit in the call's deadline: no retry sooner than asked.
+  const Error e = expect_error([&] { ChatClient(c).complete(question("Which?")); });
+  EXPECT_EQ(e.details()["attempts"], 1);
+  EXPECT_EQ(e.details()["upstream_status"], 503);
+  EXPECT_EQ(mock_->chat_requests().size(), 3u);
 }
 
 TEST_F(ChatClientTest, ServerErrorsExhaustTheRetries) {

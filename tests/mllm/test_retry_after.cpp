@@ -27,8 +27,8 @@ class RetryAfterTest : public ::testing::Test {
   }
   void SetUp() override { mock_->reset(); }
 
-  // Retry-After is capped at backoff_max_ms; a cap beyond the deadline lets
-  // the header's size decide whether a retry can fit.
+  // backoff_max_ms caps only our own backoff: a server's Retry-After is
+  // waited as sent, so the header's size decides whether a retry can fit.
   static ClientConfig config(long backoff_max_ms) {
     ClientConfig c;
     c.base_url = mock_->base_url();
@@ -80,17 +80,6 @@ TEST_F(RetryAfterTest, WaitsBeyondTheDeadlineEndTheCallAtOnceWithTheUpstreamStat
       EXPECT_NE(message.find("Retry-After"), std::string::npos) << message;
     }
     EXPECT_EQ(mock_->chat_requests().size(), 1u) << "retried despite Retry-After " << retry_after;
-  }
-}
-
-TEST_F(RetryAfterTest, HugeValuesUnderTheCapWaitTheCapThenRetry) {
-  for (const json& retry_after : {json(9223372036854775807LL), json("99999999999999999999999999")}) {
-    mock_->reset();
-    mock_->script(json::array({rate_limited(retry_after), {{"text", "A"}}}));
-    const auto reply = ChatClient(config(50)).complete(question());
-    EXPECT_EQ(reply.text, "A") << retry_after;
-    EXPECT_EQ(reply.attempts, 2) << retry_after;
-    EXPECT_EQ(mock_->chat_requests().size(), 2u) << retry_after;
   }
 }
 

@@ -192,6 +192,9 @@ void handle_chat(MockState& state, const std::string& required_key, const httpli
       const json& after = item["retry_after"];
       res.set_header("Retry-After", after.is_string() ? after.get<std::string>() : after.dump());
     }
+    if (item.contains("retry_after_ms")) {  // OpenAI's header, sent as written
+      res.set_header("retry-after-ms", item["retry_after_ms"].get<std::string>());
+    }
     res.status = status;
     if (item.contains("body")) {
       const json& raw = item["body"];

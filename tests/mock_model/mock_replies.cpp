@@ -221,6 +221,9 @@ std::string script_item_problem(const json& item, const std::string& where) {
         !item["retry_after"].is_string()) {
       return where + ".retry_after must be an integer (seconds) or a string (sent as written)";
     }
+    if (item.contains("retry_after_ms") && !item["retry_after_ms"].is_string()) {
+      return where + ".retry_after_ms must be a string (sent as written)";
+    }
   } else if (fault == "malformed") {
     if (item.contains("body") && !item["body"].is_string()) return where + ".body must be a string";
   } else if (fault != "drop") {

@@ -43,7 +43,7 @@ add_test(NAME openapi_lint COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/openapi_lint.s
 set_tests_properties(openapi_lint PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 
 # /v1/answer end to end: the real server with a real mock model server behind it.
-add_executable(answer_routes_test answer_routes_test.cpp fixtures.cpp server_process.cpp)
+add_executable(answer_routes_test answer_routes_test.cpp model_dialect_test.cpp fixtures.cpp server_process.cpp)
 target_link_libraries(answer_routes_test PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(answer_routes_test PRIVATE
   GRAFT_SERVER_BINARY="$<TARGET_FILE:graft-server>"
