@@ -35,6 +35,25 @@ info:
     request. A POST with neither Content-Length nor Transfer-Encoding has
     an empty body (`{}`).
 
+    Every JSON document that enters is bounded before any value is built,
+    by the config section `limits` (one set per origin, each with
+    `max_depth`, `max_string_bytes`, `max_array_items` and
+    `max_object_members`): `limits.request_json` bounds request bodies
+    (defaults: depth 64, strings 65,536 bytes, arrays 10,000 items, objects
+    1,000 members), `limits.model_json` the model's replies and tool-call
+    arguments, `limits.scene_json` scene files. A request body over one of
+    them, with a syntax error, `NaN`/`Infinity`, an overflowing number
+    (`1e400`) or an integer out of its field's range (never narrowed) is
+    refused with 400 `invalid_request_error`; a model reply that breaks them
+    is a 502 `upstream_error`.
+
+    A refused request value is named by its JSON pointer (RFC 6901) into
+    the request body in `error.details.field` - `/params/d_max`,
+    `/options/2`, `/classes/0`, or the empty string for the body itself -
+    and the message names the same pointer
+    (`/params/d_max: must be a number, got string`; a tool's message first
+    names the tool). `null` for an optional field means the field is absent.
+
     Class names in tool arguments match case-insensitively, with spaces,
     underscores and simple plurals folded, plus the configured synonym table
     (e.g. "couch" -> "sofa").
@@ -70,8 +89,12 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/Health'
+              example:
+                status: ok
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
+        default:
+          $ref: '#/components/responses/OtherError'
 
   /ready:
     get:
@@ -85,10 +108,17 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/Ready'
+              example:
+                failed: 0
+                load_seconds: 0.015
+                scenes: 1
+                status: ready
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
 
   /v1/scenes:
     get:
@@ -102,10 +132,22 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/SceneList'
+              example:
+                failed: []
+                load_seconds: 0.015
+                scenes:
+                - dataset: graft-scenegen
+                  format: graft.scene/1
+                  frames: 231
+                  id: apartment
+                  objects: 35
+                  rooms: 4
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
 
   /v1/scenes/{scene_id}:
     parameters:
@@ -121,10 +163,34 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/SceneDetail'
+              example:
+                classes:
+                - count: 1
+                  instances: [armchair]
+                  label: armchair
+                - count: 1
+                  instances: [bathtub]
+                  label: bathtub
+                dataset: graft-scenegen
+                format: graft.scene/1
+                frames: 231
+                id: apartment
+                objects: 35
+                rooms:
+                - floor_id: floor_0
+                  id: living_room
+                  label: living room
+                - floor_id: floor_0
+                  id: bedroom
+                  label: bedroom
         '404':
           $ref: '#/components/responses/NotFound'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
 
   /v1/scenes/{scene_id}/graph:
     parameters:
@@ -143,10 +209,116 @@ paths:
             application/json:
               schema:
                 $ref: './scene.schema.json'
+              example:
+                building:
+                  box:
+                    center: [5.0, 2.75, 1.3]
+                    extents: [10.0, 5.5, 2.6]
+                    rotation: [1.0, 0.0, 0.0, 0.0]
+                  class: building
+                  id: building_0
+                dataset: graft-scenegen
+                floors:
+                - box:
+                    center: [5.0, 2.75, 1.3]
+                    extents: [10.0, 5.5, 2.6]
+                    rotation: [1.0, 0.0, 0.0, 0.0]
+                  building: building_0
+                  class: floor
+                  id: floor_0
+                format: graft.scene/1
+                frames:
+                - image: frames/000000.png
+                  index: 0
+                  intrinsics:
+                    cx: 160.0
+                    cy: 120.0
+                    fx: 265.0
+                    fy: 265.0
+                    height: 240
+                    width: 320
+                  timestamp: 0.0
+                  world_from_cam:
+                    rotation:
+                    - [-0.323, 0.299, -0.898]
+                    - [0.946, 0.097, -0.308]
+                    - [-0.005, -0.949, -0.315]
+                    translation: [3.407, 2.296, 1.449]
+                objects:
+                - attributes:
+                    color: silver
+                    material: metal
+                  box:
+                    center: [0.45, 5.1, 0.9]
+                    extents: [0.7, 0.7, 1.8]
+                    rotation: [0.0, 0.0, 0.0, 1.0]
+                  class: refrigerator
+                  id: fridge
+                  normal: [-0.0, -1.0, 0.0]
+                  room: living_room
+                  visible_frames:
+                  - 46
+                  - 47
+                  - 48
+                  - 49
+                  - 50
+                  - 51
+                  - 52
+                  - 53
+                  - 54
+                  - 55
+                  - 56
+                  - 57
+                  - 58
+                  - 59
+                  - 60
+                  - 61
+                  - 62
+                  - 63
+                  - 64
+                  - 65
+                  - 66
+                  - 67
+                  - 68
+                  - 69
+                  - 70
+                  - 71
+                  - 72
+                  - 73
+                  - 74
+                  - 75
+                  - 76
+                  - 77
+                  - 78
+                  - 79
+                  - 80
+                  - 81
+                  - 82
+                  - 83
+                  - 154
+                  - 155
+                rooms:
+                - box:
+                    center: [3.0, 2.75, 1.3]
+                    extents: [6.0, 5.5, 2.6]
+                    rotation: [1.0, 0.0, 0.0, 0.0]
+                  class: living room
+                  floor: floor_0
+                  id: living_room
+                  polygon:
+                  - [0.0, 0.0]
+                  - [6.0, 0.0]
+                  - [6.0, 5.5]
+                  - [0.0, 5.5]
+                scene_id: apartment
         '404':
           $ref: '#/components/responses/NotFound'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
 
   /v1/tools:
     get:
@@ -164,8 +336,44 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/ToolDefinitions'
+              example:
+                tools:
+                - function:
+                    description: 'Count object instances in the scene. Without ''class'': every class with its instance
+                      count. With ''class'': that class''s count and instance ids.'
+                    name: count
+                    parameters:
+                      additionalProperties: false
+                      properties:
+                        class:
+                          description: Object class, e.g. "chair" (case, plurals and common synonyms are folded).
+                          minLength: 1
+                          type: string
+                      required: []
+                      type: object
+                  type: function
+                - function:
+                    description: 'Size of one object from its 3D box: width, depth and height (box extents, metres) and
+                      the longest of them. Name a class that has a single instance, or ...'
+                    name: size
+                    parameters:
+                      additionalProperties: false
+                      properties:
+                        class:
+                          description: Object class with exactly one instance.
+                          minLength: 1
+                          type: string
+                        object_id:
+                          description: Object id, e.g. from the count tool.
+                          minLength: 1
+                          type: string
+                      required: []
+                      type: object
+                  type: function
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
+        default:
+          $ref: '#/components/responses/OtherError'
 
   /v1/scenes/{scene_id}/tools/count:
     parameters:
@@ -192,16 +400,28 @@ paths:
                   - properties:
                       result:
                         $ref: '#/components/schemas/CountResult'
+              example:
+                result:
+                  classes:
+                  - count: 5
+                    instance_ids: [chair_1, chair_2]
+                    label: chair
+                scene_id: apartment
+                tool: count
         '400':
           $ref: '#/components/responses/BadRequest'
         '404':
           $ref: '#/components/responses/NotFound'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
         '413':
           $ref: '#/components/responses/PayloadTooLarge'
         '415':
           $ref: '#/components/responses/UnsupportedMediaType'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
 
   /v1/scenes/{scene_id}/tools/size:
     parameters:
@@ -228,16 +448,30 @@ paths:
                   - properties:
                       result:
                         $ref: '#/components/schemas/SizeResult'
+              example:
+                result:
+                  depth: 0.9
+                  height: 0.85
+                  label: sofa
+                  longest: 2.1
+                  object_id: sofa
+                  width: 2.1
+                scene_id: apartment
+                tool: size
         '400':
           $ref: '#/components/responses/BadRequest'
         '404':
           $ref: '#/components/responses/NotFound'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
         '413':
           $ref: '#/components/responses/PayloadTooLarge'
         '415':
           $ref: '#/components/responses/UnsupportedMediaType'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
 
   /v1/scenes/{scene_id}/tools/distance:
     parameters:
@@ -267,16 +501,31 @@ paths:
                   - properties:
                       result:
                         $ref: '#/components/schemas/DistanceResult'
+              example:
+                result:
+                  class_a: sofa
+                  class_b: tv
+                  distance: 4.81
+                  object_a: sofa
+                  object_b: tv
+                  point_a: [0.95, 0.7, 0.501]
+                  point_b: [5.76, 0.7, 0.501]
+                scene_id: apartment
+                tool: distance
         '400':
           $ref: '#/components/responses/BadRequest'
         '404':
           $ref: '#/components/responses/NotFound'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
         '413':
           $ref: '#/components/responses/PayloadTooLarge'
         '415':
           $ref: '#/components/responses/UnsupportedMediaType'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
 
   /v1/scenes/{scene_id}/tools/proximity:
     parameters:
@@ -302,16 +551,40 @@ paths:
                   - properties:
                       result:
                         $ref: '#/components/schemas/ProximityResult'
+              example:
+                result:
+                  anchor: sofa
+                  farthest: tv
+                  nearest: stove
+                  ranking:
+                  - candidate: stove
+                    distance: 2.5
+                    object_a: sofa
+                    object_b: stove
+                    point_a: [0.95, 2.35, 0.0]
+                    point_b: [0.95, 4.85, 0.0]
+                  - candidate: tv
+                    distance: 4.81
+                    object_a: sofa
+                    object_b: tv
+                    point_a: [0.95, 0.7, 0.501]
+                    point_b: [5.76, 0.7, 0.501]
+                scene_id: apartment
+                tool: proximity
         '400':
           $ref: '#/components/responses/BadRequest'
         '404':
           $ref: '#/components/responses/NotFound'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
         '413':
           $ref: '#/components/responses/PayloadTooLarge'
         '415':
           $ref: '#/components/responses/UnsupportedMediaType'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
 
   /v1/scenes/{scene_id}/tools/room:
     parameters:
@@ -338,16 +611,33 @@ paths:
                   - properties:
                       result:
                         $ref: '#/components/schemas/RoomResult'
+              example:
+                result:
+                  rooms:
+                  - area_source: polygon
+                    depth: 5.5
+                    floor_area: 33.0
+                    height: 2.6
+                    label: living room
+                    room_id: living_room
+                    width: 6.0
+                  total_floor_area: 33.0
+                scene_id: apartment
+                tool: room
         '400':
           $ref: '#/components/responses/BadRequest'
         '404':
           $ref: '#/components/responses/NotFound'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
         '413':
           $ref: '#/components/responses/PayloadTooLarge'
         '415':
           $ref: '#/components/responses/UnsupportedMediaType'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
 
   /v1/scenes/{scene_id}/bev/relative-direction:
     parameters:
@@ -381,6 +671,46 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/BevRelativeDirectionResult'
+              example:
+                image:
+                  base64: iVBORw0KGgoAAAANSUhEUgAA
+                  height: 480
+                  media_type: image/png
+                  png_bytes: 85186
+                  width: 640
+                instances:
+                  facing: sofa
+                  standing: stove
+                  target: tv
+                key:
+                - color: '#f7a86f'
+                  estimated: false
+                  mark: 1
+                  name: stove
+                  object_id: stove
+                  x: 0.0
+                  y: 0.0
+                - color: '#a599f7'
+                  estimated: false
+                  mark: 2
+                  name: sofa
+                  object_id: sofa
+                  x: 0.0
+                  y: 3.911
+                prompt: 'This is a top-down (bird''s-eye) view of the room, drawn with you at the anchor object. It is
+                  aligned to your heading: your facing direction points UP, ...'
+                reading:
+                  angle_deg: 60.294
+                  easy: left
+                  hard: front-left
+                  medium: left
+                scene_id: apartment
+                transform:
+                  origin_pixel: [565.469, 341.493]
+                  origin_world: [1.19, 5.15]
+                  scale_px_per_m: 59.095
+                  theta_deg: 190.161
+                  theta_rad: 3.319
             image/png:
               schema:
                 type: string
@@ -401,12 +731,16 @@ paths:
                   message: "'standing' and 'facing' are the same object ('stove_1'): there is no facing direction"
         '404':
           $ref: '#/components/responses/NotFound'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
         '413':
           $ref: '#/components/responses/PayloadTooLarge'
         '415':
           $ref: '#/components/responses/UnsupportedMediaType'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
 
   /v1/scenes/{scene_id}/bev/route:
     parameters:
@@ -443,6 +777,64 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/BevRouteResult'
+              example:
+                heading_source: start_normal_reversed
+                image:
+                  base64: iVBORw0KGgoAAAANSUhEUgAA
+                  height: 480
+                  media_type: image/png
+                  png_bytes: 80786
+                  width: 640
+                marks:
+                - color: '#f7a86f'
+                  estimated: false
+                  mark: 1
+                  name: refrigerator
+                  object_id: fridge
+                  x: 0.0
+                  y: 0.0
+                - color: '#a599f7'
+                  estimated: false
+                  mark: 2
+                  name: sofa
+                  object_id: sofa
+                  x: -0.05
+                  y: 3.8
+                prompt: You are a robot. This is a top-down (bird's-eye) view of the room, drawn with you at the anchor.
+                  It is aligned to your heading, so your INITIAL facing ...
+                reading:
+                  turns:
+                  - angle_deg: 0.754
+                    at: refrigerator
+                    at_mark: 1
+                    turn: left
+                  - angle_deg: 91.279
+                    at: sofa
+                    at_mark: 2
+                    turn: left
+                route_cost_m: 12.256
+                scene_id: apartment
+                steps:
+                - estimated: false
+                  mark: 2
+                  name: sofa
+                  step: 1
+                  text: 'Step 1: Go forward to mark 2 (sofa) at (-0.05, 3.80).'
+                  x: -0.05
+                  y: 3.8
+                - estimated: false
+                  mark: 3
+                  name: bed
+                  step: 2
+                  text: 'Step 2: Go forward to mark 3 (bed) at (-8.50, 3.50).'
+                  x: -8.5
+                  y: 3.5
+                transform:
+                  origin_pixel: [606.788, 390.491]
+                  origin_world: [0.45, 5.1]
+                  scale_px_per_m: 63.03
+                  theta_deg: 180.0
+                  theta_rad: 3.142
             image/png:
               schema:
                 type: string
@@ -463,12 +855,16 @@ paths:
                   message: "'target' is required"
         '404':
           $ref: '#/components/responses/NotFound'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
         '413':
           $ref: '#/components/responses/PayloadTooLarge'
         '415':
           $ref: '#/components/responses/UnsupportedMediaType'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
 
   /v1/scenes/{scene_id}/frames:
     parameters:
@@ -500,6 +896,29 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/FramePage'
+              example:
+                frames:
+                - image: frames/000000.png
+                  index: 0
+                  intrinsics:
+                    cx: 160.0
+                    cy: 120.0
+                    fx: 265.0
+                    fy: 265.0
+                    height: 240
+                    width: 320
+                  position: 0
+                  timestamp: 0.0
+                  world_from_cam:
+                    rotation:
+                    - [-0.323, 0.299, -0.898]
+                    - [0.946, 0.097, -0.308]
+                    - [-0.005, -0.949, -0.315]
+                    translation: [3.407, 2.296, 1.449]
+                limit: 1
+                offset: 0
+                scene_id: apartment
+                total: 231
         '400':
           description: The scene has no posed frames, or offset / limit is not an integer in range.
           content:
@@ -514,8 +933,12 @@ paths:
                   details: {scene_id: test_studio}
         '404':
           $ref: '#/components/responses/NotFound'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
 
   /v1/scenes/{scene_id}/frames/{index}/image:
     parameters:
@@ -564,8 +987,12 @@ paths:
                   type: not_found_error
                   message: frame 2 image is not available
                   details: {scene_id: tricky, frame: 2, reason: outside_scene_folder, path: ../secret.png}
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
 
   /v1/scenes/{scene_id}/frames/rank:
     parameters:
@@ -603,6 +1030,49 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/FrameRanking'
+              example:
+                candidate_frames: 20
+                fallback: false
+                frames:
+                - image: frames/000000.png
+                  index: 0
+                  position: 0
+                  rank: 1
+                  score: 0.308
+                  targets:
+                  - cos_angle: 1.0
+                    cov: 1.0
+                    ctr: 0.998
+                    d: 3.239
+                    gate:
+                      angle: true
+                      corners: true
+                      depth: true
+                      listed: true
+                    n: 8
+                    object_id: sofa
+                    pixel: [160.146, 120.434]
+                    pixel_source: center
+                    prox: 0.309
+                    score: 0.308
+                    visible: true
+                  timestamp: 0.0
+                  visible_count: 1
+                  visible_targets: [sofa]
+                params:
+                  cos_tau: 0.5
+                  d_max: 4.0
+                  d_min: 0.5
+                  dedup_window: 15
+                  k: 1
+                  min_corners: 2
+                  visibility_threshold: 0.0
+                scene_id: apartment
+                targets:
+                - class: sofa
+                  label: sofa
+                  object_id: sofa
+                total_frames: 231
         '400':
           description: |
             Neither or both of classes and object_ids, an empty or mistyped
@@ -616,16 +1086,20 @@ paths:
                 error:
                   code: 400
                   type: invalid_request_error
-                  message: "params.d_max: must be greater than d_min"
-                  details: {field: params.d_max}
+                  message: "/params/d_max: must be greater than d_min"
+                  details: {field: /params/d_max}
         '404':
           $ref: '#/components/responses/NotFound'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
         '413':
           $ref: '#/components/responses/PayloadTooLarge'
         '415':
           $ref: '#/components/responses/UnsupportedMediaType'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
 
   /v1/scenes/{scene_id}/appearance-order:
     parameters:
@@ -654,6 +1128,34 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/AppearanceOrder'
+              example:
+                classes:
+                - class: sofa
+                  first_frame:
+                    image: frames/000000.png
+                    index: 0
+                    position: 0
+                    timestamp: 0.0
+                  object_id: sofa
+                  rank: 1
+                  score: 0.308
+                  seen: true
+                  tied: false
+                - class: toilet
+                  first_frame:
+                    image: frames/000104.png
+                    index: 104
+                    position: 104
+                    timestamp: 26.0
+                  object_id: toilet
+                  rank: 2
+                  score: 0.205
+                  seen: true
+                  tied: false
+                has_ties: false
+                never_seen: []
+                order: [sofa, toilet]
+                scene_id: apartment
         '400':
           description: An empty or mistyped class list, two names of the same class, a bad parameter, an unknown field, or a scene without frames.
           content:
@@ -662,12 +1164,16 @@ paths:
                 $ref: '#/components/schemas/Error'
         '404':
           $ref: '#/components/responses/NotFound'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
         '413':
           $ref: '#/components/responses/PayloadTooLarge'
         '415':
           $ref: '#/components/responses/UnsupportedMediaType'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
 
   /v1/answer:
     post:
@@ -712,6 +1218,99 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/AnswerResult'
+              example:
+                answer: C
+                answer_text: C. front-left
+                backbone: rules
+                evidence:
+                  call:
+                    arguments:
+                      classes: [sofa, tv]
+                      facing: tv
+                      height: 480
+                      standing: sofa
+                      target: stove
+                      width: 640
+                    name: bev_relative_direction
+                  images: 1
+                  question:
+                    family: object_rel_direction_hard
+                    notes: []
+                    options:
+                    - direction: back-right
+                      letter: A
+                      text: back-right
+                    - direction: front-right
+                      letter: B
+                      text: front-right
+                    roles:
+                      facing:
+                        class: tv
+                        class_keys: [tv]
+                        head: tv
+                        match: exact
+                        phrase: the tv
+                        resolved: true
+                      standing:
+                        class: sofa
+                        class_keys: [sofa]
+                        head: sofa
+                        match: exact
+                        phrase: the sofa
+                        resolved: true
+                      target:
+                        class: stove
+                        class_keys: [stove]
+                        head: stove
+                        match: exact
+                        phrase: the stove
+                        resolved: true
+                  result:
+                    image:
+                      height: 480
+                      png_bytes: 13407
+                      width: 640
+                    instances:
+                      facing: tv
+                      standing: sofa
+                      target: stove
+                    key:
+                    - color: '#f7a86f'
+                      estimated: false
+                      mark: 1
+                      name: sofa
+                      object_id: sofa
+                      x: 0.0
+                      y: 0.0
+                    - color: '#a599f7'
+                      estimated: false
+                      mark: 2
+                      name: tv
+                      object_id: tv
+                      x: 0.0
+                      y: 5.3
+                    prompt: 'This is a top-down (bird''s-eye) view of the room, drawn with you at the anchor object. It
+                      is aligned to your heading: your facing direction points UP, ...'
+                    reading:
+                      angle_deg: 79.839
+                      easy: left
+                      hard: front-left
+                      medium: left
+                    transform:
+                      origin_pixel: [430.829, 417.824]
+                      origin_world: [0.5, 1.3]
+                      scale_px_per_m: 71.503
+                      theta_deg: 90.0
+                      theta_rad: 1.571
+                family: object_rel_direction_hard
+                module: bev
+                needs_model: false
+                scene_id: apartment
+                timings_ms:
+                  evidence: 18.643
+                  model: 0.0
+                  parse: 0.353
+                  total: 19.037
         '400':
           description: |
             A missing or mistyped field, an unknown field, an unknown backbone,
@@ -724,6 +1323,8 @@ paths:
                 $ref: '#/components/schemas/Error'
         '404':
           $ref: '#/components/responses/NotFound'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
         '413':
           $ref: '#/components/responses/PayloadTooLarge'
         '415':
@@ -748,6 +1349,8 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/Error'
+        default:
+          $ref: '#/components/responses/OtherError'
 
 components:
   parameters:
@@ -774,8 +1377,8 @@ components:
             error:
               code: 400
               type: invalid_request_error
-              message: "tool 'distance': argument 'class_a' must be a non-empty string"
-              details: {tool: distance, field: class_a}
+              message: "tool 'distance': /class_b: is required"
+              details: {tool: distance, field: /class_b}
     NotFound:
       description: Unknown scene, class, object, room or tool; the message names it and `details` lists what exists.
       content:
@@ -788,16 +1391,44 @@ components:
               type: not_found_error
               message: "scene 'x' is not loaded"
     MethodNotAllowed:
-      description: The path exists under other methods, listed in the Allow header.
+      description: |
+        The path exists, but not under this method: every path answers 405
+        to the methods it does not document (HEAD is served as GET), listing
+        the documented ones in the Allow header.
       headers:
         Allow:
-          description: The methods the path accepts.
+          description: The methods the path accepts, comma-separated.
+          required: true
           schema:
             type: string
+            example: GET
       content:
         application/json:
           schema:
             $ref: '#/components/schemas/Error'
+          example:
+            error:
+              code: 405
+              type: method_not_allowed_error
+              message: method POST is not allowed on /health
+    OtherError:
+      description: |
+        Any other refusal or failure, in the one error shape: 400
+        `invalid_request_error` for a malformed or ambiguous HTTP frame or a
+        request not in full within `server.read_timeout_s` (every route, GETs
+        included); 431 `header_fields_too_large_error` for more than
+        `server.max_header_count` header fields or a head longer than
+        `server.max_header_bytes`; 500 `server_error` for an unexpected
+        failure (the cause is logged on the server's stderr, never sent).
+      content:
+        application/json:
+          schema:
+            $ref: '#/components/schemas/Error'
+          example:
+            error:
+              code: 500
+              type: server_error
+              message: internal server error
     PayloadTooLarge:
       description: |
         The body is larger than `server.body_limit_bytes`, counted on the
@@ -853,7 +1484,6 @@ components:
               type: string
               enum:
                 - invalid_request_error
-                - authentication_error
                 - not_found_error
                 - method_not_allowed_error
                 - payload_too_large
@@ -868,7 +1498,25 @@ components:
               type: string
               description: What went wrong, naming the field, file or name at fault.
             details:
-              description: Structured extras, e.g. the scene's classes for an unknown class.
+              type: object
+              description: |
+                Structured extras, e.g. the scene's classes for an unknown
+                class. When one JSON value of the request was refused,
+                `details.field` is its JSON pointer (RFC 6901) into the
+                request body - `/params/k`, `/options/2`, `/classes/0`; the
+                empty string for the body itself - and the message names
+                that pointer.
+                A refused query or path parameter is named in
+                `details.parameter` instead (`offset`, `limit`, `index`).
+              additionalProperties: true
+              properties:
+                field:
+                  type: string
+                  description: JSON pointer (RFC 6901) of the refused request value.
+                  pattern: '^(/([^~/]|~[01])*)*$'
+                parameter:
+                  type: string
+                  description: Name of the refused query or path parameter.
 
     Health:
       type: object
@@ -892,9 +1540,10 @@ components:
         load_seconds:
           type: number
 
-    SceneSummary:
+    SceneFacts:
       type: object
-      required: [id, format, dataset, objects, rooms, frames]
+      description: What the scene list and the scene detail both say about a scene.
+      required: [id, format, dataset, objects, frames]
       properties:
         id:
           type: string
@@ -906,10 +1555,20 @@ components:
           type: string
         objects:
           type: integer
-        rooms:
-          type: integer
+          description: Object count.
         frames:
           type: integer
+          description: Posed frame count.
+
+    SceneSummary:
+      allOf:
+        - $ref: '#/components/schemas/SceneFacts'
+        - type: object
+          required: [rooms]
+          properties:
+            rooms:
+              type: integer
+              description: Room count.
 
     LoadFailure:
       type: object
@@ -939,8 +1598,9 @@ components:
           type: number
 
     SceneDetail:
+      description: The summary's facts, with `rooms` as the list of rooms (not their count) and the classes.
       allOf:
-        - $ref: '#/components/schemas/SceneSummary'
+        - $ref: '#/components/schemas/SceneFacts'
         - type: object
           required: [rooms, classes]
           properties:
@@ -1599,11 +2259,21 @@ components:
       additionalProperties: false
       properties:
         scene_id: {type: string, minLength: 1}
-        question: {type: string, minLength: 1, maxLength: 4000}
+        question:
+          type: string
+          minLength: 1
+          description: |
+            The question. One longer than 4000 bytes (UTF-8 bytes, not
+            characters) is answered 422, as not understood.
         options:
           type: array
-          items: {type: string}
-          description: Multiple-choice options, "A. left" style.
+          maxItems: 26
+          items: {type: string, minLength: 1}
+          description: |
+            Multiple-choice options, "A. left" style (also "A) left", "(A)
+            left", or a bare text that takes its position's letter). A blank
+            option, a letter without text and a repeated letter are refused
+            with 400.
         backbone: {type: string, enum: [rules, mllm], default: rules}
         routing: {type: string, enum: [rules, model], default: rules}
         method: {type: string, enum: [graft, serialized_graph, video, tools, bev, ego], default: graft}

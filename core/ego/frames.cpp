@@ -22,10 +22,10 @@ void require_frames(const scene::Scene& scene) {
 
 nlohmann::json frames_page(const scene::Scene& scene, long offset, long limit) {
   detail::require_frames(scene);
-  if (offset < 0) throw Error(ErrorKind::InvalidRequest, "offset: must be >= 0", {{"field", "offset"}});
+  if (offset < 0) throw Error(ErrorKind::InvalidRequest, "query parameter 'offset' must be >= 0", {{"parameter", "offset"}});
   if (limit < 1 || limit > kMaxFramesPage) {
-    throw Error(ErrorKind::InvalidRequest, "limit: must be in [1, " + std::to_string(kMaxFramesPage) + "]",
-                {{"field", "limit"}});
+    throw Error(ErrorKind::InvalidRequest, "query parameter 'limit' must be in [1, " + std::to_string(kMaxFramesPage) + "]",
+                {{"parameter", "limit"}});
   }
   const size_t total = scene.frames.size();
   const size_t begin = std::min(total, static_cast<size_t>(offset));

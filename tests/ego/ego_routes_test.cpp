@@ -114,7 +114,9 @@ TEST_F(EgoRoutesTest, FramePagingErrors) {
   expect_error(get(*client_, "/v1/scenes/apartment/frames?limit=0"), 400, "invalid_request_error", "limit");
   expect_error(get(*client_, "/v1/scenes/apartment/frames?limit=1001"), 400, "invalid_request_error", "limit");
   EXPECT_EQ(get(*client_, "/v1/scenes/apartment/frames?limit=1000").status, 200);
-  expect_error(get(*client_, "/v1/scenes/apartment/frames?offset=-1"), 400, "invalid_request_error", "offset");
+  const Reply negative = get(*client_, "/v1/scenes/apartment/frames?offset=-1");
+  expect_error(negative, 400, "invalid_request_error", "offset");
+  EXPECT_EQ(negative.body["error"]["details"]["parameter"], "offset");  // not a body pointer
   expect_error(get(*client_, "/v1/scenes/apartment/frames?offset=ten"), 400, "invalid_request_error", "offset");
   expect_error(get(*client_, "/v1/scenes/test_studio/frames"), 400, "invalid_request_error", "no posed frames");
   expect_error(get(*client_, "/v1/scenes/nowhere/frames"), 404, "not_found_error", "nowhere");
