@@ -82,3 +82,18 @@ target_compile_definitions(config_overrides_test PRIVATE
   GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json")
 add_dependencies(config_overrides_test graft-server)
 gtest_discover_tests(config_overrides_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+
+# Real replies of every operation checked against openapi/openapi.yaml by
+# openapi/check_responses.mjs (node, pinned ajv + yaml: `npm ci --prefix openapi`);
+# skipped without them, failed under CI=true.
+add_executable(openapi_responses_test openapi_responses_test.cpp fixtures.cpp server_process.cpp)
+target_link_libraries(openapi_responses_test PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(openapi_responses_test PRIVATE
+  GRAFT_SERVER_BINARY="$<TARGET_FILE:graft-server>"
+  GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json"
+  GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}"
+  GRAFT_OPENAPI_DIR="${PROJECT_SOURCE_DIR}/openapi"
+  GRAFT_SHARED_DIR="${GRAFT_SHARED_DIR}")
+graft_use_mock_model(openapi_responses_test)
+add_dependencies(openapi_responses_test graft-server)
+gtest_discover_tests(openapi_responses_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)

@@ -1,0 +1,337 @@
+// Spec and server cannot drift: real replies of the real graft-server binary
+// (with the real mock model behind /v1/answer) to every operation - successes,
+// PNG replies and every error the test can provoke - are recorded and checked
+// against openapi/openapi.yaml by openapi/check_responses.mjs (ajv in JSON
+// Schema 2020-12 mode, as OpenAPI 3.1 requires). Without node or the pinned
+// packages (`npm ci --prefix openapi`) the test skips, and fails under CI=true.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "fixtures.h"
+#include "http_helpers.h"
+#include "mock_process.h"
+#include "server_process.h"
+#include "shared_data.h"
+
+namespace graft::testing {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+const fs::path kOpenApiDir = GRAFT_OPENAPI_DIR;
+const std::string kSampleScene = std::string(GRAFT_SAMPLE_DIR) + "/apartment/scene.json";
+
+std::string hex(const std::string& bytes) {
+  static const char* digits = "0123456789abcdef";
+  std::string out;
+  out.reserve(bytes.size() * 2);
+  for (unsigned char c : bytes) {
+    out.push_back(digits[c >> 4]);
+    out.push_back(digits[c & 15]);
+  }
+  return out;
+}
+
+bool is_json_type(const std::string& content_type) {
+  const std::string type = content_type.substr(0, content_type.find(';'));
+  return type == "application/json" || (type.size() > 5 && type.substr(type.size() - 5) == "+json");
+}
+
+// Records every exchange in the form check_responses.mjs reads.
+class Recorder {
+ public:
+  explicit Recorder(int port) : client_("127.0.0.1", port) { client_.set_read_timeout(30, 0); }
+
+  void send(const std::string& method, const std::string& path, const std::string& body = "",
+            httplib::Headers headers = {}, const std::string& content_type = "application/json") {
+    httplib::Result result = [&] {
+      if (method == "GET") return client_.Get(path.c_str(), headers);
+      if (method == "HEAD") return client_.Head(path.c_str(), headers);
+      if (method == "POST") return client_.Post(path.c_str(), headers, body, content_type.c_str());
+      if (method == "PUT") return client_.Put(path.c_str(), headers, body, content_type.c_str());
+      if (method == "DELETE") return client_.Delete(path.c_str(), headers);
+      throw std::invalid_argument("unsupported method " + method);
+    }();
+    ASSERT_TRUE(result) << method << " " << path << ": no HTTP reply (" << httplib::to_string(result.error()) << ")";
+    json exchange = {{"method", method},
+                     {"path", path},
+                     {"status", result->status},
+                     {"content_type", result->get_header_value("Content-Type")},
+                     {"headers", json::object()}};
+    for (const auto& [name, value] : result->headers) {
+      std::string lower = name;
+      for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      exchange["headers"][lower] = value;
+    }
+    if (is_json_type(result->get_header_value("Content-Type"))) {
+      exchange["body"] = result->body;
+    } else {
+      exchange["body_hex"] = hex(result->body);
+    }
+    statuses_.insert(result->status);
+    exchanges_.push_back(std::move(exchange));
+  }
+  void post(const std::string& path, const json& body, httplib::Headers headers = {}) {
+    send("POST", path, body.dump(), std::move(headers));
+  }
+
+  const json& exchanges() const { return exchanges_; }
+  const std::set<int>& statuses() const { return statuses_; }
+
+ private:
+  httplib::Client client_;
+  json exchanges_ = json::array();
+  std::set<int> statuses_;
+};
+
+// Runs the checker (`partial`: without requiring a 2xx of every operation);
+// returns its exit status and what it printed.
+int check(const fs::path& exchanges_file, bool partial, std::string& output) {
+  const std::string command = "node " + (kOpenApiDir / "check_responses.mjs").string() +
+                              (partial ? " --partial " : " ") +
+                              (kOpenApiDir / "openapi.yaml").string() + " " + exchanges_file.string() + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return -1;
+  char buffer[4096];
+  size_t n = 0;
+  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) output.append(buffer, n);
+  const int status = pclose(pipe);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+bool node_tooling_installed() {
+  return std::system("node --version > /dev/null 2>&1") == 0 &&
+         fs::exists(kOpenApiDir / "node_modules" / "ajv" / "package.json") &&
+         fs::exists(kOpenApiDir / "node_modules" / "yaml" / "package.json");
+}
+
+// A scene whose frame images are a missing file and a path out of its folder.
+json tricky_frames_scene() {
+  json scene = studio_scene();
+  scene["scene_id"] = "tricky";
+  const json frame = {{"timestamp", 0.0},
+                      {"world_from_cam", {{"rotation", {{1, 0, 0}, {0, 0, 1}, {0, -1, 0}}}, {"translation", {0, -2, 1.2}}}},
+                      {"intrinsics", {{"fx", 300}, {"fy", 300}, {"cx", 160}, {"cy", 120}, {"width", 320}, {"height", 240}}}};
+  scene["frames"] = json::array();
+  json missing = frame;
+  missing["index"] = 0;
+  missing["image"] = "frames/missing.png";
+  json outside = frame;
+  outside["index"] = 1;
+  outside["timestamp"] = 1.0;
+  outside["image"] = "../secret.png";
+  scene["frames"].push_back(missing);
+  scene["frames"].push_back(outside);
+  return scene;
+}
+
+// Every operation: each success form, each error the route documents.
+void exercise_every_operation(Recorder& r, mock_model::MockProcess& mock) {
+  const std::string s = "/v1/scenes/apartment";
+  r.send("GET", "/health");
+  r.send("HEAD", "/health");
+  r.send("POST", "/health", "{}");
+  r.send("GET", "/ready");
+  r.send("DELETE", "/ready");
+  r.send("GET", "/v1/scenes");
+  r.send("PUT", "/v1/scenes", "{}");
+  r.send("GET", s);
+  r.send("GET", "/v1/scenes/scene0999_00");
+  r.send("GET", "/v1/scenes/nope");
+  r.send("POST", s, "{}");
+  r.send("GET", s + "/graph");
+  r.send("GET", "/v1/scenes/scene0999_00/graph");
+  r.send("GET", "/v1/scenes/nope/graph");
+  r.send("DELETE", s + "/graph");
+  r.send("GET", "/v1/tools");
+  r.send("POST", "/v1/tools", "{}");
+
+  // The tools, and the refusals every POST route shares.
+  r.send("POST", s + "/tools/count");  // an empty body counts every class
+  r.post(s + "/tools/count", {{"class", "chair"}});
+  r.post(s + "/tools/count", {{"class", "unicorn"}});
+  r.post(s + "/tools/count", {{"class", 3}});
+  r.send("POST", s + "/tools/count", "{\"class\": ");
+  r.post(s + "/tools/size", {{"class", "sofa"}});
+  r.post(s + "/tools/size", {{"class", "chair"}});  // several instances
+  r.post(s + "/tools/size", json::object());
+  r.post(s + "/tools/distance", {{"class_a", "sofa"}, {"class_b", "tv"}});
+  r.post(s + "/tools/distance", {{"class_a", "sofa"}});
+  r.post(s + "/tools/proximity", {{"anchor", "sofa"}, {"candidates", {"tv", "stove", "bed"}}});
+  r.post(s + "/tools/proximity", {{"anchor", "sofa"}, {"candidates", json::array()}});
+  r.post(s + "/tools/room", json::object());
+  r.post(s + "/tools/room", {{"room_id", "living_room"}});
+  r.post(s + "/tools/room", {{"room_id", "attic"}});
+  r.post(s + "/tools/room", {{"room_id", "attic"}, {"extra", 1}});
+
+  // BEV: JSON and the bare PNG.
+  const json direction = {{"standing", "sofa"}, {"facing", "tv"}, {"target", "stove"}};
+  const json route = {{"start", "bed"}, {"facing", "wardrobe"}, {"waypoints", {"desk"}}, {"target", "sofa"}};
+  r.post(s + "/bev/relative-direction", direction);
+  r.post(s + "/bev/relative-direction", direction, {{"Accept", "image/png"}});
+  r.post(s + "/bev/relative-direction", {{"standing", "sofa"}, {"facing", "sofa"}, {"target", "tv"}});
+  r.post(s + "/bev/relative-direction", {{"standing", "sofa"}, {"facing", "tv"}, {"target", "unicorn"}});
+  r.post(s + "/bev/relative-direction", {{"standing", "sofa"}, {"facing", "tv"}, {"target", "stove"}, {"width", 64}});
+  r.post(s + "/bev/route", route);
+  r.post(s + "/bev/route", route, {{"Accept", "image/png"}});
+  r.post(s + "/bev/route", {{"start", "bed"}, {"facing", "wardrobe"}});
+  r.post(s + "/bev/route", {{"start", "bed"}, {"facing", "bed"}, {"facing_mode", "back_to"}, {"target", "attic door"}});
+
+  // Egocentric frames.
+  r.send("GET", s + "/frames");
+  r.send("GET", s + "/frames?offset=2&limit=3");
+  r.send("GET", s + "/frames?offset=-1");
+  r.send("GET", s + "/frames?limit=many");
+  r.send("GET", "/v1/scenes/scene0999_00/frames");
+  r.send("GET", "/v1/scenes/nope/frames");
+  r.send("POST", s + "/frames", "{}");
+  r.send("GET", s + "/frames/0/image");
+  r.send("GET", s + "/frames/99999/image");
+  r.send("GET", s + "/frames/first/image");
+  r.send("GET", "/v1/scenes/tricky/frames/0/image");
+  r.send("GET", "/v1/scenes/tricky/frames/1/image");
+  r.send("GET", "/v1/scenes/scene0999_00/frames/0/image");
+  r.send("POST", s + "/frames/0/image", "{}");
+  r.post(s + "/frames/rank", {{"classes", {"sofa"}}, {"k", 2}});
+  r.post(s + "/frames/rank", {{"classes", {"unicorn"}}});
+  r.post(s + "/frames/rank", json::object());
+  r.post(s + "/frames/rank", {{"classes", {"sofa"}}, {"params", {{"d_max", "far"}}}});
+  r.post("/v1/scenes/scene0999_00/frames/rank", {{"classes", {"sofa"}}});
+  r.post(s + "/appearance-order", {{"classes", {"bed", "toilet", "sofa"}}});
+  r.post(s + "/appearance-order", {{"classes", json::array()}});
+  r.post(s + "/appearance-order", {{"classes", {"sofa", "couch"}}});
+
+  // /v1/answer: the rules backbone, the model backbone and routing, every refusal.
+  const std::string direction_question =
+      "If I am standing by the sofa and facing the tv, is the stove to my front-left, front-right, "
+      "back-left, or back-right?";
+  const json options = {"A. back-right", "B. front-right", "C. front-left", "D. back-left"};
+  const auto ask = [&](json body) {
+    if (!body.contains("scene_id")) body["scene_id"] = "apartment";
+    r.post("/v1/answer", body);
+  };
+  ask({{"question", "How many chair(s) are in this room?"}});
+  ask({{"question", direction_question}, {"options", options}, {"include_evidence", false}});
+  ask({{"question", "What color is the sofa?"}});  // needs a model
+  mock.script(json::array({{{"text", "Looking at the arrow: (C) front-left."}}}));
+  ask({{"question", direction_question}, {"options", options}, {"backbone", "mllm"}});
+  mock.script(json::array(
+      {{{"tool_call", {{"name", "distance"}, {"arguments", {{"class_a", "sofa"}, {"class_b", "tv"}}}}}},
+       {{"text", "The distance is 4.2 m."}}}));
+  ask({{"question", "Measuring from the closest point of each object, what is the distance between the sofa "
+                    "and the tv (in meters)?"},
+       {"backbone", "mllm"},
+       {"routing", "model"}});
+  mock.script(json::array({{{"text", "The sofa is grey."}}}));
+  ask({{"question", "What color is the sofa?"}, {"backbone", "mllm"}, {"method", "video"}, {"k", 2}});
+  ask({{"question", "How many chair(s) are in this room?"}, {"backbone", "oracle"}});
+  ask({{"question", "How many chair(s) are in this room?"}, {"k", 0}});
+  ask({{"question", "Sing me a song about the weather."}});
+  ask({{"scene_id", "nope"}, {"question", "How many chair(s) are in this room?"}});
+  mock.script(json::array({{{"fault", "status"}, {"status", 500}}, {{"fault", "status"}, {"status", 500}}}));
+  ask({{"question", "What color is the sofa?"}, {"backbone", "mllm"}});
+  mock.script(json::array({{{"fault", "delay"}, {"ms", 5000}, {"text", "late"}}}));
+  ask({{"question", "What color is the sofa?"}, {"backbone", "mllm"}});
+  r.send("GET", "/v1/answer");
+
+  // What every POST route refuses alike: another method, an unknown scene, a
+  // body that is not JSON, a body over server.body_limit_bytes.
+  const std::string oversized = "{\"class\": \"" + std::string(1100 * 1024, 'a') + "\"}";
+  for (const std::string route : {"/tools/count", "/tools/size", "/tools/distance", "/tools/proximity", "/tools/room",
+                                  "/bev/relative-direction", "/bev/route", "/frames/rank", "/appearance-order"}) {
+    r.send("GET", s + route);
+    r.post("/v1/scenes/nope" + route, json::object());
+    r.send("POST", s + route, "class=chair", {}, "application/x-www-form-urlencoded");
+    r.send("POST", s + route, oversized);
+  }
+  r.send("POST", "/v1/answer", "question=hi", {}, "text/plain");
+  r.send("POST", "/v1/answer", oversized);
+
+  // HTTP-level refusals, on a GET route too: the `default` response.
+  httplib::Headers many;
+  for (int i = 0; i < 150; ++i) many.emplace("X-Filler-" + std::to_string(i), "1");
+  r.send("GET", "/v1/tools", "", many);
+}
+
+TEST(OpenApiResponses, EveryOperationRepliesAsDocumented) {
+  if (!node_tooling_installed()) {
+    if (running_in_ci()) FAIL() << "CI=true but node or the pinned packages are missing: run npm ci --prefix " << kOpenApiDir;
+    GTEST_SKIP() << "node or " << kOpenApiDir / "node_modules" << " is missing; run: npm ci --prefix " << kOpenApiDir;
+  }
+  const fs::path dir = make_temp_dir("openapi_responses");
+  write_scene_folder(dir / "scenes");
+  fs::create_directories(dir / "scenes" / "tricky");
+  write_json(dir / "scenes" / "tricky" / "scene.json", tricky_frames_scene());
+  mock_model::MockProcess mock;
+  write_config(dir / "graft.json",
+               {{"model", {{"base_url", mock.base_url()}, {"model", "mock-vlm"}, {"timeout_s", 1.5},
+                           {"retries", 1}, {"api_key_env", "GRAFT_TEST_UNSET_KEY"}}}});
+  ServerProcess server({GRAFT_SERVER_BINARY, "--config", (dir / "graft.json").string(), "--scenes", kSampleScene,
+                        (dir / "scenes" / "studio.json").string(), (dir / "scenes" / "vsibench_meta_info.json").string(),
+                        (dir / "scenes" / "broken.json").string(), (dir / "scenes" / "tricky" / "scene.json").string(),
+                        "--port", "0"},
+                       dir / "server.log");
+  httplib::Client probe("127.0.0.1", server.port());
+  ASSERT_TRUE(wait_until_ready(probe)) << server.log();
+
+  Recorder recorder(server.port());
+  exercise_every_operation(recorder, mock);
+  if (HasFatalFailure()) return;
+  for (int status : {200, 400, 404, 405, 413, 415, 422, 431, 502, 504}) {
+    EXPECT_TRUE(recorder.statuses().count(status)) << "no exchange was answered with " << status;
+  }
+
+  const fs::path exchanges_file = dir / "exchanges.json";
+  std::ofstream(exchanges_file) << recorder.exchanges().dump(1);
+  std::string output;
+  const int status = check(exchanges_file, /*partial=*/false, output);
+  std::printf("%s", output.c_str());
+  EXPECT_EQ(status, 0) << output;
+  EXPECT_NE(output.find("validated " + std::to_string(recorder.exchanges().size()) + " of"), std::string::npos)
+      << output;
+}
+
+// While scenes load, /ready and the scene routes answer 503 as documented.
+TEST(OpenApiResponses, LoadingRepliesAsDocumented) {
+  if (!node_tooling_installed()) {
+    if (running_in_ci()) FAIL() << "CI=true but node or the pinned packages are missing: run npm ci --prefix " << kOpenApiDir;
+    GTEST_SKIP() << "node or " << kOpenApiDir / "node_modules" << " is missing; run: npm ci --prefix " << kOpenApiDir;
+  }
+  const fs::path dir = make_temp_dir("openapi_loading");
+  write_config(dir / "graft.json", json::object());
+  write_json(dir / "big.json", grid_scene("big", 5000));
+  std::vector<std::string> args = {GRAFT_SERVER_BINARY, "--config", (dir / "graft.json").string(), "--port", "0",
+                                   "--scenes"};
+  // Each copy is parsed before it is found to be a duplicate: loading stays busy.
+  for (int i = 0; i < 10; ++i) args.push_back((dir / "big.json").string());
+  ServerProcess server(args, dir / "server.log");
+  Recorder recorder(server.port());
+  recorder.send("GET", "/ready");
+  recorder.send("GET", "/v1/scenes");
+  for (const std::string route : {"", "/graph", "/frames", "/frames/0/image"}) recorder.send("GET", "/v1/scenes/big" + route);
+  for (const std::string route : {"/tools/count", "/tools/size", "/tools/distance", "/tools/proximity", "/tools/room",
+                                  "/bev/relative-direction", "/bev/route", "/frames/rank", "/appearance-order"}) {
+    recorder.post("/v1/scenes/big" + route, json::object());
+  }
+  recorder.post("/v1/answer", {{"scene_id", "big"}, {"question", "How many chair(s) are in this room?"}});
+  if (!recorder.statuses().count(503)) GTEST_SKIP() << "loading finished before the first request";
+  const fs::path exchanges_file = dir / "exchanges.json";
+  std::ofstream(exchanges_file) << recorder.exchanges().dump(1);
+  std::string output;
+  EXPECT_EQ(check(exchanges_file, /*partial=*/true, output), 0) << output;
+  std::printf("%s", output.c_str());
+  EXPECT_NE(output.find("validated " + std::to_string(recorder.exchanges().size()) + " of"), std::string::npos)
+      << output;
+}
+
+}  // namespace
+}  // namespace graft::testing
