@@ -1,7 +1,7 @@
 // The one place where failures become HTTP responses. Every handler error,
 // every HTTP-layer refusal (400, 413, 415, 431) and every unknown route or
-// wrong method ends here, so all of them share the GUIDE.md error shape:
-// {"error": {"code", "type", "message", "details"?}}.
+// wrong method ends here, so all of them share the one error shape
+// {"error": {"code", "type", "message", "details"?}} (docs/ARCHITECTURE.md, "Errors").
 #pragma once
 
 #include "http.h"

@@ -26,7 +26,7 @@
 //     refusals carry the field's JSON pointer, which the mapper puts in
 //     details.field. Throw graft::Error for other bad input (or let core throw
 //     it); never write an error body yourself. The one mapper (error_mapping.h)
-//     turns every exception into the GUIDE.md error shape.
+//     turns every exception into the one error shape.
 //   - Capture `context` by reference: it outlives the router and the server.
 //   - context.scene(id) throws 503 while scenes load and 404 for an unknown id.
 //   - Scenes are immutable; hold the ScenePtr for the request, take no locks.

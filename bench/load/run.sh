@@ -4,8 +4,9 @@
 #
 #   bench/load/run.sh [BUILD_DIR] [DURATION_S] [CONNECTIONS] [WRK_THREADS]
 #
-# Scenes: the VSI-Bench meta files when ../shared exists next to the repo
-# (scene scene0207_02), else the bundled sample scene. Environment: CONFIG=FILE
+# Scenes: the VSI-Bench meta files under $GRAFT_SHARED_DIR (default: the
+# shared/ folder beside the repository, as for the tests) when present (scene
+# scene0207_02), else the bundled sample scene. Environment: CONFIG=FILE
 # runs the server with another config (default: config/graft.json); SCENE,
 # CLASS_A and CLASS_B pick the call.
 set -euo pipefail
@@ -27,7 +28,7 @@ cleanup() {
 }
 trap cleanup EXIT
 
-shared="$repo/../shared/data/vsibench/meta"
+shared="${GRAFT_SHARED_DIR:-$repo/../shared}/data/vsibench/meta"
 if [ -d "$shared" ]; then
   scenes=("$shared"); scene="${SCENE:-scene0207_02}"; class_a="${CLASS_A:-chair}"; class_b="${CLASS_B:-table}"
 else

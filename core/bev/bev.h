@@ -2,7 +2,7 @@
 // graph (paper: "BEV Module", appendix Algorithms A1 and A2), plus the
 // deterministic reading of the same geometry.
 //
-// Observer frame (GUIDE.md): the scene is rotated about the observer so the
+// Observer frame: the scene is rotated about the observer so the
 // facing direction points up; +x = right, +y = forward (image up), metres.
 #pragma once
 
@@ -63,7 +63,8 @@ struct RelativeDirectionRequest {
   int width = 640, height = 480;
 };
 
-// VSI-Bench answers for one angle (GUIDE.md).
+// VSI-Bench answers for one angle: hard splits the circle into quadrants,
+// medium into left [0, 135), back [135, 225) and right, easy into halves.
 struct RelativeDirectionReading {
   double angle_deg = 0.0;  // CCW from (standing->facing) to (standing->target), [0, 360)
   std::string hard;        // front-left | back-left | back-right | front-right

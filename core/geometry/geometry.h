@@ -1,5 +1,6 @@
 // Boxes, exact box-to-box distance, floor-plane footprints and pinhole projection.
-// Conventions (GUIDE.md): metres, world z up, rotations named by their frames.
+// Conventions: metres, world z up (the floor is the xy plane), rotations named
+// by their frames (world_from_box maps box coordinates to world coordinates).
 #pragma once
 
 #include <Eigen/Core>

@@ -1,4 +1,4 @@
-// VSI-Bench scoring (GUIDE.md): Mean Relative Accuracy for numeric answers,
+// VSI-Bench scoring: Mean Relative Accuracy for numeric answers,
 // exact match of the option letter for multiple choice, per-task aggregation
 // with the three relative-direction variants averaged into one task, and the
 // overall score as the unweighted mean of the tasks. Shared by `graft eval`

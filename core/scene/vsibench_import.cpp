@@ -34,7 +34,7 @@ Eigen::Matrix<double, N, 1> numbers(const Reader& reader) {
 }
 
 // "normalizedAxes" (given as its 9 numbers) is row-major with one box axis per
-// row, so the rotation whose columns are the axes is its transpose (GUIDE.md).
+// row, so the rotation whose columns are the axes is its transpose.
 Mat3 rotation_of(const Eigen::Matrix<double, 9, 1>& numbers, const Reader& reader) {
   Mat3 rows;
   for (int i = 0; i < 9; ++i) rows(i / 3, i % 3) = numbers[i];

@@ -42,7 +42,7 @@ inline Reply post(httplib::Client& client, const std::string& path, const nlohma
   return post(client, path, body.dump());
 }
 
-// The GUIDE.md error shape, with the expected code and type, and a message
+// The one error shape, with the expected code and type, and a message
 // that contains `needle`.
 inline void expect_error(const Reply& reply, int status, const std::string& type,
                          const std::string& needle) {
