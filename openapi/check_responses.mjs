@@ -124,6 +124,7 @@ function findPath(path) {
 const SIGNATURES = {
   'image/png': Buffer.from([0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a]),
   'image/jpeg': Buffer.from([0xff, 0xd8, 0xff]),
+  'image/webp': Buffer.from('RIFF', 'latin1'),
 };
 
 // Why the reply's body does not fit the documented content, or null.

@@ -957,7 +957,10 @@ paths:
         is resolved through symlinks, and one that leaves the folder (`../`,
         an absolute path, a symlink out) is refused with 404
         (`details.reason: outside_scene_folder`) and logged on the server's
-        stderr. The content type follows the file extension.
+        stderr. The content type follows the file extension, in any case:
+        `.png`, `.jpg`/`.jpeg`, `.webp` (the types a model server takes; the
+        same reader supplies the frames `/v1/answer` sends to the model).
+        Another type is refused with 404.
       responses:
         '200':
           description: The image.
@@ -966,6 +969,8 @@ paths:
               schema: {type: string, contentMediaType: image/png}
             image/jpeg:
               schema: {type: string, contentMediaType: image/jpeg}
+            image/webp:
+              schema: {type: string, contentMediaType: image/webp}
         '400':
           description: The index is not an integer, or the scene has no posed frames.
           content:
@@ -976,7 +981,8 @@ paths:
           description: |
             Unknown scene or frame, a missing image file (`details.reason:
             missing_file`), or a path outside the scene folder
-            (`details.reason: outside_scene_folder`).
+            (`details.reason: outside_scene_folder`), or an image type that is
+            not served.
           content:
             application/json:
               schema:

@@ -5,7 +5,7 @@ file(GLOB GRAFT_SERVER_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.
 list(REMOVE_ITEM GRAFT_SERVER_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/main.cpp")
 add_library(graft_server_lib STATIC ${GRAFT_SERVER_SOURCES})
 target_include_directories(graft_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# graft_mllm: the model client (clients/mllm), used by the answer and BEV routes;
+# graft_mllm: the model client (clients/mllm), used by the answer route;
 # zlib: gzip request bodies, inflated by the intake within the body limit.
 find_package(ZLIB REQUIRED)
 target_link_libraries(graft_server_lib PUBLIC graft_core graft_mllm PkgConfig::HTTPLIB Threads::Threads

@@ -2,8 +2,8 @@
 // heading-aligned bird's-eye views (core/bev). JSON with the PNG as base64,
 // or the bare PNG when the client accepts image/png.
 #include "bev/bev.h"
+#include "common/base64.h"
 #include "common/json_input.h"
-#include "mllm/wire_format.h"
 #include "routes.h"
 
 namespace graft::server {
@@ -39,7 +39,7 @@ void send_view(const RouteRequest& req, httplib::Response& res, const scene::Sce
     return;
   }
   body["image"]["media_type"] = "image/png";
-  body["image"]["base64"] = mllm::detail::base64_encode(png);
+  body["image"]["base64"] = base64_encode(png);
   body["scene_id"] = scene.id;
   send_json(res, body);
 }

@@ -2,7 +2,6 @@
 // ranked by the geometric visibility of the queried objects (paper Eq. 1-5,
 // Algorithm A3), and first-appearance order. Scenes without frames are 400s.
 #include <cstdio>
-#include <fstream>
 
 #include "common/json_input.h"
 #include "ego/ego.h"
@@ -59,21 +58,18 @@ void register_ego_routes(Router& router, const ServerContext& context) {
   router.get("/v1/scenes/{scene_id}/frames/{index}/image",
              [&context](const RouteRequest& req, httplib::Response& res) {
                const scene::ScenePtr scene = context.scene(req.param("scene_id"));
-               std::filesystem::path file;
+               const int index = frame_index(req.param("index"));
                try {
-                 file = ego::frame_image_file(*scene, frame_index(req.param("index")));
+                 const ego::FrameImage image = ego::read_frame_image(*scene, index);
+                 res.set_content(image.bytes, image.content_type.c_str());
                } catch (const Error& e) {
                  // A path that escapes the scene folder is an attack or a broken scene file: log it.
                  if (e.details().is_object() && e.details().value("reason", "") == "outside_scene_folder") {
-                   std::fprintf(stderr, "refused frame image outside scene folder: scene %s frame %s\n",
-                                scene->id.c_str(), req.param("index").c_str());
+                   std::fprintf(stderr, "refused frame image outside scene folder: scene %s frame %d\n",
+                                scene->id.c_str(), index);
                  }
                  throw;
                }
-               std::ifstream in(file, std::ios::binary);
-               if (!in) throw Error(ErrorKind::NotFound, "frame image of frame " + req.param("index") + " cannot be read");
-               const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-               res.set_content(bytes, ego::image_content_type(file).c_str());
              });
 
   router.post("/v1/scenes/{scene_id}/frames/rank", [&context](const RouteRequest& req, httplib::Response& res) {

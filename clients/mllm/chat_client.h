@@ -38,7 +38,7 @@ struct ClientConfig {
 // One piece of a user message: text, or an image sent as a base64 data: URL.
 struct ContentPart {
   static ContentPart text(std::string text);
-  // `mime` is image/png or image/jpeg; `bytes` is the encoded file.
+  // `mime` is image/png, image/jpeg or image/webp; `bytes` is the encoded file.
   static ContentPart image(std::string bytes, std::string mime);
 
   bool is_image = false;

@@ -1,5 +1,6 @@
 #include "wire_format.h"
 
+#include "common/base64.h"
 #include "common/error.h"
 
 namespace graft::mllm {
@@ -29,16 +30,16 @@ json user_message(const std::vector<ContentPart>& parts) {
       continue;
     }
     const std::string field = "user part " + std::to_string(i);
-    if (part.mime != "image/png" && part.mime != "image/jpeg") {
+    if (part.mime != "image/png" && part.mime != "image/jpeg" && part.mime != "image/webp") {
       throw Error(ErrorKind::InvalidRequest,
-                  field + ": image mime type must be image/png or image/jpeg, got '" + part.mime +
-                      "'");
+                  field + ": image mime type must be image/png, image/jpeg or image/webp, got '" +
+                      part.mime + "'");
     }
     if (part.text_or_bytes.empty()) {
       throw Error(ErrorKind::InvalidRequest, field + ": image is empty");
     }
     const std::string url =
-        "data:" + part.mime + ";base64," + detail::base64_encode(part.text_or_bytes);
+        "data:" + part.mime + ";base64," + base64_encode(part.text_or_bytes);
     content.push_back({{"type", "image_url"}, {"image_url", {{"url", url}}}});
   }
   return {{"role", "user"}, {"content", content}};
@@ -72,32 +73,6 @@ std::string shortened(const std::string& text) {
 
 }  // namespace
 
-std::string base64_encode(const std::string& bytes) {
-  static const char* alphabet =
-      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
-  size_t i = 0;
-  for (; i + 2 < bytes.size(); i += 3) {
-    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) |
-                       (static_cast<unsigned char>(bytes[i + 1]) << 8) |
-                       static_cast<unsigned char>(bytes[i + 2]);
-    out += alphabet[(v >> 18) & 63];
-    out += alphabet[(v >> 12) & 63];
-    out += alphabet[(v >> 6) & 63];
-    out += alphabet[v & 63];
-  }
-  const size_t rest = bytes.size() - i;
-  if (rest > 0) {
-    unsigned v = static_cast<unsigned char>(bytes[i]) << 16;
-    if (rest == 2) v |= static_cast<unsigned char>(bytes[i + 1]) << 8;
-    out += alphabet[(v >> 18) & 63];
-    out += alphabet[(v >> 12) & 63];
-    out += rest == 2 ? alphabet[(v >> 6) & 63] : '=';
-    out += '=';
-  }
-  return out;
-}
 
 int count_images(const json& messages) {
   int images = 0;

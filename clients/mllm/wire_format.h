@@ -10,8 +10,6 @@
 
 namespace graft::mllm::detail {
 
-std::string base64_encode(const std::string& bytes);
-
 // Number of image_url parts anywhere in a messages array.
 int count_images(const nlohmann::json& messages);
 

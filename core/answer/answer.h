@@ -25,8 +25,8 @@ namespace graft::answer {
 // A protocol-neutral chat turn: the model client (OpenAI-compatible, libcurl)
 // implements Backbone outside core, so core stays free of HTTP.
 struct ModelImage {
-  std::string bytes;  // encoded PNG or JPEG
-  std::string mime;   // image/png | image/jpeg
+  std::string bytes;  // the encoded image file
+  std::string mime;   // image/png | image/jpeg | image/webp
 };
 
 struct ModelToolCall {

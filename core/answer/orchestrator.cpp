@@ -1,9 +1,9 @@
 #include <chrono>
-#include <fstream>
 
 #include "answer/answer.h"
 #include "answer/module_call.h"
 #include "common/json_input.h"
+#include "ego/ego.h"
 
 namespace graft::answer {
 namespace {
@@ -231,14 +231,12 @@ AnswerResult Orchestrator::answer(const scene::Scene& scene, const AnswerRequest
 
 ImageReader file_image_reader() {
   return [](const scene::Scene& scene, const scene::Frame& frame) -> std::optional<ModelImage> {
-    const auto path = scene.resolve_inside(frame.image_path);
-    if (!path) return std::nullopt;
-    std::ifstream in(*path, std::ios::binary);
-    if (!in) return std::nullopt;
-    ModelImage image;
-    image.bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    image.mime = path->extension() == ".png" ? "image/png" : "image/jpeg";
-    return image;
+    try {
+      ego::FrameImage image = ego::read_frame_image(scene, frame.index);
+      return ModelImage{std::move(image.bytes), std::move(image.content_type)};
+    } catch (const Error&) {
+      return std::nullopt;  // a frame without a servable image is left out of the evidence
+    }
   };
 }
 

@@ -1,5 +1,5 @@
 // The one error type core modules throw. The server maps it to the OpenAI-style
-// error body {"error": {"code", "type", "message", "details"?}}, OpenAI style.
+// error body {"error": {"code", "type", "message", "details"?}}.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -10,6 +10,7 @@ namespace graft {
 
 enum class ErrorKind {
   InvalidRequest,   // 400 invalid_request_error
+  Authentication,   // 401 authentication_error: reserved for inbound API keys, not produced yet
   NotFound,         // 404 not_found_error
   PayloadTooLarge,  // 413 payload_too_large
   UnsupportedMediaType,  // 415 unsupported_media_type_error (content type or coding)
@@ -24,6 +25,7 @@ enum class ErrorKind {
 inline int http_status(ErrorKind kind) {
   switch (kind) {
     case ErrorKind::InvalidRequest: return 400;
+    case ErrorKind::Authentication: return 401;
     case ErrorKind::NotFound: return 404;
     case ErrorKind::PayloadTooLarge: return 413;
     case ErrorKind::UnsupportedMediaType: return 415;
@@ -40,6 +42,7 @@ inline int http_status(ErrorKind kind) {
 inline const char* error_type(ErrorKind kind) {
   switch (kind) {
     case ErrorKind::InvalidRequest: return "invalid_request_error";
+    case ErrorKind::Authentication: return "authentication_error";
     case ErrorKind::NotFound: return "not_found_error";
     case ErrorKind::PayloadTooLarge: return "payload_too_large";
     case ErrorKind::UnsupportedMediaType: return "unsupported_media_type_error";

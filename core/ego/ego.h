@@ -131,8 +131,17 @@ nlohmann::json frames_page(const scene::Scene& scene, long offset, long limit);
 // folder (details.reason "outside_scene_folder", so the caller can log it);
 // InvalidRequest for a scene without frames.
 std::filesystem::path frame_image_file(const scene::Scene& scene, int frame_index);
-// "image/png", "image/jpeg", ... from the file extension; NotFound for other types.
-std::string image_content_type(const std::filesystem::path& file);
+
+// A frame's image, read through frame_image_file: the one reader of frame
+// images, for the image route and for the frames sent to a model, so both
+// agree on what is served. `content_type` is image/png, image/jpeg or
+// image/webp, from the extension (case-insensitive). Throws what
+// frame_image_file throws, and NotFound for another type or an unreadable file.
+struct FrameImage {
+  std::string bytes;
+  std::string content_type;
+};
+FrameImage read_frame_image(const scene::Scene& scene, int frame_index);
 
 nlohmann::json to_json(const ViewScore& view);
 nlohmann::json to_json(const scene::Scene& scene, const Ranking& ranking);

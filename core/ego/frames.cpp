@@ -1,5 +1,7 @@
 // Frame metadata pages and safe resolution of frame image files.
 #include <algorithm>
+#include <fstream>
+#include <iterator>
 
 #include "ego/ego.h"
 #include "ego/score_internal.h"
@@ -67,14 +69,33 @@ fs::path frame_image_file(const scene::Scene& scene, int frame_index) {
                {"path", frame->image_path}});
 }
 
+namespace {
+
+// The types a model server takes in an image part (OpenAI, vLLM, Ollama), by
+// extension, case-insensitively.
 std::string image_content_type(const fs::path& file) {
   std::string ext = file.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (ext == ".png") return "image/png";
   if (ext == ".jpg" || ext == ".jpeg") return "image/jpeg";
   if (ext == ".webp") return "image/webp";
-  if (ext == ".bmp") return "image/bmp";
-  throw Error(ErrorKind::NotFound, "frame image '" + file.filename().string() + "' is not a served image type");
+  throw Error(ErrorKind::NotFound, "frame image '" + file.filename().string() +
+                                       "' is not a served image type (png, jpeg, webp)");
+}
+
+}  // namespace
+
+FrameImage read_frame_image(const scene::Scene& scene, int frame_index) {
+  const fs::path file = frame_image_file(scene, frame_index);
+  FrameImage image;
+  image.content_type = image_content_type(file);
+  std::ifstream in(file, std::ios::binary);
+  image.bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  if (!in && !in.eof()) {
+    throw Error(ErrorKind::NotFound, "frame " + std::to_string(frame_index) + " image cannot be read",
+                {{"scene_id", scene.id}, {"frame", frame_index}, {"reason", "unreadable"}});
+  }
+  return image;
 }
 
 }  // namespace graft::ego

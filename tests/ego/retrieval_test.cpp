@@ -3,9 +3,11 @@
 // sets, and every bad input.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <map>
 
 #include "ego/ego.h"
+#include "temp_dir.h"
 
 namespace {
 
@@ -229,6 +231,30 @@ TEST(EgoErrors, BadInputGetsTheRightStatus) {
     FAIL() << "a scene without frames must be refused";
   } catch (const graft::Error& e) {
     EXPECT_NE(std::string(e.what()).find("no posed frames"), std::string::npos);
+  }
+}
+
+// One reader serves the image route and the model's frames: the same bytes and
+// content type, by extension in any case; other types and missing files refused.
+TEST(EgoFrameImages, OneReaderDecidesBytesAndContentType) {
+  const graft::testing::TempDir dir("frame-images");
+  Scene s = walk_scene();
+  s.base_dir = dir.path();
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {"a.png", "image/png"}, {"b.JPG", "image/jpeg"}, {"c.jpeg", "image/jpeg"}, {"d.WebP", "image/webp"}};
+  for (size_t i = 0; i < files.size(); ++i) {
+    std::ofstream(dir / files[i].first, std::ios::binary) << "bytes of " << files[i].first << '\0' << "tail";
+    s.frames[i].image_path = files[i].first;
+    const graft::ego::FrameImage image = graft::ego::read_frame_image(s, s.frames[i].index);
+    EXPECT_EQ(image.content_type, files[i].second) << files[i].first;
+    EXPECT_EQ(image.bytes, "bytes of " + files[i].first + std::string(1, '\0') + "tail");
+  }
+  std::ofstream(dir / "e.bmp") << "BM";
+  s.frames[4].image_path = "e.bmp";
+  s.frames[5].image_path = "missing.png";
+  s.frames[6].image_path = "../outside.png";
+  for (int i : {4, 5, 6}) {
+    EXPECT_EQ(status_of([&] { graft::ego::read_frame_image(s, s.frames[i].index); }), 404) << s.frames[i].image_path;
   }
 }
 

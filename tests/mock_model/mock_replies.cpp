@@ -33,8 +33,9 @@ std::string content_problem(const json& content, const std::string& at) {
       }
       const std::string url = part["image_url"]["url"];
       if (!starts_with(url, "data:image/png;base64,") && !starts_with(url, "data:image/jpeg;base64,") &&
-          !starts_with(url, "http://") && !starts_with(url, "https://")) {
-        return p + ".image_url.url must be a data:image/png or image/jpeg base64 URL or http(s)";
+          !starts_with(url, "data:image/webp;base64,") && !starts_with(url, "http://") &&
+          !starts_with(url, "https://")) {
+        return p + ".image_url.url must be a data:image/png, image/jpeg or image/webp base64 URL or http(s)";
       }
     } else {
       return p + ".type '" + type + "' is not supported";

@@ -8,7 +8,7 @@
 
 #include "fixtures.h"
 #include "http_helpers.h"
-#include "mllm/wire_format.h"
+#include "common/base64.h"
 #include "server_process.h"
 
 namespace graft::testing {
@@ -103,7 +103,7 @@ TEST_F(BevRoutesTest, RelativeDirectionJsonHasKeyTransformReadingAndImage) {
 
   // The same view as bare PNG: the very bytes the JSON carries as base64.
   const std::string bytes = png(kDirection, kTableSofaStove);
-  EXPECT_EQ(r.body["image"]["base64"], mllm::detail::base64_encode(bytes));
+  EXPECT_EQ(r.body["image"]["base64"], graft::base64_encode(bytes));
   EXPECT_EQ(r.body["image"]["png_bytes"], bytes.size());
   const cv::Mat img = decode(bytes);
   ASSERT_EQ(img.cols, 640);
@@ -189,7 +189,7 @@ TEST_F(BevRoutesTest, RouteJsonHasMarksStepsTurnsAndImage) {
   EXPECT_LT(std::fabs(turns[0]["angle_deg"].get<double>()), 10.0);
 
   const std::string bytes = png(kRoute, kFridgeRoute);
-  EXPECT_EQ(r.body["image"]["base64"], mllm::detail::base64_encode(bytes));
+  EXPECT_EQ(r.body["image"]["base64"], graft::base64_encode(bytes));
   const cv::Mat img = decode(bytes);
   for (const std::string name : {"refrigerator", "stove", "table"})
     for (const json& mark : marks)
