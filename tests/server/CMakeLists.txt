@@ -20,10 +20,10 @@ target_compile_definitions(http_intake_test PRIVATE
 add_dependencies(http_intake_test graft-server)
 gtest_discover_tests(http_intake_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
 
-# The BEV routes (owned with core/bev); PNGs decoded with OpenCV, base64 from graft_mllm.
+# The BEV routes (owned with core/bev); PNGs decoded with OpenCV, base64 from graft_common.
 add_executable(bev_routes_test bev_routes_test.cpp fixtures.cpp server_process.cpp)
 target_link_libraries(bev_routes_test PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
-  Threads::Threads graft_mllm opencv_core opencv_imgcodecs)
+  Threads::Threads graft_common opencv_core opencv_imgcodecs)
 target_include_directories(bev_routes_test PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(bev_routes_test PRIVATE
   GRAFT_SERVER_BINARY="$<TARGET_FILE:graft-server>"
@@ -97,3 +97,15 @@ target_compile_definitions(openapi_responses_test PRIVATE
 graft_use_mock_model(openapi_responses_test)
 add_dependencies(openapi_responses_test graft-server)
 gtest_discover_tests(openapi_responses_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
+
+# openapi/config.schema.json and the binary refuse the same broken configs and
+# accept config/graft.json (ajv from `npm ci --prefix openapi`).
+add_executable(config_schema_test config_schema_test.cpp fixtures.cpp server_process.cpp)
+target_link_libraries(config_schema_test PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(config_schema_test PRIVATE
+  GRAFT_SERVER_BINARY="$<TARGET_FILE:graft-server>"
+  GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json"
+  GRAFT_OPENAPI_DIR="${PROJECT_SOURCE_DIR}/openapi"
+  GRAFT_SHARED_DIR="${GRAFT_SHARED_DIR}")
+add_dependencies(config_schema_test graft-server)
+gtest_discover_tests(config_schema_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)

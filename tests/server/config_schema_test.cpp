@@ -1,0 +1,78 @@
+// openapi/config.schema.json and the server agree on what a config is: the
+// shipped config/graft.json passes both, and each broken variant is refused by
+// both - the schema (ajv in 2020-12 mode, from `npm ci --prefix openapi`) and
+// the real binary (exit code 2). Without node or the packages the test skips,
+// and fails under CI=true.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include "fixtures.h"
+#include "server_process.h"
+#include "shared_data.h"
+
+namespace graft::testing {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+const fs::path kOpenApiDir = GRAFT_OPENAPI_DIR;
+
+bool schema_accepts(const fs::path& config) {
+  const std::string command = (kOpenApiDir / "node_modules" / ".bin" / "ajv").string() +
+                              " validate --spec=draft2020 -s " + (kOpenApiDir / "config.schema.json").string() +
+                              " -d " + config.string() + " > /dev/null 2>&1";
+  return std::system(command.c_str()) == 0;
+}
+
+int server_exit_code(const fs::path& config) {
+  std::string out, err;
+  return run_to_exit({GRAFT_SERVER_BINARY, "--config", config.string(), "--print-config"}, out, err, 30);
+}
+
+TEST(ConfigSchema, AgreesWithTheServer) {
+  if (std::system("node --version > /dev/null 2>&1") != 0 || !fs::exists(kOpenApiDir / "node_modules" / ".bin" / "ajv")) {
+    if (running_in_ci()) FAIL() << "CI=true but node or ajv is missing: run npm ci --prefix " << kOpenApiDir;
+    GTEST_SKIP() << "node or ajv is missing; run: npm ci --prefix " << kOpenApiDir;
+  }
+  const fs::path dir = make_temp_dir("config_schema");
+  EXPECT_TRUE(schema_accepts(GRAFT_CONFIG_FILE));
+  EXPECT_EQ(server_exit_code(GRAFT_CONFIG_FILE), 0);
+
+  std::ifstream in(GRAFT_CONFIG_FILE);
+  const json shipped = json::parse(in);
+  const std::vector<std::pair<std::string, json>> broken = {
+      {"unknown key", {{"server", {{"prot", 8080}}}}},
+      {"port out of range", {{"server", {{"port", 70000}}}}},
+      {"no worker threads", {{"server", {{"threads", 0}}}}},
+      {"tiny body limit", {{"server", {{"body_limit_bytes", 10}}}}},
+      {"port as text", {{"server", {{"port", "8080"}}}}},
+      {"empty synonym", {{"synonyms", {{"sofa bed", ""}}}}},
+      {"corners out of range", {{"ego", {{"min_corners", 9}}}}},
+      {"cosine out of range", {{"ego", {{"cos_tau", 1.5}}}}},
+      {"model url scheme", {{"model", {{"base_url", "ftp://model/v1"}}}}},
+      {"too many retries", {{"model", {{"retries", 11}}}}},
+      {"depth of one", {{"limits", {{"request_json", {{"max_depth", 1}}}}}}},
+      {"unknown limit", {{"limits", {{"scene_json", {{"max_keys", 5}}}}}}},
+  };
+  for (const auto& [name, patch] : broken) {
+    json config = shipped;
+    config.merge_patch(patch);
+    const fs::path file = dir / (name + ".json");
+    write_json(file, config);
+    EXPECT_FALSE(schema_accepts(file)) << name << ": the schema accepts what it should refuse";
+    EXPECT_EQ(server_exit_code(file), 2) << name << ": the server accepts what it should refuse";
+  }
+  // A missing key: refused by both.
+  json missing = shipped;
+  missing["model"].erase("max_images");
+  write_json(dir / "missing.json", missing);
+  EXPECT_FALSE(schema_accepts(dir / "missing.json"));
+  EXPECT_EQ(server_exit_code(dir / "missing.json"), 2);
+}
+
+}  // namespace
+}  // namespace graft::testing
