@@ -10,8 +10,8 @@
 #include <string>
 
 #include "fixtures.h"
+#include "node_tooling.h"
 #include "server_process.h"
-#include "shared_data.h"
 
 namespace graft::testing {
 namespace {
@@ -34,10 +34,7 @@ int server_exit_code(const fs::path& config) {
 }
 
 TEST(ConfigSchema, AgreesWithTheServer) {
-  if (std::system("node --version > /dev/null 2>&1") != 0 || !fs::exists(kOpenApiDir / "node_modules" / ".bin" / "ajv")) {
-    if (running_in_ci()) FAIL() << "CI=true but node or ajv is missing: run npm ci --prefix " << kOpenApiDir;
-    GTEST_SKIP() << "node or ajv is missing; run: npm ci --prefix " << kOpenApiDir;
-  }
+  GRAFT_REQUIRE_NODE_TOOLING(kOpenApiDir, "ajv", "ajv-cli");
   const fs::path dir = make_temp_dir("config_schema");
   EXPECT_TRUE(schema_accepts(GRAFT_CONFIG_FILE));
   EXPECT_EQ(server_exit_code(GRAFT_CONFIG_FILE), 0);

@@ -8,18 +8,16 @@
 #include <sys/wait.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <set>
-#include <sstream>
 #include <string>
 
 #include "fixtures.h"
 #include "http_helpers.h"
 #include "mock_process.h"
+#include "node_tooling.h"
 #include "server_process.h"
-#include "shared_data.h"
 
 namespace graft::testing {
 namespace {
@@ -106,12 +104,6 @@ int check(const fs::path& exchanges_file, bool partial, std::string& output) {
   while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) output.append(buffer, n);
   const int status = pclose(pipe);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-bool node_tooling_installed() {
-  return std::system("node --version > /dev/null 2>&1") == 0 &&
-         fs::exists(kOpenApiDir / "node_modules" / "ajv" / "package.json") &&
-         fs::exists(kOpenApiDir / "node_modules" / "yaml" / "package.json");
 }
 
 // A scene whose frame images are a missing file and a path out of its folder.
@@ -263,10 +255,7 @@ void exercise_every_operation(Recorder& r, mock_model::MockProcess& mock) {
 }
 
 TEST(OpenApiResponses, EveryOperationRepliesAsDocumented) {
-  if (!node_tooling_installed()) {
-    if (running_in_ci()) FAIL() << "CI=true but node or the pinned packages are missing: run npm ci --prefix " << kOpenApiDir;
-    GTEST_SKIP() << "node or " << kOpenApiDir / "node_modules" << " is missing; run: npm ci --prefix " << kOpenApiDir;
-  }
+  GRAFT_REQUIRE_NODE_TOOLING(kOpenApiDir, "ajv", "yaml");
   const fs::path dir = make_temp_dir("openapi_responses");
   write_scene_folder(dir / "scenes");
   fs::create_directories(dir / "scenes" / "tricky");
@@ -302,10 +291,7 @@ TEST(OpenApiResponses, EveryOperationRepliesAsDocumented) {
 
 // While scenes load, /ready and the scene routes answer 503 as documented.
 TEST(OpenApiResponses, LoadingRepliesAsDocumented) {
-  if (!node_tooling_installed()) {
-    if (running_in_ci()) FAIL() << "CI=true but node or the pinned packages are missing: run npm ci --prefix " << kOpenApiDir;
-    GTEST_SKIP() << "node or " << kOpenApiDir / "node_modules" << " is missing; run: npm ci --prefix " << kOpenApiDir;
-  }
+  GRAFT_REQUIRE_NODE_TOOLING(kOpenApiDir, "ajv", "yaml");
   const fs::path dir = make_temp_dir("openapi_loading");
   write_config(dir / "graft.json", json::object());
   write_json(dir / "big.json", grid_scene("big", 5000));
