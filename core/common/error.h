@@ -1,5 +1,5 @@
 // The one error type core modules throw. The server maps it to the OpenAI-style
-// error body {"error": {"code", "type", "message", "details"?}} (GUIDE.md).
+// error body {"error": {"code", "type", "message", "details"?}}.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -10,7 +10,7 @@ namespace graft {
 
 enum class ErrorKind {
   InvalidRequest,   // 400 invalid_request_error
-  Authentication,   // 401 authentication_error
+  Authentication,   // 401 authentication_error: reserved for inbound API keys, not produced yet
   NotFound,         // 404 not_found_error
   PayloadTooLarge,  // 413 payload_too_large
   UnsupportedMediaType,  // 415 unsupported_media_type_error (content type or coding)
