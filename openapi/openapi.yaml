@@ -682,8 +682,12 @@ paths:
         questions - and that module's evidence is gathered.
 
         `backbone: rules` (default) answers deterministically where the
-        evidence determines the answer and otherwise returns
-        `needs_model: true` with the evidence; it never guesses.
+        geometry determines the answer: every role names an object of the
+        graph, one instance where the answer depends on which (or a qualifier
+        such as "closest to the door" picks one), and a route's heading comes
+        from two distinct objects or a normal the scene gives. Otherwise it
+        returns `needs_model: true`, the evidence, and `needs_model_reason`
+        naming the role and the cause; it never guesses.
         `backbone: mllm` sends the evidence (BEV and frames as PNG/JPEG image
         parts, tool results as text) to the configured OpenAI-compatible model
         and normalises its reply to an option letter or a number.
@@ -1627,9 +1631,17 @@ components:
         module: {type: string, enum: [tools, bev, ego, serialized_graph, video]}
         backbone: {type: string, enum: [rules, mllm]}
         needs_model: {type: boolean}
+        needs_model_reason:
+          type: string
+          description: |
+            Present when `needs_model` is true: the role and the cause, e.g.
+            "start 'the door' is not in the scene graph", "landmark 'the table'
+            matches 2 instances of 'table' (table_1, table_2) and nothing in the
+            question tells them apart", or a heading taken from a surface normal
+            the scene does not give (estimated at import).
         evidence:
           type: object
-          description: The module call, its JSON result, the image count, the parsed question, and why a model is needed.
+          description: The module call, its JSON result, the image count and the parsed question.
           properties:
             call:
               type: object
@@ -1639,7 +1651,6 @@ components:
             result: {type: object}
             images: {type: integer}
             question: {type: object}
-            needs_model_reason: {type: string}
         model:
           type: object
           properties:

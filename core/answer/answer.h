@@ -99,6 +99,7 @@ struct AnswerResult {
   std::string module;
   std::string backbone;
   bool needs_model = false;
+  std::string needs_model_reason;  // when needs_model: the role and the cause
   nlohmann::json evidence = nlohmann::json::object();
   nlohmann::json model;     // null, or {name, raw_reply, usage, routing_call?}
   Timings timings;

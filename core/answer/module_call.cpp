@@ -19,6 +19,13 @@ std::string name_of(const Mention& mention) {
   return mention.resolved() && !mention.class_name.empty() ? mention.class_name : mention.head;
 }
 
+// The name for a role that is one object: the instance a qualifier picked
+// among several ("the chair closest to the door"), else as name_of.
+std::string instance_name_of(const Mention& mention) {
+  return !mention.picked_by.empty() && mention.instance_ids.size() == 1 ? mention.instance_ids.front()
+                                                                        : name_of(mention);
+}
+
 [[noreturn]] void lacks(const std::string& what, Module module) {
   throw Error(ErrorKind::Unprocessable,
               std::string("the question does not name ") + what + " for the " + module_name(module) +
@@ -42,10 +49,10 @@ ModuleCall tools_call(const query::ParsedQuestion& q) {
       return {"count", {{"class", name_of(*q.target)}}};
     case Family::ObjectSizeEstimation:
       if (!q.target) lacks("an object to measure", Module::Tools);
-      return {"size", {{"class", name_of(*q.target)}}};
+      return {"size", {{"class", instance_name_of(*q.target)}}};
     case Family::ObjectAbsDistance:
       if (q.pair.size() != 2) lacks("two objects", Module::Tools);
-      return {"distance", {{"class_a", name_of(q.pair[0])}, {"class_b", name_of(q.pair[1])}}};
+      return {"distance", {{"class_a", instance_name_of(q.pair[0])}, {"class_b", instance_name_of(q.pair[1])}}};
     case Family::RoomSizeEstimation: {
       json args = json::object();
       if (q.room && !q.room->room_id.empty()) args["room_id"] = q.room->room_id;
@@ -55,7 +62,7 @@ ModuleCall tools_call(const query::ParsedQuestion& q) {
       if (!q.anchor || q.candidates.empty()) lacks("an anchor and candidates", Module::Tools);
       std::vector<std::string> candidates;
       for (const Mention& m : q.candidates) candidates.push_back(name_of(m));
-      return {"proximity", {{"anchor", name_of(*q.anchor)}, {"candidates", candidates}}};
+      return {"proximity", {{"anchor", instance_name_of(*q.anchor)}, {"candidates", candidates}}};
     }
     default: {
       // Ablation (a tools-only run of a non-metric question): the sizes and
@@ -81,28 +88,27 @@ ModuleCall bev_call(const query::ParsedQuestion& q, const Settings& s) {
     const auto& r = *q.route;
     std::vector<std::string> waypoints;
     for (const auto& step : r.steps) {
-      if (step.kind == query::RouteStep::Kind::Forward) waypoints.push_back(name_of(step.landmark));
+      if (step.kind == query::RouteStep::Kind::Forward) waypoints.push_back(instance_name_of(step.landmark));
     }
     // The last forward step is the goal itself.
     if (!waypoints.empty()) waypoints.pop_back();
     return {"bev_route",
-            {{"start", name_of(r.start)},
+            {{"start", instance_name_of(r.start)},
              {"facing", r.facing_is_start || r.facing_mode == query::FacingMode::SameObject
-                            ? name_of(r.start)
-                            : name_of(r.facing)},
+                            ? instance_name_of(r.start)
+                            : instance_name_of(r.facing)},
              {"facing_mode", facing_mode_value(r.facing_mode)},
              {"waypoints", waypoints},
-             {"target", name_of(r.goal)},
+             {"target", instance_name_of(r.goal)},
              {"width", s.bev_width},
              {"height", s.bev_height}}};
   }
   if (q.standing && q.facing && q.target) {
-    const std::vector<std::string> classes = {name_of(*q.standing), name_of(*q.facing),
-                                              name_of(*q.target)};
+    const std::vector<std::string> classes = {name_of(*q.standing), name_of(*q.facing), name_of(*q.target)};
     return {"bev_relative_direction",
-            {{"standing", classes[0]},
-             {"facing", classes[1]},
-             {"target", classes[2]},
+            {{"standing", instance_name_of(*q.standing)},
+             {"facing", instance_name_of(*q.facing)},
+             {"target", instance_name_of(*q.target)},
              {"classes", classes},
              {"width", s.bev_width},
              {"height", s.bev_height}}};

@@ -40,6 +40,12 @@ Evidence execute(const scene::Scene& scene, const ModuleCall& call, const Settin
 Evidence serialized_graph_evidence(const scene::Scene& scene);
 Evidence video_evidence(const scene::Scene& scene, int frames, const ImageReader& images);
 
+// Why the geometry does not determine the question's answer, naming the role
+// and the cause: a phrase naming nothing in the graph, several instances no
+// qualifier tells apart, a heading from a normal estimated at import. Empty
+// when every role is determined; the rules backbone answers only then.
+std::string undetermined(const query::ParsedQuestion& question, const scene::Scene& scene);
+
 // The deterministic answer the evidence implies, or null when it does not
 // determine one (the rules backbone never guesses). Sets answer_text.
 nlohmann::json rules_answer(const query::ParsedQuestion& question, const Evidence& evidence,

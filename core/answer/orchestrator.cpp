@@ -97,6 +97,7 @@ json AnswerResult::to_json(bool include_evidence) const {
                 {"evidence", timings.evidence_ms},
                 {"model", timings.model_ms},
                 {"total", timings.total_ms}}}};
+  if (needs_model) out["needs_model_reason"] = needs_model_reason;
   if (include_evidence) out["evidence"] = evidence;
   if (!model.is_null()) out["model"] = model;
   return out;
@@ -132,6 +133,8 @@ AnswerResult Orchestrator::answer(const scene::Scene& scene, const AnswerRequest
   result.backbone = request.backbone;
   const query::ParsedQuestion parsed = query::parse_question(request.question, request.options, scene);
   result.family = query::family_name(parsed.family);
+  // Only the rules backbone holds back; a model reads the evidence either way.
+  const std::string undetermined = request.backbone == "rules" ? detail::undetermined(parsed, scene) : "";
   result.timings.parse_ms = ms_since(start);
 
   // Gather the evidence from ONE module (or a baseline's input).
@@ -176,8 +179,18 @@ AnswerResult Orchestrator::answer(const scene::Scene& scene, const AnswerRequest
     routing_call = {{"id", chosen.id}, {"name", chosen.name}, {"arguments", chosen.arguments}};
   } else {
     const Module module = forced_module(request.method).value_or(route_family(parsed.family));
-    evidence = detail::execute(scene, detail::call_for(parsed, module, settings_, request.k),
-                               settings_, images_);
+    const detail::ModuleCall call = detail::call_for(parsed, module, settings_, request.k);
+    try {
+      evidence = detail::execute(scene, call, settings_, images_);
+    } catch (const Error& e) {
+      // The module cannot take a role the question leaves undetermined (a
+      // class of several instances): that is the reason a model is needed,
+      // not a fault of the request.
+      if (undetermined.empty() || (e.kind() != ErrorKind::InvalidRequest && e.kind() != ErrorKind::NotFound)) {
+        throw;
+      }
+      evidence = {module, call, {{"error", e.what()}}, {}, ""};
+    }
   }
   result.module = module_name(evidence.module);
   result.timings.evidence_ms = ms_since(evidence_start) - model_ms;
@@ -187,10 +200,10 @@ AnswerResult Orchestrator::answer(const scene::Scene& scene, const AnswerRequest
                      {"question", parsed.to_json()}};
 
   if (request.backbone == "rules") {
-    std::string why_not;
-    result.answer = detail::rules_answer(parsed, evidence, result.answer_text, why_not);
+    std::string why_not = undetermined;
+    if (why_not.empty()) result.answer = detail::rules_answer(parsed, evidence, result.answer_text, why_not);
     result.needs_model = result.answer.is_null();
-    if (result.needs_model) result.evidence["needs_model_reason"] = why_not;
+    if (result.needs_model) result.needs_model_reason = why_not;
   } else {
     ModelRequest final_turn;
     const std::string instruction = detail::model_instruction(parsed, evidence);

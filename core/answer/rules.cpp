@@ -74,6 +74,13 @@ json direction_answer(const query::ParsedQuestion& q, const json& data, std::str
 // BEV's turns[j] (turns[0] at the start, turns[i] at waypoint i).
 json route_answer(const query::ParsedQuestion& q, const json& data, std::string& text,
                   std::string& why_not) {
+  // Two distinct objects or the start object's normal set the heading; the
+  // fallbacks (away from the scene's centroid, the world's y axis) are guesses.
+  const std::string heading = data.value("heading_source", "");
+  if (heading.rfind("start_to_facing", 0) != 0 && heading.rfind("start_normal", 0) != 0) {
+    why_not = "heading: the initial heading is a fallback (" + heading + "), not set by the scene";
+    return nullptr;
+  }
   for (const auto& step : data.at("steps")) {
     if (step.value("estimated", false)) {
       why_not = "landmark '" + step.value("name", "") + "' is not in the scene graph; its position is estimated";

@@ -1,8 +1,11 @@
 #include "query/class_resolver.h"
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 #include <set>
+
+#include "geometry/geometry.h"
 
 namespace graft::query::detail {
 namespace {
@@ -41,7 +44,9 @@ const std::vector<RelationMarker>& relation_markers() {
       {{"on", "top", "of"}, "on"},               {{"in", "front", "of"}, "in_front_of"},
       {{"across", "from"}, "across_from"},       {{"next", "to"}, "next_to"},
       {{"close", "to"}, "near"},                 {{"left", "of"}, "left_of"},
-      {{"right", "of"}, "right_of"},             {{"on"}, "on"},
+      {{"right", "of"}, "right_of"},             {{"closest", "to"}, "closest"},
+      {{"nearest", "to"}, "closest"},            {{"farthest", "from"}, "farthest"},
+      {{"furthest", "from"}, "farthest"},        {{"on"}, "on"},
       {{"nearby"}, "near"},                      {{"near"}, "near"},
       {{"beside"}, "next_to"},                   {{"by"}, "near"},
       {{"behind"}, "behind"},                    {{"under"}, "under"},
@@ -69,6 +74,18 @@ const std::vector<std::vector<std::string>>& on_top_tails() {
 bool is_scene_wide(const Mention& reference) {
   const std::string folded = ClassVocabulary::fold_spelling(reference.head);
   return one_of(folded, {"room", "scene", "video", "space", "house", "apartment", "combined space"});
+}
+
+// Boxes closer than this are one object listed twice (VSI-Bench's meta repeats
+// some boxes verbatim).
+constexpr double kSameInstanceM = 0.01;
+// A nearness or contact relation picks the nearest instance only when the next
+// one is at least this much farther from the reference (surface to surface).
+constexpr double kClearlyNearerM = 0.25;
+
+// Relations whose meaning is "touching or close to" the reference.
+bool is_nearness(const std::string& relation) {
+  return one_of(relation, {"near", "next_to", "at", "on", "under", "above", "against", "with", "closest"});
 }
 
 std::string last_word(const std::string& folded) {
@@ -160,6 +177,7 @@ Mention ClassResolver::build(const std::vector<Token>& tokens, const std::string
   if (!scene_.resolve_class_keys(whole).empty()) {
     mention.head = whole;
     resolve_words(mention, words);
+    list_instances(mention);
     return mention;
   }
   // Qualifiers refer to other objects ("on the open shelving"); nesting is
@@ -190,12 +208,66 @@ Mention ClassResolver::build(const std::vector<Token>& tokens, const std::string
         mention.relation = relation;
         mention.reference = std::make_shared<const Mention>(reference);
       }
+      list_instances(mention);
       return mention;
     }
   }
   mention.head = whole;
   resolve_words(mention, words);
+  list_instances(mention);
   return mention;
+}
+
+void ClassResolver::list_instances(Mention& mention) const {
+  std::vector<const scene::ObjectNode*> distinct;
+  for (const auto& key : mention.class_keys) {
+    const auto found = scene_.class_index.find(key);
+    if (found == scene_.class_index.end()) continue;
+    for (const size_t position : found->second) {
+      const scene::ObjectNode& object = scene_.objects[position];
+      const bool repeated = std::any_of(distinct.begin(), distinct.end(), [&](const scene::ObjectNode* o) {
+        return (o->box.center - object.box.center).norm() < kSameInstanceM;
+      });
+      if (!repeated) distinct.push_back(&object);
+    }
+  }
+  mention.instance_ids.clear();
+  for (const auto* o : distinct) mention.instance_ids.push_back(o->id);
+  if (distinct.size() < 2 || !mention.reference) return;
+  const Mention& reference = *mention.reference;
+  const std::string qualifier = mention.relation + " '" + reference.phrase + "'";
+
+  // "in the kitchen": the one instance inside that room.
+  if (!reference.room_id.empty() && (mention.relation == "in" || mention.relation == "at")) {
+    std::vector<const scene::ObjectNode*> inside;
+    for (const auto* o : distinct) {
+      if (o->room_id == reference.room_id) inside.push_back(o);
+    }
+    if (inside.size() == 1) {
+      mention.instance_ids = {inside.front()->id};
+      mention.picked_by = qualifier;
+    }
+    return;
+  }
+  const bool farthest = mention.relation == "farthest";
+  if (reference.instance_ids.size() != 1 || !(farthest || is_nearness(mention.relation))) return;
+  const scene::ObjectNode& anchor = scene_.get_object(reference.instance_ids.front());
+  // Instances ordered by surface distance to the reference, the chosen end first.
+  std::vector<std::pair<double, const scene::ObjectNode*>> ranked;
+  for (const auto* o : distinct) {
+    if (o == &anchor) continue;
+    ranked.emplace_back(geometry::box_distance(o->box, anchor.box).distance, o);
+  }
+  if (ranked.size() < 2) return;
+  std::sort(ranked.begin(), ranked.end(), [&](const auto& a, const auto& b) {
+    return farthest ? a.first > b.first : a.first < b.first;
+  });
+  const double margin = std::fabs(ranked[1].first - ranked[0].first);
+  // "closest"/"farthest" only need a strict winner; plain nearness a clear one.
+  const double needed = mention.relation == "closest" || farthest ? kSameInstanceM : kClearlyNearerM;
+  if (margin < needed) return;
+  mention.instance_ids = {ranked.front().second->id};
+  mention.picked_by = qualifier;
 }
 
 bool ClassResolver::names_room(Mention& mention, const std::string& folded) const {
@@ -270,6 +342,7 @@ bool ClassResolver::qualify(Mention& mention, Span qualifier) const {
     if (is_scene_wide(reference)) return true;
     mention.relation = marker.relation;
     mention.reference = std::make_shared<const Mention>(reference);
+    list_instances(mention);
     return true;
   }
   return false;

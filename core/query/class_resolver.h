@@ -32,6 +32,8 @@ class ClassResolver {
   Mention build(const std::vector<Token>& tokens, const std::string& text, Span span, int depth) const;
   void resolve_words(Mention& mention, const std::vector<std::string>& words) const;
   bool names_room(Mention& mention, const std::string& folded) const;
+  // Fills instance_ids, narrowed by the qualifier when it decides (query.h).
+  void list_instances(Mention& mention) const;
 
   const scene::Scene& scene_;
   const std::string& text_;

@@ -18,6 +18,15 @@
 //                 several such classes leave it unresolved, listed in `ambiguous`.
 // An unresolved mention is not an error here: the caller decides (a count of an
 // absent class is 0; route landmarks absent from the scene are estimated).
+//
+// Instances: a resolved mention lists the distinct instances it may name
+// (boxes within 1 cm of each other count once: some sources repeat a box).
+// Several are narrowed to one only by a qualifier that decides it from the
+// geometry: "closest to" / "farthest from" a uniquely named object, a contact
+// or nearness relation ("on", "under", "next to", "near", "with a mirror on
+// top") to one whose nearest instance is clearly nearer than the next, or "in"
+// a named room holding exactly one. Words the graph does not hold ("the white
+// chair") narrow nothing.
 #pragma once
 
 #include <memory>
@@ -62,6 +71,8 @@ struct Mention {
   std::vector<std::string> ambiguous;   // classes sharing the head noun, when several did
   std::string relation;                 // qualifier: on, near, next_to, behind, under, in, with, ...
   std::shared_ptr<const Mention> reference;  // the qualifier's object ("the open shelving")
+  std::vector<std::string> instance_ids;     // the distinct instances it may name (after narrowing)
+  std::string picked_by;                     // the qualifier that narrowed several to one, if any
 
   bool resolved() const { return !class_keys.empty(); }
   nlohmann::json to_json() const;

@@ -60,6 +60,8 @@ nlohmann::json Mention::to_json() const {
                          {"match", match_rule_name(match)}};
   if (!room_id.empty()) json["room_id"] = room_id;
   if (!ambiguous.empty()) json["ambiguous"] = ambiguous;
+  if (resolved()) json["instance_ids"] = instance_ids;
+  if (!picked_by.empty()) json["picked_by"] = picked_by;
   if (reference) {
     json["relation"] = relation;
     json["reference"] = reference->to_json();

@@ -129,7 +129,7 @@ TEST_F(OrchestratorTest, RouteWithAnAbsentLandmarkNeedsAModel) {
   auto route = rules_only_.answer(sample(), ask(question, {"A. Turn Left", "B. Turn Back", "C. Turn Right"}));
   EXPECT_TRUE(route.needs_model);
   EXPECT_TRUE(route.answer.is_null());
-  EXPECT_NE(route.evidence["needs_model_reason"].get<std::string>().find("estimated"), std::string::npos);
+  EXPECT_NE(route.needs_model_reason.find("not in the scene graph"), std::string::npos);
 }
 
 // The sample walk starts in the living room looking straight at the sofa
