@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -104,9 +105,9 @@ class ServerClient {
 };
 
 json answer_request(const Options& o, const std::string& scene, const std::string& question,
-                    const json& options) {
+                    const json& options, bool include_evidence) {
   json body = {{"scene_id", scene}, {"question", question}, {"backbone", o.backbone},
-               {"routing", o.routing}, {"method", o.method}, {"include_evidence", o.raw_json}};
+               {"routing", o.routing}, {"method", o.method}, {"include_evidence", include_evidence}};
   if (!options.empty()) body["options"] = options;
   if (o.k > 0) body["k"] = o.k;
   return body;
@@ -121,7 +122,7 @@ int ask(const Options& o) {
   if (o.scene.empty()) usage_error("ask needs --scene ID");
   if (o.positional.size() != 1) usage_error("ask needs exactly one question");
   ServerClient client(o);
-  const auto [status, body] = client.post("/v1/answer", answer_request(o, o.scene, o.positional[0], o.options));
+  const auto [status, body] = client.post("/v1/answer", answer_request(o, o.scene, o.positional[0], o.options, o.raw_json));
   if (status != 200) {
     std::fprintf(stderr, "graft: %s%s\n", status ? ("HTTP " + std::to_string(status) + ": ").c_str() : "",
                  error_message(body).c_str());
@@ -133,7 +134,7 @@ int ask(const Options& o) {
   }
   if (body.value("needs_model", false)) {
     std::cout << "needs a model (" << body.value("family", "") << ", module " << body.value("module", "")
-              << "): rerun with --backbone mllm\n";
+              << "): " << body.value("needs_model_reason", "") << "; rerun with --backbone mllm\n";
   } else {
     std::cout << body.value("answer_text", body["answer"].dump()) << "\n";
   }
@@ -168,6 +169,21 @@ std::vector<json> read_questions(const std::string& path) {
   return questions;
 }
 
+// The object phrases of a parsed question (the answer's evidence.question)
+// that resolved to no class of the scene, qualifier objects included: the
+// gaps between the question's wording and the scene's labels.
+void collect_unresolved(const json& node, std::map<std::string, int>& unresolved) {
+  if (node.is_object()) {
+    if (node.contains("resolved") && node["resolved"] == false && !node.contains("room_id") &&
+        node.value("head", "") != "") {
+      ++unresolved[node.value("head", "")];
+    }
+    for (const auto& [key, value] : node.items()) collect_unresolved(value, unresolved);
+  } else if (node.is_array()) {
+    for (const auto& item : node) collect_unresolved(item, unresolved);
+  }
+}
+
 void progress(size_t done, size_t total, int failed) {
   const int width = 30;
   const int filled = total ? static_cast<int>(width * done / total) : width;
@@ -187,6 +203,7 @@ int eval(const Options& o) {
   graft::metrics::Scoreboard board;
   json rows = json::array();
   int errors = 0, needs_model = 0;
+  std::map<std::string, int> unresolved;  // phrase -> questions naming it
   const auto start = std::chrono::steady_clock::now();
   for (size_t i = 0; i < questions.size(); ++i) {
     const json& q = questions[i];
@@ -194,7 +211,7 @@ int eval(const Options& o) {
     const std::string truth = q.contains("ground_truth") ? (q["ground_truth"].is_string() ? q["ground_truth"].get<std::string>() : q["ground_truth"].dump()) : "";
     const auto [status, body] = client.post(
         "/v1/answer", answer_request(o, q.value("scene_name", ""), q.value("question", ""),
-                                     q.value("options", json::array())));
+                                     q.value("options", json::array()), true));
     if (status == 0) {
       std::fprintf(stderr, "\ngraft: %s\n", error_message(body).c_str());
       return 1;
@@ -208,10 +225,12 @@ int eval(const Options& o) {
     } else if (status == 200) {
       ++needs_model;
       row["needs_model"] = true;
+      row["needs_model_reason"] = body.value("needs_model_reason", "");
     } else {
       ++errors;
       row["error"] = error_message(body);
     }
+    if (status == 200 && body.contains("evidence")) collect_unresolved(body["evidence"].value("question", json()), unresolved);
     row["prediction"] = prediction;
     row["score"] = type.empty() ? 0.0 : board.add_answer(type, prediction, truth);
     rows.push_back(row);
@@ -221,12 +240,16 @@ int eval(const Options& o) {
   std::cout << board.table();
   std::cout << questions.size() << " questions in " << seconds << " s; " << needs_model
             << " needed a model (scored 0), " << errors << " errors\n";
+  std::cout << "unresolved phrases (" << unresolved.size() << "):";
+  for (const auto& [phrase, n] : unresolved) std::cout << " '" << phrase << "' x" << n;
+  std::cout << "\n";
   json report = board.to_json();
   report["backbone"] = o.backbone;
   report["routing"] = o.routing;
   report["method"] = o.method;
   report["needs_model"] = needs_model;
   report["errors"] = errors;
+  report["unresolved_phrases"] = unresolved;
   report["seconds"] = seconds;
   report["answers"] = rows;
   if (!o.report.empty()) {

@@ -110,7 +110,7 @@ double score_answer(const std::string& type_name, const std::string& prediction,
   return option_letter(prediction) == truth ? 1.0 : 0.0;
 }
 
-void Scoreboard::add(const std::string& type_name, double score) {
+void Scoreboard::add(const std::string& type_name, double score, bool answered) {
   question_type(type_name);  // rejects unknown types
   if (!(score >= 0.0 && score <= 1.0)) {
     throw Error(ErrorKind::InvalidRequest, "a question score must be in [0, 1], got " + std::to_string(score),
@@ -119,19 +119,23 @@ void Scoreboard::add(const std::string& type_name, double score) {
   Sum& sum = by_type_[type_name];
   sum.total += score;
   ++sum.count;
+  if (answered) {
+    sum.answered_total += score;
+    ++sum.answered;
+  }
 }
 
 double Scoreboard::add_answer(const std::string& type_name, const std::string& prediction,
                               const std::string& ground_truth) {
   const double score = score_answer(type_name, prediction, ground_truth);
-  add(type_name, score);
+  add(type_name, score, !prediction.empty());
   return score;
 }
 
 std::optional<TaskScore> Scoreboard::task(const std::string& task_name) const {
   TaskScore result;
   result.task = task_name;
-  double variant_sum = 0;
+  double variant_sum = 0, answered_sum = 0;
   int variant_count = 0;
   for (const QuestionType& type : question_types()) {
     if (type.task != task_name) continue;
@@ -142,10 +146,13 @@ std::optional<TaskScore> Scoreboard::task(const std::string& task_name) const {
     variant_sum += percent;
     ++variant_count;
     result.questions += it->second.count;
+    result.answered += it->second.answered;
+    answered_sum += it->second.answered_total;
     if (type.name != task_name) result.variants[type.name] = percent;
   }
   if (variant_count == 0) return std::nullopt;
   result.score = variant_sum / variant_count;
+  if (result.answered > 0) result.precision = 100.0 * answered_sum / result.answered;
   return result;
 }
 
@@ -171,38 +178,56 @@ int Scoreboard::questions() const {
   return n;
 }
 
+int Scoreboard::answered() const {
+  int n = 0;
+  for (const auto& [type, sum] : by_type_) n += sum.answered;
+  return n;
+}
+
 nlohmann::json Scoreboard::to_json() const {
   nlohmann::json tasks_json = nlohmann::json::array();
   for (const TaskScore& t : tasks()) {
-    nlohmann::json item = {{"task", t.task}, {"score", t.score}, {"questions", t.questions}};
+    nlohmann::json item = {{"task", t.task},
+                           {"score", t.score},
+                           {"questions", t.questions},
+                           {"answered", t.answered},
+                           {"coverage", t.coverage()},
+                           {"precision", t.precision ? nlohmann::json(*t.precision) : nlohmann::json(nullptr)}};
     if (!t.variants.empty()) item["variants"] = t.variants;
     tasks_json.push_back(item);
   }
   const auto all = overall();
   return {{"tasks", tasks_json},
           {"overall", all ? nlohmann::json(*all) : nlohmann::json(nullptr)},
-          {"questions", questions()}};
+          {"questions", questions()},
+          {"answered", answered()}};
 }
 
 std::string Scoreboard::table() const {
   std::string out;
   char line[160];
-  auto row = [&](const std::string& name, const std::string& count, const std::string& score) {
-    std::snprintf(line, sizeof line, "%-32s %9s %7s\n", name.c_str(), count.c_str(), score.c_str());
-    out += line;
+  auto row = [&](const std::string& name, const std::string& count, const std::string& score,
+                 const std::string& answered = "", const std::string& coverage = "",
+                 const std::string& precision = "") {
+    std::snprintf(line, sizeof line, "%-32s %9s %7s %8s %8s %9s", name.c_str(), count.c_str(), score.c_str(),
+                  answered.c_str(), coverage.c_str(), precision.c_str());
+    std::string text = line;
+    text.erase(text.find_last_not_of(' ') + 1);
+    out += text + "\n";
   };
   auto percent = [](double x) {
     char buffer[32];
     std::snprintf(buffer, sizeof buffer, "%.1f", x);
     return std::string(buffer);
   };
-  row("task", "questions", "score");
+  row("task", "questions", "score", "answered", "coverage", "precision");
   for (const TaskScore& t : tasks()) {
-    row(t.task, std::to_string(t.questions), percent(t.score));
+    row(t.task, std::to_string(t.questions), percent(t.score), std::to_string(t.answered), percent(t.coverage()),
+        t.precision ? percent(*t.precision) : "-");
     for (const auto& [variant, score] : t.variants) row("  " + variant, "", percent(score));
   }
   const auto all = overall();
-  row("overall", std::to_string(questions()), all ? percent(*all) : "-");
+  row("overall", std::to_string(questions()), all ? percent(*all) : "-", std::to_string(answered()));
   return out;
 }
 

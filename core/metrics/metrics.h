@@ -49,14 +49,23 @@ struct TaskScore {
   // For the relative-direction task: each variant's own percent, which are
   // averaged into `score`; empty for the other tasks.
   std::map<std::string, double> variants;
+  // How far the answers can be trusted: `answered` of `questions` got an
+  // answer at all (coverage = answered / questions), and `precision` is the
+  // mean score of those answered (percent; every variant's answers pooled),
+  // nothing when none was.
+  int answered = 0;
+  std::optional<double> precision;
+  double coverage() const { return questions ? 100.0 * answered / questions : 0.0; }
 };
 
 // Accumulates per-question scores and aggregates them the benchmark's way.
 class Scoreboard {
  public:
-  // Adds one scored question (score in [0, 1]).
-  void add(const std::string& question_type, double score);
-  // Scores one answer and adds it; returns its score in [0, 1].
+  // Adds one scored question (score in [0, 1]); `answered` false when the
+  // system gave no answer (it scores 0 and lowers the coverage).
+  void add(const std::string& question_type, double score, bool answered = true);
+  // Scores one answer and adds it; returns its score in [0, 1]. An empty
+  // prediction is no answer.
   double add_answer(const std::string& question_type, const std::string& prediction,
                     const std::string& ground_truth);
 
@@ -66,8 +75,10 @@ class Scoreboard {
   // Unweighted mean of the task scores present (percent); nothing when empty.
   std::optional<double> overall() const;
   int questions() const;
+  int answered() const;
 
-  // {"tasks": [{"task", "score", "questions", "variants"?}], "overall", "questions"}
+  // {"tasks": [{"task", "score", "questions", "answered", "coverage", "precision", "variants"?}],
+  //  "overall", "questions", "answered"}
   nlohmann::json to_json() const;
   // A fixed-width text table, one row per task plus the overall row.
   std::string table() const;
@@ -76,6 +87,8 @@ class Scoreboard {
   struct Sum {
     double total = 0;
     int count = 0;
+    double answered_total = 0;
+    int answered = 0;
   };
   std::map<std::string, Sum> by_type_;  // question type -> running sum
 };

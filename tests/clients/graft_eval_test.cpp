@@ -67,6 +67,18 @@ TEST(GraftEval, RulesBackboneOnTheSharedQuestions) {
   // graphs need a model, and appearance order needs frames these scenes lack.
   EXPECT_GT(report["needs_model"].get<int>(), 0);
   EXPECT_EQ(report["errors"], 79);
+  // Coverage and precision: what the backbone answers it gets right.
+  for (const auto& t : report["tasks"]) {
+    const std::string task = t["task"];
+    const bool answerable = task != "route_planning" && task != "obj_appearance_order";
+    EXPECT_DOUBLE_EQ(t["coverage"].get<double>(), answerable ? 100.0 : 0.0) << task;
+    if (answerable) EXPECT_GE(t["precision"].get<double>(), task == "object_abs_distance" ? 95.0 : 100.0) << task;
+    else EXPECT_TRUE(t["precision"].is_null()) << task;
+  }
+  EXPECT_NE(table.find("precision"), std::string::npos);
+  // The phrases no scene class matched are listed (the route's absent column).
+  EXPECT_GE(report["unresolved_phrases"].value("column", 0), 1) << report["unresolved_phrases"].dump();
+  EXPECT_NE(table.find("unresolved phrases"), std::string::npos);
 }
 
 }  // namespace

@@ -120,6 +120,33 @@ TEST(Scoreboard, OverallIsTheUnweightedMeanOfTasks) {
   EXPECT_NE(table.find("36.7"), std::string::npos);  // the overall row
 }
 
+TEST(Scoreboard, CoverageAndPrecisionCountOnlyTheAnswered) {
+  Scoreboard board;
+  board.add_answer("route_planning", "A", "A");
+  board.add_answer("route_planning", "B", "A");
+  board.add_answer("route_planning", "", "A");  // no answer: needs a model
+  board.add_answer("route_planning", "", "C");
+  board.add_answer("object_counting", "", "3");
+  const auto route = board.task("route_planning");
+  ASSERT_TRUE(route.has_value());
+  EXPECT_EQ(route->questions, 4);
+  EXPECT_EQ(route->answered, 2);
+  EXPECT_DOUBLE_EQ(route->coverage(), 50.0);
+  ASSERT_TRUE(route->precision.has_value());
+  EXPECT_DOUBLE_EQ(*route->precision, 50.0);  // one right of two answered
+  EXPECT_DOUBLE_EQ(route->score, 25.0);       // one right of four asked
+  const auto counting = board.task("object_counting");
+  EXPECT_EQ(counting->answered, 0);
+  EXPECT_FALSE(counting->precision.has_value());
+
+  const nlohmann::json report = board.to_json();
+  EXPECT_EQ(report["answered"], 2);
+  EXPECT_DOUBLE_EQ(report["tasks"][0]["coverage"].get<double>(), 0.0);
+  EXPECT_TRUE(report["tasks"][0]["precision"].is_null());
+  EXPECT_DOUBLE_EQ(report["tasks"][1]["precision"].get<double>(), 50.0);
+  EXPECT_NE(board.table().find("precision"), std::string::npos);
+}
+
 TEST(Scoreboard, EightTasksAndBadInput) {
   EXPECT_EQ(benchmark_tasks().size(), 8u);
   Scoreboard board;
