@@ -71,11 +71,13 @@ ClassVocabulary::ClassVocabulary(const std::map<std::string, std::string>& synon
 }
 
 ClassVocabulary ClassVocabulary::with_default_synonyms() {
-  // Aliases seen in VSI-Bench, ScanNet and ARKitScenes labels and in people's questions.
-  // Aliases seen in VSI-Bench, ScanNet and ARKitScenes labels and in people's
-  // questions. Only true synonyms: a scene holding both spellings keeps them apart
-  // (Scene::index matches the exact spelling first).
+  // Aliases from auditing every label of the VSI-Bench meta (ScanNet, ScanNet++,
+  // ARKitScenes) against how people name those objects. Only true synonyms: a
+  // scene holding both spellings keeps them apart (Scene::index matches the
+  // exact spelling first), and near-kin labels stay apart (heater/radiator,
+  // stove/oven, cushion/pillow, desk/table). config/graft.json holds the same table.
   return ClassVocabulary({
+      // Common spellings and everyday names.
       {"television", "tv"},
       {"trash can", "trash bin"},
       {"garbage bin", "trash bin"},
@@ -88,6 +90,60 @@ ClassVocabulary ClassVocabulary::with_default_synonyms() {
       {"bedside table", "nightstand"},
       {"bath tub", "bathtub"},
       {"washbasin", "sink"},
+      // ScanNet++ labels, multi-word ones especially, as questions name them.
+      {"coat rack", "coat hanger"},
+      {"coat stand", "coat hanger"},
+      {"ceiling lamp", "ceiling light"},
+      {"overhead light", "ceiling light"},
+      {"mouse", "computer mouse"},
+      {"computer case", "computer tower"},
+      {"pc tower", "computer tower"},
+      {"desktop computer", "computer tower"},
+      {"chopping board", "cutting board"},
+      {"extractor fan", "exhaust fan"},
+      {"ventilation fan", "exhaust fan"},
+      {"power bar", "power strip"},
+      {"surge protector", "power strip"},
+      {"extension strip", "power strip"},
+      {"shoe shelf", "shoe rack"},
+      {"shoe stand", "shoe rack"},
+      {"desk lamp", "table lamp"},
+      {"white board", "whiteboard"},
+      {"dry erase board", "whiteboard"},
+      {"headset", "headphones"},
+      {"laptop computer", "laptop"},
+      {"luggage", "suitcase"},
+      {"mug", "cup"},
+      {"pail", "bucket"},
+      // ScanNet labels.
+      {"bookcase", "bookshelf"},
+      {"book shelf", "bookshelf"},
+      {"wardrobe", "closet"},
+      {"night table", "nightstand"},
+      {"countertop", "counter"},
+      {"counter top", "counter"},
+      {"washer", "washing machine"},
+      {"laundry machine", "washing machine"},
+      {"phone", "telephone"},
+      {"microwave oven", "microwave"},
+      {"rucksack", "backpack"},
+      {"houseplant", "plant"},
+      {"armchair", "chair"},
+      {"rubbish bin", "trash bin"},
+      {"dustbin", "trash bin"},
+      // ARKitScenes labels. "toilet bowl" and "microwave oven" must not fall to the suffix
+  // rule's "bowl" and "oven", which are classes of their own.
+      {"dish washer", "dishwasher"},
+      {"cooktop", "stove"},
+      {"stovetop", "stove"},
+      {"cooker", "stove"},
+      {"footstool", "stool"},
+      {"tub", "bathtub"},
+      {"toilet bowl", "toilet"},
+      {"settee", "sofa"},
+      {"loveseat", "sofa"},
+      {"love seat", "sofa"},
+      {"fire place", "fireplace"},
   });
 }
 

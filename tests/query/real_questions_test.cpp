@@ -321,3 +321,55 @@ TEST(RealQuestions, TemplatesResolveEveryClassOfEveryScene) {
   }
   EXPECT_GT(checked, 5000u);
 }
+
+namespace {
+
+// A question counting `name` in a real scene that holds `label`: the class it resolves to.
+std::vector<std::string> counted_keys(const std::string& name, const std::string& label) {
+  const std::string key = scene::ClassVocabulary::fold_spelling(label);
+  for (const auto& [id, s] : real_data().scenes) {
+    if (!s.class_index.count(key)) continue;
+    const auto parsed = parse_question("How many " + name + "(s) are in this room?", {}, s);
+    return parsed.target ? parsed.target->class_keys : std::vector<std::string>{};
+  }
+  ADD_FAILURE() << "no shared scene holds '" << label << "'";
+  return {};
+}
+
+}  // namespace
+
+// Every label of the three source datasets, asked by its own name, is that
+// class and nothing else: no synonym swallows a label that sits beside it.
+TEST(VocabularyAudit, EveryMetaLabelNamesItself) {
+  SKIP_WITHOUT_SHARED_DATA();
+  int labels = 0;
+  for (const auto& [id, s] : real_data().scenes) {
+    for (const auto& [key, positions] : s.class_index) {
+      const auto parsed = parse_question("How many " + key + "(s) are in this room?", {}, s);
+      ASSERT_TRUE(parsed.target.has_value()) << id << " " << key;
+      EXPECT_EQ(parsed.target->class_keys, std::vector<std::string>{key}) << id << ": " << key;
+      ++labels;
+    }
+  }
+  EXPECT_GT(labels, 1000);
+}
+
+// How questions name the labels, multi-word ScanNet++ ones especially.
+TEST(VocabularyAudit, QuestionWordingsReachTheLabels) {
+  SKIP_WITHOUT_SHARED_DATA();
+  const std::vector<std::pair<const char*, const char*>> wordings = {
+      {"coat rack", "coat hanger"},     {"ceiling lamp", "ceiling light"}, {"mouse", "computer mouse"},
+      {"pc tower", "computer tower"},   {"chopping board", "cutting board"}, {"extractor fan", "exhaust fan"},
+      {"power bar", "power strip"},     {"shoe shelf", "shoe rack"},       {"desk lamp", "table lamp"},
+      {"white board", "whiteboard"},    {"headset", "headphones"},         {"luggage", "suitcase"},
+      {"mug", "cup"},                   {"bookcase", "bookshelf"},         {"wardrobe", "closet"},
+      {"countertop", "counter"},        {"washer", "washing machine"},     {"washing machine", "washer"},
+      {"microwave oven", "microwave"},  {"phone", "telephone"},            {"trash can", "trash bin"},
+      {"trash bin", "trash can"},       {"dish washer", "dishwasher"},     {"cooktop", "stove"},
+      {"toilet bowl", "toilet"},        {"loveseat", "sofa"},              {"fire place", "fireplace"},
+  };
+  for (const auto& [name, label] : wordings) {
+    EXPECT_EQ(counted_keys(name, label), std::vector<std::string>{scene::ClassVocabulary::fold_spelling(label)})
+        << "'" << name << "' should name '" << label << "'";
+  }
+}
