@@ -95,6 +95,9 @@ TEST_F(AnswerRoutesTest, RulesBackboneSaysWhenItNeedsTheModel) {
   EXPECT_TRUE(r.body["answer"].is_null());
   EXPECT_EQ(r.body["module"], "ego");
   EXPECT_EQ(r.body["evidence"]["images"], 2);
+  EXPECT_NE(r.body["needs_model_reason"].get<std::string>().find("model"), std::string::npos);
+  // An answered question carries no reason.
+  EXPECT_FALSE(answer({{"question", "How many chair(s) are in this room?"}}).body.contains("needs_model_reason"));
 }
 
 TEST_F(AnswerRoutesTest, MllmBackboneSendsTheBevAndNormalisesTheReply) {
