@@ -15,16 +15,6 @@ using nlohmann::json;
 
 using json_input::Reader;
 
-// The config's defaults with the request's "params" and top-level "k" on top;
-// the ego module checks names and ranges (k against the frame count too).
-ego::Params request_params(const Reader& body, const ego::Params& defaults) {
-  ego::Params params = defaults;
-  if (const auto overrides = body.optional("params")) params = ego::Params::from_json(*overrides, defaults);
-  if (const auto k = body.optional("k")) params.k = static_cast<int>(k->integer(1, 1000000));
-  params.validate();
-  return params;
-}
-
 long query_long(const RouteRequest& req, const char* name, long fallback) {
   if (!req.http.has_param(name)) return fallback;
   const std::string text = req.http.get_param_value(name);
@@ -82,7 +72,7 @@ void register_ego_routes(Router& router, const ServerContext& context) {
     body.allow_only({"classes", "object_ids", "k", "params"});
     const auto targets = ego::resolve_targets(*scene, body.optional_nonempty_strings("classes"),
                                               body.optional_nonempty_strings("object_ids"));
-    const auto ranking = ego::rank_frames(*scene, targets, request_params(body, context.config.ego));
+    const auto ranking = ego::rank_frames(*scene, targets, ego::Params::from_request(body, context.config.ego));
     send_json(res, ego::to_json(*scene, ranking));
   });
 
@@ -93,7 +83,7 @@ void register_ego_routes(Router& router, const ServerContext& context) {
                 const Reader body(json_body);
                 body.allow_only({"classes", "params"});
                 const auto order = ego::appearance_order(*scene, body.optional_nonempty_strings("classes"),
-                                                         request_params(body, context.config.ego));
+                                                         ego::Params::from_request(body, context.config.ego));
                 send_json(res, ego::to_json(*scene, order));
               });
 }

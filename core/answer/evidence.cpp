@@ -1,7 +1,6 @@
 // Runs one module call and packages its result as evidence: JSON for the
 // response, images and text for a model.
 #include <algorithm>
-#include <limits>
 
 #include "answer/module_call.h"
 #include "bev/bev.h"
@@ -16,51 +15,19 @@ using nlohmann::json;
 
 using json_input::Reader;
 
-int int_or(const Reader& args, const char* field, int fallback) {
-  const auto v = args.optional(field);
-  return v ? static_cast<int>(v->integer(std::numeric_limits<int>::min(), std::numeric_limits<int>::max()))
-           : fallback;
-}
-
 ModelImage png_image(const bev::Image& image) {
   return {std::string(image.png.begin(), image.png.end()), "image/png"};
 }
 
-ego::Params ego_params(const Settings& s, const Reader& args) {
-  ego::Params params = s.ego;
-  if (const auto overrides = args.optional("params")) params = ego::Params::from_json(*overrides, s.ego);
-  params.k = int_or(args, "k", params.k);
-  params.validate();
-  return params;
-}
-
 Evidence bev_relative_direction(const scene::Scene& scene, const ModuleCall& call, const Settings& s) {
-  const Reader args(call.arguments);
-  bev::RelativeDirectionRequest r;
-  r.standing = args.field("standing").string();
-  r.facing = args.field("facing").string();
-  r.target = args.field("target").string();
-  r.classes = args.optional_nonempty_strings("classes");
-  r.width = int_or(args, "width", s.bev_width);
-  r.height = int_or(args, "height", s.bev_height);
-  const auto result = bev::render_relative_direction(scene, r, {s.bev_max_width, s.bev_max_height});
+  const auto request = bev::RelativeDirectionRequest::from_json(Reader(call.arguments), {s.bev_width, s.bev_height});
+  const auto result = bev::render_relative_direction(scene, request, {s.bev_max_width, s.bev_max_height});
   return {Module::Bev, call, bev::to_json(result), {png_image(result.image)}, result.prompt};
 }
 
 Evidence bev_route(const scene::Scene& scene, const ModuleCall& call, const Settings& s) {
-  const Reader args(call.arguments);
-  bev::RouteRequest r;
-  r.start = args.field("start").string();
-  r.facing = args.field("facing").string();
-  const auto mode_field = args.optional("facing_mode");
-  const std::string mode = mode_field ? mode_field->string() : "toward";
-  if (mode != "toward" && mode != "back_to") mode_field->fail("must be 'toward' or 'back_to'");
-  r.facing_mode = mode == "back_to" ? bev::FacingMode::BackTo : bev::FacingMode::Toward;
-  r.waypoints = args.optional_nonempty_strings("waypoints");
-  r.target = args.field("target").string();
-  r.width = int_or(args, "width", s.bev_width);
-  r.height = int_or(args, "height", s.bev_height);
-  const auto result = bev::render_route(scene, r, {s.bev_max_width, s.bev_max_height});
+  const auto request = bev::RouteRequest::from_json(Reader(call.arguments), {s.bev_width, s.bev_height});
+  const auto result = bev::render_route(scene, request, {s.bev_max_width, s.bev_max_height});
   return {Module::Bev, call, bev::to_json(result), {png_image(result.image)}, result.prompt};
 }
 
@@ -69,7 +36,7 @@ Evidence ego_frames(const scene::Scene& scene, const ModuleCall& call, const Set
   const Reader args(call.arguments);
   const auto targets = ego::resolve_targets(scene, args.optional_nonempty_strings("classes"),
                                             args.optional_nonempty_strings("object_ids"));
-  const auto ranking = ego::rank_frames(scene, targets, ego_params(s, args));
+  const auto ranking = ego::rank_frames(scene, targets, ego::Params::from_request(args, s.ego));
   Evidence evidence{Module::Ego, call, ego::to_json(scene, ranking), {}, ""};
   std::string text = "The images are the egocentric video frames that show the queried objects best";
   text += ranking.fallback ? " (none passed the visibility gate: evenly spaced frames instead).\n"
@@ -89,7 +56,7 @@ Evidence ego_frames(const scene::Scene& scene, const ModuleCall& call, const Set
 Evidence appearance(const scene::Scene& scene, const ModuleCall& call, const Settings& s) {
   const Reader args(call.arguments);
   const auto order =
-      ego::appearance_order(scene, args.optional_nonempty_strings("classes"), ego_params(s, args));
+      ego::appearance_order(scene, args.optional_nonempty_strings("classes"), ego::Params::from_request(args, s.ego));
   std::string text = "First appearance of each category in the video (frame positions):\n";
   for (const auto& c : order.classes) {
     text += "  " + c.query + ": " +

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 
@@ -15,23 +16,64 @@ double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-void require_one_of(const std::string& field, const std::string& value,
-                    std::initializer_list<const char*> allowed) {
+// The request's modes, read once: the later steps switch on enums, not strings.
+enum class BackboneKind { Rules, Mllm };
+enum class Routing { Rules, Model };
+enum class Method { Graft, SerializedGraph, Video, Tools, Bev, Ego };
+
+struct Modes {
+  BackboneKind backbone = BackboneKind::Rules;
+  Routing routing = Routing::Rules;
+  Method method = Method::Graft;
+};
+
+template <typename Enum>
+Enum one_of(const std::string& field, const std::string& value,
+            std::initializer_list<std::pair<const char*, Enum>> allowed) {
   std::string list;
-  for (const char* a : allowed) {
-    if (value == a) return;
-    list += std::string(list.empty() ? "" : ", ") + a;
+  for (const auto& [name, mode] : allowed) {
+    if (value == name) return mode;
+    list += std::string(list.empty() ? "" : ", ") + name;
   }
   throw Error(ErrorKind::InvalidRequest,
               "'" + field + "' must be one of " + list + " (got '" + value + "')",
               {{"field", "/" + field}});
 }
 
-std::optional<Module> forced_module(const std::string& method) {
-  if (method == "tools") return Module::Tools;
-  if (method == "bev") return Module::Bev;
-  if (method == "ego") return Module::Ego;
-  return std::nullopt;
+Modes read_modes(const AnswerRequest& request, const Settings& settings, bool has_model) {
+  Modes modes;
+  modes.backbone = one_of<BackboneKind>("backbone", request.backbone,
+                                        {{"rules", BackboneKind::Rules}, {"mllm", BackboneKind::Mllm}});
+  modes.routing = one_of<Routing>("routing", request.routing, {{"rules", Routing::Rules}, {"model", Routing::Model}});
+  modes.method = one_of<Method>("method", request.method,
+                                {{"graft", Method::Graft},
+                                 {"serialized_graph", Method::SerializedGraph},
+                                 {"video", Method::Video},
+                                 {"tools", Method::Tools},
+                                 {"bev", Method::Bev},
+                                 {"ego", Method::Ego}});
+  if (request.k && (*request.k < 1 || *request.k > settings.max_k)) {
+    throw Error(ErrorKind::InvalidRequest,
+                "'k' must be between 1 and " + std::to_string(settings.max_k), {{"field", "/k"}});
+  }
+  if ((modes.backbone == BackboneKind::Mllm || modes.routing == Routing::Model) && !has_model) {
+    throw Error(ErrorKind::InvalidRequest,
+                "no model is configured: set model.base_url in the server config to use "
+                "backbone 'mllm' or routing 'model'");
+  }
+  if (modes.routing == Routing::Model && modes.method != Method::Graft) {
+    throw Error(ErrorKind::InvalidRequest, "'routing' 'model' applies to method 'graft' only");
+  }
+  return modes;
+}
+
+std::optional<Module> forced_module(Method method) {
+  switch (method) {
+    case Method::Tools: return Module::Tools;
+    case Method::Bev: return Module::Bev;
+    case Method::Ego: return Module::Ego;
+    default: return std::nullopt;
+  }
 }
 
 const char* kRoutingInstruction =
@@ -109,133 +151,150 @@ Orchestrator::Orchestrator(Settings settings, std::shared_ptr<const Backbone> mo
 
 json Orchestrator::routing_tools() const { return detail::module_call_definitions(); }
 
+namespace {
+
+struct Gathered {
+  detail::Evidence evidence;
+  json routing_call;    // null unless the model chose the call
+  double model_ms = 0;  // spent choosing it
+};
+
+// The model chooses ONE module call (paper: never chained; extra calls are
+// ignored). A call that fails on its arguments is the model's fault: a 502.
+Gathered route_by_model(const scene::Scene& scene, const query::ParsedQuestion& parsed, const Backbone& model,
+                        const Settings& settings, const ImageReader& images) {
+  ModelRequest routing;
+  routing.messages = {user_turn(std::string(kRoutingInstruction) + "\n\n" + question_block(parsed))};
+  routing.tools = detail::module_call_definitions();
+  const ModelReply reply = model.complete(routing);
+  if (reply.tool_calls.empty()) {
+    throw Error(ErrorKind::Upstream, "the model chose no module for routing (it replied: '" +
+                                         reply.text.substr(0, 200) + "')");
+  }
+  const ModelToolCall& chosen = reply.tool_calls.front();
+  auto model_fault = [&chosen](const std::string& why, json details) {
+    details["call"] = {{"name", chosen.name}, {"arguments", chosen.arguments}};
+    return Error(ErrorKind::Upstream, "the model's call '" + chosen.name + "' failed: " + why, std::move(details));
+  };
+  Gathered gathered;
+  gathered.model_ms = reply.latency_ms;
+  try {
+    gathered.evidence = detail::execute(scene, {chosen.name, chosen.arguments}, settings, images);
+  } catch (const json_input::InputError& e) {
+    throw model_fault(e.what(), {{"field", e.where()}});
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::InvalidRequest && e.kind() != ErrorKind::NotFound &&
+        e.kind() != ErrorKind::Unprocessable) {
+      throw;
+    }
+    throw model_fault(e.what(), e.details().is_object() ? e.details() : json::object());
+  }
+  gathered.routing_call = {{"id", chosen.id}, {"name", chosen.name}, {"arguments", chosen.arguments}};
+  return gathered;
+}
+
+// The rules router's call for the question. The module may refuse a role the
+// question leaves undetermined (a class of several instances, an empty
+// phrase): that is why a model is needed, not a fault of the request.
+detail::Evidence rules_routed(const scene::Scene& scene, const query::ParsedQuestion& parsed, Module module,
+                              const std::optional<int>& k, const std::string& undetermined,
+                              const Settings& settings, const ImageReader& images) {
+  const detail::ModuleCall call = detail::call_for(parsed, module, settings, k);
+  auto refused = [&](const std::exception& e) {
+    return detail::Evidence{module, call, {{"error", e.what()}}, {}, ""};
+  };
+  try {
+    return detail::execute(scene, call, settings, images);
+  } catch (const json_input::InputError& e) {
+    if (undetermined.empty()) throw;
+    return refused(e);
+  } catch (const Error& e) {
+    if (undetermined.empty() || (e.kind() != ErrorKind::InvalidRequest && e.kind() != ErrorKind::NotFound)) throw;
+    return refused(e);
+  }
+}
+
+// The final model turn: the evidence as text and images, after the routing
+// call and its result when the model chose the module. Returns the model's ms.
+double answer_by_model(const query::ParsedQuestion& parsed, const Gathered& gathered, const Backbone& model,
+                       const Settings& settings, AnswerResult& result) {
+  const detail::Evidence& evidence = gathered.evidence;
+  const std::string instruction = detail::model_instruction(parsed, evidence);
+  const std::vector<ModelImage> images(
+      evidence.images.begin(),
+      evidence.images.begin() + std::min<size_t>(evidence.images.size(), settings.max_images));
+  ModelRequest final_turn;
+  if (!gathered.routing_call.is_null()) {
+    const json& call = gathered.routing_call;
+    ModelMessage called;
+    called.role = "assistant";
+    called.tool_calls = {{call["id"], call["name"], call["arguments"]}};
+    ModelMessage tool_result;
+    tool_result.role = "tool";
+    tool_result.tool_call_id = call["id"];
+    tool_result.text = evidence.data.dump();
+    final_turn.messages = {user_turn(question_block(parsed)), called, tool_result, user_turn(instruction, images)};
+  } else {
+    final_turn.messages = {user_turn(instruction, images)};
+  }
+  const ModelReply reply = model.complete(final_turn);
+  result.answer = detail::normalise_reply(parsed, reply.text);
+  result.answer_text = reply.text;
+  result.model = {{"name", reply.model.empty() ? model.name() : reply.model},
+                  {"raw_reply", reply.text},
+                  {"usage", reply.usage}};
+  if (result.answer.is_null()) result.evidence["unparsed_reply"] = true;
+  return reply.latency_ms;
+}
+
+}  // namespace
+
 AnswerResult Orchestrator::answer(const scene::Scene& scene, const AnswerRequest& request) const {
   const auto start = Clock::now();
-  require_one_of("backbone", request.backbone, {"rules", "mllm"});
-  require_one_of("routing", request.routing, {"rules", "model"});
-  require_one_of("method", request.method,
-                 {"graft", "serialized_graph", "video", "tools", "bev", "ego"});
-  if (request.k && (*request.k < 1 || *request.k > settings_.max_k)) {
-    throw Error(ErrorKind::InvalidRequest,
-                "'k' must be between 1 and " + std::to_string(settings_.max_k), {{"field", "/k"}});
-  }
-  const bool wants_model = request.backbone == "mllm" || request.routing == "model";
-  if (wants_model && !model_) {
-    throw Error(ErrorKind::InvalidRequest,
-                "no model is configured: set model.base_url in the server config to use "
-                "backbone 'mllm' or routing 'model'");
-  }
-  if (request.routing == "model" && request.method != "graft") {
-    throw Error(ErrorKind::InvalidRequest, "'routing' 'model' applies to method 'graft' only");
-  }
+  const Modes modes = read_modes(request, settings_, model_ != nullptr);
 
   AnswerResult result;
   result.backbone = request.backbone;
   const query::ParsedQuestion parsed = query::parse_question(request.question, request.options, scene);
   result.family = query::family_name(parsed.family);
   // Only the rules backbone holds back; a model reads the evidence either way.
-  const std::string undetermined = request.backbone == "rules" ? detail::undetermined(parsed, scene) : "";
+  const std::string undetermined =
+      modes.backbone == BackboneKind::Rules ? detail::undetermined(parsed, scene) : "";
   result.timings.parse_ms = ms_since(start);
 
   // Gather the evidence from ONE module (or a baseline's input).
   const auto evidence_start = Clock::now();
-  detail::Evidence evidence;
-  json routing_call;
-  double model_ms = 0;
-  if (request.method == "serialized_graph") {
-    evidence = detail::serialized_graph_evidence(scene);
-  } else if (request.method == "video") {
-    evidence = detail::video_evidence(scene, request.k.value_or(settings_.video_frames), images_);
-  } else if (request.routing == "model") {
-    ModelRequest routing;
-    routing.messages = {user_turn(std::string(kRoutingInstruction) + "\n\n" + question_block(parsed))};
-    routing.tools = routing_tools();
-    const ModelReply reply = model_->complete(routing);
-    model_ms += reply.latency_ms;
-    if (reply.tool_calls.empty()) {
-      throw Error(ErrorKind::Upstream, "the model chose no module for routing (it replied: '" +
-                                           reply.text.substr(0, 200) + "')");
-    }
-    // One call, never chained (paper): extra calls are ignored.
-    const ModelToolCall& chosen = reply.tool_calls.front();
-    detail::ModuleCall call{chosen.name, chosen.arguments};
-    // The model's call, not the client's request, was at fault: a 502 with the reason.
-    auto model_fault = [&chosen](const std::string& why, json details) {
-      details["call"] = {{"name", chosen.name}, {"arguments", chosen.arguments}};
-      return Error(ErrorKind::Upstream, "the model's call '" + chosen.name + "' failed: " + why,
-                   std::move(details));
-    };
-    try {
-      evidence = detail::execute(scene, call, settings_, images_);
-    } catch (const json_input::InputError& e) {
-      throw model_fault(e.what(), {{"field", e.where()}});
-    } catch (const Error& e) {
-      if (e.kind() != ErrorKind::InvalidRequest && e.kind() != ErrorKind::NotFound &&
-          e.kind() != ErrorKind::Unprocessable) {
-        throw;
-      }
-      throw model_fault(e.what(), e.details().is_object() ? e.details() : json::object());
-    }
-    routing_call = {{"id", chosen.id}, {"name", chosen.name}, {"arguments", chosen.arguments}};
+  Gathered gathered;
+  if (modes.method == Method::SerializedGraph) {
+    gathered.evidence = detail::serialized_graph_evidence(scene);
+  } else if (modes.method == Method::Video) {
+    gathered.evidence = detail::video_evidence(scene, request.k.value_or(settings_.video_frames), images_);
+  } else if (modes.routing == Routing::Model) {
+    gathered = route_by_model(scene, parsed, *model_, settings_, images_);
   } else {
-    const Module module = forced_module(request.method).value_or(route_family(parsed.family));
-    const detail::ModuleCall call = detail::call_for(parsed, module, settings_, request.k);
-    try {
-      evidence = detail::execute(scene, call, settings_, images_);
-    } catch (const Error& e) {
-      // The module cannot take a role the question leaves undetermined (a
-      // class of several instances): that is the reason a model is needed,
-      // not a fault of the request.
-      if (undetermined.empty() || (e.kind() != ErrorKind::InvalidRequest && e.kind() != ErrorKind::NotFound)) {
-        throw;
-      }
-      evidence = {module, call, {{"error", e.what()}}, {}, ""};
-    }
+    const Module module = forced_module(modes.method).value_or(route_family(parsed.family));
+    gathered.evidence = rules_routed(scene, parsed, module, request.k, undetermined, settings_, images_);
   }
+  const detail::Evidence& evidence = gathered.evidence;
   result.module = module_name(evidence.module);
-  result.timings.evidence_ms = ms_since(evidence_start) - model_ms;
+  result.timings.evidence_ms = ms_since(evidence_start) - gathered.model_ms;
   result.evidence = {{"call", {{"name", evidence.call.name}, {"arguments", evidence.call.arguments}}},
                      {"result", evidence.data},
                      {"images", evidence.images.size()},
                      {"question", parsed.to_json()}};
 
-  if (request.backbone == "rules") {
+  double model_ms = gathered.model_ms;
+  if (modes.backbone == BackboneKind::Rules) {
     std::string why_not = undetermined;
     if (why_not.empty()) result.answer = detail::rules_answer(parsed, evidence, result.answer_text, why_not);
     result.needs_model = result.answer.is_null();
     if (result.needs_model) result.needs_model_reason = why_not;
   } else {
-    ModelRequest final_turn;
-    const std::string instruction = detail::model_instruction(parsed, evidence);
-    std::vector<ModelImage> images(evidence.images.begin(),
-                                   evidence.images.begin() +
-                                       std::min<size_t>(evidence.images.size(), settings_.max_images));
-    if (!routing_call.is_null()) {
-      // Echo the chosen call and answer it with the module's evidence.
-      ModelMessage ask = user_turn(question_block(parsed));
-      ModelMessage called;
-      called.role = "assistant";
-      called.tool_calls = {{routing_call["id"], routing_call["name"], routing_call["arguments"]}};
-      ModelMessage tool_result;
-      tool_result.role = "tool";
-      tool_result.tool_call_id = routing_call["id"];
-      tool_result.text = evidence.data.dump();
-      final_turn.messages = {ask, called, tool_result, user_turn(instruction, images)};
-    } else {
-      final_turn.messages = {user_turn(instruction, images)};
-    }
-    const ModelReply reply = model_->complete(final_turn);
-    model_ms += reply.latency_ms;
-    result.answer = detail::normalise_reply(parsed, reply.text);
-    result.answer_text = reply.text;
-    result.model = {{"name", reply.model.empty() ? model_->name() : reply.model},
-                    {"raw_reply", reply.text},
-                    {"usage", reply.usage}};
-    if (result.answer.is_null()) result.evidence["unparsed_reply"] = true;
+    model_ms += answer_by_model(parsed, gathered, *model_, settings_, result);
   }
-  if (!routing_call.is_null()) {
+  if (!gathered.routing_call.is_null()) {
     if (result.model.is_null()) result.model = {{"name", model_->name()}};
-    result.model["routing_call"] = routing_call;
+    result.model["routing_call"] = gathered.routing_call;
   }
   result.timings.model_ms = model_ms;
   result.timings.total_ms = ms_since(start);

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "common/json_input.h"
 #include "geometry/geometry.h"
 #include "scene/scene.h"
 
@@ -55,12 +56,23 @@ struct Image {
   std::vector<std::uint8_t> png;
 };
 
+// The canvas a request gets when it names no width or height.
+struct CanvasSize {
+  int width = 640, height = 480;
+};
+
 // ---------------------------------------------------------------- A1 -----
 
 struct RelativeDirectionRequest {
   std::string standing, facing, target;  // class names or object ids
   std::vector<std::string> classes;      // classes to draw; empty = every class
   int width = 640, height = 480;
+
+  // The one reading of a JSON request, for the HTTP route and the
+  // orchestrator's module call alike: unknown fields, wrong types and empty
+  // names throw json_input::InputError with their pointer (the caller makes it
+  // a 400 for a client, a 502 for a model).
+  static RelativeDirectionRequest from_json(const json_input::Reader& body, const CanvasSize& canvas);
 };
 
 // VSI-Bench answers for one angle (GUIDE.md).
@@ -104,6 +116,10 @@ struct RouteRequest {
   std::vector<std::string> waypoints;  // in walking order
   std::string target;
   int width = 640, height = 480;
+
+  // As RelativeDirectionRequest::from_json; "facing_mode" is "toward"
+  // (default) or "back_to".
+  static RouteRequest from_json(const json_input::Reader& body, const CanvasSize& canvas);
 };
 
 enum class Turn { Left, Right, Back };

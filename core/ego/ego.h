@@ -38,6 +38,10 @@ struct Params {
   // sends as "params"; null means none); unknown keys, wrong types and
   // out-of-range values throw json_input::InputError with their pointer.
   static Params from_json(const json_input::Reader& overrides, const Params& base);
+  // A request body's "params" over `base`, then its top-level "k" (in
+  // [1, 1000000]; checked against the frame count where frames are ranked):
+  // the one reading of the HTTP routes and of the orchestrator's module calls.
+  static Params from_request(const json_input::Reader& body, const Params& base);
   nlohmann::json to_json() const;
 };
 

@@ -39,6 +39,14 @@ Params Params::from_json(const json_input::Reader& overrides, const Params& base
   return p;
 }
 
+Params Params::from_request(const json_input::Reader& body, const Params& base) {
+  Params params = base;
+  if (const auto overrides = body.optional("params")) params = from_json(*overrides, base);
+  if (const auto k = body.optional("k")) params.k = static_cast<int>(k->integer(1, 1000000));
+  params.validate();
+  return params;
+}
+
 nlohmann::json Params::to_json() const {
   return {{"d_min", d_min},
           {"d_max", d_max},
