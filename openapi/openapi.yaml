@@ -734,6 +734,30 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/Error'
+        '429':
+          description: |
+            The model is busy: `model.max_concurrent` calls are in flight and
+            `model.max_queue` more wait for a place. Answered at once, never
+            queued; `Retry-After` (and `details.retry_after_s`) estimates
+            when the queue has room. Only requests that call the model
+            (`backbone: mllm`, `routing: model`) can get it.
+          headers:
+            Retry-After:
+              description: Seconds to wait before retrying.
+              schema:
+                type: integer
+                minimum: 1
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+              example:
+                error:
+                  code: 429
+                  type: rate_limit_error
+                  message: "the model is busy: 64 calls in flight (model.max_concurrent) and 64 waiting (model.max_queue); retry after 2 s"
+                  details:
+                    retry_after_s: 2
         '502':
           description: The model server is unreachable, failed, sent a malformed reply, or (routing model) chose no usable module call; the message names the endpoint.
           content:
@@ -743,7 +767,7 @@ paths:
         '503':
           $ref: '#/components/responses/Unavailable'
         '504':
-          description: The model did not answer within `model.timeout_s`.
+          description: The model did not answer within `model.timeout_s`, time spent waiting for a place among `model.max_concurrent` included.
           content:
             application/json:
               schema:
@@ -860,6 +884,7 @@ components:
                 - unsupported_media_type_error
                 - unprocessable_error
                 - header_fields_too_large_error
+                - rate_limit_error
                 - server_error
                 - upstream_error
                 - upstream_timeout

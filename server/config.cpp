@@ -72,7 +72,7 @@ HttpSettings read_http(Section s) {
   HttpSettings h;
   h.host = s.text("host");
   h.port = static_cast<int>(s.integer("port", 0, 65535));
-  h.threads = static_cast<int>(s.integer("threads", 1, 256));
+  h.threads = static_cast<int>(s.integer("threads", 1, 4096));
   h.body_limit_bytes = static_cast<std::size_t>(s.integer("body_limit_bytes", 1024, 1LL << 30));
   h.max_header_count = static_cast<std::size_t>(s.integer("max_header_count", 1, 10000));
   h.max_header_bytes = static_cast<std::size_t>(s.integer("max_header_bytes", 256, 1 << 20));
@@ -133,6 +133,8 @@ ModelSettings read_model(Section s) {
   m.timeout_s = s.number("timeout_s", 0.001, 3600);
   m.retries = static_cast<int>(s.integer("retries", 0, 10));
   m.max_images = static_cast<int>(s.integer("max_images", 0, 64));
+  m.max_concurrent = static_cast<int>(s.integer("max_concurrent", 1, 4096));
+  m.max_queue = static_cast<int>(s.integer("max_queue", 0, 4096));
   s.finish();
   return m;
 }
@@ -166,6 +168,12 @@ Config parse_config(const json& document, const fs::path& file) {
   } catch (const json_input::InputError& e) {
     config_error(file, e.pointer(), e.problem());
   }
+}
+
+std::size_t worker_pool_size(const Config& config) {
+  return static_cast<std::size_t>(config.http.threads) +
+         static_cast<std::size_t>(config.model.max_concurrent) +
+         static_cast<std::size_t>(config.model.max_queue);
 }
 
 Config load_config(const fs::path& file) { return parse_config(read_config_document(file), file); }

@@ -20,7 +20,9 @@ namespace graft::server {
 struct HttpSettings {
   std::string host;
   int port = 0;               // 0 = any free port (the chosen one is printed)
-  int threads = 0;            // fixed worker-pool size; one keep-alive connection holds one worker
+  // Workers for everything but model calls (which get their own, see
+  // worker_pool_size); one open connection, idle or not, holds one worker.
+  int threads = 0;
   std::size_t body_limit_bytes = 0;  // larger bodies (decoded or on the wire) get 413
   std::size_t max_header_count = 0;  // more header fields get 431
   std::size_t max_header_bytes = 0;  // a longer request line plus headers gets 431
@@ -42,9 +44,11 @@ struct ModelSettings {
   std::string base_url;     // e.g. http://127.0.0.1:8000/v1
   std::string model;
   std::string api_key_env;  // name of the environment variable holding the key
-  double timeout_s = 0;
+  double timeout_s = 0;  // one model call, time queued at the gate included
   int retries = 0;
   int max_images = 0;
+  int max_concurrent = 0;  // model calls in flight at once
+  int max_queue = 0;       // calls waiting for a place; beyond them 429
 };
 
 // "limits": what the one JSON reader (json_input) accepts, per origin of the
@@ -71,6 +75,11 @@ struct Config {
   // The document the settings were read from, overrides applied (--print-config).
   nlohmann::json effective;
 };
+
+// The worker pool: server.threads plus one worker for every model call that
+// may be in flight or queued, so that model calls, however slow, never take
+// the workers that cheap routes need.
+std::size_t worker_pool_size(const Config& config);
 
 // Parses and validates; throws graft::Error (InvalidRequest) naming the file,
 // the JSON pointer and the problem: "config FILE: /server/port: <problem>".

@@ -10,6 +10,7 @@
 #include <cerrno>
 
 #include "error_mapping.h"
+#include "worker_pool.h"
 
 namespace graft::server {
 
@@ -20,6 +21,9 @@ namespace {
 constexpr auto kLingerTotal = std::chrono::seconds(1);
 constexpr auto kLingerQuiet = std::chrono::milliseconds(100);
 constexpr std::size_t kLingerBytes = 1 << 20;
+// A connection quiet for less than this is more likely between two requests
+// of a busy client than idle: closing it would cut off an active client.
+constexpr auto kQuietBeforeClosable = std::chrono::milliseconds(500);
 
 const char* reason_phrase(int status) {
   switch (status) {
@@ -119,10 +123,10 @@ void linger_and_drop(ConnectionInput& in, socket_t sock) {
 
 }  // namespace
 
-bool ConnectionLoop::IdleConnections::enter(socket_t sock) {
+bool ConnectionLoop::IdleConnections::enter(socket_t sock, std::size_t served) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (closing_) return false;
-  waiting_.insert(sock);
+  waiting_.emplace(sock, Wait{Clock::now(), served > 0});
   return true;
 }
 
@@ -136,11 +140,34 @@ void ConnectionLoop::IdleConnections::close_all() {
   closing_ = true;
   // Wakes each waiting poll(2) with end-of-file; the socket stays open (and
   // its number unused by others) until its own worker closes it.
-  for (socket_t sock : waiting_) shutdown(sock, SHUT_RDWR);
+  for (const auto& [sock, wait] : waiting_) shutdown(sock, SHUT_RDWR);
+}
+
+bool ConnectionLoop::IdleConnections::close_oldest() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto oldest = waiting_.end();
+  const auto quiet_since = Clock::now() - kQuietBeforeClosable;
+  for (auto it = waiting_.begin(); it != waiting_.end(); ++it) {
+    if (!it->second.keep_alive || it->second.since > quiet_since) continue;
+    pollfd p{it->first, POLLIN, 0};
+    if (poll(&p, 1, 0) != 0) continue;  // a request (or the peer's close) is arriving
+    if (oldest == waiting_.end() || it->second.since < oldest->second.since) oldest = it;
+  }
+  if (oldest == waiting_.end()) return false;
+  // Shutting down only the reading side wakes its worker's poll(2) with
+  // end-of-file; a request that slipped in after the check above still gets
+  // its response written.
+  shutdown(oldest->first, SHUT_RD);
+  waiting_.erase(oldest);
+  return true;
 }
 
 ConnectionLoop::ConnectionLoop(const Settings& settings, Handler handler, Logger logger)
-    : settings_(settings), handler_(std::move(handler)), logger_(std::move(logger)) {}
+    : settings_(settings), handler_(std::move(handler)), logger_(std::move(logger)) {
+  new_task_queue = [this] {
+    return new WorkerPool(settings_.workers, [this] { idle_.close_oldest(); });
+  };
+}
 
 void ConnectionLoop::shut_down() {
   stop();
@@ -155,7 +182,7 @@ bool ConnectionLoop::process_and_close_socket(socket_t sock) {
   ConnectionInput in(sock);
   for (std::size_t served = 0; served < settings_.keep_alive_max_count; ++served) {
     if (in.pending().empty()) {  // pipelined bytes need no wait
-      if (!idle_.enter(sock)) break;
+      if (!idle_.enter(sock, served)) break;
       const auto filled = in.fill(Clock::now() + settings_.keep_alive_timeout);
       idle_.leave(sock);
       if (filled != ConnectionInput::Fill::Data) break;

@@ -7,8 +7,11 @@
 // error, "Connection: close", and the connection's unread bytes are discarded,
 // never parsed as another request.
 //
-// Each connection holds a worker thread for its life, idle or not; idle ones
-// are tracked so that they can be closed at once (today on shut_down()).
+// Each connection holds a worker thread for its life, idle or not (this is how
+// httplib serves). Idle ones, waiting for their next request, are tracked:
+// when a new connection finds every worker taken, the connection idle longest
+// is closed to free its worker, so hundreds of idle keep-alive connections
+// cannot starve new ones; shut_down() closes them all.
 #pragma once
 
 #include "http.h"
@@ -16,7 +19,7 @@
 #include <chrono>
 #include <functional>
 #include <mutex>
-#include <unordered_set>
+#include <unordered_map>
 
 #include "http_intake.h"
 
@@ -25,6 +28,7 @@ namespace graft::server {
 class ConnectionLoop : public httplib::Server {
  public:
   struct Settings {
+    std::size_t workers = 1;  // the pool: one worker per open connection
     IntakeLimits intake;
     std::chrono::seconds keep_alive_timeout{0};  // idle wait for the next request
     std::size_t keep_alive_max_count = 0;        // requests per connection
@@ -49,17 +53,29 @@ class ConnectionLoop : public httplib::Server {
   // connection must close.
   bool serve_one(ConnectionInput& in, socket_t sock, bool last_allowed);
 
-  // Connections waiting for their next request, which shut_down() may close.
+  // Connections waiting for their next request, which shut_down() or a
+  // saturated pool may close.
   class IdleConnections {
    public:
     // False once closing: the caller should close instead of waiting.
-    bool enter(socket_t sock);
+    // `served` is how many requests the connection has had: only one that
+    // has had some (a keep-alive wait) may be closed to free its worker; a
+    // new connection's first request may still be on its way.
+    bool enter(socket_t sock, std::size_t served);
     void leave(socket_t sock);
     void close_all();
+    // Ends the wait of the keep-alive connection idle longest (and for half a
+    // second at least), skipping any whose next request has begun to arrive;
+    // false when none is idle.
+    bool close_oldest();
 
    private:
+    struct Wait {
+      Clock::time_point since;
+      bool keep_alive;
+    };
     std::mutex mutex_;
-    std::unordered_set<socket_t> waiting_;
+    std::unordered_map<socket_t, Wait> waiting_;
     bool closing_ = false;
   };
 

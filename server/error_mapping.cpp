@@ -36,6 +36,9 @@ void send_json(httplib::Response& res, const json& body, int status) {
 
 void send_error(httplib::Response& res, const Error& error) {
   send_json(res, error.to_json(), error.status());
+  const json& details = error.details();
+  if (error.kind() == ErrorKind::RateLimited && details.is_object() && details.contains("retry_after_s"))
+    res.set_header("Retry-After", details["retry_after_s"].dump());
 }
 
 void send_exception(httplib::Response& res, std::exception_ptr error) {

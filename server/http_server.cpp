@@ -4,8 +4,9 @@ namespace graft::server {
 
 namespace {
 
-ConnectionLoop::Settings loop_settings(const HttpSettings& s) {
+ConnectionLoop::Settings loop_settings(const HttpSettings& s, std::size_t workers) {
   ConnectionLoop::Settings loop;
+  loop.workers = workers;
   loop.intake.body_limit_bytes = s.body_limit_bytes;
   loop.intake.max_header_count = s.max_header_count;
   loop.intake.max_header_bytes = s.max_header_bytes;
@@ -26,17 +27,15 @@ ConnectionLoop::Logger access_logger(AccessLog* log) {
 
 }  // namespace
 
-HttpServer::HttpServer(const HttpSettings& settings, const Router& router)
+HttpServer::HttpServer(const HttpSettings& settings, std::size_t workers, const Router& router)
     : settings_(settings),
       access_log_(settings.access_log ? std::make_unique<AccessLog>(stderr) : nullptr),
-      server_(loop_settings(settings),
+      server_(loop_settings(settings, workers),
               // Our router decides 404/405 itself, so every request goes to it.
               [&router](const httplib::Request& req, httplib::Response& res) {
                 router.dispatch(req, res);
               },
               access_logger(access_log_.get())) {
-  const size_t threads = static_cast<size_t>(settings_.threads);
-  server_.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
   // httplib's default also sets SO_REUSEPORT, which lets a second server bind
   // the same port and silently take half the connections. SO_REUSEADDR alone
   // still allows a restart while old connections sit in TIME_WAIT.

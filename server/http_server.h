@@ -1,5 +1,6 @@
-// The HTTP layer: the connection loop configured from HttpSettings (fixed
-// worker pool, body and header limits, deadlines, keep-alive), every request
+// The HTTP layer: the connection loop configured from HttpSettings (body and
+// header limits, deadlines, keep-alive) with a fixed pool of `workers`
+// (worker_pool_size(config)), every request
 // routed to the Router, and an access log line per request on stderr.
 #pragma once
 
@@ -16,7 +17,7 @@ namespace graft::server {
 
 class HttpServer {
  public:
-  HttpServer(const HttpSettings& settings, const Router& router);
+  HttpServer(const HttpSettings& settings, std::size_t workers, const Router& router);
 
   // Binds the socket (port 0 picks a free one) and returns the bound port;
   // throws graft::Error (Internal) when the address cannot be bound.

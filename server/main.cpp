@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
   const ServerContext context{config, registry};
   Router router;
   register_all_routes(router, context);
-  HttpServer http(config.http, router);
+  HttpServer http(config.http, worker_pool_size(config), router);
 
   int port = 0;
   try {

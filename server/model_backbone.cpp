@@ -19,7 +19,10 @@ std::vector<mllm::ToolCall> calls_of(const answer::ModelMessage& message) {
 }  // namespace
 
 answer::ModelReply ChatBackbone::complete(const answer::ModelRequest& request) const {
+  const auto deadline = ModelGate::Clock::now() + std::chrono::milliseconds(client_.config().deadline_ms);
+  const ModelGate::Slot slot = gate_->enter(deadline);
   mllm::ChatRequest chat;
+  chat.deadline_ms = std::chrono::ceil<std::chrono::milliseconds>(deadline - ModelGate::Clock::now()).count();
   chat.temperature = 0.0;  // answers should be reproducible
   chat.tools = request.tools;
   if (!request.tools.is_null()) chat.tool_choice = "auto";

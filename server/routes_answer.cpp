@@ -43,7 +43,7 @@ std::shared_ptr<const answer::Backbone> model_backbone(const ModelSettings& mode
   c.max_retries = model.retries;
   c.max_images = model.max_images;
   c.reply_limits = reply_limits;
-  return std::make_shared<ChatBackbone>(c);
+  return std::make_shared<ChatBackbone>(c, std::make_shared<ModelGate>(model.max_concurrent, model.max_queue));
 }
 
 answer::AnswerRequest parse_answer_request(const json_input::Reader& body) {

@@ -151,7 +151,8 @@ ChatReply ChatClient::complete(const ChatRequest& request) const {
   if (!api_key_.empty()) headers.push_back("Authorization: Bearer " + api_key_);
 
   const auto start = Clock::now();
-  const auto deadline = start + std::chrono::milliseconds(config_.deadline_ms);
+  const long deadline_ms = std::max(1L, std::min(config_.deadline_ms, request.deadline_ms.value_or(config_.deadline_ms)));
+  const auto deadline = start + std::chrono::milliseconds(deadline_ms);
   std::optional<Failure> last;
   std::vector<long> waits;
   int attempt = 0;

@@ -62,6 +62,9 @@ struct ChatRequest {
   nlohmann::json tool_choice;     // null, "auto", "none", "required" or {"type":"function",...}
   std::optional<double> temperature;
   std::optional<int> max_tokens;
+  // This call's own deadline, when shorter than ClientConfig::deadline_ms
+  // (e.g. what is left after waiting for a place to call).
+  std::optional<long> deadline_ms;
 };
 
 struct ChatReply {

@@ -16,6 +16,7 @@ enum class ErrorKind {
   UnsupportedMediaType,  // 415 unsupported_media_type_error (content type or coding)
   Unprocessable,    // 422 unprocessable_error (question could not be parsed)
   HeaderFieldsTooLarge,  // 431 header_fields_too_large_error
+  RateLimited,      // 429 rate_limit_error (details.retry_after_s becomes Retry-After)
   Internal,         // 500 server_error
   Upstream,         // 502 upstream_error
   UpstreamTimeout,  // 504 upstream_timeout
@@ -31,6 +32,7 @@ inline int http_status(ErrorKind kind) {
     case ErrorKind::UnsupportedMediaType: return 415;
     case ErrorKind::Unprocessable: return 422;
     case ErrorKind::HeaderFieldsTooLarge: return 431;
+    case ErrorKind::RateLimited: return 429;
     case ErrorKind::Internal: return 500;
     case ErrorKind::Upstream: return 502;
     case ErrorKind::UpstreamTimeout: return 504;
@@ -48,6 +50,7 @@ inline const char* error_type(ErrorKind kind) {
     case ErrorKind::UnsupportedMediaType: return "unsupported_media_type_error";
     case ErrorKind::Unprocessable: return "unprocessable_error";
     case ErrorKind::HeaderFieldsTooLarge: return "header_fields_too_large_error";
+    case ErrorKind::RateLimited: return "rate_limit_error";
     case ErrorKind::Internal: return "server_error";
     case ErrorKind::Upstream: return "upstream_error";
     case ErrorKind::UpstreamTimeout: return "upstream_timeout";

@@ -3,8 +3,10 @@
 // order, with injectable faults; every model request is recorded
 // (GET /_mock/requests) so tests can assert what a client sent.
 //
-//   mock-model-server --port P [--host H] [--model NAME] [--require-api-key KEY]
+//   mock-model-server --port P [--host H] [--model NAME] [--require-api-key KEY] [--threads N]
 //
+// --threads (default 16) is how many requests it serves at once, delays
+// included: load tests that hold hundreds of slow calls open raise it.
 // Listens on 127.0.0.1 unless --host says otherwise (the compose CPU profile
 // serves it to the GraFT container), and prints "listening on PORT" once ready
 // (--port 0 picks a free port). SIGINT/SIGTERM stop it cleanly.
@@ -12,10 +14,12 @@
 #include <netinet/in.h>
 #include <sys/socket.h>
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <dirent.h>
 #include <iostream>
@@ -257,6 +261,7 @@ int main(int argc, char** argv) {
   std::string host = "127.0.0.1";
   std::string model = "mock-model";
   std::string required_key;
+  int threads = 16;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     const bool has_value = i + 1 < argc;
@@ -268,8 +273,10 @@ int main(int argc, char** argv) {
       model = argv[++i];
     } else if (arg == "--require-api-key" && has_value) {
       required_key = argv[++i];
+    } else if (arg == "--threads" && has_value) {
+      threads = std::max(1, std::atoi(argv[++i]));
     } else {
-      std::cerr << "usage: mock-model-server --port P [--host H] [--model NAME] [--require-api-key KEY]\n";
+      std::cerr << "usage: mock-model-server --port P [--host H] [--model NAME] [--require-api-key KEY] [--threads N]\n";
       return 2;
     }
   }
@@ -284,7 +291,7 @@ int main(int argc, char** argv) {
 
   MockState state(model);
   httplib::Server server;
-  server.new_task_queue = [] { return new httplib::ThreadPool(16); };
+  server.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
 
   server.Post("/v1/chat/completions", [&](const httplib::Request& req, httplib::Response& res) {
     handle_chat(state, required_key, req, res);

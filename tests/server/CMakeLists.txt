@@ -82,3 +82,14 @@ target_compile_definitions(config_overrides_test PRIVATE
   GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json")
 add_dependencies(config_overrides_test graft-server)
 gtest_discover_tests(config_overrides_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+
+# model.max_concurrent / model.max_queue: the real server with a slow real mock model.
+add_executable(model_gate_test model_gate_test.cpp fixtures.cpp server_process.cpp)
+target_link_libraries(model_gate_test PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(model_gate_test PRIVATE
+  GRAFT_SERVER_BINARY="$<TARGET_FILE:graft-server>"
+  GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json"
+  GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}")
+graft_use_mock_model(model_gate_test)
+add_dependencies(model_gate_test graft-server)
+gtest_discover_tests(model_gate_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)

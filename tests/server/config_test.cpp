@@ -58,10 +58,19 @@ TEST(Config, SynonymsMatchTheLibraryDefaults) {
             scene::ClassVocabulary::with_default_synonyms().synonyms());
 }
 
+// Model calls get workers of their own beside server.threads, in flight and queued.
+TEST(Config, WorkerPoolHoldsEveryModelCallBesideTheThreads) {
+  Config c = load_config(GRAFT_CONFIG_FILE);
+  c.http.threads = 10;
+  c.model.max_concurrent = 3;
+  c.model.max_queue = 5;
+  EXPECT_EQ(worker_pool_size(c), 18u);
+}
+
 TEST(Config, EveryProblemNamesFileAndPath) {
   EXPECT_EQ(problem_with(json::object()), "");
   EXPECT_EQ(problem_with({{"server", {{"threads", 0}}}}),
-            "config /etc/graft/test.json: /server/threads: must be an integer in [1, 256], got 0");
+            "config /etc/graft/test.json: /server/threads: must be an integer in [1, 4096], got 0");
   EXPECT_NE(problem_with({{"server", {{"port", "80"}}}}).find("/server/port: must be an integer in [0, 65535], got string"),
             std::string::npos);
   EXPECT_NE(problem_with({{"server", {{"host", nullptr}}}}).find("/server/host: is required"),

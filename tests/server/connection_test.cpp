@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <memory>
 #include <fstream>
 #include <thread>
 #include <vector>
@@ -31,11 +32,13 @@ std::vector<std::string> server_args(const fs::path& dir) {
           (dir / "scenes").string(), "--port", "0"};
 }
 
-// The fixture scenes and a config with `server` settings merged in.
+// The fixture scenes and a config with `server` settings merged in, and one
+// model place, so the pool is server.threads + 1 workers.
 void prepare(const fs::path& dir, const json& server_settings) {
   fs::create_directories(dir / "scenes");
   write_scene_folder(dir / "scenes");
-  write_config(dir / "graft.json", {{"server", server_settings}});
+  write_config(dir / "graft.json",
+               {{"server", server_settings}, {"model", {{"max_concurrent", 1}, {"max_queue", 0}}}});
 }
 
 size_t occurrences(const std::string& text, const std::string& needle) {
@@ -120,7 +123,7 @@ class RawConnection {
 
 const std::string kGetStudio = "GET /v1/scenes/test_studio HTTP/1.1\r\nHost: graft\r\n\r\n";
 
-// 8 clients with 30 requests each against 4 workers: every reply is the right
+// 8 clients with 30 requests each against 5 workers: every reply is the right
 // one for its own request, and the access log holds every request once.
 TEST(ServerConnections, ConcurrentClientsEachGetTheirOwnCorrectReplies) {
   const fs::path dir = make_temp_dir("concurrent");
@@ -207,13 +210,46 @@ TEST(ServerConnections, IdleKeepAliveConnectionIsClosedByTheServer) {
   ASSERT_EQ(head.rfind("HTTP/1.1 200", 0), 0u) << head;
   EXPECT_EQ(head.find("Connection: close"), std::string::npos) << "kept alive at first";
   EXPECT_EQ(idle.drain_until_closed(), 0);
-  // The one worker is free again.
+  // Its worker is free again.
   EXPECT_EQ(get(probe, "/v1/scenes/test_studio").status, 200);
+}
+
+// Every worker held by an idle keep-alive connection (threads 2 plus one
+// model place: 3 workers) and a fourth client arrives: the connection idle
+// longest is closed to free a worker, long before keep_alive_timeout_s, and
+// the newer idle ones stay open and usable.
+TEST(ServerConnections, SaturatedWorkersCloseTheLongestIdleConnectionFirst) {
+  const fs::path dir = make_temp_dir("saturated");
+  prepare(dir, {{"threads", 2}, {"keep_alive_timeout_s", 600}});
+  ServerProcess server(server_args(dir), dir / "log");
+  {
+    httplib::Client probe("127.0.0.1", server.port());
+    probe.set_keep_alive(false);
+    ASSERT_TRUE(wait_until_ready(probe)) << server.log();
+  }
+  std::vector<std::unique_ptr<RawConnection>> idle;
+  for (int i = 0; i < 3; ++i) {
+    idle.push_back(std::make_unique<RawConnection>(server.port()));
+    ASSERT_TRUE(idle.back()->send_text(kGetStudio));
+    const auto [head, body] = idle.back()->read_response();
+    ASSERT_EQ(head.rfind("HTTP/1.1 200", 0), 0u) << "idle " << i << ": " << head;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // distinct idle-since times
+  }
+  // Only a connection quiet for half a second counts as idle rather than busy.
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+
+  RawConnection fresh(server.port());
+  ASSERT_TRUE(fresh.send_text(kGetStudio));
+  const auto [head, body] = fresh.read_response();
+  EXPECT_EQ(head.rfind("HTTP/1.1 200", 0), 0u) << "the new client was not served: " << head;
+  EXPECT_EQ(idle[0]->drain_until_closed(), 0) << "the longest idle connection is the one closed";
+  ASSERT_TRUE(idle[2]->send_text(kGetStudio));
+  EXPECT_EQ(idle[2]->read_response().first.rfind("HTTP/1.1 200", 0), 0u) << "the newest idle one still serves";
 }
 
 // A client that asks for a large reply and never reads it: once the socket
 // buffers are full the write blocks, write_timeout_s ends it, the connection is
-// closed with the reply cut short, and the one worker serves the next client.
+// closed with the reply cut short, and the server serves the next client.
 TEST(ServerConnections, ClientThatNeverReadsIsCutOffByTheWriteTimeout) {
   const fs::path dir = make_temp_dir("write-timeout");
   prepare(dir, {{"write_timeout_s", 1}, {"threads", 1}});
@@ -232,9 +268,14 @@ TEST(ServerConnections, ClientThatNeverReadsIsCutOffByTheWriteTimeout) {
 
   RawConnection stalled(server.port(), /*receive_buffer=*/4096);
   ASSERT_TRUE(stalled.send_text("GET /v1/scenes/test_apartment/frames/0/image HTTP/1.1\r\nHost: graft\r\n\r\n"));
-  // Without a write timeout the only worker would stay blocked on `stalled`.
-  const Reply next = get(probe, "/v1/scenes/test_studio");
-  EXPECT_EQ(next.status, 200) << "the worker is still stuck writing to a client that never reads";
+  // The access log line is written once the write has ended: without a write
+  // timeout its worker would stay blocked on `stalled` and it never comes.
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::milliseconds(kHangGuardMs);
+  while (server.log().find("/frames/0/image") == std::string::npos) {
+    ASSERT_LT(std::chrono::steady_clock::now(), give_up) << "the worker is still stuck writing to a client that never reads";
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_EQ(get(probe, "/v1/scenes/test_studio").status, 200);
   const long received = stalled.drain_until_closed();
   EXPECT_GE(received, 0) << "the server never closed the stalled connection";
   EXPECT_LT(received, kImageBytes) << "the whole reply went out: the client was not stalled";

@@ -421,7 +421,7 @@ TEST(ServerLifecycle, StalledClientIsCutOffByTheReadTimeout) {
       "POST /v1/scenes/test_studio/tools/count HTTP/1.1\r\nHost: x\r\n"
       "Content-Type: application/json\r\nContent-Length: 100\r\n\r\n{\"cla";
   ASSERT_EQ(send(sock, partial.data(), partial.size(), 0), static_cast<ssize_t>(partial.size()));
-  // The one worker is now waiting for the rest; it must give up on its own.
+  // Its worker is now waiting for the rest; it must give up on its own.
   std::string reply;
   bool server_closed = false;
   char buffer[4096];
