@@ -5,3 +5,7 @@ foreach(src ${GRAFT_BENCH_SOURCES})
   target_link_libraries(${name} PRIVATE graft_core benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE GRAFT_SHARED_DIR="${GRAFT_SHARED_DIR}" GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}")
 endforeach()
+
+# The bare cpp-httplib server that bench/load/scale.sh measures as the floor.
+add_executable(load-floor-server load/floor_server.cpp)
+target_link_libraries(load-floor-server PRIVATE PkgConfig::HTTPLIB Threads::Threads)

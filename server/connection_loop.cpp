@@ -169,6 +169,11 @@ ConnectionLoop::ConnectionLoop(const Settings& settings, Handler handler, Logger
   };
 }
 
+void ConnectionLoop::widen_listen_backlog(int backlog) {
+  // listen(2) on a listening socket only changes its backlog.
+  ::listen(svr_sock_, backlog);
+}
+
 void ConnectionLoop::shut_down() {
   stop();
   idle_.close_all();

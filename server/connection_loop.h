@@ -47,6 +47,12 @@ class ConnectionLoop : public httplib::Server {
   // busy ones finish their current request (they close after it).
   void shut_down();
 
+  // After binding: a listen backlog of `backlog` instead of the 5 that
+  // Debian's compiled httplib uses. Beyond the backlog a burst of new
+  // connections has its handshakes dropped and retried by the client's kernel
+  // a second or more later (or reset). The kernel caps it at somaxconn.
+  void widen_listen_backlog(int backlog);
+
  private:
   bool process_and_close_socket(socket_t sock) override;
   // Serves one request whose first byte is buffered in `in`; false when the

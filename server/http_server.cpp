@@ -4,6 +4,9 @@ namespace graft::server {
 
 namespace {
 
+// Enough for every worker's connection to arrive at once, twice over.
+constexpr int kListenBacklog = 1024;
+
 ConnectionLoop::Settings loop_settings(const HttpSettings& s, std::size_t workers) {
   ConnectionLoop::Settings loop;
   loop.workers = workers;
@@ -55,6 +58,7 @@ int HttpServer::bind() {
                                          std::to_string(settings_.port) +
                                          " (address in use or not available)");
   }
+  server_.widen_listen_backlog(kListenBacklog);
   return port;
 }
 
