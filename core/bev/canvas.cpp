@@ -3,10 +3,10 @@
 #include <cstdio>
 #include <numeric>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "bev/detail/canvas.h"
+#include "bev/detail/png.h"
 #include "common/error.h"
 
 namespace graft::bev {
@@ -216,11 +216,7 @@ Image draw(const View& view, const ObserverTransform& transform, int width, int 
   Image out;
   out.width = width;
   out.height = height;
-  // No parameters: OpenCV's fast path (SUB filter, zlib best speed, RLE),
-  // which suits flat colour; setting a level switches libpng to its slower
-  // adaptive filters for little gain in size.
-  if (!cv::imencode(".png", img, out.png))
-    throw Error(ErrorKind::Internal, "PNG encoding of the BEV failed");
+  out.png = encode_png(img.ptr<std::uint8_t>(), width, height, img.step[0]);
   return out;
 }
 
