@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cstring>
+#include <memory>
+#include <mutex>
 #include <string>
 
 #include "bev/detail/png.h"
@@ -172,17 +174,55 @@ void rgb_rows(const std::uint8_t* bgr, int width, int height, std::size_t stride
   }
 }
 
-// Per-thread buffers and deflate state, kept between images: allocated anew
-// each time, their half megabyte was returned to the kernel and faulted back
-// in page by page, which cost more than the encoding.
+// Buffers and deflate state kept between images: allocated anew each time,
+// their half megabyte went back to the kernel and was faulted in again page by
+// page, which cost more than the encoding. Pooled rather than per thread, so
+// memory follows how many images are encoded at once, not how many worker
+// threads ever encoded one.
 struct Scratch {
   std::vector<std::uint8_t> rows;
   std::vector<std::uint8_t> deflated;
   z_stream z{};
   bool z_ready = false;
+  Scratch() = default;
+  Scratch(const Scratch&) = delete;
+  Scratch& operator=(const Scratch&) = delete;
   ~Scratch() {
     if (z_ready) deflateEnd(&z);
   }
+};
+
+class ScratchPool {
+ public:
+  std::unique_ptr<Scratch> take() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (free_.empty()) return std::make_unique<Scratch>();
+    std::unique_ptr<Scratch> scratch = std::move(free_.back());
+    free_.pop_back();
+    return scratch;
+  }
+  void give_back(std::unique_ptr<Scratch> scratch) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    free_.push_back(std::move(scratch));
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<Scratch>> free_;
+};
+
+// One Scratch for the length of one encoding.
+class Borrowed {
+ public:
+  explicit Borrowed(ScratchPool& pool) : pool_(pool), scratch_(pool.take()) {}
+  ~Borrowed() { pool_.give_back(std::move(scratch_)); }
+  Borrowed(const Borrowed&) = delete;
+  Borrowed& operator=(const Borrowed&) = delete;
+  Scratch& operator*() const { return *scratch_; }
+
+ private:
+  ScratchPool& pool_;
+  std::unique_ptr<Scratch> scratch_;
 };
 
 // One zlib stream into scratch.deflated: fastest level with run-length
@@ -206,7 +246,9 @@ void deflate_rows(Scratch& scratch) {
 }  // namespace
 
 std::vector<std::uint8_t> encode_png(const std::uint8_t* bgr, int width, int height, std::size_t stride) {
-  thread_local Scratch scratch;
+  static ScratchPool pool;
+  const Borrowed borrowed(pool);
+  Scratch& scratch = *borrowed;
   ColourTable table;
   const bool indexed = count_colours(bgr, width, height, stride, table);
   std::vector<std::uint8_t> palette;
