@@ -177,8 +177,7 @@ void rgb_rows(const std::uint8_t* bgr, int width, int height, std::size_t stride
 // Buffers and deflate state kept between images: allocated anew each time,
 // their half megabyte went back to the kernel and was faulted in again page by
 // page, which cost more than the encoding. Pooled rather than per thread, so
-// memory follows how many images are encoded at once, not how many worker
-// threads ever encoded one.
+// memory does not grow with the worker threads that ever encoded one.
 struct Scratch {
   std::vector<std::uint8_t> rows;
   std::vector<std::uint8_t> deflated;
@@ -194,6 +193,10 @@ struct Scratch {
 
 class ScratchPool {
  public:
+  // Encoding is CPU-bound, so more images at once than there are cores only
+  // happen in bursts; the buffers of a burst are freed, not kept.
+  static constexpr std::size_t kKept = 4;
+
   std::unique_ptr<Scratch> take() {
     std::lock_guard<std::mutex> lock(mutex_);
     if (free_.empty()) return std::make_unique<Scratch>();
@@ -203,7 +206,7 @@ class ScratchPool {
   }
   void give_back(std::unique_ptr<Scratch> scratch) {
     std::lock_guard<std::mutex> lock(mutex_);
-    free_.push_back(std::move(scratch));
+    if (free_.size() < kKept) free_.push_back(std::move(scratch));
   }
 
  private:
