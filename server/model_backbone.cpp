@@ -49,7 +49,8 @@ mllm::ClientConfig model_client_config(const ModelSettings& model, const json_in
 std::shared_ptr<const ChatBackbone> make_chat_backbone(const ModelSettings& model,
                                                        const json_input::Limits& reply_limits) {
   if (model.base_url.empty()) return nullptr;
-  return std::make_shared<ChatBackbone>(model_client_config(model, reply_limits, true), model);
+  return std::make_shared<ChatBackbone>(model_client_config(model, reply_limits, true), model,
+                                        std::make_shared<ModelGate>(model.max_concurrent, model.max_queue));
 }
 
 answer::ModelReply ChatBackbone::complete(const answer::ModelRequest& request) const {
@@ -58,7 +59,10 @@ answer::ModelReply ChatBackbone::complete(const answer::ModelRequest& request) c
                 "routing 'model' needs a model server with tool calling, which model.tool_calls = false "
                 "turns off; use routing 'rules'");
   }
+  const auto deadline = ModelGate::Clock::now() + std::chrono::milliseconds(client_.config().deadline_ms);
+  const ModelGate::Slot slot = gate_->enter(deadline);
   mllm::ChatRequest chat;
+  chat.deadline_ms = std::chrono::ceil<std::chrono::milliseconds>(deadline - ModelGate::Clock::now()).count();
   chat.temperature = 0.0;  // answers should be reproducible
   chat.max_tokens = max_tokens_;  // servers default to unbounded: a rambling reply would burn the deadline
   chat.tools = request.tools;

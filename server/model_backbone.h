@@ -1,6 +1,8 @@
 // The orchestrator's Backbone over the OpenAI-compatible chat client: turns
 // protocol-neutral turns into chat-completions requests and back, in the
-// dialect the configured model server speaks (model.* settings).
+// dialect the configured model server speaks (model.* settings). Each call
+// first takes a place at the model gate; the wait counts against the call's
+// deadline (the client's deadline_ms).
 #pragma once
 
 #include <memory>
@@ -8,6 +10,7 @@
 #include "answer/answer.h"
 #include "config.h"
 #include "mllm/chat_client.h"
+#include "model_gate.h"
 
 namespace graft::server {
 
@@ -19,8 +22,9 @@ mllm::ClientConfig model_client_config(const ModelSettings& model, const json_in
 
 class ChatBackbone : public answer::Backbone {
  public:
-  ChatBackbone(mllm::ClientConfig config, const ModelSettings& dialect)
-      : client_(std::move(config)), max_tokens_(dialect.max_tokens), tool_calls_(dialect.tool_calls) {}
+  ChatBackbone(mllm::ClientConfig config, const ModelSettings& dialect, std::shared_ptr<ModelGate> gate)
+      : client_(std::move(config)), max_tokens_(dialect.max_tokens), tool_calls_(dialect.tool_calls),
+        gate_(std::move(gate)) {}
   // Throws InvalidRequest before any call when the request needs tool calling
   // and model.tool_calls is off.
   answer::ModelReply complete(const answer::ModelRequest& request) const override;
@@ -31,6 +35,7 @@ class ChatBackbone : public answer::Backbone {
   mllm::ChatClient client_;
   int max_tokens_;
   bool tool_calls_;
+  std::shared_ptr<ModelGate> gate_;
 };
 
 // The configured model server, or none when no base_url is set.
