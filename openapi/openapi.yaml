@@ -901,7 +901,7 @@ components:
         format:
           type: string
           description: The format the scene was loaded from.
-          enum: [graft.scene/1, vsibench.meta]
+          enum: [graft.scene/1, vsibench.meta, spark_dsg.json, mp3d.house]
         dataset:
           type: string
         objects:
@@ -920,6 +920,9 @@ components:
         json_path:
           type: string
           description: JSON pointer of the offending value, e.g. `/objects/3/box/extents/1`; empty for file-level problems.
+        line:
+          type: integer
+          description: 1-based line at fault in a text (non-JSON) scene file such as a Matterport3D `.house`; absent otherwise.
         problem:
           type: string
 

@@ -126,12 +126,15 @@ std::string Scene::instance_label(const ObjectNode& object) const {
 
 std::string LoadFailure::message() const {
   std::string where = file;
+  if (line > 0) where += " line " + std::to_string(line);
   if (!json_path.empty()) where += " at " + json_path;
   return where + ": " + problem;
 }
 
 nlohmann::json LoadFailure::to_json() const {
-  return {{"file", file}, {"json_path", json_path}, {"problem", problem}};
+  nlohmann::json out = {{"file", file}, {"json_path", json_path}, {"problem", problem}};
+  if (line > 0) out["line"] = line;
+  return out;
 }
 
 }  // namespace graft::scene

@@ -88,7 +88,7 @@ class ClassVocabulary {
 
 struct Scene {
   std::string id;
-  std::string source_format;    // "graft.scene/1" or "vsibench.meta"
+  std::string source_format;    // "graft.scene/1", "vsibench.meta", "spark_dsg.json", "mp3d.house"
   std::filesystem::path source_file;
   std::filesystem::path base_dir;  // folder that image paths are relative to
   std::string dataset;          // free text, e.g. "scannet"
@@ -140,6 +140,7 @@ struct LoadFailure {
   std::string file;
   std::string json_path;  // e.g. "/objects/3/extents/1"
   std::string problem;
+  size_t line = 0;        // 1-based line of a text (non-JSON) file; 0 when not known
   std::string message() const;
   nlohmann::json to_json() const;
 };
@@ -162,10 +163,12 @@ struct ParsedFile {
   std::vector<LoadFailure> failures;
 };
 // Parses one JSON document; detects the format by content (native "format":
-// "graft.scene/1", or VSI-Bench meta: scene id -> {object_bbox, ...}).
+// "graft.scene/1", VSI-Bench meta: scene id -> {object_bbox, ...}, or a
+// Spark-DSG scene graph: nodes, edges and layer list).
 // Throws SceneFormatError only when the document as a whole is unusable.
 ParsedFile parse_scenes(const nlohmann::json& document, const std::filesystem::path& file);
-// Reads and parses a file within `limits` (json_input::parse), collecting
+// Reads and parses a file within `limits` (json_input::parse; a Matterport3D
+// .house file, detected by its first line, within max_array_items lines), collecting
 // per-scene failures. Throws SceneFormatError for I/O errors, JSON the reader
 // refuses (syntax, depth, sizes, non-finite numbers) and unknown formats.
 ParsedFile read_scene_file(const std::filesystem::path& file, const json_input::Limits& limits = {});
@@ -186,7 +189,7 @@ struct StoreOptions {
 // All loaded scenes, immutable once built. Shared read-only by requests.
 class SceneStore {
  public:
-  // Loads every file given, and every *.json file under each folder given
+  // Loads every file given, and every *.json and *.house file under each folder given
   // (recursively). One bad file never stops the others: it is listed in failures().
   static std::shared_ptr<const SceneStore> load(const std::vector<std::filesystem::path>& paths,
                                                 const StoreOptions& options);

@@ -3,7 +3,9 @@
 #include <set>
 #include <sstream>
 
+#include "scene/mp3d_house_import.h"
 #include "scene/scene.h"
+#include "scene/spark_dsg_import.h"
 
 namespace graft::scene {
 namespace detail {
@@ -29,7 +31,16 @@ ParsedFile parse_scenes(const nlohmann::json& document, const std::filesystem::p
     }
   }
   if (detail::looks_like_vsibench(document)) return detail::parse_vsibench(document, file);
-  fail_file(file, "unknown scene format: expected \"format\": \"graft.scene/1\" or VSI-Bench meta");
+  if (looks_like_spark_dsg(document)) {
+    try {
+      return ParsedFile{{parse_spark_dsg(document, file)}, {}};
+    } catch (const json_input::InputError& e) {
+      throw SceneFormatError(LoadFailure{file.string(), e.where(), e.problem()});
+    }
+  }
+  fail_file(file,
+            "unknown scene format: expected \"format\": \"graft.scene/1\", VSI-Bench meta or a "
+            "Spark-DSG graph");
 }
 
 ParsedFile read_scene_file(const std::filesystem::path& file, const json_input::Limits& limits) {
@@ -38,9 +49,13 @@ ParsedFile read_scene_file(const std::filesystem::path& file, const json_input::
   std::ostringstream text;
   text << in.rdbuf();
   if (!in) fail_file(file, "cannot read file");
+  const std::string contents = text.str();
+  if (looks_like_mp3d_house(contents)) {
+    return ParsedFile{{parse_mp3d_house(contents, file, limits.max_array_items)}, {}};
+  }
   nlohmann::json document;
   try {
-    document = json_input::parse(text.str(), limits);
+    document = json_input::parse(contents, limits);
   } catch (const json_input::InputError& e) {
     throw SceneFormatError(LoadFailure{file.string(), e.where(), e.problem()});
   }
@@ -55,6 +70,16 @@ std::vector<Scene> load_scene_file(const std::filesystem::path& file, const json
 
 namespace {
 
+// What a folder walk loads: JSON scene files and Matterport3D house files, not
+// the label-space files that sit beside Spark-DSG graphs.
+bool is_scene_file_name(const std::filesystem::path& path) {
+  const std::string name = path.filename().string();
+  const auto ends_with = [&](const std::string& tail) {
+    return name.size() >= tail.size() && name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  return (ends_with(".json") && !ends_with(".labelspace.json")) || ends_with(".house");
+}
+
 std::vector<std::filesystem::path> scene_files(const std::vector<std::filesystem::path>& paths,
                                                std::vector<LoadFailure>& failures) {
   std::vector<std::filesystem::path> files;
@@ -64,7 +89,7 @@ std::vector<std::filesystem::path> scene_files(const std::vector<std::filesystem
       std::vector<std::filesystem::path> found;
       for (auto it = std::filesystem::recursive_directory_iterator(path, ec);
            !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
-        if (it->is_regular_file() && it->path().extension() == ".json") found.push_back(it->path());
+        if (it->is_regular_file() && is_scene_file_name(it->path())) found.push_back(it->path());
       }
       std::sort(found.begin(), found.end());  // deterministic order for duplicate-id handling
       files.insert(files.end(), found.begin(), found.end());

@@ -7,6 +7,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "scene/import_support.h"
 #include "scene/json_geometry.h"
 #include "scene/scene.h"
 
@@ -66,23 +67,6 @@ struct ClassBoxes {
   std::unordered_set<BoxKey, BoxKeyHash> keys;
 };
 
-// VSI-Bench gives no surface normals. Objects mostly face into the room, so we
-// take the horizontal box axis across the object's depth (the shorter
-// horizontal extent), pointed from the room centre's side: an estimate.
-Vec3 estimated_normal(const OrientedBox& box, const Vec3& room_center) {
-  const Mat3 axes = box.axes();
-  int best = -1;
-  for (int k = 0; k < 3; ++k) {
-    if (std::abs(axes.col(k).z()) > 0.7) continue;  // vertical axis
-    if (best < 0 || box.extents[k] < box.extents[best]) best = k;
-  }
-  if (best < 0) return Vec3::UnitZ();
-  Vec3 n(axes(0, best), axes(1, best), 0.0);
-  n.normalize();
-  const Vec3 to_room(room_center.x() - box.center.x(), room_center.y() - box.center.y(), 0.0);
-  return n.dot(to_room) < 0 ? Vec3(-n) : n;
-}
-
 std::string dataset_from_file(const std::filesystem::path& file) {
   const std::string stem = file.stem().string();
   const auto cut = stem.find("_meta_info");
@@ -108,8 +92,7 @@ Scene parse_one(const Reader& node, const std::string& scene_id,
 
   const Reader boxes = node.field("object_bbox");
   boxes.expect_object();
-  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
-  Vec3 hi = -lo;
+  Bounds bounds;
   // Spellings that fold alike ("chair", "Chair", "chairs") are one class: its
   // ids are numbered across all of them, and duplicates are found among all.
   std::unordered_map<std::string, ClassBoxes> classes;
@@ -148,18 +131,14 @@ Scene parse_one(const Reader& node, const std::string& scene_id,
       object.box.world_from_box = Eigen::Quaterniond(rotation_of(axis_numbers, axes));
       object.normal = estimated_normal(object.box, room_center);
       object.normal_given = false;
-      for (const Vec3& corner : object.box.corners()) {
-        lo = lo.cwiseMin(corner);
-        hi = hi.cwiseMax(corner);
-      }
+      bounds.add(object.box);
       scene.objects.push_back(std::move(object));
     }
     seen.numbered += count;
   }
   if (scene.objects.empty()) boxes.fail("scene has no objects");
   // The room box is the objects' bounding box: VSI-Bench gives no walls.
-  room.box.center = 0.5 * (lo + hi);
-  room.box.extents = (hi - lo).cwiseMax(1e-3);
+  room.box = bounds.box();
   scene.rooms.push_back(room);
 
   if (node.has("object_counts")) {

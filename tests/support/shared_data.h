@@ -21,6 +21,8 @@ inline std::filesystem::path shared_dir() {
 }
 
 inline std::filesystem::path vsibench_dir() { return shared_dir() / "data" / "vsibench"; }
+// Real public scene graphs (a Spark-DSG JSON, a Matterport3D .house file).
+inline std::filesystem::path scenegraphs_dir() { return shared_dir() / "data" / "scenegraphs"; }
 
 // CI systems (GitHub Actions, GitLab, ...) set CI=true.
 inline bool running_in_ci() {
