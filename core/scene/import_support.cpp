@@ -1,6 +1,9 @@
 #include "scene/import_support.h"
 
+#include <charconv>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
 namespace graft::scene::detail {
 
@@ -33,6 +36,81 @@ OrientedBox Bounds::box(double min_extent) const {
   out.center = center();
   out.extents = (hi_ - lo_).cwiseMax(min_extent);
   return out;
+}
+
+TextRecord::TextRecord(const std::filesystem::path& file, size_t line, std::string_view text)
+    : file_(&file), line_(line) {
+  const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
+  size_t i = 0;
+  while (i < text.size()) {
+    while (i < text.size() && blank(text[i])) ++i;
+    const size_t start = i;
+    while (i < text.size() && !blank(text[i])) ++i;
+    if (i == start) continue;
+    if (fields_.size() == kMaxFields) fail("more than " + std::to_string(kMaxFields) + " fields");
+    fields_.push_back(text.substr(start, i - start));
+  }
+}
+
+void TextRecord::fail(const std::string& problem) const {
+  LoadFailure failure{file_->string(), "", problem};
+  failure.line = line_;
+  throw SceneFormatError(failure);
+}
+
+void TextRecord::require(size_t count) const {
+  if (fields_.size() >= count) return;
+  const std::string what = fields_.empty() ? "a record" : "'" + std::string(kind()) + "' record";
+  fail(what + " needs " + std::to_string(count) + " fields, got " + std::to_string(fields_.size()));
+}
+
+double TextRecord::number(size_t i) const {
+  require(i + 1);
+  double value = 0;
+  const std::string_view field = fields_[i];
+  const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), value);
+  if (ec != std::errc() || end != field.data() + field.size() || !std::isfinite(value)) {
+    fail("field " + std::to_string(i + 1) + " ('" + std::string(field) + "') is not a finite number");
+  }
+  return value;
+}
+
+long TextRecord::index(size_t i) const {
+  require(i + 1);
+  long value = 0;
+  const std::string_view field = fields_[i];
+  const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), value);
+  if (ec != std::errc() || end != field.data() + field.size() || value < -1) {
+    fail("field " + std::to_string(i + 1) + " ('" + std::string(field) + "') is not an index");
+  }
+  return value;
+}
+
+void for_each_record(std::string_view text, const std::filesystem::path& file, size_t max_lines,
+                     const std::function<void(const TextRecord&)>& visit) {
+  constexpr size_t kMaxLineBytes = 64 * 1024;
+  size_t line = 0;
+  for (size_t start = 0; start < text.size();) {
+    size_t end = text.find('\n', start);
+    if (end == std::string_view::npos) end = text.size();
+    const std::string_view content = text.substr(start, end - start);
+    start = end + 1;
+    if (++line > max_lines) TextRecord(file, line, "").fail("more than " + std::to_string(max_lines) + " lines");
+    if (content.size() > kMaxLineBytes) {
+      TextRecord(file, line, "").fail("line longer than " + std::to_string(kMaxLineBytes) + " bytes");
+    }
+    visit(TextRecord(file, line, content));
+  }
+  if (line == 0) TextRecord(file, 1, "").fail("empty file");
+}
+
+std::string read_text_file(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw SceneFormatError(LoadFailure{file.string(), "", "cannot open file"});
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in) throw SceneFormatError(LoadFailure{file.string(), "", "cannot read file"});
+  return text.str();
 }
 
 }  // namespace graft::scene::detail

@@ -1,8 +1,13 @@
 // Private to the scene module: what every importer of a foreign scene format
-// needs once it has read its boxes (an estimated facing, the bounds of a set of
-// boxes or points), so each format keeps only its own conventions.
+// needs besides its own conventions: an estimated facing, the bounds of a set
+// of boxes or points, and a bounded reader for whitespace-separated text
+// files whose refusals name the file and line.
 #pragma once
 
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "scene/scene.h"
@@ -29,5 +34,39 @@ class Bounds {
   bool empty_ = true;
   Vec3 lo_ = Vec3::Zero(), hi_ = Vec3::Zero();
 };
+
+// One line of a whitespace-separated text format, split into fields; every
+// read that fails throws SceneFormatError naming the file and the line.
+class TextRecord {
+ public:
+  static constexpr size_t kMaxFields = 64;
+  TextRecord(const std::filesystem::path& file, size_t line, std::string_view text);
+
+  bool empty() const { return fields_.empty(); }
+  size_t size() const { return fields_.size(); }
+  std::string_view kind() const { return fields_.front(); }  // the first field
+  size_t line() const { return line_; }
+
+  [[noreturn]] void fail(const std::string& problem) const;
+  void require(size_t count) const;  // at least `count` fields
+  std::string text(size_t i) const { return std::string(fields_.at(i)); }
+  double number(size_t i) const;  // finite
+  long index(size_t i) const;     // an integer >= -1 (-1: none)
+  Vec3 vec3(size_t i) const { return Vec3(number(i), number(i + 1), number(i + 2)); }
+
+ private:
+  const std::filesystem::path* file_;
+  size_t line_;
+  std::vector<std::string_view> fields_;
+};
+
+// Calls `visit` for every line of `text` in order (1-based, empty lines
+// included: some formats count them), after refusing lines over 64 KiB and
+// files of more than `max_lines` lines. One pass: the work is bounded.
+void for_each_record(std::string_view text, const std::filesystem::path& file, size_t max_lines,
+                     const std::function<void(const TextRecord&)>& visit);
+
+// A whole file; SceneFormatError naming it when it cannot be read.
+std::string read_text_file(const std::filesystem::path& file);
 
 }  // namespace graft::scene::detail

@@ -1,7 +1,6 @@
 #include "scene/mp3d_house_import.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <map>
 
@@ -10,8 +9,8 @@
 namespace graft::scene {
 namespace {
 
-constexpr size_t kMaxLineBytes = 64 * 1024;
-constexpr size_t kMaxTokens = 64;        // the longest record (I) has 41
+using detail::TextRecord;
+
 constexpr double kMinExtent = 1e-3;      // a flat object keeps a volume
 constexpr double kAxisTolerance = 1e-3;  // written with 6 significant digits
 
@@ -32,72 +31,15 @@ const std::map<std::string, std::string>& region_labels() {
   return labels;
 }
 
-// One record (line) split into fields, with typed reads that fail naming the line.
-class Record {
- public:
-  Record(const std::filesystem::path& file, size_t line, std::string_view text)
-      : file_(file), line_(line) {
-    size_t i = 0;
-    while (i < text.size()) {
-      while (i < text.size() && (text[i] == ' ' || text[i] == '\t' || text[i] == '\r')) ++i;
-      const size_t start = i;
-      while (i < text.size() && text[i] != ' ' && text[i] != '\t' && text[i] != '\r') ++i;
-      if (i > start) {
-        if (fields_.size() == kMaxTokens) fail("more than " + std::to_string(kMaxTokens) + " fields");
-        fields_.push_back(text.substr(start, i - start));
-      }
-    }
-  }
-
-  bool empty() const { return fields_.empty(); }
-  std::string_view kind() const { return fields_.front(); }
-  size_t line() const { return line_; }
-
-  [[noreturn]] void fail(const std::string& problem) const {
-    LoadFailure failure{file_.string(), "", problem};
-    failure.line = line_;
-    throw SceneFormatError(failure);
-  }
-  void require(size_t count) const {
-    if (fields_.size() < count) {
-      fail("'" + std::string(kind()) + "' record needs " + std::to_string(count) + " fields, got " +
-           std::to_string(fields_.size()));
-    }
-  }
-  std::string text(size_t i) const { return std::string(fields_.at(i)); }
-  double number(size_t i) const {
-    double value = 0;
-    const auto field = fields_.at(i);
-    const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), value);
-    if (ec != std::errc() || end != field.data() + field.size() || !std::isfinite(value)) {
-      fail("field " + std::to_string(i + 1) + " ('" + std::string(field) + "') is not a finite number");
-    }
-    return value;
-  }
-  long index(size_t i) const {  // an index, -1 meaning none
-    long value = 0;
-    const auto field = fields_.at(i);
-    const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), value);
-    if (ec != std::errc() || end != field.data() + field.size() || value < -1) {
-      fail("field " + std::to_string(i + 1) + " ('" + std::string(field) + "') is not an index");
-    }
-    return value;
-  }
-  Vec3 vec3(size_t i) const { return Vec3(number(i), number(i + 1), number(i + 2)); }
-  OrientedBox aabb(size_t i) const {  // xlo ylo zlo xhi yhi zhi
-    const Vec3 lo = vec3(i), hi = vec3(i + 3);
-    if (!(hi.array() >= lo.array()).all()) fail("box has a high corner below its low corner");
-    OrientedBox box;
-    box.center = 0.5 * (lo + hi);
-    box.extents = (hi - lo).cwiseMax(kMinExtent);
-    return box;
-  }
-
- private:
-  const std::filesystem::path& file_;
-  size_t line_;
-  std::vector<std::string_view> fields_;
-};
+// xlo ylo zlo xhi yhi zhi from field i.
+OrientedBox aabb(const TextRecord& r, size_t i) {
+  const Vec3 lo = r.vec3(i), hi = r.vec3(i + 3);
+  if (!(hi.array() >= lo.array()).all()) r.fail("box has a high corner below its low corner");
+  OrientedBox box;
+  box.center = 0.5 * (lo + hi);
+  box.extents = (hi - lo).cwiseMax(kMinExtent);
+  return box;
+}
 
 // Names in the category table write spaces as '#'; '-' is "no name".
 std::string category_name(std::string name) {
@@ -119,7 +61,7 @@ struct Surface {
 // Positions of records by their written index (indices must be unique).
 class IndexMap {
  public:
-  void add(const Record& r, long index, size_t position, const char* what) {
+  void add(const TextRecord& r, long index, size_t position, const char* what) {
     if (index < 0 || !positions_.emplace(index, position).second) {
       r.fail(std::string("duplicate or negative ") + what + " index " + std::to_string(index));
     }
@@ -138,7 +80,7 @@ class IndexMap {
 // -z with y up (OpenGL axes), and the intrinsics for images whose origin is
 // the bottom-left corner. OpenCV axes flip y and z, and a top-left origin
 // moves the principal point to height - cy.
-geometry::PinholeCamera image_camera(const Record& r) {
+geometry::PinholeCamera image_camera(const TextRecord& r) {
   Eigen::Matrix4d cam_from_world;
   for (int k = 0; k < 16; ++k) cam_from_world(k / 4, k % 4) = r.number(6 + k);
   const Mat3 cam_gl_from_world = cam_from_world.topLeftCorner<3, 3>();
@@ -169,7 +111,7 @@ std::string mp3d_region_label(const std::string& code) {
 bool looks_like_mp3d_house(std::string_view text) { return text.substr(0, 6) == "ASCII "; }
 
 Scene parse_mp3d_house(std::string_view text, const std::filesystem::path& file,
-                       size_t max_records) {
+                       size_t max_lines) {
   Scene scene;
   scene.id = file.stem().string();
   scene.source_format = "mp3d.house";
@@ -187,35 +129,25 @@ Scene parse_mp3d_house(std::string_view text, const std::filesystem::path& file,
   std::vector<PendingObject> pending;
   std::vector<std::pair<long, Frame>> frames;
 
-  size_t line_number = 0, records = 0;
-  size_t start = 0;
-  while (start < text.size()) {
-    size_t end = text.find('\n', start);
-    if (end == std::string_view::npos) end = text.size();
-    ++line_number;
-    const std::string_view line = text.substr(start, end - start);
-    start = end + 1;
-    if (line.size() > kMaxLineBytes) {
-      Record(file, line_number, "").fail("line longer than " + std::to_string(kMaxLineBytes) + " bytes");
-    }
-    const Record r(file, line_number, line);
-    if (r.empty()) continue;
-    if (++records > max_records) r.fail("more than " + std::to_string(max_records) + " records");
+  size_t last_line = 0;
+  detail::for_each_record(text, file, max_lines, [&](const TextRecord& r) {
+    last_line = r.line();
+    if (r.empty()) return;
     const std::string_view kind = r.kind();
-    if (line_number == 1) {
+    if (r.line() == 1) {
       r.require(2);
       if (kind != "ASCII" || r.text(1) != "1.1") r.fail("not an ASCII 1.1 house file");
     } else if (kind == "H") {
       r.require(24);
       if (r.text(1) != "-") scene.id = r.text(1);
-      scene.building = BuildingNode{"house", "house", r.aabb(18)};
+      scene.building = BuildingNode{"house", "house", aabb(r, 18)};
     } else if (kind == "L") {
       r.require(13);
       FloorNode floor;
       floor.id = "level_" + std::to_string(r.index(1));
       floor.label = "level";
       floor.building_id = "house";
-      floor.box = r.aabb(7);
+      floor.box = aabb(r, 7);
       levels.add(r, r.index(1), scene.floors.size(), "level");
       scene.floors.push_back(floor);
     } else if (kind == "R") {
@@ -226,7 +158,7 @@ Scene parse_mp3d_house(std::string_view text, const std::filesystem::path& file,
       const long level = levels.find(r.index(2));
       if (r.index(2) >= 0 && level < 0) r.fail("unknown level " + r.text(2) + " (levels come first)");
       if (level >= 0) room.floor_id = scene.floors[level].id;
-      room.box = r.aabb(9);
+      room.box = aabb(r, 9);
       regions.add(r, r.index(1), scene.rooms.size(), "region");
       scene.rooms.push_back(room);
     } else if (kind == "S") {
@@ -272,13 +204,12 @@ Scene parse_mp3d_house(std::string_view text, const std::filesystem::path& file,
     } else if (kind != "P" && kind != "E") {
       r.fail("unknown record '" + std::string(kind) + "'");
     }
-  }
-  if (line_number == 0) Record(file, 1, "").fail("empty file");
-  if (scene.objects.empty()) Record(file, line_number, "").fail("house has no objects");
+  });
+  if (scene.objects.empty()) TextRecord(file, last_line, "").fail("house has no objects");
 
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     ObjectNode& object = scene.objects[i];
-    const Record where(file, pending[i].line, "");
+    const TextRecord where(file, pending[i].line, "");
     const long room = regions.find(pending[i].region);
     if (pending[i].region >= 0 && room < 0) where.fail("unknown region " + std::to_string(pending[i].region));
     if (room >= 0) object.room_id = scene.rooms[room].id;

@@ -21,11 +21,11 @@ namespace graft::scene {
 // True when the text starts like a house file ("ASCII 1.1").
 bool looks_like_mp3d_house(std::string_view text);
 
-// Bounded work: one pass over the lines, at most `max_records` records (lines)
+// Bounded work: one pass over the lines, at most `max_lines` lines
 // and lines of at most 64 KiB. Throws SceneFormatError whose failure names the
 // line at fault.
 Scene parse_mp3d_house(std::string_view text, const std::filesystem::path& file,
-                       size_t max_records);
+                       size_t max_lines);
 
 // The label a region code stands for ("k" -> "kitchen"); "region" for codes
 // the documentation does not list.

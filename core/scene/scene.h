@@ -1,6 +1,7 @@
 // The hierarchical 3D scene graph (building -> floor -> room -> object), posed
-// camera frames, class-name matching, loading (native graft.scene/1 JSON and
-// the VSI-Bench meta importer) and the immutable in-memory store.
+// camera frames, class-name matching, loading (native graft.scene/1 JSON, and
+// importers for VSI-Bench meta, Spark-DSG and Matterport3D) and the immutable
+// in-memory store.
 #pragma once
 
 #include <filesystem>

@@ -1,8 +1,7 @@
 #include <chrono>
-#include <fstream>
 #include <set>
-#include <sstream>
 
+#include "scene/import_support.h"
 #include "scene/mp3d_house_import.h"
 #include "scene/scene.h"
 #include "scene/spark_dsg_import.h"
@@ -44,12 +43,7 @@ ParsedFile parse_scenes(const nlohmann::json& document, const std::filesystem::p
 }
 
 ParsedFile read_scene_file(const std::filesystem::path& file, const json_input::Limits& limits) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) fail_file(file, "cannot open file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in) fail_file(file, "cannot read file");
-  const std::string contents = text.str();
+  const std::string contents = detail::read_text_file(file);
   if (looks_like_mp3d_house(contents)) {
     return ParsedFile{{parse_mp3d_house(contents, file, limits.max_array_items)}, {}};
   }

@@ -170,7 +170,7 @@ TEST(Mp3dHouseImport, RecordCountIsBounded) {
     FAIL() << "a house longer than the record limit was read";
   } catch (const SceneFormatError& e) {
     EXPECT_EQ(e.failure().line, 6u);
-    EXPECT_NE(e.failure().problem.find("more than 5 records"), std::string::npos);
+    EXPECT_NE(e.failure().problem.find("more than 5 lines"), std::string::npos);
   }
 }
 
