@@ -113,4 +113,9 @@ std::string read_text_file(const std::filesystem::path& file) {
   return text.str();
 }
 
+std::string image_if_present(const std::filesystem::path& folder, const std::string& relative) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(folder / relative, ec) ? relative : "";
+}
+
 }  // namespace graft::scene::detail

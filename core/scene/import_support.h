@@ -69,4 +69,8 @@ void for_each_record(std::string_view text, const std::filesystem::path& file, s
 // A whole file; SceneFormatError naming it when it cannot be read.
 std::string read_text_file(const std::filesystem::path& file);
 
+// `relative` when it names a regular file inside `folder`, else "" (a frame
+// whose image is absent is still a posed frame).
+std::string image_if_present(const std::filesystem::path& folder, const std::string& relative);
+
 }  // namespace graft::scene::detail

@@ -4,6 +4,7 @@
 #include "scene/import_support.h"
 #include "scene/mp3d_house_import.h"
 #include "scene/scene.h"
+#include "scene/scene_manifest.h"
 #include "scene/spark_dsg_import.h"
 
 namespace graft::scene {
@@ -42,18 +43,33 @@ ParsedFile parse_scenes(const nlohmann::json& document, const std::filesystem::p
             "Spark-DSG graph");
 }
 
-ParsedFile read_scene_file(const std::filesystem::path& file, const json_input::Limits& limits) {
+namespace {
+
+// A scene file of any format; a manifest only when `manifest_allowed` (the
+// files a manifest lists are never manifests themselves).
+ParsedFile read_any_scene_file(const std::filesystem::path& file, const json_input::Limits& limits,
+                               bool manifest_allowed) {
   const std::string contents = detail::read_text_file(file);
   if (looks_like_mp3d_house(contents)) {
     return ParsedFile{{parse_mp3d_house(contents, file, limits.max_array_items)}, {}};
   }
-  nlohmann::json document;
   try {
-    document = json_input::parse(contents, limits);
+    const nlohmann::json document = json_input::parse(contents, limits);
+    if (!is_scene_manifest(document)) return parse_scenes(document, file);
+    if (!manifest_allowed) fail_file(file, "a scene manifest cannot list another manifest");
+    return read_scene_manifest(document, file, limits.max_array_items,
+                               [&](const std::filesystem::path& listed) {
+                                 return read_any_scene_file(listed, limits, false);
+                               });
   } catch (const json_input::InputError& e) {
     throw SceneFormatError(LoadFailure{file.string(), e.where(), e.problem()});
   }
-  return parse_scenes(document, file);
+}
+
+}  // namespace
+
+ParsedFile read_scene_file(const std::filesystem::path& file, const json_input::Limits& limits) {
+  return read_any_scene_file(file, limits, true);
 }
 
 std::vector<Scene> load_scene_file(const std::filesystem::path& file, const json_input::Limits& limits) {

@@ -1,0 +1,34 @@
+// A scene manifest: a small JSON file, loaded like any scene path, that joins
+// scene files with the posed frames of their scans:
+//
+//   {"format": "graft.manifest/1",
+//    "scenes": ["meta/scannet_meta_info_val.json"],
+//    "frames": {"scene0011_00": "scannet/scene0011_00"}}
+//
+// Paths are relative to the manifest. Each frames folder is read as its
+// dataset's tools export it (posed_frames.h) and becomes the scene's folder:
+// frame images resolve, and are served, only inside it. A listed file that
+// fails, a frames entry naming no listed scene, or a frames folder that fails
+// is listed under the load's failures (that scene does not load); the other
+// scenes load.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+
+#include "scene/scene.h"
+
+namespace graft::scene {
+
+bool is_scene_manifest(const nlohmann::json& document);
+
+// The scenes of every listed file, read by `read_listed` (which refuses
+// manifests, so manifests never nest), with the frames attached; text files
+// of the frames folders are read within `max_lines` lines. Throws
+// json_input::InputError when the manifest itself is malformed.
+ParsedFile read_scene_manifest(const nlohmann::json& document, const std::filesystem::path& file,
+                               size_t max_lines,
+                               const std::function<ParsedFile(const std::filesystem::path&)>& read_listed);
+
+}  // namespace graft::scene
