@@ -112,4 +112,11 @@ void set_visible_frames(scene::Scene& scene, const std::vector<Surface>& surface
 // out_dir/frames/*.png. Returns the scene written.
 scene::Scene generate(const std::filesystem::path& out_dir, const GenerateOptions& options);
 
+// Writes `scene` (with a building and frames) in the formats of the field, into
+// `dir`: <id>_mp3d.house (Matterport3D), <id>_dsg.json (Spark-DSG) and
+// <id>_manifest.json, a scene manifest joining a VSI-Bench meta file
+// (scannet_meta/) with a ScanNet SensReader export of the frames (scannet/).
+// Load the manifest, not the scannet_meta folder (its scene is the manifest's).
+void write_exports(const scene::Scene& scene, const std::filesystem::path& dir);
+
 }  // namespace graft::scenegen

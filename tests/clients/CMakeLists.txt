@@ -22,3 +22,9 @@ target_compile_definitions(client_commands_test PRIVATE
   GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}")
 add_dependencies(client_commands_test graft-server graft graft-scenegen)
 gtest_discover_tests(client_commands_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
+
+# The sample apartment exported to every imported format and loaded back: the same answers.
+add_executable(export_agreement_test export_agreement_test.cpp)
+target_link_libraries(export_agreement_test PRIVATE graft_scenegen graft_tools graft_bev graft_ego GTest::gtest_main)
+target_compile_definitions(export_agreement_test PRIVATE GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}")
+gtest_discover_tests(export_agreement_test)
