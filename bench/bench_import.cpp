@@ -1,6 +1,8 @@
-// The VSI-Bench importer on one big scene: 20,000 boxes of one class, read
+// The importers. VSI-Bench on one big scene: 20,000 boxes of one class, read
 // from a file, parsed, validated, imported and indexed (what the loader does
-// per file).
+// per file). The real Spark-DSG and Matterport3D files of the shared data
+// (skipped when absent). Posed frames through a scene manifest, 1,000 frames
+// per dataset layout (ScanNet, ARKitScenes, ScanNet++), written by this program.
 //   bench_import --benchmark_min_time=1
 #include <benchmark/benchmark.h>
 
@@ -11,6 +13,7 @@
 #include <unistd.h>
 
 #include "scene/scene.h"
+#include "scene/posed_frames.h"
 
 namespace {
 
@@ -72,6 +75,104 @@ void BM_ImportParsed20000Boxes(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(graft::scene::parse_scenes(document, "bench_meta_info.json"));
 }
 BENCHMARK(BM_ImportParsed20000Boxes)->Unit(benchmark::kMillisecond);
+
+const fs::path kScenegraphs = fs::path(GRAFT_SHARED_DIR) / "data" / "scenegraphs";
+
+void load_real_file(benchmark::State& state, const fs::path& file) {
+  if (!fs::is_regular_file(file)) {
+    state.SkipWithError(("shared data not found: " + file.string()).c_str());
+    return;
+  }
+  size_t objects = 0, rooms = 0, frames = 0;
+  for (auto _ : state) {
+    const auto parsed = graft::scene::read_scene_file(file);
+    objects = parsed.scenes.front().objects.size();
+    rooms = parsed.scenes.front().rooms.size();
+    frames = parsed.scenes.front().frames.size();
+    benchmark::DoNotOptimize(objects);
+  }
+  state.counters["objects"] = static_cast<double>(objects);
+  state.counters["rooms"] = static_cast<double>(rooms);
+  state.counters["frames"] = static_cast<double>(frames);
+}
+
+void BM_LoadSparkDsgApartment(benchmark::State& state) { load_real_file(state, kScenegraphs / "apartment_dsg.json"); }
+BENCHMARK(BM_LoadSparkDsgApartment)->Unit(benchmark::kMillisecond);
+
+void BM_LoadMp3dHouse(benchmark::State& state) { load_real_file(state, kScenegraphs / "example_mp3d_scene.house"); }
+BENCHMARK(BM_LoadMp3dHouse)->Unit(benchmark::kMillisecond);
+
+void write(const fs::path& file, const std::string& text) {
+  fs::create_directories(file.parent_path());
+  std::ofstream(file) << text;
+}
+
+// A one-scene meta file, a frames folder of `layout` with `count` frames
+// walking along x, and the manifest joining them.
+fs::path write_frames_scene(const fs::path& dir, graft::scene::FramesLayout layout, int count) {
+  write(dir / "meta.json", R"({"scene0000_00": {"room_size": 50.0, "object_bbox": {"sofa": [
+      {"centroid": [5, 1, 0.5], "axesLengths": [2, 1, 1], "normalizedAxes": [1, 0, 0, 0, 1, 0, 0, 0, 1]}]}}})");
+  const fs::path frames = dir / "scene0000_00";
+  char line[256];
+  std::string traj, images;
+  for (int i = 0; i < count; ++i) {
+    const double x = 0.01 * i;
+    switch (layout) {
+      case graft::scene::FramesLayout::ScanNet:
+        std::snprintf(line, sizeof line, "0 0 1 %.3f\n-1 0 0 0\n0 -1 0 1.5\n0 0 0 1\n", x);
+        write(frames / "pose" / (std::to_string(i) + ".txt"), line);
+        break;
+      case graft::scene::FramesLayout::ARKitScenes:
+        std::snprintf(line, sizeof line, "%.3f 1.2091995761561456 -1.2091995761561456 1.2091995761561456 1.5 0 %.3f\n",
+                      100.0 + 0.1 * i, -x);
+        traj += line;
+        std::snprintf(line, sizeof line, "bench_%.3f.pincam", 100.0 + 0.1 * i);
+        write(frames / "lowres_wide_intrinsics" / line, "256 192 211.5 211.5 127.5 95.5\n");
+        break;
+      case graft::scene::FramesLayout::ScanNetPP:
+        std::snprintf(line, sizeof line, "%d 0.5 0.5 -0.5 0.5 0 1.5 %.3f 1 frame_%06d.jpg\n\n", i + 1, -x, i);
+        images += line;
+        break;
+    }
+  }
+  if (layout == graft::scene::FramesLayout::ScanNet) {
+    write(frames / "scene0000_00.txt", "colorWidth = 1296\ncolorHeight = 968\naxisAlignment = 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1\n");
+    write(frames / "intrinsic" / "intrinsic_color.txt", "1170 0 648 0\n0 1170 484 0\n0 0 1 0\n0 0 0 1\n");
+  }
+  if (layout == graft::scene::FramesLayout::ARKitScenes) write(frames / "lowres_wide.traj", traj);
+  if (layout == graft::scene::FramesLayout::ScanNetPP) {
+    write(frames / "cameras.txt", "1 PINHOLE 1920 1440 1500 1500 960 720\n");
+    write(frames / "images.txt", images);
+  }
+  write(dir / "manifest.json",
+        R"({"format": "graft.manifest/1", "scenes": ["meta.json"], "frames": {"scene0000_00": "scene0000_00"}})");
+  return dir / "manifest.json";
+}
+
+void load_manifest(benchmark::State& state, graft::scene::FramesLayout layout) {
+  const fs::path dir = fs::temp_directory_path() / ("bench_import_" + std::to_string(getpid()) + "_" +
+                                                    graft::scene::frames_layout_name(layout));
+  const fs::path manifest = write_frames_scene(dir, layout, 1000);
+  size_t frames = 0;
+  for (auto _ : state) {
+    const auto parsed = graft::scene::read_scene_file(manifest);
+    frames = parsed.scenes.empty() ? 0 : parsed.scenes.front().frames.size();
+    benchmark::DoNotOptimize(frames);
+  }
+  state.counters["frames"] = static_cast<double>(frames);
+  fs::remove_all(dir);
+}
+
+void BM_LoadManifestScanNet1000Frames(benchmark::State& state) { load_manifest(state, graft::scene::FramesLayout::ScanNet); }
+BENCHMARK(BM_LoadManifestScanNet1000Frames)->Unit(benchmark::kMillisecond);
+void BM_LoadManifestArkitScenes1000Frames(benchmark::State& state) {
+  load_manifest(state, graft::scene::FramesLayout::ARKitScenes);
+}
+BENCHMARK(BM_LoadManifestArkitScenes1000Frames)->Unit(benchmark::kMillisecond);
+void BM_LoadManifestScanNetPP1000Frames(benchmark::State& state) {
+  load_manifest(state, graft::scene::FramesLayout::ScanNetPP);
+}
+BENCHMARK(BM_LoadManifestScanNetPP1000Frames)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

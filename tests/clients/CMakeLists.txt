@@ -5,9 +5,10 @@ target_link_libraries(graft_eval_test PRIVATE GTest::gtest_main PkgConfig::HTTPL
 target_compile_definitions(graft_eval_test PRIVATE
   GRAFT_SERVER_BINARY="$<TARGET_FILE:graft-server>"
   GRAFT_CLI_BINARY="$<TARGET_FILE:graft>"
+  GRAFT_SCENEGEN_BINARY="$<TARGET_FILE:graft-scenegen>"
   GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json"
   GRAFT_SHARED_DIR="${GRAFT_SHARED_DIR}")
-add_dependencies(graft_eval_test graft-server graft)
+add_dependencies(graft_eval_test graft-server graft graft-scenegen)
 gtest_discover_tests(graft_eval_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
 
 # The `graft` CLI (ask, usage errors) and graft-scenegen, run as the real binaries.
