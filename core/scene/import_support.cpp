@@ -7,6 +7,17 @@
 
 namespace graft::scene::detail {
 
+Scene imported_scene(const std::string& id, const std::string& format, const std::string& dataset,
+                     const std::filesystem::path& file) {
+  Scene scene;
+  scene.id = id;
+  scene.source_format = format;
+  scene.source_file = file;
+  scene.base_dir = file.parent_path();
+  scene.dataset = dataset;
+  return scene;
+}
+
 Vec3 estimated_normal(const OrientedBox& box, const Vec3& room_center) {
   const Mat3 axes = box.axes();
   int best = -1;

@@ -14,6 +14,11 @@
 
 namespace graft::scene::detail {
 
+// An empty scene read from `file` of `format`: its id, provenance, dataset,
+// and the file's folder as the one its frame images resolve in.
+Scene imported_scene(const std::string& id, const std::string& format, const std::string& dataset,
+                     const std::filesystem::path& file);
+
 // A facing for a box whose source gives no surface normal. Objects mostly face
 // into the room, so: the horizontal box axis across the object's depth (the
 // shorter horizontal extent), pointed towards the room centre's side. An

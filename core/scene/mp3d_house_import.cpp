@@ -112,12 +112,7 @@ bool looks_like_mp3d_house(std::string_view text) { return text.substr(0, 6) == 
 
 Scene parse_mp3d_house(std::string_view text, const std::filesystem::path& file,
                        size_t max_lines) {
-  Scene scene;
-  scene.id = file.stem().string();
-  scene.source_format = "mp3d.house";
-  scene.source_file = file;
-  scene.base_dir = file.parent_path();
-  scene.dataset = "matterport3d";
+  Scene scene = detail::imported_scene(file.stem().string(), "mp3d.house", "matterport3d", file);
 
   IndexMap levels, regions, surfaces, categories, images;
   std::vector<Surface> surface_list;

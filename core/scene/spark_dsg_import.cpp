@@ -200,12 +200,7 @@ bool looks_like_spark_dsg(const nlohmann::json& document) {
 
 Scene parse_spark_dsg(const nlohmann::json& document, const std::filesystem::path& file) {
   const Reader root(document);
-  Scene scene;
-  scene.id = file.stem().string();
-  scene.source_format = "spark_dsg.json";
-  scene.source_file = file;
-  scene.base_dir = file.parent_path();
-  scene.dataset = "hydra";
+  Scene scene = detail::imported_scene(file.stem().string(), "spark_dsg.json", "hydra", file);
   const LabelSpaces labels = label_spaces(root, file);
 
   std::unordered_map<uint64_t, std::pair<Kind, size_t>> nodes;  // id -> kind, position

@@ -7,6 +7,7 @@
 #include <thread>
 #include <fstream>
 #include <httplib.h>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "server_process.h"
@@ -20,6 +21,23 @@ namespace {
 
 const fs::path kData = graft::testing::vsibench_dir();
 
+// The real server on a loopback port with these scene paths.
+std::unique_ptr<ServerProcess> started_server(const std::vector<std::string>& scenes, const fs::path& log) {
+  std::vector<std::string> args = {GRAFT_SERVER_BINARY, "--config", GRAFT_CONFIG_FILE, "--port", "0", "--scenes"};
+  args.insert(args.end(), scenes.begin(), scenes.end());
+  return std::make_unique<ServerProcess>(args, log);
+}
+
+// True once the server has loaded its scenes (GET /ready is 200), within 30 s.
+bool wait_ready(httplib::Client& client) {
+  for (int i = 0; i < 600; ++i) {
+    auto res = client.Get("/ready");
+    if (res && res->status == 200) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return false;
+}
+
 double task_score(const nlohmann::json& report, const std::string& task) {
   for (const auto& t : report["tasks"]) {
     if (t["task"] == task) return t["score"].get<double>();
@@ -32,17 +50,10 @@ TEST(GraftEval, RulesBackboneOnTheSharedQuestions) {
   GRAFT_REQUIRE_VSIBENCH();
   const graft::testing::TempDir temp("graft-eval");
   const fs::path& dir = temp.path();
-  ServerProcess server({GRAFT_SERVER_BINARY, "--config", GRAFT_CONFIG_FILE, "--scenes", (kData / "meta").string(),
-                        "--port", "0"},
-                       dir / "server.log");
+  auto server_process = started_server({(kData / "meta").string()}, dir / "server.log");
+  ServerProcess& server = *server_process;
   httplib::Client client("127.0.0.1", server.port());
-  bool ready = false;
-  for (int i = 0; i < 600 && !ready; ++i) {
-    auto res = client.Get("/ready");
-    ready = res && res->status == 200;
-    if (!ready) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  ASSERT_TRUE(ready) << server.log();
+  ASSERT_TRUE(wait_ready(client)) << server.log();
 
   std::string command = std::string(GRAFT_CLI_BINARY) + " eval --server http://127.0.0.1:" +
                         std::to_string(server.port()) + " --report " + (dir / "report.json").string();
@@ -92,18 +103,12 @@ TEST(GraftEval, AppearanceOrderAndRouteOnImportedFrames) {
   for (auto& object : gate["objects"]) object.erase("visible_frames");
   fs::create_directories(dir / "gate");
   std::ofstream(dir / "gate" / "scene.json") << gate.dump();
-  ServerProcess server({GRAFT_SERVER_BINARY, "--config", GRAFT_CONFIG_FILE, "--scenes", (dir / "gate").string(),
-                        (dir / "exp" / "apartment_manifest.json").string(),
-                        (dir / "exp" / "apartment_mp3d.house").string(), "--port", "0"},
-                       dir / "server.log");
+  auto server_process = started_server({(dir / "gate").string(), (dir / "exp" / "apartment_manifest.json").string(),
+                                        (dir / "exp" / "apartment_mp3d.house").string()},
+                                       dir / "server.log");
+  ServerProcess& server = *server_process;
   httplib::Client client("127.0.0.1", server.port());
-  bool ready = false;
-  for (int i = 0; i < 600 && !ready; ++i) {
-    auto res = client.Get("/ready");
-    ready = res && res->status == 200;
-    if (!ready) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  ASSERT_TRUE(ready) << server.log();
+  ASSERT_TRUE(wait_ready(client)) << server.log();
 
   // Options for an appearance-order question: the native order and three
   // other orders, the native one at option `letter`.
