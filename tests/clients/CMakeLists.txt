@@ -5,9 +5,10 @@ target_link_libraries(graft_eval_test PRIVATE GTest::gtest_main PkgConfig::HTTPL
 target_compile_definitions(graft_eval_test PRIVATE
   GRAFT_SERVER_BINARY="$<TARGET_FILE:graft-server>"
   GRAFT_CLI_BINARY="$<TARGET_FILE:graft>"
+  GRAFT_SCENEGEN_BINARY="$<TARGET_FILE:graft-scenegen>"
   GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json"
   GRAFT_SHARED_DIR="${GRAFT_SHARED_DIR}")
-add_dependencies(graft_eval_test graft-server graft)
+add_dependencies(graft_eval_test graft-server graft graft-scenegen)
 gtest_discover_tests(graft_eval_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
 
 # The `graft` CLI (ask, usage errors) and graft-scenegen, run as the real binaries.
@@ -22,3 +23,9 @@ target_compile_definitions(client_commands_test PRIVATE
   GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}")
 add_dependencies(client_commands_test graft-server graft graft-scenegen)
 gtest_discover_tests(client_commands_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
+
+# The sample apartment exported to every imported format and loaded back: the same answers.
+add_executable(export_agreement_test export_agreement_test.cpp)
+target_link_libraries(export_agreement_test PRIVATE graft_scenegen graft_tools graft_bev graft_ego GTest::gtest_main)
+target_compile_definitions(export_agreement_test PRIVATE GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}")
+gtest_discover_tests(export_agreement_test)
