@@ -1,3 +1,7 @@
 add_executable(metrics_test metrics_test.cpp)
 target_link_libraries(metrics_test PRIVATE graft_metrics GTest::gtest_main)
 gtest_discover_tests(metrics_test)
+
+add_executable(caption_metrics_test caption_metrics_test.cpp ptb_tokenizer_test.cpp scanqa_metrics_test.cpp)
+target_link_libraries(caption_metrics_test PRIVATE graft_metrics GTest::gtest_main)
+gtest_discover_tests(caption_metrics_test)
