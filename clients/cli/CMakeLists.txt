@@ -1,2 +1,3 @@
-add_executable(graft graft_cli.cpp)
+add_executable(graft graft_cli.cpp cli_options.cpp server_client.cpp benchmark_files.cpp score_command.cpp
+                     eval_command.cpp)
 target_link_libraries(graft PRIVATE graft_metrics PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)

@@ -26,6 +26,14 @@ const std::vector<QuestionType>& question_types() {
   return types;
 }
 
+// Every question type of a task is scored alike.
+AnswerKind task_kind(const std::string& task) {
+  for (const QuestionType& type : question_types()) {
+    if (type.task == task) return type.kind;
+  }
+  return AnswerKind::MultipleChoice;
+}
+
 std::string trimmed(const std::string& text) {
   size_t begin = 0, end = text.size();
   while (begin < end && std::isspace(static_cast<unsigned char>(text[begin]))) ++begin;
@@ -182,6 +190,15 @@ nlohmann::json Scoreboard::to_json() const {
   return {{"tasks", tasks_json},
           {"overall", all ? nlohmann::json(*all) : nlohmann::json(nullptr)},
           {"questions", questions()}};
+}
+
+nlohmann::json Scoreboard::lmms_eval_metrics(double scale) const {
+  nlohmann::json out = nlohmann::json::object();
+  for (const TaskScore& t : tasks()) {
+    out[t.task + (task_kind(t.task) == AnswerKind::Numeric ? "_mra" : "_accuracy")] = t.score / 100 * scale;
+  }
+  if (const auto all = overall()) out["vsibench_overall"] = *all / 100 * scale;
+  return out;
 }
 
 std::string Scoreboard::table() const {

@@ -69,6 +69,11 @@ class Scoreboard {
 
   // {"tasks": [{"task", "score", "questions", "variants"?}], "overall", "questions"}
   nlohmann::json to_json() const;
+  // The metric keys lmms-eval's vsibench task writes, each task's score as
+  // `scale` * its mean (scale 1: lmms-eval's 0-1; 100: percent):
+  // "<task>_accuracy" for multiple choice, "<task>_mra" for numeric answers,
+  // "vsibench_overall" the mean of the tasks present.
+  nlohmann::json lmms_eval_metrics(double scale) const;
   // A fixed-width text table, one row per task plus the overall row.
   std::string table() const;
 

@@ -2,6 +2,8 @@
 // through the real server: the per-task table and the JSON report.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
 #include <filesystem>
 #include <thread>
 #include <fstream>
@@ -47,7 +49,10 @@ TEST(GraftEval, RulesBackboneOnTheSharedQuestions) {
                         std::to_string(server.port()) + " --report " + (dir / "report.json").string();
   for (const auto& entry : fs::directory_iterator(kData / "questions")) command += " " + entry.path().string();
   command += " > " + (dir / "table.txt").string() + " 2> " + (dir / "progress.txt").string();
-  ASSERT_EQ(std::system(command.c_str()), 0);
+  // Questions the server refuses (unparseable wordings) are errors: exit code 1.
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
 
   std::ifstream table_in(dir / "table.txt");
   const std::string table((std::istreambuf_iterator<char>(table_in)), std::istreambuf_iterator<char>());

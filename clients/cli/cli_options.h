@@ -1,0 +1,25 @@
+// The `graft` command line: one Options for every command, and the one usage
+// error (exit code 2, usage on stderr).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace graft::cli {
+
+struct Options {
+  std::string command;
+  std::string server;  // --server, else $GRAFT_SERVER, else http://127.0.0.1:8080
+  std::string scene, backbone = "rules", routing = "rules", method = "graft";
+  std::string report;     // eval: the legacy report file
+  std::string output;     // eval: results folder; score: JSON file
+  std::string benchmark;  // score / eval: vsibench or scanqa
+  std::vector<std::string> options, positional;
+  int k = 0, limit = 0, timeout_s = 120, concurrency = 1;
+  bool raw_json = false;
+};
+
+[[noreturn]] void usage_error(const std::string& message);
+Options parse_args(int argc, char** argv);
+
+}  // namespace graft::cli
