@@ -1623,7 +1623,7 @@ components:
           enum: [object_counting, object_abs_distance, object_size_estimation, room_size_estimation,
                  object_rel_distance, object_rel_direction_hard, object_rel_direction_medium,
                  object_rel_direction_easy, route_planning, obj_appearance_order, visual_attribute,
-                 object_location]
+                 object_location, object_query]
         module: {type: string, enum: [tools, bev, ego, serialized_graph, video]}
         backbone: {type: string, enum: [rules, mllm]}
         needs_model: {type: boolean}

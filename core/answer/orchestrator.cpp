@@ -84,7 +84,8 @@ Module route_family(query::Family family) {
     case Family::RoutePlanning: return Module::Bev;
     case Family::ObjAppearanceOrder:
     case Family::VisualAttribute:
-    case Family::ObjectLocation: return Module::Ego;
+    case Family::ObjectLocation:
+    case Family::ObjectQuery: return Module::Ego;
   }
   return Module::Tools;
 }

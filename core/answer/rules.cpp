@@ -173,6 +173,7 @@ json rules_answer(const query::ParsedQuestion& q, const Evidence& evidence, std:
     case Family::ObjAppearanceOrder: return appearance_answer(q, data, text, why_not);
     case Family::VisualAttribute:
     case Family::ObjectLocation:
+    case Family::ObjectQuery:
       why_not = "what an object looks like or where it is must be read from the frames by a model";
       return nullptr;
   }

@@ -398,11 +398,11 @@ ParsedQuestion parse_question(const std::string& question, const std::vector<std
   } else if (!parse_appearance(context, parsed) && !parse_rel_distance(context, parsed, parsed.options) &&
              !parse_abs_distance(context, parsed) && !parse_size(context, parsed) &&
              !parse_counting(context, parsed) && !parse_attribute(context, parsed) &&
-             !parse_location(context, parsed)) {
+             !parse_location(context, parsed) && !parse_object_query(tokens, resolver, parsed)) {
     not_understood(
         "question not understood: it matches none of the known forms (counting, absolute or relative distance, "
         "object or room size, relative direction, route planning, appearance order, what an object looks like, "
-        "where an object is), e.g. 'How many chairs are in this room?'");
+        "where an object is, what or which object a question names), e.g. 'How many chairs are in this room?'");
   }
   attach_option_roles(resolver, parsed);
   return parsed;

@@ -31,4 +31,8 @@ bool is_route_question(const std::vector<Token>& tokens);
 RouteRoles parse_route(const scene::Scene& scene, const std::string& text, const std::vector<Token>& tokens,
                        std::vector<std::string>& notes);
 
+// Open "what / which" object questions (object_query.cpp); false when the
+// question opens otherwise or names no object of the scene.
+bool parse_object_query(const std::vector<Token>& tokens, const ClassResolver& resolver, ParsedQuestion& parsed);
+
 }  // namespace graft::query::detail

@@ -43,9 +43,10 @@ enum class Family {
   ObjAppearanceOrder,
   VisualAttribute,
   ObjectLocation,
+  ObjectQuery,
 };
 // The VSI-Bench question_type spelling ("object_counting", ...), and
-// "visual_attribute" / "object_location" for the open families.
+// "visual_attribute" / "object_location" / "object_query" for the open families.
 const char* family_name(Family family);
 
 enum class MatchRule { None, Exact, Synonym, Suffix, HeadNoun, Room };
@@ -122,7 +123,7 @@ struct ParsedQuestion {
   std::optional<Mention> standing, facing;  // relative direction
   std::optional<Mention> room;     // room size when a room is named ("the kitchen")
   std::optional<RouteRoles> route;
-  std::vector<Mention> categories; // appearance order, in the question's order
+  std::vector<Mention> categories; // appearance order, object query: in the question's order
   std::string attribute;           // visual attribute: color, material, shape, ...
 
   std::vector<Option> options;

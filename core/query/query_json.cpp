@@ -17,6 +17,7 @@ const char* family_name(Family family) {
     case Family::ObjAppearanceOrder: return "obj_appearance_order";
     case Family::VisualAttribute: return "visual_attribute";
     case Family::ObjectLocation: return "object_location";
+    case Family::ObjectQuery: return "object_query";
   }
   return "unknown";
 }
