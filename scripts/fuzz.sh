@@ -12,7 +12,7 @@ build=build-fuzz
 launcher=()
 command -v ccache >/dev/null 2>&1 && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 cmake -S . -B "$build" -DGRAFT_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++ \
-  -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" >/dev/null
+  -DCMAKE_BUILD_TYPE=None "${launcher[@]}" >/dev/null
 cmake --build "$build" -j "$(nproc)" --target graft_fuzzers
 
 export UBSAN_OPTIONS=print_stacktrace=1

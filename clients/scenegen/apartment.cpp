@@ -164,6 +164,7 @@ Apartment build_apartment() {
     o.box.world_from_box = yaw(f.yaw_deg);
     const Vec3 front = o.box.world_from_box * Vec3::UnitY();
     o.normal = f.front_up ? Vec3::UnitZ() : Vec3(front.x(), front.y(), 0.0).normalized();
+    o.normal_given = true;  // authored with the furniture, not estimated
     o.attributes = {{"color", f.colour}, {"material", f.material}};
     s.objects.push_back(o);
     apt.surfaces.push_back(Surface{o.id, o.box, palette().at(f.colour), true});
