@@ -62,7 +62,7 @@ json summarize(const json& value, int depth = 0) {
   }
   if (value.is_array()) return std::to_string(value.size()) + " items";
   if (!value.is_object()) return value;
-  if (depth >= 1) return std::to_string(value.size()) + " members";
+  if (depth >= 2) return std::to_string(value.size()) + " members";
   json out = json::object();
   for (const auto& [key, member] : value.items()) out[key] = summarize(member, depth + 1);
   return out;
@@ -131,7 +131,8 @@ std::map<std::string, json> resume(const fs::path& samples) {
   if (!fs::exists(samples)) return kept;
   for (json& line : read_records(samples.string())) {
     if (line.is_object() && line.value("status", 0) == 200 && line.contains("key") && line["key"].is_string()) {
-      kept[line["key"].get<std::string>()] = std::move(line);
+      const std::string key = line["key"];  // read before the move: json's operator= takes its argument by value
+      kept[key] = std::move(line);
     }
   }
   std::ofstream rewrite(samples, std::ios::trunc);

@@ -23,3 +23,19 @@ target_compile_definitions(client_commands_test PRIVATE
   GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}")
 add_dependencies(client_commands_test graft-server graft graft-scenegen)
 gtest_discover_tests(client_commands_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
+
+# `graft eval` on ScanQA-format questions: the real CLI, the real server on the
+# sample apartment, the mock model; back-pressure from a stand-in server.
+add_executable(eval_scanqa_test eval_scanqa_test.cpp ${PROJECT_SOURCE_DIR}/tests/server/server_process.cpp
+               ${PROJECT_SOURCE_DIR}/tests/server/fixtures.cpp)
+target_include_directories(eval_scanqa_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
+target_link_libraries(eval_scanqa_test PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(eval_scanqa_test PRIVATE
+  GRAFT_SERVER_BINARY="$<TARGET_FILE:graft-server>"
+  GRAFT_CLI_BINARY="$<TARGET_FILE:graft>"
+  GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json"
+  GRAFT_CLI_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
+  GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}")
+graft_use_mock_model(eval_scanqa_test)
+add_dependencies(eval_scanqa_test graft-server graft)
+gtest_discover_tests(eval_scanqa_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
