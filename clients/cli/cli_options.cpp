@@ -12,6 +12,7 @@ const char* kUsage =
     "       graft eval [--benchmark vsibench|scanqa] [--concurrency N] [--output DIR] [--report FILE]\n"
     "                  [--limit N] [flags] QUESTIONS.json|.jsonl...\n"
     "       graft score --benchmark vsibench|scanqa [--output FILE] PREDICTIONS GOLD\n"
+    "       graft report [--output PREFIX] RESULTS.json|DIR...\n"
     "flags: --server URL  --backbone rules|mllm  --routing rules|model\n"
     "       --method graft|serialized_graph|video|tools|bev|ego  --k N  --timeout S\n";
 
@@ -41,7 +42,7 @@ Options parse_args(int argc, char** argv) {
     std::fputs(kUsage, stdout);
     std::exit(0);
   }
-  if (o.command != "ask" && o.command != "eval" && o.command != "score") {
+  if (o.command != "ask" && o.command != "eval" && o.command != "score" && o.command != "report") {
     usage_error("unknown command '" + o.command + "'");
   }
   o.server = std::getenv("GRAFT_SERVER") ? std::getenv("GRAFT_SERVER") : "http://127.0.0.1:8080";

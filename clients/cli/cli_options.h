@@ -12,7 +12,7 @@ struct Options {
   std::string server;  // --server, else $GRAFT_SERVER, else http://127.0.0.1:8080
   std::string scene, backbone = "rules", routing = "rules", method = "graft";
   std::string report;     // eval: the legacy report file
-  std::string output;     // eval: results folder; score: JSON file
+  std::string output;     // eval: results folder; score: JSON file; report: file prefix
   std::string benchmark;  // score / eval: vsibench or scanqa
   std::vector<std::string> options, positional;
   int k = 0, limit = 0, timeout_s = 120, concurrency = 1;

@@ -2,6 +2,7 @@
 //   graft ask --scene ID [--option "A. left"]... "question"
 //   graft eval [--benchmark vsibench|scanqa] [--concurrency N] [--output DIR] QUESTIONS...
 //   graft score --benchmark vsibench|scanqa PREDICTIONS GOLD...
+//   graft report [--output PREFIX] RESULTS...
 // Common flags: --server URL (default $GRAFT_SERVER or http://127.0.0.1:8080),
 // --backbone rules|mllm, --routing rules|model, --method NAME, --k N.
 #include <cstdio>
@@ -11,6 +12,7 @@
 
 #include "cli_options.h"
 #include "eval_command.h"
+#include "report_command.h"
 #include "score_command.h"
 #include "server_client.h"
 
@@ -51,6 +53,7 @@ int main(int argc, char** argv) {
   try {
     if (o.command == "ask") return ask(o);
     if (o.command == "score") return run_score(o);
+    if (o.command == "report") return run_report(o);
     return run_eval(o);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "graft: %s\n", e.what());

@@ -10,8 +10,8 @@ target_compile_definitions(graft_eval_test PRIVATE
 add_dependencies(graft_eval_test graft-server graft)
 gtest_discover_tests(graft_eval_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
 
-# The `graft` CLI (ask, score, usage errors) and graft-scenegen, run as the real binaries.
-add_executable(client_commands_test cli_test.cpp scenegen_test.cpp score_test.cpp ${PROJECT_SOURCE_DIR}/tests/server/server_process.cpp)
+# The `graft` CLI (ask, score, report, usage errors) and graft-scenegen, run as the real binaries.
+add_executable(client_commands_test cli_test.cpp scenegen_test.cpp score_test.cpp report_test.cpp ${PROJECT_SOURCE_DIR}/tests/server/server_process.cpp)
 target_include_directories(client_commands_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
 target_link_libraries(client_commands_test PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(client_commands_test PRIVATE
