@@ -232,39 +232,44 @@ int run_eval(const Options& given) {
 
   std::ofstream samples_out;
   if (!o.output.empty()) samples_out.open(samples_path, std::ios::app);
-  std::mutex mutex;  // guards done, samples_out, progress, unreachable
+  std::mutex mutex;  // guards done, samples_out, progress, fatal
   Progress progress(questions.size(), questions.size() - pending.size());
   std::atomic<size_t> next{0};
-  std::string unreachable;
-  auto worker = [&] {
-    ServerClient client(o);
+  std::string fatal;  // an unreachable server or a question file at fault: the run stops
+  auto ask_pending = [&](ServerClient& client) {
     for (size_t n; (n = next++) < pending.size();) {
       {
         std::lock_guard<std::mutex> lock(mutex);
-        if (!unreachable.empty()) return;
+        if (!fatal.empty()) return;
       }
       const EvalQuestion& q = questions[pending[n]];
       const auto start = Clock::now();
       int attempts = 0;
       const Reply reply = ask(client, o, q, attempts);
       const double ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-      std::lock_guard<std::mutex> lock(mutex);
-      if (reply.status == 0) {
-        unreachable = error_message(reply.body);
-        return;
-      }
+      if (reply.status == 0) throw std::runtime_error(error_message(reply.body));
       json line = sample(o, q, pending[n], reply, attempts, ms);
+      std::lock_guard<std::mutex> lock(mutex);
       if (samples_out.is_open()) samples_out << line.dump() << "\n" << std::flush;
       progress.completed(reply.status != 200);
       done[q.key] = std::move(line);
+    }
+  };
+  auto worker = [&] {
+    try {
+      ServerClient client(o);
+      ask_pending(client);
+    } catch (const std::exception& e) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (fatal.empty()) fatal = e.what();
     }
   };
   std::vector<std::thread> workers;
   const size_t threads = std::min<size_t>(o.concurrency, std::max<size_t>(pending.size(), 1));
   for (size_t t = 0; t < threads; ++t) workers.emplace_back(worker);
   for (auto& t : workers) t.join();
-  if (!unreachable.empty()) {
-    std::fprintf(stderr, "\ngraft: %s\n", unreachable.c_str());
+  if (!fatal.empty()) {
+    std::fprintf(stderr, "\ngraft: %s\n", fatal.c_str());
     return 1;
   }
 

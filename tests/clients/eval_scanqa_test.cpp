@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "cli_run.h"
 #include "fixtures.h"
 #include "http_helpers.h"
 #include "mock_process.h"
@@ -29,17 +30,7 @@ namespace fs = std::filesystem;
 const std::string kQuestions = std::string(GRAFT_CLI_FIXTURES) + "/scanqa_apartment.json";
 const std::string kSampleScene = std::string(GRAFT_SAMPLE_DIR) + "/apartment/scene.json";
 
-struct CliResult {
-  int status;
-  std::string out, err;
-};
-
-CliResult graft_eval(std::vector<std::string> args) {
-  args.insert(args.begin(), {GRAFT_CLI_BINARY, "eval"});
-  CliResult run{};
-  run.status = run_to_exit(args, run.out, run.err, 120);
-  return run;
-}
+CliResult graft_eval(std::vector<std::string> args) { return run_graft("eval", std::move(args)); }
 
 std::map<std::string, json> samples(const fs::path& file) {
   std::map<std::string, json> out;
@@ -49,11 +40,6 @@ std::map<std::string, json> samples(const fs::path& file) {
     out[sample["question_id"].get<std::string>()] = sample;
   }
   return out;
-}
-
-json read_json(const fs::path& file) {
-  std::ifstream in(file);
-  return json::parse(in);
 }
 
 class EvalScanqa : public ::testing::Test {
@@ -120,13 +106,15 @@ TEST_F(EvalScanqa, ModelBackboneReadsTwoRetrievedFramesPerQuestion) {
   EXPECT_EQ(desk["evidence"]["images"], 2);
   for (const auto& request : mock_->chat_requests()) {
     const std::string body = request["body"].dump();
-    if (body.find("What is on the desk?") != std::string::npos) EXPECT_EQ(request["image_count"], 2);
+    if (body.find("What is on the desk?") != std::string::npos) {
+      EXPECT_EQ(request["image_count"], 2);
+    }
     if (body.find("What color is the refrigerator?") != std::string::npos) {
       EXPECT_EQ(request["image_count"], fridge_images);
     }
   }
 
-  const json results = read_json(out / "results.json");
+  const json results = read_json_file(out / "results.json");
   EXPECT_DOUBLE_EQ(results["results"]["scanqa"]["EM@1,none"].get<double>(), 0.25);
   EXPECT_DOUBLE_EQ(results["results_percent"]["scanqa"]["EM@1,none"].get<double>(), 25.0);
   EXPECT_EQ(results["results"]["scanqa"]["METEOR_stages,none"], "exact+stem");
@@ -164,7 +152,7 @@ TEST_F(EvalScanqa, RulesBackboneAndResume) {
   EXPECT_EQ(lines.at("apartment-2")["score"], 1.0);
   EXPECT_EQ(lines.at("apartment-0")["needs_model"], true);
   EXPECT_EQ(lines.at("apartment-0")["prediction"], "");
-  const json results = read_json(out / "results.json");
+  const json results = read_json_file(out / "results.json");
   EXPECT_DOUBLE_EQ(results["results"]["scanqa"]["EM@1,none"].get<double>(), 0.25);
   EXPECT_EQ(mock_->chat_requests().size(), 0u);
 }

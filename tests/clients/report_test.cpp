@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "server_process.h"
+#include "cli_run.h"
 #include "temp_dir.h"
 
 namespace graft::testing {
@@ -17,17 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct CliResult {
-  int status;
-  std::string out, err;
-};
-
-CliResult graft_report(std::vector<std::string> args) {
-  args.insert(args.begin(), {GRAFT_CLI_BINARY, "report"});
-  CliResult run{};
-  run.status = run_to_exit(args, run.out, run.err, 60);
-  return run;
-}
+CliResult graft_report(std::vector<std::string> args) { return run_graft("report", std::move(args)); }
 
 std::string read_text(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);

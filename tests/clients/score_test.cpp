@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "server_process.h"
+#include "cli_run.h"
 #include "temp_dir.h"
 
 namespace graft::testing {
@@ -15,22 +15,7 @@ namespace {
 
 const std::string kFixtures = GRAFT_CLI_FIXTURES;
 
-struct CliResult {
-  int status;
-  std::string out, err;
-};
-
-CliResult graft_score(std::vector<std::string> args) {
-  args.insert(args.begin(), {GRAFT_CLI_BINARY, "score"});
-  CliResult run{};
-  run.status = run_to_exit(args, run.out, run.err, 60);
-  return run;
-}
-
-nlohmann::json read_json(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
+CliResult graft_score(std::vector<std::string> args) { return run_graft("score", std::move(args)); }
 
 // apartment-0 "Silver." -> "silver": exact (EM 1, F 1); apartment-1 "on the
 // desk" vs "on desk": F = 2 (2/3)(1) / (5/3) = 0.8; apartment-2 has no
@@ -43,7 +28,7 @@ TEST(GraftScore, ScanqaPredictionsInScanqasFormat) {
   ASSERT_EQ(run.status, 0) << run.err;
   EXPECT_NE(run.out.find("EM@1                        50.00"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("METEOR (exact+stem)"), std::string::npos);
-  const auto scores = read_json(temp / "scores.json");
+  const auto scores = read_json_file(temp / "scores.json");
   EXPECT_EQ(scores["benchmark"], "scanqa");
   EXPECT_EQ(scores["questions"], 4);
   EXPECT_EQ(scores["missing"], 1);
@@ -64,7 +49,7 @@ TEST(GraftScore, VsibenchJsonLinesWithLmmsEvalKeys) {
                                kFixtures + "/vsibench_apartment.json"});
   ASSERT_EQ(run.status, 0) << run.err;
   EXPECT_NE(run.out.find("object_size_estimation                   1    60.0"), std::string::npos) << run.out;
-  const auto scores = read_json(temp / "scores.json");
+  const auto scores = read_json_file(temp / "scores.json");
   const auto& fraction = scores["results"]["vsibench"];
   EXPECT_DOUBLE_EQ(fraction["object_counting_mra"].get<double>(), 1.0);
   EXPECT_NEAR(fraction["object_size_estimation_mra"].get<double>(), 0.6, 1e-12);
