@@ -99,7 +99,8 @@ std::string join_words(const std::vector<std::string>& words, size_t begin, size
 }
 
 bool starts_with(const std::vector<std::string>& words, size_t at, const std::vector<std::string>& prefix) {
-  if (at + prefix.size() > words.size()) return false;
+  // Written so that an `at` past the end (a caller's size_t underflow) cannot wrap around.
+  if (at > words.size() || prefix.size() > words.size() - at) return false;
   return std::equal(prefix.begin(), prefix.end(), words.begin() + static_cast<std::ptrdiff_t>(at));
 }
 
