@@ -11,14 +11,15 @@ target_compile_definitions(graft_eval_test PRIVATE
 add_dependencies(graft_eval_test graft-server graft graft-scenegen)
 gtest_discover_tests(graft_eval_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
 
-# The `graft` CLI (ask, usage errors) and graft-scenegen, run as the real binaries.
-add_executable(client_commands_test cli_test.cpp scenegen_test.cpp ${PROJECT_SOURCE_DIR}/tests/server/server_process.cpp)
+# The `graft` CLI (ask, score, report, usage errors) and graft-scenegen, run as the real binaries.
+add_executable(client_commands_test cli_test.cpp scenegen_test.cpp score_test.cpp report_test.cpp ${PROJECT_SOURCE_DIR}/tests/server/server_process.cpp)
 target_include_directories(client_commands_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
 target_link_libraries(client_commands_test PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(client_commands_test PRIVATE
   GRAFT_SERVER_BINARY="$<TARGET_FILE:graft-server>"
   GRAFT_CLI_BINARY="$<TARGET_FILE:graft>"
   GRAFT_SCENEGEN_BINARY="$<TARGET_FILE:graft-scenegen>"
+  GRAFT_CLI_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
   GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json"
   GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}")
 add_dependencies(client_commands_test graft-server graft graft-scenegen)
@@ -29,3 +30,18 @@ add_executable(export_agreement_test export_agreement_test.cpp)
 target_link_libraries(export_agreement_test PRIVATE graft_scenegen graft_tools graft_bev graft_ego GTest::gtest_main)
 target_compile_definitions(export_agreement_test PRIVATE GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}")
 gtest_discover_tests(export_agreement_test)
+# `graft eval` on ScanQA-format questions: the real CLI, the real server on the
+# sample apartment, the mock model; back-pressure from a stand-in server.
+add_executable(eval_scanqa_test eval_scanqa_test.cpp ${PROJECT_SOURCE_DIR}/tests/server/server_process.cpp
+               ${PROJECT_SOURCE_DIR}/tests/server/fixtures.cpp)
+target_include_directories(eval_scanqa_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
+target_link_libraries(eval_scanqa_test PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(eval_scanqa_test PRIVATE
+  GRAFT_SERVER_BINARY="$<TARGET_FILE:graft-server>"
+  GRAFT_CLI_BINARY="$<TARGET_FILE:graft>"
+  GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json"
+  GRAFT_CLI_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
+  GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}")
+graft_use_mock_model(eval_scanqa_test)
+add_dependencies(eval_scanqa_test graft-server graft)
+gtest_discover_tests(eval_scanqa_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <sys/wait.h>
+
 #include <filesystem>
 #include <thread>
 #include <fstream>
@@ -59,7 +61,10 @@ TEST(GraftEval, RulesBackboneOnTheSharedQuestions) {
                         std::to_string(server.port()) + " --report " + (dir / "report.json").string();
   for (const auto& entry : fs::directory_iterator(kData / "questions")) command += " " + entry.path().string();
   command += " > " + (dir / "table.txt").string() + " 2> " + (dir / "progress.txt").string();
-  ASSERT_EQ(std::system(command.c_str()), 0);
+  // Questions the server refuses (unparseable wordings) are errors: exit code 1.
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
 
   std::ifstream table_in(dir / "table.txt");
   const std::string table((std::istreambuf_iterator<char>(table_in)), std::istreambuf_iterator<char>());
