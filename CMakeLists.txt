@@ -23,8 +23,8 @@ if(GRAFT_FUZZ)
   endif()
   # Every library is instrumented for coverage and checked by ASan and UBSan;
   # only the fuzz targets link libFuzzer's main. Any UB report stops the run.
-  # -O1 with line tables only (as libFuzzer's own docs build): a third of the
-  # compile time of -O2 -g, and stack traces still name file and line.
+  # -O1 with line tables only (as libFuzzer's own docs build): quicker to
+  # compile than -O2 -g, and stack traces still name file and line.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
                       -fno-omit-frame-pointer -O1 -gline-tables-only)
   add_link_options(-fsanitize=address,undefined)

@@ -32,8 +32,9 @@ ParsedFile read_scene_manifest(const nlohmann::json& document, const fs::path& f
   if (!root.has("frames")) return parsed;
   for (const auto& [scene_id, folder_reader] : root.field("frames").members()) {
     const fs::path folder = base / folder_reader.nonempty_string();
+    const std::string& id = scene_id;  // C++17 lambdas cannot capture a structured binding
     auto scene = std::find_if(parsed.scenes.begin(), parsed.scenes.end(),
-                              [&](const Scene& s) { return s.id == scene_id; });
+                              [&](const Scene& s) { return s.id == id; });
     if (scene == parsed.scenes.end()) {
       parsed.failures.push_back(LoadFailure{file.string(), folder_reader.pointer(),
                                             "no scene '" + scene_id + "' in the listed scene files"});

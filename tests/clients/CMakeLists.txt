@@ -1,5 +1,6 @@
 # `graft eval` end to end: the real CLI against the real server on the shared VSI-Bench scenes.
-add_executable(graft_eval_test graft_eval_test.cpp ${PROJECT_SOURCE_DIR}/tests/server/server_process.cpp)
+add_executable(graft_eval_test graft_eval_test.cpp)
+target_link_libraries(graft_eval_test PRIVATE graft_server_test_support)
 target_include_directories(graft_eval_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
 target_link_libraries(graft_eval_test PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(graft_eval_test PRIVATE
@@ -12,7 +13,8 @@ add_dependencies(graft_eval_test graft-server graft graft-scenegen)
 gtest_discover_tests(graft_eval_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
 
 # The `graft` CLI (ask, score, report, usage errors) and graft-scenegen, run as the real binaries.
-add_executable(client_commands_test cli_test.cpp scenegen_test.cpp score_test.cpp report_test.cpp ${PROJECT_SOURCE_DIR}/tests/server/server_process.cpp)
+add_executable(client_commands_test cli_test.cpp scenegen_test.cpp score_test.cpp report_test.cpp)
+target_link_libraries(client_commands_test PRIVATE graft_server_test_support)
 target_include_directories(client_commands_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
 target_link_libraries(client_commands_test PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(client_commands_test PRIVATE
@@ -32,8 +34,8 @@ target_compile_definitions(export_agreement_test PRIVATE GRAFT_SAMPLE_DIR="${GRA
 gtest_discover_tests(export_agreement_test)
 # `graft eval` on ScanQA-format questions: the real CLI, the real server on the
 # sample apartment, the mock model; back-pressure from a stand-in server.
-add_executable(eval_scanqa_test eval_scanqa_test.cpp ${PROJECT_SOURCE_DIR}/tests/server/server_process.cpp
-               ${PROJECT_SOURCE_DIR}/tests/server/fixtures.cpp)
+add_executable(eval_scanqa_test eval_scanqa_test.cpp)
+target_link_libraries(eval_scanqa_test PRIVATE graft_server_test_support)
 target_include_directories(eval_scanqa_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
 target_link_libraries(eval_scanqa_test PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(eval_scanqa_test PRIVATE

@@ -14,7 +14,8 @@ endif()
 # The four egocentric routes on the real graft-server binary (helpers from tests/server).
 if(TARGET graft-server)
   set(SERVER_TESTS ${PROJECT_SOURCE_DIR}/tests/server)
-  add_executable(ego_routes_test ego_routes_test.cpp ${SERVER_TESTS}/fixtures.cpp ${SERVER_TESTS}/server_process.cpp)
+  add_executable(ego_routes_test ego_routes_test.cpp)
+  target_link_libraries(ego_routes_test PRIVATE graft_server_test_support)
   target_include_directories(ego_routes_test PRIVATE ${SERVER_TESTS} ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(ego_routes_test PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
     Threads::Threads opencv_core opencv_imgcodecs)

@@ -191,9 +191,13 @@ TEST_F(BevRoutesTest, RouteJsonHasMarksStepsTurnsAndImage) {
   const std::string bytes = png(kRoute, kFridgeRoute);
   EXPECT_EQ(r.body["image"]["base64"], graft::base64_encode(bytes));
   const cv::Mat img = decode(bytes);
-  for (const std::string name : {"refrigerator", "stove", "table"})
-    for (const json& mark : marks)
-      if (mark["name"] == name) EXPECT_EQ(pixel_of(img, r.body["transform"], mark), bgr(mark["color"])) << name;
+  for (const std::string name : {"refrigerator", "stove", "table"}) {
+    for (const json& mark : marks) {
+      if (mark["name"] == name) {
+        EXPECT_EQ(pixel_of(img, r.body["transform"], mark), bgr(mark["color"])) << name;
+      }
+    }
+  }
 }
 
 TEST_F(BevRoutesTest, RouteFacingModes) {
