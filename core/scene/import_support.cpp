@@ -97,6 +97,36 @@ long TextRecord::index(size_t i) const {
   return value;
 }
 
+namespace {
+
+// Whether `text` is well-formed UTF-8 (RFC 3629: no overlong forms, no
+// surrogates, nothing above U+10FFFF). Names read from text files end up in
+// JSON replies, which must be valid UTF-8, as the JSON reader already
+// guarantees for the JSON formats.
+bool valid_utf8(std::string_view text) {
+  for (size_t i = 0; i < text.size();) {
+    const auto byte = [&](size_t k) { return static_cast<unsigned char>(text[k]); };
+    const unsigned lead = byte(i);
+    size_t length = 0;
+    unsigned min = 0, code = 0;
+    if (lead < 0x80) { ++i; continue; }
+    if ((lead & 0xE0) == 0xC0) { length = 2; min = 0x80; code = lead & 0x1F; }
+    else if ((lead & 0xF0) == 0xE0) { length = 3; min = 0x800; code = lead & 0x0F; }
+    else if ((lead & 0xF8) == 0xF0) { length = 4; min = 0x10000; code = lead & 0x07; }
+    else return false;
+    if (i + length > text.size()) return false;
+    for (size_t k = 1; k < length; ++k) {
+      if ((byte(i + k) & 0xC0) != 0x80) return false;
+      code = (code << 6) | (byte(i + k) & 0x3F);
+    }
+    if (code < min || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) return false;
+    i += length;
+  }
+  return true;
+}
+
+}  // namespace
+
 void for_each_record(std::string_view text, const std::filesystem::path& file, size_t max_lines,
                      const std::function<void(const TextRecord&)>& visit) {
   constexpr size_t kMaxLineBytes = 64 * 1024;
@@ -110,6 +140,7 @@ void for_each_record(std::string_view text, const std::filesystem::path& file, s
     if (content.size() > kMaxLineBytes) {
       TextRecord(file, line, "").fail("line longer than " + std::to_string(kMaxLineBytes) + " bytes");
     }
+    if (!valid_utf8(content)) TextRecord(file, line, "").fail("line is not valid UTF-8");
     visit(TextRecord(file, line, content));
   }
   if (line == 0) TextRecord(file, 1, "").fail("empty file");

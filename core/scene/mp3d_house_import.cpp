@@ -114,7 +114,7 @@ Scene parse_mp3d_house(std::string_view text, const std::filesystem::path& file,
                        size_t max_lines) {
   Scene scene = detail::imported_scene(file.stem().string(), "mp3d.house", "matterport3d", file);
 
-  IndexMap levels, regions, surfaces, categories, images;
+  IndexMap levels, regions, surfaces, categories, objects, images;
   std::vector<Surface> surface_list;
   std::vector<Category> category_list;
   struct PendingObject {
@@ -179,6 +179,7 @@ Scene parse_mp3d_house(std::string_view text, const std::filesystem::path& file,
       r.require(16);
       ObjectNode object;
       object.id = "object_" + std::to_string(r.index(1));
+      objects.add(r, r.index(1), scene.objects.size(), "object");  // ids must be unique
       object.box.center = r.vec3(4);
       const Vec3 a0 = r.vec3(7).normalized(), a1 = r.vec3(10).normalized();
       Mat3 axes;

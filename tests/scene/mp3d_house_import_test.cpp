@@ -174,4 +174,35 @@ TEST(Mp3dHouseImport, RecordCountIsBounded) {
   }
 }
 
+// Two O records with one index would give two objects one id (the fuzzer
+// found it: the scene then failed to load back from its own native JSON).
+TEST(Mp3dHouseImport, ARepeatedObjectIndexIsRefusedWithItsLine) {
+  graft::testing::TempDir dir;
+  const std::string repeated = kHandMadeHouse + std::string(
+      "O  0 0 1  1 1 0.4  1 0 0  0 1 0  0.2 0.2 0.2  0 0 0 0 0 0 0 0\n");
+  try {
+    graft::scene::load_scene_file(write_house(dir, repeated));
+    ADD_FAILURE() << "a repeated object index loaded";
+  } catch (const SceneFormatError& e) {
+    EXPECT_EQ(e.failure().line, 14u);
+    EXPECT_NE(e.failure().problem.find("duplicate or negative object index 0"), std::string::npos)
+        << e.failure().problem;
+  }
+}
+
+// Names from text files reach JSON replies, so a line must be valid UTF-8
+// (the fuzzer found a category name that made the native JSON unwritable).
+TEST(Mp3dHouseImport, ALineThatIsNotUtf8IsRefusedWithItsLine) {
+  graft::testing::TempDir dir;
+  std::string broken = kHandMadeHouse;
+  broken.replace(broken.find("kitchen#table"), 1, "\xff");
+  try {
+    graft::scene::load_scene_file(write_house(dir, broken));
+    ADD_FAILURE() << "invalid UTF-8 loaded";
+  } catch (const SceneFormatError& e) {
+    EXPECT_EQ(e.failure().line, 11u);
+    EXPECT_NE(e.failure().problem.find("not valid UTF-8"), std::string::npos) << e.failure().problem;
+  }
+}
+
 }  // namespace
