@@ -1,6 +1,6 @@
-// The scene loader: one scene file, native graft.scene/1 or VSI-Bench meta
-// (detected by content), through SceneStore::load exactly as the server loads
-// it, visible-frame completion included.
+// The scene loader: one scene file in any format detected by content (native,
+// VSI-Bench meta, Spark-DSG JSON, Matterport3D .house), through SceneStore::load
+// exactly as the server loads it, visible-frame completion included.
 //
 // The loader reads files only, so each input is written to one temp file.
 // Checked: load never throws (a bad file is listed under failures, naming the
