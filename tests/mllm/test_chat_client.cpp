@@ -10,7 +10,7 @@
 #include "closed_port.h"
 #include "common/error.h"
 #include "mllm/chat_client.h"
-#include "mock_process.h"
+#include "mock_suite.h"
 
 using graft::Error;
 using graft::ErrorKind;
@@ -82,15 +82,8 @@ std::vector<long> backoff_of(const Error& e) {
   return e.details().value("backoff_ms", std::vector<long>{999999});
 }
 
-class ChatClientTest : public ::testing::Test {
+class ChatClientTest : public mock_model::MockSuite<ChatClientTest> {
  protected:
-  static void SetUpTestSuite() { mock_ = new mock_model::MockProcess(); }
-  static void TearDownTestSuite() {
-    delete mock_;
-    mock_ = nullptr;
-  }
-  void SetUp() override { mock_->reset(); }
-
   ClientConfig config() const {
     ClientConfig c;
     c.base_url = mock_->base_url();
@@ -104,10 +97,7 @@ class ChatClientTest : public ::testing::Test {
     return c;
   }
 
-  static mock_model::MockProcess* mock_;
 };
-
-mock_model::MockProcess* ChatClientTest::mock_ = nullptr;
 
 TEST_F(ChatClientTest, TextReplyAndWhatWasSent) {
   mock_->script(json::array({{{"text", "B. towel"}}}));

@@ -7,7 +7,7 @@
 
 #include "common/error.h"
 #include "mllm/chat_client.h"
-#include "mock_process.h"
+#include "mock_suite.h"
 #include "mllm/wire_format.h"
 
 using graft::Error;
@@ -20,15 +20,11 @@ using nlohmann::json;
 
 namespace {
 
-class DialectTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() { mock_ = new mock_model::MockProcess({"--model", "served-vlm"}); }
-  static void TearDownTestSuite() {
-    delete mock_;
-    mock_ = nullptr;
-  }
-  void SetUp() override { mock_->reset(); }
+class DialectTest : public mock_model::MockSuite<DialectTest> {
+ public:
+  static std::vector<std::string> mock_args() { return {"--model", "served-vlm"}; }
 
+ protected:
   static ClientConfig config() {
     ClientConfig c;
     c.base_url = mock_->base_url();
@@ -56,10 +52,7 @@ class DialectTest : public ::testing::Test {
     return Error(ErrorKind::Internal, "none");
   }
 
-  static mock_model::MockProcess* mock_;
 };
-
-mock_model::MockProcess* DialectTest::mock_ = nullptr;
 
 TEST_F(DialectTest, RetryAfterLongerThanTheBackoffCapIsWaitedInFull) {
   mock_->script(json::array({{{"fault", "status"}, {"status", 429}, {"retry_after", 1}}, {{"text", "A"}}}));

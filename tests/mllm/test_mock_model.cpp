@@ -2,30 +2,23 @@
 // OpenAI-compatible server, or client tests against it prove little.
 #include <gtest/gtest.h>
 
-#include "mock_process.h"
+#include "mock_suite.h"
 
 using nlohmann::json;
 
 namespace {
 
-class MockModelTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() { mock_ = new mock_model::MockProcess({"--model", "served-vlm"}); }
-  static void TearDownTestSuite() {
-    delete mock_;
-    mock_ = nullptr;
-  }
-  void SetUp() override { mock_->reset(); }
+class MockModelTest : public mock_model::MockSuite<MockModelTest> {
+ public:
+  static std::vector<std::string> mock_args() { return {"--model", "served-vlm"}; }
 
+ protected:
   httplib::Result post_chat(const json& body) {
     httplib::Client client("127.0.0.1", mock_->port());
     return client.Post("/v1/chat/completions", body.dump(), "application/json");
   }
 
-  static mock_model::MockProcess* mock_;
 };
-
-mock_model::MockProcess* MockModelTest::mock_ = nullptr;
 
 const json kUser = {{"role", "user"}, {"content", "hi"}};
 const json kAskCount = {

@@ -6,7 +6,7 @@
 
 #include "common/error.h"
 #include "mllm/chat_client.h"
-#include "mock_process.h"
+#include "mock_suite.h"
 
 using graft::Error;
 using graft::ErrorKind;
@@ -18,15 +18,8 @@ using nlohmann::json;
 
 namespace {
 
-class RetryAfterTest : public ::testing::Test {
+class RetryAfterTest : public mock_model::MockSuite<RetryAfterTest> {
  protected:
-  static void SetUpTestSuite() { mock_ = new mock_model::MockProcess(); }
-  static void TearDownTestSuite() {
-    delete mock_;
-    mock_ = nullptr;
-  }
-  void SetUp() override { mock_->reset(); }
-
   // backoff_max_ms caps only our own backoff: a server's Retry-After is
   // waited as sent, so the header's size decides whether a retry can fit.
   static ClientConfig config(long backoff_max_ms) {
@@ -52,10 +45,7 @@ class RetryAfterTest : public ::testing::Test {
     return {{"fault", "status"}, {"status", 429}, {"retry_after", retry_after}, {"message", "slow down"}};
   }
 
-  static mock_model::MockProcess* mock_;
 };
-
-mock_model::MockProcess* RetryAfterTest::mock_ = nullptr;
 
 }  // namespace
 
