@@ -1,30 +1,22 @@
 # `graft eval` end to end: the real CLI against the real server on the shared VSI-Bench scenes.
 add_executable(graft_eval_test graft_eval_test.cpp)
 target_link_libraries(graft_eval_test PRIVATE graft_server_test_support)
-target_include_directories(graft_eval_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
-target_link_libraries(graft_eval_test PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(graft_eval_test PRIVATE
-  GRAFT_SERVER_BINARY="$<TARGET_FILE:graft-server>"
   GRAFT_CLI_BINARY="$<TARGET_FILE:graft>"
   GRAFT_SCENEGEN_BINARY="$<TARGET_FILE:graft-scenegen>"
-  GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json"
   GRAFT_SHARED_DIR="${GRAFT_SHARED_DIR}")
-add_dependencies(graft_eval_test graft-server graft graft-scenegen)
+add_dependencies(graft_eval_test graft graft-scenegen)
 gtest_discover_tests(graft_eval_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
 
 # The `graft` CLI (ask, score, report, usage errors) and graft-scenegen, run as the real binaries.
 add_executable(client_commands_test cli_test.cpp scenegen_test.cpp score_test.cpp report_test.cpp)
 target_link_libraries(client_commands_test PRIVATE graft_server_test_support)
-target_include_directories(client_commands_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
-target_link_libraries(client_commands_test PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(client_commands_test PRIVATE
-  GRAFT_SERVER_BINARY="$<TARGET_FILE:graft-server>"
   GRAFT_CLI_BINARY="$<TARGET_FILE:graft>"
   GRAFT_SCENEGEN_BINARY="$<TARGET_FILE:graft-scenegen>"
   GRAFT_CLI_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
-  GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json"
   GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}")
-add_dependencies(client_commands_test graft-server graft graft-scenegen)
+add_dependencies(client_commands_test graft graft-scenegen)
 gtest_discover_tests(client_commands_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
 
 # The sample apartment exported to every imported format and loaded back: the same answers.
@@ -36,14 +28,10 @@ gtest_discover_tests(export_agreement_test)
 # sample apartment, the mock model; back-pressure from a stand-in server.
 add_executable(eval_scanqa_test eval_scanqa_test.cpp)
 target_link_libraries(eval_scanqa_test PRIVATE graft_server_test_support)
-target_include_directories(eval_scanqa_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
-target_link_libraries(eval_scanqa_test PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(eval_scanqa_test PRIVATE
-  GRAFT_SERVER_BINARY="$<TARGET_FILE:graft-server>"
   GRAFT_CLI_BINARY="$<TARGET_FILE:graft>"
-  GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json"
   GRAFT_CLI_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
   GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}")
 graft_use_mock_model(eval_scanqa_test)
-add_dependencies(eval_scanqa_test graft-server graft)
+add_dependencies(eval_scanqa_test graft)
 gtest_discover_tests(eval_scanqa_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)

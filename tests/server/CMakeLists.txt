@@ -5,49 +5,34 @@
 # fixtures), compiled once; tests/ego and tests/clients link it too.
 add_library(graft_server_test_support STATIC fixtures.cpp server_process.cpp)
 target_include_directories(graft_server_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(graft_server_test_support PUBLIC GTest::gtest nlohmann_json::nlohmann_json Threads::Threads)
-target_compile_definitions(graft_server_test_support PRIVATE
-  GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json")
-add_executable(server_test server_test.cpp)
-target_link_libraries(server_test PRIVATE graft_server_test_support)
-target_link_libraries(server_test PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
-target_compile_definitions(server_test PRIVATE
+# Every suite that links it starts the real binary, so the binary, its path and
+# the default config come with it.
+target_link_libraries(graft_server_test_support PUBLIC GTest::gtest_main PkgConfig::HTTPLIB
+  nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(graft_server_test_support PUBLIC
   GRAFT_SERVER_BINARY="$<TARGET_FILE:graft-server>"
   GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json")
-add_dependencies(server_test graft-server)
+add_dependencies(graft_server_test_support graft-server)
+
+add_executable(server_test server_test.cpp)
+target_link_libraries(server_test PRIVATE graft_server_test_support)
 gtest_discover_tests(server_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 
 # Hostile HTTP-level input over raw sockets (framing, codings, floods, slow
 # clients); zlib builds the gzip bodies.
 find_package(ZLIB REQUIRED)
 add_executable(http_intake_test http_intake_test.cpp)
-target_link_libraries(http_intake_test PRIVATE graft_server_test_support)
-target_link_libraries(http_intake_test PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
-  Threads::Threads ZLIB::ZLIB)
-target_compile_definitions(http_intake_test PRIVATE
-  GRAFT_SERVER_BINARY="$<TARGET_FILE:graft-server>"
-  GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json")
-add_dependencies(http_intake_test graft-server)
+target_link_libraries(http_intake_test PRIVATE graft_server_test_support ZLIB::ZLIB)
 gtest_discover_tests(http_intake_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
 
 # The BEV routes (owned with core/bev); PNGs decoded with OpenCV, base64 from graft_common.
 add_executable(bev_routes_test bev_routes_test.cpp)
-target_link_libraries(bev_routes_test PRIVATE graft_server_test_support)
-target_link_libraries(bev_routes_test PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
-  Threads::Threads graft_common opencv_core opencv_imgcodecs)
+target_link_libraries(bev_routes_test PRIVATE graft_server_test_support graft_common opencv_core opencv_imgcodecs)
 target_include_directories(bev_routes_test PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_compile_definitions(bev_routes_test PRIVATE
-  GRAFT_SERVER_BINARY="$<TARGET_FILE:graft-server>"
-  GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json")
-add_dependencies(bev_routes_test graft-server)
 gtest_discover_tests(bev_routes_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 
 add_executable(server_config_test config_test.cpp)
-
-target_link_libraries(server_config_test PRIVATE graft_server_test_support)
-target_link_libraries(server_config_test PRIVATE graft_server_lib GTest::gtest_main)
-target_compile_definitions(server_config_test PRIVATE
-  GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json")
+target_link_libraries(server_config_test PRIVATE graft_server_test_support graft_server_lib)
 gtest_discover_tests(server_config_test DISCOVERY_TIMEOUT 30)
 
 # Lints openapi/openapi.yaml with the pinned @redocly/cli; until
@@ -58,46 +43,27 @@ set_tests_properties(openapi_lint PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 # /v1/answer end to end: the real server with a real mock model server behind it.
 add_executable(answer_routes_test answer_routes_test.cpp model_dialect_test.cpp)
 target_link_libraries(answer_routes_test PRIVATE graft_server_test_support)
-target_link_libraries(answer_routes_test PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(answer_routes_test PRIVATE
-  GRAFT_SERVER_BINARY="$<TARGET_FILE:graft-server>"
-  GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json"
   GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}")
 graft_use_mock_model(answer_routes_test)
-add_dependencies(answer_routes_test graft-server)
 gtest_discover_tests(answer_routes_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 
 # Hostile JSON across every route family, model replies from the real mock
 # model server and scene files: the real binary refuses each one by origin.
 add_executable(hostile_json_test hostile_json_test.cpp)
 target_link_libraries(hostile_json_test PRIVATE graft_server_test_support)
-target_link_libraries(hostile_json_test PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
-target_compile_definitions(hostile_json_test PRIVATE
-  GRAFT_SERVER_BINARY="$<TARGET_FILE:graft-server>"
-  GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json")
 graft_use_mock_model(hostile_json_test)
-add_dependencies(hostile_json_test graft-server)
 gtest_discover_tests(hostile_json_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
 
 # Connection behaviour of the real binary: concurrency, keep-alive, write
 # timeout, access_log off.
 add_executable(server_connection_test connection_test.cpp)
 target_link_libraries(server_connection_test PRIVATE graft_server_test_support)
-target_link_libraries(server_connection_test PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
-target_compile_definitions(server_connection_test PRIVATE
-  GRAFT_SERVER_BINARY="$<TARGET_FILE:graft-server>"
-  GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json")
-add_dependencies(server_connection_test graft-server)
 gtest_discover_tests(server_connection_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 
 # --set and GRAFT__SECTION__KEY overrides, in process and through the binary.
 add_executable(config_overrides_test config_overrides_test.cpp)
-target_link_libraries(config_overrides_test PRIVATE graft_server_test_support)
-target_link_libraries(config_overrides_test PRIVATE graft_server_lib GTest::gtest_main)
-target_compile_definitions(config_overrides_test PRIVATE
-  GRAFT_SERVER_BINARY="$<TARGET_FILE:graft-server>"
-  GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json")
-add_dependencies(config_overrides_test graft-server)
+target_link_libraries(config_overrides_test PRIVATE graft_server_test_support graft_server_lib)
 gtest_discover_tests(config_overrides_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 
 # Real replies of every operation checked against openapi/openapi.yaml by
@@ -105,37 +71,26 @@ gtest_discover_tests(config_overrides_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEO
 # skipped without them, failed under CI=true.
 add_executable(openapi_responses_test openapi_responses_test.cpp)
 target_link_libraries(openapi_responses_test PRIVATE graft_server_test_support)
-target_link_libraries(openapi_responses_test PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(openapi_responses_test PRIVATE
-  GRAFT_SERVER_BINARY="$<TARGET_FILE:graft-server>"
-  GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json"
   GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}"
   GRAFT_OPENAPI_DIR="${PROJECT_SOURCE_DIR}/openapi"
   GRAFT_SHARED_DIR="${GRAFT_SHARED_DIR}")
 graft_use_mock_model(openapi_responses_test)
-add_dependencies(openapi_responses_test graft-server)
 gtest_discover_tests(openapi_responses_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
 
 # openapi/config.schema.json and the binary refuse the same broken configs and
 # accept config/graft.json (ajv from `npm ci --prefix openapi`).
 add_executable(config_schema_test config_schema_test.cpp)
 target_link_libraries(config_schema_test PRIVATE graft_server_test_support)
-target_link_libraries(config_schema_test PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(config_schema_test PRIVATE
-  GRAFT_SERVER_BINARY="$<TARGET_FILE:graft-server>"
-  GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json"
   GRAFT_OPENAPI_DIR="${PROJECT_SOURCE_DIR}/openapi"
   GRAFT_SHARED_DIR="${GRAFT_SHARED_DIR}")
-add_dependencies(config_schema_test graft-server)
 gtest_discover_tests(config_schema_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+
 # model.max_concurrent / model.max_queue: the real server with a slow real mock model.
 add_executable(model_gate_test model_gate_test.cpp)
 target_link_libraries(model_gate_test PRIVATE graft_server_test_support)
-target_link_libraries(model_gate_test PRIVATE GTest::gtest_main PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(model_gate_test PRIVATE
-  GRAFT_SERVER_BINARY="$<TARGET_FILE:graft-server>"
-  GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json"
   GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}")
 graft_use_mock_model(model_gate_test)
-add_dependencies(model_gate_test graft-server)
 gtest_discover_tests(model_gate_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
