@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "common/error.h"
+#include "common/text.h"
 
 namespace graft::server {
 
@@ -84,12 +85,6 @@ bool is_token(std::string_view s) {
   return true;
 }
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
-}
-
 std::string lower(std::string_view s) {
   std::string out(s);
   for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -104,7 +99,7 @@ std::vector<std::string> list_elements(const httplib::Headers& headers, const st
     std::string_view rest = it->second;
     while (true) {
       const std::size_t comma = rest.find(',');
-      const std::string_view element = trim(rest.substr(0, comma));
+      const std::string_view element = text::trim(rest.substr(0, comma), text::kHttpSpace);
       if (!element.empty()) out.push_back(lower(element));
       if (comma == std::string_view::npos) break;
       rest.remove_prefix(comma + 1);
@@ -177,7 +172,7 @@ void parse_header_line(const std::string& line, httplib::Headers& headers) {
   // whitespace) and whitespace before the colon, both refused by RFC 9112.
   if (colon == std::string::npos || !is_token(std::string_view(line).substr(0, colon)))
     throw bad_request("malformed header line");
-  const std::string_view value = trim(std::string_view(line).substr(colon + 1));
+  const std::string_view value = text::trim(std::string_view(line).substr(colon + 1), text::kHttpSpace);
   for (unsigned char c : value) {
     if ((c < 0x20 && c != '\t') || c == 0x7f)
       throw bad_request("header '" + line.substr(0, colon) + "' holds a control character");
@@ -201,7 +196,7 @@ std::size_t parse_content_length(const std::string& text, std::size_t limit) {
 }
 
 bool is_json_media_type(const std::string& content_type) {
-  const std::string type = lower(trim(std::string_view(content_type).substr(0, content_type.find(';'))));
+  const std::string type = lower(text::trim(std::string_view(content_type).substr(0, content_type.find(';')), text::kHttpSpace));
   const std::size_t slash = type.find('/');
   if (slash == std::string::npos || !is_token(std::string_view(type).substr(0, slash)) ||
       !is_token(std::string_view(type).substr(slash + 1)))

@@ -8,6 +8,8 @@
 #include <memory>
 #include <mutex>
 
+#include "common/text.h"
+
 namespace graft::mllm::detail {
 namespace {
 
@@ -36,14 +38,6 @@ size_t on_body(char* data, size_t size, size_t count, void* user) {
   return n;
 }
 
-std::string trimmed(const std::string& value) {
-  const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
-  size_t begin = 0, end = value.size();
-  while (begin < end && blank(value[begin])) ++begin;
-  while (end > begin && blank(value[end - 1])) --end;
-  return value.substr(begin, end - begin);
-}
-
 // Leading decimal digits as a saturating count; nothing when there are none.
 std::optional<long> saturating_digits(const std::string& digits, size_t& used, long max) {
   used = 0;
@@ -60,7 +54,7 @@ std::optional<long> saturating_digits(const std::string& digits, size_t& used, l
 // Huge values saturate, dates in the past are 0, anything else (negative,
 // fractional, garbage) is absent: a header never overflows the wait.
 std::optional<long> parse_retry_after(const std::string& raw) {
-  const std::string value = trimmed(raw);
+  const std::string value(text::trim(raw, text::kLineSpace));
   if (value.empty()) return std::nullopt;
   size_t used = 0;
   if (const auto seconds = saturating_digits(value, used, kMaxRetryAfterMs / 1000)) {
@@ -78,7 +72,7 @@ std::optional<long> parse_retry_after(const std::string& raw) {
 // retry-after-ms (as OpenAI's API and SDKs send it): milliseconds, possibly
 // with a fraction, which is dropped. Garbage is absent, as for Retry-After.
 std::optional<long> parse_retry_after_ms(const std::string& raw) {
-  const std::string value = trimmed(raw);
+  const std::string value(text::trim(raw, text::kLineSpace));
   size_t used = 0;
   const auto ms = saturating_digits(value, used, kMaxRetryAfterMs);
   if (!ms) return std::nullopt;

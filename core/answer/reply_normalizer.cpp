@@ -13,6 +13,7 @@
 #include <cmath>
 
 #include "answer/answer.h"
+#include "common/text.h"
 
 namespace graft::answer {
 namespace {
@@ -26,12 +27,6 @@ std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return s;
-}
-
-std::string trim(const std::string& s) {
-  const auto first = s.find_first_not_of(" \t\r\n");
-  if (first == std::string::npos) return "";
-  return s.substr(first, s.find_last_not_of(" \t\r\n") - first + 1);
 }
 
 bool is_word_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0; }
@@ -62,9 +57,9 @@ std::vector<Option> parse_options(const std::vector<std::string>& options) {
                           std::string(".):").find(text[at + 1]) != std::string::npos;
     const size_t rest = lettered ? skip_spaces(text, at + 2) : 0;
     if (lettered && single_line_from(text, rest)) {
-      parsed.push_back({upper(text[at]), lower(trim(text.substr(rest)))});
+      parsed.push_back({upper(text[at]), lower(std::string(text::trim(std::string_view(text).substr(rest), text::kLineSpace)))});
     } else {
-      parsed.push_back({static_cast<char>('A' + i), lower(trim(text))});
+      parsed.push_back({static_cast<char>('A' + i), lower(std::string(text::trim(text, text::kLineSpace)))});
     }
   }
   return parsed;
@@ -267,7 +262,7 @@ std::optional<std::string> normalize_choice(const std::string& reply,
   for (char c : reply) {
     if (c != '*' && c != '`') cleaned += c;  // markdown emphasis and code marks
   }
-  cleaned = trim(cleaned);
+  cleaned = std::string(text::trim(cleaned, text::kLineSpace));
   if (auto letter = explicit_answer(cleaned, parsed)) return letter;
   if (auto letter = leading_letter(cleaned, parsed)) return letter;
   return option_text(cleaned, parsed);

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "common/error.h"
+#include "common/text.h"
 
 namespace graft::metrics {
 namespace {
@@ -32,13 +33,6 @@ AnswerKind task_kind(const std::string& task) {
     if (type.task == task) return type.kind;
   }
   return AnswerKind::MultipleChoice;
-}
-
-std::string trimmed(const std::string& text) {
-  size_t begin = 0, end = text.size();
-  while (begin < end && std::isspace(static_cast<unsigned char>(text[begin]))) ++begin;
-  while (end > begin && std::isspace(static_cast<unsigned char>(text[end - 1]))) --end;
-  return text.substr(begin, end - begin);
 }
 
 }  // namespace
@@ -80,7 +74,7 @@ double mean_relative_accuracy(double prediction, double truth) {
 }
 
 std::optional<double> parse_number(const std::string& text) {
-  const std::string t = trimmed(text);
+  const std::string t(text::trim(text));
   const char* begin = t.data();
   if (!t.empty() && t[0] == '+') ++begin;
   double value = 0;
@@ -90,7 +84,7 @@ std::optional<double> parse_number(const std::string& text) {
 }
 
 std::string option_letter(const std::string& text) {
-  const std::string t = trimmed(text);
+  const std::string t(text::trim(text));
   size_t end = 0;
   while (end < t.size() && !std::isspace(static_cast<unsigned char>(t[end]))) ++end;
   while (end > 0 && t[end - 1] == '.') --end;

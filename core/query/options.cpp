@@ -1,17 +1,11 @@
 #include <cctype>
 
 #include "common/error.h"
+#include "common/text.h"
 #include "query/parsing.h"
 
 namespace graft::query::detail {
 namespace {
-
-std::string trim(const std::string& text) {
-  size_t begin = 0, end = text.size();
-  while (begin < end && std::isspace(static_cast<unsigned char>(text[begin]))) ++begin;
-  while (end > begin && std::isspace(static_cast<unsigned char>(text[end - 1]))) --end;
-  return text.substr(begin, end - begin);
-}
 
 bool is_letter(char c) { return std::isalpha(static_cast<unsigned char>(c)) != 0; }
 
@@ -25,7 +19,7 @@ std::vector<Option> parse_options(const std::vector<std::string>& options) {
   std::vector<Option> parsed;
   for (size_t i = 0; i < options.size(); ++i) {
     const std::string field = "options[" + std::to_string(i) + "]";
-    const std::string text = trim(options[i]);
+    const std::string text(text::trim(options[i]));
     if (text.empty()) throw Error(ErrorKind::InvalidRequest, field + " is empty");
     Option option;
     option.letter = static_cast<char>('A' + i);
@@ -35,7 +29,7 @@ std::vector<Option> parse_options(const std::vector<std::string>& options) {
     const bool bracketed = text.size() >= 3 && text[0] == '(' && is_letter(text[1]) && text[2] == ')';
     if (dotted || bracketed) {
       option.letter = static_cast<char>(std::toupper(static_cast<unsigned char>(text[dotted ? 0 : 1])));
-      option.text = trim(text.substr(dotted ? 2 : 3));
+      option.text = std::string(text::trim(std::string_view(text).substr(dotted ? 2 : 3)));
       if (option.text.empty()) {
         throw Error(ErrorKind::InvalidRequest, field + " '" + text + "' has a letter but no text");
       }
