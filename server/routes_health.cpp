@@ -1,7 +1,10 @@
 // GET /health (the process is up) and GET /ready (scenes are loaded and, when
 // model.check_ready is on, the model server lists the configured model).
 #include <chrono>
+#include <condition_variable>
 #include <mutex>
+#include <optional>
+#include <thread>
 
 #include "model_backbone.h"
 #include "routes.h"
@@ -9,28 +12,42 @@
 namespace graft::server {
 namespace {
 
-// Asks <base_url>/models at most once per kCacheFor, so a probe storm (every
-// replica's kubelet, a load balancer) never turns into a storm on the model
-// server; the last answer is reused meanwhile.
+// Asks <base_url>/models every kInterval on a thread of its own, so /ready
+// only reads the last answer: a probe never waits on the model server (probe
+// timeouts are often 1 s), and a probe storm never becomes a storm on it.
 class ModelReadiness {
  public:
-  explicit ModelReadiness(const mllm::ClientConfig& config) : client_(config) {}
+  explicit ModelReadiness(const mllm::ClientConfig& config) : client_(config), checker_([this] { run(); }) {}
+  ~ModelReadiness() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stopping_ = true;
+    }
+    wake_.notify_all();
+    checker_.join();
+  }
 
   // Nothing when ready, else why not.
-  std::optional<std::string> problem() {
+  std::optional<std::string> problem() const {
     std::lock_guard<std::mutex> lock(mutex_);
-    const auto now = std::chrono::steady_clock::now();
-    if (checked_ && now - checked_at_ < kCacheFor) return problem_;
-    problem_ = ask();
-    checked_ = true;
-    checked_at_ = now;
     return problem_;
   }
   const std::string& model() const { return client_.config().model; }
 
  private:
-  static constexpr std::chrono::seconds kCacheFor{2};
+  static constexpr std::chrono::seconds kInterval{2};
   static constexpr long kTimeoutMs = 2000;
+
+  void run() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!stopping_) {
+      lock.unlock();
+      std::optional<std::string> answer = ask();
+      lock.lock();
+      problem_ = std::move(answer);
+      wake_.wait_for(lock, kInterval, [this] { return stopping_; });
+    }
+  }
 
   std::optional<std::string> ask() const {
     std::vector<std::string> served;
@@ -49,10 +66,11 @@ class ModelReadiness {
   }
 
   const mllm::ChatClient client_;
-  std::mutex mutex_;
-  bool checked_ = false;
-  std::chrono::steady_clock::time_point checked_at_;
-  std::optional<std::string> problem_;
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stopping_ = false;
+  std::optional<std::string> problem_ = std::string("the first check of the model list is under way");
+  std::thread checker_;  // last: starts once everything it reads exists
 };
 
 }  // namespace
