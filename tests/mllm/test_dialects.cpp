@@ -4,6 +4,9 @@
 // upstream 4xx messages and types kept, reasoning models' <think> blocks, and
 // the model list a readiness check reads.
 #include <gtest/gtest.h>
+#include <httplib.h>
+
+#include <thread>
 
 #include "common/error.h"
 #include "mllm/chat_client.h"
@@ -128,6 +131,49 @@ TEST(ThinkBlocks, EveryBlockGoesAndTheRestIsKeptInOrder) {
 
 TEST_F(DialectTest, TheModelListNamesWhatTheServerServes) {
   EXPECT_EQ(ChatClient(config()).list_models(2000), std::vector<std::string>{"served-vlm"});
+}
+
+// A model list that is not one (wrong shapes, not JSON, an error status) is a
+// 502 naming the URL, read by the one bounded reader: never a crash.
+TEST(ModelList, WhatIsNotAModelListIsAnUpstreamErrorNamingTheUrl) {
+  httplib::Server server;
+  std::string reply;
+  int status = 200;
+  server.Get("/v1/models", [&](const httplib::Request&, httplib::Response& res) {
+    res.status = status;
+    res.set_content(reply, "application/json");
+  });
+  const int port = server.bind_to_any_port("127.0.0.1");
+  std::thread serving([&] { server.listen_after_bind(); });
+  while (!server.is_running()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ClientConfig c;
+  c.base_url = "http://127.0.0.1:" + std::to_string(port) + "/v1";
+  c.model = "m";
+  const std::string url = c.base_url + "/models";
+  for (const std::string& body : {std::string(R"({"data": [{"id": 5}]})"), std::string(R"({"data": "m"})"),
+                                  std::string(R"({"object": "list"})"), std::string("<html>"),
+                                  std::string(R"({"data": [)") + std::string(100, '[')}) {
+    reply = body;
+    try {
+      ChatClient(c).list_models(2000);
+      ADD_FAILURE() << "accepted " << body;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.status(), 502) << body;
+      EXPECT_NE(std::string(e.what()).find("malformed model list from " + url), std::string::npos) << e.what();
+    }
+  }
+  reply = R"({"error": {"message": "no such route", "type": "not_found"}})";
+  status = 404;
+  try {
+    ChatClient(c).list_models(2000);
+    ADD_FAILURE() << "accepted a 404";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.status(), 502);
+    EXPECT_EQ(e.details()["upstream_status"], 404);
+    EXPECT_NE(std::string(e.what()).find("no such route"), std::string::npos) << e.what();
+  }
+  server.stop();
+  serving.join();
 }
 
 }  // namespace
