@@ -9,32 +9,6 @@
 #include "ego/score_internal.h"
 
 namespace graft::ego {
-namespace {
-
-// A target with what every frame needs precomputed.
-struct PreparedTarget {
-  detail::PreparedBox box;
-  std::vector<char> listed;  // per frame position; empty when the object has no given set
-};
-
-PreparedTarget prepare(const scene::Scene& scene, const scene::ObjectNode& object) {
-  PreparedTarget t{detail::PreparedBox(object.box), {}};
-  if (object.visible_frames_given) {
-    const std::set<int> given(object.visible_frames.begin(), object.visible_frames.end());
-    t.listed.resize(scene.frames.size());
-    for (size_t i = 0; i < scene.frames.size(); ++i) t.listed[i] = given.count(scene.frames[i].index) > 0;
-  }
-  return t;
-}
-
-ViewScore score_prepared(const PreparedTarget& target, const geometry::PinholeCamera& camera, size_t position,
-                         const Params& params, detail::Detail detail = detail::Detail::GateOnly) {
-  ViewScore view = detail::score_box(target.box, camera, params, detail);
-  if (!target.listed.empty()) detail::apply_listing(view, target.listed[position] != 0);
-  return view;
-}
-
-}  // namespace
 
 std::vector<const scene::ObjectNode*> resolve_targets(const scene::Scene& scene,
                                                       const std::vector<std::string>& classes,
@@ -64,23 +38,15 @@ Ranking rank_frames(const scene::Scene& scene, const std::vector<const scene::Ob
                 "k: " + std::to_string(params.k) + " exceeds the scene's " + std::to_string(n_frames) + " frames",
                 {{"field", "/k"}, {"max", n_frames}});
   }
-  std::vector<PreparedTarget> prepared;
-  for (const auto* object : targets) prepared.push_back(prepare(scene, *object));
+  std::vector<detail::PreparedTarget> prepared;
+  for (const auto* object : targets) prepared.push_back(detail::prepare(scene, *object));
 
-  std::vector<int> count(n_frames, 0);   // c_t
-  std::vector<double> sum(n_frames, 0);  // s_t
+  std::vector<int> count;   // c_t
+  std::vector<double> sum;  // s_t
+  detail::visible_counts(scene, prepared, params, count, sum);
   std::vector<size_t> candidates;
-  for (size_t t = 0; t < n_frames; ++t) {
-    const geometry::PinholeCamera& camera = scene.frames[t].camera;
-    for (const auto& target : prepared) {
-      const ViewScore view = score_prepared(target, camera, t, params);
-      if (view.visible) {
-        ++count[t];
-        sum[t] += view.score;
-      }
-    }
+  for (size_t t = 0; t < n_frames; ++t)
     if (count[t] > 0) candidates.push_back(t);
-  }
 
   Ranking ranking;
   ranking.targets = targets;
@@ -114,8 +80,8 @@ Ranking rank_frames(const scene::Scene& scene, const std::vector<const scene::Ob
   }
   for (size_t t : chosen) {
     RankedFrame frame{t, count[t], sum[t], {}};
-    const geometry::PinholeCamera& camera = scene.frames[t].camera;
-    for (const auto& target : prepared) frame.targets.push_back(score_prepared(target, camera, t, params, detail::Detail::Full));
+    const detail::PreparedCamera camera = detail::prepare_camera(scene.frames[t].camera);
+    for (const auto& target : prepared) frame.targets.push_back(detail::score_target(target, camera, t, params, detail::Detail::Full));
     ranking.frames.push_back(std::move(frame));
   }
   return ranking;
@@ -138,14 +104,14 @@ AppearanceOrder appearance_order(const scene::Scene& scene, const std::vector<st
       throw Error(ErrorKind::InvalidRequest, "classes: '" + name + "' names the same class as '" + it->second + "'",
                   {{"field", "/classes"}});
     }
-    std::vector<PreparedTarget> prepared;
-    for (const auto* object : instances) prepared.push_back(prepare(scene, *object));
+    std::vector<detail::PreparedTarget> prepared;
+    for (const auto* object : instances) prepared.push_back(detail::prepare(scene, *object));
     ClassAppearance entry;
     entry.query = name;
     for (size_t t = 0; t < scene.frames.size() && !entry.first_position; ++t) {
-      const geometry::PinholeCamera& camera = scene.frames[t].camera;
+      const detail::PreparedCamera camera = detail::prepare_camera(scene.frames[t].camera);
       for (size_t i = 0; i < prepared.size(); ++i) {
-        const ViewScore view = score_prepared(prepared[i], camera, t, params);
+        const ViewScore view = detail::score_target(prepared[i], camera, t, params);
         if (view.score > params.visibility_threshold && view.score > entry.first_score) {
           entry.first_position = t;
           entry.first_object_id = instances[i]->id;
@@ -177,14 +143,18 @@ AppearanceOrder appearance_order(const scene::Scene& scene, const std::vector<st
 
 void compute_visible_frames(scene::Scene& scene, const Params& params) {
   params.validate();
+  std::vector<scene::ObjectNode*> objects;
+  std::vector<detail::PreparedTarget> prepared;
   for (auto& object : scene.objects) {
     if (object.visible_frames_given) continue;
-    object.visible_frames.clear();
-    const PreparedTarget target = prepare(scene, object);
-    for (size_t t = 0; t < scene.frames.size(); ++t) {
-      if (score_prepared(target, scene.frames[t].camera, t, params).visible)
-        object.visible_frames.push_back(scene.frames[t].index);
-    }
+    objects.push_back(&object);
+    prepared.push_back(detail::prepare(scene, object));
+  }
+  std::vector<std::vector<size_t>> positions;
+  detail::visible_positions(scene, prepared, params, positions);
+  for (size_t i = 0; i < objects.size(); ++i) {
+    objects[i]->visible_frames.clear();
+    for (size_t t : positions[i]) objects[i]->visible_frames.push_back(scene.frames[t].index);
   }
 }
 

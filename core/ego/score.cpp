@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <set>
 
 #include "ego/ego.h"
 #include "ego/score_internal.h"
@@ -58,71 +59,230 @@ nlohmann::json Params::to_json() const {
 }
 
 namespace detail {
+namespace {
 
-ViewScore score_box(const PreparedBox& box, const geometry::PinholeCamera& camera, const Params& params,
-                    Detail detail) {
+// Lanes of all-ones (true) or zero (false), as vector comparisons return them.
+using Mask = long long __attribute__((vector_size(32)));
+
+#if defined(__GNUC__)
+#define GRAFT_ALWAYS_INLINE inline __attribute__((always_inline))
+#define GRAFT_LAMBDA_INLINE __attribute__((always_inline))
+#else
+#define GRAFT_ALWAYS_INLINE inline
+#define GRAFT_LAMBDA_INLINE
+#endif
+
+// The frame loop is compiled twice on x86-64 with GCC, once for AVX2 (four
+// doubles per instruction) and once for the baseline, and the loader picks
+// one when the program starts. Both round identically (no fused multiply-add),
+// so a ranking never depends on the machine.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define GRAFT_AVX2_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define GRAFT_AVX2_CLONES
+#endif
+
+// Which corners are in front of the camera and inside the image: lane i of
+// inside[h] is corner 4h + i. U >= 0 is tested as U > -denorm_min (the same
+// for every double, NaN included), so all four rows compare strictly.
+GRAFT_ALWAYS_INLINE void corners_inside(const PreparedBox& box, const PreparedCamera& camera, Mask inside[2]) {
+  constexpr double kBelowZero = -std::numeric_limits<double>::denorm_min();
+  for (int h = 0; h < 2; ++h) {
+    Mask all = ~Mask{};
+    for (int f = 0; f < 4; ++f) {
+      const Lanes* row = camera.row[f];
+      const Lanes value = row[0] * box.corner_x[h] + row[1] * box.corner_y[h] + row[2] * box.corner_z[h] + row[3];
+      const double bound = f < 2 ? kBelowZero : 0.0;
+      all &= value > Lanes{bound, bound, bound, bound};
+    }
+    inside[h] = all;
+  }
+}
+
+// The angle gate, cos = dot / distance >= cos_tau, with the division only
+// where dot and cos_tau * distance are within rounding of each other: the
+// answer is always the one the division gives.
+GRAFT_ALWAYS_INLINE bool facing(double dot, double distance, double cos_tau) {
+  if (!(distance > 0)) return -1.0 >= cos_tau;  // the camera at the centre faces nothing
+  const double bound = cos_tau * distance;
+  const double slack = 1e-12 * (std::abs(bound) + std::abs(dot));
+  if (dot > bound + slack) return true;
+  if (dot < bound - slack) return false;
+  return dot / distance >= cos_tau;
+}
+
+GRAFT_ALWAYS_INLINE ViewScore score_prepared(const PreparedBox& box, const PreparedCamera& prepared,
+                                             const Params& params, Detail detail) {
+  const geometry::PinholeCamera& camera = *prepared.camera;
   ViewScore view;
   const Vec3 offset = box.center - camera.center;
   view.distance = offset.norm();
-  // A camera inside the object's centre has no direction to it; it faces nothing.
-  view.cos_angle = view.distance > 0 ? camera.optical_axis().dot(offset) / view.distance : -1.0;
+  const double dot = camera.optical_axis().dot(offset);
+  if (detail == Detail::Full) {
+    // A camera inside the object's centre has no direction to it; it faces nothing.
+    view.cos_angle = view.distance > 0 ? dot / view.distance : -1.0;
+    view.angle_pass = view.cos_angle >= params.cos_tau;
+  } else {
+    view.angle_pass = facing(dot, view.distance, params.cos_tau);
+  }
   view.depth_pass = view.distance >= params.d_min && view.distance <= params.d_max;
-  view.angle_pass = view.cos_angle >= params.cos_tau;
-  view.proximity = 1.0 / std::max(view.distance, 1.0);
   // The two cheap conditions first: when either fails the frame is gated out
   // whatever the corners say, and ranking needs no more.
   if (detail == Detail::GateOnly && !(view.depth_pass && view.angle_pass)) return view;
 
-  // Corners in camera coordinates by linearity, centre +- the rotated half
-  // axes; corner i takes + on axis k when bit k of i is set (OrientedBox::corners()).
-  const geometry::Mat3 cam_from_world = camera.world_from_cam_rotation.transpose();
-  const Vec3 center_cam = cam_from_world * offset;
-  const geometry::Mat3 axes_cam = cam_from_world * box.half_axes;
-  const Vec3 a = axes_cam.col(0), b = axes_cam.col(1), c = axes_cam.col(2);
-  const Vec3 low[4] = {center_cam - a - b - c, center_cam + a - b - c, center_cam - a + b - c, center_cam + a + b - c};
-  std::array<Vec3, 8> corners;
-  unsigned in_image = 0;  // bit i: corner i is in front of the camera and inside the image
-  int n = 0;
-  for (int i = 0; i < 8; ++i) {
-    corners[i] = i < 4 ? low[i] : Vec3(low[i - 4] + 2 * c);
-    const bool inside = camera.in_image_cam(corners[i]);
-    in_image |= static_cast<unsigned>(inside) << i;
-    n += inside;
-  }
+  Mask inside[2];
+  corners_inside(box, prepared, inside);
+  const Mask per_lane = inside[0] + inside[1];  // minus the in-image corners among lanes i and 4 + i
+  const int n = -static_cast<int>(per_lane[0] + per_lane[1] + per_lane[2] + per_lane[3]);
   view.corners_in_image = n;
   view.corners_pass = n >= params.min_corners;
   view.visible = view.corners_pass && view.depth_pass && view.angle_pass;
   view.coverage = n / 8.0;
   if (detail == Detail::GateOnly && !view.visible) return view;
 
+  view.proximity = 1.0 / std::max(view.distance, 1.0);
   // u: the projected centre, else the centroid of the in-image corners.
+  const geometry::Mat3 cam_from_world = camera.world_from_cam_rotation.transpose();
+  const Vec3 center_cam = cam_from_world * offset;
   if (camera.in_image_cam(center_cam)) {
     view.anchor_pixel = camera.project_cam(center_cam);
     view.anchor_is_center = true;
   } else if (n > 0) {
+    const geometry::Mat3 axes_cam = cam_from_world * box.half_axes;
     Vec2 sum = Vec2::Zero();
-    for (int i = 0; i < 8; ++i)
-      if (in_image >> i & 1) sum += *camera.project_cam(corners[i]);
-    view.anchor_pixel = sum / n;
+    int projected = 0;
+    for (int i = 0; i < 8; ++i) {
+      if (!inside[i / 4][i % 4]) continue;
+      Vec3 corner = center_cam;
+      for (int k = 0; k < 3; ++k) corner += (i >> k & 1 ? 1.0 : -1.0) * axes_cam.col(k);
+      if (const auto pixel = camera.project_cam(corner)) {
+        sum += *pixel;
+        ++projected;
+      }
+    }
+    if (projected > 0) view.anchor_pixel = sum / projected;
   }
-  const Vec2 image_center(camera.width / 2.0, camera.height / 2.0);
-  const double rho = image_center.norm();  // half-diagonal
-  if (view.anchor_pixel) view.centrality = std::max(0.0, 1.0 - (*view.anchor_pixel - image_center).norm() / rho);
+  if (view.anchor_pixel) {
+    const double off_center = (*view.anchor_pixel - prepared.image_center).norm();
+    view.centrality = std::max(0.0, 1.0 - off_center * prepared.inverse_half_diagonal);
+  }
   view.score = view.visible ? view.proximity * view.centrality * view.coverage : 0.0;
   return view;
 }
 
-void apply_listing(ViewScore& view, bool listed) {
+GRAFT_ALWAYS_INLINE void fill_camera(PreparedCamera& prepared, const geometry::PinholeCamera& camera) {
+  prepared.camera = &camera;
+  prepared.image_center = Vec2(camera.width / 2.0, camera.height / 2.0);
+  prepared.inverse_half_diagonal = 1.0 / prepared.image_center.norm();
+  const geometry::Mat3& r = camera.world_from_cam_rotation;  // column i: camera axis i in world
+  const double w = camera.width, h = camera.height;
+  // Plain scalars rather than Eigen temporaries: the rows are splatted straight
+  // from registers (a 256-bit load of a value just stored as 128 bits stalls).
+  for (int k = 0; k < 3; ++k) {
+    const double u = camera.fx * r(k, 0) + camera.cx * r(k, 2);
+    const double v = camera.fy * r(k, 1) + camera.cy * r(k, 2);
+    const double q = w * r(k, 2) - u, s = h * r(k, 2) - v;
+    prepared.row[0][k] = Lanes{u, u, u, u};
+    prepared.row[1][k] = Lanes{v, v, v, v};
+    prepared.row[2][k] = Lanes{q, q, q, q};
+    prepared.row[3][k] = Lanes{s, s, s, s};
+  }
+  const Vec3& c = camera.center;
+  for (int f = 0; f < 4; ++f) {
+    const double constant = -(prepared.row[f][0][0] * c.x() + prepared.row[f][1][0] * c.y() + prepared.row[f][2][0] * c.z());
+    prepared.row[f][3] = Lanes{constant, constant, constant, constant};
+  }
+}
+
+GRAFT_ALWAYS_INLINE void apply_listing(ViewScore& view, bool listed) {
   view.listed = listed;
   view.visible = view.visible && listed;
   if (!view.visible) view.score = 0.0;
+}
+
+GRAFT_ALWAYS_INLINE ViewScore score_target_inline(const PreparedTarget& target, const PreparedCamera& camera,
+                                                  size_t position, const Params& params, Detail detail) {
+  ViewScore view = score_prepared(target.box, camera, params, detail);
+  if (!target.listed.empty()) apply_listing(view, target.listed[position] != 0);
+  return view;
+}
+
+}  // namespace
+
+PreparedBox::PreparedBox(const geometry::OrientedBox& box)
+    : center(box.center), half_axes(box.axes() * box.half_extents().asDiagonal()) {
+  for (int i = 0; i < 8; ++i) {
+    Vec3 corner = center;
+    for (int k = 0; k < 3; ++k) corner += (i >> k & 1 ? 1.0 : -1.0) * half_axes.col(k);
+    corner_x[i / 4][i % 4] = corner.x();
+    corner_y[i / 4][i % 4] = corner.y();
+    corner_z[i / 4][i % 4] = corner.z();
+  }
+}
+
+PreparedCamera prepare_camera(const geometry::PinholeCamera& camera) {
+  PreparedCamera prepared;
+  fill_camera(prepared, camera);
+  return prepared;
+}
+
+PreparedTarget prepare(const scene::Scene& scene, const scene::ObjectNode& object) {
+  PreparedTarget t{PreparedBox(object.box), {}};
+  if (object.visible_frames_given) {
+    const std::set<int> given(object.visible_frames.begin(), object.visible_frames.end());
+    t.listed.resize(scene.frames.size());
+    for (size_t i = 0; i < scene.frames.size(); ++i) t.listed[i] = given.count(scene.frames[i].index) > 0;
+  }
+  return t;
+}
+
+ViewScore score_box(const PreparedBox& box, const PreparedCamera& camera, const Params& params, Detail detail) {
+  return score_prepared(box, camera, params, detail);
+}
+
+ViewScore score_target(const PreparedTarget& target, const PreparedCamera& camera, size_t position,
+                       const Params& params, Detail detail) {
+  return score_target_inline(target, camera, position, params, detail);
+}
+
+// Every frame with every target, the frame's camera prepared once for all of
+// them; `visit(frame position, target index, score)` sees each visible view
+// (the score alone, so the view itself never has to live in memory).
+template <class Visit>
+GRAFT_ALWAYS_INLINE void for_each_view(const scene::Scene& scene, const std::vector<PreparedTarget>& targets,
+                                       const Params& params, Visit&& visit) {
+  PreparedCamera camera;
+  for (size_t t = 0; t < scene.frames.size(); ++t) {
+    fill_camera(camera, scene.frames[t].camera);
+    for (size_t i = 0; i < targets.size(); ++i) {
+      const ViewScore view = score_target_inline(targets[i], camera, t, params, Detail::GateOnly);
+      if (view.visible) visit(t, i, view.score);
+    }
+  }
+}
+
+GRAFT_AVX2_CLONES void visible_counts(const scene::Scene& scene, const std::vector<PreparedTarget>& targets,
+                                      const Params& params, std::vector<int>& count, std::vector<double>& sum) {
+  count.assign(scene.frames.size(), 0);
+  sum.assign(scene.frames.size(), 0.0);
+  for_each_view(scene, targets, params, [&](size_t t, size_t, double score) GRAFT_LAMBDA_INLINE {
+    ++count[t];
+    sum[t] += score;
+  });
+}
+
+GRAFT_AVX2_CLONES void visible_positions(const scene::Scene& scene, const std::vector<PreparedTarget>& targets,
+                                         const Params& params, std::vector<std::vector<size_t>>& positions) {
+  positions.assign(targets.size(), {});
+  for_each_view(scene, targets, params,
+                [&](size_t t, size_t i, double) GRAFT_LAMBDA_INLINE { positions[i].push_back(t); });
 }
 
 }  // namespace detail
 
 ViewScore score_view(const geometry::OrientedBox& box, const geometry::PinholeCamera& camera,
                      const Params& params) {
-  return detail::score_box(detail::PreparedBox(box), camera, params, detail::Detail::Full);
+  return detail::score_box(detail::PreparedBox(box), detail::prepare_camera(camera), params, detail::Detail::Full);
 }
 
 ViewScore score_object(const scene::ObjectNode& object, const scene::Frame& frame, const Params& params) {

@@ -3,6 +3,8 @@
 // sets, and every bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <map>
 
@@ -304,6 +306,56 @@ TEST(EgoAppearanceOrder, OrdersByFirstVisibleFrameAndReportsTiesAndUnseen) {
   Params strict;
   strict.visibility_threshold = 0.5;
   EXPECT_EQ(graft::ego::appearance_order(s, {"mug"}, strict).never_seen, std::vector<std::string>{"mug"});
+}
+
+}  // namespace
+
+namespace {
+
+// The ranking scores all frames in one batched pass (shared per-frame work,
+// four corners per instruction); its c_t and s_t must be exactly what scoring
+// each frame on its own gives, on a walk that circles furniture so that boxes
+// are often partly in view.
+TEST(EgoRanking, BatchedCountsEqualScoringEachFrameOnItsOwn) {
+  Scene s;
+  s.id = "circle";
+  s.objects.push_back(object("sofa_1", "sofa", {1.0, 0.5, 0.4}));
+  s.objects.push_back(object("tv_1", "tv", {-1.5, 1.0, 1.0}));
+  s.objects.push_back(object("bed_1", "bed", {0.5, -1.5, 0.3}));
+  s.objects[2].box.extents = Vec3(2.0, 1.6, 0.6);
+  s.objects[2].box.world_from_box = Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Vec3::UnitZ()));
+  const int n = 720;
+  for (int t = 0; t < n; ++t) {
+    const double a = 2 * M_PI * t / n;
+    const Vec3 eye(2.5 * std::cos(a), 2.0 * std::sin(a), 1.45);
+    const Vec3 look(0.8 * std::cos(5 * a), 0.8 * std::sin(3 * a), 0.7);
+    s.frames.push_back(frame_looking(t, eye, look));
+  }
+  index_scene(s);
+  Params p;
+  p.k = n;
+  p.dedup_window = 0;
+  const auto targets = graft::ego::resolve_targets(s, {}, {"sofa_1", "tv_1", "bed_1"});
+  const auto ranking = graft::ego::rank_frames(s, targets, p);
+  size_t candidates = 0;
+  for (size_t t = 0; t < s.frames.size(); ++t) {
+    int count = 0;
+    double sum = 0;
+    for (const auto* target : targets) {
+      const auto view = graft::ego::score_object(*target, s.frames[t], p);
+      count += view.visible;
+      sum += view.visible ? view.score : 0.0;
+    }
+    candidates += count > 0;
+    const auto ranked = std::find_if(ranking.frames.begin(), ranking.frames.end(),
+                                     [t](const graft::ego::RankedFrame& f) { return f.position == t; });
+    if (count == 0) continue;  // with k = frame count, every candidate frame is in the ranking
+    ASSERT_NE(ranked, ranking.frames.end()) << "frame " << t;
+    EXPECT_EQ(ranked->visible_targets, count) << "frame " << t;
+    EXPECT_EQ(ranked->score, sum) << "frame " << t;
+  }
+  EXPECT_EQ(ranking.candidate_frames, candidates);
+  EXPECT_GT(candidates, n / 4);
 }
 
 }  // namespace

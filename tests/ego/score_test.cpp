@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "ego/ego.h"
 
@@ -288,3 +289,43 @@ TEST(EgoScore, DivisionFreeImageTestAgreesWithProjection) {
 }
 
 }  // namespace
+
+namespace corners_by_definition {
+
+// Corners counted as Eq. (1) defines them: project each corner, keep it when it
+// is in front of the camera and its pixel inside the image.
+int corners_in_image(const OrientedBox& box, const PinholeCamera& camera) {
+  int n = 0;
+  for (const Vec3& corner : box.corners())
+    if (const auto pixel = camera.project(corner); pixel && camera.in_image(*pixel)) ++n;
+  return n;
+}
+
+TEST(EgoScore, CornerCountMatchesProjectingEachCornerOnRandomViews) {
+  // Random rotated boxes around random rotated cameras, most partly in view;
+  // the batched test must agree with the two-step definition (a corner exactly
+  // on the image border has probability zero here).
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  int partly = 0;
+  for (int trial = 0; trial < 5000; ++trial) {
+    PinholeCamera camera = test_camera(80 + 40 * (unit(rng) + 1));
+    camera.center = Vec3(unit(rng), unit(rng), unit(rng)) * 5;
+    camera.world_from_cam_rotation = Eigen::AngleAxisd(3 * unit(rng), Vec3(unit(rng), unit(rng), 1).normalized())
+                                         .toRotationMatrix();
+    OrientedBox box;
+    box.center = camera.center + camera.optical_axis() * (2 + 2 * unit(rng)) + Vec3(unit(rng), unit(rng), unit(rng));
+    box.extents = Vec3(0.2 + unit(rng) + 1, 0.2 + unit(rng) + 1, 0.2 + unit(rng) + 1);
+    box.world_from_box = Eigen::Quaterniond(unit(rng), unit(rng), unit(rng), unit(rng)).normalized();
+    Params all_gates_open;
+    all_gates_open.d_min = 0;
+    all_gates_open.d_max = 1e9;
+    all_gates_open.cos_tau = -1;
+    const int expected = corners_in_image(box, camera);
+    partly += expected > 0 && expected < 8;
+    EXPECT_EQ(score_view(box, camera, all_gates_open).corners_in_image, expected) << "trial " << trial;
+  }
+  EXPECT_GT(partly, 1000);  // the random views exercise the partial case, not only all-in or all-out
+}
+
+}  // namespace corners_by_definition
