@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 
 #include "common/error.h"
 
@@ -20,6 +21,29 @@ std::vector<mllm::ToolCall> calls_of(const answer::ModelMessage& message) {
   for (const auto& c : message.tool_calls) calls.push_back({c.id, c.name, c.arguments});
   return calls;
 }
+
+// The admission the calling thread holds (handlers run an answer on one
+// thread): its calls use its place instead of queueing again, and the first
+// of them gets the deadline that started when the admission began to wait.
+struct HeldPlace {
+  const ModelGate* gate = nullptr;
+  ModelGate::Clock::time_point deadline;
+  bool deadline_used = false;
+};
+thread_local HeldPlace held_place;
+
+class GateAdmission : public answer::Backbone::Admission {
+ public:
+  GateAdmission(ModelGate& gate, ModelGate::Clock::time_point deadline)
+      : slot_(gate.enter(deadline)), outer_(held_place) {
+    held_place = {&gate, deadline, false};
+  }
+  ~GateAdmission() override { held_place = outer_; }
+
+ private:
+  ModelGate::Slot slot_;
+  HeldPlace outer_;
+};
 
 }  // namespace
 
@@ -53,14 +77,25 @@ std::shared_ptr<const ChatBackbone> make_chat_backbone(const ModelSettings& mode
                                         std::make_shared<ModelGate>(model.max_concurrent, model.max_queue));
 }
 
+std::unique_ptr<answer::Backbone::Admission> ChatBackbone::admit() const {
+  const auto deadline = ModelGate::Clock::now() + std::chrono::milliseconds(client_.config().deadline_ms);
+  return std::make_unique<GateAdmission>(*gate_, deadline);
+}
+
 answer::ModelReply ChatBackbone::complete(const answer::ModelRequest& request) const {
   if (!request.tools.is_null() && !tool_calls_) {
     throw Error(ErrorKind::InvalidRequest,
                 "routing 'model' needs a model server with tool calling, which model.tool_calls = false "
                 "turns off; use routing 'rules'");
   }
-  const auto deadline = ModelGate::Clock::now() + std::chrono::milliseconds(client_.config().deadline_ms);
-  const ModelGate::Slot slot = gate_->enter(deadline);
+  auto deadline = ModelGate::Clock::now() + std::chrono::milliseconds(client_.config().deadline_ms);
+  std::optional<ModelGate::Slot> own_place;
+  if (held_place.gate == gate_.get()) {
+    if (!held_place.deadline_used) deadline = held_place.deadline;
+    held_place.deadline_used = true;
+  } else {
+    own_place.emplace(gate_->enter(deadline));
+  }
   mllm::ChatRequest chat;
   chat.deadline_ms = std::chrono::ceil<std::chrono::milliseconds>(deadline - ModelGate::Clock::now()).count();
   chat.temperature = 0.0;  // answers should be reproducible

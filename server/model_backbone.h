@@ -1,8 +1,10 @@
 // The orchestrator's Backbone over the OpenAI-compatible chat client: turns
 // protocol-neutral turns into chat-completions requests and back, in the
-// dialect the configured model server speaks (model.* settings). Each call
-// first takes a place at the model gate; the wait counts against the call's
-// deadline (the client's deadline_ms).
+// dialect the configured model server speaks (model.* settings). An answer
+// takes its place at the model gate before its evidence is gathered (admit)
+// and its calls run in that place; a call made outside any admission takes a
+// place of its own. The wait counts against the first call's deadline (the
+// client's deadline_ms).
 #pragma once
 
 #include <memory>
@@ -28,6 +30,7 @@ class ChatBackbone : public answer::Backbone {
   // Throws InvalidRequest before any call when the request needs tool calling
   // and model.tool_calls is off.
   answer::ModelReply complete(const answer::ModelRequest& request) const override;
+  std::unique_ptr<Admission> admit() const override;
   std::string name() const override { return client_.config().model; }
   const mllm::ChatClient& client() const { return client_; }
 

@@ -59,7 +59,17 @@ struct ModelReply {
 
 class Backbone {
  public:
+  // A place among the model's calls, held for the whole of one answer.
+  class Admission {
+   public:
+    virtual ~Admission() = default;
+  };
+
   virtual ~Backbone() = default;
+  // Taken before an answer's evidence is gathered, so an answer the model
+  // cannot take now is refused before any rendering. Null where the backbone
+  // limits nothing. Throws graft::Error (RateLimited 429, UpstreamTimeout 504).
+  virtual std::unique_ptr<Admission> admit() const { return nullptr; }
   // Throws graft::Error (Upstream 502, UpstreamTimeout 504, ...) on failure.
   virtual ModelReply complete(const ModelRequest& request) const = 0;
   virtual std::string name() const = 0;  // the model name, for the response

@@ -262,6 +262,11 @@ AnswerResult Orchestrator::answer(const scene::Scene& scene, const AnswerRequest
   const std::string undetermined =
       modes.backbone == BackboneKind::Rules ? detail::undetermined(parsed, scene) : "";
   result.timings.parse_ms = ms_since(start);
+  // A model-backed answer takes its place among the model's calls before any
+  // evidence is gathered: when the model is saturated the caller hears so at
+  // once, and no BEV is rendered for an answer that will not be made.
+  const bool uses_model = modes.backbone != BackboneKind::Rules || modes.routing == Routing::Model;
+  const std::unique_ptr<Backbone::Admission> admission = uses_model ? model_->admit() : nullptr;
 
   // Gather the evidence from ONE module (or a baseline's input).
   const auto evidence_start = Clock::now();

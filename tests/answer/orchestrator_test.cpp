@@ -325,3 +325,49 @@ TEST_F(OrchestratorTest, ModelFailuresPropagateWithTheirStatus) {
 }
 
 }  // namespace
+
+namespace {
+
+// A model-backed answer takes its place at the model before gathering
+// evidence: refused there, it reads no frame image and renders nothing, and
+// the refusal's status (429) is what the caller gets.
+TEST_F(OrchestratorTest, AModelThatCannotTakeTheAnswerRefusesItBeforeAnyEvidence) {
+  int images_read = 0;
+  const graft::answer::ImageReader counting = [&images_read](const graft::scene::Scene& scene,
+                                                             const graft::scene::Frame& frame) {
+    ++images_read;
+    return graft::answer::file_image_reader()(scene, frame);
+  };
+  const Orchestrator orchestrator({}, model_, counting);
+  auto visual = ask("What color is the sofa?");
+  visual.backbone = "mllm";
+  model_->script_text("red");
+  orchestrator.answer(sample(), visual);  // not saturated yet: gathers its frames
+  ASSERT_GT(images_read, 0);
+  const int read_before = images_read;
+  const size_t calls_before = model_->requests().size();
+
+  model_->script_text("red");  // would be the reply, were the answer admitted
+  model_->refuse_admission(Error(graft::ErrorKind::RateLimited, "every model place is taken"));
+  EXPECT_EQ(status_of([&] { orchestrator.answer(sample(), visual); }), 429);
+  EXPECT_EQ(images_read, read_before) << "no frame was read for a refused answer";
+  EXPECT_EQ(model_->requests().size(), calls_before) << "a refused answer never reaches the model";
+}
+
+// One admission per answer, held across both of its model calls (routing and
+// the final answer); answers that use no model take none.
+TEST_F(OrchestratorTest, OneAdmissionCoversAnAnswersModelCallsAndRulesAnswersTakeNone) {
+  model_->script_call("count", {{"class", "chair"}});
+  model_->script_text("4");
+  auto routed = ask("How many chair(s) are in this room?");
+  routed.backbone = "mllm";
+  routed.routing = "model";
+  with_model_.answer(sample(), routed);
+  EXPECT_EQ(model_->admissions(), 1);
+  EXPECT_EQ(model_->calls_inside_admission(), (std::vector<bool>{true, true}));
+
+  with_model_.answer(sample(), ask("How many chair(s) are in this room?"));
+  EXPECT_EQ(model_->admissions(), 1) << "the rules backbone with rules routing needs no model place";
+}
+
+}  // namespace
