@@ -7,13 +7,14 @@
 #include <string>
 
 #include "bev/detail/png.h"
+#include "bev/detail/run_deflate.h"
 #include "common/error.h"
 
 namespace graft::bev::detail {
 namespace {
 
 constexpr std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-constexpr std::uint8_t kFilterNone = 0, kFilterSub = 1;
+constexpr std::uint8_t kFilterNone = 0, kFilterSub = 1, kFilterUp = 2;
 constexpr std::uint8_t kColourRgb = 2, kColourIndexed = 3;
 constexpr int kMaxPalette = 256;
 
@@ -49,6 +50,17 @@ class ColourTable {
     }
     counts_[slot] += pixels;
     return true;
+  }
+
+  // Empties the table for the next image, touching only the slots in use.
+  void clear() {
+    for (const std::size_t slot : used_) {
+      keys_[slot] = kEmpty;
+      counts_[slot] = 0;
+      index_[slot] = kNotInPalette;
+    }
+    used_.clear();
+    palette_.clear();
   }
 
   // Picks the palette; returns its RGB triples for the PLTE chunk.
@@ -95,6 +107,31 @@ std::uint32_t rgb_at(const std::uint8_t* bgr) {
   return (std::uint32_t{bgr[2]} << 16) | (std::uint32_t{bgr[1]} << 8) | bgr[0];
 }
 
+// The same colour read as one 4-byte load, which on a little-endian machine
+// holds B, G, R in its low three bytes: exactly rgb_at's value. Reads one byte
+// past the pixel, so never for an image's last pixel.
+std::uint32_t rgb_at_fast(const std::uint8_t* bgr) {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  std::uint32_t v;
+  std::memcpy(&v, bgr, sizeof v);
+  return v & 0xFFFFFFu;
+#else
+  return rgb_at(bgr);
+#endif
+}
+
+// Bytes a[0..5] == b[0..5], by two 8-byte loads (both must have 8 bytes readable).
+bool same_six_bytes(const std::uint8_t* a, const std::uint8_t* b) {
+  std::uint64_t u, v;
+  std::memcpy(&u, a, sizeof u);
+  std::memcpy(&v, b, sizeof v);
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  return ((u ^ v) & 0xFFFFFFFFFFFFull) == 0;
+#else
+  return ((u ^ v) >> 16) == 0;
+#endif
+}
+
 int distance2(std::uint32_t a, std::uint32_t b) {
   int d = 0;
   for (int shift = 0; shift <= 16; shift += 8) {
@@ -104,56 +141,83 @@ int distance2(std::uint32_t a, std::uint32_t b) {
   return d;
 }
 
-// Counts the colours; false when there are too many for a palette.
-bool count_colours(const std::uint8_t* bgr, int width, int height, std::size_t stride, ColourTable& table) {
+struct Run {
+  std::uint32_t value;  // a colour (0xRRGGBB), or a palette index
+  std::uint32_t length;
+};
+
+// Each row as runs of equal colours (flat fills: most pixels repeat their
+// left neighbour), counted into the table; false when there are too many
+// colours for a palette. row_starts[y] is row y's first run.
+bool colour_runs(const std::uint8_t* bgr, int width, int height, std::size_t stride, ColourTable& table,
+                 std::vector<Run>& runs, std::vector<std::size_t>& row_starts) {
+  runs.clear();
+  row_starts.clear();
   for (int y = 0; y < height; ++y) {
+    row_starts.push_back(runs.size());
     const std::uint8_t* px = bgr + y * stride;
-    std::uint32_t run_colour = rgb_at(px);
-    std::uint32_t run = 0;
-    for (int x = 0; x < width; ++x, px += 3) {
-      const std::uint32_t c = rgb_at(px);
-      if (c != run_colour) {  // flat fills: most pixels repeat their left neighbour
-        if (!table.add(run_colour, run)) return false;
-        run_colour = c;
-        run = 0;
+    const bool last_row = y == height - 1;
+    std::uint32_t colour = rgb_at(px);
+    std::uint32_t start = 0;
+    for (int x = 1; x < width; ++x) {
+      const std::uint8_t* p = px + 3 * x;
+      // Two pixels at a time inside a run: pixel x - 1 is the run's colour,
+      // so six equal bytes at p - 3 and p put x and x + 1 in the run too.
+      while (x + 3 < width && same_six_bytes(p - 3, p)) {
+        x += 2;
+        p += 6;
       }
-      ++run;
+      const std::uint32_t c = last_row && x == width - 1 ? rgb_at(p) : rgb_at_fast(p);
+      if (c == colour) continue;
+      runs.push_back({colour, static_cast<std::uint32_t>(x) - start});
+      if (!table.add(colour, static_cast<std::uint32_t>(x) - start)) return false;
+      colour = c;
+      start = static_cast<std::uint32_t>(x);
     }
-    if (!table.add(run_colour, run)) return false;
+    runs.push_back({colour, static_cast<std::uint32_t>(width) - start});
+    if (!table.add(colour, static_cast<std::uint32_t>(width) - start)) return false;
   }
+  row_starts.push_back(runs.size());
   return true;
 }
 
-// Filter byte + one palette index per pixel for each row. A colour outside the
-// palette takes whichever of its left and upper neighbours' indices is nearer
-// in colour: a text edge pixel becomes the shade beside it.
-void indexed_rows(const std::uint8_t* bgr, int width, int height, std::size_t stride, const ColourTable& table,
-                  std::vector<std::uint8_t>& rows) {
-  const std::size_t row_bytes = static_cast<std::size_t>(width) + 1;
-  rows.resize(static_cast<std::size_t>(height) * row_bytes);
-  std::uint32_t last = 0xFFFFFFFFu;
-  std::uint16_t last_index = 0;
-  for (int y = 0; y < height; ++y) {
-    const std::uint8_t* px = bgr + y * stride;
-    std::uint8_t* out = rows.data() + y * row_bytes;
-    *out++ = kFilterNone;
-    for (int x = 0; x < width; ++x, px += 3) {
-      const std::uint32_t c = rgb_at(px);
-      if (c != last) {
-        last = c;
-        last_index = table.index_of(c);
-      }
-      if (last_index != ColourTable::kNotInPalette) {
-        out[x] = static_cast<std::uint8_t>(last_index);
-        continue;
-      }
-      // On the first row or column the one neighbour there is stands for both.
-      const std::uint8_t up_or_none = y > 0 ? out[x - static_cast<std::ptrdiff_t>(row_bytes)] : 0;
-      const std::uint8_t left = x > 0 ? out[x - 1] : up_or_none;
-      const std::uint8_t up = y > 0 ? up_or_none : left;
-      out[x] = distance2(c, table.colour(left)) <= distance2(c, table.colour(up)) ? left : up;
+// Palette indices for one row's colour runs, as runs again, into `indices`
+// (the row's pixels) and `out`. A colour outside the palette takes whichever
+// of its left and upper neighbours' indices is nearer in colour, so a text
+// edge pixel becomes the shade beside it; `above` is the previous row's
+// indices (null on the first row, where the one neighbour stands for both).
+void index_runs(const Run* begin, const Run* end, const ColourTable& table, const std::uint8_t* above,
+                std::uint8_t* indices, std::vector<Run>& out) {
+  out.clear();
+  auto append = [&out](std::uint32_t index, std::uint32_t length) {
+    if (!out.empty() && out.back().value == index) {
+      out.back().length += length;
+    } else {
+      out.push_back({index, length});
+    }
+  };
+  std::uint32_t x = 0;
+  for (const Run* run = begin; run != end; x += run->length, ++run) {
+    const std::uint16_t index = table.index_of(run->value);
+    if (index != ColourTable::kNotInPalette) {
+      std::memset(indices + x, index, run->length);
+      append(index, run->length);
+      continue;
+    }
+    for (std::uint32_t i = x; i < x + run->length; ++i) {
+      const std::uint8_t up_or_none = above ? above[i] : 0;
+      const std::uint8_t left = i > 0 ? indices[i - 1] : up_or_none;
+      const std::uint8_t up = above ? up_or_none : left;
+      indices[i] = distance2(run->value, table.colour(left)) <= distance2(run->value, table.colour(up)) ? left : up;
+      append(indices[i], 1);
     }
   }
+}
+
+bool same_runs(const std::vector<Run>& a, const std::vector<Run>& b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](const Run& p, const Run& q) {
+           return p.value == q.value && p.length == q.length;
+         });
 }
 
 // Filter byte + RGB with the SUB filter (each byte minus the one 3 to its left).
@@ -179,6 +243,10 @@ void rgb_rows(const std::uint8_t* bgr, int width, int height, std::size_t stride
 // page, which cost more than the encoding. Pooled rather than per thread, so
 // memory does not grow with the worker threads that ever encoded one.
 struct Scratch {
+  ColourTable table;
+  std::vector<Run> runs, row_runs, above_runs;
+  std::vector<std::size_t> row_starts;
+  std::vector<std::uint8_t> indices, above_indices;
   std::vector<std::uint8_t> rows;
   std::vector<std::uint8_t> deflated;
   z_stream z{};
@@ -246,22 +314,47 @@ void deflate_rows(Scratch& scratch) {
   if (status != Z_STREAM_END) throw Error(ErrorKind::Internal, "PNG encoding of the BEV failed: deflate");
 }
 
+// The indexed image's zlib stream, row by row from its runs: a row equal to
+// the one above is written with the Up filter (one run of zeros), any other
+// unfiltered.
+void deflate_indexed(Scratch& scratch, int width, int height) {
+  scratch.indices.assign(static_cast<std::size_t>(width), 0);
+  scratch.above_indices.assign(static_cast<std::size_t>(width), 0);
+  scratch.above_runs.clear();
+  RunDeflater deflater(scratch.deflated);
+  for (int y = 0; y < height; ++y) {
+    const Run* runs = scratch.runs.data();
+    index_runs(runs + scratch.row_starts[y], runs + scratch.row_starts[y + 1], scratch.table,
+               y > 0 ? scratch.above_indices.data() : nullptr, scratch.indices.data(), scratch.row_runs);
+    if (y > 0 && same_runs(scratch.row_runs, scratch.above_runs)) {
+      deflater.run(kFilterUp, 1);
+      deflater.run(0, static_cast<std::size_t>(width));
+    } else {
+      deflater.run(kFilterNone, 1);
+      for (const Run& run : scratch.row_runs) deflater.run(static_cast<std::uint8_t>(run.value), run.length);
+    }
+    std::swap(scratch.indices, scratch.above_indices);
+    std::swap(scratch.row_runs, scratch.above_runs);
+  }
+  deflater.finish();
+}
+
 }  // namespace
 
 std::vector<std::uint8_t> encode_png(const std::uint8_t* bgr, int width, int height, std::size_t stride) {
   static ScratchPool pool;
   const Borrowed borrowed(pool);
   Scratch& scratch = *borrowed;
-  ColourTable table;
-  const bool indexed = count_colours(bgr, width, height, stride, table);
+  scratch.table.clear();
+  const bool indexed = colour_runs(bgr, width, height, stride, scratch.table, scratch.runs, scratch.row_starts);
   std::vector<std::uint8_t> palette;
   if (indexed) {
-    palette = table.choose_palette();
-    indexed_rows(bgr, width, height, stride, table, scratch.rows);
+    palette = scratch.table.choose_palette();
+    deflate_indexed(scratch, width, height);
   } else {
     rgb_rows(bgr, width, height, stride, scratch.rows);
+    deflate_rows(scratch);
   }
-  deflate_rows(scratch);
   const std::vector<std::uint8_t>& data = scratch.deflated;
   std::vector<std::uint8_t> png(kSignature, kSignature + sizeof kSignature);
   png.reserve(data.size() + palette.size() + 64);
