@@ -6,9 +6,11 @@ packages=(build-essential cmake pkg-config libeigen3-dev libopencv-dev libcpp-ht
           nlohmann-json3-dev libcurl4-openssl-dev libgtest-dev libgmock-dev libbenchmark-dev)
 # npm lints the OpenAPI file in the test run; wrk drives the HTTP load benchmark;
 # python3-yaml reads the compose and Kubernetes files in tests/deploy;
+# python3-pip, -setuptools and -wheel install the Python client offline in its tests;
 # clang with its runtimes (libFuzzer, ASan, UBSan: libclang-rt-14-dev) and
 # llvm-symbolizer (llvm-14) build and run the fuzz targets (scripts/fuzz.sh).
-[[ "${GRAFT_WITH_DEV_TOOLS:-1}" == 1 ]] && packages+=(nodejs npm wrk clang libclang-rt-14-dev llvm-14 python3-yaml)
+[[ "${GRAFT_WITH_DEV_TOOLS:-1}" == 1 ]] && packages+=(nodejs npm wrk clang libclang-rt-14-dev llvm-14 python3-yaml
+                                                  python3-pip python3-setuptools python3-wheel)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -35,3 +35,15 @@ target_compile_definitions(eval_scanqa_test PRIVATE
 graft_use_mock_model(eval_scanqa_test)
 add_dependencies(eval_scanqa_test graft)
 gtest_discover_tests(eval_scanqa_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
+
+# The Python client (clients/python) against the real server, under Debian's
+# interpreter where there is one: its setuptools and wheel come from apt, which
+# the offline-install test needs (a pyenv or venv python may lack them).
+find_program(GRAFT_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT GRAFT_SYSTEM_PYTHON)
+  find_program(GRAFT_SYSTEM_PYTHON NAMES python3 REQUIRED)
+endif()
+add_test(NAME python_client
+         COMMAND ${GRAFT_SYSTEM_PYTHON} -m unittest discover -s ${PROJECT_SOURCE_DIR}/clients/python/tests -v)
+set_tests_properties(python_client PROPERTIES TIMEOUT 180 ENVIRONMENT
+  "PYTHONPATH=${PROJECT_SOURCE_DIR}/clients/python;GRAFT_SERVER_BINARY=$<TARGET_FILE:graft-server>;GRAFT_MOCK_MODEL_BINARY=$<TARGET_FILE:mock-model-server>;GRAFT_CONFIG_FILE=${PROJECT_SOURCE_DIR}/config/graft.json;GRAFT_SAMPLE_DIR=${GRAFT_SAMPLE_DIR}")

@@ -1,0 +1,240 @@
+"""graft_client against the real graft-server binary on a loopback port (the bundled sample
+apartment), a stub HTTP server for the loading retries, and a real offline pip install.
+
+Run by ctest with GRAFT_SERVER_BINARY, GRAFT_CONFIG_FILE and GRAFT_SAMPLE_DIR set; by hand:
+    GRAFT_SERVER_BINARY=build/server/graft-server GRAFT_CONFIG_FILE=config/graft.json \\
+    GRAFT_SAMPLE_DIR=data/sample PYTHONPATH=clients/python python3 -m unittest discover clients/python/tests
+"""
+
+import http.server
+import json
+import os
+import socket
+import subprocess
+import sys
+import tempfile
+import threading
+import unittest
+import urllib.request
+from pathlib import Path
+
+from graft_client import BevView, GraftClient, GraftError
+
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+def _required_env(name: str) -> str:
+    value = os.environ.get(name)
+    if not value:
+        raise unittest.SkipTest(f"{name} is not set (ctest sets it)")
+    return value
+
+
+class ServerFixture(unittest.TestCase):
+    """Starts graft-server on the sample apartment for the test class."""
+
+    server: subprocess.Popen
+    graft: GraftClient
+
+    @classmethod
+    def setUpClass(cls) -> None:
+        binary = _required_env("GRAFT_SERVER_BINARY")
+        config = _required_env("GRAFT_CONFIG_FILE")
+        sample = Path(_required_env("GRAFT_SAMPLE_DIR")) / "apartment" / "scene.json"
+        cls.log = tempfile.TemporaryFile()
+        cls.server = subprocess.Popen([binary, "--config", config, "--scenes", str(sample), "--port", "0"],
+                                      stdout=subprocess.PIPE, stderr=cls.log)
+        line = cls.server.stdout.readline().decode()  # "graft-server listening on http://HOST:PORT"
+        if "listening on http://" not in line:
+            cls.server.kill()
+            raise RuntimeError(f"graft-server did not start: {line!r}")
+        port = int(line.rsplit(":", 1)[1])
+        cls.graft = GraftClient(f"http://127.0.0.1:{port}", timeout_s=30)
+        cls.graft.ready()  # retried while the scene loads
+
+    @classmethod
+    def tearDownClass(cls) -> None:
+        cls.server.terminate()
+        cls.server.wait(timeout=10)
+        cls.server.stdout.close()
+        cls.log.close()
+
+
+class RealServer(ServerFixture):
+    def test_service_routes(self) -> None:
+        self.assertEqual(self.graft.health()["status"], "ok")
+        self.assertEqual(self.graft.ready()["scenes"], 1)
+        names = [t["function"]["name"] for t in self.graft.tools()]
+        self.assertEqual(names, ["count", "size", "distance", "proximity", "room"])
+
+    def test_scene_routes(self) -> None:
+        listed = self.graft.scenes()
+        self.assertIn("apartment", json.dumps(listed))
+        scene = self.graft.scene("apartment")
+        self.assertEqual(scene["id"], "apartment")
+        self.assertGreater(scene["objects"], 10)
+        graph = self.graft.scene_graph("apartment")
+        self.assertGreater(len(json.dumps(graph)), 1000)
+
+    def test_symbolic_tools(self) -> None:
+        count = self.graft.count("apartment", "chair")["result"]
+        self.assertGreater(count["classes"][0]["count"], 1)
+        size = self.graft.size("apartment", "sofa")["result"]
+        self.assertGreater(size["longest"], 1.0)
+        distance = self.graft.distance("apartment", "sofa", "tv")["result"]
+        self.assertGreater(distance["distance"], 0.0)
+        proximity = self.graft.proximity("apartment", "sofa", ["tv", "bed"])["result"]
+        self.assertIn(proximity["nearest"], ("tv", "bed"))
+        rooms = self.graft.room("apartment")["result"]
+        self.assertGreater(rooms["total_floor_area"], 10.0)
+        self.assertEqual(self.graft.tool("apartment", "count", {"class": "chair"})["result"], count)
+
+    def test_bev_views_are_png_bytes_with_their_reply(self) -> None:
+        view = self.graft.bev_relative_direction("apartment", standing="sofa", facing="tv", target="stove")
+        self.assertIsInstance(view, BevView)
+        self.assertTrue(view.png.startswith(PNG_SIGNATURE))
+        self.assertIn("key", json.dumps(view.reply))
+        route = self.graft.bev_route("apartment", start="sofa", facing="tv", target="refrigerator")
+        self.assertTrue(route.png.startswith(PNG_SIGNATURE))
+
+    def test_frames_ranking_and_appearance(self) -> None:
+        page = self.graft.frames("apartment", offset=0, limit=5)
+        self.assertEqual(len(page["frames"]), 5)
+        image = self.graft.frame_image("apartment", page["frames"][0]["index"])
+        self.assertGreater(len(image.data), 100)
+        self.assertTrue(image.content_type.startswith("image/"))
+        ranking = self.graft.rank_frames("apartment", classes=["sofa"], k=2)
+        self.assertEqual(len(ranking["frames"]), 2)
+        order = self.graft.appearance_order("apartment", ["sofa", "bed"])
+        self.assertEqual(len(order["classes"]), 2)
+
+    def test_answer(self) -> None:
+        reply = self.graft.answer("apartment", "How many chair(s) are in this room?")
+        self.assertFalse(reply["needs_model"])
+        self.assertEqual(reply["module"], "tools")
+
+    def test_errors_carry_the_error_shape(self) -> None:
+        with self.assertRaises(GraftError) as missing:
+            self.graft.count("no-such-scene", "chair")
+        self.assertEqual(missing.exception.status, 404)
+        self.assertEqual(missing.exception.type, "not_found_error")
+        with self.assertRaises(GraftError) as bad:
+            self.graft.tool("apartment", "count", {"class": 7})
+        self.assertEqual(bad.exception.status, 400)
+        self.assertEqual(bad.exception.type, "invalid_request_error")
+        self.assertEqual(bad.exception.details.get("field"), "/class")
+        self.assertTrue(bad.exception.message)
+
+
+class AgentLoopExample(ServerFixture):
+    """examples/agent_loop.py end to end: the real server runs the tool the mock model picks."""
+
+    def test_the_model_picks_a_tool_graft_runs_it_and_the_model_answers(self) -> None:
+        mock_binary = _required_env("GRAFT_MOCK_MODEL_BINARY")
+        mock = subprocess.Popen([mock_binary, "--port", "0", "--model", "mock-vlm"], stdout=subprocess.PIPE,
+                                stderr=subprocess.DEVNULL)
+        self.addCleanup(mock.wait, 10)
+        self.addCleanup(mock.terminate)
+        self.addCleanup(mock.stdout.close)
+        line = mock.stdout.readline().decode()  # "listening on PORT"
+        model_url = f"http://127.0.0.1:{int(line.split()[-1])}"
+        script = [{"tool_call": {"name": "distance", "arguments": {"class_a": "sofa", "class_b": "tv"}}},
+                  {"text": "About 2 metres."}]
+        urllib.request.urlopen(urllib.request.Request(model_url + "/_mock/script", json.dumps(script).encode(),
+                                                      {"Content-Type": "application/json"}), timeout=10).close()
+        sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "examples"))
+        import agent_loop
+
+        reply = agent_loop.run(self.graft, model_url + "/v1", "mock-vlm", "apartment",
+                               "How far is the sofa from the tv?")
+        self.assertEqual(reply, "About 2 metres.")
+        with urllib.request.urlopen(model_url + "/_mock/requests", timeout=10) as r:
+            recorded = json.loads(r.read())
+        chats = [q for q in recorded["requests"] if q.get("path") == "/v1/chat/completions"]
+        self.assertEqual(len(chats), 2)
+        offered = [t["function"]["name"] for t in chats[0]["body"]["tools"]]
+        self.assertEqual(offered, ["count", "size", "distance", "proximity", "room"])
+        tool_turn = chats[1]["body"]["messages"][-1]
+        self.assertEqual(tool_turn["role"], "tool")
+        expected = self.graft.distance("apartment", "sofa", "tv")["result"]
+        self.assertEqual(json.loads(tool_turn["content"]), expected)
+
+
+class LoadingStub(http.server.BaseHTTPRequestHandler):
+    """Answers 503 (the server's loading reply) `busy` times, then 200."""
+
+    busy = 0
+    calls = 0
+
+    def do_GET(self) -> None:  # noqa: N802 (http.server's name)
+        type(self).calls += 1
+        loading = type(self).calls <= type(self).busy
+        body = (json.dumps({"error": {"code": 503, "type": "unavailable", "message": "scenes are loading",
+                                      "details": {}}}) if loading else json.dumps({"status": "ok"})).encode()
+        self.send_response(503 if loading else 200)
+        self.send_header("Content-Type", "application/json")
+        if loading:
+            self.send_header("Retry-After", "0")
+        self.send_header("Content-Length", str(len(body)))
+        self.end_headers()
+        self.wfile.write(body)
+
+    def log_message(self, *args) -> None:
+        pass
+
+
+class Retries(unittest.TestCase):
+    def serve(self, busy: int) -> str:
+        LoadingStub.busy, LoadingStub.calls = busy, 0
+        stub = http.server.ThreadingHTTPServer(("127.0.0.1", 0), LoadingStub)
+        threading.Thread(target=stub.serve_forever, daemon=True).start()
+        self.addCleanup(stub.server_close)
+        self.addCleanup(stub.shutdown)
+        return f"http://127.0.0.1:{stub.server_address[1]}"
+
+    def test_a_loading_server_is_retried_until_it_answers(self) -> None:
+        graft = GraftClient(self.serve(busy=3), loading_retries=5)
+        self.assertEqual(graft.health(), {"status": "ok"})
+        self.assertEqual(LoadingStub.calls, 4)
+
+    def test_the_retries_end_with_the_503(self) -> None:
+        graft = GraftClient(self.serve(busy=100), loading_retries=2)
+        with self.assertRaises(GraftError) as caught:
+            graft.health()
+        self.assertEqual(caught.exception.status, 503)
+        self.assertEqual(caught.exception.retry_after, 0.0)
+        self.assertEqual(LoadingStub.calls, 3)
+
+    def test_a_refused_connection_is_a_transport_error(self) -> None:
+        with socket.socket() as s:  # a port nothing listens on: bound, never listening
+            s.bind(("127.0.0.1", 0))
+            graft = GraftClient(f"http://127.0.0.1:{s.getsockname()[1]}", loading_retries=0, timeout_s=5)
+            with self.assertRaises(GraftError) as caught:
+                graft.health()
+        self.assertEqual(caught.exception.type, "transport_error")
+
+
+class OfflineInstall(unittest.TestCase):
+    def test_pip_installs_it_without_a_registry(self) -> None:
+        if subprocess.run([sys.executable, "-m", "pip", "--version"], capture_output=True).returncode != 0:
+            if os.environ.get("CI"):
+                self.fail("pip is missing (python3-pip); scripts/install-deps.sh installs it")
+            self.skipTest("pip is not installed (apt-get install python3-pip python3-setuptools)")
+        package = Path(__file__).resolve().parents[1]
+        with tempfile.TemporaryDirectory() as target, tempfile.TemporaryDirectory() as build:
+            # A copy, so the build's egg-info and build/ never land in the source tree.
+            subprocess.run(["cp", "-r", str(package), build], check=True)
+            done = subprocess.run([sys.executable, "-m", "pip", "install", "--no-build-isolation", "--no-index",
+                                   "--no-deps", "--target", target, str(Path(build) / package.name)],
+                                  capture_output=True, text=True)
+            self.assertEqual(done.returncode, 0, done.stdout + done.stderr)
+            check = subprocess.run([sys.executable, "-c", "import graft_client, sys; print(graft_client.__file__)"],
+                                   capture_output=True, text=True, cwd=target,
+                                   env={"PATH": os.environ.get("PATH", ""), "PYTHONPATH": target})
+            self.assertEqual(check.returncode, 0, check.stderr)
+            self.assertTrue(check.stdout.startswith(target), check.stdout)
+            self.assertTrue((Path(target) / "graft_client" / "py.typed").exists())
+
+
+if __name__ == "__main__":
+    unittest.main()
