@@ -74,6 +74,8 @@ tags:
     description: Egocentric frames - ranked by how clearly they show objects, and appearance order.
   - name: answer
     description: Orchestration - a question in, one module's evidence, an answer out.
+  - name: mcp
+    description: The same operations as Model Context Protocol tools (Streamable HTTP transport).
 
 paths:
   /health:
@@ -1386,6 +1388,66 @@ paths:
         default:
           $ref: '#/components/responses/OtherError'
 
+  /mcp:
+    post:
+      tags: [mcp]
+      operationId: mcp
+      summary: Model Context Protocol endpoint (JSON-RPC 2.0 over Streamable HTTP).
+      description: |
+        Protocol 2025-06-18 (2025-03-26 accepted in `initialize`). Methods:
+        `initialize`, `notifications/initialized`, `ping`, `tools/list`,
+        `tools/call`. Each tool is one of the REST operations here (list_scenes,
+        describe_scene, count, size, distance, proximity, room,
+        bev_relative_direction, bev_route, rank_frames, appearance_order,
+        answer), its `inputSchema` that operation's request schema with
+        `scene_id` as an argument; it runs through the same route, so a tool's
+        failure is a result with `isError: true` and the route's message, and
+        BEV renderings come back as `image` content (PNG) with the reply as
+        text. Protocol errors are JSON-RPC errors: -32700 parse error (HTTP
+        400), -32600 invalid request, -32601 unknown method, -32602 unknown
+        tool or bad params. No session is kept (no `Mcp-Session-Id`) and the
+        server starts no streams, so `GET /mcp` is 405.
+      parameters:
+        - name: MCP-Protocol-Version
+          in: header
+          required: false
+          schema: {type: string, enum: ['2025-06-18', '2025-03-26']}
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              oneOf:
+                - $ref: '#/components/schemas/JsonRpcMessage'
+                - type: array
+                  minItems: 1
+                  items: {$ref: '#/components/schemas/JsonRpcMessage'}
+            example: {jsonrpc: '2.0', id: 1, method: tools/call, params: {name: count, arguments: {scene_id: apartment, class: chair}}}
+      responses:
+        '200':
+          description: The reply to a request (an array of replies to a batch).
+          content:
+            application/json:
+              schema:
+                oneOf:
+                  - $ref: '#/components/schemas/JsonRpcReply'
+                  - type: array
+                    items: {$ref: '#/components/schemas/JsonRpcReply'}
+              example: {jsonrpc: '2.0', id: 1, result: {}}
+        '202':
+          description: Notifications or responses only; nothing to answer.
+        '400':
+          description: Not JSON (-32700), or an unsupported `MCP-Protocol-Version` (-32600).
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/JsonRpcReply'
+              example: {jsonrpc: '2.0', id: null, error: {code: -32700, message: 'parse error: /: not valid JSON'}}
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        default:
+          $ref: '#/components/responses/OtherError'
+
 components:
   parameters:
     SceneId:
@@ -2300,6 +2362,29 @@ components:
         never_seen:
           type: array
           items: {type: string}
+
+    JsonRpcMessage:
+      type: object
+      required: [jsonrpc]
+      properties:
+        jsonrpc: {const: '2.0'}
+        id: {type: [string, integer]}
+        method: {type: string}
+        params: {type: object}
+
+    JsonRpcReply:
+      type: object
+      required: [jsonrpc, id]
+      properties:
+        jsonrpc: {const: '2.0'}
+        id: {type: [string, integer, 'null']}
+        result: {type: object}
+        error:
+          type: object
+          required: [code, message]
+          properties:
+            code: {type: integer}
+            message: {type: string}
 
     AnswerRequest:
       type: object

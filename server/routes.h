@@ -110,6 +110,8 @@ void register_tool_routes(Router& router, const ServerContext& context);
 void register_bev_routes(Router& router, const ServerContext& context);
 void register_ego_routes(Router& router, const ServerContext& context);
 void register_answer_routes(Router& router, const ServerContext& context);
+// POST /mcp: the same operations as MCP tools, dispatched through `router`.
+void register_mcp_routes(Router& router, const ServerContext& context);
 
 // Calls every register_*_routes above.
 void register_all_routes(Router& router, const ServerContext& context);

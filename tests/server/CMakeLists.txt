@@ -94,3 +94,13 @@ target_compile_definitions(model_gate_test PRIVATE
   GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}")
 graft_use_mock_model(model_gate_test)
 gtest_discover_tests(model_gate_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+
+# POST /mcp: the official MCP TypeScript SDK against the real binary
+# (openapi/mcp_check.mjs, pinned with the other node tooling) and raw JSON-RPC.
+add_executable(mcp_test mcp_test.cpp)
+target_link_libraries(mcp_test PRIVATE graft_server_test_support)
+target_compile_definitions(mcp_test PRIVATE
+  GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}"
+  GRAFT_OPENAPI_DIR="${PROJECT_SOURCE_DIR}/openapi"
+  GRAFT_SHARED_DIR="${GRAFT_SHARED_DIR}")
+gtest_discover_tests(mcp_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)

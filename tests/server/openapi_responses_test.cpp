@@ -235,6 +235,17 @@ void exercise_every_operation(Recorder& r, mock_model::MockProcess& mock) {
   ask({{"question", "What color is the sofa?"}, {"backbone", "mllm"}});
   r.send("GET", "/v1/answer");
 
+  // /mcp: a request, a batch, a notification, a parse error, a refused
+  // protocol version, and GET (no server-initiated stream).
+  const json call = {{"jsonrpc", "2.0"}, {"id", 1}, {"method", "tools/call"},
+                     {"params", {{"name", "count"}, {"arguments", {{"scene_id", "apartment"}, {"class", "chair"}}}}}};
+  r.post("/mcp", call);
+  r.post("/mcp", json::array({call, {{"jsonrpc", "2.0"}, {"id", "b"}, {"method", "ping"}}}));
+  r.post("/mcp", {{"jsonrpc", "2.0"}, {"method", "notifications/initialized"}});
+  r.send("POST", "/mcp", "{not json");
+  r.post("/mcp", {{"jsonrpc", "2.0"}, {"id", 2}, {"method", "ping"}}, {{"MCP-Protocol-Version", "1999-01-01"}});
+  r.send("GET", "/mcp");
+
   // What every POST route refuses alike: another method, an unknown scene, a
   // body that is not JSON, a body over server.body_limit_bytes.
   const std::string oversized = "{\"class\": \"" + std::string(1100 * 1024, 'a') + "\"}";

@@ -1,0 +1,201 @@
+// POST /mcp: the Model Context Protocol over its Streamable HTTP transport
+// (JSON-RPC 2.0; protocol 2025-06-18, 2025-03-26 accepted in negotiation).
+// Each tool is one of this server's REST operations (mcp_tools.h), run by
+// dispatching an in-process request through the same router: validation,
+// limits, errors and the caller's Authorization are exactly the REST route's.
+// No session state is kept (scenes do not change under a client), so no
+// Mcp-Session-Id is issued, and there is no server-initiated stream: GET /mcp
+// is 405, as the transport allows.
+#include <algorithm>
+#include <array>
+
+#include "common/json_input.h"
+#include "mcp_tools.h"
+#include "routes.h"
+
+namespace graft::server {
+namespace {
+
+using nlohmann::json;
+
+constexpr std::array<const char*, 2> kProtocolVersions = {"2025-06-18", "2025-03-26"};  // newest first
+// JSON-RPC 2.0 error codes.
+constexpr int kParseError = -32700, kInvalidRequest = -32600, kMethodNotFound = -32601, kInvalidParams = -32602;
+
+bool supported_version(const std::string& version) {
+  return std::find(kProtocolVersions.begin(), kProtocolVersions.end(), version) != kProtocolVersions.end();
+}
+
+// A JSON-RPC error object, thrown while handling one message.
+struct RpcError {
+  int code;
+  std::string message;
+};
+
+json rpc_error(const json& id, int code, const std::string& message) {
+  return {{"jsonrpc", "2.0"}, {"id", id}, {"error", {{"code", code}, {"message", message}}}};
+}
+
+const McpTool& tool_named(const std::string& name) {
+  for (const McpTool& tool : mcp_tools())
+    if (tool.name == name) return tool;
+  throw RpcError{kInvalidParams, "unknown tool '" + name + "'"};
+}
+
+json tool_listing() {
+  json tools = json::array();
+  for (const McpTool& tool : mcp_tools()) {
+    tools.push_back({{"name", tool.name}, {"description", tool.description}, {"inputSchema", tool.input_schema}});
+  }
+  return {{"tools", std::move(tools)}};
+}
+
+json initialize_result(const json& params) {
+  const std::string asked = params.is_object() ? params.value("protocolVersion", "") : "";
+  return {{"protocolVersion", supported_version(asked) ? asked : kProtocolVersions[0]},
+          {"capabilities", {{"tools", {{"listChanged", false}}}}},
+          {"serverInfo", {{"name", "graft-server"}, {"title", "GraFT server"}, {"version", "0.1.0"}}},
+          {"instructions",
+           "3D spatial reasoning over scene graphs. Start with list_scenes; every other tool takes a scene_id. "
+           "Metric questions: count, size, distance, proximity, room. Directions and routes: the bev_ tools "
+           "(an image with its key). What the camera saw: rank_frames, appearance_order. Or ask answer."}};
+}
+
+class McpEndpoint {
+ public:
+  McpEndpoint(const Router& router, const ServerContext& context) : router_(router), context_(context) {}
+
+  void handle(const httplib::Request& http, httplib::Response& res) const {
+    const std::string version = http.get_header_value("MCP-Protocol-Version");
+    if (!version.empty() && !supported_version(version)) {
+      send_json(res, rpc_error(nullptr, kInvalidRequest, "unsupported MCP-Protocol-Version '" + version + "'"), 400);
+      return;
+    }
+    json message;
+    try {
+      message = json_input::parse(http.body, context_.config.limits.request_json);
+    } catch (const json_input::InputError& e) {
+      send_json(res, rpc_error(nullptr, kParseError, std::string("parse error: ") + e.what()), 400);
+      return;
+    }
+    // A batch (2025-03-26) answers with the replies to its requests, in order.
+    json replies = json::array();
+    if (message.is_array() && !message.empty()) {
+      for (const json& item : message)
+        if (auto reply = answer(item, http)) replies.push_back(std::move(*reply));
+    } else if (auto reply = answer(message, http)) {
+      replies.push_back(std::move(*reply));
+    }
+    if (replies.empty()) {  // notifications and responses only
+      res.status = 202;
+      return;
+    }
+    send_json(res, message.is_array() ? replies : replies[0]);
+  }
+
+ private:
+  // The reply to one message; nothing for a notification or a response.
+  std::optional<json> answer(const json& message, const httplib::Request& http) const {
+    if (!message.is_object() || message.value("jsonrpc", "") != "2.0") {
+      return rpc_error(nullptr, kInvalidRequest, "not a JSON-RPC 2.0 message");
+    }
+    const bool has_id = message.contains("id");
+    const json id = has_id ? message["id"] : json(nullptr);
+    if (has_id && !id.is_string() && !id.is_number_integer()) {
+      return rpc_error(nullptr, kInvalidRequest, "id must be a string or an integer");
+    }
+    if (!message.contains("method")) return std::nullopt;  // a response to nothing we asked
+    if (!message["method"].is_string()) return rpc_error(id, kInvalidRequest, "method must be a string");
+    const std::string method = message["method"];
+    if (!has_id) return std::nullopt;  // notifications/initialized and the like need no answer
+    const json params = message.value("params", json::object());
+    try {
+      return json{{"jsonrpc", "2.0"}, {"id", id}, {"result", result_of(method, params, http)}};
+    } catch (const RpcError& e) {
+      return rpc_error(id, e.code, e.message);
+    }
+  }
+
+  json result_of(const std::string& method, const json& params, const httplib::Request& http) const {
+    if (method == "initialize") return initialize_result(params);
+    if (method == "ping") return json::object();
+    if (method == "tools/list") return tool_listing();
+    if (method == "tools/call") return call_tool(params, http);
+    throw RpcError{kMethodNotFound, "method '" + method + "' is not offered (tools only)"};
+  }
+
+  json call_tool(const json& params, const httplib::Request& http) const {
+    if (!params.is_object() || !params.contains("name") || !params["name"].is_string()) {
+      throw RpcError{kInvalidParams, "tools/call needs params.name, a string"};
+    }
+    const McpTool& tool = tool_named(params["name"]);
+    json arguments = params.value("arguments", json::object());
+    if (!arguments.is_object()) throw RpcError{kInvalidParams, "params.arguments must be an object"};
+
+    httplib::Request inner;
+    inner.method = tool.method;
+    inner.path = tool.path;
+    const std::string slot = "{scene_id}";
+    if (const auto at = inner.path.find(slot); at != std::string::npos) {
+      const json scene_id = arguments.value("scene_id", json(nullptr));
+      if (!scene_id.is_string() || scene_id.get<std::string>().empty() ||
+          scene_id.get<std::string>().find('/') != std::string::npos) {
+        return tool_error("scene_id: give the id of a loaded scene (list_scenes names them)");
+      }
+      inner.path.replace(at, slot.size(), scene_id.get<std::string>());
+      arguments.erase("scene_id");
+    }
+    if (tool.method == "POST") {
+      inner.body = arguments.dump();
+      inner.headers.emplace("Content-Type", "application/json");
+    } else if (!arguments.empty()) {
+      return tool_error("unexpected arguments: " + arguments.dump());
+    }
+    inner.headers.emplace("Accept", "application/json");
+    for (const char* header : {"Authorization", "X-Request-Id"}) {
+      if (http.has_header(header)) inner.headers.emplace(header, http.get_header_value(header));
+    }
+    httplib::Response reply;
+    router_.dispatch(inner, reply);
+    return tool_result(tool, reply);
+  }
+
+  // A tool's failure is its result, for the model to read (not a protocol error).
+  static json tool_error(const std::string& message) {
+    return {{"content", json::array({{{"type", "text"}, {"text", message}}})}, {"isError", true}};
+  }
+
+  static json tool_result(const McpTool& tool, const httplib::Response& reply) {
+    json body = json::parse(reply.body, nullptr, /*allow_exceptions=*/false);
+    if (reply.status >= 400) {
+      const bool shaped = body.is_object() && body.contains("error") && body["error"].is_object();
+      const std::string message = shaped ? body["error"].value("message", "") : reply.body;
+      json error = tool_error(std::to_string(reply.status) + " " + message);
+      if (shaped) error["structuredContent"] = body;
+      return error;
+    }
+    json content = json::array();
+    if (tool.image_reply && body.is_object() && body.contains("image")) {
+      content.push_back({{"type", "image"},
+                         {"data", body["image"].value("base64", "")},
+                         {"mimeType", body["image"].value("media_type", "image/png")}});
+      body["image"].erase("base64");  // the picture travels once, as the image content
+    }
+    content.push_back({{"type", "text"}, {"text", body.dump()}});
+    json result = {{"content", std::move(content)}, {"isError", false}};
+    if (body.is_object()) result["structuredContent"] = std::move(body);
+    return result;
+  }
+
+  const Router& router_;
+  const ServerContext& context_;
+};
+
+}  // namespace
+
+void register_mcp_routes(Router& router, const ServerContext& context) {
+  auto endpoint = std::make_shared<const McpEndpoint>(router, context);
+  router.post("/mcp", [endpoint](const RouteRequest& req, httplib::Response& res) { endpoint->handle(req.http, res); });
+}
+
+}  // namespace graft::server
