@@ -2,7 +2,8 @@
 // (JSON-RPC 2.0; protocol 2025-06-18, 2025-03-26 accepted in negotiation).
 // Each tool is one of this server's REST operations (mcp_tools.h), run by
 // dispatching an in-process request through the same router: validation,
-// limits, errors and the caller's Authorization are exactly the REST route's.
+// limits, errors and the caller's Authorization (and Host, X-Request-Id) are
+// exactly the REST route's.
 // No session state is kept (scenes do not change under a client), so no
 // Mcp-Session-Id is issued, and there is no server-initiated stream: GET /mcp
 // is 405, as the transport allows.
@@ -152,7 +153,7 @@ class McpEndpoint {
       return tool_error("unexpected arguments: " + arguments.dump());
     }
     inner.headers.emplace("Accept", "application/json");
-    for (const char* header : {"Authorization", "X-Request-Id"}) {
+    for (const char* header : {"Authorization", "X-Request-Id", "Host"}) {
       if (http.has_header(header)) inner.headers.emplace(header, http.get_header_value(header));
     }
     httplib::Response reply;
