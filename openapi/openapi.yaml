@@ -76,6 +76,8 @@ tags:
     description: Orchestration - a question in, one module's evidence, an answer out.
   - name: mcp
     description: The same operations as Model Context Protocol tools (Streamable HTTP transport).
+  - name: inspector
+    description: The web inspector page and this description, built into the server.
 
 paths:
   /health:
@@ -1385,6 +1387,67 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/Error'
+        default:
+          $ref: '#/components/responses/OtherError'
+
+  /:
+    get:
+      tags: [inspector]
+      operationId: getInspector
+      summary: The inspector, a single page over this API (scenes, BEVs, ranked frames, answers).
+      description: |
+        Served without a key; the page asks for one when the server requires
+        keys and sends it as a bearer token from the browser. It loads only
+        its own script and style (Content-Security-Policy `default-src 'self'`).
+      responses:
+        '200':
+          description: The page.
+          content:
+            text/html:
+              schema: {type: string}
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        default:
+          $ref: '#/components/responses/OtherError'
+
+  /inspector/{file}:
+    get:
+      tags: [inspector]
+      operationId: getInspectorFile
+      summary: The inspector's script and style.
+      parameters:
+        - name: file
+          in: path
+          required: true
+          schema: {type: string, enum: [inspector.js, inspector.css]}
+      responses:
+        '200':
+          description: The file.
+          content:
+            text/javascript:
+              schema: {type: string}
+            text/css:
+              schema: {type: string}
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        default:
+          $ref: '#/components/responses/OtherError'
+
+  /openapi.yaml:
+    get:
+      tags: [inspector]
+      operationId: getOpenApi
+      summary: This API description, as the server was built with it.
+      responses:
+        '200':
+          description: OpenAPI 3.1 in YAML.
+          content:
+            application/yaml:
+              schema: {type: string}
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
         default:
           $ref: '#/components/responses/OtherError'
 

@@ -7,10 +7,11 @@ packages=(build-essential cmake pkg-config libeigen3-dev libopencv-dev libcpp-ht
 # npm lints the OpenAPI file in the test run; wrk drives the HTTP load benchmark;
 # python3-yaml reads the compose and Kubernetes files in tests/deploy;
 # python3-pip, -setuptools and -wheel install the Python client offline in its tests;
+# chromium loads the inspector page in tests/server/inspector_test;
 # clang with its runtimes (libFuzzer, ASan, UBSan: libclang-rt-14-dev) and
 # llvm-symbolizer (llvm-14) build and run the fuzz targets (scripts/fuzz.sh).
 [[ "${GRAFT_WITH_DEV_TOOLS:-1}" == 1 ]] && packages+=(nodejs npm wrk clang libclang-rt-14-dev llvm-14 python3-yaml
-                                                  python3-pip python3-setuptools python3-wheel)
+                                                  python3-pip python3-setuptools python3-wheel chromium)
 
 missing=()
 for p in "${packages[@]}"; do

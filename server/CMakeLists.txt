@@ -7,9 +7,32 @@ add_library(graft_server_lib STATIC ${GRAFT_SERVER_SOURCES})
 target_include_directories(graft_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # graft_mllm: the model client (clients/mllm), used by the answer route;
 # zlib: gzip request bodies, inflated by the intake within the body limit.
-find_package(ZLIB REQUIRED)
 target_link_libraries(graft_server_lib PUBLIC graft_core graft_mllm PkgConfig::HTTPLIB Threads::Threads
   PRIVATE ZLIB::ZLIB)
+
+# The inspector page and the API description, built into the binary.
+set(GRAFT_ASSETS
+  "/|${CMAKE_CURRENT_SOURCE_DIR}/inspector/index.html"
+  "/inspector/inspector.js|${CMAKE_CURRENT_SOURCE_DIR}/inspector/inspector.js"
+  "/inspector/inspector.css|${CMAKE_CURRENT_SOURCE_DIR}/inspector/inspector.css"
+  "/openapi.yaml|${PROJECT_SOURCE_DIR}/openapi/openapi.yaml")
+set(GRAFT_ASSET_FILES "")
+foreach(asset IN LISTS GRAFT_ASSETS)
+  string(REPLACE "|" ";" parts "${asset}")
+  list(GET parts 1 file)
+  list(APPEND GRAFT_ASSET_FILES "${file}")
+endforeach()
+# The list goes to the script in a file: on a command line its ';' would split it.
+file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/embedded_assets_list.cmake" "set(ASSETS \"${GRAFT_ASSETS}\")\n")
+add_custom_command(
+  OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/embedded_assets.cpp"
+  COMMAND ${CMAKE_COMMAND} "-DOUT=${CMAKE_CURRENT_BINARY_DIR}/embedded_assets.cpp"
+          "-DLIST=${CMAKE_CURRENT_BINARY_DIR}/embedded_assets_list.cmake"
+          -P "${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake"
+  DEPENDS ${GRAFT_ASSET_FILES} "${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake"
+          "${CMAKE_CURRENT_BINARY_DIR}/embedded_assets_list.cmake"
+  COMMENT "Embedding the inspector page and openapi.yaml")
+target_sources(graft_server_lib PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/embedded_assets.cpp")
 
 add_executable(graft-server main.cpp)
 target_link_libraries(graft-server PRIVATE graft_server_lib)

@@ -10,6 +10,7 @@ void register_all_routes(Router& router, const ServerContext& context) {
   register_bev_routes(router, context);
   register_ego_routes(router, context);
   register_answer_routes(router, context);
+  register_inspector_routes(router, context);
   register_mcp_routes(router, context);
 }
 

@@ -110,6 +110,8 @@ void register_tool_routes(Router& router, const ServerContext& context);
 void register_bev_routes(Router& router, const ServerContext& context);
 void register_ego_routes(Router& router, const ServerContext& context);
 void register_answer_routes(Router& router, const ServerContext& context);
+// GET /, the inspector's files and GET /openapi.yaml, built into the binary.
+void register_inspector_routes(Router& router, const ServerContext& context);
 // POST /mcp: the same operations as MCP tools, dispatched through `router`.
 void register_mcp_routes(Router& router, const ServerContext& context);
 

@@ -104,3 +104,15 @@ target_compile_definitions(mcp_test PRIVATE
   GRAFT_OPENAPI_DIR="${PROJECT_SOURCE_DIR}/openapi"
   GRAFT_SHARED_DIR="${GRAFT_SHARED_DIR}")
 gtest_discover_tests(mcp_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+
+# GET / (the inspector) in headless Chromium via puppeteer-core (openapi/
+# inspector_check.mjs), and the embedded files byte for byte.
+add_executable(inspector_test inspector_test.cpp)
+target_link_libraries(inspector_test PRIVATE graft_server_test_support)
+target_compile_definitions(inspector_test PRIVATE
+  GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}"
+  GRAFT_OPENAPI_DIR="${PROJECT_SOURCE_DIR}/openapi"
+  GRAFT_INSPECTOR_DIR="${PROJECT_SOURCE_DIR}/server/inspector"
+  GRAFT_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output/inspector"
+  GRAFT_SHARED_DIR="${GRAFT_SHARED_DIR}")
+gtest_discover_tests(inspector_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 180)

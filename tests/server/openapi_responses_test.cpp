@@ -246,6 +246,14 @@ void exercise_every_operation(Recorder& r, mock_model::MockProcess& mock) {
   r.post("/mcp", {{"jsonrpc", "2.0"}, {"id", 2}, {"method", "ping"}}, {{"MCP-Protocol-Version", "1999-01-01"}});
   r.send("GET", "/mcp");
 
+  // The inspector's files and this description, built into the binary.
+  r.send("GET", "/");
+  r.send("GET", "/inspector/inspector.js");
+  r.send("GET", "/inspector/inspector.css");
+  r.send("GET", "/inspector/missing.js");
+  r.send("GET", "/openapi.yaml");
+  r.send("DELETE", "/openapi.yaml");
+
   // What every POST route refuses alike: another method, an unknown scene, a
   // body that is not JSON, a body over server.body_limit_bytes.
   const std::string oversized = "{\"class\": \"" + std::string(1100 * 1024, 'a') + "\"}";

@@ -1,0 +1,97 @@
+// The inspector page and the spec served by the real graft-server binary:
+// GET / in headless Chromium, driven by puppeteer-core (openapi/
+// inspector_check.mjs: a BEV render, a ranking, a question and an error, the
+// DOM checked, screenshots saved under the build's test-output folder), and
+// the embedded files byte for byte. Without Chromium or the pinned node
+// packages the browser test skips, and fails under CI=true.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "fixtures.h"
+#include "http_helpers.h"
+#include "node_tooling.h"
+#include "server_process.h"
+
+namespace graft::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kOpenApiDir = GRAFT_OPENAPI_DIR;
+const fs::path kInspectorDir = GRAFT_INSPECTOR_DIR;
+const std::string kSampleScene = std::string(GRAFT_SAMPLE_DIR) + "/apartment/scene.json";
+const char* kChromium = "/usr/bin/chromium";
+
+std::string file_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+class InspectorTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = make_temp_dir("inspector");
+    server_ = std::make_unique<ServerProcess>(
+        std::vector<std::string>{GRAFT_SERVER_BINARY, "--config", GRAFT_CONFIG_FILE, "--scenes", kSampleScene,
+                                 "--port", "0"},
+        dir_ / "server.log");
+    httplib::Client client("127.0.0.1", server_->port());
+    ASSERT_TRUE(wait_until_ready(client)) << server_->log();
+  }
+  fs::path dir_;
+  std::unique_ptr<ServerProcess> server_;
+};
+
+TEST_F(InspectorTest, ThePageWorksInARealBrowser) {
+  GRAFT_REQUIRE_NODE_TOOLING(kOpenApiDir, "puppeteer-core");
+  if (!fs::exists(kChromium)) {
+    if (running_in_ci()) FAIL() << "CI=true but " << kChromium << " is missing (apt-get install chromium)";
+    GTEST_SKIP() << kChromium << " is missing (apt-get install chromium)";
+  }
+  const std::string command = "node " + (kOpenApiDir / "inspector_check.mjs").string() + " http://127.0.0.1:" +
+                              std::to_string(server_->port()) + " " + kChromium + " " + GRAFT_TEST_OUTPUT_DIR +
+                              " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string output;
+  char buffer[4096];
+  size_t n = 0;
+  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) output.append(buffer, n);
+  const int status = pclose(pipe);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << output << "\nserver log:\n" << server_->log();
+  EXPECT_NE(output.find("inspector check passed"), std::string::npos) << output;
+  EXPECT_TRUE(fs::exists(fs::path(GRAFT_TEST_OUTPUT_DIR) / "inspector-bev.png"));
+}
+
+TEST_F(InspectorTest, TheEmbeddedFilesAreServedAsBuilt) {
+  httplib::Client client("127.0.0.1", server_->port());
+  const struct {
+    const char* url;
+    fs::path file;
+    const char* type;
+  } files[] = {{"/", kInspectorDir / "index.html", "text/html; charset=utf-8"},
+               {"/inspector/inspector.js", kInspectorDir / "inspector.js", "text/javascript; charset=utf-8"},
+               {"/inspector/inspector.css", kInspectorDir / "inspector.css", "text/css; charset=utf-8"},
+               {"/openapi.yaml", kOpenApiDir / "openapi.yaml", "application/yaml"}};
+  for (const auto& f : files) {
+    const auto reply = client.Get(f.url);
+    ASSERT_TRUE(reply) << f.url;
+    EXPECT_EQ(reply->status, 200) << f.url;
+    EXPECT_EQ(reply->get_header_value("Content-Type"), f.type) << f.url;
+    EXPECT_EQ(reply->body, file_text(f.file)) << f.url << " differs from " << f.file;
+    EXPECT_NE(reply->get_header_value("Content-Security-Policy").find("default-src 'self'"), std::string::npos);
+  }
+  const Reply post = to_reply(client.Post("/", "{}", "application/json"));
+  EXPECT_EQ(post.status, 405);
+  EXPECT_EQ(post.allow, "GET");
+  expect_error(get(client, "/inspector/nothing.js"), 404, "not_found_error", "no route");
+}
+
+}  // namespace
+}  // namespace graft::testing
