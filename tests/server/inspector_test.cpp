@@ -5,9 +5,7 @@
 // the embedded files byte for byte. Without Chromium or the pinned node
 // packages the browser test skips, and fails under CI=true.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -54,17 +52,11 @@ TEST_F(InspectorTest, ThePageWorksInARealBrowser) {
     if (running_in_ci()) FAIL() << "CI=true but " << kChromium << " is missing (apt-get install chromium)";
     GTEST_SKIP() << kChromium << " is missing (apt-get install chromium)";
   }
-  const std::string command = "node " + (kOpenApiDir / "inspector_check.mjs").string() + " http://127.0.0.1:" +
-                              std::to_string(server_->port()) + " " + kChromium + " " + GRAFT_TEST_OUTPUT_DIR +
-                              " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
   std::string output;
-  char buffer[4096];
-  size_t n = 0;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) output.append(buffer, n);
-  const int status = pclose(pipe);
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << output << "\nserver log:\n" << server_->log();
+  const int status = run_node((kOpenApiDir / "inspector_check.mjs").string() + " http://127.0.0.1:" +
+                                  std::to_string(server_->port()) + " " + kChromium + " " + GRAFT_TEST_OUTPUT_DIR,
+                              output);
+  EXPECT_EQ(status, 0) << output << "\nserver log:\n" << server_->log();
   EXPECT_NE(output.find("inspector check passed"), std::string::npos) << output;
   EXPECT_TRUE(fs::exists(fs::path(GRAFT_TEST_OUTPUT_DIR) / "inspector-bev.png"));
 }

@@ -3,9 +3,7 @@
 // operation in openapi.yaml and calls every tool (openapi/mcp_check.mjs); and
 // raw JSON-RPC exchanges show what each malformed or unexpected message gets.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdio>
 #include <memory>
 
 #include "fixtures.h"
@@ -59,17 +57,11 @@ ServerProcess* McpTest::server_ = nullptr;
 
 TEST_F(McpTest, TheOfficialTypeScriptSdkListsAndCallsEveryTool) {
   GRAFT_REQUIRE_NODE_TOOLING(kOpenApiDir, "@modelcontextprotocol/sdk", "yaml");
-  const std::string command = "node " + (kOpenApiDir / "mcp_check.mjs").string() + " http://127.0.0.1:" +
-                              std::to_string(server_->port()) + " " + (kOpenApiDir / "openapi.yaml").string() +
-                              " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
   std::string output;
-  char buffer[4096];
-  size_t n = 0;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) output.append(buffer, n);
-  const int status = pclose(pipe);
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << output;
+  const int status = run_node((kOpenApiDir / "mcp_check.mjs").string() + " http://127.0.0.1:" +
+                                  std::to_string(server_->port()) + " " + (kOpenApiDir / "openapi.yaml").string(),
+                              output);
+  EXPECT_EQ(status, 0) << output;
   EXPECT_NE(output.find("MCP check passed"), std::string::npos) << output;
 }
 

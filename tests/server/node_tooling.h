@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -23,6 +26,19 @@ inline bool node_tooling_installed(const std::filesystem::path& openapi_dir,
     if (!std::filesystem::exists(openapi_dir / "node_modules" / package / "package.json")) return false;
   }
   return true;
+}
+
+// Runs `node SCRIPT ARGS...` (arguments already shell-quoted where needed),
+// collecting stdout and stderr into `output`; returns node's exit status, or
+// -1 when it could not run or was killed.
+inline int run_node(const std::string& arguments, std::string& output) {
+  FILE* pipe = popen(("node " + arguments + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) return -1;
+  char buffer[4096];
+  size_t n = 0;
+  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) output.append(buffer, n);
+  const int status = pclose(pipe);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 }  // namespace graft::testing

@@ -5,7 +5,6 @@
 // Schema 2020-12 mode, as OpenAPI 3.1 requires). Without node or the pinned
 // packages (`npm ci --prefix openapi`) the test skips, and fails under CI=true.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdio>
 #include <fstream>
@@ -94,16 +93,9 @@ class Recorder {
 // Runs the checker (`partial`: without requiring a 2xx of every operation);
 // returns its exit status and what it printed.
 int check(const fs::path& exchanges_file, bool partial, std::string& output) {
-  const std::string command = "node " + (kOpenApiDir / "check_responses.mjs").string() +
-                              (partial ? " --partial " : " ") +
-                              (kOpenApiDir / "openapi.yaml").string() + " " + exchanges_file.string() + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return -1;
-  char buffer[4096];
-  size_t n = 0;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) output.append(buffer, n);
-  const int status = pclose(pipe);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return run_node((kOpenApiDir / "check_responses.mjs").string() + (partial ? " --partial " : " ") +
+                      (kOpenApiDir / "openapi.yaml").string() + " " + exchanges_file.string(),
+                  output);
 }
 
 // A scene whose frame images are a missing file and a path out of its folder.
