@@ -77,6 +77,10 @@ void check_response(const httplib::Request& request, const httplib::Response& re
     fail(what + ": body is not JSON: " + e.what());
   }
   if (res.status < 400) return;
+  // /mcp refuses in JSON-RPC's own error shape (its transport says so).
+  if (request.path == "/mcp" && body.is_object() && body.value("jsonrpc", "") == "2.0" && body.contains("error") &&
+      body["error"].is_object() && body["error"]["code"].is_number_integer() && body["error"]["message"].is_string())
+    return;
   const nlohmann::json* error = body.is_object() && body.contains("error") ? &body["error"] : nullptr;
   if (!error || !error->is_object() || error->value("code", 0) != res.status ||
       !(*error)["type"].is_string() || !(*error)["message"].is_string())

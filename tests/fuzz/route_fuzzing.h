@@ -8,7 +8,8 @@
 // - when the route's path has a "{}" slot: its text, up to the first '\n';
 // - for GET: a query string "name=value&..."; for POST: the body.
 // Checked: the router answers every input; no 500 (an exception the mapper did
-// not know); every error body has the one shape with code = status; JSON
+// not know); every error body has the one shape with code = status (for /mcp,
+// JSON-RPC's error object may stand in its place); JSON
 // bodies parse; a PNG body is a PNG.
 #pragma once
 
