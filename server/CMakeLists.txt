@@ -6,13 +6,17 @@ list(REMOVE_ITEM GRAFT_SERVER_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/main.cpp")
 add_library(graft_server_lib STATIC ${GRAFT_SERVER_SOURCES})
 target_include_directories(graft_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # graft_mllm: the model client (clients/mllm), used by the answer route;
-# zlib: gzip request bodies, inflated by the intake within the body limit.
+# zlib: gzip request bodies, inflated by the intake within the body limit;
+# OpenSSL's libcrypto: SHA-256 and the constant-time compare of inbound API keys.
 find_package(ZLIB REQUIRED)
+find_package(OpenSSL REQUIRED)
 target_link_libraries(graft_server_lib PUBLIC graft_core graft_mllm PkgConfig::HTTPLIB Threads::Threads
-  PRIVATE ZLIB::ZLIB)
+  PRIVATE ZLIB::ZLIB OpenSSL::Crypto)
 
 add_executable(graft-server main.cpp)
 target_link_libraries(graft-server PRIVATE graft_server_lib)
 target_compile_definitions(graft-server PRIVATE
   GRAFT_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/graft.json"
   GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}")
+# The version graft_build_info reports on /metrics.
+target_compile_definitions(graft_server_lib PRIVATE GRAFT_VERSION="${PROJECT_VERSION}")

@@ -49,9 +49,9 @@ AccessLog::~AccessLog() {
 }
 
 void AccessLog::record(const std::string& method, const std::string& path, int status,
-                       double latency_ms) {
-  char tail[64];
-  std::snprintf(tail, sizeof tail, " %d %.3fms\n", status, latency_ms);
+                       double latency_ms, const std::string& request_id) {
+  char middle[64];
+  std::snprintf(middle, sizeof middle, " %d %.3fms ", status, latency_ms);
   const std::time_t now = std::time(nullptr);
   std::lock_guard<std::mutex> lock(mutex_);
   if (now != stamp_second_) {
@@ -64,7 +64,9 @@ void AccessLog::record(const std::string& method, const std::string& path, int s
   append_escaped(buffer_, method);
   buffer_ += ' ';
   append_escaped(buffer_, path);
-  buffer_.append(tail);
+  buffer_.append(middle);
+  append_escaped(buffer_, request_id);
+  buffer_ += '\n';
   if (buffer_.size() >= kFlushBytes) wake_.notify_one();
 }
 

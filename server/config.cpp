@@ -7,6 +7,8 @@
 
 #include "common/error.h"
 #include "config_overrides.h"
+#include "cors.h"
+#include "host_check.h"
 
 namespace graft::server {
 namespace fs = std::filesystem;
@@ -30,6 +32,16 @@ class Section {
   Section object(const std::string& key) { return Section(get(key)); }
 
   std::string text(const std::string& key) { return get(key).nonempty_string(); }
+  std::string text_or_empty(const std::string& key) { return get(key).string(); }
+  // Non-empty strings, each of which `valid` accepts (else `expected` names what it must be).
+  std::vector<std::string> texts(const std::string& key, bool (*valid)(const std::string&), const char* expected) {
+    std::vector<std::string> out;
+    for (const json_input::Reader& item : get(key).items()) {
+      out.push_back(item.nonempty_string());
+      if (!valid(out.back())) item.fail(std::string("must be ") + expected + ", got '" + out.back() + "'");
+    }
+    return out;
+  }
   bool flag(const std::string& key) { return get(key).boolean(); }
   long long integer(const std::string& key, long long min, long long max) {
     return get(key).integer(min, max);
@@ -81,6 +93,13 @@ HttpSettings read_http(Section s) {
   h.keep_alive_max_count = static_cast<int>(s.integer("keep_alive_max_count", 1, 1000000));
   h.keep_alive_timeout_s = static_cast<int>(s.integer("keep_alive_timeout_s", 1, 3600));
   h.access_log = s.flag("access_log");
+  h.api_keys_env = s.text_or_empty("api_keys_env");
+  h.api_keys_file = s.text_or_empty("api_keys_file");
+  h.allow_unauthenticated = s.flag("allow_unauthenticated");
+  h.cors_allowed_origins = s.texts("cors_allowed_origins", is_cors_origin,
+                                   "an origin: http(s)://host[:port], no path or wildcard");
+  h.allowed_hosts = s.texts("allowed_hosts", is_host_entry,
+                            "\"*\" or a host name or address without port, path or space");
   s.finish();
   return h;
 }
@@ -159,6 +178,8 @@ Config parse_config(const json& document, const fs::path& file) {
     Config config;
     config.file = file;
     config.http = read_http(root.object("server"));
+    if (!config.http.api_keys_file.empty() && fs::path(config.http.api_keys_file).is_relative())
+      config.http.api_keys_file = (file.parent_path() / config.http.api_keys_file).string();
     for (const fs::path& p : root.paths("scenes")) {
       config.scenes.push_back(p.is_relative() ? file.parent_path() / p : p);
     }

@@ -31,6 +31,14 @@ struct HttpSettings {
   int keep_alive_max_count = 0;  // requests per connection before it is closed
   int keep_alive_timeout_s = 0;  // idle seconds before a keep-alive connection is closed
   bool access_log = true;        // one line per request on stderr
+  // Inbound API keys (api_keys.h): the NAME of the variable holding a
+  // comma-separated list, and a file of one key per line; "" = not used.
+  std::string api_keys_env;
+  std::string api_keys_file;
+  // Serve on an address other than loopback without keys (front_door.h).
+  bool allow_unauthenticated = false;
+  std::vector<std::string> cors_allowed_origins;  // cors.h; empty = no CORS
+  std::vector<std::string> allowed_hosts;         // host_check.h; empty = any (loopback names on loopback)
 };
 
 // "bev": bird's-eye-view canvas defaults and limits (pixels).

@@ -9,7 +9,6 @@
 
 #include <cerrno>
 
-#include "error_mapping.h"
 #include "worker_pool.h"
 
 namespace graft::server {
@@ -203,6 +202,7 @@ bool ConnectionLoop::serve_one(ConnectionInput& in, socket_t sock, bool last_all
   const auto deadline = started + std::chrono::seconds(settings_.intake.read_timeout_s);
   RequestHead head;
   httplib::Response res;
+  std::exception_ptr refusal;
   bool refused = false;
   try {
     read_head(in, settings_.intake, deadline, head);
@@ -212,13 +212,13 @@ bool ConnectionLoop::serve_one(ConnectionInput& in, socket_t sock, bool last_all
       if (!write_all(sock, &part, 1, Clock::now() + settings_.write_timeout)) return false;
     }
     read_body(in, settings_.intake, deadline, head);
-    handler_(head.request, res);
   } catch (const ConnectionLost&) {
     return false;
   } catch (...) {
-    send_exception(res, std::current_exception());
+    refusal = std::current_exception();
     refused = true;
   }
+  handler_(head.request, res, refusal);
   const bool keep_open = !refused && head.keep_alive && !last_allowed;
   const bool written =
       send_response(sock, head, res, keep_open, Clock::now() + settings_.write_timeout);

@@ -17,6 +17,7 @@
 #include "http.h"
 
 #include <chrono>
+#include <exception>
 #include <functional>
 #include <mutex>
 #include <unordered_map>
@@ -34,7 +35,10 @@ class ConnectionLoop : public httplib::Server {
     std::size_t keep_alive_max_count = 0;        // requests per connection
     std::chrono::seconds write_timeout{0};       // the whole response must leave in it
   };
-  using Handler = std::function<void(const httplib::Request&, httplib::Response&)>;
+  // Answers every request: `refusal` is null for a request read in full, else
+  // why the intake refused it (the handler answers with it, e.g. through
+  // send_exception); the request then holds what was read of it.
+  using Handler = std::function<void(httplib::Request&, httplib::Response&, std::exception_ptr refusal)>;
   // After each response: the request (method and path empty when it was
   // refused before its request line was read), the response, and the time
   // from the request's first byte until its response was written.

@@ -20,12 +20,6 @@ std::string without_json_prefix(const char* what) {
   return message;
 }
 
-std::string join(const std::vector<std::string>& items, const char* separator) {
-  std::string out;
-  for (const auto& item : items) out += (out.empty() ? "" : separator) + item;
-  return out;
-}
-
 }  // namespace
 
 void send_json(httplib::Response& res, const json& body, int status) {
@@ -39,6 +33,7 @@ void send_error(httplib::Response& res, const Error& error) {
   const json& details = error.details();
   if (error.kind() == ErrorKind::RateLimited && details.is_object() && details.contains("retry_after_s"))
     res.set_header("Retry-After", details["retry_after_s"].dump());
+  if (error.kind() == ErrorKind::Authentication) res.set_header("WWW-Authenticate", "Bearer realm=\"graft\"");
 }
 
 void send_exception(httplib::Response& res, std::exception_ptr error) {
@@ -54,7 +49,7 @@ void send_exception(httplib::Response& res, std::exception_ptr error) {
     json body = {{"error",
                   {{"code", 405}, {"type", "method_not_allowed_error"}, {"message", e.what()}}}};
     send_json(res, body, 405);
-    res.set_header("Allow", join(e.allowed(), ", "));
+    res.set_header("Allow", e.allow());
   } catch (const json::parse_error& e) {
     send_error(res, Error(ErrorKind::InvalidRequest,
                           "request body is not valid JSON: " + without_json_prefix(e.what())));

@@ -17,12 +17,13 @@ namespace graft::server {
 // Thrown by the router when the path exists under other methods.
 class MethodNotAllowed : public std::runtime_error {
  public:
-  MethodNotAllowed(const std::string& message, std::vector<std::string> allowed)
-      : std::runtime_error(message), allowed_(std::move(allowed)) {}
-  const std::vector<std::string>& allowed() const { return allowed_; }
+  // `allow`: the Allow header's value, "GET, OPTIONS".
+  MethodNotAllowed(const std::string& message, std::string allow)
+      : std::runtime_error(message), allow_(std::move(allow)) {}
+  const std::string& allow() const { return allow_; }
 
  private:
-  std::vector<std::string> allowed_;
+  std::string allow_;
 };
 
 // graft::Error -> its status and body; MethodNotAllowed -> 405 with Allow;

@@ -1,5 +1,7 @@
 #include "http_server.h"
 
+#include "request_id.h"
+
 namespace graft::server {
 
 namespace {
@@ -24,19 +26,21 @@ ConnectionLoop::Logger access_logger(AccessLog* log) {
   if (!log) return nullptr;
   return [log](const httplib::Request& req, const httplib::Response& res,
                std::chrono::duration<double> elapsed) {
-    log->record(req.method, req.path, res.status, elapsed.count() * 1000);
+    log->record(req.method, req.path, res.status, elapsed.count() * 1000,
+                res.get_header_value(request_id::kHeader));
   };
 }
 
 }  // namespace
 
-HttpServer::HttpServer(const HttpSettings& settings, std::size_t workers, const Router& router)
+HttpServer::HttpServer(const HttpSettings& settings, std::size_t workers, const FrontDoor& front_door)
     : settings_(settings),
       access_log_(settings.access_log ? std::make_unique<AccessLog>(stderr) : nullptr),
       server_(loop_settings(settings, workers),
-              // Our router decides 404/405 itself, so every request goes to it.
-              [&router](const httplib::Request& req, httplib::Response& res) {
-                router.dispatch(req, res);
+              // The front door and the router decide 404/405 themselves, so
+              // every request goes to them.
+              [&front_door](httplib::Request& req, httplib::Response& res, std::exception_ptr refusal) {
+                front_door.serve(req, res, refusal);
               },
               access_logger(access_log_.get())) {
   // httplib's default also sets SO_REUSEPORT, which lets a second server bind

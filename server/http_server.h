@@ -1,7 +1,7 @@
 // The HTTP layer: the connection loop configured from HttpSettings (body and
 // header limits, deadlines, keep-alive) with a fixed pool of `workers`
-// (worker_pool_size(config)), every request
-// routed to the Router, and an access log line per request on stderr.
+// (worker_pool_size(config)), every request (refused ones included) handed to
+// the FrontDoor, and an access log line per request on stderr.
 #pragma once
 
 #include "http.h"
@@ -11,13 +11,13 @@
 #include "access_log.h"
 #include "config.h"
 #include "connection_loop.h"
-#include "routes.h"
+#include "front_door.h"
 
 namespace graft::server {
 
 class HttpServer {
  public:
-  HttpServer(const HttpSettings& settings, std::size_t workers, const Router& router);
+  HttpServer(const HttpSettings& settings, std::size_t workers, const FrontDoor& front_door);
 
   // Binds the socket (port 0 picks a free one) and returns the bound port;
   // throws graft::Error (Internal) when the address cannot be bound.

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <memory>
 #include <cstdio>
 #include <thread>
 
@@ -11,6 +12,7 @@
 
 #include "config.h"
 #include "config_overrides.h"
+#include "front_door.h"
 #include "http_server.h"
 #include "routes.h"
 #include "scene_registry.h"
@@ -55,10 +57,22 @@ int main(int argc, char** argv) {
   }
 
   SceneRegistry registry;
-  const ServerContext context{config, registry};
+  ServerMetrics metrics;
+  const ServerContext context{config, registry, metrics};
   Router router;
   register_all_routes(router, context);
-  HttpServer http(config.http, worker_pool_size(config), router);
+  metrics.set_routes(router.patterns());
+  std::unique_ptr<FrontDoor> front_door;
+  try {
+    ApiKeys keys = ApiKeys::load(config.http.api_keys_env, config.http.api_keys_file);
+    const std::string exposure = check_exposure(config.http, keys);
+    front_door = std::make_unique<FrontDoor>(config.http, std::move(keys), router, metrics);
+    std::fprintf(stderr, "graft-server: %s\n", exposure.c_str());
+  } catch (const Error& e) {
+    std::fprintf(stderr, "graft-server: %s\n", e.what());
+    return 2;
+  }
+  HttpServer http(config.http, worker_pool_size(config), *front_door);
 
   int port = 0;
   try {

@@ -47,10 +47,13 @@ mllm::ClientConfig model_client_config(const ModelSettings& model, const json_in
 }
 
 std::shared_ptr<const ChatBackbone> make_chat_backbone(const ModelSettings& model,
-                                                       const json_input::Limits& reply_limits) {
+                                                       const json_input::Limits& reply_limits,
+                                                       ServerMetrics& metrics) {
   if (model.base_url.empty()) return nullptr;
-  return std::make_shared<ChatBackbone>(model_client_config(model, reply_limits, true), model,
-                                        std::make_shared<ModelGate>(model.max_concurrent, model.max_queue));
+  auto gate = std::make_shared<ModelGate>(model.max_concurrent, model.max_queue);
+  metrics.watch_model_gate(gate);
+  return std::make_shared<ChatBackbone>(model_client_config(model, reply_limits, true), model, std::move(gate),
+                                        metrics);
 }
 
 answer::ModelReply ChatBackbone::complete(const answer::ModelRequest& request) const {
@@ -59,6 +62,28 @@ answer::ModelReply ChatBackbone::complete(const answer::ModelRequest& request) c
                 "routing 'model' needs a model server with tool calling, which model.tool_calls = false "
                 "turns off; use routing 'rules'");
   }
+  const auto started = ModelGate::Clock::now();
+  const auto seconds = [&] { return std::chrono::duration<double>(ModelGate::Clock::now() - started).count(); };
+  using Outcome = ServerMetrics::ModelOutcome;
+  try {
+    answer::ModelReply reply = call(request);
+    metrics_.record_model_call(Outcome::Ok, seconds());
+    return reply;
+  } catch (const Error& e) {
+    const Outcome outcome = e.kind() == ErrorKind::UpstreamTimeout  ? Outcome::Timeout
+                            : e.kind() == ErrorKind::Upstream       ? Outcome::UpstreamError
+                            : e.kind() == ErrorKind::RateLimited    ? Outcome::RateLimited
+                            : e.kind() == ErrorKind::InvalidRequest ? Outcome::InvalidRequest
+                                                                    : Outcome::Error;
+    metrics_.record_model_call(outcome, seconds());
+    throw;
+  } catch (...) {
+    metrics_.record_model_call(Outcome::Error, seconds());
+    throw;
+  }
+}
+
+answer::ModelReply ChatBackbone::call(const answer::ModelRequest& request) const {
   const auto deadline = ModelGate::Clock::now() + std::chrono::milliseconds(client_.config().deadline_ms);
   const ModelGate::Slot slot = gate_->enter(deadline);
   mllm::ChatRequest chat;
@@ -66,6 +91,7 @@ answer::ModelReply ChatBackbone::complete(const answer::ModelRequest& request) c
   chat.temperature = 0.0;  // answers should be reproducible
   chat.max_tokens = max_tokens_;  // servers default to unbounded: a rambling reply would burn the deadline
   chat.tools = request.tools;
+  chat.request_id = request.request_id;
   // Only a routing call carries tools; tool_choice goes with them and never alone
   // (vLLM needs --enable-auto-tool-choice for it, llama.cpp --jinja).
   if (!request.tools.is_null()) chat.tool_choice = "auto";

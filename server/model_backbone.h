@@ -10,6 +10,7 @@
 #include "answer/answer.h"
 #include "config.h"
 #include "mllm/chat_client.h"
+#include "metrics.h"
 #include "model_gate.h"
 
 namespace graft::server {
@@ -22,9 +23,11 @@ mllm::ClientConfig model_client_config(const ModelSettings& model, const json_in
 
 class ChatBackbone : public answer::Backbone {
  public:
-  ChatBackbone(mllm::ClientConfig config, const ModelSettings& dialect, std::shared_ptr<ModelGate> gate)
+  // Every call is counted in `metrics` by outcome, with its duration.
+  ChatBackbone(mllm::ClientConfig config, const ModelSettings& dialect, std::shared_ptr<ModelGate> gate,
+               ServerMetrics& metrics)
       : client_(std::move(config)), max_tokens_(dialect.max_tokens), tool_calls_(dialect.tool_calls),
-        gate_(std::move(gate)) {}
+        gate_(std::move(gate)), metrics_(metrics) {}
   // Throws InvalidRequest before any call when the request needs tool calling
   // and model.tool_calls is off.
   answer::ModelReply complete(const answer::ModelRequest& request) const override;
@@ -32,14 +35,19 @@ class ChatBackbone : public answer::Backbone {
   const mllm::ChatClient& client() const { return client_; }
 
  private:
+  answer::ModelReply call(const answer::ModelRequest& request) const;
+
   mllm::ChatClient client_;
   int max_tokens_;
   bool tool_calls_;
   std::shared_ptr<ModelGate> gate_;
+  ServerMetrics& metrics_;
 };
 
-// The configured model server, or none when no base_url is set.
+// The configured model server, or none when no base_url is set; its gate's
+// load is what `metrics` reports as model calls in flight and queued.
 std::shared_ptr<const ChatBackbone> make_chat_backbone(const ModelSettings& model,
-                                                       const json_input::Limits& reply_limits);
+                                                       const json_input::Limits& reply_limits,
+                                                       ServerMetrics& metrics);
 
 }  // namespace graft::server

@@ -49,7 +49,9 @@ void Router::post(const std::string& pattern, RouteHandler handler) {
 }
 
 void Router::add(const std::string& method, const std::string& pattern, RouteHandler handler) {
-  Route route{method, pattern, {}, 0, std::move(handler)};
+  auto known = std::find(patterns_.begin(), patterns_.end(), pattern);
+  if (known == patterns_.end()) known = patterns_.insert(patterns_.end(), pattern);
+  Route route{method, static_cast<int>(known - patterns_.begin()), {}, 0, std::move(handler)};
   for (std::string_view part : split_path(pattern)) {
     route.segments.emplace_back(part);
     if (!is_parameter(route.segments.back())) ++route.literal_count;
@@ -57,49 +59,62 @@ void Router::add(const std::string& method, const std::string& pattern, RouteHan
   routes_.push_back(std::move(route));
 }
 
-void Router::dispatch(const httplib::Request& http, httplib::Response& res) const {
-  try {
-    run(http, res);
-  } catch (...) {
-    send_exception(res, std::current_exception());
-  }
-}
-
-void Router::run(const httplib::Request& http, httplib::Response& res) const {
-  const std::vector<std::string_view> parts = split_path(http.path);
-  const std::string method = http.method == "HEAD" ? "GET" : http.method;
+Router::Match Router::match(const std::string& http_method, const std::string& path) const {
+  const std::vector<std::string_view> parts = split_path(path);
+  const std::string method = http_method == "HEAD" ? "GET" : http_method;
 
   // The most literal matching route wins, so /frames/rank beats /frames/{index}.
+  Match found;
   const Route* best = nullptr;
-  std::vector<std::string> allowed;
-  for (const Route& route : routes_) {
+  const Route* best_of_path = nullptr;
+  std::vector<std::string> methods;
+  for (size_t r = 0; r < routes_.size(); ++r) {
+    const Route& route = routes_[r];
     if (route.segments.size() != parts.size()) continue;
     bool matches = true;
     for (size_t i = 0; i < parts.size() && matches; ++i) {
       matches = is_parameter(route.segments[i]) || route.segments[i] == parts[i];
     }
     if (!matches) continue;
-    if (route.method != method) {
-      if (std::find(allowed.begin(), allowed.end(), route.method) == allowed.end())
-        allowed.push_back(route.method);
-      continue;
+    if (std::find(methods.begin(), methods.end(), route.method) == methods.end()) methods.push_back(route.method);
+    if (!best_of_path || route.literal_count > best_of_path->literal_count) best_of_path = &route;
+    if (route.method == method && (!best || route.literal_count > best->literal_count)) {
+      best = &route;
+      found.route = static_cast<int>(r);
     }
-    if (!best || route.literal_count > best->literal_count) best = &route;
   }
-  if (!best) {
-    if (!allowed.empty()) {
-      throw MethodNotAllowed("method " + http.method + " is not allowed on " + http.path, allowed);
+  if (best_of_path) {
+    found.pattern = best_of_path->pattern;
+    methods.push_back("OPTIONS");
+    for (const std::string& m : methods) found.allow += (found.allow.empty() ? "" : ", ") + m;
+  }
+  return found;
+}
+
+void Router::dispatch(const Match& match, const httplib::Request& http, httplib::Response& res) const {
+  try {
+    run(match, http, res);
+  } catch (...) {
+    send_exception(res, std::current_exception());
+  }
+}
+
+void Router::run(const Match& match, const httplib::Request& http, httplib::Response& res) const {
+  if (match.route < 0) {
+    if (!match.allow.empty()) {
+      throw MethodNotAllowed("method " + http.method + " is not allowed on " + http.path, match.allow);
     }
     throw Error(ErrorKind::NotFound, "no route for " + http.method + " " + http.path);
   }
-
+  const Route& route = routes_[static_cast<size_t>(match.route)];
+  const std::vector<std::string_view> parts = split_path(http.path);
   RouteRequest request{http, {}, json_limits_};
   for (size_t i = 0; i < parts.size(); ++i) {
-    const std::string& segment = best->segments[i];
+    const std::string& segment = route.segments[i];
     if (is_parameter(segment))
       request.params.emplace_back(segment.substr(1, segment.size() - 2), std::string(parts[i]));
   }
-  best->handler(request, res);
+  route.handler(request, res);
 }
 
 }  // namespace graft::server

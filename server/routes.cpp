@@ -10,6 +10,7 @@ void register_all_routes(Router& router, const ServerContext& context) {
   register_bev_routes(router, context);
   register_ego_routes(router, context);
   register_answer_routes(router, context);
+  register_metrics_routes(router, context);
 }
 
 }  // namespace graft::server

@@ -47,6 +47,7 @@
 #include "common/json_input.h"
 #include "config.h"
 #include "error_mapping.h"
+#include "metrics.h"
 #include "scene/scene.h"
 #include "scene_registry.h"
 
@@ -56,6 +57,7 @@ namespace graft::server {
 struct ServerContext {
   const Config& config;
   const SceneRegistry& registry;
+  ServerMetrics& metrics;  // routes that call models record the calls here
 
   // The loaded scene; throws Unavailable (503) while loading, NotFound (404).
   scene::ScenePtr scene(const std::string& scene_id) const { return registry.scene(scene_id); }
@@ -78,7 +80,8 @@ using RouteHandler = std::function<void(const RouteRequest&, httplib::Response&)
 
 // Patterns are literal segments and {name} segments: "/v1/scenes/{scene_id}".
 // A path that matches no pattern is a 404; one that matches under other
-// methods only is a 405 with an Allow header. HEAD is served by GET routes.
+// methods only is a 405 with an Allow header. HEAD is served by GET routes;
+// OPTIONS is answered for every known path by the front door (front_door.h).
 class Router {
  public:
   void get(const std::string& pattern, RouteHandler handler);
@@ -87,19 +90,31 @@ class Router {
   // What request bodies are parsed within (RouteRequest::json_object).
   void set_json_limits(const json_input::Limits& limits) { json_limits_ = limits; }
 
-  // Runs the matching handler; every exception goes through the one mapper.
-  void dispatch(const httplib::Request& http, httplib::Response& res) const;
+  // What a request's method and path match.
+  struct Match {
+    int route = -1;    // the route to run; -1 when none serves this method
+    int pattern = -1;  // index into patterns() of the path's pattern; -1 for an unknown path
+    std::string allow;  // the path's methods and OPTIONS, "GET, OPTIONS" (empty: unknown path)
+  };
+  Match match(const std::string& method, const std::string& path) const;
+  // Every registered pattern once, in registration order (metrics labels).
+  const std::vector<std::string>& patterns() const { return patterns_; }
+
+  // Runs the matched route (404 or 405 when there is none); every exception
+  // goes through the one mapper.
+  void dispatch(const Match& match, const httplib::Request& http, httplib::Response& res) const;
 
  private:
   struct Route {
     std::string method;
-    std::string pattern;
+    int pattern;  // index into patterns_
     std::vector<std::string> segments;  // "{name}" marks a parameter
     int literal_count = 0;
     RouteHandler handler;
   };
-  void run(const httplib::Request& http, httplib::Response& res) const;
+  void run(const Match& match, const httplib::Request& http, httplib::Response& res) const;
   std::vector<Route> routes_;
+  std::vector<std::string> patterns_;
   json_input::Limits json_limits_;
 };
 
@@ -110,6 +125,7 @@ void register_tool_routes(Router& router, const ServerContext& context);
 void register_bev_routes(Router& router, const ServerContext& context);
 void register_ego_routes(Router& router, const ServerContext& context);
 void register_answer_routes(Router& router, const ServerContext& context);
+void register_metrics_routes(Router& router, const ServerContext& context);
 
 // Calls every register_*_routes above.
 void register_all_routes(Router& router, const ServerContext& context);

@@ -4,6 +4,7 @@
 #include "answer/answer.h"
 #include "common/json_input.h"
 #include "model_backbone.h"
+#include "request_id.h"
 #include "routes.h"
 
 namespace graft::server {
@@ -39,11 +40,12 @@ answer::AnswerRequest parse_answer_request(const json_input::Reader& body) {
 
 void register_answer_routes(Router& router, const ServerContext& context) {
   auto orchestrator = std::make_shared<const answer::Orchestrator>(
-      answer_settings(context.config), make_chat_backbone(context.config.model, context.config.limits.model_json));
+      answer_settings(context.config), make_chat_backbone(context.config.model, context.config.limits.model_json, context.metrics));
   router.post("/v1/answer", [&context, orchestrator](const RouteRequest& req, httplib::Response& res) {
     const nlohmann::json json_body = req.json_object();
     const json_input::Reader body(json_body);
-    const answer::AnswerRequest request = parse_answer_request(body);
+    answer::AnswerRequest request = parse_answer_request(body);
+    request.request_id = req.http.get_header_value(request_id::kHeader);  // set by the front door
     const scene::ScenePtr scene = context.scene(body.field("scene_id").nonempty_string());
     const answer::AnswerResult result = orchestrator->answer(*scene, request);
     nlohmann::json out = result.to_json(request.include_evidence);

@@ -181,7 +181,11 @@ std::vector<std::string> ChatClient::list_models(long timeout_ms) const {
 
 ChatReply ChatClient::complete(const ChatRequest& request) const {
   const std::string body = request_body(request).dump();
-  const std::vector<std::string> headers = this->headers();
+  std::vector<std::string> headers = this->headers();
+  // Only visible ASCII: a line break would let the id write headers of its own.
+  const bool visible = std::all_of(request.request_id.begin(), request.request_id.end(),
+                                   [](unsigned char c) { return c > 0x20 && c < 0x7f; });
+  if (!request.request_id.empty() && visible) headers.push_back("X-Request-Id: " + request.request_id);
 
   const auto start = Clock::now();
   const long deadline_ms = std::max(1L, std::min(config_.deadline_ms, request.deadline_ms.value_or(config_.deadline_ms)));

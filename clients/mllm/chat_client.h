@@ -65,6 +65,9 @@ struct ChatRequest {
   // This call's own deadline, when shorter than ClientConfig::deadline_ms
   // (e.g. what is left after waiting for a place to call).
   std::optional<long> deadline_ms;
+  // Sent as X-Request-Id when not empty, so the model server's log can be
+  // joined with the caller's.
+  std::string request_id;
 };
 
 struct ChatReply {

@@ -46,6 +46,7 @@ struct ModelMessage {
 struct ModelRequest {
   std::vector<ModelMessage> messages;
   nlohmann::json tools;  // null, or OpenAI function definitions offered to the model
+  std::string request_id;  // AnswerRequest::request_id, for the model server's log
 };
 
 struct ModelReply {
@@ -86,6 +87,8 @@ struct AnswerRequest {
   std::string method = "graft";    // graft | serialized_graph | video | tools | bev | ego
   std::optional<int> k;            // egocentric frame budget
   bool include_evidence = true;
+  // The caller's request id (HTTP X-Request-Id), sent with every model call.
+  std::string request_id;
 };
 
 struct Timings {

@@ -163,8 +163,9 @@ struct Gathered {
 // The model chooses ONE module call (paper: never chained; extra calls are
 // ignored). A call that fails on its arguments is the model's fault: a 502.
 Gathered route_by_model(const scene::Scene& scene, const query::ParsedQuestion& parsed, const Backbone& model,
-                        const Settings& settings, const ImageReader& images) {
+                        const Settings& settings, const ImageReader& images, const std::string& request_id) {
   ModelRequest routing;
+  routing.request_id = request_id;
   routing.messages = {user_turn(std::string(kRoutingInstruction) + "\n\n" + question_block(parsed))};
   routing.tools = detail::module_call_definitions();
   const ModelReply reply = model.complete(routing);
@@ -218,13 +219,14 @@ detail::Evidence rules_routed(const scene::Scene& scene, const query::ParsedQues
 // The final model turn: the evidence as text and images, after the routing
 // call and its result when the model chose the module. Returns the model's ms.
 double answer_by_model(const query::ParsedQuestion& parsed, const Gathered& gathered, const Backbone& model,
-                       const Settings& settings, AnswerResult& result) {
+                       const Settings& settings, const std::string& request_id, AnswerResult& result) {
   const detail::Evidence& evidence = gathered.evidence;
   const std::string instruction = detail::model_instruction(parsed, evidence);
   const std::vector<ModelImage> images(
       evidence.images.begin(),
       evidence.images.begin() + std::min<size_t>(evidence.images.size(), settings.max_images));
   ModelRequest final_turn;
+  final_turn.request_id = request_id;
   if (!gathered.routing_call.is_null()) {
     const json& call = gathered.routing_call;
     ModelMessage called;
@@ -271,7 +273,7 @@ AnswerResult Orchestrator::answer(const scene::Scene& scene, const AnswerRequest
   } else if (modes.method == Method::Video) {
     gathered.evidence = detail::video_evidence(scene, request.k.value_or(settings_.video_frames), images_);
   } else if (modes.routing == Routing::Model) {
-    gathered = route_by_model(scene, parsed, *model_, settings_, images_);
+    gathered = route_by_model(scene, parsed, *model_, settings_, images_, request.request_id);
   } else {
     const Module module = forced_module(modes.method).value_or(route_family(parsed.family));
     gathered.evidence = rules_routed(scene, parsed, module, request.k, undetermined, settings_, images_);
@@ -291,7 +293,7 @@ AnswerResult Orchestrator::answer(const scene::Scene& scene, const AnswerRequest
     result.needs_model = result.answer.is_null();
     if (result.needs_model) result.needs_model_reason = why_not;
   } else {
-    model_ms += answer_by_model(parsed, gathered, *model_, settings_, result);
+    model_ms += answer_by_model(parsed, gathered, *model_, settings_, request.request_id, result);
   }
   if (!gathered.routing_call.is_null()) {
     if (result.model.is_null()) result.model = {{"name", model_->name()}};

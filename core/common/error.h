@@ -10,7 +10,7 @@ namespace graft {
 
 enum class ErrorKind {
   InvalidRequest,   // 400 invalid_request_error
-  Authentication,   // 401 authentication_error: reserved for inbound API keys, not produced yet
+  Authentication,   // 401 authentication_error: no or a wrong inbound API key (WWW-Authenticate: Bearer)
   NotFound,         // 404 not_found_error
   PayloadTooLarge,  // 413 payload_too_large
   UnsupportedMediaType,  // 415 unsupported_media_type_error (content type or coding)

@@ -18,6 +18,7 @@ using namespace graft::server;
 struct Server {
   Config config;
   SceneRegistry registry;
+  ServerMetrics metrics;
   std::unique_ptr<ServerContext> context;
   Router router;
 
@@ -25,7 +26,7 @@ struct Server {
     config = load_config(GRAFT_DEFAULT_CONFIG);
     config.model.base_url.clear();  // backbone "mllm" and routing "model" become 400s
     config.scenes = {GRAFT_SAMPLE_DIR};
-    context = std::make_unique<ServerContext>(ServerContext{config, registry});
+    context = std::make_unique<ServerContext>(ServerContext{config, registry, metrics});
     register_all_routes(router, *context);
     scene::StoreOptions options;
     options.vocabulary = std::make_shared<scene::ClassVocabulary>(config.synonyms);
@@ -109,7 +110,7 @@ int fuzz_routes(const std::vector<RouteTemplate>& routes, const uint8_t* data, s
     request.set_header("Content-Type", "application/json");
   }
   httplib::Response res;
-  s.router.dispatch(request, res);
+  s.router.dispatch(s.router.match(request.method, request.path), request, res);
   if (res.status == -1) res.status = 200;  // what httplib sends for a handler that set no status
   check_response(request, res);
   return 0;

@@ -94,3 +94,20 @@ target_compile_definitions(model_gate_test PRIVATE
   GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}")
 graft_use_mock_model(model_gate_test)
 gtest_discover_tests(model_gate_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+
+# Inbound API keys, the start-up rule off loopback, the Host allow-list, CORS
+# and request ids (forwarded to the real mock model), through the real binary.
+add_executable(access_policy_test access_policy_test.cpp)
+target_link_libraries(access_policy_test PRIVATE graft_server_test_support)
+target_compile_definitions(access_policy_test PRIVATE GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}")
+graft_use_mock_model(access_policy_test)
+gtest_discover_tests(access_policy_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 180)
+
+# GET /metrics after real traffic (and real model calls against the mock),
+# checked line by line against the exposition format, and by promtool where
+# it is installed; the label escaping in process.
+add_executable(prometheus_metrics_test prometheus_metrics_test.cpp)
+target_link_libraries(prometheus_metrics_test PRIVATE graft_server_test_support graft_server_lib)
+target_compile_definitions(prometheus_metrics_test PRIVATE GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}")
+graft_use_mock_model(prometheus_metrics_test)
+gtest_discover_tests(prometheus_metrics_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 180)

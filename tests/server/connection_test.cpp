@@ -121,7 +121,7 @@ class RawConnection {
   std::string pending_;
 };
 
-const std::string kGetStudio = "GET /v1/scenes/test_studio HTTP/1.1\r\nHost: graft\r\n\r\n";
+const std::string kGetStudio = "GET /v1/scenes/test_studio HTTP/1.1\r\nHost: localhost\r\n\r\n";
 
 // 8 clients with 30 requests each against 5 workers: every reply is the right
 // one for its own request, and the access log holds every request once.
@@ -267,7 +267,7 @@ TEST(ServerConnections, ClientThatNeverReadsIsCutOffByTheWriteTimeout) {
   ASSERT_TRUE(wait_until_ready(probe)) << server.log();
 
   RawConnection stalled(server.port(), /*receive_buffer=*/4096);
-  ASSERT_TRUE(stalled.send_text("GET /v1/scenes/test_apartment/frames/0/image HTTP/1.1\r\nHost: graft\r\n\r\n"));
+  ASSERT_TRUE(stalled.send_text("GET /v1/scenes/test_apartment/frames/0/image HTTP/1.1\r\nHost: localhost\r\n\r\n"));
   // The access log line is written once the write has ended: without a write
   // timeout its worker would stay blocked on `stalled` and it never comes.
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::milliseconds(kHangGuardMs);

@@ -228,7 +228,7 @@ std::string chunked(const std::string& body) {
 
 // A POST to the count tool with the given extra header lines and body.
 std::string post_count(const std::string& headers, const std::string& body) {
-  return "POST " + kCount + " HTTP/1.1\r\nHost: t\r\n" + headers + "\r\n" + body;
+  return "POST " + kCount + " HTTP/1.1\r\nHost: localhost\r\n" + headers + "\r\n" + body;
 }
 
 std::string json_post(const std::string& body) {
@@ -273,7 +273,7 @@ std::vector<Case> cases() {
   const std::string form_9k = "{\"class\": \"" + std::string(9000, 'x') + "\"}";
   const std::string slow_body = "{\"class\":           \"chair\"}";
   const std::string slow_post = json_post(slow_body);
-  const std::string smuggled = "GET /v2/smuggled HTTP/1.1\r\nHost: t\r\n\r\n";
+  const std::string smuggled = "GET /v2/smuggled HTTP/1.1\r\nHost: localhost\r\n\r\n";
   std::vector<Case> c = {
       // Content-Length framing
       refused("length_not_a_number", post_count("Content-Type: application/json\r\nContent-Length: abc\r\n", "{}"), 400, kBad, "Content-Length 'abc'"),
@@ -300,17 +300,17 @@ std::vector<Case> cases() {
       refused("te_space_before_colon", post_count("Content-Type: application/json\r\nTransfer-Encoding : chunked\r\n", chunked("{}")), 400, kBad, "malformed header line"),
       refused("te_in_http10", "POST " + kCount + " HTTP/1.0\r\nContent-Type: application/json\r\nTransfer-Encoding: chunked\r\n\r\n" + chunked("{}"), 400, kBad, "HTTP/1.0"),
       refused("obs_fold_header", post_count("Content-Type: application/json\r\nX-Long: a\r\n b\r\nContent-Length: 2\r\n", "{}"), 400, kBad, "malformed header line"),
-      refused("bare_lf_lines", "GET /health HTTP/1.1\nHost: t\n\n", 400, kBad, "bare LF"),
-      refused("bare_cr_in_header", "GET /health HTTP/1.1\r\nHost: t\r\nX-A: b\rc\r\n\r\n", 400, kBad, "bare CR"),
-      refused("nul_in_header_value", literal("GET /health HTTP/1.1\r\nHost: t\r\nX-A: a\0b\r\n\r\n"), 400, kBad, "control character"),
-      refused("nul_in_raw_path", literal("GET /hea\0lth HTTP/1.1\r\nHost: t\r\n\r\n"), 400, kBad, "visible ASCII"),
-      refused("space_in_target", "GET /a b HTTP/1.1\r\nHost: t\r\n\r\n", 400, kBad, "malformed request line"),
-      refused("http2_version", "GET /health HTTP/2.0\r\nHost: t\r\n\r\n", 400, kBad, "unsupported HTTP version"),
+      refused("bare_lf_lines", "GET /health HTTP/1.1\nHost: localhost\n\n", 400, kBad, "bare LF"),
+      refused("bare_cr_in_header", "GET /health HTTP/1.1\r\nHost: localhost\r\nX-A: b\rc\r\n\r\n", 400, kBad, "bare CR"),
+      refused("nul_in_header_value", literal("GET /health HTTP/1.1\r\nHost: localhost\r\nX-A: a\0b\r\n\r\n"), 400, kBad, "control character"),
+      refused("nul_in_raw_path", literal("GET /hea\0lth HTTP/1.1\r\nHost: localhost\r\n\r\n"), 400, kBad, "visible ASCII"),
+      refused("space_in_target", "GET /a b HTTP/1.1\r\nHost: localhost\r\n\r\n", 400, kBad, "malformed request line"),
+      refused("http2_version", "GET /health HTTP/2.0\r\nHost: localhost\r\n\r\n", 400, kBad, "unsupported HTTP version"),
       refused("tls_hello_on_plain_port", literal("\x16\x03\x01\x02\x00\x01\x00\x01\xfc\x03\x03\r\n\r\n"), 400, kBad, "malformed request line"),
-      refused("absolute_form_target", "GET http://t/health HTTP/1.1\r\nHost: t\r\n\r\n", 400, kBad, "starting with '/'"),
+      refused("absolute_form_target", "GET http://t/health HTTP/1.1\r\nHost: localhost\r\n\r\n", 400, kBad, "starting with '/'"),
       refused("missing_host", "GET /health HTTP/1.1\r\n\r\n", 400, kBad, "Host header"),
       refused("two_hosts", "GET /health HTTP/1.1\r\nHost: a\r\nHost: b\r\n\r\n", 400, kBad, "more than one Host"),
-      refused("bad_method_token", "GE(T /health HTTP/1.1\r\nHost: t\r\n\r\n", 400, kBad, "request method"),
+      refused("bad_method_token", "GE(T /health HTTP/1.1\r\nHost: localhost\r\n\r\n", 400, kBad, "request method"),
       // Chunked bodies
       refused("chunk_size_not_hex", post_count("Content-Type: application/json\r\nTransfer-Encoding: chunked\r\n", "zz\r\n{}\r\n0\r\n\r\n"), 400, kBad, "chunk size"),
       refused("chunk_size_17_digits", post_count("Content-Type: application/json\r\nTransfer-Encoding: chunked\r\n", "00000000000000002\r\n{}\r\n0\r\n\r\n"), 400, kBad, "chunk size"),
@@ -347,25 +347,25 @@ std::vector<Case> cases() {
       refused("chunked_form", post_count("Content-Type: application/x-www-form-urlencoded\r\nTransfer-Encoding: chunked\r\n", chunked("{}")), 415, kMedia, "application/json"),
       refused("two_content_types", post_count("Content-Type: application/json\r\nContent-Type: text/plain\r\nContent-Length: 2\r\n", "{}"), 400, kBad, "more than one Content-Type"),
       // Header floods
-      refused("header_count_over_limit", "GET /health HTTP/1.1\r\nHost: t\r\n" + many_headers(kHeaderCount) + "\r\n", 431, kHeaders, "server.max_header_count"),
+      refused("header_count_over_limit", "GET /health HTTP/1.1\r\nHost: localhost\r\n" + many_headers(kHeaderCount) + "\r\n", 431, kHeaders, "server.max_header_count"),
       {"header_flood_300000",
-       [] { return repeated("GET /health HTTP/1.1\r\nHost: t\r\n", "X-Flood: 1\r\n", 300000, "\r\n"); },
+       [] { return repeated("GET /health HTTP/1.1\r\nHost: localhost\r\n", "X-Flood: 1\r\n", 300000, "\r\n"); },
        431, kHeaders, "server.max_header_count"},
-      refused("huge_header_line", "GET /health HTTP/1.1\r\nHost: t\r\nX-Big: " + std::string(100000, 'a') + "\r\n\r\n", 431, kHeaders, "server.max_header_bytes"),
-      refused("header_bytes_over_budget", "GET /health HTTP/1.1\r\nHost: t\r\nX-A: " + std::string(kHeaderBytes / 2, 'a') + "\r\nX-B: " + std::string(kHeaderBytes / 2, 'b') + "\r\n\r\n", 431, kHeaders, "server.max_header_bytes"),
-      refused("huge_request_line", "GET /" + std::string(100000, 'p') + " HTTP/1.1\r\nHost: t\r\n\r\n", 431, kHeaders, "server.max_header_bytes"),
-      {"empty_lines_flood", [] { return repeated("", "\r\n", 10000, "GET /health HTTP/1.1\r\nHost: t\r\n\r\n"); },
+      refused("huge_header_line", "GET /health HTTP/1.1\r\nHost: localhost\r\nX-Big: " + std::string(100000, 'a') + "\r\n\r\n", 431, kHeaders, "server.max_header_bytes"),
+      refused("header_bytes_over_budget", "GET /health HTTP/1.1\r\nHost: localhost\r\nX-A: " + std::string(kHeaderBytes / 2, 'a') + "\r\nX-B: " + std::string(kHeaderBytes / 2, 'b') + "\r\n\r\n", 431, kHeaders, "server.max_header_bytes"),
+      refused("huge_request_line", "GET /" + std::string(100000, 'p') + " HTTP/1.1\r\nHost: localhost\r\n\r\n", 431, kHeaders, "server.max_header_bytes"),
+      {"empty_lines_flood", [] { return repeated("", "\r\n", 10000, "GET /health HTTP/1.1\r\nHost: localhost\r\n\r\n"); },
        431, kHeaders, "server.max_header_bytes"},
       // Slow clients: the deadline covers the whole request, not each read
-      {"slowloris_head", [] { return bytes("GET /health HTTP/1.1\r\nHost: t\r\nX-Slow: abc\r\n\r\n"); },
+      {"slowloris_head", [] { return bytes("GET /health HTTP/1.1\r\nHost: localhost\r\nX-Slow: abc\r\n\r\n"); },
        400, kBad, "server.read_timeout_s", {std::chrono::milliseconds(150), 16}},
       {"slowloris_body", [slow_post] { return bytes(slow_post); }, 400, kBad, "server.read_timeout_s",
        {std::chrono::milliseconds(150), slow_post.size() - slow_body.size() + 3}},
       // Paths: decoded control bytes reach the router (and are escaped in the log)
-      answered("percent_newline_in_path", "GET /v2/a%0Ab HTTP/1.1\r\nHost: t\r\n\r\n", 404),
-      answered("percent_nul_in_path", "GET /v1/scenes/a%00b HTTP/1.1\r\nHost: t\r\n\r\n", 404),
-      answered("percent_crlf_forged_request", "GET /v2/x%0D%0AGET%20/health HTTP/1.1\r\nHost: t\r\n\r\n", 404),
-      answered("dot_dot_path", "GET /../../etc/passwd HTTP/1.1\r\nHost: t\r\n\r\n", 404),
+      answered("percent_newline_in_path", "GET /v2/a%0Ab HTTP/1.1\r\nHost: localhost\r\n\r\n", 404),
+      answered("percent_nul_in_path", "GET /v1/scenes/a%00b HTTP/1.1\r\nHost: localhost\r\n\r\n", 404),
+      answered("percent_crlf_forged_request", "GET /v2/x%0D%0AGET%20/health HTTP/1.1\r\nHost: localhost\r\n\r\n", 404),
+      answered("dot_dot_path", "GET /../../etc/passwd HTTP/1.1\r\nHost: localhost\r\n\r\n", 404),
       // Requests that must be served
       answered("post_without_body_is_empty", post_count("", ""), 200),
       answered("post_length_zero", post_count("Content-Length: 0\r\n", ""), 200),
@@ -376,8 +376,8 @@ std::vector<Case> cases() {
       answered("gzip_body", post_count("Content-Type: application/json\r\nContent-Encoding: gzip\r\nContent-Length: " + std::to_string(gzip_ok.size()) + "\r\n", gzip_ok), 200),
       answered("gzip_chunked_body", post_count("Content-Type: application/json\r\nContent-Encoding: GZIP\r\nTransfer-Encoding: chunked\r\n", chunked(gzip_ok)), 200),
       answered("identity_encoding", post_count("Content-Type: application/json\r\nContent-Encoding: identity\r\nContent-Length: 2\r\n", "{}"), 200),
-      answered("pipelined_pair", "GET /health HTTP/1.1\r\nHost: t\r\n\r\nGET /health HTTP/1.1\r\nHost: t\r\n\r\n", 200, 2),
-      answered("leading_empty_line", "\r\nGET /health HTTP/1.1\r\nHost: t\r\n\r\n", 200),
+      answered("pipelined_pair", "GET /health HTTP/1.1\r\nHost: localhost\r\n\r\nGET /health HTTP/1.1\r\nHost: localhost\r\n\r\n", 200, 2),
+      answered("leading_empty_line", "\r\nGET /health HTTP/1.1\r\nHost: localhost\r\n\r\n", 200),
   };
   return c;
 }
@@ -503,7 +503,7 @@ TEST_F(HttpIntake, KeepAliveServesRequestsInTurn) {
 TEST_F(HttpIntake, AccessLogEscapesControlBytes) {
   const Exchange ex = exchange(
       server_->port(),
-      bytes("GET /v2/x%0A2000-01-01T00:00:00Z%20GET%20/forged%20200%200.001ms HTTP/1.1\r\nHost: t\r\n\r\n"), 1);
+      bytes("GET /v2/x%0A2000-01-01T00:00:00Z%20GET%20/forged%20200%200.001ms HTTP/1.1\r\nHost: localhost\r\n\r\n"), 1);
   ASSERT_EQ(ex.responses.size(), 1u);
   EXPECT_EQ(ex.responses[0].status, 404);
   std::string log;
@@ -529,7 +529,7 @@ TEST(HttpIntakeShutdown, IdleKeepAliveConnectionsDoNotDelayTheExit) {
   for (int i = 0; i < 4; ++i) {
     const int sock = connect_to(server.port());
     ASSERT_GE(sock, 0);
-    const std::string request = "GET /health HTTP/1.1\r\nHost: t\r\n\r\n";
+    const std::string request = "GET /health HTTP/1.1\r\nHost: localhost\r\n\r\n";
     ASSERT_EQ(send(sock, request.data(), request.size(), MSG_NOSIGNAL), static_cast<ssize_t>(request.size()));
     char buffer[4096];
     pollfd p{sock, POLLIN, 0};

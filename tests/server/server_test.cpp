@@ -418,7 +418,7 @@ TEST(ServerLifecycle, StalledClientIsCutOffByTheReadTimeout) {
   addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   ASSERT_EQ(connect(sock, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
   const std::string partial =
-      "POST /v1/scenes/test_studio/tools/count HTTP/1.1\r\nHost: x\r\n"
+      "POST /v1/scenes/test_studio/tools/count HTTP/1.1\r\nHost: localhost\r\n"
       "Content-Type: application/json\r\nContent-Length: 100\r\n\r\n{\"cla";
   ASSERT_EQ(send(sock, partial.data(), partial.size(), 0), static_cast<ssize_t>(partial.size()));
   // Its worker is now waiting for the rest; it must give up on its own.

@@ -1,0 +1,55 @@
+// What every request passes on its way to a route and back, in this order:
+//   1. its X-Request-Id (request_id.h), kept or generated, put back on the
+//      request for the routes (the answer route forwards it to the model);
+//   2. a request the intake refused (400, 413, 415, 431) is answered with its
+//      refusal;
+//   3. the Host allow-list (host_check.h): 400 for a Host not listed;
+//   4. the API keys (api_keys.h), when any are configured: 401
+//      authentication_error with WWW-Authenticate for a missing or wrong
+//      `Authorization: Bearer <key>`;
+//   5. OPTIONS on a known path: 204 with Allow (and the CORS preflight
+//      headers for a listed origin); other methods go to the router.
+// GET /health and /ready skip steps 3 and 4: probes (kubelet, load balancers)
+// send no key and use the pod's address as Host. OPTIONS skips step 4:
+// browsers send preflights without credentials. Every reply then gets its
+// X-Request-Id and CORS headers (cors.h), and is counted in the metrics under
+// its route pattern.
+#pragma once
+
+#include "http.h"
+
+#include <exception>
+
+#include "api_keys.h"
+#include "config.h"
+#include "cors.h"
+#include "host_check.h"
+#include "metrics.h"
+#include "routes.h"
+
+namespace graft::server {
+
+class FrontDoor {
+ public:
+  FrontDoor(const HttpSettings& settings, ApiKeys keys, const Router& router, ServerMetrics& metrics);
+
+  // `refusal`: why the intake refused the request, or null.
+  void serve(httplib::Request& request, httplib::Response& response, std::exception_ptr refusal) const;
+
+ private:
+  void admit(const httplib::Request& request, const Router::Match& match) const;
+
+  const ApiKeys keys_;
+  const HostAllowList hosts_;
+  const CorsPolicy cors_;
+  const Router& router_;
+  ServerMetrics& metrics_;
+  int health_pattern_ = -1, ready_pattern_ = -1;
+};
+
+// The start-up rule for keys: on an address other than loopback, no keys is
+// refused unless server.allow_unauthenticated says so. Throws graft::Error
+// (InvalidRequest) saying what to set; returns the line to log at start-up.
+std::string check_exposure(const HttpSettings& settings, const ApiKeys& keys);
+
+}  // namespace graft::server

@@ -1,0 +1,78 @@
+#include "host_check.h"
+
+#include <cctype>
+
+namespace graft::server {
+
+namespace {
+
+std::string lower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+bool ends_with(std::string_view s, std::string_view suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+}  // namespace
+
+bool is_loopback_address(std::string_view host) {
+  if (host == "localhost" || host == "::1" || host == "[::1]") return true;
+  if (host.rfind("127.", 0) != 0) return false;
+  int dots = 0;
+  for (char c : host) {
+    if (c == '.') ++dots;
+    else if (!std::isdigit(static_cast<unsigned char>(c))) return false;
+  }
+  return dots == 3;
+}
+
+std::string_view host_without_port(std::string_view host_header) {
+  if (!host_header.empty() && host_header.front() == '[') {
+    const std::size_t close = host_header.find(']');
+    return close == std::string_view::npos ? host_header : host_header.substr(0, close + 1);
+  }
+  return host_header.substr(0, host_header.find(':'));
+}
+
+bool is_host_entry(const std::string& entry) {
+  if (entry == "*") return true;
+  return !entry.empty() && entry.find_first_of(" \t/") == std::string::npos && host_without_port(entry) == entry;
+}
+
+HostAllowList::HostAllowList(const std::vector<std::string>& entries, bool loopback_bind) {
+  for (const std::string& entry : entries) {
+    if (entry == "*") {
+      any_ = true;
+      continue;
+    }
+    names_.push_back(lower(entry));
+  }
+  if (entries.empty()) {
+    if (loopback_bind) names_ = {"localhost", "127.0.0.1", "[::1]"};
+    else any_ = true;
+  }
+}
+
+bool HostAllowList::allows(std::string_view host_header) const {
+  if (any_) return true;
+  const std::string host = lower(host_without_port(host_header));
+  if (host.empty()) return false;
+  for (const std::string& name : names_) {
+    if (name.front() == '.' ? (host == std::string_view(name).substr(1) || ends_with(host, name))
+                            : host == name)
+      return true;
+  }
+  return false;
+}
+
+std::string HostAllowList::describe() const {
+  if (any_) return "*";
+  std::string out;
+  for (const std::string& name : names_) out += (out.empty() ? "" : ", ") + name;
+  return out;
+}
+
+}  // namespace graft::server

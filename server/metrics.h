@@ -1,0 +1,85 @@
+// GET /metrics: the server's own numbers in the Prometheus text exposition
+// format 0.0.4, written by hand. Workers only add to preallocated atomic
+// counters (relaxed, no lock), so recording costs a few atomic increments per
+// request; a scrape reads them all and formats the text.
+//
+//   graft_http_requests_total{route,status}         counter; route is the matched
+//                                                    pattern ("/v1/scenes/{scene_id}"),
+//                                                    "unmatched" for unknown paths
+//   graft_http_request_duration_seconds{route}      histogram, time to the response
+//   graft_model_calls_total{outcome}                counter: ok, timeout, upstream_error,
+//                                                    rate_limited, invalid_request, error
+//   graft_model_call_duration_seconds               histogram, queueing at the gate included
+//   graft_model_calls_in_flight, graft_model_calls_queued   gauges (model.max_concurrent /
+//                                                    model.max_queue bound them)
+//   graft_scenes_loaded, graft_scenes_failed        gauges (0 while loading)
+//   graft_build_info{version}                       always 1
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "model_gate.h"
+#include "scene_registry.h"
+
+namespace graft::server {
+
+// Cumulative buckets are computed at scrape time from per-bucket counts, so
+// one observation is two relaxed increments and one add.
+class Histogram {
+ public:
+  explicit Histogram(std::vector<double> upper_bounds);
+  void observe(double seconds);
+  // The _bucket lines (ending in le="+Inf"), _sum and _count of one series;
+  // `labels` is empty or `name="value",...` already escaped.
+  void write(std::string& out, const std::string& name, const std::string& labels) const;
+  std::uint64_t count() const;
+
+ private:
+  std::vector<double> bounds_;
+  std::unique_ptr<std::atomic<std::uint64_t>[]> counts_;  // one per bound, then +Inf
+  std::atomic<std::uint64_t> sum_ns_{0};
+};
+
+// A label value as the exposition format quotes it (\\, \" and \n escaped).
+std::string escape_label_value(const std::string& value);
+
+class ServerMetrics {
+ public:
+  enum class ModelOutcome { Ok, Timeout, UpstreamError, RateLimited, InvalidRequest, Error };
+  static constexpr int kUnmatched = -1;
+
+  ServerMetrics();
+
+  // The route patterns, by index, before the server starts; not thread-safe.
+  void set_routes(const std::vector<std::string>& patterns);
+  // What to read the gauges from (both may be absent: the gauges are 0).
+  void watch_model_gate(std::shared_ptr<const ModelGate> gate) { gate_ = std::move(gate); }
+  void watch_scenes(const SceneRegistry* registry) { registry_ = registry; }
+
+  // `route` is a set_routes index or kUnmatched.
+  void record_request(int route, int status, double seconds);
+  void record_model_call(ModelOutcome outcome, double seconds);
+
+  std::string render() const;
+
+ private:
+  static constexpr int kFirstStatus = 100, kStatusCount = 500;  // 100..599
+  struct Route {
+    explicit Route(const std::string& pattern);
+    std::string label;  // route="...", escaped
+    std::atomic<std::uint64_t> by_status[kStatusCount];
+    Histogram duration;
+  };
+  std::vector<std::unique_ptr<Route>> routes_;  // set_routes order, then "unmatched"
+  static constexpr int kOutcomes = 6;
+  std::atomic<std::uint64_t> model_calls_[kOutcomes] = {};
+  Histogram model_duration_;
+  std::shared_ptr<const ModelGate> gate_;
+  const SceneRegistry* registry_ = nullptr;
+};
+
+}  // namespace graft::server
