@@ -38,11 +38,11 @@ void FrontDoor::admit(const httplib::Request& request, const Router::Match& matc
                   {{"host", host}});
   }
   if (keys_.empty() || request.method == "OPTIONS") return;
-  if (request.get_header_value_count("Authorization") == 0)
+  const std::size_t headers = request.get_header_value_count("Authorization");
+  if (headers == 0)
     throw Error(ErrorKind::Authentication, "an API key is required: send Authorization: Bearer <key>");
-  const auto token = request.get_header_value_count("Authorization") == 1
-                         ? bearer_token(request.get_header_value("Authorization"))
-                         : std::nullopt;
+  const std::string authorization = request.get_header_value("Authorization");  // the token views it
+  const auto token = headers == 1 ? bearer_token(authorization) : std::nullopt;
   if (!token)
     throw Error(ErrorKind::Authentication, "the Authorization header is not one 'Bearer <key>'");
   if (!keys_.accepts(*token)) throw Error(ErrorKind::Authentication, "the API key is not valid");
@@ -67,6 +67,7 @@ void FrontDoor::serve(httplib::Request& request, httplib::Response& response, st
   } catch (...) {
     send_exception(response, std::current_exception());
   }
+  if (response.status == -1) response.status = 200;  // a handler that set content only
   response.set_header(request_id::kHeader, id);
   cors_.add_headers(request, response);
   metrics_.record_request(match.pattern, response.status,

@@ -3,6 +3,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "model_gate.h"
+#include "scene_registry.h"
+
 namespace graft::server {
 
 namespace {

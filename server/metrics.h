@@ -22,10 +22,10 @@
 #include <string>
 #include <vector>
 
-#include "model_gate.h"
-#include "scene_registry.h"
-
 namespace graft::server {
+
+class ModelGate;
+class SceneRegistry;
 
 // Cumulative buckets are computed at scrape time from per-bucket counts, so
 // one observation is two relaxed increments and one add.

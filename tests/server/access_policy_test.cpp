@@ -42,6 +42,8 @@ Started start(const json& server_settings, const std::vector<std::string>& extra
                                    "--scenes", kSampleScene, "--port", "0"};
   args.insert(args.end(), extra_args.begin(), extra_args.end());
   s.server = std::make_unique<ServerProcess>(args, s.dir / "server.log");
+  httplib::Client client("127.0.0.1", s.server->port());
+  EXPECT_TRUE(wait_until_ready(client)) << s.server->log();  // /ready needs no key and takes any Host
   return s;
 }
 
@@ -64,8 +66,6 @@ class InboundKeys : public ::testing::Test {
     dir_ = make_temp_dir("keys_file");
     std::ofstream(dir_ / "keys.txt") << "\n   gamma-key-0003  \n\n";
     started_ = start({{"api_keys_env", kKeysVariable}, {"api_keys_file", (dir_ / "keys.txt").string()}});
-    httplib::Client client("127.0.0.1", port());
-    ASSERT_TRUE(wait_until_ready(client)) << started_.server->log();
   }
   void TearDown() override { ::unsetenv(kKeysVariable); }
   int port() const { return started_.server->port(); }
@@ -205,7 +205,7 @@ int status_with_host(int port, const std::string& path, const std::string& host)
 TEST(HostAllowList, OnLoopbackByDefaultOnlyLoopbackNamesAreAnswered) {
   Started s = start(json::object());
   const int port = s.server->port();
-  for (const std::string& host : {"127.0.0.1", "localhost", "LOCALHOST:8080", "[::1]:" + std::to_string(port)})
+  for (const std::string& host : std::vector<std::string>{"127.0.0.1", "localhost", "LOCALHOST:8080", "[::1]:" + std::to_string(port)})
     EXPECT_EQ(status_with_host(port, "/v1/scenes", host), 200) << host;
   const auto refused = get(port, "/v1/scenes", {{"Host", "rebound.attacker.example:" + std::to_string(port)}});
   ASSERT_TRUE(refused);
