@@ -54,16 +54,38 @@ info:
     (`/params/d_max: must be a number, got string`; a tool's message first
     names the tool). `null` for an optional field means the field is absent.
 
+    Access. When inbound API keys are configured (`server.api_keys_env`,
+    `server.api_keys_file`), every route but `GET /health`, `GET /ready` and
+    OPTIONS needs `Authorization: Bearer <key>`: without it, with another
+    scheme or a wrong key the reply is 401 `authentication_error` with
+    `WWW-Authenticate: Bearer`. A `Host` header not in `server.allowed_hosts`
+    is a 400 `invalid_request_error` (`HostNotAllowed`; `/health` and
+    `/ready` are exempt, probes use the pod's address). OPTIONS on any
+    documented path answers 204 with `Allow`, plus the CORS preflight
+    headers for an origin listed in `server.cors_allowed_origins`; every
+    reply to a listed origin carries `Access-Control-Allow-Origin` and
+    exposes `X-Request-Id` and `Retry-After`. CORS is off by default. Model
+    routes cannot be reached by a "simple" cross-origin request: a body must
+    be JSON (415 otherwise), which browsers only send after a preflight.
+
+    Request ids. Every reply, errors included, carries `X-Request-Id`: the
+    client's own when it is 1 to 128 bytes of visible ASCII, else a
+    generated 32-hex-digit id. It is written in the access log line and sent
+    with every model call the request makes.
+
     Class names in tool arguments match case-insensitively, with spaces,
     underscores and simple plurals folded, plus the configured synonym table
     (e.g. "couch" -> "sofa").
 servers:
   - url: http://127.0.0.1:8080
     description: The default of config/graft.json.
-security: []
+# A key when keys are configured, none otherwise.
+security:
+  - {}
+  - apiKey: []
 tags:
   - name: health
-    description: Liveness and readiness.
+    description: Liveness, readiness and metrics.
   - name: scenes
     description: The loaded scene graphs.
   - name: tools
@@ -80,6 +102,7 @@ paths:
     get:
       tags: [health]
       operationId: getHealth
+      security: []
       summary: The process is up.
       description: Always 200 while the server runs, also while scenes load.
       responses:
@@ -95,11 +118,24 @@ paths:
           $ref: '#/components/responses/MethodNotAllowed'
         default:
           $ref: '#/components/responses/OtherError'
+    options:
+      tags: [health]
+      operationId: preflightGetHealth
+      summary: The path's methods, and the CORS preflight answer for a listed origin.
+      security: []
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '400':
+          $ref: '#/components/responses/OtherError'
+        default:
+          $ref: '#/components/responses/OtherError'
 
   /ready:
     get:
       tags: [health]
       operationId: getReady
+      security: []
       summary: Scenes are loaded (and, with model.check_ready, the model server serves model.model).
       responses:
         '200':
@@ -117,6 +153,65 @@ paths:
           $ref: '#/components/responses/MethodNotAllowed'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
+    options:
+      tags: [health]
+      operationId: preflightGetReady
+      summary: The path's methods, and the CORS preflight answer for a listed origin.
+      security: []
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '400':
+          $ref: '#/components/responses/OtherError'
+        default:
+          $ref: '#/components/responses/OtherError'
+
+  /metrics:
+    get:
+      tags: [health]
+      operationId: getMetrics
+      summary: The server's metrics in the Prometheus text exposition format 0.0.4.
+      description: |
+        Requests by route pattern and status (`graft_http_requests_total`),
+        latency histograms per route (`graft_http_request_duration_seconds`),
+        model calls by outcome (`graft_model_calls_total`: ok, timeout,
+        upstream_error, rate_limited, invalid_request, error) with their
+        duration (`graft_model_call_duration_seconds`), model calls in flight
+        and queued at the gate (`graft_model_calls_in_flight`,
+        `graft_model_calls_queued`), scenes loaded and failed
+        (`graft_scenes_loaded`, `graft_scenes_failed`) and
+        `graft_build_info{version}`. Labels hold route patterns, never raw
+        paths, so their number is bounded. Needs the API key like every route
+        but `/health` and `/ready` when keys are configured.
+      responses:
+        '200':
+          description: The exposition text.
+          content:
+            text/plain:
+              schema:
+                type: string
+              example: |
+                # HELP graft_model_calls_queued Model calls waiting for a place (at most model.max_queue).
+                # TYPE graft_model_calls_queued gauge
+                graft_model_calls_queued 0
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        default:
+          $ref: '#/components/responses/OtherError'
+    options:
+      tags: [health]
+      operationId: preflightGetMetrics
+      summary: The path's methods, and the CORS preflight answer for a listed origin.
+      security: []
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '400':
+          $ref: '#/components/responses/HostNotAllowed'
         default:
           $ref: '#/components/responses/OtherError'
 
@@ -142,10 +237,24 @@ paths:
                   id: apartment
                   objects: 35
                   rooms: 4
+        '401':
+          $ref: '#/components/responses/Unauthorized'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
+    options:
+      tags: [scenes]
+      operationId: preflightListScenes
+      summary: The path's methods, and the CORS preflight answer for a listed origin.
+      security: []
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '400':
+          $ref: '#/components/responses/HostNotAllowed'
         default:
           $ref: '#/components/responses/OtherError'
 
@@ -185,10 +294,24 @@ paths:
                   label: bedroom
         '404':
           $ref: '#/components/responses/NotFound'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
+    options:
+      tags: [scenes]
+      operationId: preflightGetScene
+      summary: The path's methods, and the CORS preflight answer for a listed origin.
+      security: []
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '400':
+          $ref: '#/components/responses/HostNotAllowed'
         default:
           $ref: '#/components/responses/OtherError'
 
@@ -313,10 +436,24 @@ paths:
                 scene_id: apartment
         '404':
           $ref: '#/components/responses/NotFound'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
+    options:
+      tags: [scenes]
+      operationId: preflightGetSceneGraph
+      summary: The path's methods, and the CORS preflight answer for a listed origin.
+      security: []
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '400':
+          $ref: '#/components/responses/HostNotAllowed'
         default:
           $ref: '#/components/responses/OtherError'
 
@@ -370,8 +507,22 @@ paths:
                       required: []
                       type: object
                   type: function
+        '401':
+          $ref: '#/components/responses/Unauthorized'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
+        default:
+          $ref: '#/components/responses/OtherError'
+    options:
+      tags: [tools]
+      operationId: preflightListTools
+      summary: The path's methods, and the CORS preflight answer for a listed origin.
+      security: []
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '400':
+          $ref: '#/components/responses/HostNotAllowed'
         default:
           $ref: '#/components/responses/OtherError'
 
@@ -412,6 +563,8 @@ paths:
           $ref: '#/components/responses/BadRequest'
         '404':
           $ref: '#/components/responses/NotFound'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
         '413':
@@ -420,6 +573,18 @@ paths:
           $ref: '#/components/responses/UnsupportedMediaType'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
+    options:
+      tags: [tools]
+      operationId: preflightRunCount
+      summary: The path's methods, and the CORS preflight answer for a listed origin.
+      security: []
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '400':
+          $ref: '#/components/responses/HostNotAllowed'
         default:
           $ref: '#/components/responses/OtherError'
 
@@ -462,6 +627,8 @@ paths:
           $ref: '#/components/responses/BadRequest'
         '404':
           $ref: '#/components/responses/NotFound'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
         '413':
@@ -470,6 +637,18 @@ paths:
           $ref: '#/components/responses/UnsupportedMediaType'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
+    options:
+      tags: [tools]
+      operationId: preflightRunSize
+      summary: The path's methods, and the CORS preflight answer for a listed origin.
+      security: []
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '400':
+          $ref: '#/components/responses/HostNotAllowed'
         default:
           $ref: '#/components/responses/OtherError'
 
@@ -516,6 +695,8 @@ paths:
           $ref: '#/components/responses/BadRequest'
         '404':
           $ref: '#/components/responses/NotFound'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
         '413':
@@ -524,6 +705,18 @@ paths:
           $ref: '#/components/responses/UnsupportedMediaType'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
+    options:
+      tags: [tools]
+      operationId: preflightRunDistance
+      summary: The path's methods, and the CORS preflight answer for a listed origin.
+      security: []
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '400':
+          $ref: '#/components/responses/HostNotAllowed'
         default:
           $ref: '#/components/responses/OtherError'
 
@@ -575,6 +768,8 @@ paths:
           $ref: '#/components/responses/BadRequest'
         '404':
           $ref: '#/components/responses/NotFound'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
         '413':
@@ -583,6 +778,18 @@ paths:
           $ref: '#/components/responses/UnsupportedMediaType'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
+    options:
+      tags: [tools]
+      operationId: preflightRunProximity
+      summary: The path's methods, and the CORS preflight answer for a listed origin.
+      security: []
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '400':
+          $ref: '#/components/responses/HostNotAllowed'
         default:
           $ref: '#/components/responses/OtherError'
 
@@ -628,6 +835,8 @@ paths:
           $ref: '#/components/responses/BadRequest'
         '404':
           $ref: '#/components/responses/NotFound'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
         '413':
@@ -636,6 +845,18 @@ paths:
           $ref: '#/components/responses/UnsupportedMediaType'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
+    options:
+      tags: [tools]
+      operationId: preflightRunRoom
+      summary: The path's methods, and the CORS preflight answer for a listed origin.
+      security: []
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '400':
+          $ref: '#/components/responses/HostNotAllowed'
         default:
           $ref: '#/components/responses/OtherError'
 
@@ -731,6 +952,8 @@ paths:
                   message: "'standing' and 'facing' are the same object ('stove_1'): there is no facing direction"
         '404':
           $ref: '#/components/responses/NotFound'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
         '413':
@@ -739,6 +962,18 @@ paths:
           $ref: '#/components/responses/UnsupportedMediaType'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
+    options:
+      tags: [bev]
+      operationId: preflightRenderRelativeDirectionBev
+      summary: The path's methods, and the CORS preflight answer for a listed origin.
+      security: []
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '400':
+          $ref: '#/components/responses/HostNotAllowed'
         default:
           $ref: '#/components/responses/OtherError'
 
@@ -855,6 +1090,8 @@ paths:
                   message: "'target' is required"
         '404':
           $ref: '#/components/responses/NotFound'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
         '413':
@@ -863,6 +1100,18 @@ paths:
           $ref: '#/components/responses/UnsupportedMediaType'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
+    options:
+      tags: [bev]
+      operationId: preflightRenderRouteBev
+      summary: The path's methods, and the CORS preflight answer for a listed origin.
+      security: []
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '400':
+          $ref: '#/components/responses/HostNotAllowed'
         default:
           $ref: '#/components/responses/OtherError'
 
@@ -933,10 +1182,24 @@ paths:
                   details: {scene_id: test_studio}
         '404':
           $ref: '#/components/responses/NotFound'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
+    options:
+      tags: [ego]
+      operationId: preflightListFrames
+      summary: The path's methods, and the CORS preflight answer for a listed origin.
+      security: []
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '400':
+          $ref: '#/components/responses/HostNotAllowed'
         default:
           $ref: '#/components/responses/OtherError'
 
@@ -993,10 +1256,24 @@ paths:
                   type: not_found_error
                   message: frame 2 image is not available
                   details: {scene_id: tricky, frame: 2, reason: outside_scene_folder, path: ../secret.png}
+        '401':
+          $ref: '#/components/responses/Unauthorized'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
+    options:
+      tags: [ego]
+      operationId: preflightGetFrameImage
+      summary: The path's methods, and the CORS preflight answer for a listed origin.
+      security: []
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '400':
+          $ref: '#/components/responses/HostNotAllowed'
         default:
           $ref: '#/components/responses/OtherError'
 
@@ -1096,6 +1373,8 @@ paths:
                   details: {field: /params/d_max}
         '404':
           $ref: '#/components/responses/NotFound'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
         '413':
@@ -1104,6 +1383,18 @@ paths:
           $ref: '#/components/responses/UnsupportedMediaType'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
+    options:
+      tags: [ego]
+      operationId: preflightRankFrames
+      summary: The path's methods, and the CORS preflight answer for a listed origin.
+      security: []
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '400':
+          $ref: '#/components/responses/HostNotAllowed'
         default:
           $ref: '#/components/responses/OtherError'
 
@@ -1170,6 +1461,8 @@ paths:
                 $ref: '#/components/schemas/Error'
         '404':
           $ref: '#/components/responses/NotFound'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
         '413':
@@ -1178,6 +1471,18 @@ paths:
           $ref: '#/components/responses/UnsupportedMediaType'
         '503':
           $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
+    options:
+      tags: [ego]
+      operationId: preflightAppearanceOrder
+      summary: The path's methods, and the CORS preflight answer for a listed origin.
+      security: []
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '400':
+          $ref: '#/components/responses/HostNotAllowed'
         default:
           $ref: '#/components/responses/OtherError'
 
@@ -1333,6 +1638,8 @@ paths:
                 $ref: '#/components/schemas/Error'
         '404':
           $ref: '#/components/responses/NotFound'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
         '405':
           $ref: '#/components/responses/MethodNotAllowed'
         '413':
@@ -1385,8 +1692,28 @@ paths:
                 $ref: '#/components/schemas/Error'
         default:
           $ref: '#/components/responses/OtherError'
+    options:
+      tags: [answer]
+      operationId: preflightAnswerQuestion
+      summary: The path's methods, and the CORS preflight answer for a listed origin.
+      security: []
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '400':
+          $ref: '#/components/responses/HostNotAllowed'
+        default:
+          $ref: '#/components/responses/OtherError'
 
 components:
+  securitySchemes:
+    apiKey:
+      type: http
+      scheme: bearer
+      description: |
+        An inbound API key (`server.api_keys_env`, `server.api_keys_file`),
+        required when any is configured; without keys (the default on a
+        loopback bind) no header is needed.
   parameters:
     SceneId:
       name: scene_id
@@ -1398,6 +1725,61 @@ components:
         minLength: 1
 
   responses:
+    Unauthorized:
+      description: |
+        API keys are configured (`server.api_keys_env`, `server.api_keys_file`)
+        and the request has no `Authorization: Bearer <key>` header, another
+        scheme, or a key that is not one of them. Every route but `GET
+        /health`, `GET /ready` and OPTIONS needs a key then.
+      headers:
+        WWW-Authenticate:
+          description: The scheme to authenticate with.
+          required: true
+          schema:
+            type: string
+            example: Bearer realm="graft"
+      content:
+        application/json:
+          schema:
+            $ref: '#/components/schemas/Error'
+          example:
+            error:
+              code: 401
+              type: authentication_error
+              message: "an API key is required: send Authorization: Bearer <key>"
+    Preflight:
+      description: |
+        The path exists. `Allow` lists its methods. For an origin listed in
+        `server.cors_allowed_origins` and a preflight (with
+        `Access-Control-Request-Method`), the reply also carries
+        `Access-Control-Allow-Origin` (that origin),
+        `Access-Control-Allow-Methods` (the path's methods),
+        `Access-Control-Allow-Headers: Authorization, Content-Type,
+        X-Request-Id` and `Access-Control-Max-Age: 600`; any other origin gets
+        no CORS header. No API key is needed: browsers send preflights without
+        credentials.
+      headers:
+        Allow:
+          description: The methods the path accepts, comma-separated.
+          required: true
+          schema:
+            type: string
+            example: POST, OPTIONS
+    HostNotAllowed:
+      description: |
+        The `Host` header (without its port) is not in `server.allowed_hosts`
+        (on a loopback bind with an empty list: localhost, 127.0.0.1, [::1]):
+        the defence against DNS rebinding. `details.host` repeats it.
+      content:
+        application/json:
+          schema:
+            $ref: '#/components/schemas/Error'
+          example:
+            error:
+              code: 400
+              type: invalid_request_error
+              message: "Host 'rebound.example' is not one this server answers to (server.allowed_hosts: localhost, 127.0.0.1, [::1])"
+              details: {host: rebound.example}
     BadRequest:
       description: |
         The body is not valid JSON, not a JSON object, or an argument is
@@ -1518,6 +1900,7 @@ components:
               type: string
               enum:
                 - invalid_request_error
+                - authentication_error
                 - not_found_error
                 - method_not_allowed_error
                 - payload_too_large

@@ -57,6 +57,7 @@ class Recorder {
       if (method == "POST") return client_.Post(path.c_str(), headers, body, content_type.c_str());
       if (method == "PUT") return client_.Put(path.c_str(), headers, body, content_type.c_str());
       if (method == "DELETE") return client_.Delete(path.c_str(), headers);
+      if (method == "OPTIONS") return client_.Options(path.c_str(), headers);
       throw std::invalid_argument("unsupported method " + method);
     }();
     ASSERT_TRUE(result) << method << " " << path << ": no HTTP reply (" << httplib::to_string(result.error()) << ")";
@@ -248,6 +249,20 @@ void exercise_every_operation(Recorder& r, mock_model::MockProcess& mock) {
   r.send("POST", "/v1/answer", "question=hi", {}, "text/plain");
   r.send("POST", "/v1/answer", oversized);
 
+  // OPTIONS on every path (a preflight from a listed origin on one), the
+  // metrics, and a Host the server does not answer to.
+  for (const std::string& path : std::vector<std::string>{"/health", "/ready", "/metrics", "/v1/scenes", s, s + "/graph", "/v1/tools",
+                                 s + "/tools/count", s + "/tools/size", s + "/tools/distance", s + "/tools/proximity",
+                                 s + "/tools/room", s + "/bev/relative-direction", s + "/bev/route", s + "/frames",
+                                 s + "/frames/0/image", s + "/frames/rank", s + "/appearance-order", "/v1/answer"}) {
+    r.send("OPTIONS", path);
+  }
+  r.send("OPTIONS", "/v1/answer", "", {{"Origin", "https://app.example"}, {"Access-Control-Request-Method", "POST"}});
+  r.send("OPTIONS", "/v1/tools", "", {{"Host", "rebound.example"}});
+  r.send("GET", "/metrics");
+  r.send("POST", "/metrics", "{}");
+  r.send("GET", "/v1/scenes", "", {{"Host", "rebound.example"}});
+
   // HTTP-level refusals, on a GET route too: the `default` response.
   httplib::Headers many;
   for (int i = 0; i < 150; ++i) many.emplace("X-Filler-" + std::to_string(i), "1");
@@ -263,7 +278,8 @@ TEST(OpenApiResponses, EveryOperationRepliesAsDocumented) {
   mock_model::MockProcess mock;
   write_config(dir / "graft.json",
                {{"model", {{"base_url", mock.base_url()}, {"model", "mock-vlm"}, {"timeout_s", 1.5},
-                           {"retries", 1}, {"api_key_env", "GRAFT_TEST_UNSET_KEY"}}}});
+                           {"retries", 1}, {"api_key_env", "GRAFT_TEST_UNSET_KEY"}}},
+                {"server", {{"cors_allowed_origins", {"https://app.example"}}}}});
   ServerProcess server({GRAFT_SERVER_BINARY, "--config", (dir / "graft.json").string(), "--scenes", kSampleScene,
                         (dir / "scenes" / "studio.json").string(), (dir / "scenes" / "vsibench_meta_info.json").string(),
                         (dir / "scenes" / "broken.json").string(), (dir / "scenes" / "tricky" / "scene.json").string(),
@@ -275,7 +291,7 @@ TEST(OpenApiResponses, EveryOperationRepliesAsDocumented) {
   Recorder recorder(server.port());
   exercise_every_operation(recorder, mock);
   if (HasFatalFailure()) return;
-  for (int status : {200, 400, 404, 405, 413, 415, 422, 431, 502, 504}) {
+  for (int status : {200, 204, 400, 404, 405, 413, 415, 422, 431, 502, 504}) {
     EXPECT_TRUE(recorder.statuses().count(status)) << "no exchange was answered with " << status;
   }
 
@@ -287,6 +303,44 @@ TEST(OpenApiResponses, EveryOperationRepliesAsDocumented) {
   EXPECT_EQ(status, 0) << output;
   EXPECT_NE(output.find("validated " + std::to_string(recorder.exchanges().size()) + " of"), std::string::npos)
       << output;
+}
+
+// With inbound API keys: every protected operation's 401, with and without a
+// key of another scheme, and the probes and preflights that need none.
+TEST(OpenApiResponses, KeyedRepliesAsDocumented) {
+  GRAFT_REQUIRE_NODE_TOOLING(kOpenApiDir, "ajv", "yaml");
+  const fs::path dir = make_temp_dir("openapi_keyed");
+  std::ofstream(dir / "keys.txt") << "openapi-test-key-1\n";
+  write_config(dir / "graft.json", {{"server", {{"api_keys_file", (dir / "keys.txt").string()}}}});
+  ServerProcess server({GRAFT_SERVER_BINARY, "--config", (dir / "graft.json").string(), "--scenes", kSampleScene,
+                        "--port", "0"},
+                       dir / "server.log");
+  httplib::Client probe("127.0.0.1", server.port());
+  ASSERT_TRUE(wait_until_ready(probe)) << server.log();
+  Recorder r(server.port());
+  const std::string s = "/v1/scenes/apartment";
+  r.send("GET", "/health");
+  r.send("GET", "/ready");
+  r.send("OPTIONS", "/v1/answer");
+  for (const std::string& path : std::vector<std::string>{"/metrics", "/v1/scenes", s, s + "/graph", "/v1/tools", s + "/frames",
+                                 s + "/frames/0/image"}) {
+    r.send("GET", path);
+    r.send("GET", path, "", {{"Authorization", "Basic b3BlbmFwaTprZXk="}});
+  }
+  for (const std::string& path : std::vector<std::string>{s + "/tools/count", s + "/tools/size", s + "/tools/distance", s + "/tools/proximity",
+                                 s + "/tools/room", s + "/bev/relative-direction", s + "/bev/route", s + "/frames/rank",
+                                 s + "/appearance-order", std::string("/v1/answer")}) {
+    r.post(path, json::object());
+    r.post(path, json::object(), {{"Authorization", "Bearer not-the-key"}});
+  }
+  r.send("GET", "/v1/scenes", "", {{"Authorization", "Bearer openapi-test-key-1"}});
+  r.send("GET", "/metrics", "", {{"Authorization", "Bearer openapi-test-key-1"}});
+  EXPECT_TRUE(r.statuses().count(401));
+  const fs::path exchanges_file = dir / "exchanges.json";
+  std::ofstream(exchanges_file) << r.exchanges().dump(1);
+  std::string output;
+  EXPECT_EQ(check(exchanges_file, /*partial=*/true, output), 0) << output;
+  std::printf("%s", output.c_str());
 }
 
 // While scenes load, /ready and the scene routes answer 503 as documented.

@@ -314,10 +314,10 @@ TEST_F(ServerTest, UnknownRouteIs404) {
 TEST_F(ServerTest, WrongMethodIs405WithAllow) {
   const Reply del = to_reply(client_->Delete("/v1/scenes"));
   expect_error(del, 405, "method_not_allowed_error", "DELETE");
-  EXPECT_EQ(del.allow, "GET");
+  EXPECT_EQ(del.allow, "GET, OPTIONS");
   const Reply get_tool = get(*client_, "/v1/scenes/test_apartment/tools/count");
   expect_error(get_tool, 405, "method_not_allowed_error", "GET");
-  EXPECT_EQ(get_tool.allow, "POST");
+  EXPECT_EQ(get_tool.allow, "POST, OPTIONS");
   expect_still_serving();
 }
 
