@@ -1,9 +1,13 @@
 # GraFT server on Debian 12. Build from the repository root:
 #   docker build -f docker/Dockerfile -t graft-server .
 # Run next to a model server (see compose.yaml), e.g.:
-#   docker run --rm -p 127.0.0.1:8080:8080 \
+#   docker run --rm -p 127.0.0.1:8080:8080 -e GRAFT_API_KEYS=change-me \
 #     -e GRAFT__MODEL__BASE_URL=http://host.docker.internal:8000/v1 graft-server
 # Every setting can be given as GRAFT__SECTION__KEY; no config file is needed.
+# It listens on 0.0.0.0, where the server refuses to start without inbound API
+# keys: GRAFT_API_KEYS (comma-separated) or GRAFT__SERVER__API_KEYS_FILE (a
+# mounted file, one key per line); GRAFT__SERVER__ALLOW_UNAUTHENTICATED=true
+# only when a proxy in front authenticates.
 FROM debian:12-slim AS build
 RUN apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       build-essential cmake pkg-config libeigen3-dev libopencv-dev libcpp-httplib-dev \

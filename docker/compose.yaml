@@ -4,8 +4,10 @@
 #   docker compose -f docker/compose.yaml --profile cpu up   # the project's mock model, no GPU
 #
 # Either model service answers as http://model:8000/v1 on the compose network.
-# GraFT is published on loopback only: /v1/answer spends model time, so put an
-# authenticating reverse proxy in front before exposing it (see README).
+# GraFT listens on every interface of its container, so it needs inbound API
+# keys: export GRAFT_API_KEYS=key1[,key2...] first (compose stops with a message
+# otherwise) and send `Authorization: Bearer key1`. It is also published on
+# loopback only; put a TLS-terminating proxy in front before exposing it.
 # Scenes: graft.scene/1 or VSI-Bench meta files in docker/scenes are loaded at start.
 services:
   graft:
@@ -22,6 +24,8 @@ services:
       GRAFT__MODEL__MODEL: ${GRAFT_MODEL:-Qwen/Qwen2.5-VL-7B-Instruct}
       # Empty means no key (vLLM started without --api-key needs none).
       GRAFT_MODEL_API_KEY: ${GRAFT_MODEL_API_KEY:-}
+      # Inbound keys, comma-separated: required (server.api_keys_env names it).
+      GRAFT_API_KEYS: ${GRAFT_API_KEYS:?set GRAFT_API_KEYS to the comma-separated API keys clients will send}
     depends_on:
       vllm: {condition: service_healthy, required: false}
       mock-model: {condition: service_healthy, required: false}

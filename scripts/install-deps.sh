@@ -7,8 +7,9 @@ packages=(build-essential cmake pkg-config libeigen3-dev libopencv-dev libcpp-ht
 # npm lints the OpenAPI file in the test run; wrk drives the HTTP load benchmark;
 # python3-yaml reads the compose and Kubernetes files in tests/deploy;
 # clang with its runtimes (libFuzzer, ASan, UBSan: libclang-rt-14-dev) and
-# llvm-symbolizer (llvm-14) build and run the fuzz targets (scripts/fuzz.sh).
-[[ "${GRAFT_WITH_DEV_TOOLS:-1}" == 1 ]] && packages+=(nodejs npm wrk clang libclang-rt-14-dev llvm-14 python3-yaml)
+# llvm-symbolizer (llvm-14) build and run the fuzz targets (scripts/fuzz.sh);
+# prometheus brings promtool, which checks the /metrics text in the tests.
+[[ "${GRAFT_WITH_DEV_TOOLS:-1}" == 1 ]] && packages+=(nodejs npm wrk clang libclang-rt-14-dev llvm-14 python3-yaml prometheus)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -26,11 +26,19 @@ spec:
             - name: GRAFT_MODEL_API_KEY
               valueFrom:
                 secretKeyRef: {name: graft-model-key, key: api-key, optional: true}
+            # Inbound API keys, comma-separated (server.api_keys_env). Required:
+            # the image listens on 0.0.0.0 and refuses to start without keys.
+            #   kubectl create secret generic graft-api-keys --from-literal=keys=KEY1,KEY2
+            - name: GRAFT_API_KEYS
+              valueFrom:
+                secretKeyRef: {name: graft-api-keys, key: keys}
           envFrom:
             - configMapRef: {name: graft-settings}
           volumeMounts:
             - {name: scenes, mountPath: /scenes, readOnly: true}
           # Ready only when the scenes are loaded; alive as soon as it listens.
+          # Probes need no key, and any Host (the pod's address) is accepted
+          # on them.
           readinessProbe:
             httpGet: {path: /ready, port: http}
             periodSeconds: 5

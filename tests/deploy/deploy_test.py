@@ -101,9 +101,15 @@ def env_of(instructions):
     return env
 
 
+# What the test exports before `compose up`: compose refuses to start without it.
+GIVEN = {"GRAFT_API_KEYS": "deploy-test-key-1,deploy-test-key-2"}
+
+
 def compose_value(text):
-    """Compose's ${VAR:-default} with the variable unset, as a fresh shell has it."""
-    return re.sub(r"\$\{[A-Za-z_][A-Za-z0-9_]*:-([^}]*)\}", r"\1", str(text))
+    """Compose's ${VAR:-default} with the variable unset, as a fresh shell has it,
+    and ${VAR:?message} (a required variable) with the value the test gives."""
+    text = re.sub(r"\$\{[A-Za-z_][A-Za-z0-9_]*:-([^}]*)\}", r"\1", str(text))
+    return re.sub(r"\$\{([A-Za-z_][A-Za-z0-9_]*):\?[^}]*\}", lambda m: GIVEN[m.group(1)], text)
 
 
 def http_get(url, timeout=5):
@@ -114,9 +120,11 @@ def http_get(url, timeout=5):
         return e.code, e.read()
 
 
-def http_post_json(url, body, timeout=30):
-    request = urllib.request.Request(url, data=json.dumps(body).encode(),
-                                     headers={"Content-Type": "application/json"})
+def http_post_json(url, body, timeout=30, key=None):
+    headers = {"Content-Type": "application/json"}
+    if key:
+        headers["Authorization"] = "Bearer " + key
+    request = urllib.request.Request(url, data=json.dumps(body).encode(), headers=headers)
     try:
         with urllib.request.urlopen(request, timeout=timeout) as r:
             return r.status, json.loads(r.read())
@@ -217,6 +225,8 @@ class Container(unittest.TestCase):
         env.update(env_of(graft_stage))
         env.update({k: compose_value(v) for k, v in graft["environment"].items()})
         self.assertEqual(env["GRAFT_MODEL_API_KEY"], "", "compose's default key is empty")
+        self.assertIn("--host", argv)  # listening on every interface: keys are required
+        self.assertEqual(argv[argv.index("--host") + 1], "0.0.0.0")
         env["GRAFT__SERVER__PORT"] = str(graft_port)
         env["GRAFT__MODEL__BASE_URL"] = env["GRAFT__MODEL__BASE_URL"].replace(
             "http://model:8000", f"http://127.0.0.1:{mock_port}")
@@ -226,9 +236,12 @@ class Container(unittest.TestCase):
         try:
             wait_for(f"http://127.0.0.1:{mock_port}/v1/models")
             wait_for(f"http://127.0.0.1:{graft_port}/ready")
-            status, body = http_post_json(f"http://127.0.0.1:{graft_port}/v1/answer", {
-                "scene_id": "apartment", "backbone": "mllm",
-                "question": "How many chair(s) are in this room?"})
+            question = {"scene_id": "apartment", "backbone": "mllm",
+                        "question": "How many chair(s) are in this room?"}
+            status, body = http_post_json(f"http://127.0.0.1:{graft_port}/v1/answer", question)
+            self.assertEqual(status, 401, body)
+            status, body = http_post_json(f"http://127.0.0.1:{graft_port}/v1/answer", question,
+                                          key="deploy-test-key-2")
             self.assertEqual(status, 200, body)
             self.assertIn("answer", body)
             requests = json.loads(http_get(f"http://127.0.0.1:{mock_port}/_mock/requests")[1])
@@ -251,13 +264,13 @@ class ComposeStack(unittest.TestCase):
         compose = ["docker", "compose", "-f", os.path.join(ARGS.repo, "docker", "compose.yaml"),
                    "--profile", "cpu"]
         port = free_port()
-        env = dict(os.environ, GRAFT_PORT=str(port))
+        env = dict(os.environ, GRAFT_PORT=str(port), **GIVEN)
         subprocess.run(compose + ["up", "-d", "--build", "--wait"], env=env, check=True)
         try:
             wait_for(f"http://127.0.0.1:{port}/ready", seconds=120)
             status, body = http_post_json(f"http://127.0.0.1:{port}/v1/answer", {
                 "scene_id": "apartment", "backbone": "mllm",
-                "question": "How many chair(s) are in this room?"})
+                "question": "How many chair(s) are in this room?"}, key="deploy-test-key-1")
             self.assertEqual(status, 200, body)
         finally:
             subprocess.run(compose + ["down"], env=env)
@@ -290,17 +303,26 @@ class Kubernetes(unittest.TestCase):
         probes = {k: container[k]["httpGet"] for k in
                   ["readinessProbe", "livenessProbe", "startupProbe"]}
         self.assertEqual(probes["readinessProbe"]["path"], "/ready")
+        # The inbound keys come from a Secret that must exist: the image listens
+        # on 0.0.0.0, where the server refuses to start without keys.
+        keys = [e for e in container["env"] if e["name"] == "GRAFT_API_KEYS"]
+        self.assertEqual(len(keys), 1)
+        self.assertFalse(keys[0]["valueFrom"]["secretKeyRef"].get("optional", False))
         settings = {k: v for k, v in self.kinds["ConfigMap"]["data"].items()}
         port = free_port()
         env = {"PATH": os.environ.get("PATH", "/usr/bin:/bin"), **settings,
-               "GRAFT__SERVER__PORT": str(port)}
-        server = subprocess.Popen([ARGS.server, "--scenes", os.path.join(ARGS.repo, "data", "sample")],
+               "GRAFT__SERVER__PORT": str(port), "GRAFT_API_KEYS": "k8s-test-key"}
+        # The image's entrypoint host; the kubelet probes with the pod's address as Host.
+        server = subprocess.Popen([ARGS.server, "--host", "0.0.0.0",
+                                   "--scenes", os.path.join(ARGS.repo, "data", "sample")],
                                   env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         try:
             wait_for(f"http://127.0.0.1:{port}/ready")
             for name, probe in probes.items():
                 self.assertIn(probe["port"], ports, name)
+                # Probes send no key.
                 self.assertEqual(http_get(f"http://127.0.0.1:{port}{probe['path']}")[0], 200, name)
+            self.assertEqual(http_get(f"http://127.0.0.1:{port}/v1/scenes")[0], 401)
         finally:
             server.terminate()
             server.wait(timeout=10)
