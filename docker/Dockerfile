@@ -11,7 +11,7 @@
 FROM debian:12-slim AS build
 RUN apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       build-essential cmake pkg-config libeigen3-dev libopencv-dev libcpp-httplib-dev \
-      nlohmann-json3-dev libcurl4-openssl-dev libgtest-dev libgmock-dev \
+      nlohmann-json3-dev libcurl4-openssl-dev libssl-dev libgtest-dev libgmock-dev \
     && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .

@@ -3,7 +3,7 @@
 set -euo pipefail
 
 packages=(build-essential cmake pkg-config libeigen3-dev libopencv-dev libcpp-httplib-dev
-          nlohmann-json3-dev libcurl4-openssl-dev libgtest-dev libgmock-dev libbenchmark-dev)
+          nlohmann-json3-dev libcurl4-openssl-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev)
 # npm lints the OpenAPI file in the test run; wrk drives the HTTP load benchmark;
 # python3-yaml reads the compose and Kubernetes files in tests/deploy;
 # clang with its runtimes (libFuzzer, ASan, UBSan: libclang-rt-14-dev) and
