@@ -1,5 +1,7 @@
 # Tool, BEV and frame traffic is CPU-bound: scale on CPU. For model-bound
-# traffic scale on the model queue instead (README, "Kubernetes").
+# traffic scale on the model queue instead: the /metrics gauge
+# graft_model_calls_queued as a Pods metric through the Prometheus adapter
+# (README, "Deployment").
 apiVersion: autoscaling/v2
 kind: HorizontalPodAutoscaler
 metadata:
