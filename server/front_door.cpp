@@ -10,6 +10,8 @@ namespace graft::server {
 
 namespace {
 
+const std::string kNoHost;
+
 int pattern_index(const Router& router, const std::string& pattern) {
   const auto& patterns = router.patterns();
   const auto it = std::find(patterns.begin(), patterns.end(), pattern);
@@ -30,7 +32,8 @@ FrontDoor::FrontDoor(const HttpSettings& settings, ApiKeys keys, const Router& r
 void FrontDoor::admit(const httplib::Request& request, const Router::Match& match) const {
   if (match.pattern >= 0 && (match.pattern == health_pattern_ || match.pattern == ready_pattern_)) return;
   if (!hosts_.allows_any()) {
-    const std::string host = request.get_header_value("Host");
+    const auto found = request.headers.find("Host");
+    const std::string& host = found == request.headers.end() ? kNoHost : found->second;
     if (!hosts_.allows(host))
       throw Error(ErrorKind::InvalidRequest,
                   "Host '" + host + "' is not one this server answers to (server.allowed_hosts: " +
@@ -50,17 +53,16 @@ void FrontDoor::admit(const httplib::Request& request, const Router::Match& matc
 
 void FrontDoor::serve(httplib::Request& request, httplib::Response& response, std::exception_ptr refusal) const {
   const auto started = std::chrono::steady_clock::now();
-  const std::string id = request_id::for_request(request);
-  request.headers.erase(request_id::kHeader);
-  request.headers.emplace(request_id::kHeader, id);
+  const std::string& id = request_id::assign(request);  // routes read it from the request
   const Router::Match match = router_.match(request.method, request.path);
   try {
     if (refusal) std::rethrow_exception(refusal);
     admit(request, match);
-    if (request.method == "OPTIONS" && !match.allow.empty()) {
+    if (request.method == "OPTIONS" && match.pattern >= 0) {
+      const std::string allow = router_.allow(request.path);
       response.status = 204;
-      response.set_header("Allow", match.allow);
-      cors_.add_preflight_headers(request, match.allow, response);
+      response.set_header("Allow", allow);
+      cors_.add_preflight_headers(request, allow, response);
     } else {
       router_.dispatch(match, request, response);
     }
@@ -68,7 +70,8 @@ void FrontDoor::serve(httplib::Request& request, httplib::Response& response, st
     send_exception(response, std::current_exception());
   }
   if (response.status == -1) response.status = 200;  // a handler that set content only
-  response.set_header(request_id::kHeader, id);
+  // Visible ASCII by construction: no need for set_header's line-break scan.
+  response.headers.emplace(request_id::kHeader, id);
   cors_.add_headers(request, response);
   metrics_.record_request(match.pattern, response.status,
                           std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());

@@ -12,8 +12,18 @@ std::string lower(std::string_view s) {
   return out;
 }
 
-bool ends_with(std::string_view s, std::string_view suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+// Equal ignoring ASCII case; `lower_case` is already lower case (an entry).
+bool same_letters(std::string_view s, std::string_view lower_case) {
+  if (s.size() != lower_case.size()) return false;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (std::tolower(static_cast<unsigned char>(s[i])) != lower_case[i]) return false;
+  }
+  return true;
+}
+
+bool ends_with(std::string_view s, std::string_view lower_case_suffix) {
+  return s.size() >= lower_case_suffix.size() &&
+         same_letters(s.substr(s.size() - lower_case_suffix.size()), lower_case_suffix);
 }
 
 }  // namespace
@@ -58,11 +68,11 @@ HostAllowList::HostAllowList(const std::vector<std::string>& entries, bool loopb
 
 bool HostAllowList::allows(std::string_view host_header) const {
   if (any_) return true;
-  const std::string host = lower(host_without_port(host_header));
+  const std::string_view host = host_without_port(host_header);
   if (host.empty()) return false;
   for (const std::string& name : names_) {
-    if (name.front() == '.' ? (host == std::string_view(name).substr(1) || ends_with(host, name))
-                            : host == name)
+    if (name.front() == '.' ? (same_letters(host, std::string_view(name).substr(1)) || ends_with(host, name))
+                            : same_letters(host, name))
       return true;
   }
   return false;

@@ -26,8 +26,10 @@ ConnectionLoop::Logger access_logger(AccessLog* log) {
   if (!log) return nullptr;
   return [log](const httplib::Request& req, const httplib::Response& res,
                std::chrono::duration<double> elapsed) {
+    static const std::string none;
+    const auto id = res.headers.find(request_id::kHeader);
     log->record(req.method, req.path, res.status, elapsed.count() * 1000,
-                res.get_header_value(request_id::kHeader));
+                id == res.headers.end() ? none : id->second);
   };
 }
 

@@ -1,6 +1,7 @@
 #include "request_id.h"
 
 #include <cstdint>
+#include <iterator>
 #include <random>
 
 namespace graft::server::request_id {
@@ -29,12 +30,12 @@ std::string generate() {
   return id;
 }
 
-std::string for_request(const httplib::Request& request) {
-  if (request.get_header_value_count(kHeader) == 1) {
-    const std::string& id = request.get_header_value(kHeader);
-    if (acceptable(id)) return id;
-  }
-  return generate();
+const std::string& assign(httplib::Request& request) {
+  // One lookup for the usual cases (no id, or one acceptable id).
+  const auto [first, last] = request.headers.equal_range(kHeader);
+  if (first != last && std::next(first) == last && acceptable(first->second)) return first->second;
+  request.headers.erase(first, last);
+  return request.headers.emplace(kHeader, generate())->second;
 }
 
 }  // namespace graft::server::request_id

@@ -20,7 +20,9 @@ inline constexpr std::size_t kMaxBytes = 128;
 bool acceptable(std::string_view id);
 // 128 random bits as 32 lower-case hex digits.
 std::string generate();
-// The request's acceptable X-Request-Id, else a generated one.
-std::string for_request(const httplib::Request& request);
+// Keeps the request's X-Request-Id when it is one acceptable header, else
+// puts a generated one in its place; returns it (a reference into the
+// request's headers, valid while they are not changed).
+const std::string& assign(httplib::Request& request);
 
 }  // namespace graft::server::request_id

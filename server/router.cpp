@@ -24,6 +24,8 @@ bool is_parameter(const std::string& segment) {
   return segment.size() > 2 && segment.front() == '{' && segment.back() == '}';
 }
 
+const std::string kGet = "GET";
+
 }  // namespace
 
 const std::string& RouteRequest::param(const std::string& name) const {
@@ -59,36 +61,48 @@ void Router::add(const std::string& method, const std::string& pattern, RouteHan
   routes_.push_back(std::move(route));
 }
 
+bool Router::matches(const Route& route, const std::vector<std::string_view>& parts) {
+  if (route.segments.size() != parts.size()) return false;
+  for (size_t i = 0; i < parts.size(); ++i) {
+    if (!is_parameter(route.segments[i]) && route.segments[i] != parts[i]) return false;
+  }
+  return true;
+}
+
 Router::Match Router::match(const std::string& http_method, const std::string& path) const {
-  const std::vector<std::string_view> parts = split_path(path);
-  const std::string method = http_method == "HEAD" ? "GET" : http_method;
+  const std::string& method = http_method == "HEAD" ? kGet : http_method;
 
   // The most literal matching route wins, so /frames/rank beats /frames/{index}.
   Match found;
+  found.parts = split_path(path);
+  const std::vector<std::string_view>& parts = found.parts;
   const Route* best = nullptr;
   const Route* best_of_path = nullptr;
-  std::vector<std::string> methods;
   for (size_t r = 0; r < routes_.size(); ++r) {
     const Route& route = routes_[r];
-    if (route.segments.size() != parts.size()) continue;
-    bool matches = true;
-    for (size_t i = 0; i < parts.size() && matches; ++i) {
-      matches = is_parameter(route.segments[i]) || route.segments[i] == parts[i];
-    }
-    if (!matches) continue;
-    if (std::find(methods.begin(), methods.end(), route.method) == methods.end()) methods.push_back(route.method);
+    if (!matches(route, parts)) continue;
     if (!best_of_path || route.literal_count > best_of_path->literal_count) best_of_path = &route;
     if (route.method == method && (!best || route.literal_count > best->literal_count)) {
       best = &route;
       found.route = static_cast<int>(r);
     }
   }
-  if (best_of_path) {
-    found.pattern = best_of_path->pattern;
-    methods.push_back("OPTIONS");
-    for (const std::string& m : methods) found.allow += (found.allow.empty() ? "" : ", ") + m;
-  }
+  if (best_of_path) found.pattern = best_of_path->pattern;
   return found;
+}
+
+std::string Router::allow(const std::string& path) const {
+  const std::vector<std::string_view> parts = split_path(path);
+  std::vector<std::string> methods;
+  for (const Route& route : routes_) {
+    if (matches(route, parts) && std::find(methods.begin(), methods.end(), route.method) == methods.end())
+      methods.push_back(route.method);
+  }
+  if (methods.empty()) return "";
+  methods.push_back("OPTIONS");
+  std::string out;
+  for (const std::string& m : methods) out += (out.empty() ? "" : ", ") + m;
+  return out;
 }
 
 void Router::dispatch(const Match& match, const httplib::Request& http, httplib::Response& res) const {
@@ -101,13 +115,13 @@ void Router::dispatch(const Match& match, const httplib::Request& http, httplib:
 
 void Router::run(const Match& match, const httplib::Request& http, httplib::Response& res) const {
   if (match.route < 0) {
-    if (!match.allow.empty()) {
-      throw MethodNotAllowed("method " + http.method + " is not allowed on " + http.path, match.allow);
+    if (match.pattern >= 0) {
+      throw MethodNotAllowed("method " + http.method + " is not allowed on " + http.path, allow(http.path));
     }
     throw Error(ErrorKind::NotFound, "no route for " + http.method + " " + http.path);
   }
   const Route& route = routes_[static_cast<size_t>(match.route)];
-  const std::vector<std::string_view> parts = split_path(http.path);
+  const std::vector<std::string_view>& parts = match.parts;
   RouteRequest request{http, {}, json_limits_};
   for (size_t i = 0; i < parts.size(); ++i) {
     const std::string& segment = route.segments[i];

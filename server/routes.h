@@ -41,6 +41,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -94,9 +95,12 @@ class Router {
   struct Match {
     int route = -1;    // the route to run; -1 when none serves this method
     int pattern = -1;  // index into patterns() of the path's pattern; -1 for an unknown path
-    std::string allow;  // the path's methods and OPTIONS, "GET, OPTIONS" (empty: unknown path)
+    std::vector<std::string_view> parts;  // the path's segments (views into the request's path)
   };
   Match match(const std::string& method, const std::string& path) const;
+  // The Allow header for a known path: its methods and OPTIONS, "GET, OPTIONS".
+  // Only 405s and OPTIONS need it, so match() does not build it.
+  std::string allow(const std::string& path) const;
   // Every registered pattern once, in registration order (metrics labels).
   const std::vector<std::string>& patterns() const { return patterns_; }
 
@@ -112,6 +116,7 @@ class Router {
     int literal_count = 0;
     RouteHandler handler;
   };
+  static bool matches(const Route& route, const std::vector<std::string_view>& parts);
   void run(const Match& match, const httplib::Request& http, httplib::Response& res) const;
   std::vector<Route> routes_;
   std::vector<std::string> patterns_;

@@ -56,7 +56,15 @@ echo "call: POST /v1/scenes/$scene/tools/distance {class_a: $class_a, class_b: $
 curl -sf -X POST -H 'Content-Type: application/json' \
   -d "{\"class_a\": \"$class_a\", \"class_b\": \"$class_b\"}" "$url/v1/scenes/$scene/tools/distance"
 echo
+# The server's own CPU time (user + system) over the run, per call: less
+# sensitive than calls/s to what else the shared cores are doing.
+cpu_ticks() { awk '{print $14 + $15}' "/proc/$server_pid/stat"; }
+ticks_before="$(cpu_ticks)"
 SCENE="$scene" CLASS_A="$class_a" CLASS_B="$class_b" \
   timeout $((duration + 30)) wrk -t"$wrk_threads" -c"$connections" -d"${duration}s" --latency \
-  -s "$repo/bench/load/post_distance.lua" "$url"
+  -s "$repo/bench/load/post_distance.lua" "$url" | tee "$work/wrk.txt"
+ticks_after="$(cpu_ticks)"
+calls="$(grep -o 'calls: [0-9]*' "$work/wrk.txt" | grep -o '[0-9]*$')"
+echo "server CPU per call: $(awk -v t=$((ticks_after - ticks_before)) -v hz="$(getconf CLK_TCK)" -v n="$calls" \
+  'BEGIN { printf "%.1f us", t / hz / n * 1e6 }')"
 echo "access log lines written: $(grep -c ' /v1/scenes/' "$work/server.log")"

@@ -34,10 +34,14 @@ struct Started {
   std::unique_ptr<ServerProcess> server;
 };
 
-Started start(const json& server_settings, const std::vector<std::string>& extra_args = {}) {
+// The server section patched with `server_settings` (and other sections with
+// `patch`), started and waited for.
+Started start(const json& server_settings, const std::vector<std::string>& extra_args = {},
+              json patch = json::object()) {
   Started s;
   s.dir = make_temp_dir("access_policy");
-  write_config(s.dir / "graft.json", {{"server", server_settings}});
+  patch["server"] = server_settings;
+  write_config(s.dir / "graft.json", patch);
   std::vector<std::string> args = {GRAFT_SERVER_BINARY, "--config", (s.dir / "graft.json").string(),
                                    "--scenes", kSampleScene, "--port", "0"};
   args.insert(args.end(), extra_args.begin(), extra_args.end());
@@ -45,6 +49,11 @@ Started start(const json& server_settings, const std::vector<std::string>& extra
   httplib::Client client("127.0.0.1", s.server->port());
   EXPECT_TRUE(wait_until_ready(client)) << s.server->log();  // /ready needs no key and takes any Host
   return s;
+}
+
+// The config patch that points the model section at `mock`.
+json model_at(const mock_model::MockProcess& mock) {
+  return {{"model", {{"base_url", mock.base_url()}, {"api_key_env", "GRAFT_TEST_UNSET_KEY"}}}};
 }
 
 httplib::Result get(int port, const std::string& path, const httplib::Headers& headers = {}) {
@@ -89,17 +98,17 @@ TEST_F(InboundKeys, EveryOtherRouteNeedsOneOfTheKeys) {
                       "an API key is required");
 
   // Wrong keys, near misses and other schemes.
-  for (const std::string& authorization :
+  for (const std::string authorization :
        {"Bearer wrong", "Bearer alpha-key-000", "Bearer alpha-key-00011", "Bearer ALPHA-KEY-0001",
         "Bearer alpha-key-0001,beta-key-0002"}) {
     expect_unauthorized(get(port(), "/v1/scenes", {{"Authorization", authorization}}), "not valid");
   }
-  for (const std::string& authorization : {"Basic YWxwaGE6a2V5", "Bearer", "Bearer a b", "alpha-key-0001"}) {
+  for (const std::string authorization : {"Basic YWxwaGE6a2V5", "Bearer", "Bearer a b", "alpha-key-0001"}) {
     expect_unauthorized(get(port(), "/v1/scenes", {{"Authorization", authorization}}), "not one 'Bearer <key>'");
   }
 
   // Each key, from either source, in any case of the scheme.
-  for (const std::string& authorization :
+  for (const std::string authorization :
        {"Bearer alpha-key-0001", "Bearer beta-key-0002", "Bearer gamma-key-0003", "bearer gamma-key-0003"}) {
     EXPECT_EQ(get(port(), "/v1/scenes", {{"Authorization", authorization}})->status, 200) << authorization;
   }
@@ -220,10 +229,10 @@ TEST(HostAllowList, OnLoopbackByDefaultOnlyLoopbackNamesAreAnswered) {
 TEST(HostAllowList, ListedNamesAndDomainsOnly) {
   Started s = start({{"allowed_hosts", {"graft.example.org", ".svc.cluster.local"}}});
   const int port = s.server->port();
-  for (const std::string& host :
+  for (const std::string host :
        {"graft.example.org", "GRAFT.example.org:443", "graft.default.svc.cluster.local", "svc.cluster.local:80"})
     EXPECT_EQ(status_with_host(port, "/v1/scenes", host), 200) << host;
-  for (const std::string& host : {"127.0.0.1", "example.org", "evilsvc.cluster.local", "graft.example.org.evil"})
+  for (const std::string host : {"127.0.0.1", "example.org", "evilsvc.cluster.local", "graft.example.org.evil"})
     EXPECT_EQ(status_with_host(port, "/v1/scenes", host), 400) << host;
 }
 
@@ -287,7 +296,7 @@ TEST(Cors, AListedOriginGetsItsHeadersOthersNone) {
   EXPECT_EQ(missing->status, 404);
   EXPECT_EQ(missing->get_header_value("Access-Control-Allow-Origin"), "http://localhost:5173");
 
-  for (const std::string& origin : {"https://evil.example", "https://app.example.evil", "http://app.example",
+  for (const std::string origin : {"https://evil.example", "https://app.example.evil", "http://app.example",
                                     "https://app.example/", "null"}) {
     const auto other = client.Get("/v1/scenes", {{"Origin", origin}});
     ASSERT_TRUE(other);
@@ -319,13 +328,8 @@ TEST(Cors, AListedOriginGetsItsHeadersOthersNone) {
 TEST(Cors, ASimpleCrossOriginPostCannotSpendModelTime) {
   mock_model::MockProcess mock;
   mock.set_default({{"text", "A"}});
-  const fs::path dir = make_temp_dir("simple_post");
-  write_config(dir / "graft.json", {{"model", {{"base_url", mock.base_url()}, {"api_key_env", "GRAFT_TEST_UNSET_KEY"}}}});
-  ServerProcess server({GRAFT_SERVER_BINARY, "--config", (dir / "graft.json").string(), "--scenes", kSampleScene,
-                        "--port", "0"},
-                       dir / "server.log");
-  httplib::Client client("127.0.0.1", server.port());
-  ASSERT_TRUE(wait_until_ready(client));
+  Started s = start(json::object(), {}, model_at(mock));
+  httplib::Client client("127.0.0.1", s.server->port());
   const std::string question =
       R"({"scene_id":"apartment","backbone":"mllm","question":"How many chair(s) are in this room?"})";
   for (const char* type : {"text/plain", "application/x-www-form-urlencoded", "multipart/form-data; boundary=x"}) {
@@ -388,14 +392,9 @@ TEST(RequestIds, OnEveryReplyAndInTheLog) {
 TEST(RequestIds, ForwardedToTheModelWithEveryCall) {
   mock_model::MockProcess mock;
   mock.set_default({{"text", "C"}});
-  const fs::path dir = make_temp_dir("forwarded_id");
-  write_config(dir / "graft.json", {{"model", {{"base_url", mock.base_url()}, {"api_key_env", "GRAFT_TEST_UNSET_KEY"}}}});
-  ServerProcess server({GRAFT_SERVER_BINARY, "--config", (dir / "graft.json").string(), "--scenes", kSampleScene,
-                        "--port", "0"},
-                       dir / "server.log");
-  httplib::Client client("127.0.0.1", server.port());
+  Started s = start(json::object(), {}, model_at(mock));
+  httplib::Client client("127.0.0.1", s.server->port());
   client.set_read_timeout(30, 0);
-  ASSERT_TRUE(wait_until_ready(client));
   const json question = {{"scene_id", "apartment"},
                          {"backbone", "mllm"},
                          {"question", "How many chair(s) are in this room?"}};
