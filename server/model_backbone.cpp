@@ -45,6 +45,17 @@ class GateAdmission : public answer::Backbone::Admission {
   HeldPlace outer_;
 };
 
+ServerMetrics::ModelOutcome outcome_of(const Error& e) {
+  using Outcome = ServerMetrics::ModelOutcome;
+  switch (e.kind()) {
+    case ErrorKind::UpstreamTimeout: return Outcome::Timeout;
+    case ErrorKind::Upstream: return Outcome::UpstreamError;
+    case ErrorKind::RateLimited: return Outcome::RateLimited;
+    case ErrorKind::InvalidRequest: return Outcome::InvalidRequest;
+    default: return Outcome::Error;
+  }
+}
+
 }  // namespace
 
 mllm::ClientConfig model_client_config(const ModelSettings& model, const json_input::Limits& reply_limits,
@@ -71,15 +82,24 @@ mllm::ClientConfig model_client_config(const ModelSettings& model, const json_in
 }
 
 std::shared_ptr<const ChatBackbone> make_chat_backbone(const ModelSettings& model,
-                                                       const json_input::Limits& reply_limits) {
+                                                       const json_input::Limits& reply_limits,
+                                                       ServerMetrics& metrics) {
   if (model.base_url.empty()) return nullptr;
-  return std::make_shared<ChatBackbone>(model_client_config(model, reply_limits, true), model,
-                                        std::make_shared<ModelGate>(model.max_concurrent, model.max_queue));
+  auto gate = std::make_shared<ModelGate>(model.max_concurrent, model.max_queue);
+  metrics.watch_model_gate(gate);
+  return std::make_shared<ChatBackbone>(model_client_config(model, reply_limits, true), model, std::move(gate),
+                                        metrics);
 }
 
 std::unique_ptr<answer::Backbone::Admission> ChatBackbone::admit() const {
-  const auto deadline = ModelGate::Clock::now() + std::chrono::milliseconds(client_.config().deadline_ms);
-  return std::make_unique<GateAdmission>(*gate_, deadline);
+  const auto started = ModelGate::Clock::now();
+  const auto deadline = started + std::chrono::milliseconds(client_.config().deadline_ms);
+  try {
+    return std::make_unique<GateAdmission>(*gate_, deadline);
+  } catch (const Error& e) {  // refused at the gate (429) or timed out in its queue (504): a model call not made
+    metrics_.record_model_call(outcome_of(e), std::chrono::duration<double>(ModelGate::Clock::now() - started).count());
+    throw;
+  }
 }
 
 answer::ModelReply ChatBackbone::complete(const answer::ModelRequest& request) const {
@@ -88,6 +108,23 @@ answer::ModelReply ChatBackbone::complete(const answer::ModelRequest& request) c
                 "routing 'model' needs a model server with tool calling, which model.tool_calls = false "
                 "turns off; use routing 'rules'");
   }
+  const auto started = ModelGate::Clock::now();
+  const auto seconds = [&] { return std::chrono::duration<double>(ModelGate::Clock::now() - started).count(); };
+  using Outcome = ServerMetrics::ModelOutcome;
+  try {
+    answer::ModelReply reply = call(request);
+    metrics_.record_model_call(Outcome::Ok, seconds());
+    return reply;
+  } catch (const Error& e) {
+    metrics_.record_model_call(outcome_of(e), seconds());
+    throw;
+  } catch (...) {
+    metrics_.record_model_call(Outcome::Error, seconds());
+    throw;
+  }
+}
+
+answer::ModelReply ChatBackbone::call(const answer::ModelRequest& request) const {
   auto deadline = ModelGate::Clock::now() + std::chrono::milliseconds(client_.config().deadline_ms);
   std::optional<ModelGate::Slot> own_place;
   if (held_place.gate == gate_.get()) {
@@ -101,6 +138,7 @@ answer::ModelReply ChatBackbone::complete(const answer::ModelRequest& request) c
   chat.temperature = 0.0;  // answers should be reproducible
   chat.max_tokens = max_tokens_;  // servers default to unbounded: a rambling reply would burn the deadline
   chat.tools = request.tools;
+  chat.request_id = request.request_id;
   // Only a routing call carries tools; tool_choice goes with them and never alone
   // (vLLM needs --enable-auto-tool-choice for it, llama.cpp --jinja).
   if (!request.tools.is_null()) chat.tool_choice = "auto";

@@ -2,8 +2,9 @@
 // (JSON-RPC 2.0; protocol 2025-06-18, 2025-03-26 accepted in negotiation).
 // Each tool is one of this server's REST operations (mcp_tools.h), run by
 // dispatching an in-process request through the same router: validation,
-// limits, errors and the caller's Authorization (and Host, X-Request-Id) are
-// exactly the REST route's.
+// limits and errors are exactly the REST route's. The front door has already
+// checked /mcp's Host and key (front_door.h), as it does for every route; the
+// request id goes along, for the model call of the answer tool.
 // No session state is kept (scenes do not change under a client), so no
 // Mcp-Session-Id is issued, and there is no server-initiated stream: GET /mcp
 // is 405, as the transport allows.
@@ -153,11 +154,9 @@ class McpEndpoint {
       return tool_error("unexpected arguments: " + arguments.dump());
     }
     inner.headers.emplace("Accept", "application/json");
-    for (const char* header : {"Authorization", "X-Request-Id", "Host"}) {
-      if (http.has_header(header)) inner.headers.emplace(header, http.get_header_value(header));
-    }
+    if (http.has_header("X-Request-Id")) inner.headers.emplace("X-Request-Id", http.get_header_value("X-Request-Id"));
     httplib::Response reply;
-    router_.dispatch(inner, reply);
+    router_.dispatch(router_.match(inner.method, inner.path), inner, reply);
     return tool_result(tool, reply);
   }
 

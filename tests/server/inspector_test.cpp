@@ -81,8 +81,25 @@ TEST_F(InspectorTest, TheEmbeddedFilesAreServedAsBuilt) {
   }
   const Reply post = to_reply(client.Post("/", "{}", "application/json"));
   EXPECT_EQ(post.status, 405);
-  EXPECT_EQ(post.allow, "GET");
+  EXPECT_EQ(post.allow, "GET, OPTIONS");
   expect_error(get(client, "/inspector/nothing.js"), 404, "not_found_error", "no route");
+}
+
+// With inbound API keys the page and the spec are still served (the page asks
+// for the key its API calls send); the API itself is not.
+TEST(InspectorKeys, ThePageNeedsNoKeyAndTheApiStillDoes) {
+  const fs::path dir = make_temp_dir("inspector_keys");
+  std::ofstream(dir / "keys.txt") << "inspector-test-key\n";
+  write_config(dir / "graft.json", {{"server", {{"api_keys_file", (dir / "keys.txt").string()}}}});
+  ServerProcess server({GRAFT_SERVER_BINARY, "--config", (dir / "graft.json").string(), "--scenes", kSampleScene,
+                        "--port", "0"},
+                       dir / "server.log");
+  httplib::Client client("127.0.0.1", server.port());
+  ASSERT_TRUE(wait_until_ready(client)) << server.log();
+  for (const char* url : {"/", "/inspector/inspector.js", "/inspector/inspector.css", "/openapi.yaml"}) {
+    EXPECT_EQ(get(client, url).status, 200) << url;
+  }
+  expect_error(get(client, "/v1/scenes"), 401, "authentication_error", "API key");
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // raw JSON-RPC exchanges show what each malformed or unexpected message gets.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <memory>
 
 #include "fixtures.h"
@@ -149,7 +150,28 @@ TEST_F(McpTest, NotificationsBatchesAndGet) {
   httplib::Client client("127.0.0.1", server_->port());
   const Reply get_stream = get(client, "/mcp");
   EXPECT_EQ(get_stream.status, 405) << "no server-initiated stream is offered";
-  EXPECT_EQ(get_stream.allow, "POST");
+  EXPECT_EQ(get_stream.allow, "POST, OPTIONS");
+}
+
+// With inbound API keys, /mcp needs one like every REST route (the front door
+// checks it once; the tools' in-process requests then run unchecked).
+TEST(McpKeys, TheEndpointNeedsTheKeyItsToolsNeed) {
+  const fs::path dir = make_temp_dir("mcp_keys");
+  std::ofstream(dir / "keys.txt") << "mcp-test-key\n";
+  write_config(dir / "graft.json", {{"server", {{"api_keys_file", (dir / "keys.txt").string()}}}});
+  ServerProcess server({GRAFT_SERVER_BINARY, "--config", (dir / "graft.json").string(), "--scenes", kSampleScene,
+                        "--port", "0"},
+                       dir / "server.log");
+  httplib::Client client("127.0.0.1", server.port());
+  ASSERT_TRUE(wait_until_ready(client)) << server.log();
+  const std::string count = json{{"jsonrpc", "2.0"}, {"id", 1}, {"method", "tools/call"},
+                                 {"params", {{"name", "count"}, {"arguments", {{"scene_id", "apartment"}, {"class", "chair"}}}}}}
+                                .dump();
+  expect_error(to_reply(client.Post("/mcp", count, "application/json")), 401, "authentication_error", "API key");
+  const Reply keyed = to_reply(client.Post("/mcp", {{"Authorization", "Bearer mcp-test-key"}}, count, "application/json"));
+  ASSERT_EQ(keyed.status, 200) << keyed.raw;
+  EXPECT_EQ(keyed.body["result"]["isError"], false) << keyed.raw;
+  EXPECT_EQ(keyed.body["result"]["structuredContent"]["result"]["classes"][0]["count"], 5);
 }
 
 }  // namespace
