@@ -40,6 +40,23 @@ struct ObserverTransform {
   Vec2 to_pixel(const Vec2& observer_xy) const;
 };
 
+// Pixel box, half-open: columns x0 .. x1-1 and rows y0 .. y1-1 (touching
+// boxes do not overlap).
+struct PixelBox {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
+// Where a mark's label went in the image, so a caller can check legibility
+// without reading pixels. Labels never overlap one another; one lies over a
+// footprint only when no free position was found near it.
+struct MarkLayout {
+  std::string label;         // the text drawn: "<number> <name>", or "<number>" when the name had no room
+  PixelBox label_box;        // the label's white backing box, text inside
+  PixelBox footprint_box;    // bounding box of the drawn footprint (or estimate marker)
+  bool leader_line = false;  // placed further out, joined to its footprint by a thin line
+  bool covers_footprint = false;
+};
+
 // One drawn, numbered thing: a scene instance, or an estimated landmark.
 struct Mark {
   int number = 0;         // 1-based mark drawn in the label "<number> <name>"
@@ -49,6 +66,7 @@ struct Mark {
   std::array<std::uint8_t, 3> fill_rgb{};  // its fill colour in the image
   bool estimated = false;
   std::string estimate_note;  // how the position was estimated
+  MarkLayout layout;
 };
 
 struct Image {

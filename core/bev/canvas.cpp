@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "bev/detail/canvas.h"
+#include "bev/detail/labels.h"
 #include "bev/detail/png.h"
 #include "common/error.h"
 
@@ -31,14 +32,14 @@ namespace {
 constexpr int kMargin = 8;
 constexpr int kLegendBand = 16;
 constexpr int kScaleBand = 22;
-constexpr int kLabelHeadroom = 12;
 constexpr double kMinExtentM = 1.0;  // a lone small object is not blown up to fill the canvas
 
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
-constexpr double kLabelFontScale = 0.38;
 constexpr double kLegendFontScale = 0.4;
+constexpr int kLabelPadPx = 1;
 const cv::Scalar kWhite(255, 255, 255);
 const cv::Scalar kInk(20, 20, 20);
+const cv::Scalar kLeaderBgr(110, 110, 110);
 const cv::Scalar kArrowBgr(139, 0, 0);  // dark blue
 constexpr int kArrowEndGapPx = 6;       // keeps the end objects' centre pixels their own colour
 constexpr double kDashPx = 9, kDashGapPx = 5, kHeadPx = 11;
@@ -101,29 +102,65 @@ void draw_dashed_arrow(cv::Mat& img, const Vec2& from, const Vec2& to) {
   }
 }
 
-void draw_label(cv::Mat& img, const std::string& text, const cv::Rect& box) {
-  int baseline = 0;
-  const cv::Size size = cv::getTextSize(text, kFont, kLabelFontScale, 1, &baseline);
-  int x = box.x + box.width / 2 - size.width / 2;
-  x = std::clamp(x, 2, std::max(2, img.cols - size.width - 2));
-  // Above the footprint, or below it when it touches the legend band.
-  int y = box.y - 3;
-  if (y - size.height < kMargin + kLegendBand) y = box.y + box.height + size.height + 3;
-  y = std::clamp(y, size.height + 2, img.rows - baseline - 2);
-  cv::putText(img, text, {x, y}, kFont, kLabelFontScale, kInk, 1, cv::LINE_AA);
+// Vertical metrics of a label: its anti-aliased ink runs from one row above
+// the font's cap height to one row below its descent.
+struct LabelMetrics {
+  int cap = 0, descent = 0;
+  int box_height() const { return cap + descent + 2 + 2 * kLabelPadPx; }
+};
+const LabelMetrics& label_metrics() {
+  static const LabelMetrics metrics = [] {
+    LabelMetrics m;
+    m.cap = cv::getTextSize("0", kFont, kLabelFontScale, 1, &m.descent).height;
+    return m;
+  }();
+  return metrics;
 }
 
-void draw_scale_bar(cv::Mat& img, double pixels_per_metre) {
-  const double metres = nice_length(0.25 * img.cols / pixels_per_metre);
-  const int length = static_cast<int>(std::lround(metres * pixels_per_metre));
-  const int y = img.rows - kMargin - 6;
-  const cv::Point a(kMargin, y), b(kMargin + length, y);
+int text_width(const std::string& text) {
+  int baseline = 0;
+  return cv::getTextSize(text, kFont, kLabelFontScale, 1, &baseline).width;
+}
+
+void draw_label(cv::Mat& img, const std::string& text, const PixelBox& box) {
+  cv::rectangle(img, cv::Rect(box.x0, box.y0, box.x1 - box.x0, box.y1 - box.y0), kWhite, cv::FILLED);
+  const cv::Point origin(box.x0 + kLabelPadPx, box.y0 + kLabelPadPx + 1 + label_metrics().cap);
+  cv::putText(img, text, origin, kFont, kLabelFontScale, kInk, 1, cv::LINE_AA);
+}
+
+struct ScaleBar {
+  double metres = 0;
+  int length = 0, y = 0;
+  std::string text;
+  PixelBox box;  // the bar, its ticks and its text
+};
+
+ScaleBar scale_bar(int width, int height, double pixels_per_metre) {
+  ScaleBar bar;
+  bar.metres = nice_length(0.25 * width / pixels_per_metre);
+  bar.length = static_cast<int>(std::lround(bar.metres * pixels_per_metre));
+  bar.y = height - kMargin - 6;
+  char text[32];
+  std::snprintf(text, sizeof text, "%g m", bar.metres);
+  bar.text = text;
+  int baseline = 0;
+  const cv::Size size = cv::getTextSize(bar.text, kFont, kLegendFontScale, 1, &baseline);
+  bar.box = {0, bar.y + 4 - size.height - 2, kMargin + bar.length + 6 + size.width + 2, height};
+  return bar;
+}
+
+void draw_scale_bar(cv::Mat& img, const ScaleBar& bar) {
+  const cv::Point a(kMargin, bar.y), b(kMargin + bar.length, bar.y);
   cv::line(img, a, b, kInk, 2, cv::LINE_8);
   cv::line(img, a + cv::Point(0, -4), a + cv::Point(0, 4), kInk, 1, cv::LINE_8);
   cv::line(img, b + cv::Point(0, -4), b + cv::Point(0, 4), kInk, 1, cv::LINE_8);
-  char text[32];
-  std::snprintf(text, sizeof text, "%g m", metres);
-  cv::putText(img, text, b + cv::Point(6, 4), kFont, kLegendFontScale, kInk, 1, cv::LINE_AA);
+  cv::putText(img, bar.text, b + cv::Point(6, 4), kFont, kLegendFontScale, kInk, 1, cv::LINE_AA);
+}
+
+PixelBox legend_box(const std::string& legend) {
+  int baseline = 0;
+  const cv::Size size = cv::getTextSize(legend, kFont, kLegendFontScale, 1, &baseline);
+  return {0, 0, kMargin + size.width + 2, kMargin + kLegendBand};
 }
 
 }  // namespace
@@ -174,14 +211,15 @@ void fit(const View& view, int width, int height, ObserverTransform& transform) 
   const Vec2 centre = 0.5 * (lo + hi);
   const Vec2 extent = (hi - lo).cwiseMax(Vec2(kMinExtentM, kMinExtentM));
   const double left = kMargin, right = width - kMargin;
-  const double top = kMargin + kLegendBand + kLabelHeadroom, bottom = height - kMargin - kScaleBand;
+  // A label's height above the topmost box, so its label can sit above it.
+  const double top = kMargin + kLegendBand + label_metrics().box_height(), bottom = height - kMargin - kScaleBand;
   transform.scale = std::min((right - left) / extent.x(), (bottom - top) / extent.y());
   const Vec2 region_centre(0.5 * (left + right), 0.5 * (top + bottom));
   transform.origin_pixel = Vec2(region_centre.x() - transform.scale * centre.x(),
                                 region_centre.y() + transform.scale * centre.y());
 }
 
-Image draw(const View& view, const ObserverTransform& transform, int width, int height) {
+Drawing draw(const View& view, const ObserverTransform& transform, int width, int height) {
   cv::Mat img(height, width, CV_8UC3, kWhite);
 
   // Larger footprints first so small objects on or beside them stay visible.
@@ -191,32 +229,56 @@ Image draw(const View& view, const ObserverTransform& transform, int width, int 
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return area[a] > area[b]; });
 
-  std::vector<std::vector<cv::Point>> pixels(view.shapes.size());
-  std::vector<cv::Rect> boxes(view.shapes.size());
+  std::vector<LabelledFootprint> marks(view.shapes.size());
+  for (size_t i = 0; i < view.shapes.size(); ++i) {
+    for (const Vec2& p : view.shapes[i].polygon) marks[i].polygon.push_back(transform.to_pixel(p));
+    marks[i].full_width = text_width(view.shapes[i].label);
+    marks[i].number_width = text_width(view.shapes[i].number);
+  }
   for (size_t i : order) {
-    std::vector<cv::Point> whole;
-    for (const Vec2& p : view.shapes[i].polygon) {
-      const Vec2 px = transform.to_pixel(p);
-      pixels[i].push_back(fixed_point(px));
-      whole.push_back(rounded(px));
-    }
-    boxes[i] = cv::boundingRect(whole);
-    const std::vector<std::vector<cv::Point>> polys{pixels[i]};
+    std::vector<cv::Point> fixed;
+    for (const Vec2& p : marks[i].polygon) fixed.push_back(fixed_point(p));
+    const std::vector<std::vector<cv::Point>> polys{fixed};
     cv::fillPoly(img, polys, bgr(view.shapes[i].fill), cv::LINE_8, kSubpixelBits);
     cv::polylines(img, polys, true, kInk, 1, cv::LINE_8, kSubpixelBits);
   }
-  // Labels after every fill so no box hides another's label.
-  for (size_t i : order) draw_label(img, view.shapes[i].label, boxes[i]);
+  std::optional<Segment> arrow;
+  if (view.arrow) {
+    arrow = Segment(transform.to_pixel(view.arrow->first), transform.to_pixel(view.arrow->second));
+    draw_dashed_arrow(img, arrow->first, arrow->second);
+  }
 
-  if (view.arrow)
-    draw_dashed_arrow(img, transform.to_pixel(view.arrow->first), transform.to_pixel(view.arrow->second));
-  draw_scale_bar(img, transform.scale);
+  // Labels last, each on its own white box, so nothing drawn hides one.
+  const ScaleBar bar = scale_bar(width, height, transform.scale);
+  LabelCanvas canvas;
+  canvas.width = width;
+  canvas.height = height;
+  canvas.label_height = label_metrics().box_height();
+  canvas.padding = kLabelPadPx;
+  canvas.reserved = {legend_box(view.legend), bar.box};
+  canvas.arrow = arrow;
+  const std::vector<PlacedLabel> placed = place_labels(marks, canvas);
+  for (const PlacedLabel& p : placed)
+    if (p.leader) cv::line(img, rounded(p.leader->first), rounded(p.leader->second), kLeaderBgr, 1, cv::LINE_8);
+  Drawing out;
+  for (size_t i = 0; i < placed.size(); ++i) {
+    const PlacedLabel& p = placed[i];
+    MarkLayout layout;
+    layout.label = p.with_name ? view.shapes[i].label : view.shapes[i].number;
+    layout.label_box = p.box;
+    layout.footprint_box = p.footprint_box;
+    layout.leader_line = p.leader.has_value();
+    layout.covers_footprint = p.covers_footprint;
+    draw_label(img, layout.label, p.box);
+    out.layout.push_back(std::move(layout));
+  }
+
+  draw_scale_bar(img, bar);
   cv::putText(img, view.legend, {kMargin, kMargin + 11}, kFont, kLegendFontScale, kInk, 1, cv::LINE_AA);
 
-  Image out;
-  out.width = width;
-  out.height = height;
-  out.png = encode_png(img.ptr<std::uint8_t>(), width, height, img.step[0]);
+  out.image.width = width;
+  out.image.height = height;
+  out.image.png = encode_png(img.ptr<std::uint8_t>(), width, height, img.step[0]);
   return out;
 }
 

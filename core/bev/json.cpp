@@ -24,13 +24,20 @@ nlohmann::json to_json(const ObserverTransform& t) {
           {"origin_pixel", {t.origin_pixel.x(), t.origin_pixel.y()}}};
 }
 
+nlohmann::json to_json(const PixelBox& b) { return {b.x0, b.y0, b.x1, b.y1}; }
+
 nlohmann::json to_json(const Mark& m) {
   nlohmann::json j = {{"mark", m.number},
                       {"name", m.name},
                       {"x", clean(m.position.x())},
                       {"y", clean(m.position.y())},
                       {"color", hex_colour(m.fill_rgb)},
-                      {"estimated", m.estimated}};
+                      {"estimated", m.estimated},
+                      {"label", m.layout.label},
+                      {"label_box", to_json(m.layout.label_box)},
+                      {"footprint_box", to_json(m.layout.footprint_box)},
+                      {"leader_line", m.layout.leader_line},
+                      {"covers_footprint", m.layout.covers_footprint}};
   if (!m.object_id.empty()) j["object_id"] = m.object_id;
   if (m.estimated) j["estimate_note"] = m.estimate_note;
   return j;

@@ -110,12 +110,14 @@ RelativeDirectionResult render_relative_direction(const scene::Scene& scene,
     m.position = result.transform.to_observer(drawn[i]->box.center.head<2>());
     m.fill_rgb = detail::fill_colour(static_cast<int>(i));
     view.shapes.push_back({detail::observer_footprint(drawn[i]->box, result.transform),
-                           std::to_string(m.number) + " " + m.name, m.fill_rgb});
+                           std::to_string(m.number), std::to_string(m.number) + " " + m.name, m.fill_rgb});
     result.key.push_back(std::move(m));
   }
   view.arrow = std::make_pair(Vec2(0, 0), result.transform.to_observer(target.box.center.head<2>()));
   detail::fit(view, request.width, request.height, result.transform);
-  result.image = detail::draw(view, result.transform, request.width, request.height);
+  detail::Drawing drawing = detail::draw(view, result.transform, request.width, request.height);
+  result.image = std::move(drawing.image);
+  for (size_t i = 0; i < result.key.size(); ++i) result.key[i].layout = std::move(drawing.layout[i]);
   result.prompt = kRelativeDirectionInstruction + key_text(result.key);
   return result;
 }

@@ -227,11 +227,14 @@ RouteResult render_route(const scene::Scene& scene, const RouteRequest& request,
     const scene::ObjectNode* o = m.estimated ? nullptr : scene.find_object(m.object_id);
     view.shapes.push_back({o ? detail::observer_footprint(o->box, result.transform)
                              : detail::estimate_marker(m.position),
+                           std::to_string(m.number),
                            std::to_string(m.number) + " " + m.name + (m.estimated ? " (est.)" : ""),
                            m.fill_rgb});
   }
   detail::fit(view, request.width, request.height, result.transform);
-  result.image = detail::draw(view, result.transform, request.width, request.height);
+  detail::Drawing drawing = detail::draw(view, result.transform, request.width, request.height);
+  result.image = std::move(drawing.image);
+  for (size_t i = 0; i < result.marks.size(); ++i) result.marks[i].layout = std::move(drawing.layout[i]);
 
   std::string marks_line = "Object marks: ";
   for (size_t k = 0; k < route.size(); ++k) {

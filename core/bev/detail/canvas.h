@@ -18,6 +18,7 @@ Rgb fill_colour(int index);
 
 struct Shape {
   std::vector<Vec2> polygon;  // footprint (or an estimated landmark's marker), observer frame
+  std::string number;         // the mark's number, drawn even when the name has no room
   std::string label;          // "<mark> <name>"
   Rgb fill{};
 };
@@ -41,8 +42,17 @@ ObserverTransform heading_up(const Vec2& origin_world, const Vec2& heading);
 // with a margin, leaving bands for the legend (top) and scale bar (bottom).
 void fit(const View& view, int width, int height, ObserverTransform& transform);
 
-// Draws and PNG-encodes the view.
-Image draw(const View& view, const ObserverTransform& transform, int width, int height);
+// Labels: FONT_HERSHEY_SIMPLEX at this scale, digits 9 px tall (the
+// legibility floor, the same on every canvas size).
+constexpr double kLabelFontScale = 0.4;
+
+struct Drawing {
+  Image image;
+  std::vector<MarkLayout> layout;  // one per view.shapes entry, in its order
+};
+
+// Draws and PNG-encodes the view; labels are placed in shape order (labels.h).
+Drawing draw(const View& view, const ObserverTransform& transform, int width, int height);
 
 // A world box's footprint in the observer frame.
 std::vector<Vec2> observer_footprint(const geometry::OrientedBox& box,
