@@ -33,6 +33,7 @@ void BM_RelativeDirection_30Objects_640x480(benchmark::State& state) {
   request.standing = "object_12";
   request.facing = "object_20";
   request.target = "object_27";
+  request.classes = {bev::kEveryClass};  // all 30, not the three roles alone
   size_t bytes = 0;
   for (auto _ : state) {
     const bev::RelativeDirectionResult r = bev::render_relative_direction(scene, request, {});

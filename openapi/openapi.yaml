@@ -647,7 +647,8 @@ paths:
       operationId: renderRelativeDirectionBev
       summary: Heading-aligned BEV for a relative-direction question (paper Algorithm A1).
       description: |
-        Renders the relevant classes top-down, rotated about the standing
+        Renders the three roles (plus any `classes` asked for; `"*"` for the
+        whole scene) top-down, rotated about the standing
         object so that standing -> facing points up (+y = forward, +x = right),
         with a dashed dark-blue arrow from the standing object to the target,
         and returns the textual key (observer-frame coordinates of every drawn
@@ -656,6 +657,9 @@ paths:
         the VSI-Bench answers for the hard, medium and easy wordings.
         A role naming a class must name one object: a class with several
         distinct instances is a 400 listing their ids (pass an object id).
+        Every key entry says where its label was drawn (`label_box`) and its
+        footprint's pixel bounding box, so legibility can be checked without
+        reading pixels.
         With `Accept: image/png` the response is the bare PNG.
       requestBody:
         required: true
@@ -676,7 +680,7 @@ paths:
                   base64: iVBORw0KGgoAAAANSUhEUgAA
                   height: 480
                   media_type: image/png
-                  png_bytes: 85186
+                  png_bytes: 5896
                   width: 640
                 instances:
                   facing: sofa
@@ -690,6 +694,11 @@ paths:
                   object_id: stove
                   x: 0.0
                   y: 0.0
+                  label: 1 stove
+                  label_box: [476, 378, 526, 395]
+                  footprint_box: [474, 397, 528, 451]
+                  leader_line: false
+                  covers_footprint: false
                 - color: '#a599f7'
                   estimated: false
                   mark: 2
@@ -697,6 +706,11 @@ paths:
                   object_id: sofa
                   x: 0.0
                   y: 3.911
+                  label: 2 sofa
+                  label_box: [478, 22, 522, 39]
+                  footprint_box: [452, 41, 549, 211]
+                  leader_line: false
+                  covers_footprint: false
                 prompt: 'This is a top-down (bird''s-eye) view of the room, drawn with you at the anchor object. It is
                   aligned to your heading: your facing direction points UP, ...'
                 reading:
@@ -762,6 +776,9 @@ paths:
         neighbours, or the centroid of the scene's objects), flagged
         `estimated`. The reading gives the signed turn before every leg (at the
         start and at each waypoint): |angle| >= 135 back, > 0 left, else right.
+        Each mark's label sits in free space beside its footprint (or further
+        out with a leader line), never over another label; `label_box`,
+        `footprint_box`, `leader_line` and `covers_footprint` say where.
         With `Accept: image/png` the response is the bare PNG.
       requestBody:
         required: true
@@ -793,6 +810,11 @@ paths:
                   object_id: fridge
                   x: 0.0
                   y: 0.0
+                  label: 1 refrigerator
+                  label_box: [484, 428, 572, 445]
+                  footprint_box: [581, 373, 626, 419]
+                  leader_line: true
+                  covers_footprint: false
                 - color: '#a599f7'
                   estimated: false
                   mark: 2
@@ -800,6 +822,11 @@ paths:
                   object_id: sofa
                   x: -0.05
                   y: 3.8
+                  label: 2 sofa
+                  label_box: [581, 72, 625, 89]
+                  footprint_box: [574, 91, 633, 224]
+                  leader_line: false
+                  covers_footprint: false
                 prompt: You are a robot. This is a top-down (bird's-eye) view of the room, drawn with you at the anchor.
                   It is aligned to your heading, so your INITIAL facing ...
                 reading:
@@ -1292,6 +1319,11 @@ paths:
                       object_id: sofa
                       x: 0.0
                       y: 0.0
+                      label: 1 sofa
+                      label_box: [408, 367, 452, 384]
+                      footprint_box: [355, 386, 505, 451]
+                      leader_line: false
+                      covers_footprint: false
                     - color: '#a599f7'
                       estimated: false
                       mark: 2
@@ -1299,6 +1331,11 @@ paths:
                       object_id: tv
                       x: 0.0
                       y: 5.3
+                      label: 2 tv
+                      label_box: [416, 22, 445, 39]
+                      footprint_box: [387, 41, 473, 48]
+                      leader_line: false
+                      covers_footprint: false
                     prompt: 'This is a top-down (bird''s-eye) view of the room, drawn with you at the anchor object. It
                       is aligned to your heading: your facing direction points UP, ...'
                     reading:
@@ -1912,9 +1949,13 @@ components:
           $ref: '#/components/schemas/ClassName'
         classes:
           type: array
-          description: Classes to draw besides the three roles; absent or empty draws every class.
+          description: |
+            Classes to draw besides the three roles. Absent or empty draws the
+            three roles alone (the paper's selective view); `"*"` draws every
+            object in the scene.
           items:
             $ref: '#/components/schemas/ClassName'
+          example: [chair, table]
         width:
           $ref: '#/components/schemas/BevCanvasSide'
         height:
@@ -1964,9 +2005,18 @@ components:
           contentEncoding: base64
           contentMediaType: image/png
 
+    BevPixelBox:
+      type: array
+      description: |
+        [x0, y0, x1, y1] in image pixels, half-open: columns x0 to x1 - 1 and
+        rows y0 to y1 - 1, so boxes that only touch do not overlap.
+      items: {type: integer}
+      minItems: 4
+      maxItems: 4
+
     BevMark:
       type: object
-      required: [mark, name, x, y, color, estimated]
+      required: [mark, name, x, y, color, estimated, label, label_box, footprint_box, leader_line, covers_footprint]
       properties:
         mark:
           type: integer
@@ -1991,6 +2041,28 @@ components:
           type: boolean
         estimate_note:
           type: string
+        label:
+          type: string
+          description: |
+            The text drawn: "<mark> <name>", or the mark number alone when the
+            name had no room (the name is always in the key).
+          example: 21 side table
+        label_box:
+          $ref: '#/components/schemas/BevPixelBox'
+          description: |
+            The label's white backing box; the text lies inside it. Labels never
+            overlap one another. Font: Hershey simplex, digits 9 px tall.
+        footprint_box:
+          $ref: '#/components/schemas/BevPixelBox'
+          description: Bounding box of the mark's drawn footprint (or an estimated landmark's diamond).
+        leader_line:
+          type: boolean
+          description: The label sits further out, joined to its footprint by a thin grey line.
+        covers_footprint:
+          type: boolean
+          description: |
+            The label lies over a footprint: no free position was found within
+            150 px of its own footprint.
 
     BevTransform:
       type: object

@@ -81,9 +81,14 @@ struct CanvasSize {
 
 // ---------------------------------------------------------------- A1 -----
 
+// In RelativeDirectionRequest::classes: draw the whole scene.
+inline constexpr const char* kEveryClass = "*";
+
 struct RelativeDirectionRequest {
   std::string standing, facing, target;  // class names or object ids
-  std::vector<std::string> classes;      // classes to draw; empty = every class
+  // Classes drawn besides the three roles; empty draws the roles alone,
+  // kEveryClass every object.
+  std::vector<std::string> classes;
   int width = 640, height = 480;
 
   // The one reading of a JSON request, for the HTTP route and the

@@ -32,16 +32,18 @@ std::string key_text(const std::vector<Mark>& key) {
 }
 
 // Standing, facing and target first (marks 1-3), then the requested classes'
-// instances in scene order; every class when none is given.
+// instances in scene order; only the roles when none is given (the paper's
+// selective view), every object for kEveryClass.
 std::vector<const scene::ObjectNode*> drawn_objects(const scene::Scene& scene,
                                                     const RelativeDirectionRequest& request,
                                                     const std::vector<const scene::ObjectNode*>& roles) {
   std::set<const scene::ObjectNode*> wanted(roles.begin(), roles.end());
-  if (request.classes.empty()) {
-    for (const scene::ObjectNode& o : scene.objects) wanted.insert(&o);
-  } else {
-    for (const std::string& name : request.classes)
+  for (const std::string& name : request.classes) {
+    if (name == kEveryClass) {
+      for (const scene::ObjectNode& o : scene.objects) wanted.insert(&o);
+    } else {  // looked up even beside kEveryClass, so an unknown class is still a 404
       for (const scene::ObjectNode* o : scene.instances_of(name)) wanted.insert(o);
+    }
   }
   std::vector<const scene::ObjectNode*> drawn;
   for (const scene::ObjectNode* o : roles)

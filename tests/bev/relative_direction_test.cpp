@@ -20,11 +20,16 @@ scene::Scene living_room() {
 
 RelativeDirectionRequest stove_sofa_tv() { return direction_request("stove", "sofa", "tv"); }
 
+RelativeDirectionRequest whole_scene(RelativeDirectionRequest r) {
+  r.classes = {kEveryClass};
+  return r;
+}
+
 const CanvasLimits kLimits{2000, 2000};
 
 TEST(RelativeDirection, KeyCoordinatesLandOnEachObjectsFill) {
   const scene::Scene scene = living_room();
-  const RelativeDirectionResult r = render_relative_direction(scene, stove_sofa_tv(), kLimits);
+  const RelativeDirectionResult r = render_relative_direction(scene, whole_scene(stove_sofa_tv()), kLimits);
   const cv::Mat img = decode(r.image);
   ASSERT_EQ(img.cols, 640);
   ASSERT_EQ(img.rows, 480);
@@ -43,7 +48,7 @@ TEST(RelativeDirection, KeyCoordinatesLandOnEachObjectsFill) {
 }
 
 TEST(RelativeDirection, MarksAndLabelsFollowThePaper) {
-  const RelativeDirectionResult r = render_relative_direction(living_room(), stove_sofa_tv(), kLimits);
+  const RelativeDirectionResult r = render_relative_direction(living_room(), whole_scene(stove_sofa_tv()), kLimits);
   EXPECT_EQ(r.key[0].name, "stove");
   EXPECT_EQ(r.key[1].name, "sofa");
   EXPECT_EQ(r.key[2].name, "tv");
@@ -106,6 +111,7 @@ TEST(RelativeDirection, ProportionsSurviveRotation) {
                                          floor_object("plant_1", "plant", -1, 0.5, 0.3, 0.3),
                                          floor_object("table_1", "table", 2.5, -2, 2.0, 1.0, 17)});
   RelativeDirectionRequest request = direction_request("lamp", "door", "plant");
+  request.classes = {"table"};
   const RelativeDirectionResult r = render_relative_direction(scene, request, kLimits);
   const cv::Mat img = decode(r.image);
   const auto blob = pixels_of(img, bgr(mark_named(r.key, "table").fill_rgb));
@@ -118,7 +124,7 @@ TEST(RelativeDirection, ProportionsSurviveRotation) {
 }
 
 TEST(RelativeDirection, ViewFitsTheDrawnObjectsWithAMargin) {
-  RelativeDirectionRequest request = stove_sofa_tv();
+  RelativeDirectionRequest request = whole_scene(stove_sofa_tv());
   request.width = 300;
   request.height = 900;
   const RelativeDirectionResult r = render_relative_direction(living_room(), request, kLimits);
@@ -146,6 +152,21 @@ TEST(RelativeDirection, ClassesLimitWhatIsDrawn) {
   EXPECT_EQ(names, (std::vector<std::string>{"stove", "sofa", "tv", "chair#1", "chair#2"}));
   const cv::Mat img = decode(r.image);
   EXPECT_TRUE(pixels_of(img, bgr(r.key[4].fill_rgb)).size() > 20u);
+}
+
+TEST(RelativeDirection, OnlyTheThreeRolesUnlessAsked) {
+  const scene::Scene scene = living_room();
+  const RelativeDirectionResult roles = render_relative_direction(scene, stove_sofa_tv(), kLimits);
+  ASSERT_EQ(roles.key.size(), 3u) << "the paper's selective view: standing, facing, target";
+  const RelativeDirectionResult all = render_relative_direction(scene, whole_scene(stove_sofa_tv()), kLimits);
+  ASSERT_EQ(all.key.size(), scene.objects.size());
+  const cv::Mat img = decode(roles.image);
+  for (size_t i = 0; i < all.key.size(); ++i)
+    EXPECT_EQ(pixels_of(img, bgr(all.key[i].fill_rgb)).empty(), i >= 3) << all.key[i].name;
+  RelativeDirectionRequest with_chairs = whole_scene(stove_sofa_tv());
+  with_chairs.classes.push_back("chair");
+  EXPECT_EQ(render_relative_direction(scene, with_chairs, kLimits).key.size(), scene.objects.size())
+      << "'*' beside a class still draws everything, once";
 }
 
 TEST(RelativeDirection, ReadingMatchesTheObserverFrame) {
@@ -191,6 +212,7 @@ TEST(RelativeDirection, BadInputGetsTheRightError) {
                    {Case{"unknown target class", [](R& r) { r.target = "piano"; }, 404, "piano"},
                     Case{"unknown standing class", [](R& r) { r.standing = "piano"; }, 404, "piano"},
                     Case{"unknown class to draw", [](R& r) { r.classes = {"chair", "harp"}; }, 404, "harp"},
+                    Case{"unknown class beside '*'", [](R& r) { r.classes = {"*", "harp"}; }, 404, "harp"},
                     Case{"standing equal to facing", [](R& r) { r.facing = "stove"; }, 400, "same object"},
                     Case{"standing equal to facing, by id", [](R& r) { r.facing = "stove_1"; }, 400, "same object"},
                     Case{"target at the standing position", [](R& r) { r.target = "stove"; }, 400, "'target'"},
@@ -234,7 +256,7 @@ TEST(RelativeDirection, ManyObjectsGetDistinctColours) {
     objects.push_back(floor_object("o" + std::to_string(i), "thing " + std::to_string(i), (i % 8) * 1.5,
                                    (i / 8) * 1.5, 0.6, 0.4, i * 9.0));
   const scene::Scene scene = make_scene(objects);
-  RelativeDirectionRequest r = direction_request("o0", "o7", "o33");
+  RelativeDirectionRequest r = whole_scene(direction_request("o0", "o7", "o33"));
   r.width = 1200;
   r.height = 900;
   const RelativeDirectionResult result = render_relative_direction(scene, r, kLimits);

@@ -200,6 +200,66 @@ TEST_F(BevRoutesTest, RouteJsonHasMarksStepsTurnsAndImage) {
   }
 }
 
+TEST_F(BevRoutesTest, RelativeDirectionDrawsTheThreeRolesUnlessAsked) {
+  json body = kTableSofaStove;
+  body.erase("classes");
+  const Reply roles = post(*client_, kDirection, body);
+  ASSERT_EQ(roles.status, 200) << roles.raw;
+  EXPECT_EQ(roles.body["key"].size(), 3u) << "standing, facing and target only";
+  body["classes"] = {"*"};
+  const Reply all = post(*client_, kDirection, body);
+  ASSERT_EQ(all.status, 200) << all.raw;
+  EXPECT_EQ(all.body["key"].size(), 7u) << "'*' draws every object of the scene";
+  body["classes"] = {"*", "harp"};
+  expect_error(post(*client_, kDirection, body), 404, "not_found_error", "harp");
+}
+
+// Each mark's layout, checked against the PNG: its label box lies in the
+// image, apart from every other label box, and holds dark text on white with
+// none of the fills; its footprint box holds the mark's centre.
+void expect_layout_matches(const cv::Mat& img, const json& transform, const json& marks) {
+  for (size_t i = 0; i < marks.size(); ++i) {
+    const json& m = marks[i];
+    const auto box = m["label_box"].get<std::vector<int>>(), fp = m["footprint_box"].get<std::vector<int>>();
+    ASSERT_EQ(box.size(), 4u);
+    EXPECT_TRUE(0 <= box[0] && box[0] < box[2] && box[2] <= img.cols && 0 <= box[1] && box[1] < box[3] &&
+                box[3] <= img.rows)
+        << m.dump();
+    const std::string number = std::to_string(m["mark"].get<int>());
+    const std::string label = m["label"];
+    EXPECT_TRUE(label == number || label.rfind(number + " " + m["name"].get<std::string>(), 0) == 0) << label;
+    for (size_t j = 0; j < i; ++j) {
+      const auto other = marks[j]["label_box"].get<std::vector<int>>();
+      EXPECT_FALSE(box[0] < other[2] && other[0] < box[2] && box[1] < other[3] && other[1] < box[3])
+          << label << " overlaps " << marks[j]["label"];
+    }
+    const double s = transform["scale_px_per_m"];
+    const double u = transform["origin_pixel"][0].get<double>() + s * m["x"].get<double>();
+    const double v = transform["origin_pixel"][1].get<double>() - s * m["y"].get<double>();
+    EXPECT_TRUE(fp[0] <= u && u < fp[2] && fp[1] <= v && v < fp[3]) << label << ": centre outside its footprint box";
+    int ink = 0;
+    for (int y = box[1]; y < box[3]; ++y) {
+      for (int x = box[0]; x < box[2]; ++x) {
+        const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+        ink += p[0] < 100 && p[1] < 100 && p[2] < 100;
+        for (const json& other : marks) ASSERT_NE(p, bgr(other["color"])) << label << " box holds a fill at " << x << "," << y;
+      }
+    }
+    EXPECT_GT(ink, 10) << label << ": no text in its box";
+  }
+}
+
+TEST_F(BevRoutesTest, LabelLayoutInTheReplyMatchesThePixels) {
+  const Reply route = post(*client_, kRoute, kFridgeRoute);
+  ASSERT_EQ(route.status, 200) << route.raw;
+  expect_layout_matches(decode(png(kRoute, kFridgeRoute)), route.body["transform"], route.body["marks"]);
+  json body = kTableSofaStove;
+  body["classes"] = {"*"};
+  const Reply direction = post(*client_, kDirection, body);
+  ASSERT_EQ(direction.status, 200) << direction.raw;
+  expect_layout_matches(decode(png(kDirection, body)), direction.body["transform"], direction.body["key"]);
+}
+
 TEST_F(BevRoutesTest, RouteFacingModes) {
   json body = {{"start", "sofa"}, {"facing", "sofa"}, {"target", "table"}};
   EXPECT_EQ(post(*client_, kRoute, body).body["heading_source"], "start_normal");
