@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <functional>
+#include <map>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
@@ -12,6 +14,7 @@
 
 #include "bev/bev.h"
 #include "scene/scene.h"
+#include "shared_data.h"
 
 namespace graft::bev::testing {
 
@@ -56,6 +59,22 @@ inline RouteRequest route_request(const std::string& start, const std::string& f
   r.waypoints = std::move(waypoints);
   r.target = target;
   return r;
+}
+
+// Every scene of the VSI-Bench meta files, by scene id.
+inline std::map<std::string, scene::Scene> load_vsibench_scenes() {
+  auto vocabulary =
+      std::make_shared<const scene::ClassVocabulary>(scene::ClassVocabulary::with_default_synonyms());
+  std::map<std::string, scene::Scene> scenes;
+  for (const auto& entry : std::filesystem::directory_iterator(graft::testing::vsibench_dir() / "meta")) {
+    if (entry.path().extension() != ".json") continue;
+    for (scene::Scene& s : scene::load_scene_file(entry.path())) {
+      s.index(vocabulary);
+      const std::string id = s.id;
+      scenes.emplace(id, std::move(s));
+    }
+  }
+  return scenes;
 }
 
 inline cv::Mat decode(const Image& image) {

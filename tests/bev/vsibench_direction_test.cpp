@@ -6,29 +6,11 @@
 #include <regex>
 
 #include "bev_test_util.h"
-#include "shared_data.h"
 
 namespace graft::bev {
 namespace {
 
 namespace fs = std::filesystem;
-
-const fs::path kVsiBench = graft::testing::vsibench_dir();
-
-std::map<std::string, scene::Scene> load_meta_scenes() {
-  auto vocabulary =
-      std::make_shared<const scene::ClassVocabulary>(scene::ClassVocabulary::with_default_synonyms());
-  std::map<std::string, scene::Scene> scenes;
-  for (const auto& entry : fs::directory_iterator(kVsiBench / "meta")) {
-    if (entry.path().extension() != ".json") continue;
-    for (scene::Scene& s : scene::load_scene_file(entry.path())) {
-      s.index(vocabulary);
-      const std::string id = s.id;
-      scenes.emplace(id, std::move(s));
-    }
-  }
-  return scenes;
-}
 
 // The option text of the ground-truth letter ("C" of ["A. left", ...]).
 std::string answer_text(const nlohmann::json& question) {
@@ -40,10 +22,10 @@ std::string answer_text(const nlohmann::json& question) {
 
 TEST(VsiBenchRelativeDirection, ReadingAnswersEveryQuestion) {
   GRAFT_REQUIRE_VSIBENCH();
-  const std::map<std::string, scene::Scene> scenes = load_meta_scenes();
+  const std::map<std::string, scene::Scene> scenes = testing::load_vsibench_scenes();
   const std::regex roles(R"(standing by the (.+?) and facing the (.+?), is the (.+?) to )");
   std::map<std::string, std::pair<int, int>> score;  // variant -> (correct, asked)
-  for (const auto& file : fs::directory_iterator(kVsiBench / "questions")) {
+  for (const auto& file : fs::directory_iterator(graft::testing::vsibench_dir() / "questions")) {
     std::ifstream in(file.path());
     const nlohmann::json document = nlohmann::json::parse(in);
     for (const nlohmann::json& q : document.at("questions")) {
