@@ -35,3 +35,14 @@ target_compile_definitions(eval_scanqa_test PRIVATE
 graft_use_mock_model(eval_scanqa_test)
 add_dependencies(eval_scanqa_test graft)
 gtest_discover_tests(eval_scanqa_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
+
+# graft-bev-sheet run as the real binary on the sample and VSI-Bench scenes; its cells re-rendered by the library.
+add_executable(bev_sheet_test bev_sheet_test.cpp)
+target_link_libraries(bev_sheet_test PRIVATE graft_server_test_support graft_bev opencv_core opencv_imgcodecs)
+target_include_directories(bev_sheet_test PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(bev_sheet_test PRIVATE
+  GRAFT_BEV_SHEET_BINARY="$<TARGET_FILE:graft-bev-sheet>"
+  GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}"
+  GRAFT_SHARED_DIR="${GRAFT_SHARED_DIR}")
+add_dependencies(bev_sheet_test graft-bev-sheet)
+gtest_discover_tests(bev_sheet_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
