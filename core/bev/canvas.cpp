@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <numeric>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -122,8 +123,10 @@ int text_width(const std::string& text) {
   return cv::getTextSize(text, kFont, kLabelFontScale, 1, &baseline).width;
 }
 
-void draw_label(cv::Mat& img, const std::string& text, const PixelBox& box) {
-  cv::rectangle(img, cv::Rect(box.x0, box.y0, box.x1 - box.x0, box.y1 - box.y0), kWhite, cv::FILLED);
+// `backing`: first whiten the box, for a label over a footprint or the arrow
+// (elsewhere it is white already).
+void draw_label(cv::Mat& img, const std::string& text, const PixelBox& box, bool backing) {
+  if (backing) img(cv::Rect(box.x0, box.y0, box.x1 - box.x0, box.y1 - box.y0)).setTo(kWhite);
   const cv::Point origin(box.x0 + kLabelPadPx, box.y0 + kLabelPadPx + 1 + label_metrics().cap);
   cv::putText(img, text, origin, kFont, kLabelFontScale, kInk, 1, cv::LINE_AA);
 }
@@ -220,7 +223,8 @@ void fit(const View& view, int width, int height, ObserverTransform& transform) 
 }
 
 Drawing draw(const View& view, const ObserverTransform& transform, int width, int height) {
-  cv::Mat img(height, width, CV_8UC3, kWhite);
+  cv::Mat img(height, width, CV_8UC3);
+  std::memset(img.data, 255, img.total() * img.elemSize());  // a tenth of the cost of a Scalar fill
 
   // Larger footprints first so small objects on or beside them stay visible.
   std::vector<double> area(view.shapes.size());
@@ -243,9 +247,15 @@ Drawing draw(const View& view, const ObserverTransform& transform, int width, in
     cv::polylines(img, polys, true, kInk, 1, cv::LINE_8, kSubpixelBits);
   }
   std::optional<Segment> arrow;
+  std::optional<PixelBox> arrow_box;  // everything the arrow and its head may touch
   if (view.arrow) {
     arrow = Segment(transform.to_pixel(view.arrow->first), transform.to_pixel(view.arrow->second));
     draw_dashed_arrow(img, arrow->first, arrow->second);
+    const int reach = static_cast<int>(std::ceil(kHeadPx)) + 2;
+    arrow_box = PixelBox{static_cast<int>(std::floor(std::min(arrow->first.x(), arrow->second.x()))) - reach,
+                         static_cast<int>(std::floor(std::min(arrow->first.y(), arrow->second.y()))) - reach,
+                         static_cast<int>(std::ceil(std::max(arrow->first.x(), arrow->second.x()))) + reach + 1,
+                         static_cast<int>(std::ceil(std::max(arrow->first.y(), arrow->second.y()))) + reach + 1};
   }
 
   // Labels last, each on its own white box, so nothing drawn hides one.
@@ -269,7 +279,7 @@ Drawing draw(const View& view, const ObserverTransform& transform, int width, in
     layout.footprint_box = p.footprint_box;
     layout.leader_line = p.leader.has_value();
     layout.covers_footprint = p.covers_footprint;
-    draw_label(img, layout.label, p.box);
+    draw_label(img, layout.label, p.box, p.covers_footprint || (arrow_box && overlaps(p.box, *arrow_box)));
     out.layout.push_back(std::move(layout));
   }
 

@@ -99,6 +99,9 @@ bool meets(const Segment& s, const Obstacle& o) {
 
 // Liang-Barsky: does the segment pass through the region?
 bool crosses(const Segment& s, const Region& r) {
+  if (std::max(s.first.x(), s.second.x()) < r.x0 || r.x1 < std::min(s.first.x(), s.second.x()) ||
+      std::max(s.first.y(), s.second.y()) < r.y0 || r.y1 < std::min(s.first.y(), s.second.y()))
+    return false;
   const Vec2 d = s.second - s.first;
   double t0 = 0.0, t1 = 1.0;
   const double p[4] = {-d.x(), d.x(), -d.y(), d.y()};
@@ -149,20 +152,17 @@ struct Candidate {
   bool leader() const { return gap >= kLeaderGapPx; }
 };
 
-// Ring by ring: N, S, E, W, NE, NW, SE, SW, then each side's two ends.
-std::vector<Candidate> ring_candidates(const PixelBox& fp, int w, int h, int max_gap) {
-  std::vector<Candidate> out;
+// The k-th of a ring's 16 positions: N, S, E, W, NE, NW, SE, SW, then each
+// side's two ends.
+constexpr int kPerRing = 16;
+Candidate ring_candidate(const PixelBox& fp, int w, int h, int gap, int k) {
+  const int above = fp.y0 - gap - h, below = fp.y1 + gap, right = fp.x1 + gap, left = fp.x0 - gap - w;
   const int cx = (fp.x0 + fp.x1) / 2 - w / 2, cy = (fp.y0 + fp.y1) / 2 - h / 2;
-  for (int g : kRingGapsPx) {
-    if (g > max_gap) break;
-    const int above = fp.y0 - g - h, below = fp.y1 + g, right = fp.x1 + g, left = fp.x0 - g - w;
-    const int xy[16][2] = {{cx, above},        {cx, below},        {right, cy},        {left, cy},
-                           {right, above},     {left, above},      {right, below},     {left, below},
-                           {fp.x0, above},     {fp.x1 - w, above}, {fp.x0, below},     {fp.x1 - w, below},
-                           {right, fp.y0},     {right, fp.y1 - h}, {left, fp.y0},      {left, fp.y1 - h}};
-    for (const auto& p : xy) out.push_back({{p[0], p[1], p[0] + w, p[1] + h}, g});
-  }
-  return out;
+  const int xy[kPerRing][2] = {{cx, above},    {cx, below},        {right, cy},    {left, cy},
+                               {right, above}, {left, above},      {right, below}, {left, below},
+                               {fp.x0, above}, {fp.x1 - w, above}, {fp.x0, below}, {fp.x1 - w, below},
+                               {right, fp.y0}, {right, fp.y1 - h}, {left, fp.y0},  {left, fp.y1 - h}};
+  return {{xy[k][0], xy[k][1], xy[k][0] + w, xy[k][1] + h}, gap};
 }
 
 class Placer {
@@ -176,30 +176,26 @@ class Placer {
     own_ = index;
     const LabelledFootprint& mark = marks_[own_];
     for (size_t i = 0; i < obstacles_.size(); ++i) beneath_[i] = i != own_ && meets(obstacles_[i], obstacles_[own_]);
-    PlacedLabel placed;
-    placed.footprint_box = bounding_box(mark.polygon);
-    const int pad = 2 * canvas_.padding, h = canvas_.label_height;
+    const PixelBox fp = bounding_box(mark.polygon);
+    const int pad = 2 * canvas_.padding;
     // The full label wherever it touches nothing.
-    for (const Candidate& c : ring_candidates(placed.footprint_box, mark.full_width + pad, h, kNamedGapPx)) {
-      if (try_take(c, placed)) return placed;
-    }
+    if (const auto c = first_clear(fp, mark.full_width + pad, kNamedGapPx, nullptr)) return take(*c, fp, true);
     // The number alone: free if possible, else over the fewest footprints.
-    placed.with_name = false;
-    const std::vector<Candidate> rings = ring_candidates(placed.footprint_box, mark.number_width + pad, h, kFarGapPx);
-    for (const Candidate& c : rings) {
-      if (try_take(c, placed)) return placed;
-    }
-    std::optional<Candidate> best;
-    Cost best_cost{std::numeric_limits<int>::max(), true, true};
-    for (const Candidate& c : rings) consider(c, best, best_cost);
-    if (!best) {  // the rings are full: anywhere free on the canvas, nearest first
-      for (const Candidate& c : grid_candidates(placed.footprint_box, mark.number_width + pad, h))
-        consider(c, best, best_cost);
+    const int w = mark.number_width + pad;
+    Best best;
+    if (const auto c = first_clear(fp, w, kFarGapPx, &best)) return take(*c, fp, false);
+    if (!best.candidate) {  // the rings are full: anywhere free on the canvas, nearest first
+      for (const Candidate& c : grid_candidates(fp, w)) {
+        const auto line = leader(c);
+        if (!free_of_labels(c.box, line)) continue;
+        const Cost k = cost(c, line, best.candidate ? best.cost.footprints : std::numeric_limits<int>::max());
+        if (!best.candidate || k < best.cost) best = {c, k};
+      }
     }
     // No free room at all (hundreds of marks on a small canvas): the nearest
     // position on the canvas, over whatever is there.
-    take(best ? *best : onto_canvas(rings.front()), placed);
-    return placed;
+    return take(best.candidate ? *best.candidate : onto_canvas(ring_candidate(fp, w, canvas_.label_height, kNearGapPx, 0)),
+                fp, false);
   }
 
  private:
@@ -217,6 +213,28 @@ class Placer {
     }
     bool clear() const { return footprints == 0 && !ambiguous && !crosses_arrow; }
   };
+  struct Best {
+    std::optional<Candidate> candidate;
+    Cost cost{};
+  };
+
+  // Ring by ring out to max_gap, the first position clear of everything;
+  // meanwhile the least bad free one in `best`, when asked for.
+  std::optional<Candidate> first_clear(const PixelBox& fp, int w, int max_gap, Best* best) const {
+    for (int gap : kRingGapsPx) {
+      if (gap > max_gap) break;
+      for (int k = 0; k < kPerRing; ++k) {
+        const Candidate c = ring_candidate(fp, w, canvas_.label_height, gap, k);
+        const auto line = leader(c);
+        if (!free_of_labels(c.box, line)) continue;
+        const int limit = !best ? 0 : best->candidate ? best->cost.footprints : std::numeric_limits<int>::max();
+        const Cost k_cost = cost(c, line, limit);
+        if (k_cost.clear()) return c;
+        if (best && (!best->candidate || k_cost < best->cost)) *best = {c, k_cost};
+      }
+    }
+    return std::nullopt;
+  }
 
   std::optional<Segment> leader(const Candidate& c) const {
     if (!c.leader()) return std::nullopt;
@@ -237,57 +255,49 @@ class Placer {
   // Off the reserved bands and every label and leader placed so far.
   bool free_of_labels(const PixelBox& b, const std::optional<Segment>& own_leader) const {
     if (!on_canvas(b)) return false;
+    for (const std::vector<PixelBox>* boxes : {&canvas_.reserved, &labels_})
+      for (const PixelBox& taken : *boxes)
+        if (overlaps(b, taken) || (own_leader && crosses(*own_leader, region(taken)))) return false;
     const Region r = region(b);
-    for (const PixelBox& taken : canvas_.reserved)
-      if (overlaps(b, taken) || (own_leader && crosses(*own_leader, region(taken)))) return false;
-    for (const PixelBox& taken : labels_)
-      if (overlaps(b, taken) || (own_leader && crosses(*own_leader, region(taken)))) return false;
     for (const Segment& s : leaders_)
       if (crosses(s, r)) return false;
     return true;
   }
 
-  // Counting stops past `limit` footprints (the caller has a better one).
-  Cost cost(const Candidate& candidate, int limit) const {
+  // Counting stops past `limit` footprints (the caller has one as good), and
+  // at the first flaw when the limit is 0 (only a clear position will do).
+  Cost cost(const Candidate& candidate, const std::optional<Segment>& line, int limit) const {
     const Region r = region(candidate.box, kFootprintClearancePx);
     const Region reach = region(candidate.box, candidate.gap + kAssociationPx);
-    const std::optional<Segment> line = leader(candidate);
     Cost c{0, false, canvas_.arrow && crosses(*canvas_.arrow, r)};
+    if (limit == 0 && c.crosses_arrow) return c;
     for (size_t i = 0; i < obstacles_.size(); ++i) {
       if (meets(r, obstacles_[i])) {
         if (++c.footprints > limit) break;
       } else if (i != own_ && !c.ambiguous) {
         c.ambiguous = line ? !beneath_[i] && meets(*line, obstacles_[i]) : meets(reach, obstacles_[i]);
+        if (c.ambiguous && limit == 0) break;
       }
     }
     return c;
   }
 
-  // Takes the position if it is clear of everything.
-  bool try_take(const Candidate& c, PlacedLabel& placed) {
-    if (!free_of_labels(c.box, leader(c)) || !cost(c, 0).clear()) return false;
-    take(c, placed);
-    return true;
-  }
-
-  void consider(const Candidate& c, std::optional<Candidate>& best, Cost& best_cost) const {
-    if (!free_of_labels(c.box, leader(c))) return;
-    const Cost k = cost(c, best ? best_cost.footprints : std::numeric_limits<int>::max());
-    if (!best || k < best_cost) best = c, best_cost = k;
-  }
-
-  void take(const Candidate& c, PlacedLabel& placed) {
+  PlacedLabel take(const Candidate& c, const PixelBox& footprint_box, bool with_name) {
+    PlacedLabel placed;
     placed.box = c.box;
+    placed.footprint_box = footprint_box;
+    placed.with_name = with_name;
     placed.leader = leader(c);
-    placed.covers_footprint = cost(c, 0).footprints > 0;
+    placed.covers_footprint = cost(c, placed.leader, std::numeric_limits<int>::max()).footprints > 0;
     labels_.push_back(c.box);
     if (placed.leader) leaders_.push_back(*placed.leader);
+    return placed;
   }
 
   // Positions over the whole canvas, half a label height apart, nearest the
   // footprint first; beyond the rings, so always with a leader.
-  std::vector<Candidate> grid_candidates(const PixelBox& fp, int w, int h) const {
-    const int step = std::max(1, h / 2);
+  std::vector<Candidate> grid_candidates(const PixelBox& fp, int w) const {
+    const int h = canvas_.label_height, step = std::max(1, h / 2);
     const Vec2 centre(0.5 * (fp.x0 + fp.x1), 0.5 * (fp.y0 + fp.y1));
     std::vector<std::pair<double, Candidate>> by_distance;
     for (int y = 1; y + h <= canvas_.height - 1; y += step)

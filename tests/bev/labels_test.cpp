@@ -144,6 +144,23 @@ TEST(Labels, ReservedBandsAndTheArrowAreAvoided) {
   EXPECT_TRUE(b.x0 >= 160 || b.x1 <= 140) << "beside the box";
 }
 
+TEST(Labels, WithNoFreeRoomALabelCoversAFootprintAndSaysSo) {
+  // A rug filling the canvas with a lamp on it: neither label has free space.
+  detail::LabelCanvas canvas;
+  canvas.width = 200;
+  canvas.height = 100;
+  canvas.label_height = 17;
+  const detail::LabelledFootprint rug{{Vec2(4, 4), Vec2(196, 4), Vec2(196, 96), Vec2(4, 96)}, 30, 10};
+  const detail::LabelledFootprint lamp{{Vec2(95, 45), Vec2(105, 45), Vec2(105, 55), Vec2(95, 55)}, 40, 10};
+  const auto placed = detail::place_labels({rug, lamp}, canvas);
+  ASSERT_EQ(placed.size(), 2u);
+  for (const auto& p : placed) {
+    EXPECT_TRUE(p.covers_footprint);
+    EXPECT_FALSE(p.with_name) << "the number alone, over as little as it can";
+  }
+  EXPECT_FALSE(overlaps(placed[0].box, placed[1].box));
+}
+
 TEST(Labels, AnObjectOnAnotherGetsALeaderAcrossItNotALabelOnIt) {
   // A laptop on a desk: any label beside the laptop lies on the desk.
   const scene::Scene scene = make_scene({box_at("desk_1", "desk", 0, 0, 1.6, 0.8), box_at("laptop_1", "laptop", 0.2, 0, 0.35, 0.25),
