@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <numeric>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -83,24 +84,44 @@ double nice_length(double max_metres) {
   return p;
 }
 
-void draw_dashed_arrow(cv::Mat& img, const Vec2& from, const Vec2& to) {
+// The arrow's strokes in pixels: its shaft (drawn dashed), stopping short of
+// both centres, then the two strokes of its head. None for a zero length.
+std::vector<Segment> arrow_strokes(const Vec2& from, const Vec2& to) {
   const Vec2 d = to - from;
   const double length = d.norm();
-  if (length < 1e-9) return;
+  if (length < 1e-9) return {};
   const Vec2 u = d / length;
   const double begin = std::min<double>(kArrowEndGapPx, length / 2);
   const double end = std::max(begin, length - kArrowEndGapPx);
-  for (double s = begin; s < end; s += kDashPx + kDashGapPx) {
-    const double e = std::min(end, s + kDashPx);
-    cv::line(img, rounded(from + s * u), rounded(from + e * u), kArrowBgr, 2, cv::LINE_8);
-  }
   const Vec2 tip = from + end * u;
+  std::vector<Segment> strokes{{from + begin * u, tip}};
   for (double side : {1.0, -1.0}) {
     const double a = side * 28.0 * M_PI / 180.0;
     const Vec2 back(-(u.x() * std::cos(a) - u.y() * std::sin(a)),
                     -(u.x() * std::sin(a) + u.y() * std::cos(a)));
-    cv::line(img, rounded(tip), rounded(tip + kHeadPx * back), kArrowBgr, 2, cv::LINE_8);
+    strokes.push_back({tip, tip + kHeadPx * back});
   }
+  return strokes;
+}
+
+void draw_dashed_arrow(cv::Mat& img, const std::vector<Segment>& strokes) {
+  const auto& [begin, end] = strokes.front();
+  const double length = (end - begin).norm();
+  const Vec2 u = length > 0 ? Vec2((end - begin) / length) : Vec2(0, 0);
+  for (double s = 0; s < length; s += kDashPx + kDashGapPx)
+    cv::line(img, rounded(begin + s * u), rounded(begin + std::min(length, s + kDashPx) * u), kArrowBgr, 2, cv::LINE_8);
+  for (size_t i = 1; i < strokes.size(); ++i)
+    cv::line(img, rounded(strokes[i].first), rounded(strokes[i].second), kArrowBgr, 2, cv::LINE_8);
+}
+
+// The pixels the strokes (2 px wide) may touch.
+PixelBox stroke_box(const std::vector<Segment>& strokes) {
+  double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
+  for (const Segment& s : strokes)
+    for (const Vec2& p : {s.first, s.second})
+      x0 = std::min(x0, p.x()), y0 = std::min(y0, p.y()), x1 = std::max(x1, p.x()), y1 = std::max(y1, p.y());
+  return {static_cast<int>(std::floor(x0)) - 2, static_cast<int>(std::floor(y0)) - 2,
+          static_cast<int>(std::ceil(x1)) + 3, static_cast<int>(std::ceil(y1)) + 3};
 }
 
 // Vertical metrics of a label: its anti-aliased ink runs from one row above
@@ -246,17 +267,10 @@ Drawing draw(const View& view, const ObserverTransform& transform, int width, in
     cv::fillPoly(img, polys, bgr(view.shapes[i].fill), cv::LINE_8, kSubpixelBits);
     cv::polylines(img, polys, true, kInk, 1, cv::LINE_8, kSubpixelBits);
   }
-  std::optional<Segment> arrow;
-  std::optional<PixelBox> arrow_box;  // everything the arrow and its head may touch
-  if (view.arrow) {
-    arrow = Segment(transform.to_pixel(view.arrow->first), transform.to_pixel(view.arrow->second));
-    draw_dashed_arrow(img, arrow->first, arrow->second);
-    const int reach = static_cast<int>(std::ceil(kHeadPx)) + 2;
-    arrow_box = PixelBox{static_cast<int>(std::floor(std::min(arrow->first.x(), arrow->second.x()))) - reach,
-                         static_cast<int>(std::floor(std::min(arrow->first.y(), arrow->second.y()))) - reach,
-                         static_cast<int>(std::ceil(std::max(arrow->first.x(), arrow->second.x()))) + reach + 1,
-                         static_cast<int>(std::ceil(std::max(arrow->first.y(), arrow->second.y()))) + reach + 1};
-  }
+  std::vector<Segment> arrow;
+  if (view.arrow) arrow = arrow_strokes(transform.to_pixel(view.arrow->first), transform.to_pixel(view.arrow->second));
+  if (!arrow.empty()) draw_dashed_arrow(img, arrow);
+  const PixelBox arrow_box = arrow.empty() ? PixelBox{} : stroke_box(arrow);  // empty overlaps nothing
 
   // Labels last, each on its own white box, so nothing drawn hides one.
   const ScaleBar bar = scale_bar(width, height, transform.scale);
@@ -279,7 +293,7 @@ Drawing draw(const View& view, const ObserverTransform& transform, int width, in
     layout.footprint_box = p.footprint_box;
     layout.leader_line = p.leader.has_value();
     layout.covers_footprint = p.covers_footprint;
-    draw_label(img, layout.label, p.box, p.covers_footprint || (arrow_box && overlaps(p.box, *arrow_box)));
+    draw_label(img, layout.label, p.box, p.covers_footprint || overlaps(p.box, arrow_box));
     out.layout.push_back(std::move(layout));
   }
 

@@ -269,7 +269,7 @@ class Placer {
   Cost cost(const Candidate& candidate, const std::optional<Segment>& line, int limit) const {
     const Region r = region(candidate.box, kFootprintClearancePx);
     const Region reach = region(candidate.box, candidate.gap + kAssociationPx);
-    Cost c{0, false, canvas_.arrow && crosses(*canvas_.arrow, r)};
+    Cost c{0, false, std::any_of(canvas_.arrow.begin(), canvas_.arrow.end(), [&](const Segment& s) { return crosses(s, r); })};
     if (limit == 0 && c.crosses_arrow) return c;
     for (size_t i = 0; i < obstacles_.size(); ++i) {
       if (meets(r, obstacles_[i])) {

@@ -132,7 +132,7 @@ TEST(Labels, ReservedBandsAndTheArrowAreAvoided) {
   canvas.height = 200;
   canvas.label_height = 17;
   canvas.reserved = {{0, 0, 300, 95}};
-  canvas.arrow = detail::Segment(Vec2(0, 130), Vec2(300, 130));
+  canvas.arrow = {detail::Segment(Vec2(0, 130), Vec2(300, 130))};
   detail::LabelledFootprint mark{{Vec2(140, 100), Vec2(160, 100), Vec2(160, 120), Vec2(140, 120)}, 40, 10};
   const auto placed = detail::place_labels({mark}, canvas);
   ASSERT_EQ(placed.size(), 1u);
@@ -159,6 +159,27 @@ TEST(Labels, WithNoFreeRoomALabelCoversAFootprintAndSaysSo) {
     EXPECT_FALSE(p.with_name) << "the number alone, over as little as it can";
   }
   EXPECT_FALSE(overlaps(placed[0].box, placed[1].box));
+}
+
+TEST(Labels, KeepOffTheDirectionArrow) {
+  // Boxes strung along the arrow's line: their labels go to either side of it.
+  std::vector<scene::ObjectNode> objects{box_at("sofa_1", "sofa", 0, 0, 2, 0.9), box_at("tv_1", "tv", 0, 5, 1.2, 0.1),
+                                         box_at("stove_1", "stove", 4, 4)};
+  for (int i = 1; i < 5; ++i) objects.push_back(box_at("stool_" + std::to_string(i), "stool", 0.8 * i, 0.8 * i, 0.3, 0.3));
+  RelativeDirectionRequest request = direction_request("sofa", "tv", "stove");
+  request.classes = {"stool"};
+  const RelativeDirectionResult r = render_relative_direction(make_scene(objects), request, CanvasLimits{});
+  ASSERT_EQ(r.key.size(), 7u);
+  const Vec2 from = r.transform.to_pixel(r.key[0].position), to = r.transform.to_pixel(r.key[2].position);
+  for (const Mark& m : r.key) {
+    const PixelBox& b = m.layout.label_box;
+    for (double t = 0; t <= 1.0; t += 0.002) {
+      const Vec2 p = from + t * (to - from);
+      EXPECT_FALSE(b.x0 - 1 <= p.x() && p.x() < b.x1 + 1 && b.y0 - 1 <= p.y() && p.y() < b.y1 + 1)
+          << m.layout.label << " lies on the arrow";
+    }
+  }
+  expect_labels_readable(decode(r.image), r.key);
 }
 
 TEST(Labels, AnObjectOnAnotherGetsALeaderAcrossItNotALabelOnIt) {

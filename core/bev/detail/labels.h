@@ -43,7 +43,7 @@ struct LabelCanvas {
   int label_height = 0;            // a label box's height, padding included
   int padding = 1;                 // added on each side of the text's width
   std::vector<PixelBox> reserved;  // never under a label
-  std::optional<Segment> arrow;    // avoided while any other choice is free
+  std::vector<Segment> arrow;      // its strokes, avoided while any other choice is free
 };
 
 struct PlacedLabel {
