@@ -117,6 +117,23 @@ TEST_F(AnswerRoutesTest, MllmBackboneSendsTheBevAndNormalisesTheReply) {
   EXPECT_NE(prompt.find("data:image/png;base64,"), std::string::npos);
 }
 
+TEST_F(AnswerRoutesTest, BevEvidenceCarriesEachLabelsLayout) {
+  const Reply r = answer({{"question", kDirection}, {"options", kDirectionOptions}});
+  ASSERT_EQ(r.status, 200) << r.raw;
+  const json& key = r.body["evidence"]["result"]["key"];
+  ASSERT_EQ(key.size(), 3u) << "the three roles";
+  for (size_t i = 0; i < key.size(); ++i) {
+    const auto box = key[i]["label_box"].get<std::vector<int>>();
+    ASSERT_EQ(box.size(), 4u) << key[i].dump();
+    EXPECT_EQ(key[i]["footprint_box"].size(), 4u) << key[i].dump();
+    EXPECT_FALSE(key[i]["covers_footprint"].get<bool>()) << key[i].dump();
+    for (size_t j = 0; j < i; ++j) {
+      const auto other = key[j]["label_box"].get<std::vector<int>>();
+      EXPECT_FALSE(box[0] < other[2] && other[0] < box[2] && box[1] < other[3] && other[1] < box[3]);
+    }
+  }
+}
+
 TEST_F(AnswerRoutesTest, ModelRoutingRunsTheCallTheModelChooses) {
   mock_->script(json::array(
       {{{"tool_call", {{"name", "distance"}, {"arguments", {{"class_a", "sofa"}, {"class_b", "tv"}}},
