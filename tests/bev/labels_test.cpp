@@ -182,6 +182,19 @@ TEST(Labels, KeepOffTheDirectionArrow) {
   expect_labels_readable(decode(r.image), r.key);
 }
 
+TEST(Labels, AHopelessCanvasStillPutsEveryNumberOnIt) {
+  // Room for one label only: the second goes on the canvas all the same.
+  detail::LabelCanvas canvas;
+  canvas.width = 24;
+  canvas.height = 24;
+  canvas.label_height = 17;
+  const detail::LabelledFootprint dot{{Vec2(11, 11), Vec2(13, 11), Vec2(13, 13), Vec2(11, 13)}, 30, 10};
+  const auto placed = detail::place_labels({dot, dot}, canvas);
+  ASSERT_EQ(placed.size(), 2u);
+  for (const auto& p : placed)
+    EXPECT_TRUE(p.box.x0 >= 1 && p.box.y0 >= 1 && p.box.x1 <= 23 && p.box.y1 <= 23) << p.box.x0 << "," << p.box.y0;
+}
+
 TEST(Labels, AnObjectOnAnotherGetsALeaderAcrossItNotALabelOnIt) {
   // A laptop on a desk: any label beside the laptop lies on the desk.
   const scene::Scene scene = make_scene({box_at("desk_1", "desk", 0, 0, 1.6, 0.8), box_at("laptop_1", "laptop", 0.2, 0, 0.35, 0.25),

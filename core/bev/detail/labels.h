@@ -4,15 +4,19 @@
 //
 // Each label tries positions around its footprint's bounding box, nearest
 // first: 16 per ring (the 8 compass points, then sliding along each side),
-// on rings from kNearGapPx out to kFarGapPx; from kLeaderGapPx out a thin
-// leader line joins it to its footprint. A position is taken only if it stays
-// on the canvas, off the reserved bands (legend, scale bar) and off every
-// label and leader placed before it. Preference, in order: the full label
-// "<number> <name>" touching no footprint and not crossing the arrow; the
-// number alone, the same; the number over as few footprints as the rings
-// allow (covers_footprint); then the free position nearest the footprint
-// anywhere on a grid over the canvas. Labels are placed in mark order, so the
-// route's and the question's own marks choose first.
+// on rings from kNearGapPx out (the full label to kNamedGapPx, the number
+// alone to kFarGapPx); from kLeaderGapPx out a thin leader line joins it to
+// its footprint. A position is taken only if it stays on the canvas, off the
+// reserved bands (legend, scale bar) and off every label and leader placed
+// before it. It is clear when it also touches no footprint, crosses no arrow
+// stroke and cannot be mistaken for another box's label (without a leader no
+// other footprint is about as near; a leader crosses no other footprint but
+// the ones its own lies on). Preference, in order: the full label
+// "<number> <name>" at the first clear position; the number alone, the same;
+// the number where it covers the fewest footprints (covers_footprint); if the
+// rings have no free position at all, the same over a grid across the
+// canvas. Labels are placed in mark order, so the route's and the question's
+// own marks choose first.
 #pragma once
 
 #include <optional>
