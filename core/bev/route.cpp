@@ -243,6 +243,14 @@ RouteResult render_route(const scene::Scene& scene, const RouteRequest& request,
                   (k == 0 ? " (anchor)" : k + 1 == route.size() ? " (target)" : "") +
                   (m.estimated ? " (estimated position)" : "");
   }
+  // The names the image had no room for, so every drawn number can be read.
+  std::string unnamed;
+  for (const Mark& m : result.marks) {
+    const bool on_route = std::find(route_marks.begin(), route_marks.end(), m.number) != route_marks.end();
+    if (!on_route && m.layout.label == std::to_string(m.number))
+      unnamed += (unnamed.empty() ? "Marks drawn by number only: " : ", ") + std::to_string(m.number) + "=" + m.name;
+  }
+  if (!unnamed.empty()) marks_line += "\n" + unnamed;
   std::string steps = "Route:\n";
   for (size_t k = 0; k < result.steps.size(); ++k) {
     if (k > 0) steps += "  [turn left / turn right / turn back]\n";

@@ -111,6 +111,12 @@ TEST(Labels, APackedRoomGetsLeadersAndNumbersButNoOverlaps) {
   EXPECT_EQ(count.overlaps, 0);
   EXPECT_GT(count.leaders, 0) << "labels pushed out are joined to their boxes";
   EXPECT_GT(count.names_dropped, 0) << "names give way before numbers do";
+  // The prompt names every mark drawn by number only (the route's own are in its marks line).
+  for (const Mark& m : r.marks) {
+    if (m.layout.label != std::to_string(m.number) || m.number <= 2) continue;
+    EXPECT_NE(r.prompt.find(std::to_string(m.number) + "=" + m.name), std::string::npos) << m.name;
+  }
+  EXPECT_NE(r.prompt.find("Marks drawn by number only: "), std::string::npos) << r.prompt;
   expect_labels_readable(decode(r.image), r.marks);
 }
 
