@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
         graft::scene::ClassVocabulary::with_default_synonyms());
     std::vector<graft::scene::Scene> scenes;
     for (const std::string& file : files) {
+      if (limit && scenes.size() == limit) break;
       for (graft::scene::Scene& s : graft::scene::load_scene_file(file)) {
         if (limit && scenes.size() == limit) break;
         s.index(vocabulary);
