@@ -32,16 +32,18 @@ std::string key_text(const std::vector<Mark>& key) {
 }
 
 // Standing, facing and target first (marks 1-3), then the requested classes'
-// instances in scene order; every class when none is given.
+// instances in scene order; only the roles when none is given (the paper's
+// selective view), every object for kEveryClass.
 std::vector<const scene::ObjectNode*> drawn_objects(const scene::Scene& scene,
                                                     const RelativeDirectionRequest& request,
                                                     const std::vector<const scene::ObjectNode*>& roles) {
   std::set<const scene::ObjectNode*> wanted(roles.begin(), roles.end());
-  if (request.classes.empty()) {
-    for (const scene::ObjectNode& o : scene.objects) wanted.insert(&o);
-  } else {
-    for (const std::string& name : request.classes)
+  for (const std::string& name : request.classes) {
+    if (name == kEveryClass) {
+      for (const scene::ObjectNode& o : scene.objects) wanted.insert(&o);
+    } else {  // looked up even beside kEveryClass, so an unknown class is still a 404
       for (const scene::ObjectNode* o : scene.instances_of(name)) wanted.insert(o);
+    }
   }
   std::vector<const scene::ObjectNode*> drawn;
   for (const scene::ObjectNode* o : roles)
@@ -110,12 +112,14 @@ RelativeDirectionResult render_relative_direction(const scene::Scene& scene,
     m.position = result.transform.to_observer(drawn[i]->box.center.head<2>());
     m.fill_rgb = detail::fill_colour(static_cast<int>(i));
     view.shapes.push_back({detail::observer_footprint(drawn[i]->box, result.transform),
-                           std::to_string(m.number) + " " + m.name, m.fill_rgb});
+                           std::to_string(m.number), std::to_string(m.number) + " " + m.name, m.fill_rgb});
     result.key.push_back(std::move(m));
   }
   view.arrow = std::make_pair(Vec2(0, 0), result.transform.to_observer(target.box.center.head<2>()));
   detail::fit(view, request.width, request.height, result.transform);
-  result.image = detail::draw(view, result.transform, request.width, request.height);
+  detail::Drawing drawing = detail::draw(view, result.transform, request.width, request.height);
+  result.image = std::move(drawing.image);
+  for (size_t i = 0; i < result.key.size(); ++i) result.key[i].layout = std::move(drawing.layout[i]);
   result.prompt = kRelativeDirectionInstruction + key_text(result.key);
   return result;
 }

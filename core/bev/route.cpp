@@ -227,11 +227,14 @@ RouteResult render_route(const scene::Scene& scene, const RouteRequest& request,
     const scene::ObjectNode* o = m.estimated ? nullptr : scene.find_object(m.object_id);
     view.shapes.push_back({o ? detail::observer_footprint(o->box, result.transform)
                              : detail::estimate_marker(m.position),
+                           std::to_string(m.number),
                            std::to_string(m.number) + " " + m.name + (m.estimated ? " (est.)" : ""),
                            m.fill_rgb});
   }
   detail::fit(view, request.width, request.height, result.transform);
-  result.image = detail::draw(view, result.transform, request.width, request.height);
+  detail::Drawing drawing = detail::draw(view, result.transform, request.width, request.height);
+  result.image = std::move(drawing.image);
+  for (size_t i = 0; i < result.marks.size(); ++i) result.marks[i].layout = std::move(drawing.layout[i]);
 
   std::string marks_line = "Object marks: ";
   for (size_t k = 0; k < route.size(); ++k) {
@@ -240,6 +243,14 @@ RouteResult render_route(const scene::Scene& scene, const RouteRequest& request,
                   (k == 0 ? " (anchor)" : k + 1 == route.size() ? " (target)" : "") +
                   (m.estimated ? " (estimated position)" : "");
   }
+  // The names the image had no room for, so every drawn number can be read.
+  std::string unnamed;
+  for (const Mark& m : result.marks) {
+    const bool on_route = std::find(route_marks.begin(), route_marks.end(), m.number) != route_marks.end();
+    if (!on_route && m.layout.label == std::to_string(m.number))
+      unnamed += (unnamed.empty() ? "Marks drawn by number only: " : ", ") + std::to_string(m.number) + "=" + m.name;
+  }
+  if (!unnamed.empty()) marks_line += "\n" + unnamed;
   std::string steps = "Route:\n";
   for (size_t k = 0; k < result.steps.size(); ++k) {
     if (k > 0) steps += "  [turn left / turn right / turn back]\n";
