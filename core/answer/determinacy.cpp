@@ -48,8 +48,7 @@ std::string first_of(std::initializer_list<std::string> reasons) {
 
 std::string route_reason(const query::RouteRoles& r, const scene::Scene& scene) {
   if (std::string why = not_one_instance("start", r.start); !why.empty()) return why;
-  const bool heading_from_normal = r.facing_is_start || r.facing_mode == query::FacingMode::SameObject;
-  if (heading_from_normal) {
+  if (r.facing_is_start) {
     const scene::ObjectNode& start = scene.get_object(r.start.instance_ids.front());
     if (!start.normal_given) {
       return "heading: facing " + quoted(r.facing.phrase) + " at the start object " + quoted(r.start.phrase) +

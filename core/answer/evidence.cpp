@@ -1,5 +1,5 @@
-// Runs one module call and packages its result as evidence: JSON for the
-// response, images and text for a model.
+// Runs one module call and keeps its typed result as evidence, with the
+// images for a model; the JSON and text views of each kind of result.
 #include <algorithm>
 
 #include "answer/module_call.h"
@@ -21,14 +21,16 @@ ModelImage png_image(const bev::Image& image) {
 
 Evidence bev_relative_direction(const scene::Scene& scene, const ModuleCall& call, const Settings& s) {
   const auto request = bev::RelativeDirectionRequest::from_json(Reader(call.arguments), {s.bev_width, s.bev_height});
-  const auto result = bev::render_relative_direction(scene, request, {s.bev_max_width, s.bev_max_height});
-  return {Module::Bev, call, bev::to_json(result), {png_image(result.image)}, result.prompt};
+  auto result = bev::render_relative_direction(scene, request, {s.bev_max_width, s.bev_max_height});
+  std::vector<ModelImage> images{png_image(result.image)};
+  return {Module::Bev, call, std::move(result), std::move(images)};
 }
 
 Evidence bev_route(const scene::Scene& scene, const ModuleCall& call, const Settings& s) {
   const auto request = bev::RouteRequest::from_json(Reader(call.arguments), {s.bev_width, s.bev_height});
-  const auto result = bev::render_route(scene, request, {s.bev_max_width, s.bev_max_height});
-  return {Module::Bev, call, bev::to_json(result), {png_image(result.image)}, result.prompt};
+  auto result = bev::render_route(scene, request, {s.bev_max_width, s.bev_max_height});
+  std::vector<ModelImage> images{png_image(result.image)};
+  return {Module::Bev, call, std::move(result), std::move(images)};
 }
 
 Evidence ego_frames(const scene::Scene& scene, const ModuleCall& call, const Settings& s,
@@ -36,35 +38,64 @@ Evidence ego_frames(const scene::Scene& scene, const ModuleCall& call, const Set
   const Reader args(call.arguments);
   const auto targets = ego::resolve_targets(scene, args.optional_nonempty_strings("classes"),
                                             args.optional_nonempty_strings("object_ids"));
-  const auto ranking = ego::rank_frames(scene, targets, ego::Params::from_request(args, s.ego));
-  Evidence evidence{Module::Ego, call, ego::to_json(scene, ranking), {}, ""};
-  std::string text = "The images are the egocentric video frames that show the queried objects best";
-  text += ranking.fallback ? " (none passed the visibility gate: evenly spaced frames instead).\n"
-                           : ", ranked by geometric visibility.\n";
-  for (const auto& ranked : ranking.frames) {
-    const auto& frame = scene.frames[ranked.position];
-    if (auto image = images(scene, frame)) {
-      evidence.images.push_back(std::move(*image));
-      text += "Image " + std::to_string(evidence.images.size()) + ": frame " +
-              std::to_string(frame.index) + " at t=" + std::to_string(frame.timestamp) + " s\n";
+  EgoFrames frames{ego::rank_frames(scene, targets, ego::Params::from_request(args, s.ego)), {}};
+  std::vector<ModelImage> read;
+  for (const auto& ranked : frames.ranking.frames) {
+    if (auto image = images(scene, scene.frames[ranked.position])) {
+      read.push_back(std::move(*image));
+      frames.shown.push_back(ranked.position);
     }
   }
-  evidence.model_text = text;
-  return evidence;
+  return {Module::Ego, call, std::move(frames), std::move(read)};
 }
 
 Evidence appearance(const scene::Scene& scene, const ModuleCall& call, const Settings& s) {
   const Reader args(call.arguments);
-  const auto order =
-      ego::appearance_order(scene, args.optional_nonempty_strings("classes"), ego::Params::from_request(args, s.ego));
+  return {Module::Ego, call,
+          ego::appearance_order(scene, args.optional_nonempty_strings("classes"), ego::Params::from_request(args, s.ego)),
+          {}};
+}
+
+std::string ego_text(const scene::Scene& scene, const EgoFrames& frames) {
+  std::string text = "The images are the egocentric video frames that show the queried objects best";
+  text += frames.ranking.fallback ? " (none passed the visibility gate: evenly spaced frames instead).\n"
+                                  : ", ranked by geometric visibility.\n";
+  for (size_t i = 0; i < frames.shown.size(); ++i) {
+    const auto& frame = scene.frames[frames.shown[i]];
+    text += "Image " + std::to_string(i + 1) + ": frame " + std::to_string(frame.index) + " at t=" +
+            std::to_string(frame.timestamp) + " s\n";
+  }
+  return text;
+}
+
+std::string appearance_text(const ego::AppearanceOrder& order) {
   std::string text = "First appearance of each category in the video (frame positions):\n";
   for (const auto& c : order.classes) {
     text += "  " + c.query + ": " +
-            (c.first_position ? "frame position " + std::to_string(*c.first_position) : "never seen") +
-            "\n";
+            (c.first_position ? "frame position " + std::to_string(*c.first_position) : "never seen") + "\n";
   }
-  return {Module::Ego, call, ego::to_json(scene, order), {}, text};
+  return text;
 }
+
+std::string serialized_graph_text(const scene::Scene& scene) {
+  json graph = scene::to_native_json(scene);
+  graph.erase("frames");  // the baseline reasons over the graph as text alone
+  return "The 3D scene graph of the room as JSON (metres, z up; boxes: center, full extents, "
+         "rotation quaternion w,x,y,z):\n" + graph.dump();
+}
+
+// The JSON view of each kind of result; `scene` for those that name its frames.
+struct ResultJson {
+  const scene::Scene& scene;
+  json operator()(const Refusal& r) const { return {{"error", r.error}}; }
+  json operator()(const tools::ToolResult& r) const { return tools::to_json(r); }
+  json operator()(const bev::RelativeDirectionResult& r) const { return bev::to_json(r); }
+  json operator()(const bev::RouteResult& r) const { return bev::to_json(r); }
+  json operator()(const EgoFrames& r) const { return ego::to_json(scene, r.ranking); }
+  json operator()(const ego::AppearanceOrder& r) const { return ego::to_json(scene, r); }
+  json operator()(const SerializedGraph& r) const { return {{"objects", r.objects}}; }
+  json operator()(const VideoFrames& r) const { return {{"frames", r.frames}}; }
+};
 
 }  // namespace
 
@@ -117,27 +148,21 @@ Evidence execute(const scene::Scene& scene, const ModuleCall& call, const Settin
   if (call.name == "bev_route") return bev_route(scene, call, settings);
   if (call.name == "ego_frames") return ego_frames(scene, call, settings, images);
   if (call.name == "appearance_order") return appearance(scene, call, settings);
-  const json result = tools::run_tool(scene, call.name, call.arguments);  // NotFound for unknown names
-  return {Module::Tools, call, result, {}, "Result of the geometric tool '" + call.name + "': " + result.dump()};
+  return {Module::Tools, call, tools::call_tool(scene, call.name, call.arguments), {}};  // NotFound for unknown names
 }
 
 Evidence serialized_graph_evidence(const scene::Scene& scene) {
-  json graph = scene::to_native_json(scene);
-  graph.erase("frames");  // the baseline reasons over the graph as text alone
-  Evidence e{Module::SerializedGraph, {"serialized_graph", json::object()}, {{"objects", scene.objects.size()}}, {}, ""};
-  e.model_text = "The 3D scene graph of the room as JSON (metres, z up; boxes: center, full extents, "
-                 "rotation quaternion w,x,y,z):\n" + graph.dump();
-  return e;
+  return {Module::SerializedGraph, {"serialized_graph", json::object()}, SerializedGraph{scene.objects.size()}, {}};
 }
 
 Evidence video_evidence(const scene::Scene& scene, int frames, const ImageReader& images) {
   if (scene.frames.empty()) {
     throw Error(ErrorKind::InvalidRequest, "scene '" + scene.id + "' has no frames: the video baseline needs them");
   }
-  Evidence e{Module::Video, {"video", {{"k", frames}}}, json::object(), {}, ""};
+  Evidence e{Module::Video, {"video", {{"k", frames}}}, VideoFrames{}, {}};
+  auto& used = std::get<VideoFrames>(e.result).frames;
   const size_t n = scene.frames.size();
   const size_t k = std::min<size_t>(n, static_cast<size_t>(std::max(1, frames)));
-  json used = json::array();
   for (size_t i = 0; i < k; ++i) {
     // Evenly spaced, centred in each of k equal spans of the video.
     const auto& frame = scene.frames[(2 * i + 1) * n / (2 * k)];
@@ -146,10 +171,27 @@ Evidence video_evidence(const scene::Scene& scene, int frames, const ImageReader
       used.push_back(frame.index);
     }
   }
-  e.data = {{"frames", used}};
-  e.model_text = "The images are " + std::to_string(e.images.size()) +
-                 " frames sampled uniformly from the video of the room, in time order.";
   return e;
+}
+
+json result_json(const scene::Scene& scene, const Evidence& evidence) {
+  return std::visit(ResultJson{scene}, evidence.result);
+}
+
+std::string evidence_text(const scene::Scene& scene, const Evidence& evidence) {
+  if (const auto* tool = evidence.as<tools::ToolResult>()) {
+    return "Result of the geometric tool '" + evidence.call.name + "': " + tools::to_json(*tool).dump();
+  }
+  if (const auto* direction = evidence.as<bev::RelativeDirectionResult>()) return direction->prompt;
+  if (const auto* route = evidence.as<bev::RouteResult>()) return route->prompt;
+  if (const auto* frames = evidence.as<EgoFrames>()) return ego_text(scene, *frames);
+  if (const auto* order = evidence.as<ego::AppearanceOrder>()) return appearance_text(*order);
+  if (evidence.as<SerializedGraph>()) return serialized_graph_text(scene);
+  if (evidence.as<VideoFrames>()) {
+    return "The images are " + std::to_string(evidence.images.size()) +
+           " frames sampled uniformly from the video of the room, in time order.";
+  }
+  return "";  // a refusal: the model is never asked over one
 }
 
 }  // namespace graft::answer::detail

@@ -76,12 +76,6 @@ ModuleCall tools_call(const query::ParsedQuestion& q) {
   }
 }
 
-// The BEV knows two facing rules; "same object" is "toward" with the start
-// object itself as the facing landmark (the BEV then uses its normal).
-const char* facing_mode_value(query::FacingMode mode) {
-  return mode == query::FacingMode::BackToObject ? "back_to" : "toward";
-}
-
 ModuleCall bev_call(const query::ParsedQuestion& q, const Settings& s) {
   if (q.family == Family::RoutePlanning) {
     if (!q.route) lacks("a route", Module::Bev);
@@ -94,10 +88,9 @@ ModuleCall bev_call(const query::ParsedQuestion& q, const Settings& s) {
     if (!waypoints.empty()) waypoints.pop_back();
     return {"bev_route",
             {{"start", instance_name_of(r.start)},
-             {"facing", r.facing_is_start || r.facing_mode == query::FacingMode::SameObject
-                            ? instance_name_of(r.start)
-                            : instance_name_of(r.facing)},
-             {"facing_mode", facing_mode_value(r.facing_mode)},
+             // The start object as its own facing landmark: the BEV takes its normal.
+             {"facing", instance_name_of(r.facing_is_start ? r.start : r.facing)},
+             {"facing_mode", route::facing_mode_name(r.facing_mode)},
              {"waypoints", waypoints},
              {"target", instance_name_of(r.goal)},
              {"width", s.bev_width},

@@ -5,9 +5,13 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "answer/answer.h"
+#include "bev/bev.h"
+#include "ego/ego.h"
+#include "tools/tools.h"
 
 namespace graft::answer::detail {
 
@@ -16,13 +20,52 @@ struct ModuleCall {
   nlohmann::json arguments = nlohmann::json::object();
 };
 
+// A call the module refused for a role the question leaves undetermined
+// (why a model is needed, not a fault of the request): the module's message.
+struct Refusal {
+  std::string error;
+};
+// The serialized-graph baseline's input: the scene itself.
+struct SerializedGraph {
+  size_t objects = 0;
+};
+// Frames sent as images: the video baseline's even samples (frame indices),
+// or the ego ranking with the positions of the frames whose image was read.
+struct VideoFrames {
+  std::vector<int> frames;
+};
+struct EgoFrames {
+  ego::Ranking ranking;
+  std::vector<size_t> shown;  // positions in scene.frames, in image order
+};
+
+// What the module returned, as it returned it; JSON is made only for the
+// reply (evidence_json) and the model's text (model_instruction).
+using Result = std::variant<Refusal, tools::ToolResult, bev::RelativeDirectionResult, bev::RouteResult, EgoFrames,
+                            ego::AppearanceOrder, SerializedGraph, VideoFrames>;
+
 struct Evidence {
   Module module = Module::Tools;
   ModuleCall call;
-  nlohmann::json data = nlohmann::json::object();  // the module's JSON result
-  std::vector<ModelImage> images;                  // BEV render or frames, in order
-  std::string model_text;                          // what the model reads besides the images
+  Result result;
+  std::vector<ModelImage> images;  // BEV render or frames, in order
+
+  // The result when it is a T, else null; tool<T> for one tool's result.
+  template <typename T>
+  const T* as() const {
+    return std::get_if<T>(&result);
+  }
+  template <typename T>
+  const T* tool() const {
+    const auto* tool_result = as<tools::ToolResult>();
+    return tool_result ? std::get_if<T>(tool_result) : nullptr;
+  }
 };
+
+// The result's JSON view, as the reply's evidence.result carries it.
+nlohmann::json result_json(const scene::Scene& scene, const Evidence& evidence);
+// What a model reads besides the images (model_instruction puts it first).
+std::string evidence_text(const scene::Scene& scene, const Evidence& evidence);
 
 // The definitions of every module call, in the OpenAI function-calling format.
 nlohmann::json module_call_definitions();
@@ -52,7 +95,8 @@ nlohmann::json rules_answer(const query::ParsedQuestion& question, const Evidenc
                             std::string& answer_text, std::string& why_not);
 
 // The instruction and evidence text sent to a model for the final answer.
-std::string model_instruction(const query::ParsedQuestion& question, const Evidence& evidence);
+std::string model_instruction(const query::ParsedQuestion& question, const scene::Scene& scene,
+                              const Evidence& evidence);
 
 // The model's reply as the benchmark's answer: an option letter or a number.
 nlohmann::json normalise_reply(const query::ParsedQuestion& question, const std::string& reply);

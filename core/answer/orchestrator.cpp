@@ -202,7 +202,7 @@ detail::Evidence rules_routed(const scene::Scene& scene, const query::ParsedQues
                               const Settings& settings, const ImageReader& images) {
   const detail::ModuleCall call = detail::call_for(parsed, module, settings, k);
   auto refused = [&](const std::exception& e) {
-    return detail::Evidence{module, call, {{"error", e.what()}}, {}, ""};
+    return detail::Evidence{module, call, detail::Refusal{e.what()}, {}};
   };
   try {
     return detail::execute(scene, call, settings, images);
@@ -217,10 +217,10 @@ detail::Evidence rules_routed(const scene::Scene& scene, const query::ParsedQues
 
 // The final model turn: the evidence as text and images, after the routing
 // call and its result when the model chose the module. Returns the model's ms.
-double answer_by_model(const query::ParsedQuestion& parsed, const Gathered& gathered, const Backbone& model,
-                       const Settings& settings, AnswerResult& result) {
+double answer_by_model(const scene::Scene& scene, const query::ParsedQuestion& parsed, const Gathered& gathered,
+                       const Backbone& model, const Settings& settings, AnswerResult& result) {
   const detail::Evidence& evidence = gathered.evidence;
-  const std::string instruction = detail::model_instruction(parsed, evidence);
+  const std::string instruction = detail::model_instruction(parsed, scene, evidence);
   const std::vector<ModelImage> images(
       evidence.images.begin(),
       evidence.images.begin() + std::min<size_t>(evidence.images.size(), settings.max_images));
@@ -233,7 +233,7 @@ double answer_by_model(const query::ParsedQuestion& parsed, const Gathered& gath
     ModelMessage tool_result;
     tool_result.role = "tool";
     tool_result.tool_call_id = call["id"];
-    tool_result.text = evidence.data.dump();
+    tool_result.text = result.evidence.at("result").dump();  // the result as the reply shows it
     final_turn.messages = {user_turn(question_block(parsed)), called, tool_result, user_turn(instruction, images)};
   } else {
     final_turn.messages = {user_turn(instruction, images)};
@@ -280,7 +280,7 @@ AnswerResult Orchestrator::answer(const scene::Scene& scene, const AnswerRequest
   result.module = module_name(evidence.module);
   result.timings.evidence_ms = ms_since(evidence_start) - gathered.model_ms;
   result.evidence = {{"call", {{"name", evidence.call.name}, {"arguments", evidence.call.arguments}}},
-                     {"result", evidence.data},
+                     {"result", detail::result_json(scene, evidence)},
                      {"images", evidence.images.size()},
                      {"question", parsed.to_json()}};
 
@@ -291,7 +291,7 @@ AnswerResult Orchestrator::answer(const scene::Scene& scene, const AnswerRequest
     result.needs_model = result.answer.is_null();
     if (result.needs_model) result.needs_model_reason = why_not;
   } else {
-    model_ms += answer_by_model(parsed, gathered, *model_, settings_, result);
+    model_ms += answer_by_model(scene, parsed, gathered, *model_, settings_, result);
   }
   if (!gathered.routing_call.is_null()) {
     if (result.model.is_null()) result.model = {{"name", model_->name()}};

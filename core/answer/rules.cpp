@@ -36,10 +36,9 @@ bool same_class(const query::Mention& a, const query::Mention& b) {
 }
 
 // The option naming the candidate the proximity tool chose.
-json rel_distance_answer(const query::ParsedQuestion& q, const json& data, std::string& text,
-                         std::string& why_not) {
-  const std::string chosen =
-      data.value(q.extremum == query::Extremum::Closest ? "nearest" : "farthest", "");
+json rel_distance_answer(const query::ParsedQuestion& q, const tools::ProximityResult& proximity,
+                         std::string& text, std::string& why_not) {
+  const std::string& chosen = q.extremum == query::Extremum::Closest ? proximity.nearest : proximity.farthest;
   const query::Mention* candidate = nullptr;
   for (const auto& m : q.candidates) {
     const std::string name = m.resolved() && !m.class_name.empty() ? m.class_name : m.head;
@@ -56,12 +55,11 @@ json rel_distance_answer(const query::ParsedQuestion& q, const json& data, std::
   return nullptr;
 }
 
-json direction_answer(const query::ParsedQuestion& q, const json& data, std::string& text,
+json direction_answer(const query::ParsedQuestion& q, const bev::RelativeDirectionResult& bev, std::string& text,
                       std::string& why_not) {
-  const char* variant = q.family == Family::ObjectRelDirectionHard     ? "hard"
-                        : q.family == Family::ObjectRelDirectionMedium ? "medium"
-                                                                       : "easy";
-  const std::string direction = data.at("reading").value(variant, "");
+  const std::string& direction = q.family == Family::ObjectRelDirectionHard     ? bev.reading.hard
+                                 : q.family == Family::ObjectRelDirectionMedium ? bev.reading.medium
+                                                                                : bev.reading.easy;
   for (const auto& o : q.options) {
     if (o.direction == direction) return letter(q, o.letter, text);
   }
@@ -72,52 +70,49 @@ json direction_answer(const query::ParsedQuestion& q, const json& data, std::str
 // Maps the question's [please fill in] slots onto the BEV's turns: a slot
 // before the j-th "go forward" is the turn made before leg j, which is the
 // BEV's turns[j] (turns[0] at the start, turns[i] at waypoint i).
-json route_answer(const query::ParsedQuestion& q, const json& data, std::string& text,
+json route_answer(const query::ParsedQuestion& q, const bev::RouteResult& bev, std::string& text,
                   std::string& why_not) {
   // Two distinct objects or the start object's normal set the heading; the
   // fallbacks (away from the scene's centroid, the world's y axis) are guesses.
-  const std::string heading = data.value("heading_source", "");
-  if (heading.rfind("start_to_facing", 0) != 0 && heading.rfind("start_normal", 0) != 0) {
-    why_not = "heading: the initial heading is a fallback (" + heading + "), not set by the scene";
+  if (bev.heading_source != bev::HeadingSource::StartToFacing && bev.heading_source != bev::HeadingSource::StartNormal) {
+    why_not = "heading: the initial heading is a fallback (" +
+              bev::heading_source_name(bev.heading_source, bev.heading_reversed) + "), not set by the scene";
     return nullptr;
   }
-  for (const auto& step : data.at("steps")) {
-    if (step.value("estimated", false)) {
-      why_not = "landmark '" + step.value("name", "") + "' is not in the scene graph; its position is estimated";
+  for (const auto& step : bev.steps) {
+    if (step.estimated) {
+      why_not = "landmark '" + step.name + "' is not in the scene graph; its position is estimated";
       return nullptr;
     }
   }
-  const json& turns = data.at("reading").at("turns");
-  std::vector<std::string> filled;
+  std::vector<route::Turn> filled;
   size_t legs = 0;
   for (const auto& step : q.route->steps) {
     if (step.kind == query::RouteStep::Kind::Forward) ++legs;
     if (step.kind != query::RouteStep::Kind::FillTurn) continue;
-    if (legs >= turns.size()) {
+    if (legs >= bev.turns.size()) {
       why_not = "a turn to fill comes after the last leg of the route";
       return nullptr;
     }
-    filled.push_back(turns[legs].value("turn", ""));
+    filled.push_back(bev.turns[legs].turn);
   }
   for (const auto& o : q.options) {
-    if (o.turns.size() != filled.size()) continue;
-    bool same = true;
-    for (size_t i = 0; i < filled.size(); ++i) same = same && filled[i] == query::turn_name(o.turns[i]);
-    if (same) return letter(q, o.letter, text);
+    if (o.turns == filled) return letter(q, o.letter, text);
   }
   std::string sequence;
-  for (const auto& t : filled) sequence += (sequence.empty() ? "" : ", ") + t;
+  for (const auto turn : filled) sequence += (sequence.empty() ? "" : ", ") + std::string(route::turn_name(turn));
   why_not = "no option lists the turns " + sequence;
   return nullptr;
 }
 
-json appearance_answer(const query::ParsedQuestion& q, const json& data, std::string& text,
+json appearance_answer(const query::ParsedQuestion& q, const ego::AppearanceOrder& appearance, std::string& text,
                        std::string& why_not) {
-  if (data.value("has_ties", false) || !data.value("never_seen", json::array()).empty()) {
+  if (appearance.has_ties || !appearance.never_seen.empty()) {
     why_not = "some categories are never seen or first seen in the same frame";
     return nullptr;
   }
-  const std::vector<std::string> order = data.at("order").get<std::vector<std::string>>();
+  std::vector<std::string> order;  // the classes as asked, by first appearance
+  for (const auto& c : appearance.classes) order.push_back(c.query);
   // Categories are passed to the module as their resolved class names.
   auto position_of = [&](const query::Mention& m) -> int {
     for (size_t i = 0; i < q.categories.size(); ++i) {
@@ -150,34 +145,57 @@ json rules_answer(const query::ParsedQuestion& q, const Evidence& evidence, std:
               query::family_name(q.family) + " answer";
     return nullptr;
   }
-  const json& data = evidence.data;
+  // The result of the call made (a model's routing call may not be the one the family needs).
+  auto wrong_call = [&]() -> json {
+    why_not = "the '" + evidence.call.name + "' evidence does not determine a " +
+              query::family_name(q.family) + " answer";
+    return nullptr;
+  };
   switch (q.family) {
     case Family::ObjectCounting: {
-      const int count = data.at("classes").at(0).at("count").get<int>();
+      const auto* counted = evidence.tool<tools::CountResult>();
+      if (!counted || counted->classes.empty()) return wrong_call();
+      const int count = counted->classes.front().count;
       text = std::to_string(count);
       return count;
     }
     case Family::ObjectSizeEstimation: {
-      const double cm = data.at("longest").get<double>() * 100.0;
+      const auto* size = evidence.tool<tools::SizeResult>();
+      if (!size) return wrong_call();
+      const double cm = size->longest * 100.0;
       text = format_number(cm, "cm");
       return cm;
     }
     case Family::ObjectAbsDistance: {
-      const double m = data.at("distance").get<double>();
-      text = format_number(m, "m");
-      return m;
+      const auto* distance = evidence.tool<tools::DistanceResult>();
+      if (!distance) return wrong_call();
+      text = format_number(distance->distance, "m");
+      return distance->distance;
     }
     case Family::RoomSizeEstimation: {
-      const double area = data.at("total_floor_area").get<double>();
-      text = format_number(area, "m²");
-      return area;
+      const auto* room = evidence.tool<tools::RoomResult>();
+      if (!room) return wrong_call();
+      text = format_number(room->total_floor_area, "m²");
+      return room->total_floor_area;
     }
-    case Family::ObjectRelDistance: return rel_distance_answer(q, data, text, why_not);
+    case Family::ObjectRelDistance: {
+      const auto* proximity = evidence.tool<tools::ProximityResult>();
+      return proximity ? rel_distance_answer(q, *proximity, text, why_not) : wrong_call();
+    }
     case Family::ObjectRelDirectionHard:
     case Family::ObjectRelDirectionMedium:
-    case Family::ObjectRelDirectionEasy: return direction_answer(q, data, text, why_not);
-    case Family::RoutePlanning: return route_answer(q, data, text, why_not);
-    case Family::ObjAppearanceOrder: return appearance_answer(q, data, text, why_not);
+    case Family::ObjectRelDirectionEasy: {
+      const auto* direction = evidence.as<bev::RelativeDirectionResult>();
+      return direction ? direction_answer(q, *direction, text, why_not) : wrong_call();
+    }
+    case Family::RoutePlanning: {
+      const auto* route = evidence.as<bev::RouteResult>();
+      return route && q.route ? route_answer(q, *route, text, why_not) : wrong_call();
+    }
+    case Family::ObjAppearanceOrder: {
+      const auto* order = evidence.as<ego::AppearanceOrder>();
+      return order ? appearance_answer(q, *order, text, why_not) : wrong_call();
+    }
     case Family::VisualAttribute:
     case Family::ObjectLocation:
     case Family::ObjectQuery:
@@ -202,8 +220,8 @@ const char* answer_format(const query::ParsedQuestion& q) {
 
 }  // namespace
 
-std::string model_instruction(const query::ParsedQuestion& q, const Evidence& evidence) {
-  std::string text = evidence.model_text;
+std::string model_instruction(const query::ParsedQuestion& q, const scene::Scene& scene, const Evidence& evidence) {
+  std::string text = evidence_text(scene, evidence);
   if (!text.empty() && text.back() != '\n') text += "\n";
   text += "\nQuestion: " + q.question + "\n";
   if (!q.options.empty()) {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/json_input.h"
+#include "common/route_vocabulary.h"
 #include "geometry/geometry.h"
 #include "scene/scene.h"
 
@@ -107,9 +108,8 @@ RelativeDirectionResult render_relative_direction(const scene::Scene& scene,
 
 // ---------------------------------------------------------------- A2 -----
 
-// "facing the window" looks toward the facing landmark; "with your back to
-// the fridge" looks the opposite way (whichever heading rule applies).
-enum class FacingMode { Toward, BackTo };
+using route::FacingMode;
+using route::Turn;
 
 struct RouteRequest {
   std::string start, facing;           // class names or object ids
@@ -123,8 +123,6 @@ struct RouteRequest {
   static RouteRequest from_json(const json_input::Reader& body, const CanvasSize& canvas);
 };
 
-enum class Turn { Left, Right, Back };
-const char* to_string(Turn turn);
 // Signed angle in degrees, CCW positive: |angle| >= 135 back, > 0 left, else right.
 constexpr double kTurnBackDeg = 135.0;
 Turn classify_turn(double signed_angle_deg);
@@ -148,15 +146,22 @@ struct RouteTurn {
   Turn turn = Turn::Left;
 };
 
+// Where the initial heading came from: two distinct objects or the start
+// object's normal, else a fallback (away from the scene's centroid, the
+// world's y axis) when neither gives one.
+enum class HeadingSource { StartToFacing, StartNormal, AwayFromSceneCentroid, WorldY };
+// start_to_facing | start_normal | away_from_scene_centroid | world_y, with
+// the suffix "_reversed" for FacingMode::BackTo.
+std::string heading_source_name(HeadingSource source, bool reversed);
+
 struct RouteResult {
   Image image;
   std::vector<Mark> marks;  // route points in visiting order, then facing, then the rest
   std::vector<RouteStep> steps;
   std::vector<RouteTurn> turns;  // turns[0] at the start, turns[i] at waypoint i
   ObserverTransform transform;
-  // start_to_facing | start_normal | away_from_scene_centroid | world_y, with
-  // the suffix "_reversed" for FacingMode::BackTo.
-  std::string heading_source;
+  HeadingSource heading_source = HeadingSource::StartToFacing;
+  bool heading_reversed = false;  // FacingMode::BackTo
   double route_cost = 0.0;     // what landmark resolution minimised (metres)
   std::string prompt;          // the instruction, marks and step list (paper appendix)
 };

@@ -70,11 +70,11 @@ nlohmann::json to_json(const RouteResult& r) {
                      {"estimated", s.estimated},
                      {"text", s.text}});
   for (const RouteTurn& t : r.turns)
-    turns.push_back({{"at_mark", t.at_mark}, {"at", t.at}, {"angle_deg", t.angle_deg}, {"turn", to_string(t.turn)}});
+    turns.push_back({{"at_mark", t.at_mark}, {"at", t.at}, {"angle_deg", t.angle_deg}, {"turn", route::turn_name(t.turn)}});
   return {{"image", image_json(r.image)},
           {"marks", marks},
           {"steps", steps},
-          {"heading_source", r.heading_source},
+          {"heading_source", heading_source_name(r.heading_source, r.heading_reversed)},
           {"route_cost_m", r.route_cost},
           {"transform", to_json(r.transform)},
           {"reading", {{"turns", turns}}},

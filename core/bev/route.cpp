@@ -90,8 +90,8 @@ std::vector<RoutePoint> resolve_route(const scene::Scene& scene, const std::vect
 }
 
 // The initial heading (world xy) and where it came from (paper, appendix A2).
-std::pair<Vec2, std::string> initial_heading(const scene::Scene& scene, const RouteRequest& request,
-                                             const RoutePoint& start, RoutePoint& facing) {
+std::pair<Vec2, HeadingSource> initial_heading(const scene::Scene& scene, const RouteRequest& request,
+                                               const RoutePoint& start, RoutePoint& facing) {
   const auto start_candidates = detail::landmark_candidates(scene, request.start);
   auto facing_candidates = detail::landmark_candidates(scene, request.facing);
   const bool same_name =
@@ -114,19 +114,19 @@ std::pair<Vec2, std::string> initial_heading(const scene::Scene& scene, const Ro
       facing.world = facing.object->box.center.head<2>();
     }
     if ((facing.world - start.world).norm() > kCoincidentM)
-      return {facing.world - start.world, "start_to_facing"};
+      return {facing.world - start.world, HeadingSource::StartToFacing};
   }
   // Start and facing are the same object: face it, i.e. look against its
   // outward surface normal.
   if (start.object) {
     const Vec2 normal = start.object->normal.head<2>();
-    if (normal.norm() > kHorizontalNormalMin) return {-normal, "start_normal"};
+    if (normal.norm() > kHorizontalNormalMin) return {-normal, HeadingSource::StartNormal};
   }
   // No horizontal normal: objects face into the room, so look from the
   // scene's centroid through the start.
   const Vec2 away = start.world - centroid_of_objects(scene);
-  if (away.norm() > kCoincidentM) return {away, "away_from_scene_centroid"};
-  return {Vec2(0, 1), "world_y"};
+  if (away.norm() > kCoincidentM) return {away, HeadingSource::AwayFromSceneCentroid};
+  return {Vec2(0, 1), HeadingSource::WorldY};
 }
 
 std::string coordinates(const Vec2& p) {
@@ -138,13 +138,12 @@ std::string coordinates(const Vec2& p) {
 
 }  // namespace
 
-const char* to_string(Turn turn) {
-  switch (turn) {
-    case Turn::Left: return "left";
-    case Turn::Right: return "right";
-    case Turn::Back: return "back";
-  }
-  return "back";
+std::string heading_source_name(HeadingSource source, bool reversed) {
+  const char* name = source == HeadingSource::StartToFacing           ? "start_to_facing"
+                     : source == HeadingSource::StartNormal           ? "start_normal"
+                     : source == HeadingSource::AwayFromSceneCentroid ? "away_from_scene_centroid"
+                                                                      : "world_y";
+  return std::string(name) + (reversed ? "_reversed" : "");
 }
 
 Turn classify_turn(double signed_angle_deg) {
@@ -170,12 +169,10 @@ RouteResult render_route(const scene::Scene& scene, const RouteRequest& request,
   RoutePoint facing;
   facing.asked = request.facing;
   auto [heading, source] = initial_heading(scene, request, route.front(), facing);
-  const bool facing_distinct = source == "start_to_facing";
-  if (request.facing_mode == FacingMode::BackTo) {
-    heading = -heading;
-    source += "_reversed";
-  }
+  const bool facing_distinct = source == HeadingSource::StartToFacing;
+  if (request.facing_mode == FacingMode::BackTo) heading = -heading;
   result.heading_source = source;
+  result.heading_reversed = request.facing_mode == FacingMode::BackTo;
   result.transform = detail::heading_up(route.front().world, heading);
 
   // Marks: route points in visiting order (an instance visited twice keeps

@@ -35,6 +35,7 @@
 #include <string>
 #include <vector>
 
+#include "common/route_vocabulary.h"
 #include "scene/scene.h"
 
 namespace graft::query {
@@ -79,17 +80,8 @@ struct Mention {
   nlohmann::json to_json() const;
 };
 
-enum class Turn { Left, Right, Back };
-const char* turn_name(Turn turn);
-
-// How the route's initial heading follows from the start and facing landmarks.
-enum class FacingMode {
-  TowardObject,  // "facing the window": heading = start -> facing object
-  SameObject,    // "at the sofa, facing the sofa" (or "the wall behind the sofa"):
-                 // heading = the start object's inward normal
-  BackToObject,  // "with your back to the fridge": heading points AWAY from the facing object
-};
-const char* facing_mode_name(FacingMode mode);
+using route::FacingMode;
+using route::Turn;
 
 struct RouteStep {
   enum class Kind { Forward, Turn, FillTurn };
@@ -103,8 +95,10 @@ struct RouteStep {
 struct RouteRoles {
   Mention start;
   Mention facing;
-  FacingMode facing_mode = FacingMode::TowardObject;
-  bool facing_is_start = false;  // the facing landmark is the start object itself
+  FacingMode facing_mode = FacingMode::Toward;
+  // The facing landmark is the start object itself ("at the sofa, facing the
+  // sofa", or "the wall behind the sofa"): the heading is its inward normal.
+  bool facing_is_start = false;
   Mention goal;
   std::vector<RouteStep> steps;
   int turns_to_fill = 0;  // the [please fill in] slots, in order

@@ -34,24 +34,6 @@ const char* match_rule_name(MatchRule rule) {
   return "none";
 }
 
-const char* turn_name(Turn turn) {
-  switch (turn) {
-    case Turn::Left: return "left";
-    case Turn::Right: return "right";
-    case Turn::Back: return "back";
-  }
-  return "back";
-}
-
-const char* facing_mode_name(FacingMode mode) {
-  switch (mode) {
-    case FacingMode::TowardObject: return "toward_object";
-    case FacingMode::SameObject: return "same_object";
-    case FacingMode::BackToObject: return "back_to_object";
-  }
-  return "toward_object";
-}
-
 nlohmann::json Mention::to_json() const {
   nlohmann::json json = {{"phrase", phrase},
                          {"head", head},
@@ -90,7 +72,7 @@ nlohmann::json route_json(const RouteRoles& route) {
         break;
       case RouteStep::Kind::Turn:
         json["kind"] = "turn";
-        json["turn"] = turn_name(*step.turn);
+        json["turn"] = route::turn_name(*step.turn);
         break;
       case RouteStep::Kind::FillTurn:
         json["kind"] = "fill_turn";
@@ -100,7 +82,7 @@ nlohmann::json route_json(const RouteRoles& route) {
   }
   return {{"start", route.start.to_json()},
           {"facing", route.facing.to_json()},
-          {"facing_mode", facing_mode_name(route.facing_mode)},
+          {"facing_mode", route::facing_mode_name(route.facing_mode)},
           {"facing_is_start", route.facing_is_start},
           {"goal", route.goal.to_json()},
           {"steps", steps},
@@ -151,7 +133,7 @@ nlohmann::json ParsedQuestion::to_json() const {
     nlohmann::json json = {{"letter", std::string(1, option.letter)}, {"text", option.text}};
     if (!option.turns.empty()) {
       nlohmann::json turns = nlohmann::json::array();
-      for (Turn turn : option.turns) turns.push_back(turn_name(turn));
+      for (Turn turn : option.turns) turns.push_back(route::turn_name(turn));
       json["turns"] = turns;
     }
     if (!option.objects.empty()) json["objects"] = mentions_json(option.objects);

@@ -131,21 +131,17 @@ RouteRoles parse_route(const scene::Scene& scene, const std::string& text, const
     route.facing = resolver.mention((*match)["facing"]);
     found_start = true;
     if (form.back_to) {
-      route.facing_mode = FacingMode::BackToObject;
+      route.facing_mode = FacingMode::BackTo;
       route.facing_is_start = resolver.same_object(route.facing, route.start);
     } else if (resolver.same_object(route.facing, route.start)) {
-      route.facing_mode = FacingMode::SameObject;
       route.facing_is_start = true;
     } else if (route.facing.relation == "behind" && route.facing.reference &&
                resolver.same_object(*route.facing.reference, route.start)) {
       // Standing at the sofa, what lies behind the sofa is straight across it:
       // the same heading as facing the sofa itself.
-      route.facing_mode = FacingMode::SameObject;
       route.facing_is_start = true;
       notes.push_back("facing '" + route.facing.phrase +
                       "' lies behind the start object, so the heading is the start object's inward normal");
-    } else {
-      route.facing_mode = FacingMode::TowardObject;
     }
     break;
   }

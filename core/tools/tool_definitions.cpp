@@ -1,6 +1,6 @@
-// The five tools as OpenAI function definitions, and run_tool(), which checks
-// JSON arguments against those same schemas before calling the tool: the schema
-// a model is shown is the one its arguments are held to.
+// The five tools as OpenAI function definitions, and call_tool(), which checks
+// JSON arguments against those same schemas before calling the tool (the schema
+// a model is shown is the one its arguments are held to), and the results' JSON.
 #include <functional>
 
 #include "common/json_input.h"
@@ -39,15 +39,11 @@ std::optional<std::string> optional_string(const json& args, const char* field) 
   return args[field].get<std::string>();
 }
 
-json run_count(const scene::Scene& scene, const json& args) {
-  json classes = json::array();
-  for (const ClassCount& c : count(scene, optional_string(args, "class")).classes) {
-    classes.push_back({{"label", c.label}, {"count", c.count}, {"instance_ids", c.instance_ids}});
-  }
-  return {{"classes", classes}};
+ToolResult run_count(const scene::Scene& scene, const json& args) {
+  return count(scene, optional_string(args, "class"));
 }
 
-json run_size(const scene::Scene& scene, const json& args) {
+ToolResult run_size(const scene::Scene& scene, const json& args) {
   const auto class_name = optional_string(args, "class");
   const auto object_id = optional_string(args, "object_id");
   if (class_name.has_value() == object_id.has_value()) {
@@ -56,22 +52,42 @@ json run_size(const scene::Scene& scene, const json& args) {
                 {{"tool", "size"}, {"field", "/class"}});
   }
   // An object id must name an object, not fall back to a class of that name.
-  const SizeResult s = object_id ? size(scene, scene.get_object(*object_id).id) : size(scene, *class_name);
+  return object_id ? size(scene, scene.get_object(*object_id).id) : size(scene, *class_name);
+}
+
+ToolResult run_distance(const scene::Scene& scene, const json& args) {
+  return distance(scene, args["class_a"].get<std::string>(), args["class_b"].get<std::string>());
+}
+
+ToolResult run_proximity(const scene::Scene& scene, const json& args) {
+  return proximity(scene, args["anchor"].get<std::string>(), args["candidates"].get<std::vector<std::string>>());
+}
+
+ToolResult run_room(const scene::Scene& scene, const json& args) {
+  return room(scene, optional_string(args, "room_id"));
+}
+
+json result_json(const CountResult& result) {
+  json classes = json::array();
+  for (const ClassCount& c : result.classes) {
+    classes.push_back({{"label", c.label}, {"count", c.count}, {"instance_ids", c.instance_ids}});
+  }
+  return {{"classes", classes}};
+}
+
+json result_json(const SizeResult& s) {
   return {{"object_id", s.object_id}, {"label", s.label}, {"width", s.width},
           {"depth", s.depth},         {"height", s.height}, {"longest", s.longest}};
 }
 
-json run_distance(const scene::Scene& scene, const json& args) {
-  json result = distance_json(
-      distance(scene, args["class_a"].get<std::string>(), args["class_b"].get<std::string>()));
-  result["class_a"] = args["class_a"];
-  result["class_b"] = args["class_b"];
+json result_json(const DistanceResult& d) {
+  json result = distance_json(d);
+  result["class_a"] = d.class_a;
+  result["class_b"] = d.class_b;
   return result;
 }
 
-json run_proximity(const scene::Scene& scene, const json& args) {
-  const ProximityResult p = proximity(scene, args["anchor"].get<std::string>(),
-                                      args["candidates"].get<std::vector<std::string>>());
+json result_json(const ProximityResult& p) {
   json ranking = json::array();
   for (const ProximityEntry& entry : p.ranking) {
     json item = distance_json(entry.closest);
@@ -81,8 +97,7 @@ json run_proximity(const scene::Scene& scene, const json& args) {
   return {{"anchor", p.anchor}, {"ranking", ranking}, {"nearest", p.nearest}, {"farthest", p.farthest}};
 }
 
-json run_room(const scene::Scene& scene, const json& args) {
-  const RoomResult r = room(scene, optional_string(args, "room_id"));
+json result_json(const RoomResult& r) {
   json rooms = json::array();
   for (const RoomMeasure& m : r.rooms) {
     rooms.push_back({{"room_id", m.room_id}, {"label", m.label}, {"width", m.width},
@@ -96,7 +111,7 @@ struct ToolSpec {
   std::string name;
   std::string description;
   json parameters;
-  std::function<json(const scene::Scene&, const json&)> run;
+  std::function<ToolResult(const scene::Scene&, const json&)> run;
 };
 
 const std::vector<ToolSpec>& specs() {
@@ -197,7 +212,7 @@ json tool_definitions() {
   return definitions;
 }
 
-json run_tool(const scene::Scene& scene, const std::string& tool, const json& arguments) {
+ToolResult call_tool(const scene::Scene& scene, const std::string& tool, const json& arguments) {
   for (const ToolSpec& spec : specs()) {
     if (spec.name != tool) continue;
     validate_arguments(spec, arguments);
@@ -207,6 +222,14 @@ json run_tool(const scene::Scene& scene, const std::string& tool, const json& ar
   for (const std::string& name : tool_names()) names += (names.empty() ? "" : ", ") + name;
   throw Error(ErrorKind::NotFound, "unknown tool '" + tool + "'; tools are " + names,
               {{"tool", tool}, {"tools", tool_names()}});
+}
+
+json to_json(const ToolResult& result) {
+  return std::visit([](const auto& typed) { return result_json(typed); }, result);
+}
+
+json run_tool(const scene::Scene& scene, const std::string& tool, const json& arguments) {
+  return to_json(call_tool(scene, tool, arguments));
 }
 
 }  // namespace graft::tools

@@ -81,6 +81,8 @@ DistanceResult distance(const Scene& scene, const std::string& class_a, const st
                 {{"class_a", class_a}, {"class_b", class_b}, {"object_id", instances_a.front()->id}});
   }
   DistanceResult best;
+  best.class_a = class_a;
+  best.class_b = class_b;
   best.distance = closest->distance.distance;
   best.object_a = instances_a[closest->a]->id;
   best.object_b = instances_b[closest->b]->id;

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "scene/scene.h"
@@ -32,6 +33,7 @@ struct SizeResult {
 SizeResult size(const scene::Scene& scene, const std::string& name_or_id);
 
 struct DistanceResult {
+  std::string class_a, class_b;  // as asked
   double distance = 0;  // metres, surface to surface, 0 on overlap
   std::string object_a, object_b;
   geometry::Vec3 point_a, point_b;
@@ -69,8 +71,15 @@ RoomResult room(const scene::Scene& scene, const std::optional<std::string>& roo
 const std::vector<std::string>& tool_names();
 nlohmann::json tool_definitions();
 
-// Validates JSON arguments against the tool and runs it; the JSON result.
+// One tool's result, as the tool returned it.
+using ToolResult = std::variant<CountResult, SizeResult, DistanceResult, ProximityResult, RoomResult>;
+
+// Validates JSON arguments against the tool and runs it.
 // Unknown tool -> NotFound; wrong or missing arguments -> InvalidRequest naming the field.
+ToolResult call_tool(const scene::Scene& scene, const std::string& tool, const nlohmann::json& arguments);
+// The JSON view of a result (the tool routes' "result", a model's evidence).
+nlohmann::json to_json(const ToolResult& result);
+// to_json(call_tool(...)).
 nlohmann::json run_tool(const scene::Scene& scene, const std::string& tool,
                         const nlohmann::json& arguments);
 

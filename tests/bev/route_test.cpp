@@ -39,7 +39,7 @@ TEST(Route, SquareWalkTurnsTheSameWayThreeTimes) {
       EXPECT_NEAR(r.turns[i].angle_deg, clockwise ? -90.0 : 90.0, 1e-9);
       EXPECT_EQ(r.turns[i].turn, clockwise ? Turn::Right : Turn::Left);
     }
-    EXPECT_EQ(r.heading_source, "start_to_facing");
+    EXPECT_EQ(r.heading_source, HeadingSource::StartToFacing);
   }
 }
 
@@ -94,7 +94,7 @@ TEST(Route, SameObjectFacingUsesTheNegatedNormal) {
                                          at("stove_1", "stove", Vec2(0, 2))});
   RouteRequest r = route_request("sofa", "Sofa", {}, "fireplace");
   const RouteResult result = render_route(scene, r, kLimits);
-  EXPECT_EQ(result.heading_source, "start_normal");
+  EXPECT_EQ(result.heading_source, HeadingSource::StartNormal);
   EXPECT_NEAR(result.turns[0].angle_deg, 0.0, 1e-9) << "the fireplace is straight ahead";
   EXPECT_TRUE(mark_named(result.marks, "fireplace").position.isApprox(Vec2(0, 2)));
   EXPECT_TRUE(mark_named(result.marks, "stove").position.isApprox(Vec2(2, 0))) << "north is to the right";
@@ -110,13 +110,13 @@ TEST(Route, BackToTheFacingObjectReversesTheHeading) {
                                          at("island_1", "island", Vec2(0, 3)), at("tv_1", "tv", Vec2(3, 0))});
   RouteRequest r = route_request("refrigerator", "fridge", {}, "island", FacingMode::BackTo);
   const RouteResult same = render_route(scene, r, kLimits);
-  EXPECT_EQ(same.heading_source, "start_normal_reversed");
+  EXPECT_EQ(heading_source_name(same.heading_source, same.heading_reversed), "start_normal_reversed");
   EXPECT_NEAR(same.turns[0].angle_deg, 0.0, 1e-9);
 
   // With your back to the tv (east of you), you face west: the island (north) is to the right.
   r.facing = "tv";
   const RouteResult away = render_route(scene, r, kLimits);
-  EXPECT_EQ(away.heading_source, "start_to_facing_reversed");
+  EXPECT_EQ(heading_source_name(away.heading_source, away.heading_reversed), "start_to_facing_reversed");
   EXPECT_NEAR(away.turns[0].angle_deg, -90.0, 1e-9);
   EXPECT_EQ(away.turns[0].turn, Turn::Right);
   EXPECT_TRUE(mark_named(away.marks, "tv").position.isApprox(Vec2(0, -3))) << "the tv is behind";
@@ -127,7 +127,7 @@ TEST(Route, SameObjectWithoutHorizontalNormalLooksAwayFromTheSceneCentroid) {
                                          at("tub_1", "tub", Vec2(4, 0))});
   RouteRequest r = route_request("toilet", "toilet", {}, "tub");
   const RouteResult result = render_route(scene, r, kLimits);
-  EXPECT_EQ(result.heading_source, "away_from_scene_centroid");
+  EXPECT_EQ(result.heading_source, HeadingSource::AwayFromSceneCentroid);
   EXPECT_EQ(result.turns[0].turn, Turn::Back);
 }
 

@@ -205,7 +205,7 @@ TEST(Paraphrases, RouteWithFacingAwayAndAStatedTurn) {
   const RouteRoles& route = *parsed.route;
   EXPECT_EQ(route.start.class_name, "bed");
   EXPECT_EQ(route.facing.class_name, "tv");
-  EXPECT_EQ(route.facing_mode, FacingMode::BackToObject);
+  EXPECT_EQ(route.facing_mode, FacingMode::BackTo);
   EXPECT_FALSE(route.facing_is_start);
   EXPECT_EQ(route.goal.class_name, "sink");
   ASSERT_EQ(route.steps.size(), 4u);

@@ -211,7 +211,7 @@ TEST(RealQuestions, RouteToiletToRefrigeratorFacesTheStartItself) {
   const RouteRoles& route = route_of("scene0207_02", "toilet");
   EXPECT_EQ(route.start.head, "toilet");
   EXPECT_FALSE(route.start.resolved());  // no toilet in this scene's boxes: estimated downstream
-  EXPECT_EQ(route.facing_mode, FacingMode::SameObject);
+  EXPECT_EQ(route.facing_mode, FacingMode::Toward);
   EXPECT_TRUE(route.facing_is_start);
   EXPECT_EQ(route.goal.class_name, "refrigerator");
   ASSERT_EQ(route.steps.size(), 6u);
@@ -231,7 +231,7 @@ TEST(RealQuestions, RouteWithYourBackToTheFridgeHeadsAwayFromIt) {
   EXPECT_EQ(route.facing.phrase, "the fridge");
   EXPECT_EQ(route.facing.class_name, "refrigerator");
   EXPECT_EQ(route.facing.match, MatchRule::Synonym);
-  EXPECT_EQ(route.facing_mode, FacingMode::BackToObject);
+  EXPECT_EQ(route.facing_mode, FacingMode::BackTo);
   EXPECT_TRUE(route.facing_is_start);
   // The goal keeps its qualifier: trophies ON the open shelving.
   EXPECT_EQ(route.goal.head, "trophies");
@@ -255,7 +255,7 @@ TEST(RealQuestions, RouteFacingTheWallBehindTheSofaUsesTheSofaNormal) {
   EXPECT_EQ(route.facing.relation, "behind");
   ASSERT_TRUE(route.facing.reference);
   EXPECT_EQ(route.facing.reference->class_name, "sofa");
-  EXPECT_EQ(route.facing_mode, FacingMode::SameObject);
+  EXPECT_EQ(route.facing_mode, FacingMode::Toward);
   EXPECT_TRUE(route.facing_is_start);
   EXPECT_EQ(route.steps[1].landmark.class_name, "trash bin");  // "paper disposal bin", by head noun
   EXPECT_EQ(route.steps[1].landmark.match, MatchRule::HeadNoun);
@@ -272,7 +272,7 @@ TEST(RealQuestions, RouteFromTheDollhouseKeepsNearbyAndOnTopQualifiers) {
   ASSERT_TRUE(route.start.reference);
   EXPECT_EQ(route.start.reference->class_name, "window");
   EXPECT_EQ(route.facing.class_name, "window");
-  EXPECT_EQ(route.facing_mode, FacingMode::TowardObject);
+  EXPECT_EQ(route.facing_mode, FacingMode::Toward);
   EXPECT_FALSE(route.facing_is_start);
   ASSERT_EQ(route.steps.size(), 4u);
   const Mention& cabinet = route.steps[1].landmark;

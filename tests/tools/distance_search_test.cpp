@@ -39,7 +39,7 @@ graft::tools::DistanceResult exhaustive(const Scene& scene, const std::string& c
   for (const Pair& pair : pairs) {
     if (pair.lower_bound >= best.distance) break;
     const auto d = graft::geometry::box_distance(pair.a->box, pair.b->box);
-    if (d.distance < best.distance) best = {d.distance, pair.a->id, pair.b->id, d.point_a, d.point_b};
+    if (d.distance < best.distance) best = {class_a, class_b, d.distance, pair.a->id, pair.b->id, d.point_a, d.point_b};
   }
   return best;
 }
