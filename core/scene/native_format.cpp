@@ -1,7 +1,7 @@
 // The native "graft.scene/1" JSON format (schema: openapi/scene.schema.json).
 #include <fstream>
 #include <limits>
-#include <set>
+#include <map>
 #include <sstream>
 
 #include "scene/json_geometry.h"
@@ -54,13 +54,47 @@ OrientedBox read_box(const Reader& reader, bool rotation_required) {
   return box;
 }
 
-std::string read_label(const Reader& node, const std::string& fallback) {
-  return node.has("class") ? node.field("class").nonempty_string() : fallback;
-}
+// What every layer's node has: a unique id (unique within the scene, across
+// layers), a class (required for objects; the layer's name when absent above
+// them), a reference to its parent in the layer above, and a box.
+struct Layer {
+  const char* name;        // building | floor | room | object
+  const char* parent_key;  // the field naming the parent ("building", ...); null for the building
+  bool class_required;
+  bool rotation_required;
+};
+constexpr Layer kBuildingLayer{"building", nullptr, false, false};
+constexpr Layer kFloorLayer{"floor", "building", false, false};
+constexpr Layer kRoomLayer{"room", "floor", false, false};
+constexpr Layer kObjectLayer{"object", "room", true, true};
 
-// Ids must be unique within one scene, across every layer.
-void claim_id(std::set<std::string>& ids, const Reader& id_reader, const std::string& id) {
-  if (!ids.insert(id).second) id_reader.fail("duplicate id '" + id + "'");
+struct NodeHead {
+  std::string id, label, parent;
+  OrientedBox box;
+};
+
+// The layer of every id read so far, to refuse repeats and check parents.
+using LayerOfId = std::map<std::string, std::string>;
+
+// The one node-reading step of every layer; a parent must be a node of the
+// layer above read before it.
+NodeHead read_node(const Reader& node, const Layer& layer, LayerOfId& layer_of) {
+  node.expect_object();
+  NodeHead head;
+  const Reader id = node.field("id");
+  head.id = id.nonempty_string();
+  if (!layer_of.emplace(head.id, layer.name).second) id.fail("duplicate id '" + head.id + "'");
+  head.label = layer.class_required || node.has("class") ? node.field("class").nonempty_string() : layer.name;
+  if (layer.parent_key && node.has(layer.parent_key)) {
+    const Reader parent = node.field(layer.parent_key);
+    head.parent = parent.string();
+    const auto known = layer_of.find(head.parent);
+    if (known == layer_of.end() || known->second != layer.parent_key) {
+      parent.fail("unknown " + std::string(layer.parent_key) + " '" + head.parent + "'");
+    }
+  }
+  head.box = read_box(node.field("box"), layer.rotation_required);
+  return head;
 }
 
 std::vector<Vec2> read_polygon(const Reader& reader) {
@@ -111,78 +145,39 @@ Scene parse_native(const nlohmann::json& document, const std::filesystem::path& 
   scene.id = root.field("scene_id").nonempty_string();
   if (root.has("dataset")) scene.dataset = root.field("dataset").string();
 
-  std::set<std::string> ids;
+  LayerOfId layer_of;
   if (root.has("building")) {
-    const Reader node = root.field("building");
-    node.expect_object();
-    BuildingNode building;
-    building.id = node.field("id").nonempty_string();
-    claim_id(ids, node.field("id"), building.id);
-    building.label = read_label(node, "building");
-    building.box = read_box(node.field("box"), false);
-    scene.building = building;
+    const NodeHead head = read_node(root.field("building"), kBuildingLayer, layer_of);
+    scene.building = BuildingNode{head.id, head.label, head.box};
   }
   if (root.has("floors")) {
-    const Reader floors = root.field("floors");
-    for (size_t i = 0; i < floors.size(); ++i) {
-      const Reader node = floors.at(i);
-      node.expect_object();
-      FloorNode floor;
-      floor.id = node.field("id").nonempty_string();
-      claim_id(ids, node.field("id"), floor.id);
-      floor.label = read_label(node, "floor");
-      if (node.has("building")) {
-        floor.building_id = node.field("building").string();
-        if (!scene.building || scene.building->id != floor.building_id) {
-          node.field("building").fail("unknown building '" + floor.building_id + "'");
-        }
-      }
-      floor.box = read_box(node.field("box"), false);
-      scene.floors.push_back(floor);
+    for (const Reader& node : root.field("floors").items()) {
+      const NodeHead head = read_node(node, kFloorLayer, layer_of);
+      scene.floors.push_back(FloorNode{head.id, head.label, head.parent, head.box});
     }
   }
   if (root.has("rooms")) {
-    const Reader rooms = root.field("rooms");
-    for (size_t i = 0; i < rooms.size(); ++i) {
-      const Reader node = rooms.at(i);
-      node.expect_object();
-      RoomNode room;
-      room.id = node.field("id").nonempty_string();
-      claim_id(ids, node.field("id"), room.id);
-      room.label = read_label(node, "room");
-      if (node.has("floor")) {
-        room.floor_id = node.field("floor").string();
-        const bool known = std::any_of(scene.floors.begin(), scene.floors.end(),
-                                       [&](const FloorNode& f) { return f.id == room.floor_id; });
-        if (!known) node.field("floor").fail("unknown floor '" + room.floor_id + "'");
-      }
-      room.box = read_box(node.field("box"), false);
+    for (const Reader& node : root.field("rooms").items()) {
+      const NodeHead head = read_node(node, kRoomLayer, layer_of);
+      RoomNode room{head.id, head.label, head.parent, head.box, {}, std::nullopt};
       if (node.has("polygon")) room.polygon = read_polygon(node.field("polygon"));
       if (node.has("floor_area")) room.floor_area = node.field("floor_area").positive_number();
-      scene.rooms.push_back(room);
+      scene.rooms.push_back(std::move(room));
     }
   }
   const Reader objects = root.field("objects");
-  for (size_t i = 0; i < objects.size(); ++i) {
-    const Reader node = objects.at(i);
-    node.expect_object();
+  for (const Reader& node : objects.items()) {
+    const NodeHead head = read_node(node, kObjectLayer, layer_of);
     ObjectNode object;
-    object.id = node.field("id").nonempty_string();
-    claim_id(ids, node.field("id"), object.id);
-    object.label = node.field("class").nonempty_string();
-    if (node.has("room")) {
-      object.room_id = node.field("room").string();
-      if (!scene.find_room(object.room_id)) {
-        node.field("room").fail("unknown room '" + object.room_id + "'");
-      }
-    }
-    object.box = read_box(node.field("box"), true);
+    object.id = head.id;
+    object.label = head.label;
+    object.room_id = head.parent;
+    object.box = head.box;
     object.normal = read_unit_vector(node.field("normal"));
     object.normal_given = !(node.has("normal_estimated") && node.field("normal_estimated").boolean());
     if (node.has("visible_frames")) {
-      const Reader frames = node.field("visible_frames");
-      for (size_t k = 0; k < frames.size(); ++k) {
-        object.visible_frames.push_back(static_cast<int>(frames.at(k).integer(0, kMaxInt)));
+      for (const Reader& frame : node.field("visible_frames").items()) {
+        object.visible_frames.push_back(static_cast<int>(frame.integer(0, kMaxInt)));
       }
       object.visible_frames_given = true;
     }

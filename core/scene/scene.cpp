@@ -16,25 +16,67 @@ void Scene::index(std::shared_ptr<const ClassVocabulary> vocab) {
     folded_counts[ClassVocabulary::fold_spelling(label)] += count;
   }
   declared_counts = std::move(folded_counts);
+  index_ids();
 }
 
+namespace {
+
+template <typename Node>
+std::unordered_map<std::string, size_t> positions_of(const std::vector<Node>& nodes) {
+  std::unordered_map<std::string, size_t> positions;
+  for (size_t i = 0; i < nodes.size(); ++i) positions.emplace(nodes[i].id, i);  // the first of a repeated id
+  return positions;
+}
+
+template <typename Node>
+const Node* find_in(const std::vector<Node>& nodes, const std::unordered_map<std::string, size_t>& positions,
+                    const std::string& id) {
+  const auto it = positions.find(id);
+  return it == positions.end() ? nullptr : &nodes[it->second];
+}
+
+template <typename Node>
+const Node& or_not_found(const Node* node, const char* layer, const std::string& id, const std::string& scene_id) {
+  if (node) return *node;
+  throw Error(ErrorKind::NotFound, std::string(layer) + " '" + id + "' is not in scene '" + scene_id + "'");
+}
+
+}  // namespace
+
+void Scene::index_ids() {
+  floor_positions = positions_of(floors);
+  room_positions = positions_of(rooms);
+  object_positions = positions_of(objects);
+}
+
+bool Scene::has_building(const std::string& building_id) const { return find_building(building_id) != nullptr; }
+const BuildingNode* Scene::find_building(const std::string& building_id) const {
+  return building && building->id == building_id ? &*building : nullptr;  // one building at most
+}
+const BuildingNode& Scene::get_building(const std::string& building_id) const {
+  return or_not_found(find_building(building_id), "building", building_id, id);
+}
+
+bool Scene::has_floor(const std::string& floor_id) const { return floor_positions.count(floor_id) > 0; }
+const FloorNode* Scene::find_floor(const std::string& floor_id) const {
+  return find_in(floors, floor_positions, floor_id);
+}
+const FloorNode& Scene::get_floor(const std::string& floor_id) const {
+  return or_not_found(find_floor(floor_id), "floor", floor_id, id);
+}
+
+bool Scene::has_room(const std::string& room_id) const { return room_positions.count(room_id) > 0; }
+const RoomNode* Scene::find_room(const std::string& room_id) const { return find_in(rooms, room_positions, room_id); }
+const RoomNode& Scene::get_room(const std::string& room_id) const {
+  return or_not_found(find_room(room_id), "room", room_id, id);
+}
+
+bool Scene::has_object(const std::string& object_id) const { return object_positions.count(object_id) > 0; }
 const ObjectNode* Scene::find_object(const std::string& object_id) const {
-  for (const auto& object : objects) {
-    if (object.id == object_id) return &object;
-  }
-  return nullptr;
+  return find_in(objects, object_positions, object_id);
 }
-
 const ObjectNode& Scene::get_object(const std::string& object_id) const {
-  if (const ObjectNode* object = find_object(object_id)) return *object;
-  throw Error(ErrorKind::NotFound, "object '" + object_id + "' is not in scene '" + id + "'");
-}
-
-const RoomNode* Scene::find_room(const std::string& room_id) const {
-  for (const auto& room : rooms) {
-    if (room.id == room_id) return &room;
-  }
-  return nullptr;
+  return or_not_found(find_object(object_id), "object", object_id, id);
 }
 
 const Frame* Scene::find_frame(int frame_index) const {

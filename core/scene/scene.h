@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "common/error.h"
@@ -104,12 +105,30 @@ struct Scene {
   std::map<std::string, std::vector<size_t>> class_index;
   std::shared_ptr<const ClassVocabulary> vocabulary;
 
-  // Builds class_index with the vocabulary (call once, before sharing).
-  void index(std::shared_ptr<const ClassVocabulary> vocab);
+  // Filled by index_ids() (every loader calls it, and index()): node id ->
+  // position in its layer's vector.
+  std::unordered_map<std::string, size_t> floor_positions, room_positions, object_positions;
 
-  const ObjectNode* find_object(const std::string& object_id) const;  // nullptr if absent
-  const ObjectNode& get_object(const std::string& object_id) const;   // throws NotFound
+  // Builds class_index with the vocabulary, and the id index (call once, before sharing).
+  void index(std::shared_ptr<const ClassVocabulary> vocab);
+  // Builds the id index alone (a loader, once the layers are filled).
+  void index_ids();
+
+  // Lookups by id for every layer, through the id index (Spark-DSG's
+  // hasNode / findNode / getNode): has_ -> whether it is there, find_ -> the
+  // node or nullptr, get_ -> the node or NotFound naming the id and the scene.
+  bool has_building(const std::string& building_id) const;
+  const BuildingNode* find_building(const std::string& building_id) const;
+  const BuildingNode& get_building(const std::string& building_id) const;
+  bool has_floor(const std::string& floor_id) const;
+  const FloorNode* find_floor(const std::string& floor_id) const;
+  const FloorNode& get_floor(const std::string& floor_id) const;
+  bool has_room(const std::string& room_id) const;
   const RoomNode* find_room(const std::string& room_id) const;
+  const RoomNode& get_room(const std::string& room_id) const;
+  bool has_object(const std::string& object_id) const;
+  const ObjectNode* find_object(const std::string& object_id) const;
+  const ObjectNode& get_object(const std::string& object_id) const;
   const Frame* find_frame(int index) const;
   // A file named relative to the scene's folder (e.g. a frame image), resolved
   // through symlinks; nothing when it resolves outside that folder or is absent.

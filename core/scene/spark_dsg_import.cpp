@@ -296,6 +296,7 @@ Scene parse_spark_dsg(const nlohmann::json& document, const std::filesystem::pat
     // Hydra leaves places near walls and doors out of every room: such an
     // object goes to the room of the nearest place that has one.
     if (room < 0) room = room_of_nearest_place(scene.objects[i].box.center, place_positions, place_room);
+    object_room[i] = room;
     if (room >= 0) {
       scene.objects[i].room_id = scene.rooms[room].id;
       room_bounds[room].add(scene.objects[i].box);
@@ -307,9 +308,9 @@ Scene parse_spark_dsg(const nlohmann::json& document, const std::filesystem::pat
     scene.rooms[r].box = room_bounds[r].box(1.0);
     building_bounds.add(scene.rooms[r].box);
   }
-  for (auto& object : scene.objects) {
-    const RoomNode* room = scene.find_room(object.room_id);
-    const Vec3 room_center = room ? room->box.center : object.box.center;
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    ObjectNode& object = scene.objects[i];
+    const Vec3 room_center = object_room[i] >= 0 ? scene.rooms[object_room[i]].box.center : object.box.center;
     object.normal = detail::estimated_normal(object.box, room_center);
     object.normal_given = false;  // Spark-DSG objects carry no normal
     building_bounds.add(object.box);

@@ -22,7 +22,9 @@ namespace {
 
 }  // namespace
 
-ParsedFile parse_scenes(const nlohmann::json& document, const std::filesystem::path& file) {
+namespace {
+
+ParsedFile parse_any_scenes(const nlohmann::json& document, const std::filesystem::path& file) {
   if (document.is_object() && document.contains("format")) {
     try {
       return ParsedFile{{detail::parse_native(document, file)}, {}};
@@ -43,6 +45,18 @@ ParsedFile parse_scenes(const nlohmann::json& document, const std::filesystem::p
             "Spark-DSG graph");
 }
 
+// Every loaded scene is looked up by id from the start.
+ParsedFile with_id_index(ParsedFile parsed) {
+  for (Scene& scene : parsed.scenes) scene.index_ids();
+  return parsed;
+}
+
+}  // namespace
+
+ParsedFile parse_scenes(const nlohmann::json& document, const std::filesystem::path& file) {
+  return with_id_index(parse_any_scenes(document, file));
+}
+
 namespace {
 
 // A scene file of any format; a manifest only when `manifest_allowed` (the
@@ -51,7 +65,7 @@ ParsedFile read_any_scene_file(const std::filesystem::path& file, const json_inp
                                bool manifest_allowed) {
   const std::string contents = detail::read_text_file(file);
   if (looks_like_mp3d_house(contents)) {
-    return ParsedFile{{parse_mp3d_house(contents, file, limits.max_array_items)}, {}};
+    return with_id_index(ParsedFile{{parse_mp3d_house(contents, file, limits.max_array_items)}, {}});
   }
   try {
     const nlohmann::json document = json_input::parse(contents, limits);

@@ -157,6 +157,37 @@ TEST_F(LoaderTest, IndexesClassesAndLabelsInstances) {
   }
 }
 
+// Every layer is looked up by id from the moment the file is loaded: has_
+// says whether, find_ gives the node or null, get_ the node or a 404 naming it.
+TEST_F(LoaderTest, LooksUpEveryLayerById) {
+  const auto s = load_scene_file(write("flat.json", valid_scene()))[0];
+  EXPECT_TRUE(s.has_building("b0"));
+  EXPECT_EQ(s.get_building("b0").label, "building");
+  EXPECT_TRUE(s.has_floor("f0"));
+  EXPECT_EQ(s.find_floor("f0")->building_id, "b0");
+  EXPECT_EQ(s.get_room("bedroom").label, "bedroom");
+  EXPECT_EQ(s.find_room("kitchen"), &s.rooms[0]);
+  EXPECT_EQ(s.find_object("bed_1"), &s.objects[2]);
+  EXPECT_EQ(s.get_object("chair_2").label, "Chairs");
+  // An id of one layer is not a node of another.
+  EXPECT_FALSE(s.has_room("chair_1"));
+  EXPECT_FALSE(s.has_object("kitchen"));
+  EXPECT_FALSE(s.has_building("f0"));
+  EXPECT_EQ(s.find_floor("b0"), nullptr);
+  EXPECT_EQ(s.find_building("nowhere"), nullptr);
+  for (const auto& lookup : std::vector<std::function<void()>>{
+           [&] { s.get_building("f0"); }, [&] { s.get_floor("kitchen"); }, [&] { s.get_room("attic"); },
+           [&] { s.get_object("kitchen"); }}) {
+    try {
+      lookup();
+      FAIL() << "expected 404";
+    } catch (const graft::Error& e) {
+      EXPECT_EQ(e.status(), 404);
+      EXPECT_NE(std::string(e.what()).find("is not in scene 'flat'"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST_F(LoaderTest, NormalisesSmallQuaternionDrift) {
   json doc = valid_scene();
   doc["objects"][0]["box"]["rotation"] = {1.0004, 0, 0, 0};
@@ -209,6 +240,8 @@ TEST_F(LoaderTest, EveryValidationRuleNamesPathAndProblem) {
        "unknown floor 'f9'"},
       {"dangling building", [](json& d) { d["floors"][0]["building"] = "b9"; },
        "/floors/0/building", "unknown building"},
+      {"parent from another layer", [](json& d) { d["objects"][0]["room"] = "f0"; }, "/objects/0/room",
+       "unknown room 'f0'"},
       {"bad polygon", [](json& d) { d["rooms"][0]["polygon"] = {{0, 0}, {1, 1}}; },
        "/rooms/0/polygon", "at least 3"},
       {"non-orthonormal frame",
