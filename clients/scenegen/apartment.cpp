@@ -183,6 +183,7 @@ Apartment build_apartment() {
   add_wall(apt.surfaces, false, 6, 0, 5.5, {{4.0, 5.0}});        // living room | hallway door
   add_wall(apt.surfaces, true, 3.6, 6 + kWall / 2, 10, {{6.5, 7.4}});  // hallway | bedroom door
   add_wall(apt.surfaces, false, 8, 3.6 + kWall / 2, 5.5, {{4.45, 5.2}});  // hallway | bathroom door
+  s.index_ids();
   return apt;
 }
 

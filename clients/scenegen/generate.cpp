@@ -24,10 +24,8 @@ void set_visible_frames(scene::Scene& scene, const std::vector<Surface>& surface
       if (*it >= 0) ++pixels[static_cast<size_t>(*it)];
     for (size_t i = 0; i < surfaces.size(); ++i) {
       if (!surfaces[i].is_object || pixels[i] < kMinVisiblePixels) continue;
-      scene::ObjectNode* object = nullptr;
-      for (auto& o : scene.objects)
-        if (o.id == surfaces[i].id) object = &o;
-      if (object) object->visible_frames.push_back(frame.index);
+      const auto object = scene.object_positions.find(surfaces[i].id);
+      if (object != scene.object_positions.end()) scene.objects[object->second].visible_frames.push_back(frame.index);
     }
   }
 }
