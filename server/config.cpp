@@ -46,6 +46,9 @@ class Section {
     return out;
   }
 
+  // A section that its module reads and checks itself (every key, no others).
+  json_input::Reader module_section(const std::string& key) { return get(key); }
+
   // For sections that a module reads itself: the keys must all be there.
   const json_input::Reader& require_all(const json& keys) {
     for (const auto& [key, unused] : keys.items()) get(key);
@@ -113,16 +116,6 @@ InputLimits read_limits(Section s) {
   return l;
 }
 
-BevDefaults read_bev(Section s) {
-  BevDefaults b;
-  b.max_width = static_cast<int>(s.integer("max_width", 1, 16384));
-  b.max_height = static_cast<int>(s.integer("max_height", 1, 16384));
-  b.width = static_cast<int>(s.integer("width", 1, b.max_width));
-  b.height = static_cast<int>(s.integer("height", 1, b.max_height));
-  s.finish();
-  return b;
-}
-
 ModelSettings read_model(Section s) {
   ModelSettings m;
   m.base_url = s.text("base_url");
@@ -139,6 +132,10 @@ ModelSettings read_model(Section s) {
   m.check_ready = s.flag("check_ready");
   m.max_concurrent = static_cast<int>(s.integer("max_concurrent", 1, 4096));
   m.max_queue = static_cast<int>(s.integer("max_queue", 0, 4096));
+  m.connect_timeout_s = s.number("connect_timeout_s", 0.001, 3600);
+  m.backoff_base_s = s.number("backoff_base_s", 0, 3600);
+  m.backoff_max_s = s.number("backoff_max_s", 0, 3600);
+  m.max_reply_bytes = static_cast<std::size_t>(s.integer("max_reply_bytes", 1024, 1LL << 30));
   s.finish();
   return m;
 }
@@ -164,7 +161,8 @@ Config parse_config(const json& document, const fs::path& file) {
     }
     config.synonyms = root.string_map("synonyms");
     config.ego = read_ego(root.object("ego"));
-    config.bev = read_bev(root.object("bev"));
+    config.bev = bev::Settings::from_json(root.module_section("bev"));
+    config.answer = answer::Budgets::from_json(root.module_section("answer"));
     config.model = read_model(root.object("model"));
     config.limits = read_limits(root.object("limits"));
     root.finish();

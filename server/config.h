@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "common/json_input.h"
+#include "answer/answer.h"
+#include "bev/bev.h"
 #include "ego/ego.h"
 
 namespace graft::server {
@@ -33,12 +35,6 @@ struct HttpSettings {
   bool access_log = true;        // one line per request on stderr
 };
 
-// "bev": bird's-eye-view canvas defaults and limits (pixels).
-struct BevDefaults {
-  int width = 0, height = 0;
-  int max_width = 0, max_height = 0;
-};
-
 // "model": the OpenAI-compatible backbone.
 struct ModelSettings {
   std::string base_url;     // e.g. http://127.0.0.1:8000/v1
@@ -53,6 +49,10 @@ struct ModelSettings {
   bool check_ready = false;      // /ready also asks the model server for its models
   int max_concurrent = 0;        // model calls in flight at once
   int max_queue = 0;             // calls waiting for a place; beyond them 429
+  double connect_timeout_s = 0;  // to open the connection (within the attempt)
+  double backoff_base_s = 0;     // our own wait before the first retry, doubled per retry
+  double backoff_max_s = 0;      // the cap of our own wait (a server's Retry-After is waited as sent)
+  std::size_t max_reply_bytes = 0;  // a longer reply body is a 502
 };
 
 // "limits": what the one JSON reader (json_input) accepts, per origin of the
@@ -73,7 +73,8 @@ struct Config {
   // "ego": frame-retrieval defaults (paper Table A1), checked by the ego module
   // itself; requests override them with ego::Params::from_json(body, ego).
   ego::Params ego;
-  BevDefaults bev;
+  bev::Settings bev;        // "bev": checked by the BEV module
+  answer::Budgets answer;   // "answer": checked by the orchestrator
   ModelSettings model;
   InputLimits limits;
   // The document the settings were read from, overrides applied (--print-config).

@@ -40,7 +40,11 @@ mllm::ClientConfig model_client_config(const ModelSettings& model, const json_in
   c.deadline_ms = static_cast<long>(model.timeout_s * 1000);
   // Shorter attempts than the deadline leave room for the retry after a timeout.
   c.request_timeout_ms = std::max(1L, static_cast<long>(model.attempt_timeout_s * 1000));
+  c.connect_timeout_ms = std::max(1L, static_cast<long>(model.connect_timeout_s * 1000));
   c.max_retries = model.retries;
+  c.backoff_base_ms = static_cast<long>(model.backoff_base_s * 1000);
+  c.backoff_max_ms = static_cast<long>(model.backoff_max_s * 1000);
+  c.max_reply_bytes = model.max_reply_bytes;
   c.max_images = model.max_images;
   c.reply_limits = reply_limits;
   return c;

@@ -12,10 +12,8 @@ namespace {
 answer::Settings answer_settings(const Config& config) {
   answer::Settings s;
   s.ego = config.ego;
-  s.bev_width = config.bev.width;
-  s.bev_height = config.bev.height;
-  s.bev_max_width = config.bev.max_width;
-  s.bev_max_height = config.bev.max_height;
+  s.bev = config.bev;
+  s.budgets = config.answer;
   s.max_images = config.model.max_images;
   return s;
 }

@@ -33,8 +33,8 @@ void send_view(const RouteRequest& req, httplib::Response& res, const scene::Sce
 }  // namespace
 
 void register_bev_routes(Router& router, const ServerContext& context) {
-  const bev::CanvasLimits limits{context.config.bev.max_width, context.config.bev.max_height};
-  const bev::CanvasSize canvas{context.config.bev.width, context.config.bev.height};
+  const bev::CanvasLimits limits = context.config.bev.limits;
+  const bev::CanvasSize canvas = context.config.bev.canvas;
 
   router.post("/v1/scenes/{scene_id}/bev/relative-direction",
               [&context, limits, canvas](const RouteRequest& req, httplib::Response& res) {

@@ -53,7 +53,7 @@ Failure judge_transport(const detail::HttpResult& r, const std::string& endpoint
       f.retryable = true;
       break;
     case Transport::TooLarge:
-      f.message = who + " sent a reply over mllm.max_reply_bytes";
+      f.message = who + " sent a reply over model.max_reply_bytes";
       break;
     case Transport::Failed:
     case Transport::Ok:

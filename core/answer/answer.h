@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "bev/bev.h"
+#include "common/json_input.h"
 #include "ego/ego.h"
 #include "query/query.h"
 #include "scene/scene.h"
@@ -70,12 +72,22 @@ class Backbone {
 enum class Module { Tools, Bev, Ego, SerializedGraph, Video };
 const char* module_name(Module module);
 
+// The server config's "answer" section, read and checked here (as
+// ego::Params is): the frame budgets a request gets and may ask for.
+struct Budgets {
+  int max_k = 32;        // the largest k a request may ask for, in [1, 1000]
+  int video_frames = 8;  // frames the "video" baseline sends when a request names no k, in [1, max_k]
+  // Every key required, no others; a wrong type or range throws
+  // json_input::InputError with its pointer.
+  static Budgets from_json(const json_input::Reader& section);
+  nlohmann::json to_json() const;
+};
+
 struct Settings {
-  ego::Params ego;  // Table A1 defaults; a request's k overrides ego.k
-  int bev_width = 640, bev_height = 480, bev_max_width = 4096, bev_max_height = 4096;
-  int max_images = 8;       // images sent to the model in one request
-  int video_frames = 8;     // k for the "video" baseline
-  int max_k = 32;
+  ego::Params ego;     // Table A1 defaults; a request's k overrides ego.k
+  bev::Settings bev;   // the canvas of BEV calls
+  Budgets budgets;
+  int max_images = 8;  // images sent to the model in one request
 };
 
 struct AnswerRequest {

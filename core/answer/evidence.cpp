@@ -20,15 +20,15 @@ ModelImage png_image(const bev::Image& image) {
 }
 
 Evidence bev_relative_direction(const scene::Scene& scene, const ModuleCall& call, const Settings& s) {
-  const auto request = bev::RelativeDirectionRequest::from_json(Reader(call.arguments), {s.bev_width, s.bev_height});
-  auto result = bev::render_relative_direction(scene, request, {s.bev_max_width, s.bev_max_height});
+  const auto request = bev::RelativeDirectionRequest::from_json(Reader(call.arguments), s.bev.canvas);
+  auto result = bev::render_relative_direction(scene, request, s.bev.limits);
   std::vector<ModelImage> images{png_image(result.image)};
   return {Module::Bev, call, std::move(result), std::move(images)};
 }
 
 Evidence bev_route(const scene::Scene& scene, const ModuleCall& call, const Settings& s) {
-  const auto request = bev::RouteRequest::from_json(Reader(call.arguments), {s.bev_width, s.bev_height});
-  auto result = bev::render_route(scene, request, {s.bev_max_width, s.bev_max_height});
+  const auto request = bev::RouteRequest::from_json(Reader(call.arguments), s.bev.canvas);
+  auto result = bev::render_route(scene, request, s.bev.limits);
   std::vector<ModelImage> images{png_image(result.image)};
   return {Module::Bev, call, std::move(result), std::move(images)};
 }

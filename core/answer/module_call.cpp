@@ -93,8 +93,8 @@ ModuleCall bev_call(const query::ParsedQuestion& q, const Settings& s) {
              {"facing_mode", route::facing_mode_name(r.facing_mode)},
              {"waypoints", waypoints},
              {"target", instance_name_of(r.goal)},
-             {"width", s.bev_width},
-             {"height", s.bev_height}}};
+             {"width", s.bev.canvas.width},
+             {"height", s.bev.canvas.height}}};
   }
   if (q.standing && q.facing && q.target) {
     const std::vector<std::string> classes = {name_of(*q.standing), name_of(*q.facing), name_of(*q.target)};
@@ -103,8 +103,8 @@ ModuleCall bev_call(const query::ParsedQuestion& q, const Settings& s) {
              {"facing", instance_name_of(*q.facing)},
              {"target", instance_name_of(*q.target)},
              {"classes", classes},
-             {"width", s.bev_width},
-             {"height", s.bev_height}}};
+             {"width", s.bev.canvas.width},
+             {"height", s.bev.canvas.height}}};
   }
   // Ablation: a heading-aligned view of what the question names, standing at
   // the first object and facing the second.
@@ -115,8 +115,8 @@ ModuleCall bev_call(const query::ParsedQuestion& q, const Settings& s) {
            {"facing", names[1]},
            {"target", names.back()},
            {"classes", names},
-           {"width", s.bev_width},
-           {"height", s.bev_height}}};
+           {"width", s.bev.canvas.width},
+           {"height", s.bev.canvas.height}}};
 }
 
 ModuleCall ego_call(const query::ParsedQuestion& q, const std::optional<int>& k,

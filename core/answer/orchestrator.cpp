@@ -52,9 +52,9 @@ Modes read_modes(const AnswerRequest& request, const Settings& settings, bool ha
                                  {"tools", Method::Tools},
                                  {"bev", Method::Bev},
                                  {"ego", Method::Ego}});
-  if (request.k && (*request.k < 1 || *request.k > settings.max_k)) {
+  if (request.k && (*request.k < 1 || *request.k > settings.budgets.max_k)) {
     throw Error(ErrorKind::InvalidRequest,
-                "'k' must be between 1 and " + std::to_string(settings.max_k), {{"field", "/k"}});
+                "'k' must be between 1 and " + std::to_string(settings.budgets.max_k), {{"field", "/k"}});
   }
   if ((modes.backbone == BackboneKind::Mllm || modes.routing == Routing::Model) && !has_model) {
     throw Error(ErrorKind::InvalidRequest,
@@ -100,6 +100,16 @@ std::string question_block(const query::ParsedQuestion& q) {
 }
 
 }  // namespace
+
+Budgets Budgets::from_json(const json_input::Reader& section) {
+  section.allow_only({"max_k", "video_frames"});
+  Budgets budgets;
+  budgets.max_k = static_cast<int>(section.field("max_k").integer(1, 1000));
+  budgets.video_frames = static_cast<int>(section.field("video_frames").integer(1, budgets.max_k));
+  return budgets;
+}
+
+json Budgets::to_json() const { return {{"max_k", max_k}, {"video_frames", video_frames}}; }
 
 const char* module_name(Module module) {
   switch (module) {
@@ -269,7 +279,7 @@ AnswerResult Orchestrator::answer(const scene::Scene& scene, const AnswerRequest
   if (modes.method == Method::SerializedGraph) {
     gathered.evidence = detail::serialized_graph_evidence(scene);
   } else if (modes.method == Method::Video) {
-    gathered.evidence = detail::video_evidence(scene, request.k.value_or(settings_.video_frames), images_);
+    gathered.evidence = detail::video_evidence(scene, request.k.value_or(settings_.budgets.video_frames), images_);
   } else if (modes.routing == Routing::Model) {
     gathered = route_by_model(scene, parsed, *model_, settings_, images_);
   } else {

@@ -62,6 +62,17 @@ struct CanvasSize {
   int width = 640, height = 480;
 };
 
+// The server config's "bev" section, read and checked here (as
+// ego::Params is): the default canvas and the largest a request may ask for.
+struct Settings {
+  CanvasSize canvas;    // "width", "height": at most the limits
+  CanvasLimits limits;  // "max_width", "max_height": in [1, 16384]
+  // Every key required, no others; a wrong type or range throws
+  // json_input::InputError with its pointer.
+  static Settings from_json(const json_input::Reader& section);
+  nlohmann::json to_json() const;
+};
+
 // ---------------------------------------------------------------- A1 -----
 
 struct RelativeDirectionRequest {

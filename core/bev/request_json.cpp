@@ -1,5 +1,6 @@
 // Reading BEV requests from JSON: one place for the HTTP routes and the
-// orchestrator, so both accept and refuse the same bodies.
+// orchestrator, so both accept and refuse the same bodies; and the module's
+// settings from the server config.
 #include "bev/bev.h"
 
 namespace graft::bev {
@@ -47,6 +48,21 @@ RouteRequest RouteRequest::from_json(const Reader& body, const CanvasSize& canva
   request.width = canvas_side(body, "width", canvas.width);
   request.height = canvas_side(body, "height", canvas.height);
   return request;
+}
+
+Settings Settings::from_json(const Reader& section) {
+  section.allow_only({"width", "height", "max_width", "max_height"});
+  Settings settings;
+  settings.limits.max_width = static_cast<int>(section.field("max_width").integer(1, 16384));
+  settings.limits.max_height = static_cast<int>(section.field("max_height").integer(1, 16384));
+  settings.canvas.width = static_cast<int>(section.field("width").integer(1, settings.limits.max_width));
+  settings.canvas.height = static_cast<int>(section.field("height").integer(1, settings.limits.max_height));
+  return settings;
+}
+
+nlohmann::json Settings::to_json() const {
+  return {{"width", canvas.width}, {"height", canvas.height}, {"max_width", limits.max_width},
+          {"max_height", limits.max_height}};
 }
 
 }  // namespace graft::bev

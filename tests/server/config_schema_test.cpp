@@ -52,6 +52,11 @@ TEST(ConfigSchema, AgreesWithTheServer) {
       {"cosine out of range", {{"ego", {{"cos_tau", 1.5}}}}},
       {"model url scheme", {{"model", {{"base_url", "ftp://model/v1"}}}}},
       {"too many retries", {{"model", {{"retries", 11}}}}},
+      {"no connect time", {{"model", {{"connect_timeout_s", 0}}}}},
+      {"tiny reply limit", {{"model", {{"max_reply_bytes", 10}}}}},
+      {"no video frames", {{"answer", {{"video_frames", 0}}}}},
+      {"unknown answer key", {{"answer", {{"frames", 8}}}}},
+      {"canvas over the cap", {{"bev", {{"max_width", 20000}}}}},
       {"depth of one", {{"limits", {{"request_json", {{"max_depth", 1}}}}}}},
       {"unknown limit", {{"limits", {{"scene_json", {{"max_keys", 5}}}}}}},
   };
@@ -69,6 +74,11 @@ TEST(ConfigSchema, AgreesWithTheServer) {
   write_json(dir / "missing.json", missing);
   EXPECT_FALSE(schema_accepts(dir / "missing.json"));
   EXPECT_EQ(server_exit_code(dir / "missing.json"), 2);
+  json no_answer = shipped;
+  no_answer.erase("answer");
+  write_json(dir / "no_answer.json", no_answer);
+  EXPECT_FALSE(schema_accepts(dir / "no_answer.json"));
+  EXPECT_EQ(server_exit_code(dir / "no_answer.json"), 2);
 }
 
 }  // namespace

@@ -44,10 +44,14 @@ TEST(Config, ProjectConfigHasThePaperDefaults) {
   EXPECT_EQ(c.ego.dedup_window, 15);
   EXPECT_EQ(c.ego.visibility_threshold, 0.0);
   EXPECT_EQ(c.ego.k, 2);
-  EXPECT_EQ(c.bev.width, 640);
-  EXPECT_EQ(c.bev.height, 480);
-  EXPECT_EQ(c.bev.max_width, 4096);
-  EXPECT_EQ(c.bev.max_height, 4096);
+  EXPECT_EQ(c.bev.canvas.width, 640);
+  EXPECT_EQ(c.bev.canvas.height, 480);
+  EXPECT_EQ(c.bev.limits.max_width, 4096);
+  EXPECT_EQ(c.bev.limits.max_height, 4096);
+  EXPECT_EQ(c.answer.max_k, 32);
+  EXPECT_EQ(c.answer.video_frames, 8);
+  EXPECT_EQ(c.model.connect_timeout_s, 2);
+  EXPECT_EQ(c.model.max_reply_bytes, 16u << 20);
   EXPECT_EQ(c.model.api_key_env, "GRAFT_MODEL_API_KEY");
 }
 
@@ -90,6 +94,19 @@ TEST(Config, EveryProblemNamesFileAndPath) {
   EXPECT_NE(problem_with({{"ego", {{"kk", 2}}}}).find("/ego/kk: unknown field"),
             std::string::npos);
   EXPECT_NE(problem_with({{"bev", {{"width", 5000}}}}).find("/bev/width: must be an integer in [1, 4096]"),
+            std::string::npos);
+  // So do the BEV and the orchestrator.
+  EXPECT_NE(problem_with({{"bev", {{"max_widht", 5000}}}}).find("/bev/max_widht: unknown field"), std::string::npos);
+  EXPECT_NE(problem_with({{"bev", {{"height", nullptr}}}}).find("/bev/height: is required"), std::string::npos);
+  EXPECT_EQ(problem_with({{"answer", {{"video_frames", 40}}}}),
+            "config /etc/graft/test.json: /answer/video_frames: must be an integer in [1, 32], got 40");
+  EXPECT_NE(problem_with({{"answer", {{"max_k", 0}}}}).find("/answer/max_k: must be an integer in [1, 1000]"),
+            std::string::npos);
+  EXPECT_NE(problem_with({{"answer", {{"max_k", nullptr}}}}).find("/answer/max_k: is required"), std::string::npos);
+  EXPECT_NE(problem_with({{"model", {{"connect_timeout_s", 0}}}}).find("/model/connect_timeout_s"),
+            std::string::npos);
+  EXPECT_NE(problem_with({{"model", {{"backoff_max_s", -1}}}}).find("/model/backoff_max_s"), std::string::npos);
+  EXPECT_NE(problem_with({{"model", {{"max_reply_bytes", 10}}}}).find("/model/max_reply_bytes"),
             std::string::npos);
   EXPECT_NE(problem_with({{"model", {{"base_url", "localhost:8000"}}}}).find("/model/base_url"),
             std::string::npos);
