@@ -232,6 +232,20 @@ TEST_F(OrchestratorTest, ModelRoutingWithRulesBackboneAnswersDeterministically) 
   EXPECT_EQ(model_->requests().size(), 1u);
 }
 
+// The rules backbone reads the result of the call that was made: a tool the
+// family does not ask for (a size for a count) determines nothing, so it says
+// so instead of reading a count out of a size.
+TEST_F(OrchestratorTest, ModelRoutedCallOfAnotherKindNeedsAModel) {
+  model_->script_call("size", {{"class", "sofa"}});
+  auto r = ask("How many chair(s) are in this room?");
+  r.routing = "model";
+  auto result = with_model_.answer(sample(), r);
+  EXPECT_TRUE(result.needs_model);
+  EXPECT_TRUE(result.answer.is_null());
+  EXPECT_EQ(result.needs_model_reason, "the 'size' evidence does not determine a object_counting answer");
+  EXPECT_EQ(result.evidence["result"]["label"], "sofa");  // the size the model asked for, as the reply shows it
+}
+
 // A call the model chose with bad arguments is the model's fault: a 502 that
 // names the argument's JSON pointer, never a 400 blaming the client.
 TEST_F(OrchestratorTest, ModelCallsWithBadArgumentsAreUpstreamErrors) {
