@@ -130,6 +130,7 @@ ModelSettings read_model(Section s) {
   m.max_tokens = static_cast<int>(s.integer("max_tokens", 1, 1000000));
   m.tool_calls = s.flag("tool_calls");
   m.check_ready = s.flag("check_ready");
+  m.check_interval_s = s.number("check_interval_s", 0.1, 3600);
   m.max_concurrent = static_cast<int>(s.integer("max_concurrent", 1, 4096));
   m.max_queue = static_cast<int>(s.integer("max_queue", 0, 4096));
   m.connect_timeout_s = s.number("connect_timeout_s", 0.001, 3600);

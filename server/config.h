@@ -47,6 +47,7 @@ struct ModelSettings {
   int max_tokens = 0;            // completion tokens asked for per call
   bool tool_calls = true;        // the server supports tools/tool_choice (routing "model")
   bool check_ready = false;      // /ready also asks the model server for its models
+  double check_interval_s = 0;   // how often that is asked (each ask within it)
   int max_concurrent = 0;        // model calls in flight at once
   int max_queue = 0;             // calls waiting for a place; beyond them 429
   double connect_timeout_s = 0;  // to open the connection (within the attempt)

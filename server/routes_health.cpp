@@ -12,12 +12,14 @@
 namespace graft::server {
 namespace {
 
-// Asks <base_url>/models every kInterval on a thread of its own, so /ready
+// Asks <base_url>/models every model.check_interval_s on a thread of its own
+// (each ask within that time), so /ready
 // only reads the last answer: a probe never waits on the model server (probe
 // timeouts are often 1 s), and a probe storm never becomes a storm on it.
 class ModelReadiness {
  public:
-  explicit ModelReadiness(const mllm::ClientConfig& config) : client_(config), checker_([this] { run(); }) {}
+  ModelReadiness(const mllm::ClientConfig& config, std::chrono::milliseconds interval)
+      : client_(config), interval_(interval), checker_([this] { run(); }) {}
   ~ModelReadiness() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -35,9 +37,6 @@ class ModelReadiness {
   const std::string& model() const { return client_.config().model; }
 
  private:
-  static constexpr std::chrono::seconds kInterval{2};
-  static constexpr long kTimeoutMs = 2000;
-
   void run() {
     std::unique_lock<std::mutex> lock(mutex_);
     while (!stopping_) {
@@ -45,14 +44,14 @@ class ModelReadiness {
       std::optional<std::string> answer = ask();
       lock.lock();
       problem_ = std::move(answer);
-      wake_.wait_for(lock, kInterval, [this] { return stopping_; });
+      wake_.wait_for(lock, interval_, [this] { return stopping_; });
     }
   }
 
   std::optional<std::string> ask() const {
     std::vector<std::string> served;
     try {
-      served = client_.list_models(kTimeoutMs);
+      served = client_.list_models(static_cast<long>(interval_.count()));
     } catch (const Error& e) {
       return std::string("the model server is not ready: ") + e.what();
     }
@@ -66,6 +65,7 @@ class ModelReadiness {
   }
 
   const mllm::ChatClient client_;
+  const std::chrono::milliseconds interval_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   bool stopping_ = false;
@@ -84,7 +84,8 @@ void register_health_routes(Router& router, const ServerContext& context) {
   std::shared_ptr<ModelReadiness> readiness;
   if (model.check_ready && !model.base_url.empty()) {
     readiness = std::make_shared<ModelReadiness>(
-        model_client_config(model, context.config.limits.model_json, false));
+        model_client_config(model, context.config.limits.model_json, false),
+        std::chrono::milliseconds(std::max(1L, static_cast<long>(model.check_interval_s * 1000))));
   }
   router.get("/ready", [&context, readiness](const RouteRequest&, httplib::Response& res) {
     const auto store = context.registry.require_store();  // 503 while loading
