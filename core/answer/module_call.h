@@ -40,7 +40,7 @@ struct EgoFrames {
 };
 
 // What the module returned, as it returned it; JSON is made only for the
-// reply (evidence_json) and the model's text (model_instruction).
+// reply (result_json) and the model's text (model_instruction).
 using Result = std::variant<Refusal, tools::ToolResult, bev::RelativeDirectionResult, bev::RouteResult, EgoFrames,
                             ego::AppearanceOrder, SerializedGraph, VideoFrames>;
 
