@@ -74,6 +74,10 @@ tags:
     description: Egocentric frames - ranked by how clearly they show objects, and appearance order.
   - name: answer
     description: Orchestration - a question in, one module's evidence, an answer out.
+  - name: mcp
+    description: The same operations as Model Context Protocol tools (Streamable HTTP transport).
+  - name: inspector
+    description: The web inspector page and this description, built into the server.
 
 paths:
   /health:
@@ -1386,6 +1390,127 @@ paths:
         default:
           $ref: '#/components/responses/OtherError'
 
+  /:
+    get:
+      tags: [inspector]
+      operationId: getInspector
+      summary: The inspector, a single page over this API (scenes, BEVs, ranked frames, answers).
+      description: |
+        Served without a key; the page asks for one when the server requires
+        keys and sends it as a bearer token from the browser. It loads only
+        its own script and style (Content-Security-Policy `default-src 'self'`).
+      responses:
+        '200':
+          description: The page.
+          content:
+            text/html:
+              schema: {type: string}
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        default:
+          $ref: '#/components/responses/OtherError'
+
+  /inspector/{file}:
+    get:
+      tags: [inspector]
+      operationId: getInspectorFile
+      summary: The inspector's script and style.
+      parameters:
+        - name: file
+          in: path
+          required: true
+          schema: {type: string, enum: [inspector.js, inspector.css]}
+      responses:
+        '200':
+          description: The file.
+          content:
+            text/javascript:
+              schema: {type: string}
+            text/css:
+              schema: {type: string}
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        default:
+          $ref: '#/components/responses/OtherError'
+
+  /openapi.yaml:
+    get:
+      tags: [inspector]
+      operationId: getOpenApi
+      summary: This API description, as the server was built with it.
+      responses:
+        '200':
+          description: OpenAPI 3.1 in YAML.
+          content:
+            application/yaml:
+              schema: {type: string}
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        default:
+          $ref: '#/components/responses/OtherError'
+
+  /mcp:
+    post:
+      tags: [mcp]
+      operationId: mcp
+      summary: Model Context Protocol endpoint (JSON-RPC 2.0 over Streamable HTTP).
+      description: |
+        Protocol 2025-06-18 (2025-03-26 accepted in `initialize`). Methods:
+        `initialize`, `notifications/initialized`, `ping`, `tools/list`,
+        `tools/call`. Each tool is one of the REST operations here (list_scenes,
+        describe_scene, count, size, distance, proximity, room,
+        bev_relative_direction, bev_route, rank_frames, appearance_order,
+        answer), its `inputSchema` that operation's request schema with
+        `scene_id` as an argument; it runs through the same route, so a tool's
+        failure is a result with `isError: true` and the route's message, and
+        BEV renderings come back as `image` content (PNG) with the reply as
+        text. Protocol errors are JSON-RPC errors: -32700 parse error (HTTP
+        400), -32600 invalid request, -32601 unknown method, -32602 unknown
+        tool or bad params. No session is kept (no `Mcp-Session-Id`) and the
+        server starts no streams, so `GET /mcp` is 405.
+      parameters:
+        - name: MCP-Protocol-Version
+          in: header
+          required: false
+          schema: {type: string, enum: ['2025-06-18', '2025-03-26']}
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              oneOf:
+                - $ref: '#/components/schemas/JsonRpcMessage'
+                - type: array
+                  minItems: 1
+                  items: {$ref: '#/components/schemas/JsonRpcMessage'}
+            example: {jsonrpc: '2.0', id: 1, method: tools/call, params: {name: count, arguments: {scene_id: apartment, class: chair}}}
+      responses:
+        '200':
+          description: The reply to a request (an array of replies to a batch).
+          content:
+            application/json:
+              schema:
+                oneOf:
+                  - $ref: '#/components/schemas/JsonRpcReply'
+                  - type: array
+                    items: {$ref: '#/components/schemas/JsonRpcReply'}
+              example: {jsonrpc: '2.0', id: 1, result: {}}
+        '202':
+          description: Notifications or responses only; nothing to answer.
+        '400':
+          description: Not JSON (-32700), or an unsupported `MCP-Protocol-Version` (-32600).
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/JsonRpcReply'
+              example: {jsonrpc: '2.0', id: null, error: {code: -32700, message: 'parse error: /: not valid JSON'}}
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        default:
+          $ref: '#/components/responses/OtherError'
+
 components:
   parameters:
     SceneId:
@@ -2300,6 +2425,29 @@ components:
         never_seen:
           type: array
           items: {type: string}
+
+    JsonRpcMessage:
+      type: object
+      required: [jsonrpc]
+      properties:
+        jsonrpc: {const: '2.0'}
+        id: {type: [string, integer]}
+        method: {type: string}
+        params: {type: object}
+
+    JsonRpcReply:
+      type: object
+      required: [jsonrpc, id]
+      properties:
+        jsonrpc: {const: '2.0'}
+        id: {type: [string, integer, 'null']}
+        result: {type: object}
+        error:
+          type: object
+          required: [code, message]
+          properties:
+            code: {type: integer}
+            message: {type: string}
 
     AnswerRequest:
       type: object

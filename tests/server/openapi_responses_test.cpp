@@ -5,7 +5,6 @@
 // Schema 2020-12 mode, as OpenAPI 3.1 requires). Without node or the pinned
 // packages (`npm ci --prefix openapi`) the test skips, and fails under CI=true.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdio>
 #include <fstream>
@@ -94,16 +93,9 @@ class Recorder {
 // Runs the checker (`partial`: without requiring a 2xx of every operation);
 // returns its exit status and what it printed.
 int check(const fs::path& exchanges_file, bool partial, std::string& output) {
-  const std::string command = "node " + (kOpenApiDir / "check_responses.mjs").string() +
-                              (partial ? " --partial " : " ") +
-                              (kOpenApiDir / "openapi.yaml").string() + " " + exchanges_file.string() + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return -1;
-  char buffer[4096];
-  size_t n = 0;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) output.append(buffer, n);
-  const int status = pclose(pipe);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return run_node((kOpenApiDir / "check_responses.mjs").string() + (partial ? " --partial " : " ") +
+                      (kOpenApiDir / "openapi.yaml").string() + " " + exchanges_file.string(),
+                  output);
 }
 
 // A scene whose frame images are a missing file and a path out of its folder.
@@ -234,6 +226,25 @@ void exercise_every_operation(Recorder& r, mock_model::MockProcess& mock) {
   mock.script(json::array({{{"fault", "delay"}, {"ms", 5000}, {"text", "late"}}}));
   ask({{"question", "What color is the sofa?"}, {"backbone", "mllm"}});
   r.send("GET", "/v1/answer");
+
+  // /mcp: a request, a batch, a notification, a parse error, a refused
+  // protocol version, and GET (no server-initiated stream).
+  const json call = {{"jsonrpc", "2.0"}, {"id", 1}, {"method", "tools/call"},
+                     {"params", {{"name", "count"}, {"arguments", {{"scene_id", "apartment"}, {"class", "chair"}}}}}};
+  r.post("/mcp", call);
+  r.post("/mcp", json::array({call, {{"jsonrpc", "2.0"}, {"id", "b"}, {"method", "ping"}}}));
+  r.post("/mcp", {{"jsonrpc", "2.0"}, {"method", "notifications/initialized"}});
+  r.send("POST", "/mcp", "{not json");
+  r.post("/mcp", {{"jsonrpc", "2.0"}, {"id", 2}, {"method", "ping"}}, {{"MCP-Protocol-Version", "1999-01-01"}});
+  r.send("GET", "/mcp");
+
+  // The inspector's files and this description, built into the binary.
+  r.send("GET", "/");
+  r.send("GET", "/inspector/inspector.js");
+  r.send("GET", "/inspector/inspector.css");
+  r.send("GET", "/inspector/missing.js");
+  r.send("GET", "/openapi.yaml");
+  r.send("DELETE", "/openapi.yaml");
 
   // What every POST route refuses alike: another method, an unknown scene, a
   // body that is not JSON, a body over server.body_limit_bytes.
