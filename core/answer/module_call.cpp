@@ -76,12 +76,6 @@ ModuleCall tools_call(const query::ParsedQuestion& q) {
   }
 }
 
-// The BEV knows two facing rules; "same object" is "toward" with the start
-// object itself as the facing landmark (the BEV then uses its normal).
-const char* facing_mode_value(query::FacingMode mode) {
-  return mode == query::FacingMode::BackToObject ? "back_to" : "toward";
-}
-
 ModuleCall bev_call(const query::ParsedQuestion& q, const Settings& s) {
   if (q.family == Family::RoutePlanning) {
     if (!q.route) lacks("a route", Module::Bev);
@@ -94,14 +88,13 @@ ModuleCall bev_call(const query::ParsedQuestion& q, const Settings& s) {
     if (!waypoints.empty()) waypoints.pop_back();
     return {"bev_route",
             {{"start", instance_name_of(r.start)},
-             {"facing", r.facing_is_start || r.facing_mode == query::FacingMode::SameObject
-                            ? instance_name_of(r.start)
-                            : instance_name_of(r.facing)},
-             {"facing_mode", facing_mode_value(r.facing_mode)},
+             // The start object as its own facing landmark: the BEV takes its normal.
+             {"facing", instance_name_of(r.facing_is_start ? r.start : r.facing)},
+             {"facing_mode", route::facing_mode_name(r.facing_mode)},
              {"waypoints", waypoints},
              {"target", instance_name_of(r.goal)},
-             {"width", s.bev_width},
-             {"height", s.bev_height}}};
+             {"width", s.bev.canvas.width},
+             {"height", s.bev.canvas.height}}};
   }
   if (q.standing && q.facing && q.target) {
     const std::vector<std::string> classes = {name_of(*q.standing), name_of(*q.facing), name_of(*q.target)};
@@ -110,8 +103,8 @@ ModuleCall bev_call(const query::ParsedQuestion& q, const Settings& s) {
              {"facing", instance_name_of(*q.facing)},
              {"target", instance_name_of(*q.target)},
              {"classes", classes},
-             {"width", s.bev_width},
-             {"height", s.bev_height}}};
+             {"width", s.bev.canvas.width},
+             {"height", s.bev.canvas.height}}};
   }
   // Ablation: a heading-aligned view of what the question names, standing at
   // the first object and facing the second.
@@ -122,8 +115,8 @@ ModuleCall bev_call(const query::ParsedQuestion& q, const Settings& s) {
            {"facing", names[1]},
            {"target", names.back()},
            {"classes", names},
-           {"width", s.bev_width},
-           {"height", s.bev_height}}};
+           {"width", s.bev.canvas.width},
+           {"height", s.bev.canvas.height}}};
 }
 
 ModuleCall ego_call(const query::ParsedQuestion& q, const std::optional<int>& k,

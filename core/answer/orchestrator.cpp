@@ -52,9 +52,9 @@ Modes read_modes(const AnswerRequest& request, const Settings& settings, bool ha
                                  {"tools", Method::Tools},
                                  {"bev", Method::Bev},
                                  {"ego", Method::Ego}});
-  if (request.k && (*request.k < 1 || *request.k > settings.max_k)) {
+  if (request.k && (*request.k < 1 || *request.k > settings.budgets.max_k)) {
     throw Error(ErrorKind::InvalidRequest,
-                "'k' must be between 1 and " + std::to_string(settings.max_k), {{"field", "/k"}});
+                "'k' must be between 1 and " + std::to_string(settings.budgets.max_k), {{"field", "/k"}});
   }
   if ((modes.backbone == BackboneKind::Mllm || modes.routing == Routing::Model) && !has_model) {
     throw Error(ErrorKind::InvalidRequest,
@@ -100,6 +100,16 @@ std::string question_block(const query::ParsedQuestion& q) {
 }
 
 }  // namespace
+
+Budgets Budgets::from_json(const json_input::Reader& section) {
+  section.allow_only({"max_k", "video_frames"});
+  Budgets budgets;
+  budgets.max_k = static_cast<int>(section.field("max_k").integer(1, 1000));
+  budgets.video_frames = static_cast<int>(section.field("video_frames").integer(1, budgets.max_k));
+  return budgets;
+}
+
+json Budgets::to_json() const { return {{"max_k", max_k}, {"video_frames", video_frames}}; }
 
 const char* module_name(Module module) {
   switch (module) {
@@ -203,7 +213,7 @@ detail::Evidence rules_routed(const scene::Scene& scene, const query::ParsedQues
                               const Settings& settings, const ImageReader& images) {
   const detail::ModuleCall call = detail::call_for(parsed, module, settings, k);
   auto refused = [&](const std::exception& e) {
-    return detail::Evidence{module, call, {{"error", e.what()}}, {}, ""};
+    return detail::Evidence{module, call, detail::Refusal{e.what()}, {}};
   };
   try {
     return detail::execute(scene, call, settings, images);
@@ -218,10 +228,11 @@ detail::Evidence rules_routed(const scene::Scene& scene, const query::ParsedQues
 
 // The final model turn: the evidence as text and images, after the routing
 // call and its result when the model chose the module. Returns the model's ms.
-double answer_by_model(const query::ParsedQuestion& parsed, const Gathered& gathered, const Backbone& model,
-                       const Settings& settings, const std::string& request_id, AnswerResult& result) {
+double answer_by_model(const scene::Scene& scene, const query::ParsedQuestion& parsed, const Gathered& gathered,
+                       const Backbone& model, const Settings& settings, const std::string& request_id,
+                       AnswerResult& result) {
   const detail::Evidence& evidence = gathered.evidence;
-  const std::string instruction = detail::model_instruction(parsed, evidence);
+  const std::string instruction = detail::model_instruction(parsed, scene, evidence);
   const std::vector<ModelImage> images(
       evidence.images.begin(),
       evidence.images.begin() + std::min<size_t>(evidence.images.size(), settings.max_images));
@@ -235,7 +246,7 @@ double answer_by_model(const query::ParsedQuestion& parsed, const Gathered& gath
     ModelMessage tool_result;
     tool_result.role = "tool";
     tool_result.tool_call_id = call["id"];
-    tool_result.text = evidence.data.dump();
+    tool_result.text = result.evidence.at("result").dump();  // the result as the reply shows it
     final_turn.messages = {user_turn(question_block(parsed)), called, tool_result, user_turn(instruction, images)};
   } else {
     final_turn.messages = {user_turn(instruction, images)};
@@ -276,7 +287,7 @@ AnswerResult Orchestrator::answer(const scene::Scene& scene, const AnswerRequest
   if (modes.method == Method::SerializedGraph) {
     gathered.evidence = detail::serialized_graph_evidence(scene);
   } else if (modes.method == Method::Video) {
-    gathered.evidence = detail::video_evidence(scene, request.k.value_or(settings_.video_frames), images_);
+    gathered.evidence = detail::video_evidence(scene, request.k.value_or(settings_.budgets.video_frames), images_);
   } else if (modes.routing == Routing::Model) {
     gathered = route_by_model(scene, parsed, *model_, settings_, images_, request.request_id);
   } else {
@@ -287,7 +298,7 @@ AnswerResult Orchestrator::answer(const scene::Scene& scene, const AnswerRequest
   result.module = module_name(evidence.module);
   result.timings.evidence_ms = ms_since(evidence_start) - gathered.model_ms;
   result.evidence = {{"call", {{"name", evidence.call.name}, {"arguments", evidence.call.arguments}}},
-                     {"result", evidence.data},
+                     {"result", detail::result_json(scene, evidence)},
                      {"images", evidence.images.size()},
                      {"question", parsed.to_json()}};
 
@@ -298,7 +309,7 @@ AnswerResult Orchestrator::answer(const scene::Scene& scene, const AnswerRequest
     result.needs_model = result.answer.is_null();
     if (result.needs_model) result.needs_model_reason = why_not;
   } else {
-    model_ms += answer_by_model(parsed, gathered, *model_, settings_, request.request_id, result);
+    model_ms += answer_by_model(scene, parsed, gathered, *model_, settings_, request.request_id, result);
   }
   if (!gathered.routing_call.is_null()) {
     if (result.model.is_null()) result.model = {{"name", model_->name()}};
