@@ -138,4 +138,10 @@ void write_config(const std::filesystem::path& file, const json& patch) {
   write_json(file, config);
 }
 
+std::filesystem::path write_keyed_config(const std::filesystem::path& dir, const std::string& key) {
+  std::ofstream(dir / "keys.txt") << key << "\n";
+  write_config(dir / "graft.json", {{"server", {{"api_keys_file", (dir / "keys.txt").string()}}}});
+  return dir / "graft.json";
+}
+
 }  // namespace graft::testing

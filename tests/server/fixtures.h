@@ -32,4 +32,8 @@ void write_scene_folder(const std::filesystem::path& folder);
 // (merge_patch), written to `file`.
 void write_config(const std::filesystem::path& file, const nlohmann::json& patch);
 
+// A config in `dir` (graft.json) whose one inbound API key, in dir/keys.txt,
+// is `key`; returns the config's path.
+std::filesystem::path write_keyed_config(const std::filesystem::path& dir, const std::string& key);
+
 }  // namespace graft::testing

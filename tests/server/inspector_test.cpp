@@ -89,9 +89,7 @@ TEST_F(InspectorTest, TheEmbeddedFilesAreServedAsBuilt) {
 // for the key its API calls send); the API itself is not.
 TEST(InspectorKeys, ThePageNeedsNoKeyAndTheApiStillDoes) {
   const fs::path dir = make_temp_dir("inspector_keys");
-  std::ofstream(dir / "keys.txt") << "inspector-test-key\n";
-  write_config(dir / "graft.json", {{"server", {{"api_keys_file", (dir / "keys.txt").string()}}}});
-  ServerProcess server({GRAFT_SERVER_BINARY, "--config", (dir / "graft.json").string(), "--scenes", kSampleScene,
+  ServerProcess server({GRAFT_SERVER_BINARY, "--config", write_keyed_config(dir, "inspector-test-key").string(), "--scenes", kSampleScene,
                         "--port", "0"},
                        dir / "server.log");
   httplib::Client client("127.0.0.1", server.port());

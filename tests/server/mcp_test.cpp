@@ -157,9 +157,7 @@ TEST_F(McpTest, NotificationsBatchesAndGet) {
 // checks it once; the tools' in-process requests then run unchecked).
 TEST(McpKeys, TheEndpointNeedsTheKeyItsToolsNeed) {
   const fs::path dir = make_temp_dir("mcp_keys");
-  std::ofstream(dir / "keys.txt") << "mcp-test-key\n";
-  write_config(dir / "graft.json", {{"server", {{"api_keys_file", (dir / "keys.txt").string()}}}});
-  ServerProcess server({GRAFT_SERVER_BINARY, "--config", (dir / "graft.json").string(), "--scenes", kSampleScene,
+  ServerProcess server({GRAFT_SERVER_BINARY, "--config", write_keyed_config(dir, "mcp-test-key").string(), "--scenes", kSampleScene,
                         "--port", "0"},
                        dir / "server.log");
   httplib::Client client("127.0.0.1", server.port());

@@ -322,9 +322,7 @@ TEST(OpenApiResponses, EveryOperationRepliesAsDocumented) {
 TEST(OpenApiResponses, KeyedRepliesAsDocumented) {
   GRAFT_REQUIRE_NODE_TOOLING(kOpenApiDir, "ajv", "yaml");
   const fs::path dir = make_temp_dir("openapi_keyed");
-  std::ofstream(dir / "keys.txt") << "openapi-test-key-1\n";
-  write_config(dir / "graft.json", {{"server", {{"api_keys_file", (dir / "keys.txt").string()}}}});
-  ServerProcess server({GRAFT_SERVER_BINARY, "--config", (dir / "graft.json").string(), "--scenes", kSampleScene,
+  ServerProcess server({GRAFT_SERVER_BINARY, "--config", write_keyed_config(dir, "openapi-test-key-1").string(), "--scenes", kSampleScene,
                         "--port", "0"},
                        dir / "server.log");
   httplib::Client probe("127.0.0.1", server.port());
