@@ -161,7 +161,11 @@ struct RouteRequest {
 constexpr double kTurnBackDeg = 135.0;
 Turn classify_turn(double signed_angle_deg);
 
-struct RouteStep {
+// One leg of the drawn walk, as the route key lists it ("steps" in the reply).
+// Not a route step of a question (query::RouteStep, an instruction as
+// written): a leg is geometry, a place walked to with its mark and position;
+// what the two share, Turn and FacingMode, is in common/route_vocabulary.h.
+struct RouteLeg {
   int step = 0;  // 1-based
   int mark = 0;
   std::string name;
@@ -191,7 +195,7 @@ std::string heading_source_name(HeadingSource source, bool reversed);
 struct RouteResult {
   Image image;
   std::vector<Mark> marks;  // route points in visiting order, then facing, then the rest
-  std::vector<RouteStep> steps;
+  std::vector<RouteLeg> steps;
   std::vector<RouteTurn> turns;  // turns[0] at the start, turns[i] at waypoint i
   ObserverTransform transform;
   HeadingSource heading_source = HeadingSource::StartToFacing;

@@ -68,7 +68,7 @@ nlohmann::json to_json(const RouteResult& r) {
   nlohmann::json marks = nlohmann::json::array(), steps = nlohmann::json::array(),
                  turns = nlohmann::json::array();
   for (const Mark& m : r.marks) marks.push_back(to_json(m));
-  for (const RouteStep& s : r.steps)
+  for (const RouteLeg& s : r.steps)
     steps.push_back({{"step", s.step},
                      {"mark", s.mark},
                      {"name", s.name},

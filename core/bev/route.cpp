@@ -207,7 +207,7 @@ RouteResult render_route(const scene::Scene& scene, const RouteRequest& request,
     result.turns.push_back({from.number, from.name, angle, classify_turn(angle)});
     if (leg.norm() >= kCoincidentM) direction = leg;
 
-    RouteStep step;
+    RouteLeg step;
     step.step = static_cast<int>(k);
     step.mark = to.number;
     step.name = to.name;
