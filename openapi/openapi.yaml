@@ -182,7 +182,7 @@ paths:
         latency histograms per route (`graft_http_request_duration_seconds`),
         model calls by outcome (`graft_model_calls_total`: ok, timeout,
         upstream_error, rate_limited, invalid_request, error) with their
-        duration (`graft_model_call_duration_seconds`), model calls in flight
+        duration by outcome (`graft_model_call_duration_seconds`), model calls in flight
         and queued at the gate (`graft_model_calls_in_flight`,
         `graft_model_calls_queued`), scenes loaded and failed
         (`graft_scenes_loaded`, `graft_scenes_failed`) and

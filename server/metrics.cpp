@@ -85,7 +85,10 @@ void Histogram::write(std::string& out, const std::string& name, const std::stri
   sample(out, name + "_count", labels, std::to_string(cumulative));
 }
 
-ServerMetrics::ServerMetrics() : model_duration_(kModelBuckets) { set_routes({}); }
+ServerMetrics::ServerMetrics() {
+  for (int i = 0; i < kOutcomes; ++i) model_duration_.push_back(std::make_unique<Histogram>(kModelBuckets));
+  set_routes({});
+}
 
 void ServerMetrics::set_routes(const std::vector<std::string>& patterns) {
   routes_.clear();
@@ -108,7 +111,7 @@ void ServerMetrics::record_request(int route, int status, double seconds) {
 
 void ServerMetrics::record_model_call(ModelOutcome outcome, double seconds) {
   model_calls_[static_cast<int>(outcome)].fetch_add(1, std::memory_order_relaxed);
-  model_duration_.observe(seconds);
+  model_duration_[static_cast<int>(outcome)]->observe(seconds);
 }
 
 std::string ServerMetrics::render() const {
@@ -135,8 +138,13 @@ std::string ServerMetrics::render() const {
            std::to_string(load(model_calls_[i])));
   }
   header(out, "graft_model_call_duration_seconds", "histogram",
-         "Duration of model calls, time waiting for a place included.");
-  model_duration_.write(out, "graft_model_call_duration_seconds", "");
+         "Duration of model calls by outcome, time waiting for a place included.");
+  for (int i = 0; i < kOutcomes; ++i) {
+    if (model_duration_[i]->count() > 0) {
+      model_duration_[i]->write(out, "graft_model_call_duration_seconds",
+                                std::string("outcome=\"") + kOutcomeNames[i] + "\"");
+    }
+  }
 
   const ModelGate::Load gate = gate_ ? gate_->load() : ModelGate::Load{};
   header(out, "graft_model_calls_in_flight", "gauge", "Model calls being answered (at most model.max_concurrent).");

@@ -9,7 +9,8 @@
 //   graft_http_request_duration_seconds{route}      histogram, time to the response
 //   graft_model_calls_total{outcome}                counter: ok, timeout, upstream_error,
 //                                                    rate_limited, invalid_request, error
-//   graft_model_call_duration_seconds               histogram, queueing at the gate included
+//   graft_model_call_duration_seconds{outcome}      histogram per outcome, queueing at the
+//                                                    gate included
 //   graft_model_calls_in_flight, graft_model_calls_queued   gauges (model.max_concurrent /
 //                                                    model.max_queue bound them)
 //   graft_scenes_loaded, graft_scenes_failed        gauges (0 while loading)
@@ -77,7 +78,7 @@ class ServerMetrics {
   std::vector<std::unique_ptr<Route>> routes_;  // set_routes order, then "unmatched"
   static constexpr int kOutcomes = 6;
   std::atomic<std::uint64_t> model_calls_[kOutcomes] = {};
-  Histogram model_duration_;
+  std::vector<std::unique_ptr<Histogram>> model_duration_;  // by outcome
   std::shared_ptr<const ModelGate> gate_;
   const SceneRegistry* registry_ = nullptr;
 };

@@ -287,7 +287,9 @@ TEST_F(MetricsScrape, CountsTheTrafficInTheExpositionFormat) {
   EXPECT_EQ(first.value(R"(graft_model_calls_total{outcome="upstream_error"})"), 1);
   EXPECT_EQ(first.value(R"(graft_model_calls_total{outcome="timeout"})"), 1);
   EXPECT_EQ(first.value(R"(graft_model_calls_total{outcome="rate_limited"})"), 0);
-  EXPECT_EQ(first.value("graft_model_call_duration_seconds_count{}"), 3);
+  EXPECT_EQ(first.value(R"(graft_model_call_duration_seconds_count{outcome="ok"})"), 1);
+  EXPECT_EQ(first.value(R"(graft_model_call_duration_seconds_count{outcome="upstream_error"})"), 1);
+  EXPECT_EQ(first.value(R"(graft_model_call_duration_seconds_count{outcome="timeout"})"), 1);
   EXPECT_EQ(first.value("graft_model_calls_in_flight{}"), 0);
   EXPECT_EQ(first.value("graft_model_calls_queued{}"), 0);
   EXPECT_EQ(first.types.at("graft_http_request_duration_seconds"), "histogram");
