@@ -34,6 +34,14 @@ struct RpcError {
   std::string message;
 };
 
+// `object[key]` when it is a string; empty when absent or of another type
+// (json::value would throw on a number, answering a 400 outside JSON-RPC).
+std::string string_member(const json& object, const char* key) {
+  if (!object.is_object()) return "";
+  const auto found = object.find(key);
+  return found != object.end() && found->is_string() ? found->get<std::string>() : "";
+}
+
 json rpc_error(const json& id, int code, const std::string& message) {
   return {{"jsonrpc", "2.0"}, {"id", id}, {"error", {{"code", code}, {"message", message}}}};
 }
@@ -53,7 +61,7 @@ json tool_listing() {
 }
 
 json initialize_result(const json& params) {
-  const std::string asked = params.is_object() ? params.value("protocolVersion", "") : "";
+  const std::string asked = string_member(params, "protocolVersion");
   return {{"protocolVersion", supported_version(asked) ? asked : kProtocolVersions[0]},
           {"capabilities", {{"tools", {{"listChanged", false}}}}},
           {"serverInfo", {{"name", "graft-server"}, {"title", "GraFT server"}, {"version", "0.1.0"}}},
@@ -98,7 +106,7 @@ class McpEndpoint {
  private:
   // The reply to one message; nothing for a notification or a response.
   std::optional<json> answer(const json& message, const httplib::Request& http) const {
-    if (!message.is_object() || message.value("jsonrpc", "") != "2.0") {
+    if (string_member(message, "jsonrpc") != "2.0") {
       return rpc_error(nullptr, kInvalidRequest, "not a JSON-RPC 2.0 message");
     }
     const bool has_id = message.contains("id");

@@ -76,6 +76,8 @@ TEST_F(McpTest, InitializeNegotiatesTheProtocolVersion) {
   EXPECT_EQ(older.body["result"]["protocolVersion"], "2025-03-26") << "a supported older version is kept";
   const Reply unknown = rpc(request("initialize", {{"protocolVersion", "2030-01-01"}}));
   EXPECT_EQ(unknown.body["result"]["protocolVersion"], "2025-06-18") << "otherwise the server offers its own";
+  const Reply not_a_string = rpc(request("initialize", {{"protocolVersion", 20250618}}));
+  EXPECT_EQ(not_a_string.body["result"]["protocolVersion"], "2025-06-18") << not_a_string.raw;
 }
 
 TEST_F(McpTest, ToolResultsAndToolFailures) {
@@ -115,6 +117,9 @@ TEST_F(McpTest, ProtocolErrorsAreJsonRpcErrors) {
 
   const Reply not_rpc = rpc(json{{"hello", "world"}});
   EXPECT_EQ(not_rpc.body["error"]["code"], -32600) << not_rpc.raw;
+  const Reply numeric_version = rpc(json{{"jsonrpc", 2}, {"id", 1}, {"method", "ping"}});
+  EXPECT_EQ(numeric_version.body["error"]["code"], -32600) << "a JSON-RPC error, not the REST shape: "
+                                                            << numeric_version.raw;
   const Reply bad_id = rpc(json{{"jsonrpc", "2.0"}, {"id", json::array()}, {"method", "ping"}});
   EXPECT_EQ(bad_id.body["error"]["code"], -32600) << bad_id.raw;
   const Reply unknown_method = rpc(request("resources/list"));
