@@ -35,12 +35,7 @@ class InspectorTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = make_temp_dir("inspector");
-    server_ = std::make_unique<ServerProcess>(
-        std::vector<std::string>{GRAFT_SERVER_BINARY, "--config", GRAFT_CONFIG_FILE, "--scenes", kSampleScene,
-                                 "--port", "0"},
-        dir_ / "server.log");
-    httplib::Client client("127.0.0.1", server_->port());
-    ASSERT_TRUE(wait_until_ready(client)) << server_->log();
+    server_ = start_ready_server(GRAFT_CONFIG_FILE, kSampleScene, dir_);
   }
   fs::path dir_;
   std::unique_ptr<ServerProcess> server_;
@@ -89,11 +84,8 @@ TEST_F(InspectorTest, TheEmbeddedFilesAreServedAsBuilt) {
 // for the key its API calls send); the API itself is not.
 TEST(InspectorKeys, ThePageNeedsNoKeyAndTheApiStillDoes) {
   const fs::path dir = make_temp_dir("inspector_keys");
-  ServerProcess server({GRAFT_SERVER_BINARY, "--config", write_keyed_config(dir, "inspector-test-key").string(), "--scenes", kSampleScene,
-                        "--port", "0"},
-                       dir / "server.log");
-  httplib::Client client("127.0.0.1", server.port());
-  ASSERT_TRUE(wait_until_ready(client)) << server.log();
+  const auto server = start_ready_server(write_keyed_config(dir, "inspector-test-key"), kSampleScene, dir);
+  httplib::Client client("127.0.0.1", server->port());
   for (const char* url : {"/", "/inspector/inspector.js", "/inspector/inspector.css", "/openapi.yaml"}) {
     EXPECT_EQ(get(client, url).status, 200) << url;
   }

@@ -25,11 +25,7 @@ class McpTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new fs::path(make_temp_dir("mcp"));
-    server_ = new ServerProcess({GRAFT_SERVER_BINARY, "--config", GRAFT_CONFIG_FILE, "--scenes", kSampleScene,
-                                 "--port", "0"},
-                                *dir_ / "server.log");
-    httplib::Client client("127.0.0.1", server_->port());
-    ASSERT_TRUE(wait_until_ready(client)) << server_->log();
+    server_ = start_ready_server(GRAFT_CONFIG_FILE, kSampleScene, *dir_).release();
   }
   static void TearDownTestSuite() {
     delete server_;
@@ -162,11 +158,8 @@ TEST_F(McpTest, NotificationsBatchesAndGet) {
 // checks it once; the tools' in-process requests then run unchecked).
 TEST(McpKeys, TheEndpointNeedsTheKeyItsToolsNeed) {
   const fs::path dir = make_temp_dir("mcp_keys");
-  ServerProcess server({GRAFT_SERVER_BINARY, "--config", write_keyed_config(dir, "mcp-test-key").string(), "--scenes", kSampleScene,
-                        "--port", "0"},
-                       dir / "server.log");
-  httplib::Client client("127.0.0.1", server.port());
-  ASSERT_TRUE(wait_until_ready(client)) << server.log();
+  const auto server = start_ready_server(write_keyed_config(dir, "mcp-test-key"), kSampleScene, dir);
+  httplib::Client client("127.0.0.1", server->port());
   const std::string count = json{{"jsonrpc", "2.0"}, {"id", 1}, {"method", "tools/call"},
                                  {"params", {{"name", "count"}, {"arguments", {{"scene_id", "apartment"}, {"class", "chair"}}}}}}
                                 .dump();

@@ -322,12 +322,8 @@ TEST(OpenApiResponses, EveryOperationRepliesAsDocumented) {
 TEST(OpenApiResponses, KeyedRepliesAsDocumented) {
   GRAFT_REQUIRE_NODE_TOOLING(kOpenApiDir, "ajv", "yaml");
   const fs::path dir = make_temp_dir("openapi_keyed");
-  ServerProcess server({GRAFT_SERVER_BINARY, "--config", write_keyed_config(dir, "openapi-test-key-1").string(), "--scenes", kSampleScene,
-                        "--port", "0"},
-                       dir / "server.log");
-  httplib::Client probe("127.0.0.1", server.port());
-  ASSERT_TRUE(wait_until_ready(probe)) << server.log();
-  Recorder r(server.port());
+  const auto server = start_ready_server(write_keyed_config(dir, "openapi-test-key-1"), kSampleScene, dir);
+  Recorder r(server->port());
   const std::string s = "/v1/scenes/apartment";
   r.send("GET", "/health");
   r.send("GET", "/ready");

@@ -1,5 +1,7 @@
 #include "server_process.h"
 
+#include "http_helpers.h"
+
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -128,6 +130,18 @@ int run_to_exit(const std::vector<std::string>& args, std::string& out, std::str
 int run_to_exit(const std::vector<std::string>& args, std::string& output, double timeout_s) {
   std::string ignored;
   return run_to_exit(args, ignored, output, timeout_s);
+}
+
+std::unique_ptr<ServerProcess> start_ready_server(const std::filesystem::path& config,
+                                                  const std::filesystem::path& scenes,
+                                                  const std::filesystem::path& dir) {
+  auto server = std::make_unique<ServerProcess>(
+      std::vector<std::string>{GRAFT_SERVER_BINARY, "--config", config.string(), "--scenes", scenes.string(),
+                               "--port", "0"},
+      dir / "server.log");
+  httplib::Client client("127.0.0.1", server->port());
+  if (!wait_until_ready(client)) throw std::runtime_error("graft-server never became ready; log:\n" + server->log());
+  return server;
 }
 
 }  // namespace graft::testing

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,13 @@ class ServerProcess {
   bool exited_ = false;
   std::filesystem::path log_file_;
 };
+
+// graft-server with `config` serving `scenes` on a free loopback port, its
+// log in dir/server.log, returned once GET /ready answers 200. Throws
+// std::runtime_error (with the log) when it never gets there.
+std::unique_ptr<ServerProcess> start_ready_server(const std::filesystem::path& config,
+                                                  const std::filesystem::path& scenes,
+                                                  const std::filesystem::path& dir);
 
 // Runs the binary to completion (for command-line errors); returns the exit
 // status (-1: killed after `timeout_s`) and fills `output` with what it wrote
