@@ -7,10 +7,6 @@ namespace {
 
 using nlohmann::json;
 
-json nonempty_string(const std::string& description) {
-  return {{"type", "string"}, {"minLength", 1}, {"description", description}};
-}
-
 json strings(const std::string& description, bool at_least_one = false) {
   json schema = {{"type", "array"}, {"items", {{"type", "string"}, {"minLength", 1}}}, {"description", description}};
   if (at_least_one) schema["minItems"] = 1;
@@ -35,16 +31,9 @@ json ego_params() {
             {"k", {{"type", "integer"}, {"minimum", 1}}}}}};
 }
 
-json object_schema(json properties, json required) {
-  return {{"type", "object"},
-          {"properties", std::move(properties)},
-          {"required", std::move(required)},
-          {"additionalProperties", false}};
-}
-
 // `schema` with the scene_id the REST route takes in its path, required and first.
 json with_scene_id(json schema) {
-  json properties = {{"scene_id", nonempty_string("The scene, as list_scenes names it.")}};
+  json properties = {{"scene_id", tools::string_property("The scene, as list_scenes names it.")}};
   for (auto& [key, value] : schema["properties"].items()) properties[key] = value;
   json required = {"scene_id"};
   for (const auto& r : schema["required"]) required.push_back(r);
@@ -56,9 +45,9 @@ json with_scene_id(json schema) {
 std::vector<McpTool> build() {
   std::vector<McpTool> out;
   out.push_back({"list_scenes", "The loaded scenes (id, format, dataset, object, room and frame counts) and files that failed.",
-                 object_schema(json::object(), json::array()), "GET", "/v1/scenes", "listScenes"});
+                 tools::object_schema(json::object(), json::array()), "GET", "/v1/scenes", "listScenes"});
   out.push_back({"describe_scene", "One scene: its rooms, and its classes with counts and instance ids.",
-                 with_scene_id(object_schema(json::object(), json::array())), "GET", "/v1/scenes/{scene_id}",
+                 with_scene_id(tools::object_schema(json::object(), json::array())), "GET", "/v1/scenes/{scene_id}",
                  "getScene"});
   for (const json& definition : tools::tool_definitions()) {
     const json& function = definition["function"];
@@ -72,9 +61,9 @@ std::vector<McpTool> build() {
       {"bev_relative_direction",
        "A heading-aligned bird's-eye view for 'standing by A, facing B, where is C?': the PNG (the observer at "
        "the centre, facing up), its key, and the direction read from the geometry.",
-       with_scene_id(object_schema({{"standing", nonempty_string("Where the observer stands (class or object id).")},
-                                    {"facing", nonempty_string("What the observer faces.")},
-                                    {"target", nonempty_string("The object asked about.")},
+       with_scene_id(tools::object_schema({{"standing", tools::string_property("Where the observer stands (class or object id).")},
+                                    {"facing", tools::string_property("What the observer faces.")},
+                                    {"target", tools::string_property("The object asked about.")},
                                     {"classes", strings("Further classes to draw.")},
                                     {"width", canvas_side("width")},
                                     {"height", canvas_side("height")}},
@@ -84,11 +73,11 @@ std::vector<McpTool> build() {
       {"bev_route",
        "A route bird's-eye view: start, heading, numbered landmarks in walking order and the target, with the "
        "turn at each landmark read from the geometry.",
-       with_scene_id(object_schema({{"start", nonempty_string("Where the walk begins.")},
-                                    {"facing", nonempty_string("What the walker faces (or has at its back).")},
+       with_scene_id(tools::object_schema({{"start", tools::string_property("Where the walk begins.")},
+                                    {"facing", tools::string_property("What the walker faces (or has at its back).")},
                                     {"facing_mode", {{"type", "string"}, {"enum", {"toward", "back_to"}}}},
                                     {"waypoints", strings("Landmarks in walking order.")},
-                                    {"target", nonempty_string("Where the walk ends.")},
+                                    {"target", tools::string_property("Where the walk ends.")},
                                     {"width", canvas_side("width")},
                                     {"height", canvas_side("height")}},
                                    {"start", "facing", "target"})),
@@ -96,14 +85,14 @@ std::vector<McpTool> build() {
   out.push_back({"rank_frames",
                  "The scene's posed frames that best show the objects (by the geometric visibility score), each "
                  "with every score term; give exactly one of classes and object_ids.",
-                 with_scene_id(object_schema({{"classes", strings("Classes whose instances are the targets.")},
+                 with_scene_id(tools::object_schema({{"classes", strings("Classes whose instances are the targets.")},
                                               {"object_ids", strings("Objects that are the targets.")},
                                               {"k", {{"type", "integer"}, {"minimum", 1}}},
                                               {"params", ego_params()}},
                                              json::array())),
                  "POST", "/v1/scenes/{scene_id}/frames/rank", "rankFrames"});
   out.push_back({"appearance_order", "The order in which the classes first appear along the camera's walk.",
-                 with_scene_id(object_schema({{"classes", strings("The classes to order.", true)},
+                 with_scene_id(tools::object_schema({{"classes", strings("The classes to order.", true)},
                                               {"params", ego_params()}},
                                              {"classes"})),
                  "POST", "/v1/scenes/{scene_id}/appearance-order", "appearanceOrder"});
@@ -111,8 +100,8 @@ std::vector<McpTool> build() {
       {"answer",
        "A spatial question about the scene answered end to end: routed to one module (tools, BEV or frames), "
        "answered by the deterministic rules or the configured model, with the evidence.",
-       object_schema({{"scene_id", nonempty_string("The scene, as list_scenes names it.")},
-                      {"question", nonempty_string("The question.")},
+       tools::object_schema({{"scene_id", tools::string_property("The scene, as list_scenes names it.")},
+                      {"question", tools::string_property("The question.")},
                       {"options", {{"type", "array"}, {"maxItems", 26}, {"items", {{"type", "string"}, {"minLength", 1}}}}},
                       {"backbone", {{"type", "string"}, {"enum", {"rules", "mllm"}}}},
                       {"routing", {{"type", "string"}, {"enum", {"rules", "model"}}}},

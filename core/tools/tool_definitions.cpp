@@ -12,17 +12,6 @@ namespace {
 
 using nlohmann::json;
 
-json string_property(const std::string& description) {
-  return {{"type", "string"}, {"minLength", 1}, {"description", description}};
-}
-
-json object_schema(json properties, json required) {
-  return {{"type", "object"},
-          {"properties", std::move(properties)},
-          {"required", std::move(required)},
-          {"additionalProperties", false}};
-}
-
 json point_json(const geometry::Vec3& p) { return json::array({p.x(), p.y(), p.z()}); }
 
 json distance_json(const DistanceResult& d) {
@@ -190,6 +179,17 @@ void validate_arguments(const ToolSpec& spec, const json& arguments) {
 }
 
 }  // namespace
+
+json string_property(const std::string& description) {
+  return {{"type", "string"}, {"minLength", 1}, {"description", description}};
+}
+
+json object_schema(json properties, json required) {
+  return {{"type", "object"},
+          {"properties", std::move(properties)},
+          {"required", std::move(required)},
+          {"additionalProperties", false}};
+}
 
 const std::vector<std::string>& tool_names() {
   static const std::vector<std::string> names = [] {

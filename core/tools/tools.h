@@ -71,6 +71,12 @@ RoomResult room(const scene::Scene& scene, const std::optional<std::string>& roo
 const std::vector<std::string>& tool_names();
 nlohmann::json tool_definitions();
 
+// The JSON Schema pieces those definitions are built from, for other tool
+// surfaces (the MCP endpoint) to describe their arguments the same way:
+// a non-empty string, and a closed object with the given required keys.
+nlohmann::json string_property(const std::string& description);
+nlohmann::json object_schema(nlohmann::json properties, nlohmann::json required);
+
 // One tool's result, as the tool returned it.
 using ToolResult = std::variant<CountResult, SizeResult, DistanceResult, ProximityResult, RoomResult>;
 
