@@ -132,6 +132,34 @@ TEST_F(McpTest, ProtocolErrorsAreJsonRpcErrors) {
   EXPECT_EQ(version.status, 400) << "an unsupported negotiated version is refused";
 }
 
+// Hostile bodies meet the one bounded reader before any JSON-RPC is read:
+// each is a -32700 parse error (HTTP 400) naming what the reader refused, and
+// the server goes on serving.
+TEST_F(McpTest, HostileBodiesAreParseErrorsFromTheBoundedReader) {
+  const std::string deep = std::string(60000, '[') + std::string(60000, ']');
+  const std::string long_string = R"({"jsonrpc":"2.0","id":1,"method":")" + std::string(1000000, 'a') + "\"}";
+  const struct {
+    const char* what;
+    std::string body;
+    const char* problem;
+  } cases[] = {
+      {"nested 60,000 deep", deep, "nested deeper than 64 levels"},
+      {"a 1 MB string", long_string, "string longer than 65536 bytes"},
+      {"NaN", R"({"jsonrpc":"2.0","id":NaN,"method":"ping"})", "invalid JSON"},
+      {"1e400", R"({"jsonrpc":"2.0","id":1e400,"method":"ping"})", "number is not finite"},
+      {"invalid UTF-8", "{\"jsonrpc\":\"2.0\",\"id\":1,\"method\":\"\xff\"}", "invalid JSON"},
+      {"trailing garbage", R"({"jsonrpc":"2.0","id":1,"method":"ping"} x)", "invalid JSON"},
+  };
+  for (const auto& c : cases) {
+    const Reply reply = rpc(c.body);
+    EXPECT_EQ(reply.status, 400) << c.what;
+    EXPECT_EQ(reply.body["error"]["code"], -32700) << c.what << ": " << reply.raw.substr(0, 300);
+    EXPECT_NE(reply.body["error"]["message"].get<std::string>().find(c.problem), std::string::npos)
+        << c.what << ": " << reply.raw.substr(0, 300);
+  }
+  EXPECT_EQ(rpc(request("ping")).body["result"], json::object()) << "still serving";
+}
+
 TEST_F(McpTest, NotificationsBatchesAndGet) {
   const Reply notification = rpc(json{{"jsonrpc", "2.0"}, {"method", "notifications/initialized"}});
   EXPECT_EQ(notification.status, 202);
