@@ -109,7 +109,8 @@ std::string undetermined(const query::ParsedQuestion& q, const scene::Scene& sce
       }
       return "";
     case Family::VisualAttribute:
-    case Family::ObjectLocation: return "";  // rules_answer gives the reason
+    case Family::ObjectLocation:
+    case Family::ObjectQuery: return "";  // rules_answer gives the reason
   }
   return "";
 }

@@ -11,7 +11,10 @@ namespace graft {
 enum class ErrorKind {
   InvalidRequest,   // 400 invalid_request_error
   Authentication,   // 401 authentication_error: no or a wrong inbound API key (WWW-Authenticate: Bearer)
+  Forbidden,        // 403 permission_error: the key is valid but may not do this (e.g. scene writes)
   NotFound,         // 404 not_found_error
+  Conflict,         // 409 conflict_error: the target's state forbids it (e.g. a file-owned scene)
+  PreconditionFailed,  // 412 precondition_failed_error: If-Match names another version
   PayloadTooLarge,  // 413 payload_too_large
   UnsupportedMediaType,  // 415 unsupported_media_type_error (content type or coding)
   Unprocessable,    // 422 unprocessable_error (question could not be parsed)
@@ -27,7 +30,10 @@ inline int http_status(ErrorKind kind) {
   switch (kind) {
     case ErrorKind::InvalidRequest: return 400;
     case ErrorKind::Authentication: return 401;
+    case ErrorKind::Forbidden: return 403;
     case ErrorKind::NotFound: return 404;
+    case ErrorKind::Conflict: return 409;
+    case ErrorKind::PreconditionFailed: return 412;
     case ErrorKind::PayloadTooLarge: return 413;
     case ErrorKind::UnsupportedMediaType: return 415;
     case ErrorKind::Unprocessable: return 422;
@@ -45,7 +51,10 @@ inline const char* error_type(ErrorKind kind) {
   switch (kind) {
     case ErrorKind::InvalidRequest: return "invalid_request_error";
     case ErrorKind::Authentication: return "authentication_error";
+    case ErrorKind::Forbidden: return "permission_error";
     case ErrorKind::NotFound: return "not_found_error";
+    case ErrorKind::Conflict: return "conflict_error";
+    case ErrorKind::PreconditionFailed: return "precondition_failed_error";
     case ErrorKind::PayloadTooLarge: return "payload_too_large";
     case ErrorKind::UnsupportedMediaType: return "unsupported_media_type_error";
     case ErrorKind::Unprocessable: return "unprocessable_error";

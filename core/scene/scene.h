@@ -5,6 +5,7 @@
 #pragma once
 
 #include <filesystem>
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
@@ -88,8 +89,21 @@ class ClassVocabulary {
   std::map<std::string, std::string> synonyms_;
 };
 
+// Which content of a scene id a reply was computed on. The server's registry
+// sets it when it publishes the scene: `counter` rises with every change of
+// that id (1 for the first load) and never repeats, `hash` identifies the
+// content. Zero and empty for a scene no registry has published.
+struct SceneVersion {
+  std::uint64_t counter = 0;
+  std::string hash;  // 16 hex digits
+  // "<counter>-<hash>", as in the X-Graft-Scene-Version header and If-Match.
+  std::string text() const { return std::to_string(counter) + "-" + hash; }
+  bool operator==(const SceneVersion& other) const { return counter == other.counter && hash == other.hash; }
+};
+
 struct Scene {
   std::string id;
+  SceneVersion version;
   std::string source_format;    // "graft.scene/1", "vsibench.meta", "spark_dsg.json", "mp3d.house"
   std::filesystem::path source_file;
   std::filesystem::path base_dir;  // folder that image paths are relative to
