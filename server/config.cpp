@@ -99,6 +99,10 @@ HttpSettings read_http(Section s) {
   h.api_keys_env = s.text_or_empty("api_keys_env");
   h.api_keys_file = s.text_or_empty("api_keys_file");
   h.allow_unauthenticated = s.flag("allow_unauthenticated");
+  h.admin_keys_env = s.text_or_empty("admin_keys_env");
+  h.admin_keys_file = s.text_or_empty("admin_keys_file");
+  h.admin_body_limit_bytes = static_cast<std::size_t>(s.integer("admin_body_limit_bytes", 1024, 1LL << 40));
+  h.admin_read_timeout_s = static_cast<int>(s.integer("admin_read_timeout_s", 1, 86400));
   h.cors_allowed_origins = s.texts("cors_allowed_origins", is_cors_origin,
                                    "an origin: http(s)://host[:port], no path or wildcard");
   h.allowed_hosts = s.texts("allowed_hosts", is_host_entry,
@@ -131,6 +135,14 @@ InputLimits read_limits(Section s) {
   l.request_json = read_json_limits(s.object("request_json"));
   l.model_json = read_json_limits(s.object("model_json"));
   l.scene_json = read_json_limits(s.object("scene_json"));
+  s.finish();
+  return l;
+}
+
+LiveSettings read_live(Section s) {
+  LiveSettings l;
+  l.data_dir = s.text_or_empty("data_dir");
+  l.max_scene_bytes = static_cast<std::uintmax_t>(s.integer("max_scene_bytes", 1024, 1LL << 50));
   s.finish();
   return l;
 }
@@ -176,8 +188,9 @@ Config parse_config(const json& document, const fs::path& file) {
     Config config;
     config.file = file;
     config.http = read_http(root.object("server"));
-    if (!config.http.api_keys_file.empty() && fs::path(config.http.api_keys_file).is_relative())
-      config.http.api_keys_file = (file.parent_path() / config.http.api_keys_file).string();
+    for (std::string* key_file : {&config.http.api_keys_file, &config.http.admin_keys_file}) {
+      if (!key_file->empty() && fs::path(*key_file).is_relative()) *key_file = (file.parent_path() / *key_file).string();
+    }
     for (const fs::path& p : root.paths("scenes")) {
       config.scenes.push_back(p.is_relative() ? file.parent_path() / p : p);
     }
@@ -185,6 +198,9 @@ Config parse_config(const json& document, const fs::path& file) {
     config.ego = read_ego(root.object("ego"));
     config.bev = bev::Settings::from_json(root.module_section("bev"));
     config.answer = answer::Budgets::from_json(root.module_section("answer"));
+    config.live = read_live(root.object("live"));
+    if (!config.live.data_dir.empty() && config.live.data_dir.is_relative())
+      config.live.data_dir = file.parent_path() / config.live.data_dir;
     config.model = read_model(root.object("model"));
     config.limits = read_limits(root.object("limits"));
     root.finish();

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -39,6 +40,11 @@ struct HttpSettings {
   std::string api_keys_file;
   // Serve on an address other than loopback without keys (front_door.h).
   bool allow_unauthenticated = false;
+  // Admin keys (scene writes and reload), read like the API keys; none = writes refused (403).
+  std::string admin_keys_env;
+  std::string admin_keys_file;
+  std::size_t admin_body_limit_bytes = 0;  // for admin routes instead of body_limit_bytes
+  int admin_read_timeout_s = 0;            // for admin routes instead of read_timeout_s
   std::vector<std::string> cors_allowed_origins;  // cors.h; empty = no CORS
   std::vector<std::string> allowed_hosts;         // host_check.h; empty = any (loopback names on loopback)
 };
@@ -64,6 +70,14 @@ struct ModelSettings {
   std::size_t max_reply_bytes = 0;  // a longer reply body is a 502
 };
 
+// "live": scenes changed while serving (scene_registry.h).
+struct LiveSettings {
+  // Where uploaded scenes and appended frame images are stored, one folder per
+  // version; "" = a graft-scenes folder in the system's temporary directory.
+  std::filesystem::path data_dir;
+  std::uintmax_t max_scene_bytes = 0;  // one scene's files together
+};
+
 // "limits": what the one JSON reader (json_input) accepts, per origin of the
 // bytes. The config file itself is read within json_input's built-in defaults.
 struct InputLimits {
@@ -84,6 +98,7 @@ struct Config {
   ego::Params ego;
   bev::Settings bev;        // "bev": checked by the BEV module
   answer::Budgets answer;   // "answer": checked by the orchestrator
+  LiveSettings live;
   ModelSettings model;
   InputLimits limits;
   // The document the settings were read from, overrides applied (--print-config).

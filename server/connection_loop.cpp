@@ -211,7 +211,7 @@ bool ConnectionLoop::serve_one(ConnectionInput& in, socket_t sock, bool last_all
       iovec part{const_cast<char*>(kContinue), sizeof kContinue - 1};
       if (!write_all(sock, &part, 1, Clock::now() + settings_.write_timeout)) return false;
     }
-    read_body(in, settings_.intake, deadline, head);
+    read_body(in, settings_.intake, started + std::chrono::seconds(head.body.read_timeout_s), head);
   } catch (const ConnectionLost&) {
     return false;
   } catch (...) {

@@ -13,6 +13,18 @@ namespace {
 
 const std::string kNoHost;
 
+// The one Bearer token of the request; 401 naming `what` is needed otherwise.
+std::string_view presented_key(const httplib::Request& request, const std::string& what) {
+  const std::size_t headers = request.get_header_value_count("Authorization");
+  if (headers == 0)
+    throw Error(ErrorKind::Authentication, what + " is required: send Authorization: Bearer <key>");
+  const auto found = request.headers.find("Authorization");
+  const auto token = headers == 1 ? bearer_token(found->second) : std::nullopt;
+  if (!token)
+    throw Error(ErrorKind::Authentication, "the Authorization header is not one 'Bearer <key>'");
+  return *token;
+}
+
 int pattern_index(const Router& router, const std::string& pattern) {
   const auto& patterns = router.patterns();
   const auto it = std::find(patterns.begin(), patterns.end(), pattern);
@@ -21,8 +33,11 @@ int pattern_index(const Router& router, const std::string& pattern) {
 
 }  // namespace
 
-FrontDoor::FrontDoor(const HttpSettings& settings, ApiKeys keys, const Router& router, ServerMetrics& metrics)
-    : keys_(std::move(keys)),
+FrontDoor::FrontDoor(const HttpSettings& settings, ApiKeys keys, ApiKeys admin_keys, const Router& router,
+                     ServerMetrics& metrics)
+    : settings_(settings),
+      keys_(std::move(keys)),
+      admin_keys_(std::move(admin_keys)),
       hosts_(settings.allowed_hosts, is_loopback_address(settings.host)),
       cors_(settings.cors_allowed_origins),
       router_(router),
@@ -43,16 +58,35 @@ void FrontDoor::admit(const httplib::Request& request, const Router::Match& matc
                       hosts_.describe() + ")",
                   {{"host", host}});
   }
+  if (router_.is_admin(match)) return admit_admin(request);
   if (keys_.empty() || request.method == "OPTIONS") return;
   if (std::find(keyless_patterns_.begin(), keyless_patterns_.end(), match.pattern) != keyless_patterns_.end()) return;
-  const std::size_t headers = request.get_header_value_count("Authorization");
-  if (headers == 0)
-    throw Error(ErrorKind::Authentication, "an API key is required: send Authorization: Bearer <key>");
-  const std::string authorization = request.get_header_value("Authorization");  // the token views it
-  const auto token = headers == 1 ? bearer_token(authorization) : std::nullopt;
-  if (!token)
-    throw Error(ErrorKind::Authentication, "the Authorization header is not one 'Bearer <key>'");
-  if (!keys_.accepts(*token)) throw Error(ErrorKind::Authentication, "the API key is not valid");
+  if (!keys_.accepts(presented_key(request, "an API key")))
+    throw Error(ErrorKind::Authentication, "the API key is not valid");
+}
+
+void FrontDoor::admit_admin(const httplib::Request& request) const {
+  if (admin_keys_.empty()) {
+    throw Error(ErrorKind::Forbidden,
+                "scene writes are disabled: no admin keys are configured (server.admin_keys_env" +
+                    (settings_.admin_keys_env.empty() ? std::string() : ", " + settings_.admin_keys_env) +
+                    ", or server.admin_keys_file)");
+  }
+  if (!admin_keys_.accepts(presented_key(request, "an admin key")))
+    throw Error(ErrorKind::Authentication, "the admin key is not valid");
+}
+
+BodyRules FrontDoor::body_rules(const httplib::Request& head) const {
+  // Only writes are admin routes: reads skip the match.
+  if (head.method != "GET" && head.method != "HEAD" && head.method != "OPTIONS") {
+    const Router::Match match = router_.match(head.method, head.path);
+    if (router_.is_admin(match)) {
+      admit(head, match);
+      return BodyRules{settings_.admin_body_limit_bytes, "server.admin_body_limit_bytes",
+                       settings_.admin_read_timeout_s, true};
+    }
+  }
+  return BodyRules{settings_.body_limit_bytes, "server.body_limit_bytes", settings_.read_timeout_s, false};
 }
 
 void FrontDoor::serve(httplib::Request& request, httplib::Response& response, std::exception_ptr refusal) const {

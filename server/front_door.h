@@ -9,6 +9,10 @@
 //      `Authorization: Bearer <key>`;
 //   5. OPTIONS on a known path: 204 with Allow (and the CORS preflight
 //      headers for a listed origin); other methods go to the router.
+// Admin routes (Router::admin: scene writes, reload) take an admin key in
+// step 4 instead, and are refused with 403 when no admin key is configured;
+// their heads are checked before their bodies are read (body_rules), so an
+// upload without a valid admin key is refused before a byte of it is read.
 // GET /health and /ready skip steps 3 and 4: probes (kubelet, load balancers)
 // send no key and use the pod's address as Host. OPTIONS skips step 4:
 // browsers send preflights without credentials. The inspector's files and
@@ -27,6 +31,7 @@
 #include "config.h"
 #include "cors.h"
 #include "host_check.h"
+#include "http_intake.h"
 #include "metrics.h"
 #include "routes.h"
 
@@ -34,15 +39,24 @@ namespace graft::server {
 
 class FrontDoor {
  public:
-  FrontDoor(const HttpSettings& settings, ApiKeys keys, const Router& router, ServerMetrics& metrics);
+  FrontDoor(const HttpSettings& settings, ApiKeys keys, ApiKeys admin_keys, const Router& router,
+            ServerMetrics& metrics);
 
   // `refusal`: why the intake refused the request, or null.
   void serve(httplib::Request& request, httplib::Response& response, std::exception_ptr refusal) const;
 
+  // The intake's rules for a request's body (IntakeLimits::body_rules): the
+  // admin limit, deadline and tar archives for an admin route, once its head
+  // is admitted (it throws the refusal otherwise); the server's own for the rest.
+  BodyRules body_rules(const httplib::Request& head) const;
+
  private:
   void admit(const httplib::Request& request, const Router::Match& match) const;
+  void admit_admin(const httplib::Request& request) const;
 
+  const HttpSettings& settings_;
   const ApiKeys keys_;
+  const ApiKeys admin_keys_;
   const HostAllowList hosts_;
   const CorsPolicy cors_;
   const Router& router_;

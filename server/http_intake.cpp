@@ -24,10 +24,9 @@ constexpr std::size_t kChunkLineBytes = 1024;
 
 Error bad_request(const std::string& message) { return Error(ErrorKind::InvalidRequest, message); }
 
-Error body_too_large(std::size_t limit) {
+Error body_too_large(std::size_t limit, const std::string& setting) {
   return Error(ErrorKind::PayloadTooLarge, "request body is larger than the limit of " +
-                                               std::to_string(limit) +
-                                               " bytes (server.body_limit_bytes)");
+                                               std::to_string(limit) + " bytes (" + setting + ")");
 }
 
 Error head_too_large(const std::string& what, std::size_t limit, const char* setting) {
@@ -181,7 +180,8 @@ void parse_header_line(const std::string& line, httplib::Headers& headers) {
 }
 
 // Content-Length: digits only; a value over the limit is enough to refuse.
-std::size_t parse_content_length(const std::string& text, std::size_t limit) {
+std::size_t parse_content_length(const std::string& text, const BodyRules& rules) {
+  const std::size_t limit = rules.limit_bytes;
   if (text.empty()) throw bad_request("Content-Length is empty");
   std::size_t value = 0;
   for (char c : text) {
@@ -190,7 +190,7 @@ std::size_t parse_content_length(const std::string& text, std::size_t limit) {
   }
   for (char c : text) {
     value = value * 10 + static_cast<std::size_t>(c - '0');
-    if (value > limit) throw body_too_large(limit);
+    if (value > limit) throw body_too_large(limit, rules.limit_setting);
   }
   return value;
 }
@@ -206,6 +206,11 @@ bool is_json_media_type(const std::string& content_type) {
 }
 
 // Framing, coding and media type, decided from the head alone.
+bool is_tar_media_type(const std::string& content_type) {
+  const std::string type = lower(text::trim(std::string_view(content_type).substr(0, content_type.find(';')), text::kHttpSpace));
+  return type == "application/x-tar" || type == "application/tar";
+}
+
 void check_head(const IntakeLimits& limits, RequestHead& head) {
   const httplib::Request& req = head.request;
   const bool http11 = req.version == "HTTP/1.1";
@@ -226,8 +231,7 @@ void check_head(const IntakeLimits& limits, RequestHead& head) {
                         "' is not supported (only chunked)");
     head.framing = RequestHead::Framing::Chunked;
   } else if (lengths == 1) {
-    head.content_length = parse_content_length(req.get_header_value("Content-Length"),
-                                               limits.body_limit_bytes);
+    head.content_length = parse_content_length(req.get_header_value("Content-Length"), head.body);
     head.framing = RequestHead::Framing::Length;
   }
 
@@ -249,9 +253,12 @@ void check_head(const IntakeLimits& limits, RequestHead& head) {
       throw bad_request("more than one Content-Type header");
     // Form and text bodies are refused too: a hostile web page can send those
     // cross-origin without a preflight, but not application/json.
-    if (!is_json_media_type(req.get_header_value("Content-Type")))
-      throw unsupported("a request body must be JSON (Content-Type: application/json), got '" +
-                        req.get_header_value("Content-Type") + "'");
+    const std::string type = req.get_header_value("Content-Type");
+    head.archive = head.body.archives && is_tar_media_type(type);
+    if (!head.archive && !is_json_media_type(type))
+      throw unsupported(std::string("a request body must be JSON (Content-Type: application/json") +
+                        (head.body.archives ? ") or a tar archive (application/x-tar" : "") + "), got '" +
+                        type + "'");
   }
 
   head.keep_alive = http11;
@@ -268,8 +275,8 @@ void check_head(const IntakeLimits& limits, RequestHead& head) {
 // compressed body cannot expand past the limit in memory.
 class BodySink {
  public:
-  BodySink(std::string& body, std::size_t limit, bool gzip)
-      : body_(body), limit_(limit), gzip_(gzip) {
+  BodySink(std::string& body, const BodyRules& rules, bool gzip)
+      : body_(body), limit_(rules.limit_bytes), setting_(rules.limit_setting), gzip_(gzip) {
     if (gzip_ && inflateInit2(&stream_, 16 + MAX_WBITS) != Z_OK)
       throw Error(ErrorKind::Internal, "cannot start a gzip decoder");
   }
@@ -282,7 +289,7 @@ class BodySink {
   void write(std::string_view bytes) {
     if (bytes.empty()) return;
     if (!gzip_) {
-      if (body_.size() + bytes.size() > limit_) throw body_too_large(limit_);
+      if (body_.size() + bytes.size() > limit_) throw body_too_large(limit_, setting_);
       body_.append(bytes);
       return;
     }
@@ -296,7 +303,7 @@ class BodySink {
       stream_.avail_out = sizeof out;
       const int status = inflate(&stream_, Z_NO_FLUSH);
       const std::size_t produced = sizeof out - stream_.avail_out;
-      if (body_.size() + produced > limit_) throw body_too_large(limit_);
+      if (body_.size() + produced > limit_) throw body_too_large(limit_, setting_);
       body_.append(out, produced);
       if (status == Z_STREAM_END) {
         ended_ = true;
@@ -317,6 +324,7 @@ class BodySink {
  private:
   std::string& body_;
   std::size_t limit_;
+  const std::string& setting_;
   bool gzip_;
   z_stream stream_{};
   bool received_ = false;
@@ -335,14 +343,14 @@ void copy_bytes(ConnectionInput& in, const IntakeLimits& limits, Clock::time_poi
   }
 }
 
-std::size_t parse_chunk_size(const std::string& line, std::size_t limit) {
+std::size_t parse_chunk_size(const std::string& line, std::size_t limit, const std::string& setting) {
   const std::string_view digits = std::string_view(line).substr(0, line.find(';'));
   if (digits.empty() || digits.size() > 16) throw bad_request("malformed chunk size line");
   std::size_t size = 0;
   for (char c : digits) {
     if (hex_value(c) < 0) throw bad_request("malformed chunk size line");
     size = size * 16 + static_cast<std::size_t>(hex_value(c));
-    if (size > limit) throw body_too_large(limit);
+    if (size > limit) throw body_too_large(limit, setting);
   }
   return size;
 }
@@ -400,13 +408,16 @@ void read_head(ConnectionInput& in, const IntakeLimits& limits, Clock::time_poin
       throw head_too_large("header count", limits.max_header_count, "max_header_count");
     parse_header_line(line, head.request.headers);
   }
+  head.body = limits.body_rules ? limits.body_rules(head.request)
+                                : BodyRules{limits.body_limit_bytes, "server.body_limit_bytes",
+                                            limits.read_timeout_s, false};
   check_head(limits, head);
 }
 
 void read_body(ConnectionInput& in, const IntakeLimits& limits, Clock::time_point deadline,
                RequestHead& head) {
   std::string& body = head.request.body;
-  BodySink sink(body, limits.body_limit_bytes, head.gzip);
+  BodySink sink(body, head.body, head.gzip);
   if (head.framing == RequestHead::Framing::Length) {
     copy_bytes(in, limits, deadline, head.content_length, sink);
   } else if (head.framing == RequestHead::Framing::Chunked) {
@@ -415,7 +426,7 @@ void read_body(ConnectionInput& in, const IntakeLimits& limits, Clock::time_poin
     while (true) {
       const std::size_t size = parse_chunk_size(
           read_line(in, limits, deadline, kChunkLineBytes, chunk_line_too_long),
-          limits.body_limit_bytes - wire_bytes);
+          head.body.limit_bytes - wire_bytes, head.body.limit_setting);
       if (size == 0) break;
       wire_bytes += size;
       copy_bytes(in, limits, deadline, size, sink);

@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <string_view>
 
@@ -17,11 +18,23 @@ namespace graft::server {
 
 using Clock = std::chrono::steady_clock;
 
+// What a request's body may be: decided from its head, before any body byte
+// is read, so that a route may allow more than the others.
+struct BodyRules {
+  std::size_t limit_bytes = 0;                    // decoded and on the wire
+  std::string limit_setting = "server.body_limit_bytes";  // named in a 413
+  int read_timeout_s = 0;                         // the whole request (head and body) must arrive in it
+  bool archives = false;                          // application/x-tar is accepted besides JSON
+};
+
 struct IntakeLimits {
   std::size_t body_limit_bytes = 0;  // decoded and on the wire
   std::size_t max_header_count = 0;
   std::size_t max_header_bytes = 0;  // request line and header lines, CRLFs included
   int read_timeout_s = 0;            // the whole request (head and body) must arrive in it
+  // The rules for one request from its checked head; empty: the limits above
+  // and JSON bodies only. It may throw a refusal (a 401 before an upload is read).
+  std::function<BodyRules(const httplib::Request& head)> body_rules;
 };
 
 // One connection's input: poll(2)-bounded reads against a deadline, bytes
@@ -56,10 +69,13 @@ struct RequestHead {
   bool gzip = false;
   bool keep_alive = false;        // HTTP/1.1 without "close", or 1.0 asking keep-alive
   bool expects_continue = false;  // send "100 Continue" before reading the body
+  BodyRules body;                 // what the body may be (IntakeLimits::body_rules)
+  bool archive = false;           // the body is a tar archive (Content-Type application/x-tar)
 };
 
 // Reads and checks the head into `head` (method and path are set as soon as
-// the request line is read, for the log). Throws graft::Error for a refused
+// the request line is read, for the log). The body's deadline is
+// head.body.read_timeout_s after the request's start. Throws graft::Error for a refused
 // request, ConnectionLost when the peer goes away.
 void read_head(ConnectionInput& in, const IntakeLimits& limits, Clock::time_point deadline,
                RequestHead& head);

@@ -9,13 +9,14 @@ namespace {
 // Enough for every worker's connection to arrive at once, twice over.
 constexpr int kListenBacklog = 1024;
 
-ConnectionLoop::Settings loop_settings(const HttpSettings& s, std::size_t workers) {
+ConnectionLoop::Settings loop_settings(const HttpSettings& s, std::size_t workers, const FrontDoor& front_door) {
   ConnectionLoop::Settings loop;
   loop.workers = workers;
   loop.intake.body_limit_bytes = s.body_limit_bytes;
   loop.intake.max_header_count = s.max_header_count;
   loop.intake.max_header_bytes = s.max_header_bytes;
   loop.intake.read_timeout_s = s.read_timeout_s;
+  loop.intake.body_rules = [&front_door](const httplib::Request& head) { return front_door.body_rules(head); };
   loop.keep_alive_timeout = std::chrono::seconds(s.keep_alive_timeout_s);
   loop.keep_alive_max_count = static_cast<std::size_t>(s.keep_alive_max_count);
   loop.write_timeout = std::chrono::seconds(s.write_timeout_s);
@@ -38,7 +39,7 @@ ConnectionLoop::Logger access_logger(AccessLog* log) {
 HttpServer::HttpServer(const HttpSettings& settings, std::size_t workers, const FrontDoor& front_door)
     : settings_(settings),
       access_log_(settings.access_log ? std::make_unique<AccessLog>(stderr) : nullptr),
-      server_(loop_settings(settings, workers),
+      server_(loop_settings(settings, workers, front_door),
               // The front door and the router decide 404/405 themselves, so
               // every request goes to them.
               [&front_door](httplib::Request& req, httplib::Response& res, std::exception_ptr refusal) {

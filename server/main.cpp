@@ -6,6 +6,8 @@
 #include <csignal>
 #include <memory>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <thread>
 
 #include <unistd.h>  // environ
@@ -22,13 +24,15 @@ using namespace graft::server;
 
 namespace {
 
-// Blocks SIGINT/SIGTERM in every thread created afterwards, so only the
-// watcher below receives them and can call stop() outside a signal handler.
-sigset_t shutdown_signals() {
+// Blocks SIGINT/SIGTERM (stop) and SIGHUP (reload the scene paths) in every
+// thread created afterwards, so only the watcher below receives them and acts
+// outside a signal handler.
+sigset_t watched_signals() {
   sigset_t set;
   sigemptyset(&set);
   sigaddset(&set, SIGINT);
   sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGHUP);
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
   return set;
 }
@@ -36,7 +40,7 @@ sigset_t shutdown_signals() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const sigset_t signals = shutdown_signals();
+  const sigset_t signals = watched_signals();
   std::signal(SIGPIPE, SIG_IGN);  // a client that hangs up must not kill the server
 
   Config config;
@@ -56,7 +60,17 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  SceneRegistry registry;
+  UploadSettings uploads;
+  uploads.data_dir = config.live.data_dir.empty() ? std::filesystem::temp_directory_path() / "graft-scenes"
+                                                  : config.live.data_dir;
+  uploads.max_scene_bytes = config.live.max_scene_bytes;
+  uploads.store.vocabulary = std::make_shared<scene::ClassVocabulary>(config.synonyms);
+  uploads.store.json_limits = config.limits.scene_json;
+  // Objects without visible-frame sets get them from the ego module's gate.
+  uploads.store.complete_scene = [params = config.ego](scene::Scene& scene) {
+    ego::compute_visible_frames(scene, params);
+  };
+  SceneRegistry registry(uploads);
   ServerMetrics metrics;
   const ServerContext context{config, registry, metrics};
   Router router;
@@ -65,9 +79,16 @@ int main(int argc, char** argv) {
   std::unique_ptr<FrontDoor> front_door;
   try {
     ApiKeys keys = ApiKeys::load(config.http.api_keys_env, config.http.api_keys_file);
+    ApiKeys admin_keys = ApiKeys::load(config.http.admin_keys_env, config.http.admin_keys_file);
     const std::string exposure = check_exposure(config.http, keys);
-    front_door = std::make_unique<FrontDoor>(config.http, std::move(keys), router, metrics);
     std::fprintf(stderr, "graft-server: %s\n", exposure.c_str());
+    std::fprintf(stderr, "graft-server: %s\n",
+                 admin_keys.empty() ? "no admin keys: scene writes and reload are refused (403)"
+                                    : (std::to_string(admin_keys.size()) +
+                                       " admin key(s) loaded: scenes may be written, stored under " +
+                                       uploads.data_dir.string())
+                                          .c_str());
+    front_door = std::make_unique<FrontDoor>(config.http, std::move(keys), std::move(admin_keys), router, metrics);
   } catch (const Error& e) {
     std::fprintf(stderr, "graft-server: %s\n", e.what());
     return 2;
@@ -84,19 +105,18 @@ int main(int argc, char** argv) {
   std::printf("graft-server listening on http://%s:%d\n", config.http.host.c_str(), port);
   std::fflush(stdout);
 
-  scene::StoreOptions options;
-  options.vocabulary = std::make_shared<scene::ClassVocabulary>(config.synonyms);
-  options.json_limits = config.limits.scene_json;
-  // Objects without visible-frame sets get them from the ego module's gate.
-  options.complete_scene = [params = config.ego](scene::Scene& scene) {
-    ego::compute_visible_frames(scene, params);
-  };
-  registry.start_loading(config.scenes, options);
+  registry.start_loading(config.scenes);
 
   std::atomic<bool> serving{true};
-  std::thread watcher([&http, &serving, signals] {
+  std::thread watcher([&http, &registry, &serving, signals] {
     int received = 0;
-    sigwait(&signals, &received);
+    while (sigwait(&signals, &received) == 0 && received == SIGHUP && serving) {
+      try {
+        std::fprintf(stderr, "graft-server: SIGHUP received: %s\n", registry.reload().summary().c_str());
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "graft-server: SIGHUP received, no reload: %s\n", e.what());
+      }
+    }
     if (!serving) return;  // woken by main after run() ended by itself
     std::fprintf(stderr, "graft-server: %s received, shutting down\n",
                  received == SIGINT ? "SIGINT" : "SIGTERM");
@@ -111,11 +131,14 @@ int main(int argc, char** argv) {
   serving = false;
   pthread_kill(watcher.native_handle(), SIGTERM);  // wakes the watcher if no signal came
   watcher.join();
-  registry.abandon_loading();
+  const bool abandoned = registry.abandon_loading();
   if (!listened) {
     std::fprintf(stderr, "graft-server: the listener failed\n");
+    if (abandoned) std::_Exit(1);
     return 1;
   }
   std::fprintf(stderr, "graft-server: stopped\n");
+  // A first load still running uses the registry: end without destroying it.
+  if (abandoned) std::_Exit(0);
   return 0;
 }

@@ -152,11 +152,14 @@ std::string ServerMetrics::render() const {
   header(out, "graft_model_calls_queued", "gauge", "Model calls waiting for a place (at most model.max_queue).");
   sample(out, "graft_model_calls_queued", "", std::to_string(gate.queued));
 
-  const auto store = registry_ ? registry_->store() : nullptr;
+  const auto catalog = registry_ ? registry_->catalog() : nullptr;
   header(out, "graft_scenes_loaded", "gauge", "Scenes loaded and served (0 while loading).");
-  sample(out, "graft_scenes_loaded", "", std::to_string(store ? store->scenes().size() : 0));
-  header(out, "graft_scenes_failed", "gauge", "Scene files or scenes that failed to load.");
-  sample(out, "graft_scenes_failed", "", std::to_string(store ? store->failures().size() : 0));
+  sample(out, "graft_scenes_loaded", "", std::to_string(catalog ? catalog->scenes.size() : 0));
+  header(out, "graft_scenes_failed", "gauge", "Scene files or scenes that failed at the last load or reload.");
+  sample(out, "graft_scenes_failed", "", std::to_string(catalog ? catalog->failures.size() : 0));
+  header(out, "graft_scene_versions_live", "gauge",
+         "Scene versions in memory: the served ones and older ones still held by a request.");
+  sample(out, "graft_scene_versions_live", "", std::to_string(registry_ ? registry_->live_versions() : 0));
 
   header(out, "graft_build_info", "gauge", "The server's version; always 1.");
   sample(out, "graft_build_info", "version=\"" + escape_label_value(GRAFT_VERSION) + "\"", "1");

@@ -50,10 +50,18 @@ void Router::post(const std::string& pattern, RouteHandler handler) {
   add("POST", pattern, std::move(handler));
 }
 
-void Router::add(const std::string& method, const std::string& pattern, RouteHandler handler) {
+void Router::admin(const std::string& method, const std::string& pattern, RouteHandler handler) {
+  add(method, pattern, std::move(handler), Access::Admin);
+}
+
+bool Router::is_admin(const Match& match) const {
+  return match.route >= 0 && routes_[static_cast<size_t>(match.route)].access == Access::Admin;
+}
+
+void Router::add(const std::string& method, const std::string& pattern, RouteHandler handler, Access access) {
   auto known = std::find(patterns_.begin(), patterns_.end(), pattern);
   if (known == patterns_.end()) known = patterns_.insert(patterns_.end(), pattern);
-  Route route{method, static_cast<int>(known - patterns_.begin()), {}, 0, std::move(handler)};
+  Route route{method, static_cast<int>(known - patterns_.begin()), {}, 0, std::move(handler), access};
   for (std::string_view part : split_path(pattern)) {
     route.segments.emplace_back(part);
     if (!is_parameter(route.segments.back())) ++route.literal_count;

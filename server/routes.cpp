@@ -13,6 +13,7 @@ void register_all_routes(Router& router, const ServerContext& context) {
   register_metrics_routes(router, context);
   register_inspector_routes(router, context);
   register_mcp_routes(router, context);
+  register_scene_write_routes(router, context);
 }
 
 }  // namespace graft::server

@@ -29,7 +29,9 @@
 //     turns every exception into the one error shape.
 //   - Capture `context` by reference: it outlives the router and the server.
 //   - context.scene(id) throws 503 while scenes load and 404 for an unknown id.
-//   - Scenes are immutable; hold the ScenePtr for the request, take no locks.
+//   - Scenes are immutable; hold the ScenePtr for the request, take no locks,
+//     and ask for it once (a scene may be replaced while the request runs).
+//   - Reply with send_scene_json / set_scene_version for a scene's results.
 //   - For bytes (PNG, JPEG) use res.set_content(bytes, "image/png").
 //   - Settings come from context.config (config.h): bev, ego (ego::Params),
 //     model; add a key to config/graft.json and its reader in config.cpp.
@@ -57,7 +59,7 @@ namespace graft::server {
 // What every route module may use. Built once in main, shared read-only.
 struct ServerContext {
   const Config& config;
-  const SceneRegistry& registry;
+  SceneRegistry& registry;  // routes read through scene(); only the admin routes write
   ServerMetrics& metrics;  // routes that call models record the calls here
 
   // The loaded scene; throws Unavailable (503) while loading, NotFound (404).
@@ -87,7 +89,13 @@ class Router {
  public:
   void get(const std::string& pattern, RouteHandler handler);
   void post(const std::string& pattern, RouteHandler handler);
-  void add(const std::string& method, const std::string& pattern, RouteHandler handler);
+  // Who may call a route: anyone the API keys admit, or only an admin key.
+  enum class Access { Api, Admin };
+  void add(const std::string& method, const std::string& pattern, RouteHandler handler,
+           Access access = Access::Api);
+  // A write (scenes, reload): the front door admits admin keys only, and the
+  // intake applies the admin body rules (front_door.h).
+  void admin(const std::string& method, const std::string& pattern, RouteHandler handler);
   // What request bodies are parsed within (RouteRequest::json_object).
   void set_json_limits(const json_input::Limits& limits) { json_limits_ = limits; }
 
@@ -101,6 +109,7 @@ class Router {
   // The Allow header for a known path: its methods and OPTIONS, "GET, OPTIONS".
   // Only 405s and OPTIONS need it, so match() does not build it.
   std::string allow(const std::string& path) const;
+  bool is_admin(const Match& match) const;
   // Every registered pattern once, in registration order (metrics labels).
   const std::vector<std::string>& patterns() const { return patterns_; }
 
@@ -115,6 +124,7 @@ class Router {
     std::vector<std::string> segments;  // "{name}" marks a parameter
     int literal_count = 0;
     RouteHandler handler;
+    Access access = Access::Api;
   };
   static bool matches(const Route& route, const std::vector<std::string_view>& parts);
   void run(const Match& match, const httplib::Request& http, httplib::Response& res) const;
@@ -122,6 +132,12 @@ class Router {
   std::vector<std::string> patterns_;
   json_input::Limits json_limits_;
 };
+
+// Every reply computed on a scene carries its version (scene::SceneVersion):
+// the X-Graft-Scene-Version header ("3-ab12cd34ef567890"), set on bytes
+// replies (PNG, JPEG) too, and for JSON replies also the "scene_version" member.
+void set_scene_version(httplib::Response& res, const scene::Scene& scene);
+void send_scene_json(httplib::Response& res, const scene::Scene& scene, nlohmann::json body, int status = 200);
 
 // One function per module, each in its own routes_<module>.cpp.
 void register_health_routes(Router& router, const ServerContext& context);
@@ -135,6 +151,8 @@ void register_metrics_routes(Router& router, const ServerContext& context);
 void register_inspector_routes(Router& router, const ServerContext& context);
 // POST /mcp: the same operations as MCP tools, dispatched through `router`.
 void register_mcp_routes(Router& router, const ServerContext& context);
+// PUT/DELETE /v1/scenes/{scene_id}, POST .../frames and /v1/admin/reload (admin routes).
+void register_scene_write_routes(Router& router, const ServerContext& context);
 
 // Calls every register_*_routes above.
 void register_all_routes(Router& router, const ServerContext& context);

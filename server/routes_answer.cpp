@@ -48,7 +48,7 @@ void register_answer_routes(Router& router, const ServerContext& context) {
     const answer::AnswerResult result = orchestrator->answer(*scene, request);
     nlohmann::json out = result.to_json(request.include_evidence);
     out["scene_id"] = scene->id;
-    send_json(res, out);
+    send_scene_json(res, *scene, std::move(out));
   });
 }
 

@@ -21,13 +21,14 @@ void send_view(const RouteRequest& req, httplib::Response& res, const scene::Sce
                const bev::Image& image, json body) {
   const std::string png(image.png.begin(), image.png.end());
   if (wants_png(req)) {
+    set_scene_version(res, scene);
     res.set_content(png, "image/png");
     return;
   }
   body["image"]["media_type"] = "image/png";
   body["image"]["base64"] = base64_encode(png);
   body["scene_id"] = scene.id;
-  send_json(res, body);
+  send_scene_json(res, scene, std::move(body));
 }
 
 }  // namespace

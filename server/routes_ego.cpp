@@ -42,7 +42,7 @@ int frame_index(const std::string& text) {
 void register_ego_routes(Router& router, const ServerContext& context) {
   router.get("/v1/scenes/{scene_id}/frames", [&context](const RouteRequest& req, httplib::Response& res) {
     const scene::ScenePtr scene = context.scene(req.param("scene_id"));
-    send_json(res, ego::frames_page(*scene, query_long(req, "offset", 0), query_long(req, "limit", 100)));
+    send_scene_json(res, *scene, ego::frames_page(*scene, query_long(req, "offset", 0), query_long(req, "limit", 100)));
   });
 
   router.get("/v1/scenes/{scene_id}/frames/{index}/image",
@@ -51,6 +51,7 @@ void register_ego_routes(Router& router, const ServerContext& context) {
                const int index = frame_index(req.param("index"));
                try {
                  const ego::FrameImage image = ego::read_frame_image(*scene, index);
+                 set_scene_version(res, *scene);
                  res.set_content(image.bytes, image.content_type.c_str());
                } catch (const Error& e) {
                  // A path that escapes the scene folder is an attack or a broken scene file: log it.
@@ -70,7 +71,7 @@ void register_ego_routes(Router& router, const ServerContext& context) {
     const auto targets = ego::resolve_targets(*scene, body.optional_nonempty_strings("classes"),
                                               body.optional_nonempty_strings("object_ids"));
     const auto ranking = ego::rank_frames(*scene, targets, ego::Params::from_request(body, context.config.ego));
-    send_json(res, ego::to_json(*scene, ranking));
+    send_scene_json(res, *scene, ego::to_json(*scene, ranking));
   });
 
   router.post("/v1/scenes/{scene_id}/appearance-order",
@@ -81,7 +82,7 @@ void register_ego_routes(Router& router, const ServerContext& context) {
                 body.allow_only({"classes", "params"});
                 const auto order = ego::appearance_order(*scene, body.optional_nonempty_strings("classes"),
                                                          ego::Params::from_request(body, context.config.ego));
-                send_json(res, ego::to_json(*scene, order));
+                send_scene_json(res, *scene, ego::to_json(*scene, order));
               });
 }
 

@@ -88,11 +88,11 @@ void register_health_routes(Router& router, const ServerContext& context) {
         std::chrono::milliseconds(std::max(1L, static_cast<long>(model.check_interval_s * 1000))));
   }
   router.get("/ready", [&context, readiness](const RouteRequest&, httplib::Response& res) {
-    const auto store = context.registry.require_store();  // 503 while loading
+    const auto catalog = context.registry.require_catalog();  // 503 while loading
     nlohmann::json body = {{"status", "ready"},
-                           {"scenes", store->scenes().size()},
-                           {"failed", store->failures().size()},
-                           {"load_seconds", store->load_seconds()}};
+                           {"scenes", catalog->scenes.size()},
+                           {"failed", catalog->failures.size()},
+                           {"load_seconds", catalog->load_seconds}};
     if (readiness) {
       if (const auto problem = readiness->problem()) {
         throw Error(ErrorKind::Unavailable, *problem, {{"model", readiness->model()}});

@@ -1,5 +1,7 @@
 // GET /v1/scenes, GET /v1/scenes/{scene_id} and GET /v1/scenes/{scene_id}/graph:
-// what is loaded, what failed, and each scene's graph in the native format.
+// what is served (with each scene's version and owner), what failed, and each
+// scene's graph in the native format (the version in its header only, so the
+// document can be sent back to PUT as it is).
 #include "routes.h"
 #include "tools/tools.h"
 
@@ -10,6 +12,7 @@ namespace {
 
 json scene_summary(const scene::Scene& scene) {
   return {{"id", scene.id},
+          {"version", scene.version.text()},
           {"format", scene.source_format},
           {"dataset", scene.dataset},
           {"objects", scene.objects.size()},
@@ -39,23 +42,30 @@ json scene_detail(const scene::Scene& scene) {
 
 void register_scene_routes(Router& router, const ServerContext& context) {
   router.get("/v1/scenes", [&context](const RouteRequest&, httplib::Response& res) {
-    const auto store = context.registry.require_store();
+    const auto catalog = context.registry.require_catalog();
     json scenes = json::array();
-    for (const auto& [id, scene] : store->scenes()) scenes.push_back(scene_summary(*scene));
+    for (const auto& [id, entry] : catalog->scenes) {
+      json summary = scene_summary(*entry.scene);
+      summary["owner"] = owner_name(entry.owner);
+      scenes.push_back(std::move(summary));
+    }
     json failed = json::array();
-    for (const auto& failure : store->failures()) failed.push_back(failure.to_json());
+    for (const auto& failure : catalog->failures) failed.push_back(failure.to_json());
     send_json(res, {{"scenes", std::move(scenes)},
                     {"failed", std::move(failed)},
-                    {"load_seconds", store->load_seconds()}});
+                    {"load_seconds", catalog->load_seconds}});
   });
 
   router.get("/v1/scenes/{scene_id}", [&context](const RouteRequest& req, httplib::Response& res) {
-    send_json(res, scene_detail(*context.scene(req.param("scene_id"))));
+    const scene::ScenePtr scene = context.scene(req.param("scene_id"));
+    send_scene_json(res, *scene, scene_detail(*scene));
   });
 
   router.get("/v1/scenes/{scene_id}/graph",
              [&context](const RouteRequest& req, httplib::Response& res) {
-               send_json(res, scene::to_native_json(*context.scene(req.param("scene_id"))));
+               const scene::ScenePtr scene = context.scene(req.param("scene_id"));
+               set_scene_version(res, *scene);
+               send_json(res, scene::to_native_json(*scene));
              });
 }
 

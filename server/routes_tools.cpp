@@ -22,7 +22,7 @@ void register_tool_routes(Router& router, const ServerContext& context) {
                 body["scene_id"] = scene->id;
                 body["tool"] = tool;
                 body["result"] = tools::run_tool(*scene, tool, req.json_object());
-                send_json(res, body);
+                send_scene_json(res, *scene, std::move(body));
               });
 }
 

@@ -1,49 +1,141 @@
-// Holds the SceneStore and loads it in the background, so the port opens at
-// once and /health answers while a large scene set is still being read.
-// Requests get the store through an atomic shared_ptr: a future reload builds
-// a new store and swaps it in without locking readers.
+// Every scene the server serves, and every change to them while it serves.
+//
+// Readers take the catalog, an immutable snapshot, through an atomic
+// shared_ptr and hold the ScenePtr they need for the whole request: a request
+// that started on a version finishes on it, every request that starts after
+// a change sees the new version, none sees a mix, and no reader takes a lock.
+// Writers (PUT, DELETE, frames, reload) are serialised with each other: each
+// builds and checks the new scene completely, then publishes a new catalog.
+//
+// Versions: each scene id's counter rises with every change and is never
+// reused within a run (a deleted id that comes back continues it); the hash
+// identifies the content (scene_version.h). A version is freed when the last
+// request holding it ends; live_versions() counts the versions still alive.
+//
+// Ownership: a scene from a configured path belongs to its file, and only a
+// reload changes it; a scene created by PUT belongs to the API, and a reload
+// leaves it alone. A write on a file's scene is a 409 unless it takes it over
+// (it then belongs to the API: a reload no longer touches that id).
 #pragma once
 
+#include <atomic>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <set>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
 #include "scene/scene.h"
+#include "scene_upload.h"
 
 namespace graft::server {
 
+enum class SceneOwner { File, Api };
+const char* owner_name(SceneOwner owner);  // "file", "api"
+
+struct RegisteredScene {
+  scene::ScenePtr scene;  // its version inside
+  SceneOwner owner = SceneOwner::File;
+  std::filesystem::path file;  // File: the scene file (as found under the configured paths)
+};
+
+struct SceneCatalog {
+  std::map<std::string, RegisteredScene> scenes;
+  std::vector<scene::LoadFailure> failures;  // of the last load or reload of the configured paths
+  double load_seconds = 0;                   // of the first load
+};
+
+// What a write asks for besides its content.
+struct WriteConditions {
+  bool take_over = false;  // the scene may belong to a file; it then belongs to the API
+  // If-Match: the version the writer last saw ("3-ab12...", or "*": any
+  // existing version); another current version is a 412.
+  std::optional<std::string> if_match;
+};
+
+struct ReloadReport {
+  std::vector<std::string> added, replaced, removed, unchanged;
+  std::vector<std::string> kept;  // their file failed: the previous version still serves
+  std::vector<std::string> skipped;  // listed by a file, but the API owns the id
+  std::vector<scene::LoadFailure> failed;
+  double seconds = 0;
+  nlohmann::json to_json() const;
+  std::string summary() const;  // "2 added, 1 replaced, ... in 0.120 s", for the log
+};
+
 class SceneRegistry {
  public:
-  SceneRegistry() = default;
+  // Uploads are staged under settings.data_dir; every scene, configured or
+  // uploaded, is loaded with settings.store.
+  explicit SceneRegistry(UploadSettings settings = {});
   SceneRegistry(const SceneRegistry&) = delete;
   SceneRegistry& operator=(const SceneRegistry&) = delete;
   ~SceneRegistry();
 
-  // Starts loading `paths` on a background thread (once).
-  void start_loading(std::vector<std::filesystem::path> paths, scene::StoreOptions options);
+  // Starts the first load of `paths` on a background thread (once).
+  void start_loading(std::vector<std::filesystem::path> paths);
 
-  // nullptr while loading (or when loading failed as a whole).
-  std::shared_ptr<const scene::SceneStore> store() const;
-  // The store; throws Unavailable (503) while loading or after a failed load.
-  std::shared_ptr<const scene::SceneStore> require_store() const;
-  // A loaded scene; throws Unavailable (503) while loading, NotFound (404).
+  // nullptr until the first load has finished.
+  std::shared_ptr<const SceneCatalog> catalog() const;
+  // The catalog; throws Unavailable (503) while the first load runs.
+  std::shared_ptr<const SceneCatalog> require_catalog() const;
+  // A served scene; throws Unavailable (503) while loading, NotFound (404).
   scene::ScenePtr scene(const std::string& scene_id) const;
 
-  // Stops waiting for a load that is still running at shutdown.
-  void abandon_loading();
+  struct Written {
+    scene::ScenePtr scene;
+    std::optional<scene::SceneVersion> previous;  // none: the id was not served before
+  };
+  // Stages, checks and publishes an uploaded scene (scene_upload.h) as the
+  // API's. Throws what stage_scene throws, Conflict (409) for a file's scene
+  // without take_over, PreconditionFailed (412), Unavailable while loading.
+  Written put(const std::string& scene_id, std::string_view body, bool tar, const WriteConditions& conditions);
+  // Stops serving the id; returns the version that was removed. Throws
+  // NotFound, Conflict, PreconditionFailed, Unavailable as put does.
+  scene::SceneVersion remove(const std::string& scene_id, const WriteConditions& conditions);
+  // Re-reads the configured paths: changed scenes (by content hash) are
+  // replaced, new ones added, ones no longer listed removed; a file that
+  // fails keeps its scenes' previous versions serving. Throws Unavailable
+  // while the first load runs.
+  ReloadReport reload();
+
+  // Versions alive: served, or still held by a request.
+  std::size_t live_versions() const { return shared_->live.load(); }
+
+  // At shutdown: true when the first load is still running and was let go
+  // (the process must then end without destroying the registry, which it uses).
+  bool abandon_loading();
 
  private:
-  // Shared with the loader thread, so a thread abandoned at shutdown never
-  // writes into a destroyed registry.
-  struct State {
-    std::shared_ptr<const scene::SceneStore> store;  // std::atomic_load/store only
+  // Shared with the loader thread and with every published version's
+  // deleter, so neither ever touches a destroyed registry.
+  struct Shared {
+    std::shared_ptr<const SceneCatalog> catalog;  // std::atomic_load/store only
     std::mutex failure_mutex;
-    std::string failure;  // set when SceneStore::load itself threw
+    std::string failure;  // set when the first load itself threw
+    std::atomic<std::size_t> live{0};
   };
-  std::shared_ptr<State> state_ = std::make_shared<State>();
+
+  ReloadReport load_paths(bool first);  // with write_mutex_ held
+  scene::ScenePtr publish(scene::Scene scene, std::shared_ptr<SceneFolder> folder);
+  std::uint64_t next_counter(const std::string& scene_id);  // with write_mutex_ held
+  // The id's current entry (null when absent) after checking If-Match and
+  // ownership; throws PreconditionFailed or Conflict.
+  static const RegisteredScene* writable(const SceneCatalog& catalog, const std::string& scene_id,
+                                         const WriteConditions& conditions);
+  void store_catalog(std::shared_ptr<const SceneCatalog> next);
+
+  const UploadSettings settings_;
+  std::shared_ptr<Shared> shared_ = std::make_shared<Shared>();
+  std::vector<std::filesystem::path> paths_;
+  std::mutex write_mutex_;  // one writer at a time; readers never take it
+  std::map<std::string, std::uint64_t> last_counter_;  // under write_mutex_
+  std::set<std::string> taken_over_;                   // ids a reload must leave alone
   std::thread loader_;
 };
 

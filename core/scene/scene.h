@@ -220,6 +220,15 @@ struct StoreOptions {
   json_input::Limits json_limits;  // for every scene file (config limits.scene_json)
 };
 
+// Every *.json and *.house file under each folder given (recursively, sorted)
+// and every file given; a path that is neither is added to `failures`.
+std::vector<std::filesystem::path> find_scene_files(const std::vector<std::filesystem::path>& paths,
+                                                    std::vector<LoadFailure>& failures);
+// The scenes of one file, indexed and completed (options.complete_scene),
+// ready to share; whatever fails (the file, or one of its scenes) is listed in
+// failures, never thrown.
+ParsedFile load_ready_scenes(const std::filesystem::path& file, const StoreOptions& options);
+
 // All loaded scenes, immutable once built. Shared read-only by requests.
 class SceneStore {
  public:

@@ -104,8 +104,10 @@ bool is_scene_file_name(const std::filesystem::path& path) {
   return (ends_with(".json") && !ends_with(".labelspace.json")) || ends_with(".house");
 }
 
-std::vector<std::filesystem::path> scene_files(const std::vector<std::filesystem::path>& paths,
-                                               std::vector<LoadFailure>& failures) {
+}  // namespace
+
+std::vector<std::filesystem::path> find_scene_files(const std::vector<std::filesystem::path>& paths,
+                                                    std::vector<LoadFailure>& failures) {
   std::vector<std::filesystem::path> files;
   for (const auto& path : paths) {
     std::error_code ec;
@@ -126,40 +128,53 @@ std::vector<std::filesystem::path> scene_files(const std::vector<std::filesystem
   return files;
 }
 
+namespace {
+
+std::shared_ptr<const ClassVocabulary> vocabulary_of(const StoreOptions& options) {
+  return options.vocabulary ? options.vocabulary
+                            : std::make_shared<const ClassVocabulary>(ClassVocabulary::with_default_synonyms());
+}
+
 }  // namespace
+
+ParsedFile load_ready_scenes(const std::filesystem::path& file, const StoreOptions& options) {
+  ParsedFile parsed;
+  // Whatever went wrong with the file becomes its failure, never an exception.
+  try {
+    parsed = read_scene_file(file, options.json_limits);
+  } catch (const SceneFormatError& e) {
+    return ParsedFile{{}, {e.failure()}};
+  } catch (const std::exception& e) {
+    return ParsedFile{{}, {LoadFailure{file.string(), "", e.what()}}};
+  }
+  const auto vocabulary = vocabulary_of(options);
+  ParsedFile ready{{}, std::move(parsed.failures)};
+  for (auto& scene : parsed.scenes) {
+    try {
+      scene.index(vocabulary);
+      if (options.complete_scene) options.complete_scene(scene);
+    } catch (const std::exception& e) {
+      ready.failures.push_back(LoadFailure{file.string(), "", e.what()});
+      continue;
+    }
+    ready.scenes.push_back(std::move(scene));
+  }
+  return ready;
+}
 
 std::shared_ptr<const SceneStore> SceneStore::load(const std::vector<std::filesystem::path>& paths,
                                                    const StoreOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   auto store = std::make_shared<SceneStore>();
-  auto vocabulary = options.vocabulary
-                        ? options.vocabulary
-                        : std::make_shared<const ClassVocabulary>(
-                              ClassVocabulary::with_default_synonyms());
-  for (const auto& file : scene_files(paths, store->failures_)) {
-    ParsedFile parsed;
-    // One bad file, whatever went wrong with it, never stops the others.
-    try {
-      parsed = read_scene_file(file, options.json_limits);
-    } catch (const SceneFormatError& e) {
-      store->failures_.push_back(e.failure());
-      continue;
-    } catch (const std::exception& e) {
-      store->failures_.push_back(LoadFailure{file.string(), "", e.what()});
-      continue;
-    }
+  StoreOptions shared = options;
+  shared.vocabulary = vocabulary_of(options);  // one vocabulary for every file
+  for (const auto& file : find_scene_files(paths, store->failures_)) {
+    ParsedFile parsed = load_ready_scenes(file, shared);
     store->failures_.insert(store->failures_.end(), parsed.failures.begin(), parsed.failures.end());
     for (auto& scene : parsed.scenes) {
       if (store->scenes_.count(scene.id)) {
         store->failures_.push_back(
             LoadFailure{file.string(), "", "duplicate scene id '" + scene.id + "' (already loaded)"});
-        continue;
-      }
-      try {
-        scene.index(vocabulary);
-        if (options.complete_scene) options.complete_scene(scene);
-      } catch (const std::exception& e) {
-        store->failures_.push_back(LoadFailure{file.string(), "", e.what()});
         continue;
       }
       std::string id = scene.id;

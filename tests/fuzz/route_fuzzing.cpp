@@ -17,7 +17,7 @@ using namespace graft::server;
 // loaded (waited for), every route registered.
 struct Server {
   Config config;
-  SceneRegistry registry;
+  std::unique_ptr<SceneRegistry> registry;
   ServerMetrics metrics;
   std::unique_ptr<ServerContext> context;
   Router router;
@@ -26,17 +26,18 @@ struct Server {
     config = load_config(GRAFT_DEFAULT_CONFIG);
     config.model.base_url.clear();  // backbone "mllm" and routing "model" become 400s
     config.scenes = {GRAFT_SAMPLE_DIR};
-    context = std::make_unique<ServerContext>(ServerContext{config, registry, metrics});
+    UploadSettings uploads;
+    uploads.store.vocabulary = std::make_shared<scene::ClassVocabulary>(config.synonyms);
+    uploads.store.complete_scene = [params = config.ego](scene::Scene& s) { ego::compute_visible_frames(s, params); };
+    registry = std::make_unique<SceneRegistry>(uploads);
+    context = std::make_unique<ServerContext>(ServerContext{config, *registry, metrics});
     register_all_routes(router, *context);
-    scene::StoreOptions options;
-    options.vocabulary = std::make_shared<scene::ClassVocabulary>(config.synonyms);
-    options.complete_scene = [params = config.ego](scene::Scene& s) { ego::compute_visible_frames(s, params); };
-    registry.start_loading(config.scenes, options);
-    for (int waited = 0; !registry.store(); ++waited) {
+    registry->start_loading(config.scenes);
+    for (int waited = 0; !registry->catalog(); ++waited) {
       if (waited > 6000) fail("the sample scene did not load within 60 s");
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
-    if (registry.store()->scenes().empty()) fail("the sample scene failed to load");
+    if (registry->catalog()->scenes.empty()) fail("the sample scene failed to load");
   }
 };
 

@@ -1,0 +1,147 @@
+#include "scene_upload.h"
+
+#include <fstream>
+#include <random>
+
+#include "common/error.h"
+#include "scene/tar_archive.h"
+
+namespace graft::server {
+
+namespace fs = std::filesystem;
+
+SceneFolder::~SceneFolder() {
+  std::error_code ignored;  // a folder already gone is fine; nothing may throw here
+  fs::remove_all(path_, ignored);
+}
+
+std::uintmax_t SceneFolder::bytes() const {
+  std::uintmax_t total = 0;
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(path_, ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec)) {
+    if (it->is_regular_file(ec)) total += it->file_size(ec);
+  }
+  return total;
+}
+
+void check_scene_id(const std::string& scene_id) {
+  const auto allowed = [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' ||
+           c == '_' || c == '-';
+  };
+  bool ok = !scene_id.empty() && scene_id.size() <= 128 && scene_id.front() != '.';
+  for (char c : scene_id) ok = ok && allowed(c);
+  if (!ok) {
+    throw Error(ErrorKind::InvalidRequest,
+                "a scene id is 1-128 characters of A-Z a-z 0-9 . _ - and does not start with '.'");
+  }
+}
+
+namespace {
+
+std::string relative_text(const std::string& path, const fs::path& folder) {
+  const std::string prefix = folder.string() + "/";
+  return path.compare(0, prefix.size(), prefix) == 0 ? path.substr(prefix.size()) : path;
+}
+
+std::string without_folder(std::string text, const fs::path& folder) {
+  const std::string prefix = folder.string() + "/";
+  for (size_t at = text.find(prefix); at != std::string::npos; at = text.find(prefix, at)) {
+    text.erase(at, prefix.size());
+  }
+  return text;
+}
+
+// A folder no other upload has: the counter names it, random bits keep it
+// apart from folders a previous run of the server left behind.
+std::shared_ptr<SceneFolder> new_folder(const UploadSettings& settings, const std::string& scene_id,
+                                        std::uint64_t counter) {
+  static thread_local std::mt19937_64 random{std::random_device{}()};
+  const fs::path parent = settings.data_dir / scene_id;
+  std::error_code ec;
+  fs::create_directories(parent, ec);
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    char tail[24];
+    std::snprintf(tail, sizeof tail, "-%08llx", static_cast<unsigned long long>(random() & 0xffffffffu));
+    const fs::path path = parent / ("v" + std::to_string(counter) + tail);
+    if (fs::create_directory(path, ec)) return std::make_shared<SceneFolder>(path);
+  }
+  throw Error(ErrorKind::Internal, "cannot create a folder for the scene under the data directory (live.data_dir): " +
+                                       (ec ? ec.message() : std::string("name taken")));
+}
+
+// The archive's one scene file at its top level (what a folder walk would load).
+fs::path entry_point(const std::vector<scene::TarFile>& files, const fs::path& folder) {
+  std::vector<std::string> candidates, top;
+  for (const auto& file : files) {
+    if (file.path.find('/') != std::string::npos) continue;
+    top.push_back(file.path);
+    const fs::path name(file.path);
+    const bool label_space = file.path.size() > 16 &&
+                             file.path.compare(file.path.size() - 16, 16, ".labelspace.json") == 0;
+    if ((name.extension() == ".json" && !label_space) || name.extension() == ".house") {
+      candidates.push_back(file.path);
+    }
+  }
+  if (candidates.size() == 1) return folder / candidates.front();
+  std::string listed;
+  for (const auto& name : (candidates.empty() ? top : candidates)) listed += (listed.empty() ? "" : ", ") + name;
+  throw Error(ErrorKind::InvalidRequest,
+              "the archive must hold exactly one scene file (*.json or *.house) at its top level; it holds " +
+                  (listed.empty() ? std::string("none") : (candidates.empty() ? "only " : "") + listed),
+              nlohmann::json{{"top_level_files", candidates.empty() ? top : candidates}});
+}
+
+void write_file(const fs::path& path, std::string_view bytes) {
+  std::ofstream out(path, std::ios::binary);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  if (!out) throw Error(ErrorKind::Internal, "cannot write the upload under the data directory (live.data_dir)");
+}
+
+}  // namespace
+
+Error load_refusal(const scene::LoadFailure& failure, const fs::path& folder) {
+  nlohmann::json details = {{"file", relative_text(failure.file, folder)}};
+  if (!failure.json_path.empty()) details["field"] = failure.json_path;
+  if (failure.line > 0) details["line"] = failure.line;
+  scene::LoadFailure shown = failure;
+  shown.file = relative_text(failure.file, folder);
+  shown.problem = without_folder(failure.problem, folder);
+  return Error(ErrorKind::InvalidRequest, shown.message(), std::move(details));
+}
+
+StagedScene stage_scene(const std::string& scene_id, std::string_view body, bool tar, std::uint64_t counter,
+                        const UploadSettings& settings) {
+  check_scene_id(scene_id);
+  if (body.size() > settings.max_scene_bytes) {
+    throw Error(ErrorKind::PayloadTooLarge, "the scene is larger than the limit of " +
+                                                std::to_string(settings.max_scene_bytes) +
+                                                " bytes (live.max_scene_bytes)");
+  }
+  std::shared_ptr<SceneFolder> folder = new_folder(settings, scene_id, counter);
+  fs::path file;
+  if (tar) {
+    scene::TarLimits limits;
+    limits.max_total_bytes = settings.max_scene_bytes;
+    file = entry_point(scene::extract_tar(body, folder->path() / "scene", limits), folder->path() / "scene");
+  } else {
+    fs::create_directory(folder->path() / "scene");
+    file = folder->path() / "scene" / (scene_id + ".json");
+    write_file(file, body);
+  }
+  scene::ParsedFile parsed = scene::load_ready_scenes(file, settings.store);
+  if (!parsed.failures.empty()) throw load_refusal(parsed.failures.front(), folder->path() / "scene");
+  if (parsed.scenes.size() != 1) {
+    std::string ids;
+    for (size_t i = 0; i < parsed.scenes.size() && i < 5; ++i) ids += (i ? ", " : "") + parsed.scenes[i].id;
+    throw Error(ErrorKind::InvalidRequest, "the document holds " + std::to_string(parsed.scenes.size()) +
+                                               " scenes" + (ids.empty() ? "" : " (" + ids + (parsed.scenes.size() > 5 ? ", ..." : "") + ")") +
+                                               "; a PUT carries exactly one");
+  }
+  StagedScene staged{std::move(parsed.scenes.front()), std::move(folder)};
+  staged.scene.id = scene_id;  // the path names the scene, whatever the document calls it
+  return staged;
+}
+
+}  // namespace graft::server

@@ -1,0 +1,65 @@
+// A scene sent to PUT /v1/scenes/{scene_id}, made ready to publish. Every
+// upload gets a folder of its own under the data directory,
+// <data_dir>/<scene_id>/v<counter>-<random>, which becomes the scene's folder:
+// frame images resolve, and are served, only inside it. A JSON body is
+// written there as <scene_id>.json; a tar archive (formats made of folders)
+// is extracted there and its one scene file at the top level is the entry
+// point. Then the file is read by the same loader as the configured scene
+// paths, so an upload is validated completely before anything is published.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "scene/scene.h"
+
+namespace graft::server {
+
+// A scene's folder, removed with everything in it when the last version
+// using it is gone (versions that append frames share their folder).
+class SceneFolder {
+ public:
+  explicit SceneFolder(std::filesystem::path path) : path_(std::move(path)) {}
+  SceneFolder(const SceneFolder&) = delete;
+  SceneFolder& operator=(const SceneFolder&) = delete;
+  ~SceneFolder();
+  const std::filesystem::path& path() const { return path_; }
+  // The bytes of the files in it.
+  std::uintmax_t bytes() const;
+
+ private:
+  std::filesystem::path path_;
+};
+
+struct UploadSettings {
+  std::filesystem::path data_dir;
+  std::uintmax_t max_scene_bytes = 0;  // a scene's files together (live.max_scene_bytes)
+  scene::StoreOptions store;           // the loader's options: vocabulary, limits, completion
+};
+
+struct StagedScene {
+  scene::Scene scene;  // indexed, completed, id set to the path's id; version not set
+  std::shared_ptr<SceneFolder> folder;
+};
+
+// Scene ids a path may name: 1-128 of [A-Za-z0-9._-], not starting with '.'
+// (an id is also a folder name). Throws InvalidRequest otherwise.
+void check_scene_id(const std::string& scene_id);
+
+// Stages, reads and checks one scene. Throws graft::Error: InvalidRequest for
+// a document the loader refuses (the loader's message; details name the file
+// inside the upload, and the JSON pointer as `field` or the `line`), an
+// archive without exactly one scene file at its top, or a document holding
+// other than one scene; PayloadTooLarge beyond max_scene_bytes. The folder is
+// removed again when it throws.
+StagedScene stage_scene(const std::string& scene_id, std::string_view body, bool tar,
+                        std::uint64_t counter, const UploadSettings& settings);
+
+// A LoadFailure as the one error shape: its message with the server's own
+// folders left out, and details {file, field, line} relative to `folder`.
+Error load_refusal(const scene::LoadFailure& failure, const std::filesystem::path& folder);
+
+}  // namespace graft::server
