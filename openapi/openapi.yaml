@@ -240,7 +240,9 @@ paths:
                   frames: 231
                   id: apartment
                   objects: 35
+                  owner: file
                   rooms: 4
+                  version: 1-5b0e7c2f9d41a683
         '401':
           $ref: '#/components/responses/Unauthorized'
         '405':
@@ -289,6 +291,8 @@ paths:
                 frames: 231
                 id: apartment
                 objects: 35
+                scene_version: 1-5b0e7c2f9d41a683
+                version: 1-5b0e7c2f9d41a683
                 rooms:
                 - floor_id: floor_0
                   id: living_room
@@ -306,9 +310,180 @@ paths:
           $ref: '#/components/responses/Unavailable'
         default:
           $ref: '#/components/responses/OtherError'
+    put:
+      tags: [scenes]
+      operationId: putScene
+      summary: Create or replace a scene (admin).
+      description: |
+        The body is one scene in any format the loader reads: a JSON document
+        (graft.scene/1, VSI-Bench meta holding one scene, a Spark-DSG graph)
+        or, for formats made of folders (a manifest with its frames, a
+        ScanNet export, a `.house` file), a tar archive (`Content-Type:
+        application/x-tar`) with exactly one scene file at its top level.
+        The scene is validated completely before it is visible; then it
+        replaces the old version atomically: a request that started on the
+        old version finishes on it, every request that starts after sees the
+        new one. The path names the scene, whatever id the document gives.
+        The scene belongs to the API (reloads leave it alone). Admin key
+        only; body within `server.admin_body_limit_bytes` and
+        `live.max_scene_bytes`.
+      security:
+        - adminKey: []
+      parameters:
+        - $ref: '#/components/parameters/TakeOver'
+        - $ref: '#/components/parameters/IfMatch'
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              type: object
+              description: A scene document (graft.scene/1, VSI-Bench meta with one scene, or Spark-DSG JSON).
+          application/x-tar:
+            schema:
+              type: string
+              format: binary
+      responses:
+        '200':
+          description: The scene was replaced.
+          headers:
+            X-Graft-Scene-Version:
+              $ref: '#/components/headers/SceneVersion'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/SceneWritten'
+        '201':
+          description: The scene was created.
+          headers:
+            X-Graft-Scene-Version:
+              $ref: '#/components/headers/SceneVersion'
+            Location:
+              description: The scene's URL.
+              schema: {type: string}
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/SceneWritten'
+              example:
+                id: kitchen
+                created: true
+                owner: api
+                format: graft.scene/1
+                objects: 12
+                rooms: 1
+                frames: 0
+                scene_version: 1-9f2c41d07ab35e18
+        '400':
+          description: |
+            The loader refused the document: its message, with
+            `details.file` (inside the upload), `details.field` (the JSON
+            pointer) or `details.line`; nothing changed.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+              example:
+                error:
+                  code: 400
+                  type: invalid_request_error
+                  message: "kitchen.json at /objects/0/box/extents/1: must be a number > 0"
+                  details: {file: kitchen.json, field: /objects/0/box/extents/1}
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '409':
+          $ref: '#/components/responses/Conflict'
+        '412':
+          $ref: '#/components/responses/PreconditionFailed'
+        '413':
+          $ref: '#/components/responses/PayloadTooLarge'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '503':
+          $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
+    delete:
+      tags: [scenes]
+      operationId: deleteScene
+      summary: Stop serving a scene (admin).
+      description: |
+        Requests already running on it finish; its memory and files are
+        freed when the last one ends. A scene of a file needs
+        `take_over=true` (a reload then does not bring it back).
+      security:
+        - adminKey: []
+      parameters:
+        - $ref: '#/components/parameters/TakeOver'
+        - $ref: '#/components/parameters/IfMatch'
+      responses:
+        '200':
+          description: Deleted; the version that was removed.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/SceneDeleted'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          $ref: '#/components/responses/Conflict'
+        '412':
+          $ref: '#/components/responses/PreconditionFailed'
+        '503':
+          $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
     options:
       tags: [scenes]
       operationId: preflightGetScene
+      summary: The path's methods, and the CORS preflight answer for a listed origin.
+      security: []
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '400':
+          $ref: '#/components/responses/HostNotAllowed'
+        default:
+          $ref: '#/components/responses/OtherError'
+
+  /v1/admin/reload:
+    post:
+      tags: [scenes]
+      operationId: reloadScenes
+      summary: Re-read the configured scene paths (admin; SIGHUP does the same).
+      description: |
+        Changed scenes (by content hash) are replaced by a new version, new
+        ones added, ones no file lists any more removed; a file that fails
+        is listed under `failed` and its scenes' previous versions keep
+        serving. Scenes the API owns are left alone.
+      security:
+        - adminKey: []
+      responses:
+        '200':
+          description: What the reload did.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ReloadReport'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        '503':
+          $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
+    options:
+      tags: [scenes]
+      operationId: preflightReloadScenes
       summary: The path's methods, and the CORS preflight answer for a listed origin.
       security: []
       responses:
@@ -1922,6 +2097,13 @@ paths:
 
 components:
   securitySchemes:
+    adminKey:
+      type: http
+      scheme: bearer
+      description: |
+        An admin key (`server.admin_keys_env`, `server.admin_keys_file`):
+        the only key the admin routes (scene writes, reload) accept. Checked
+        from the request's head, before an upload's body is read.
     apiKey:
       type: http
       scheme: bearer
@@ -1939,7 +2121,73 @@ components:
         type: string
         minLength: 1
 
+    TakeOver:
+      name: take_over
+      in: query
+      required: false
+      description: |
+        `true` to write a scene that belongs to its file (a configured scene
+        path): it then belongs to the API, and reloads leave the id alone.
+        Without it such a write is a 409.
+      schema:
+        type: boolean
+        default: false
+    IfMatch:
+      name: If-Match
+      in: header
+      required: false
+      description: |
+        The version the writer last saw (`3-9f2c41d07ab35e18`, quoted or
+        not), or `*` for any existing version: the write happens only if the
+        scene is at that version, else 412 with the current one in
+        `details.scene_version`.
+      schema:
+        type: string
+
+  headers:
+    SceneVersion:
+      description: The version of the scene the reply was computed on (see the SceneVersion schema).
+      schema:
+        $ref: '#/components/schemas/SceneVersion'
+
   responses:
+    Forbidden:
+      description: |
+        Scene writes are disabled: no admin keys are configured
+        (`server.admin_keys_env`, `server.admin_keys_file`).
+      content:
+        application/json:
+          schema:
+            $ref: '#/components/schemas/Error'
+          example:
+            error:
+              code: 403
+              type: permission_error
+              message: "scene writes are disabled: no admin keys are configured (server.admin_keys_env, GRAFT_ADMIN_KEYS, or server.admin_keys_file)"
+    Conflict:
+      description: The scene belongs to its file (a configured scene path); send `take_over=true` to write it.
+      content:
+        application/json:
+          schema:
+            $ref: '#/components/schemas/Error'
+          example:
+            error:
+              code: 409
+              type: conflict_error
+              message: "scene 'apartment' belongs to its file (a configured scene path): change the file and reload, or send take_over=true to make it the API's"
+              details: {owner: file}
+    PreconditionFailed:
+      description: "`If-Match` names another version than the current one (or the scene does not exist)."
+      content:
+        application/json:
+          schema:
+            $ref: '#/components/schemas/Error'
+          example:
+            error:
+              code: 412
+              type: precondition_failed_error
+              message: "If-Match: scene 'kitchen' is at version 4-0c5e9a1b2d3f4e5a, not 3-9f2c41d07ab35e18"
+              details: {scene_version: 4-0c5e9a1b2d3f4e5a}
     Unauthorized:
       description: |
         API keys are configured (`server.api_keys_env`, `server.api_keys_file`)
@@ -2116,8 +2364,11 @@ components:
               enum:
                 - invalid_request_error
                 - authentication_error
+                - permission_error
                 - not_found_error
                 - method_not_allowed_error
+                - conflict_error
+                - precondition_failed_error
                 - payload_too_large
                 - unsupported_media_type_error
                 - unprocessable_error
@@ -2186,10 +2437,12 @@ components:
     SceneFacts:
       type: object
       description: What the scene list and the scene detail both say about a scene.
-      required: [id, format, dataset, objects, frames]
+      required: [id, version, format, dataset, objects, frames]
       properties:
         id:
           type: string
+        version:
+          $ref: '#/components/schemas/SceneVersion'
         format:
           type: string
           description: The format the scene was loaded from.
@@ -2212,6 +2465,82 @@ components:
             rooms:
               type: integer
               description: Room count.
+            owner:
+              type: string
+              enum: [file, api]
+              description: |
+                `file`: loaded from a configured scene path; only a reload
+                changes it. `api`: created by PUT (or taken over); a reload
+                leaves it alone. Given in the scene list.
+
+    SceneVersion:
+      type: string
+      pattern: '^[0-9]+-[0-9a-f]{16}$'
+      description: |
+        `<counter>-<hash>`: the counter rises with every change of the scene
+        id (1 at the first load) and is never reused while the server runs;
+        the hash is 16 hex digits of a SHA-256 of the scene's content (its
+        native document; an append of frames chains the previous hash with
+        the frames appended). Every reply computed on a scene carries it, in
+        the `X-Graft-Scene-Version` header and, for JSON, as `scene_version`.
+      example: 3-9f2c41d07ab35e18
+
+    SceneWritten:
+      type: object
+      required: [id, created, owner, format, objects, rooms, frames, scene_version]
+      properties:
+        id: {type: string}
+        created:
+          type: boolean
+          description: true (201) when no version of the id was served before.
+        owner: {type: string, enum: [api]}
+        format: {type: string}
+        objects: {type: integer}
+        rooms: {type: integer}
+        frames: {type: integer}
+        appended:
+          type: integer
+          description: Frames the request appended (POST .../frames only).
+        scene_version:
+          $ref: '#/components/schemas/SceneVersion'
+
+    SceneDeleted:
+      type: object
+      required: [id, deleted, scene_version]
+      properties:
+        id: {type: string}
+        deleted: {type: boolean, enum: [true]}
+        scene_version:
+          $ref: '#/components/schemas/SceneVersion'
+
+    ReloadReport:
+      type: object
+      required: [added, replaced, removed, unchanged, kept, skipped, failed, seconds]
+      description: Scene ids by what the reload did to them.
+      properties:
+        added: {type: array, items: {type: string}}
+        replaced:
+          type: array
+          items: {type: string}
+          description: Their content changed (by hash); a new version serves.
+        removed:
+          type: array
+          items: {type: string}
+          description: No longer in any configured file.
+        unchanged: {type: array, items: {type: string}}
+        kept:
+          type: array
+          items: {type: string}
+          description: Their file failed to load; the previous version keeps serving.
+        skipped:
+          type: array
+          items: {type: string}
+          description: A file lists them, but the API owns the id (PUT or take-over).
+        failed:
+          type: array
+          items:
+            $ref: '#/components/schemas/LoadFailure'
+        seconds: {type: number}
 
     LoadFailure:
       type: object

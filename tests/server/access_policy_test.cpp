@@ -269,7 +269,7 @@ TEST(Cors, OptionsAnswersEveryKnownPathAndOnlyThose) {
   const auto scene = client.Options("/v1/scenes/apartment");
   ASSERT_TRUE(scene);
   EXPECT_EQ(scene->status, 204);
-  EXPECT_EQ(scene->get_header_value("Allow"), "GET, OPTIONS");
+  EXPECT_EQ(scene->get_header_value("Allow"), "GET, PUT, DELETE, OPTIONS");
   EXPECT_TRUE(scene->body.empty());
   const auto unknown = client.Options("/v2/nothing");
   ASSERT_TRUE(unknown);

@@ -281,6 +281,27 @@ void exercise_every_operation(Recorder& r, mock_model::MockProcess& mock) {
   r.send("GET", "/v1/tools", "", many);
 }
 
+// The admin routes: a create, a replace, a refused upload, ownership and
+// If-Match refusals, a reload, a delete, and the keys they need.
+void exercise_scene_writes(Recorder& r, const std::string& admin_key) {
+  const httplib::Headers admin = {{"Authorization", "Bearer " + admin_key}};
+  json scene = studio_scene();
+  r.send("PUT", "/v1/scenes/kitchen", scene.dump(), admin);          // 201
+  r.send("PUT", "/v1/scenes/kitchen", scene.dump(), admin);          // 200
+  r.send("PUT", "/v1/scenes/kitchen", "{\"format\": \"graft.scene/1\"}", admin);  // 400
+  r.send("PUT", "/v1/scenes/kitchen", scene.dump(), {{"Authorization", "Bearer wrong"}});  // 401
+  r.send("PUT", "/v1/scenes/kitchen", scene.dump(), {{"Authorization", "Bearer " + admin_key}, {"If-Match", "1-0000000000000000"}});  // 412
+  r.send("PUT", "/v1/scenes/kitchen", "a=1", admin, "text/plain");  // 415
+  r.send("PUT", "/v1/scenes/apartment", scene.dump(), admin);        // 409
+  r.send("POST", "/v1/admin/reload", "", admin);
+  r.send("POST", "/v1/admin/reload", "");                            // 401
+  r.send("GET", "/v1/admin/reload", "", admin);                      // 405
+  r.send("OPTIONS", "/v1/admin/reload");
+  r.send("DELETE", "/v1/scenes/kitchen", "", admin);
+  r.send("DELETE", "/v1/scenes/kitchen", "", admin);                 // 404
+  r.send("DELETE", "/v1/scenes/apartment", "", admin);               // 409
+}
+
 TEST(OpenApiResponses, EveryOperationRepliesAsDocumented) {
   GRAFT_REQUIRE_NODE_TOOLING(kOpenApiDir, "ajv", "yaml");
   const fs::path dir = make_temp_dir("openapi_responses");
@@ -291,7 +312,10 @@ TEST(OpenApiResponses, EveryOperationRepliesAsDocumented) {
   write_config(dir / "graft.json",
                {{"model", {{"base_url", mock.base_url()}, {"model", "mock-vlm"}, {"timeout_s", 1.5},
                            {"retries", 1}, {"api_key_env", "GRAFT_TEST_UNSET_KEY"}}},
-                {"server", {{"cors_allowed_origins", {"https://app.example"}}}}});
+                {"server", {{"cors_allowed_origins", {"https://app.example"}},
+                            {"admin_keys_file", (dir / "admin.keys").string()}}},
+                {"live", {{"data_dir", (dir / "live").string()}}}});
+  std::ofstream(dir / "admin.keys") << "openapi-admin-key\n";
   ServerProcess server({GRAFT_SERVER_BINARY, "--config", (dir / "graft.json").string(), "--scenes", kSampleScene,
                         (dir / "scenes" / "studio.json").string(), (dir / "scenes" / "vsibench_meta_info.json").string(),
                         (dir / "scenes" / "broken.json").string(), (dir / "scenes" / "tricky" / "scene.json").string(),
@@ -302,8 +326,9 @@ TEST(OpenApiResponses, EveryOperationRepliesAsDocumented) {
 
   Recorder recorder(server.port());
   exercise_every_operation(recorder, mock);
+  exercise_scene_writes(recorder, "openapi-admin-key");
   if (HasFatalFailure()) return;
-  for (int status : {200, 204, 400, 404, 405, 413, 415, 422, 431, 502, 504}) {
+  for (int status : {200, 201, 204, 400, 401, 404, 405, 409, 412, 413, 415, 422, 431, 502, 504}) {
     EXPECT_TRUE(recorder.statuses().count(status)) << "no exchange was answered with " << status;
   }
 
@@ -341,12 +366,16 @@ TEST(OpenApiResponses, KeyedRepliesAsDocumented) {
   }
   r.send("GET", "/v1/scenes", "", {{"Authorization", "Bearer openapi-test-key-1"}});
   r.send("GET", "/metrics", "", {{"Authorization", "Bearer openapi-test-key-1"}});
+  // No admin keys are configured: writes are refused whatever the key.
+  r.send("PUT", s, "{}", {{"Authorization", "Bearer openapi-test-key-1"}});
+  r.send("POST", "/v1/admin/reload", "", {{"Authorization", "Bearer openapi-test-key-1"}});
   // The inspector's files need no key; /mcp does, like the routes its tools run.
   r.send("GET", "/");
   r.send("GET", "/openapi.yaml");
   r.post("/mcp", {{"jsonrpc", "2.0"}, {"id", 1}, {"method", "ping"}});
   r.post("/mcp", {{"jsonrpc", "2.0"}, {"id", 1}, {"method", "ping"}}, {{"Authorization", "Bearer openapi-test-key-1"}});
   EXPECT_TRUE(r.statuses().count(401));
+  EXPECT_TRUE(r.statuses().count(403));
   const fs::path exchanges_file = dir / "exchanges.json";
   std::ofstream(exchanges_file) << r.exchanges().dump(1);
   std::string output;
