@@ -14,6 +14,11 @@ target_compile_definitions(graft_server_test_support PUBLIC
   GRAFT_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/graft.json")
 add_dependencies(graft_server_test_support graft-server)
 
+# Scenes added, replaced and removed while serving; tar builds the folder uploads.
+add_executable(live_scenes_test live_scenes_test.cpp)
+target_link_libraries(live_scenes_test PRIVATE graft_server_test_support)
+gtest_discover_tests(live_scenes_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
+
 add_executable(server_test server_test.cpp)
 target_link_libraries(server_test PRIVATE graft_server_test_support)
 gtest_discover_tests(server_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)

@@ -1,0 +1,436 @@
+// Live scenes against the real binary: PUT/DELETE of scenes (JSON and tar),
+// versions on every scene reply, ownership, If-Match, admin keys checked
+// before an upload is read, reloads by POST and by SIGHUP, and a thousand
+// replacements while clients hammer the scene.
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdlib>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <thread>
+
+#include "fixtures.h"
+#include "http_helpers.h"
+#include "server_process.h"
+
+namespace graft::testing {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+const std::string kAdminKey = "live-admin-key-1";
+const httplib::Headers kAdmin = {{"Authorization", "Bearer " + kAdminKey}};
+
+struct Live {
+  fs::path dir;
+  std::unique_ptr<ServerProcess> server;
+  std::unique_ptr<httplib::Client> client;
+};
+
+// A server whose config has one admin key (unless `admin` is false) and its
+// data directory in the test's folder; `scenes` are its configured paths.
+Live start_live(const std::string& name, const fs::path& scenes, json patch = json::object(), bool admin = true) {
+  Live live;
+  live.dir = make_temp_dir(name);
+  std::ofstream(live.dir / "admin.keys") << kAdminKey << "\n";
+  json server = {{"admin_keys_file", admin ? (live.dir / "admin.keys").string() : ""}};
+  if (patch.contains("server")) server.update(patch["server"]);
+  patch["server"] = server;
+  if (!patch.contains("live")) patch["live"] = json::object();
+  patch["live"]["data_dir"] = (live.dir / "data").string();
+  write_config(live.dir / "graft.json", patch);
+  live.server = start_ready_server(live.dir / "graft.json", scenes, live.dir);
+  live.client = std::make_unique<httplib::Client>("127.0.0.1", live.server->port());
+  live.client->set_read_timeout(30, 0);
+  return live;
+}
+
+fs::path scene_folder(const std::string& name) {
+  const fs::path dir = make_temp_dir(name);
+  write_scene_folder(dir);
+  return dir;
+}
+
+Reply put(httplib::Client& client, const std::string& path, const std::string& body,
+          httplib::Headers headers = kAdmin, const char* type = "application/json") {
+  return to_reply(client.Put(path.c_str(), headers, body, type));
+}
+
+Reply del(httplib::Client& client, const std::string& path, httplib::Headers headers = kAdmin) {
+  return to_reply(client.Delete(path.c_str(), headers));
+}
+
+json moved_sofa(json scene, double dy) {
+  for (auto& object : scene["objects"]) {
+    if (object["id"] == "sofa_1") object["box"]["center"][1] = object["box"]["center"][1].get<double>() + dy;
+  }
+  return scene;
+}
+
+std::string hash_of(const std::string& version) { return version.substr(version.find('-') + 1); }
+long counter_of(const std::string& version) { return std::stol(version.substr(0, version.find('-'))); }
+
+// Sends `bytes` on a fresh connection and reads until the server closes it
+// (or `timeout_s` passes); what came back.
+std::string raw_exchange(int port, const std::string& bytes, int timeout_s) {
+  const int sock = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  std::string reply;
+  if (connect(sock, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0 &&
+      send(sock, bytes.data(), bytes.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(bytes.size())) {
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(timeout_s);
+    char buffer[4096];
+    while (std::chrono::steady_clock::now() < give_up) {
+      pollfd p{sock, POLLIN, 0};
+      if (poll(&p, 1, 100) <= 0) continue;
+      const ssize_t n = recv(sock, buffer, sizeof buffer, 0);
+      if (n <= 0) break;
+      reply.append(buffer, static_cast<size_t>(n));
+    }
+  }
+  close(sock);
+  return reply;
+}
+
+const json kDistance = {{"class_a", "table"}, {"class_b", "sofa"}};
+const json kDirection = {{"standing", "table"}, {"facing", "sofa"}, {"target", "stove"}, {"classes", {"stove"}}};
+
+TEST(LiveScenes, PutCreatesThenReplacesAndEveryReplyCarriesTheVersion) {
+  Live live = start_live("live_put", scene_folder("live_put_scenes"));
+  httplib::Client& c = *live.client;
+  const Reply created = put(c, "/v1/scenes/kitchen", apartment_scene().dump());
+  ASSERT_EQ(created.status, 201) << created.raw;
+  EXPECT_EQ(created.body["owner"], "api");
+  EXPECT_EQ(created.body["objects"], 7);
+  const std::string v1 = created.body["scene_version"];
+  EXPECT_TRUE(std::regex_match(v1, std::regex("1-[0-9a-f]{16}"))) << v1;
+
+  // The path names the scene, whatever the document calls it.
+  const auto tool = c.Post("/v1/scenes/kitchen/tools/distance", kDistance.dump(), "application/json");
+  ASSERT_TRUE(tool);
+  ASSERT_EQ(tool->status, 200) << tool->body;
+  EXPECT_EQ(tool->get_header_value("X-Graft-Scene-Version"), v1);
+  EXPECT_EQ(json::parse(tool->body)["scene_version"], v1);
+  const double before = json::parse(tool->body)["result"]["distance"];
+  const auto png = c.Post("/v1/scenes/kitchen/bev/relative-direction", {{"Accept", "image/png"}}, kDirection.dump(),
+                          "application/json");
+  ASSERT_TRUE(png);
+  EXPECT_EQ(png->get_header_value("Content-Type"), "image/png");
+  EXPECT_EQ(png->get_header_value("X-Graft-Scene-Version"), v1);
+  const Reply detail = get(c, "/v1/scenes/kitchen");
+  EXPECT_EQ(detail.body["version"], v1);
+
+  const Reply replaced = put(c, "/v1/scenes/kitchen", moved_sofa(apartment_scene(), 0.5).dump());
+  ASSERT_EQ(replaced.status, 200) << replaced.raw;
+  EXPECT_FALSE(replaced.body["created"].get<bool>());
+  const std::string v2 = replaced.body["scene_version"];
+  EXPECT_EQ(counter_of(v2), 2);
+  EXPECT_NE(hash_of(v2), hash_of(v1));
+  const Reply after = post(c, "/v1/scenes/kitchen/tools/distance", kDistance);
+  EXPECT_EQ(after.body["scene_version"], v2);
+  EXPECT_NEAR(after.body["result"]["distance"].get<double>(), before + 0.5, 1e-9);
+
+  // The same content again: a new version with the same hash.
+  const Reply again = put(c, "/v1/scenes/kitchen", moved_sofa(apartment_scene(), 0.5).dump());
+  ASSERT_EQ(again.status, 200);
+  EXPECT_EQ(counter_of(again.body["scene_version"]), 3);
+  EXPECT_EQ(hash_of(again.body["scene_version"]), hash_of(v2));
+
+  const Reply list = get(c, "/v1/scenes");
+  std::map<std::string, std::string> owners;
+  for (const auto& s : list.body["scenes"]) owners[s["id"]] = s["owner"];
+  EXPECT_EQ(owners["kitchen"], "api");
+  EXPECT_EQ(owners["test_apartment"], "file");
+}
+
+TEST(LiveScenes, ABadUploadChangesNothingAndNamesTheFault) {
+  Live live = start_live("live_bad", scene_folder("live_bad_scenes"));
+  httplib::Client& c = *live.client;
+  ASSERT_EQ(put(c, "/v1/scenes/kitchen", apartment_scene().dump()).status, 201);
+  const Reply good = post(c, "/v1/scenes/kitchen/tools/distance", kDistance);
+
+  json broken = moved_sofa(apartment_scene(), 0.5);
+  broken["objects"][1]["box"]["extents"][1] = -0.9;
+  const Reply refused = put(c, "/v1/scenes/kitchen", broken.dump());
+  expect_error(refused, 400, "invalid_request_error", "/objects/1/box/extents/1");
+  EXPECT_EQ(refused.body["error"]["details"]["field"], "/objects/1/box/extents/1");
+  EXPECT_EQ(refused.body["error"]["details"]["file"], "kitchen.json");
+  EXPECT_EQ(refused.raw.find(live.dir.string()), std::string::npos) << "the reply shows a server folder: " << refused.raw;
+
+  expect_error(put(c, "/v1/scenes/kitchen", "{\"objects\": [1, 2,"), 400, "invalid_request_error", "kitchen.json");
+  expect_error(put(c, "/v1/scenes/kitchen", vsibench_meta().dump()), 400, "invalid_request_error",
+               "the document holds 2 scenes");
+  expect_error(put(c, "/v1/scenes/..hidden", apartment_scene().dump()), 400, "invalid_request_error", "scene id");
+  expect_error(put(c, "/v1/scenes/kitchen", "", kAdmin), 400, "invalid_request_error", "needs the scene document");
+
+  const Reply still = post(c, "/v1/scenes/kitchen/tools/distance", kDistance);
+  EXPECT_EQ(still.body, good.body);
+  // Only the served version's folder is left in the data directory.
+  size_t folders = 0;
+  for (const auto& entry : fs::directory_iterator(live.dir / "data" / "kitchen")) folders += entry.is_directory();
+  EXPECT_EQ(folders, 1u);
+}
+
+TEST(LiveScenes, FolderFormatsTravelAsTarAndServeTheirImages) {
+  Live live = start_live("live_tar", scene_folder("live_tar_scenes"));
+  httplib::Client& c = *live.client;
+  const fs::path upload = make_temp_dir("live_tar_upload");
+  fs::create_directories(upload / "scan" / "frames");
+  write_json(upload / "scan" / "scene.json", apartment_scene());
+  std::ofstream(upload / "scan" / "frames" / "0.jpg", std::ios::binary) << "\xff\xd8\xff\xe0 not really a jpeg";
+  const std::string archive = (upload / "scan.tar").string();
+  ASSERT_EQ(std::system(("tar -cf " + archive + " -C " + (upload / "scan").string() + " scene.json frames").c_str()), 0);
+  std::ifstream in(archive, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+
+  const Reply created = put(c, "/v1/scenes/scan", bytes, kAdmin, "application/x-tar");
+  ASSERT_EQ(created.status, 201) << created.raw;
+  EXPECT_EQ(created.body["frames"], 2);
+  const auto image = c.Get("/v1/scenes/scan/frames/0/image");
+  ASSERT_TRUE(image);
+  EXPECT_EQ(image->status, 200);
+  EXPECT_EQ(image->body, "\xff\xd8\xff\xe0 not really a jpeg");
+  EXPECT_EQ(image->get_header_value("X-Graft-Scene-Version"), created.body["scene_version"]);
+
+  // Two scene files at the top: which one is the scene is not guessed.
+  write_json(upload / "scan" / "other.json", studio_scene());
+  ASSERT_EQ(std::system(("tar -cf " + archive + " -C " + (upload / "scan").string() + " scene.json other.json").c_str()), 0);
+  std::ifstream in2(archive, std::ios::binary);
+  const std::string two((std::istreambuf_iterator<char>(in2)), std::istreambuf_iterator<char>());
+  expect_error(put(c, "/v1/scenes/scan", two, kAdmin, "application/x-tar"), 400, "invalid_request_error",
+               "exactly one scene file");
+  expect_error(put(c, "/v1/scenes/scan", "not a tar archive at all", kAdmin, "application/x-tar"), 400,
+               "invalid_request_error", "");
+  // JSON and tar only, and tar only on the admin routes.
+  expect_error(put(c, "/v1/scenes/scan", "a=1", kAdmin, "text/plain"), 415, "unsupported_media_type_error",
+               "application/x-tar");
+  expect_error(to_reply(c.Post("/v1/scenes/scan/tools/count", bytes, "application/x-tar")), 415,
+               "unsupported_media_type_error", "must be JSON");
+  EXPECT_EQ(get(c, "/v1/scenes/scan").body["version"], created.body["scene_version"]);
+}
+
+TEST(LiveScenes, FileScenesNeedTakeOverAndIfMatchGuardsWrites) {
+  Live live = start_live("live_owner", scene_folder("live_owner_scenes"));
+  httplib::Client& c = *live.client;
+  const std::string file_version = get(c, "/v1/scenes/test_apartment").body["version"];
+  expect_error(put(c, "/v1/scenes/test_apartment", apartment_scene().dump()), 409, "conflict_error", "take_over=true");
+  expect_error(del(c, "/v1/scenes/test_apartment"), 409, "conflict_error", "belongs to its file");
+  expect_error(put(c, "/v1/scenes/test_apartment?take_over=maybe", apartment_scene().dump()), 400,
+               "invalid_request_error", "take_over");
+
+  httplib::Headers stale = kAdmin;
+  stale.emplace("If-Match", "1-0000000000000000");
+  const Reply precondition = put(c, "/v1/scenes/test_apartment?take_over=true", apartment_scene().dump(), stale);
+  expect_error(precondition, 412, "precondition_failed_error", "is at version " + file_version);
+  EXPECT_EQ(precondition.body["error"]["details"]["scene_version"], file_version);
+
+  httplib::Headers current = kAdmin;
+  current.emplace("If-Match", "\"" + file_version + "\"");
+  const Reply taken = put(c, "/v1/scenes/test_apartment?take_over=true", moved_sofa(apartment_scene(), 1).dump(), current);
+  ASSERT_EQ(taken.status, 200) << taken.raw;
+  EXPECT_EQ(counter_of(taken.body["scene_version"]), 2);
+  // Now the API's: a reload leaves it alone, and DELETE needs no take-over.
+  const Reply reload = to_reply(c.Post("/v1/admin/reload", kAdmin, "", "application/json"));
+  ASSERT_EQ(reload.status, 200) << reload.raw;
+  EXPECT_EQ(reload.body["skipped"], json::array({"test_apartment"}));
+  EXPECT_EQ(get(c, "/v1/scenes/test_apartment").body["version"], taken.body["scene_version"]);
+  const Reply deleted = del(c, "/v1/scenes/test_apartment");
+  ASSERT_EQ(deleted.status, 200);
+  EXPECT_EQ(deleted.body["scene_version"], taken.body["scene_version"]);
+  expect_error(get(c, "/v1/scenes/test_apartment"), 404, "not_found_error", "test_apartment");
+  expect_error(del(c, "/v1/scenes/test_apartment"), 404, "not_found_error", "test_apartment");
+  // A taken-over id stays the API's: the file does not bring it back.
+  to_reply(c.Post("/v1/admin/reload", kAdmin, "", "application/json"));
+  expect_error(get(c, "/v1/scenes/test_apartment"), 404, "not_found_error", "test_apartment");
+  // Counters continue after a delete: versions never repeat.
+  const Reply back = put(c, "/v1/scenes/test_apartment", apartment_scene().dump());
+  ASSERT_EQ(back.status, 201);
+  EXPECT_EQ(counter_of(back.body["scene_version"]), 3);
+}
+
+TEST(LiveScenes, WritesNeedAnAdminKeyCheckedBeforeTheBody) {
+  {
+    Live closed = start_live("live_closed", scene_folder("live_closed_scenes"), json::object(), /*admin=*/false);
+    expect_error(put(*closed.client, "/v1/scenes/kitchen", apartment_scene().dump()), 403, "permission_error",
+                 "server.admin_keys_env");
+    expect_error(to_reply(closed.client->Post("/v1/admin/reload", kAdmin, "", "application/json")), 403,
+                 "permission_error", "no admin keys");
+  }
+  Live live = start_live("live_keys", scene_folder("live_keys_scenes"),
+                         {{"server", {{"admin_body_limit_bytes", 200000}}}, {"live", {{"max_scene_bytes", 1024}}}});
+  httplib::Client& c = *live.client;
+  expect_error(put(c, "/v1/scenes/kitchen", apartment_scene().dump(), {}), 401, "authentication_error", "admin key");
+  expect_error(put(c, "/v1/scenes/kitchen", apartment_scene().dump(), {{"Authorization", "Bearer nope"}}), 401,
+               "authentication_error", "admin key is not valid");
+
+  // A 5 GB upload without a key is refused from its head: nothing of it is read.
+  const std::string head = raw_exchange(live.server->port(),
+                                        "PUT /v1/scenes/kitchen HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+                                        "Content-Type: application/json\r\nContent-Length: 5000000000\r\n\r\n{",
+                                        10);
+  EXPECT_EQ(head.rfind("HTTP/1.1 401", 0), 0u) << head;
+
+  // With the key, the admin limit applies, not server.body_limit_bytes.
+  const std::string big = "{\"pad\": \"" + std::string(300000, 'a') + "\"}";
+  expect_error(put(c, "/v1/scenes/kitchen", big), 413, "payload_too_large", "server.admin_body_limit_bytes");
+  expect_error(put(c, "/v1/scenes/kitchen", apartment_scene().dump()), 413, "payload_too_large", "live.max_scene_bytes");
+  const std::string over_api_limit = "{\"pad\": \"" + std::string(1100 * 1024, 'a') + "\"}";
+  expect_error(post(c, "/v1/scenes/test_apartment/tools/count", over_api_limit), 413, "payload_too_large",
+               "server.body_limit_bytes");
+  const std::string log = live.server->log();
+  EXPECT_EQ(log.find(kAdminKey), std::string::npos) << "the log shows the admin key";
+}
+
+// Waits until GET /v1/scenes satisfies `done`.
+bool wait_for_scenes(httplib::Client& c, const std::function<bool(const json&)>& done) {
+  for (int i = 0; i < 500; ++i) {
+    const Reply list = get(c, "/v1/scenes");
+    if (list.status == 200 && done(list.body)) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+std::map<std::string, std::string> versions(const json& list) {
+  std::map<std::string, std::string> out;
+  for (const auto& s : list["scenes"]) out[s["id"]] = s["version"];
+  return out;
+}
+
+TEST(LiveScenes, ReloadSwapsChangedKeepsFailedAndDropsRemoved) {
+  const fs::path scenes = make_temp_dir("live_reload_scenes");
+  write_json(scenes / "studio.json", studio_scene());
+  write_json(scenes / "apartment.json", apartment_scene());
+  Live live = start_live("live_reload", scenes);
+  httplib::Client& c = *live.client;
+  const auto reload = [&] { return to_reply(c.Post("/v1/admin/reload", kAdmin, "", "application/json")); };
+  const auto first = versions(get(c, "/v1/scenes").body);
+
+  Reply report = reload();
+  ASSERT_EQ(report.status, 200) << report.raw;
+  EXPECT_EQ(report.body["unchanged"].size(), 2u);
+  EXPECT_EQ(versions(get(c, "/v1/scenes").body), first);
+
+  json studio = studio_scene();
+  studio["objects"][0]["box"]["extents"][0] = 1.9;
+  write_json(scenes / "studio.json", studio);
+  report = reload();
+  EXPECT_EQ(report.body["replaced"], json::array({"test_studio"}));
+  EXPECT_EQ(report.body["unchanged"], json::array({"test_apartment"}));
+  const auto second = versions(get(c, "/v1/scenes").body);
+  EXPECT_EQ(counter_of(second.at("test_studio")), 2);
+
+  std::ofstream(scenes / "apartment.json") << "{\"format\": \"graft.scene/1\", \"scene_id\": ";
+  report = reload();
+  EXPECT_EQ(report.body["kept"], json::array({"test_apartment"}));
+  ASSERT_EQ(report.body["failed"].size(), 1u);
+  EXPECT_NE(report.body["failed"][0]["file"].get<std::string>().find("apartment.json"), std::string::npos);
+  EXPECT_EQ(post(c, "/v1/scenes/test_apartment/tools/count", json{{"class", "chair"}}).status, 200);
+  EXPECT_EQ(get(c, "/v1/scenes").body["failed"].size(), 1u);
+
+  // SIGHUP does the same: the removed file's scene goes.
+  fs::remove(scenes / "studio.json");
+  ASSERT_EQ(kill(live.server->pid(), SIGHUP), 0);
+  EXPECT_TRUE(wait_for_scenes(c, [](const json& list) { return !versions(list).count("test_studio"); }))
+      << live.server->log();
+  EXPECT_TRUE(versions(get(c, "/v1/scenes").body).count("test_apartment"));
+  EXPECT_NE(live.server->log().find("SIGHUP received: 0 added, 0 replaced, 1 removed"), std::string::npos)
+      << live.server->log();
+}
+
+// One content's replies, computed once, keyed by its hash.
+struct Expected {
+  json distance, direction;
+};
+
+json without_version(json body) {
+  body.erase("scene_version");
+  return body;
+}
+
+TEST(LiveScenes, AThousandReplacementsUnderEightHammeringClients) {
+  Live live = start_live("live_hammer", scene_folder("live_hammer_scenes"));
+  httplib::Client& c = *live.client;
+  const std::string contents[2] = {apartment_scene().dump(), moved_sofa(apartment_scene(), 0.4).dump()};
+  std::map<std::string, Expected> expected;
+  for (const auto& content : contents) {
+    const Reply written = put(c, "/v1/scenes/live", content);
+    ASSERT_TRUE(written.status == 200 || written.status == 201) << written.raw;
+    const Reply distance = post(c, "/v1/scenes/live/tools/distance", kDistance);
+    const Reply direction = post(c, "/v1/scenes/live/bev/relative-direction", kDirection);
+    ASSERT_EQ(distance.status, 200);
+    ASSERT_EQ(direction.status, 200);
+    expected[hash_of(written.body["scene_version"])] = {without_version(distance.body), without_version(direction.body)};
+  }
+  ASSERT_EQ(expected.size(), 2u);
+
+  std::atomic<bool> writing{true};
+  std::atomic<int> checked{0}, failures{0};
+  std::vector<std::set<std::string>> seen(8);
+  std::vector<std::string> problems(8);
+  std::vector<std::thread> clients;
+  for (int t = 0; t < 8; ++t) {
+    clients.emplace_back([&, t] {
+      httplib::Client hammer("127.0.0.1", live.server->port());
+      hammer.set_read_timeout(30, 0);
+      for (int i = 0; writing; ++i) {
+        const bool bev = (i + t) % 2 == 1;
+        const Reply r = bev ? post(hammer, "/v1/scenes/live/bev/relative-direction", kDirection)
+                            : post(hammer, "/v1/scenes/live/tools/distance", kDistance);
+        const std::string version = r.body.is_object() ? r.body.value("scene_version", "") : "";
+        const auto it = expected.find(version.empty() ? "" : hash_of(version));
+        if (r.status != 200 || it == expected.end() ||
+            without_version(r.body) != (bev ? it->second.direction : it->second.distance)) {
+          if (failures++ == 0) problems[t] = std::to_string(r.status) + " " + r.raw.substr(0, 300);
+          continue;
+        }
+        seen[t].insert(version);
+        ++checked;
+      }
+    });
+  }
+  for (int i = 0; i < 1000; ++i) {
+    const Reply written = put(c, "/v1/scenes/live", contents[i % 2]);
+    if (written.status != 200) {
+      ADD_FAILURE() << "replacement " << i << ": " << written.raw;
+      break;
+    }
+  }
+  writing = false;
+  for (auto& client : clients) client.join();
+  std::set<std::string> versions_seen;
+  for (const auto& s : seen) versions_seen.insert(s.begin(), s.end());
+  EXPECT_EQ(failures.load(), 0) << [&] { std::string all; for (const auto& p : problems) all += p + "\n"; return all; }();
+  EXPECT_GT(checked.load(), 1000);
+  EXPECT_GT(versions_seen.size(), 10u) << "the clients saw too few versions to tell a swap from none";
+
+  // Once the requests are over, only the served versions are alive: the two
+  // file scenes' folder (test_apartment, test_studio, ...) and `live`.
+  const size_t served = get(c, "/v1/scenes").body["scenes"].size();
+  const auto metrics = c.Get("/metrics");
+  ASSERT_TRUE(metrics);
+  std::smatch live_versions;
+  ASSERT_TRUE(std::regex_search(metrics->body, live_versions, std::regex("graft_scene_versions_live (\\d+)")));
+  EXPECT_EQ(std::stoul(live_versions[1]), served);
+  size_t folders = 0;
+  for (const auto& entry : fs::directory_iterator(live.dir / "data" / "live")) folders += entry.is_directory();
+  EXPECT_EQ(folders, 1u);
+  std::ifstream status("/proc/" + std::to_string(live.server->pid()) + "/status");
+  for (std::string line; std::getline(status, line);) {
+    if (line.rfind("VmRSS", 0) == 0 || line.rfind("VmHWM", 0) == 0) std::printf("after 1000 replacements: %s\n", line.c_str());
+  }
+  std::printf("%d replies checked, %zu versions seen, %zu live versions\n", checked.load(), versions_seen.size(), served);
+}
+
+}  // namespace
+}  // namespace graft::testing
