@@ -9,3 +9,6 @@ endforeach()
 # The bare cpp-httplib server that bench/load/scale.sh measures as the floor.
 add_executable(load-floor-server load/floor_server.cpp)
 target_link_libraries(load-floor-server PRIVATE PkgConfig::HTTPLIB Threads::Threads)
+
+# bench_live measures the server's scene registry, so it links the server library.
+target_link_libraries(bench_live PRIVATE graft_server_lib)
