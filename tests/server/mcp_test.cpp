@@ -83,6 +83,9 @@ TEST_F(McpTest, ToolResultsAndToolFailures) {
   EXPECT_EQ(result["isError"], false);
   EXPECT_EQ(result["structuredContent"]["result"]["classes"][0]["count"], 5);
   EXPECT_EQ(json::parse(result["content"][0]["text"].get<std::string>()), result["structuredContent"]);
+  // The scene's version travels with the result, as on the REST route.
+  httplib::Client rest("127.0.0.1", server_->port());
+  EXPECT_EQ(result["structuredContent"]["scene_version"], get(rest, "/v1/scenes/apartment").body["version"]);
 
   const Reply bev = rpc(call("bev_route", {{"scene_id", "apartment"}, {"start", "sofa"}, {"facing", "tv"},
                                            {"target", "refrigerator"}}));

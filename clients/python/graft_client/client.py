@@ -45,6 +45,7 @@ class BevView:
 class FrameImage:
     data: bytes
     content_type: str
+    scene_version: str = ""  # the X-Graft-Scene-Version of the reply
 
 
 def _retry_after(headers: Mapping[str, str]) -> Optional[float]:
@@ -79,9 +80,11 @@ class GraftClient:
     """
 
     def __init__(self, base_url: str = "http://127.0.0.1:8080", api_key: Optional[str] = None,
-                 timeout_s: float = 60.0, loading_retries: int = 20, loading_wait_s: float = 0.5) -> None:
+                 timeout_s: float = 60.0, loading_retries: int = 20, loading_wait_s: float = 0.5,
+                 admin_key: Optional[str] = None) -> None:
         self.base_url = base_url.rstrip("/")
         self.api_key = api_key
+        self.admin_key = admin_key
         self.timeout_s = timeout_s
         self.loading_retries = loading_retries
         self.loading_wait_s = loading_wait_s
@@ -106,6 +109,25 @@ class GraftClient:
 
     def scene_graph(self, scene_id: str) -> Json:
         return self._json("GET", f"/v1/scenes/{_segment(scene_id)}/graph")
+
+    # --------------------------------------------- live scenes (admin key) --
+    def put_scene(self, scene_id: str, document: Any, take_over: bool = False,
+                  if_match: Optional[str] = None) -> Json:
+        """Creates or replaces a scene: `document` is a scene as a dict (any JSON format the
+        server reads) or the bytes of a tar archive (formats made of folders). Returns the new
+        version's summary; `scene_version` is what later replies on it carry."""
+        if isinstance(document, (bytes, bytearray)):
+            raw, content_type = bytes(document), "application/x-tar"
+        else:
+            raw, content_type = json.dumps(document).encode("utf-8"), "application/json"
+        return self._write("PUT", self._scene_path(scene_id, take_over), raw, content_type, if_match)
+
+    def delete_scene(self, scene_id: str, take_over: bool = False, if_match: Optional[str] = None) -> Json:
+        return self._write("DELETE", self._scene_path(scene_id, take_over), None, None, if_match)
+
+    def reload(self) -> Json:
+        """Re-reads the server's configured scene paths (what SIGHUP does); what changed."""
+        return self._write("POST", "/v1/admin/reload", None, None, None)
 
     # -------------------------------------------------------------- tools --
     def tool(self, scene_id: str, name: str, arguments: Optional[Json] = None) -> Json:
@@ -151,7 +173,8 @@ class GraftClient:
 
     def frame_image(self, scene_id: str, index: int) -> FrameImage:
         status, headers, data = self._request("GET", f"/v1/scenes/{_segment(scene_id)}/frames/{int(index)}/image")
-        return FrameImage(data, headers.get("Content-Type", "application/octet-stream"))
+        return FrameImage(data, headers.get("Content-Type", "application/octet-stream"),
+                          headers.get("X-Graft-Scene-Version", ""))
 
     def rank_frames(self, scene_id: str, classes: Optional[Sequence[str]] = None,
                     object_ids: Optional[Sequence[str]] = None, k: Optional[int] = None,
@@ -185,14 +208,33 @@ class GraftClient:
         _, _, data = self._request(method, path, body)
         return json.loads(data.decode("utf-8"))
 
-    def _request(self, method: str, path: str, body: Optional[Json] = None):
+    @staticmethod
+    def _scene_path(scene_id: str, take_over: bool) -> str:
+        return f"/v1/scenes/{_segment(scene_id)}" + ("?take_over=true" if take_over else "")
+
+    def _write(self, method: str, path: str, raw: Optional[bytes], content_type: Optional[str],
+               if_match: Optional[str]) -> Json:
+        headers = {"Authorization": f"Bearer {self.admin_key}"} if self.admin_key else {}
+        if content_type:
+            headers["Content-Type"] = content_type
+        if if_match:
+            headers["If-Match"] = if_match
+        _, _, data = self._request(method, path, raw=raw, headers=headers)
+        return json.loads(data.decode("utf-8"))
+
+    def _request(self, method: str, path: str, body: Optional[Json] = None, raw: Optional[bytes] = None,
+                 headers: Optional[Dict[str, str]] = None):
+        """`body` goes as JSON; `raw` as it is, with the Content-Type in `headers`, whose
+        Authorization (the admin key) replaces the API key."""
+        extra = headers or {}
         headers = {"Accept": "application/json"}
-        data = None
+        data = raw
         if body is not None:
             data = json.dumps(body).encode("utf-8")
             headers["Content-Type"] = "application/json"
         if self.api_key:
             headers["Authorization"] = f"Bearer {self.api_key}"
+        headers.update(extra)
         for attempt in range(self.loading_retries + 1):
             request = urllib.request.Request(self.base_url + path, data=data, headers=headers, method=method)
             try:

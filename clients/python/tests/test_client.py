@@ -35,6 +35,8 @@ class ServerFixture(unittest.TestCase):
 
     server: subprocess.Popen
     graft: GraftClient
+    extra_args: list = []
+    extra_env: dict = {}
 
     @classmethod
     def setUpClass(cls) -> None:
@@ -42,8 +44,9 @@ class ServerFixture(unittest.TestCase):
         config = _required_env("GRAFT_CONFIG_FILE")
         sample = Path(_required_env("GRAFT_SAMPLE_DIR")) / "apartment" / "scene.json"
         cls.log = tempfile.TemporaryFile()
-        cls.server = subprocess.Popen([binary, "--config", config, "--scenes", str(sample), "--port", "0"],
-                                      stdout=subprocess.PIPE, stderr=cls.log)
+        cls.server = subprocess.Popen([binary, "--config", config, "--scenes", str(sample), "--port", "0",
+                                       *cls.extra_args],
+                                      stdout=subprocess.PIPE, stderr=cls.log, env={**os.environ, **cls.extra_env})
         line = cls.server.stdout.readline().decode()  # "graft-server listening on http://HOST:PORT"
         if "listening on http://" not in line:
             cls.server.kill()
@@ -158,6 +161,62 @@ class AgentLoopExample(ServerFixture):
         self.assertEqual(tool_turn["role"], "tool")
         expected = self.graft.distance("apartment", "sofa", "tv")["result"]
         self.assertEqual(json.loads(tool_turn["content"]), expected)
+
+
+class LiveScenes(ServerFixture):
+    """put_scene / delete_scene / reload with an admin key, and the versions replies carry."""
+
+    data_dir = tempfile.mkdtemp(prefix="graft_py_live_")
+    extra_args = ["--set", f"live.data_dir={data_dir}"]
+    extra_env = {"GRAFT_ADMIN_KEYS": "py-admin-key"}
+
+    def test_put_replace_delete_with_versions(self) -> None:
+        admin = GraftClient(self.graft.base_url, admin_key="py-admin-key", timeout_s=30)
+        graph = self.graft.scene_graph("apartment")
+        created = admin.put_scene("copy", graph)
+        self.assertTrue(created["created"])
+        version = created["scene_version"]
+        self.assertRegex(version, r"^1-[0-9a-f]{16}$")
+        self.assertEqual(self.graft.count("copy", "chair")["scene_version"], version)
+        self.assertEqual(self.graft.scenes()["scenes"][0]["version"].split("-")[0], "1")
+
+        with self.assertRaises(GraftError) as stale:
+            admin.put_scene("copy", graph, if_match="1-0000000000000000")
+        self.assertEqual((stale.exception.status, stale.exception.type), (412, "precondition_failed_error"))
+        self.assertEqual(stale.exception.details["scene_version"], version)
+        replaced = admin.put_scene("copy", graph, if_match=version)
+        self.assertEqual(replaced["scene_version"].split("-"), ["2", version.split("-")[1]])
+
+        with self.assertRaises(GraftError) as unowned:
+            admin.put_scene("apartment", graph)
+        self.assertEqual(unowned.exception.status, 409)
+        with self.assertRaises(GraftError) as keyless:
+            self.graft.put_scene("copy", graph)
+        self.assertEqual(keyless.exception.status, 401)
+
+        self.assertEqual(admin.delete_scene("copy")["scene_version"], replaced["scene_version"])
+        with self.assertRaises(GraftError) as gone:
+            self.graft.scene("copy")
+        self.assertEqual(gone.exception.status, 404)
+        self.assertEqual(admin.reload()["unchanged"], ["apartment"])
+
+    def test_tar_upload_serves_its_images(self) -> None:
+        import io
+        import tarfile
+        admin = GraftClient(self.graft.base_url, admin_key="py-admin-key", timeout_s=30)
+        graph = self.graft.scene_graph("apartment")
+        image = self.graft.frame_image("apartment", graph["frames"][0]["index"])
+        self.assertEqual(image.scene_version, self.graft.scene("apartment")["version"])
+        archive = io.BytesIO()
+        with tarfile.open(fileobj=archive, mode="w") as tar:
+            for name, data in (("scene.json", json.dumps(graph).encode()), (graph["frames"][0]["image"], image.data)):
+                info = tarfile.TarInfo(name)
+                info.size = len(data)
+                tar.addfile(info, io.BytesIO(data))
+        created = admin.put_scene("tarred", archive.getvalue())
+        served = self.graft.frame_image("tarred", graph["frames"][0]["index"])
+        self.assertEqual(served.data, image.data)
+        self.assertEqual(served.scene_version, created["scene_version"])
 
 
 class LoadingStub(http.server.BaseHTTPRequestHandler):
