@@ -8,7 +8,9 @@
 # keys: export GRAFT_API_KEYS=key1[,key2...] first (compose stops with a message
 # otherwise) and send `Authorization: Bearer key1`. It is also published on
 # loopback only; put a TLS-terminating proxy in front before exposing it.
-# Scenes: graft.scene/1 or VSI-Bench meta files in docker/scenes are loaded at start.
+# Scenes: graft.scene/1 or VSI-Bench meta files in docker/scenes are loaded at start;
+# `docker compose kill -s HUP graft` reloads them. Live scene writes (PUT/DELETE
+# /v1/scenes/{id}) need admin keys: export GRAFT_ADMIN_KEYS=admin1 (unset: refused).
 services:
   graft:
     build:
@@ -26,6 +28,8 @@ services:
       GRAFT_MODEL_API_KEY: ${GRAFT_MODEL_API_KEY:-}
       # Inbound keys, comma-separated: required (server.api_keys_env names it).
       GRAFT_API_KEYS: ${GRAFT_API_KEYS:?set GRAFT_API_KEYS to the comma-separated API keys clients will send}
+      # Admin keys for scene writes and reload; empty: writes are refused.
+      GRAFT_ADMIN_KEYS: ${GRAFT_ADMIN_KEYS:-}
     depends_on:
       vllm: {condition: service_healthy, required: false}
       mock-model: {condition: service_healthy, required: false}

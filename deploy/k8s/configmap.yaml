@@ -10,3 +10,6 @@ data:
   GRAFT__MODEL__MODEL: "Qwen/Qwen2.5-VL-7B-Instruct"
   GRAFT__MODEL__TIMEOUT_S: "60"
   GRAFT__SERVER__ACCESS_LOG: "true"
+  # Uploaded scenes and appended frame images (an emptyDir: live scenes last
+  # as long as the pod).
+  GRAFT__LIVE__DATA_DIR: "/var/lib/graft/scenes"

@@ -32,10 +32,18 @@ spec:
             - name: GRAFT_API_KEYS
               valueFrom:
                 secretKeyRef: {name: graft-api-keys, key: keys}
+            # Admin keys for scene writes and reload (server.admin_keys_env);
+            # without the Secret, writes are refused (403). Each replica holds
+            # its own live scenes: write to every pod, or run one replica.
+            #   kubectl create secret generic graft-admin-keys --from-literal=keys=ADMIN1
+            - name: GRAFT_ADMIN_KEYS
+              valueFrom:
+                secretKeyRef: {name: graft-admin-keys, key: keys, optional: true}
           envFrom:
             - configMapRef: {name: graft-settings}
           volumeMounts:
             - {name: scenes, mountPath: /scenes, readOnly: true}
+            - {name: live-scenes, mountPath: /var/lib/graft/scenes}
           # Ready only when the scenes are loaded; alive as soon as it listens.
           # Probes need no key, and any Host (the pod's address) is accepted
           # on them.
@@ -60,3 +68,5 @@ spec:
       volumes:
         - name: scenes
           persistentVolumeClaim: {claimName: graft-scenes, readOnly: true}
+        - name: live-scenes
+          emptyDir: {sizeLimit: 4Gi}
