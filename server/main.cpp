@@ -70,6 +70,9 @@ int main(int argc, char** argv) {
   uploads.store.complete_scene = [params = config.ego](scene::Scene& scene) {
     ego::compute_visible_frames(scene, params);
   };
+  uploads.extend_scene = [params = config.ego](scene::Scene& scene, std::size_t first_new) {
+    ego::extend_visible_frames(scene, first_new, params);
+  };
   SceneRegistry registry(uploads);
   ServerMetrics metrics;
   const ServerContext context{config, registry, metrics};

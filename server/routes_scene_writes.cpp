@@ -1,6 +1,7 @@
 // The admin routes that change what is served (scene_registry.h):
 //   PUT    /v1/scenes/{scene_id}   a scene document (JSON) or a folder format (tar)
 //   DELETE /v1/scenes/{scene_id}
+//   POST   /v1/scenes/{scene_id}/frames  append posed frames (JSON, or tar with their images)
 //   POST   /v1/admin/reload        re-read the configured scene paths (as SIGHUP does)
 // Writes take `?take_over=true` for a scene that belongs to its file and
 // `If-Match: <version>` to change only the version the writer last saw.
@@ -38,6 +39,17 @@ std::string log_version(const std::optional<scene::SceneVersion>& version) {
   return version ? version->text() : std::string("none");
 }
 
+// What a write answers: the new version's summary.
+nlohmann::json written_json(const scene::Scene& scene, bool created) {
+  return {{"id", scene.id},
+          {"created", created},
+          {"owner", "api"},
+          {"format", scene.source_format},
+          {"objects", scene.objects.size()},
+          {"rooms", scene.rooms.size()},
+          {"frames", scene.frames.size()}};
+}
+
 }  // namespace
 
 void register_scene_write_routes(Router& router, const ServerContext& context) {
@@ -49,16 +61,22 @@ void register_scene_write_routes(Router& router, const ServerContext& context) {
     std::fprintf(stderr, "graft-server: scene '%s' %s by PUT: version %s -> %s (%zu bytes%s)\n", id.c_str(),
                  created ? "created" : "replaced", log_version(written.previous).c_str(),
                  written.scene->version.text().c_str(), req.http.body.size(), is_archive(req) ? ", tar" : "");
-    const scene::Scene& scene = *written.scene;
-    nlohmann::json body = {{"id", scene.id},
-                           {"created", created},
-                           {"owner", "api"},
-                           {"format", scene.source_format},
-                           {"objects", scene.objects.size()},
-                           {"rooms", scene.rooms.size()},
-                           {"frames", scene.frames.size()}};
     if (created) res.set_header("Location", "/v1/scenes/" + id);
-    send_scene_json(res, scene, std::move(body), created ? 201 : 200);
+    send_scene_json(res, *written.scene, written_json(*written.scene, created), created ? 201 : 200);
+  });
+
+  router.admin("POST", "/v1/scenes/{scene_id}/frames", [&context](const RouteRequest& req, httplib::Response& res) {
+    const std::string& id = req.param("scene_id");
+    if (req.http.body.empty()) throw Error(ErrorKind::InvalidRequest, "a frames upload needs {\"frames\": [...]} as its body");
+    FramesUpload upload = read_frames_upload(req.http.body, is_archive(req), context.config.limits.scene_json);
+    const size_t appended = upload.frames.size();
+    const SceneRegistry::Written written = context.registry.append_frames(id, std::move(upload), conditions_of(req));
+    std::fprintf(stderr, "graft-server: scene '%s' gained %zu frames: version %s -> %s (%zu bytes%s)\n", id.c_str(),
+                 appended, log_version(written.previous).c_str(), written.scene->version.text().c_str(),
+                 req.http.body.size(), is_archive(req) ? ", tar" : "");
+    nlohmann::json body = written_json(*written.scene, false);
+    body["appended"] = appended;
+    send_scene_json(res, *written.scene, std::move(body));
   });
 
   router.admin("DELETE", "/v1/scenes/{scene_id}", [&context](const RouteRequest& req, httplib::Response& res) {

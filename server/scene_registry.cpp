@@ -141,10 +141,56 @@ SceneRegistry::Written SceneRegistry::put(const std::string& scene_id, std::stri
   const auto now = require_catalog();
   const RegisteredScene* previous = writable(*now, scene_id, conditions);  // another writer may have come first
   auto next = std::make_shared<SceneCatalog>(*now);
+  std::shared_ptr<SceneFolder> folder = staged.folder;
   Written written{publish(std::move(staged.scene), std::move(staged.folder)), std::nullopt};
   if (previous) written.previous = previous->scene->version;
   if (previous && previous->owner == SceneOwner::File) taken_over_.insert(scene_id);
-  next->scenes[scene_id] = RegisteredScene{written.scene, SceneOwner::Api, {}};
+  next->scenes[scene_id] = RegisteredScene{written.scene, SceneOwner::Api, {}, std::move(folder)};
+  store_catalog(std::move(next));
+  return written;
+}
+
+SceneRegistry::Written SceneRegistry::append_frames(const std::string& scene_id, FramesUpload upload,
+                                                    const WriteConditions& conditions) {
+  std::lock_guard<std::mutex> lock(write_mutex_);
+  const auto now = require_catalog();
+  const RegisteredScene* current = writable(*now, scene_id, conditions);
+  if (!current) throw Error(ErrorKind::NotFound, "scene '" + scene_id + "' is not loaded");
+  if (current->owner != SceneOwner::Api || !current->folder) {
+    throw Error(ErrorKind::Conflict,
+                "frames can be appended to scenes the API owns; scene '" + scene_id +
+                    "' belongs to its file: PUT it with take_over=true first",
+                nlohmann::json{{"owner", "file"}});
+  }
+  const scene::Scene& base = *current->scene;
+  const std::uintmax_t used = current->folder->bytes();
+  if (used + upload.archive.size() > settings_.max_scene_bytes) {
+    throw Error(ErrorKind::PayloadTooLarge, "the scene would hold more than " +
+                                                std::to_string(settings_.max_scene_bytes) +
+                                                " bytes (live.max_scene_bytes; it holds " + std::to_string(used) + ")");
+  }
+  const std::uint64_t counter = next_counter(scene_id);
+  // The images go into a folder of this version's own inside the scene's
+  // folder, so no file an older version serves is ever replaced.
+  const std::filesystem::path images = base.base_dir / ("appended-v" + std::to_string(counter));
+  struct RemoveOnFailure {
+    const std::filesystem::path& path;
+    bool keep = false;
+    ~RemoveOnFailure() {
+      std::error_code ignored;
+      if (!keep) std::filesystem::remove_all(path, ignored);
+    }
+  } guard{images};
+  store_frame_images(upload, images, base.base_dir, settings_.max_scene_bytes - used);
+  const size_t first_new = base.frames.size();
+  scene::Scene next_scene = scene::with_frames_appended(base, std::move(upload.frames));
+  if (settings_.extend_scene) settings_.extend_scene(next_scene, first_new);
+  next_scene.version = {counter, chained_hash(base.version.hash, upload.frames_json)};
+  guard.keep = true;
+
+  auto next = std::make_shared<SceneCatalog>(*now);
+  Written written{publish(std::move(next_scene), current->folder), base.version};
+  next->scenes[scene_id] = RegisteredScene{written.scene, SceneOwner::Api, {}, current->folder};
   store_catalog(std::move(next));
   return written;
 }

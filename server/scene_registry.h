@@ -42,6 +42,7 @@ struct RegisteredScene {
   scene::ScenePtr scene;  // its version inside
   SceneOwner owner = SceneOwner::File;
   std::filesystem::path file;  // File: the scene file (as found under the configured paths)
+  std::shared_ptr<SceneFolder> folder;  // Api: the folder holding its files
 };
 
 struct SceneCatalog {
@@ -95,6 +96,13 @@ class SceneRegistry {
   // API's. Throws what stage_scene throws, Conflict (409) for a file's scene
   // without take_over, PreconditionFailed (412), Unavailable while loading.
   Written put(const std::string& scene_id, std::string_view body, bool tar, const WriteConditions& conditions);
+  // A new version of an API scene with `upload`'s frames appended: it shares
+  // the old version's graph and frames, its visible-frame sets extended to
+  // the new frames only, its images stored in the scene's folder, its hash
+  // chained from the old one's. Throws NotFound, Conflict (a file's scene),
+  // PreconditionFailed, PayloadTooLarge (live.max_scene_bytes), and
+  // InvalidRequest / InputError for frames that do not follow the scene's.
+  Written append_frames(const std::string& scene_id, FramesUpload upload, const WriteConditions& conditions);
   // Stops serving the id; returns the version that was removed. Throws
   // NotFound, Conflict, PreconditionFailed, Unavailable as put does.
   scene::SceneVersion remove(const std::string& scene_id, const WriteConditions& conditions);

@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <random>
+#include <set>
 
 #include "common/error.h"
 #include "scene/tar_archive.h"
@@ -142,6 +143,47 @@ StagedScene stage_scene(const std::string& scene_id, std::string_view body, bool
   StagedScene staged{std::move(parsed.scenes.front()), std::move(folder)};
   staged.scene.id = scene_id;  // the path names the scene, whatever the document calls it
   return staged;
+}
+
+FramesUpload read_frames_upload(std::string_view body, bool tar, const json_input::Limits& limits) {
+  FramesUpload upload;
+  std::string_view document = body;
+  if (tar) {
+    upload.archive = body;
+    bool found = false;
+    for (const auto& file : scene::read_tar(body)) {
+      if (file.path == "frames.json") {
+        document = file.bytes;
+        found = true;
+      }
+    }
+    if (!found) throw Error(ErrorKind::InvalidRequest, "the archive has no frames.json at its top level");
+  }
+  const nlohmann::json parsed = json_input::parse(document, limits);
+  const json_input::Reader root(parsed);
+  root.allow_only({"frames"});
+  upload.frames = scene::parse_frames(root.field("frames"));
+  upload.frames_json = parsed["frames"].dump();
+  return upload;
+}
+
+void store_frame_images(FramesUpload& upload, const fs::path& folder, const fs::path& base_dir,
+                        std::uintmax_t max_bytes) {
+  if (upload.archive.empty()) return;
+  scene::TarLimits limits;
+  limits.max_total_bytes = max_bytes;
+  std::set<std::string> stored;
+  for (const auto& file : scene::extract_tar(upload.archive, folder, limits)) stored.insert(file.path);
+  const std::string prefix = fs::relative(folder, base_dir).generic_string() + "/";
+  for (size_t i = 0; i < upload.frames.size(); ++i) {
+    std::string& image = upload.frames[i].image_path;
+    if (image.empty()) continue;
+    if (!stored.count(image)) {
+      throw json_input::InputError("/frames/" + std::to_string(i) + "/image",
+                                   "'" + image + "' is not a file of the archive");
+    }
+    image = prefix + image;
+  }
 }
 
 }  // namespace graft::server

@@ -10,9 +10,11 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "scene/scene.h"
 
@@ -38,6 +40,9 @@ struct UploadSettings {
   std::filesystem::path data_dir;
   std::uintmax_t max_scene_bytes = 0;  // a scene's files together (live.max_scene_bytes)
   scene::StoreOptions store;           // the loader's options: vocabulary, limits, completion
+  // Extends a scene's visible-frame sets to the frames appended from
+  // `first_new` on (the ego module's extend_visible_frames); may be empty.
+  std::function<void(scene::Scene&, std::size_t first_new)> extend_scene;
 };
 
 struct StagedScene {
@@ -57,6 +62,24 @@ void check_scene_id(const std::string& scene_id);
 // removed again when it throws.
 StagedScene stage_scene(const std::string& scene_id, std::string_view body, bool tar,
                         std::uint64_t counter, const UploadSettings& settings);
+
+// Frames appended to a scene: their metadata, the document they came in (for
+// the version's hash) and, when they came as a tar archive, the archive
+// holding their images. What POST /v1/scenes/{scene_id}/frames reads.
+struct FramesUpload {
+  std::vector<scene::Frame> frames;
+  std::string frames_json;
+  std::string_view archive;
+};
+// Reads a frames body: JSON {"frames": [...]}, or a tar archive with
+// frames.json (the same document) at its top and the images it names.
+// Throws json_input::InputError (400 with the pointer) or graft::Error.
+FramesUpload read_frames_upload(std::string_view body, bool tar, const json_input::Limits& limits);
+// Writes the archive's images into `folder` (created; inside the scene's
+// folder) and makes each frame's image path name its copy there. Throws
+// InvalidRequest for a frame whose image is not in the archive.
+void store_frame_images(FramesUpload& upload, const std::filesystem::path& folder,
+                        const std::filesystem::path& base_dir, std::uintmax_t max_bytes);
 
 // A LoadFailure as the one error shape: its message with the server's own
 // folders left out, and details {file, field, line} relative to `folder`.
