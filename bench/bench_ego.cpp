@@ -77,7 +77,7 @@ BENCHMARK(BM_Rank10000Frames4Targets)->Unit(benchmark::kMicrosecond);
 void BM_Rank10000FramesSampleWalk4Targets(benchmark::State& state) {
   auto scenes = graft::scene::load_scene_file(std::string(GRAFT_SAMPLE_DIR) + "/apartment/scene.json");
   graft::scene::Scene scene = std::move(scenes.front());
-  const std::vector<graft::scene::Frame> walk = scene.frames;
+  const std::vector<graft::scene::Frame> walk = scene.frames.to_vector();
   scene.frames.clear();
   for (int t = 0; t < 10000; ++t) {
     graft::scene::Frame f = walk[t % walk.size()];
@@ -123,7 +123,7 @@ void BM_VisibleFrameSets4Objects10000Frames(benchmark::State& state) {
   const graft::ego::Params params;
   for (auto _ : state) {
     graft::ego::compute_visible_frames(*scene, params);
-    benchmark::DoNotOptimize(scene->objects[0].visible_frames.data());
+    benchmark::DoNotOptimize(scene->visible_frames[0].size());
   }
 }
 BENCHMARK(BM_VisibleFrameSets4Objects10000Frames)->Unit(benchmark::kMicrosecond);

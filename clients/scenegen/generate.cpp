@@ -13,10 +13,8 @@ namespace graft::scenegen {
 namespace fs = std::filesystem;
 
 void set_visible_frames(scene::Scene& scene, const std::vector<Surface>& surfaces) {
-  for (auto& object : scene.objects) {
-    object.visible_frames.clear();
-    object.visible_frames_given = true;
-  }
+  std::vector<std::vector<int>> visible(scene.objects.size());
+  for (auto& object : scene.objects) object.visible_frames_given = true;
   for (const scene::Frame& frame : scene.frames) {
     const cv::Mat ids = render_surface_ids(surfaces, frame.camera);
     std::vector<int> pixels(surfaces.size(), 0);
@@ -25,9 +23,10 @@ void set_visible_frames(scene::Scene& scene, const std::vector<Surface>& surface
     for (size_t i = 0; i < surfaces.size(); ++i) {
       if (!surfaces[i].is_object || pixels[i] < kMinVisiblePixels) continue;
       const auto object = scene.object_positions.find(surfaces[i].id);
-      if (object != scene.object_positions.end()) scene.objects[object->second].visible_frames.push_back(frame.index);
+      if (object != scene.object_positions.end()) visible[object->second].push_back(frame.index);
     }
   }
+  scene.visible_frames = std::vector<scene::VisibleFrames>(visible.begin(), visible.end());
 }
 
 scene::Scene generate(const fs::path& out_dir, const GenerateOptions& options) {

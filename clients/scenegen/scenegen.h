@@ -104,7 +104,7 @@ struct GenerateOptions {
 // reconstruction would say); the box gate alone cannot see walls.
 constexpr int kMinVisiblePixels = 100;
 
-// Fills every object's visible_frames from the id renders of scene.frames.
+// Fills every object's visible-frame set (given) from the id renders of scene.frames.
 void set_visible_frames(scene::Scene& scene, const std::vector<Surface>& surfaces);
 
 // Builds the apartment, walks the tour, renders every frame and writes

@@ -66,9 +66,10 @@ struct ViewScore {
 // Scores a box in a camera with the gate of `params` (the listed flag stays true).
 ViewScore score_view(const geometry::OrientedBox& box, const geometry::PinholeCamera& camera,
                      const Params& params);
-// Same, for a scene object in a scene frame: also applies the object's given
+// Same, for an object of `scene` in a frame: also applies the object's given
 // visible-frame set, so a frame the scene says does not show it is gated out.
-ViewScore score_object(const scene::ObjectNode& object, const scene::Frame& frame, const Params& params);
+ViewScore score_object(const scene::Scene& scene, const scene::ObjectNode& object, const scene::Frame& frame,
+                       const Params& params);
 
 // Algorithm A3's targets: every instance of each class, or the objects named
 // by id; exactly one of the two lists must be non-empty.
@@ -122,6 +123,14 @@ AppearanceOrder appearance_order(const scene::Scene& scene, const std::vector<st
 // Fills V_i (frames passing the gate) for every object whose set was not given
 // in the scene file. Meant for scene::StoreOptions::complete_scene.
 void compute_visible_frames(scene::Scene& scene, const Params& params);
+// Appends to those V_i the frames from position `first_new_position` on that
+// pass the gate, scoring only those frames: after scene::with_frames_appended
+// (first_new_position = the base's frame count) the sets equal what
+// compute_visible_frames gives on the whole scene, provided the base's sets
+// were computed with the same params. Given sets are left as the source gave
+// them: a frame appended later is not in them, so it never counts as showing
+// such an object. Touches no node: the graph stays shared with older versions.
+void extend_visible_frames(scene::Scene& scene, size_t first_new_position, const Params& params);
 
 // Frame metadata (index, timestamp, pose, intrinsics, image) for frames
 // [offset, offset + limit). Throws InvalidRequest for a scene without frames,

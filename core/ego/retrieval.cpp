@@ -142,19 +142,32 @@ AppearanceOrder appearance_order(const scene::Scene& scene, const std::vector<st
 }
 
 void compute_visible_frames(scene::Scene& scene, const Params& params) {
+  const scene::Scene& graph = scene;
+  for (size_t i = 0; i < std::min(graph.visible_frames.size(), graph.objects.size()); ++i) {
+    if (!graph.objects[i].visible_frames_given) scene.visible_frames[i].clear();
+  }
+  extend_visible_frames(scene, 0, params);
+}
+
+void extend_visible_frames(scene::Scene& scene, size_t first_new_position, const Params& params) {
   params.validate();
-  std::vector<scene::ObjectNode*> objects;
+  const scene::Scene& graph = scene;  // read the nodes through const: writing them would detach them
+  if (scene.visible_frames.size() < graph.objects.size()) scene.visible_frames.resize(graph.objects.size());
+  std::vector<size_t> computed;  // object positions
   std::vector<detail::PreparedTarget> prepared;
-  for (auto& object : scene.objects) {
-    if (object.visible_frames_given) continue;
-    objects.push_back(&object);
-    prepared.push_back(detail::prepare(scene, object));
+  for (size_t i = 0; i < graph.objects.size(); ++i) {
+    if (graph.objects[i].visible_frames_given) continue;
+    computed.push_back(i);
+    prepared.push_back(detail::prepare(graph, graph.objects[i]));
   }
   std::vector<std::vector<size_t>> positions;
-  detail::visible_positions(scene, prepared, params, positions);
-  for (size_t i = 0; i < objects.size(); ++i) {
-    objects[i]->visible_frames.clear();
-    for (size_t t : positions[i]) objects[i]->visible_frames.push_back(scene.frames[t].index);
+  detail::visible_positions(graph, first_new_position, prepared, params, positions);
+  for (size_t k = 0; k < computed.size(); ++k) {
+    if (positions[k].empty()) continue;  // its set stays shared with the base
+    std::vector<int> indices;
+    indices.reserve(positions[k].size());
+    for (size_t t : positions[k]) indices.push_back(graph.frames[t].index);
+    scene.visible_frames[computed[k]].append(std::move(indices));
   }
 }
 

@@ -229,9 +229,10 @@ PreparedCamera prepare_camera(const geometry::PinholeCamera& camera) {
 PreparedTarget prepare(const scene::Scene& scene, const scene::ObjectNode& object) {
   PreparedTarget t{PreparedBox(object.box), {}};
   if (object.visible_frames_given) {
-    const std::set<int> given(object.visible_frames.begin(), object.visible_frames.end());
-    t.listed.resize(scene.frames.size());
-    for (size_t i = 0; i < scene.frames.size(); ++i) t.listed[i] = given.count(scene.frames[i].index) > 0;
+    const scene::VisibleFrames& listed = scene.visible_frames_of(object);
+    const std::set<int> given(listed.begin(), listed.end());
+    t.listed.reserve(scene.frames.size());
+    for (const scene::Frame& frame : scene.frames) t.listed.push_back(given.count(frame.index) > 0);
   }
   return t;
 }
@@ -245,18 +246,25 @@ ViewScore score_target(const PreparedTarget& target, const PreparedCamera& camer
   return score_target_inline(target, camera, position, params, detail);
 }
 
-// Every frame with every target, the frame's camera prepared once for all of
-// them; `visit(frame position, target index, score)` sees each visible view
-// (the score alone, so the view itself never has to live in memory).
+// Every frame from position `first` on with every target, the frame's camera
+// prepared once for all of them; `visit(frame position, target index, score)`
+// sees each visible view (the score alone, so the view itself never has to
+// live in memory). Walks the frames block by block, never indexing each one.
 template <class Visit>
-GRAFT_ALWAYS_INLINE void for_each_view(const scene::Scene& scene, const std::vector<PreparedTarget>& targets,
-                                       const Params& params, Visit&& visit) {
+GRAFT_ALWAYS_INLINE void for_each_view(const scene::Scene& scene, size_t first,
+                                       const std::vector<PreparedTarget>& targets, const Params& params,
+                                       Visit&& visit) {
   PreparedCamera camera;
-  for (size_t t = 0; t < scene.frames.size(); ++t) {
-    fill_camera(camera, scene.frames[t].camera);
-    for (size_t i = 0; i < targets.size(); ++i) {
-      const ViewScore view = score_target_inline(targets[i], camera, t, params, Detail::GateOnly);
-      if (view.visible) visit(t, i, view.score);
+  const auto& frames = scene.frames;
+  for (size_t c = first < frames.size() ? frames.chunk_of(first) : frames.chunk_count(); c < frames.chunk_count(); ++c) {
+    const std::vector<scene::Frame>& chunk = frames.chunk(c);
+    const size_t start = frames.chunk_start(c);
+    for (size_t t = std::max(first, start); t < start + chunk.size(); ++t) {
+      fill_camera(camera, chunk[t - start].camera);
+      for (size_t i = 0; i < targets.size(); ++i) {
+        const ViewScore view = score_target_inline(targets[i], camera, t, params, Detail::GateOnly);
+        if (view.visible) visit(t, i, view.score);
+      }
     }
   }
 }
@@ -265,16 +273,17 @@ GRAFT_AVX2_CLONES void visible_counts(const scene::Scene& scene, const std::vect
                                       const Params& params, std::vector<int>& count, std::vector<double>& sum) {
   count.assign(scene.frames.size(), 0);
   sum.assign(scene.frames.size(), 0.0);
-  for_each_view(scene, targets, params, [&](size_t t, size_t, double score) GRAFT_LAMBDA_INLINE {
+  for_each_view(scene, 0, targets, params, [&](size_t t, size_t, double score) GRAFT_LAMBDA_INLINE {
     ++count[t];
     sum[t] += score;
   });
 }
 
-GRAFT_AVX2_CLONES void visible_positions(const scene::Scene& scene, const std::vector<PreparedTarget>& targets,
-                                         const Params& params, std::vector<std::vector<size_t>>& positions) {
+GRAFT_AVX2_CLONES void visible_positions(const scene::Scene& scene, size_t first,
+                                         const std::vector<PreparedTarget>& targets, const Params& params,
+                                         std::vector<std::vector<size_t>>& positions) {
   positions.assign(targets.size(), {});
-  for_each_view(scene, targets, params,
+  for_each_view(scene, first, targets, params,
                 [&](size_t t, size_t i, double) GRAFT_LAMBDA_INLINE { positions[i].push_back(t); });
 }
 
@@ -285,10 +294,11 @@ ViewScore score_view(const geometry::OrientedBox& box, const geometry::PinholeCa
   return detail::score_box(detail::PreparedBox(box), detail::prepare_camera(camera), params, detail::Detail::Full);
 }
 
-ViewScore score_object(const scene::ObjectNode& object, const scene::Frame& frame, const Params& params) {
+ViewScore score_object(const scene::Scene& scene, const scene::ObjectNode& object, const scene::Frame& frame,
+                       const Params& params) {
   ViewScore view = score_view(object.box, frame.camera, params);
   if (object.visible_frames_given) {
-    const auto& v = object.visible_frames;
+    const auto& v = scene.visible_frames_of(object);
     detail::apply_listing(view, std::find(v.begin(), v.end(), frame.index) != v.end());
   }
   return view;

@@ -59,9 +59,9 @@ ViewScore score_target(const PreparedTarget& target, const PreparedCamera& camer
 // their summed score (both sized to the frame count).
 void visible_counts(const scene::Scene& scene, const std::vector<PreparedTarget>& targets, const Params& params,
                     std::vector<int>& count, std::vector<double>& sum);
-// For each target, the frame positions where it is visible (its V_i), in order.
-void visible_positions(const scene::Scene& scene, const std::vector<PreparedTarget>& targets, const Params& params,
-                       std::vector<std::vector<size_t>>& positions);
+// For each target, the frame positions from `first` on where it is visible (its V_i), in order.
+void visible_positions(const scene::Scene& scene, size_t first, const std::vector<PreparedTarget>& targets,
+                       const Params& params, std::vector<std::vector<size_t>>& positions);
 
 // InvalidRequest naming the scene when it has no posed frames.
 void require_frames(const scene::Scene& scene);

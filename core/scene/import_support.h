@@ -78,4 +78,8 @@ std::string read_text_file(const std::filesystem::path& file);
 // whose image is absent is still a posed frame).
 std::string image_if_present(const std::filesystem::path& folder, const std::string& relative);
 
+// InputError at `frame_pointer`/index or /timestamp unless `frame` may follow
+// `previous` in a scene: a greater index, a timestamp no earlier.
+void check_frame_follows(const Frame& previous, const Frame& frame, const std::string& frame_pointer);
+
 }  // namespace graft::scene::detail

@@ -4,6 +4,7 @@
 #include <map>
 #include <sstream>
 
+#include "scene/import_support.h"
 #include "scene/json_geometry.h"
 #include "scene/scene.h"
 
@@ -166,6 +167,7 @@ Scene parse_native(const nlohmann::json& document, const std::filesystem::path& 
     }
   }
   const Reader objects = root.field("objects");
+  std::vector<VisibleFrames> visible_frames;
   for (const Reader& node : objects.items()) {
     const NodeHead head = read_node(node, kObjectLayer, layer_of);
     ObjectNode object;
@@ -175,9 +177,10 @@ Scene parse_native(const nlohmann::json& document, const std::filesystem::path& 
     object.box = head.box;
     object.normal = read_unit_vector(node.field("normal"));
     object.normal_given = !(node.has("normal_estimated") && node.field("normal_estimated").boolean());
+    VisibleFrames& visible = visible_frames.emplace_back();
     if (node.has("visible_frames")) {
       for (const Reader& frame : node.field("visible_frames").items()) {
-        object.visible_frames.push_back(static_cast<int>(frame.integer(0, kMaxInt)));
+        visible.push_back(static_cast<int>(frame.integer(0, kMaxInt)));
       }
       object.visible_frames_given = true;
     }
@@ -187,32 +190,16 @@ Scene parse_native(const nlohmann::json& document, const std::filesystem::path& 
     }
     scene.objects.push_back(std::move(object));
   }
-  if (root.has("frames")) {
-    const Reader frames = root.field("frames");
-    for (size_t i = 0; i < frames.size(); ++i) {
-      Frame frame = read_frame(frames.at(i));
-      // Chronological order is what the de-duplication window and appearance
-      // order count in, so the file must already be in it.
-      if (!scene.frames.empty() && frame.index <= scene.frames.back().index) {
-        frames.at(i).field("index").fail("frame indices must increase (got " +
-                                         std::to_string(frame.index) + " after " +
-                                         std::to_string(scene.frames.back().index) + ")");
-      }
-      if (!scene.frames.empty() && frame.timestamp < scene.frames.back().timestamp) {
-        frames.at(i).field("timestamp").fail("frames must be in chronological order");
-      }
-      scene.frames.push_back(std::move(frame));
-    }
-  }
-  for (size_t i = 0; i < scene.objects.size(); ++i) {
-    for (size_t k = 0; k < scene.objects[i].visible_frames.size(); ++k) {
-      const int index = scene.objects[i].visible_frames[k];
+  if (root.has("frames")) scene.frames = parse_frames(root.field("frames"));
+  for (size_t i = 0; i < visible_frames.size(); ++i) {
+    for (size_t k = 0; k < visible_frames[i].size(); ++k) {
+      const int index = visible_frames[i][k];
       if (!scene.find_frame(index)) {
-        objects.at(i).field("visible_frames").at(k).fail("unknown frame index " +
-                                                         std::to_string(index));
+        objects.at(i).field("visible_frames").at(k).fail("unknown frame index " + std::to_string(index));
       }
     }
   }
+  scene.visible_frames = std::move(visible_frames);
   if (root.has("object_counts")) {
     const Reader counts = root.field("object_counts");
     for (const auto& [label, count] : counts.members()) {
@@ -223,6 +210,18 @@ Scene parse_native(const nlohmann::json& document, const std::filesystem::path& 
 }
 
 }  // namespace detail
+
+std::vector<Frame> parse_frames(const json_input::Reader& frames) {
+  std::vector<Frame> parsed;
+  const size_t n = frames.size();
+  parsed.reserve(n);
+  for (size_t i = 0; i < n; ++i) {
+    const json_input::Reader frame = frames.at(i);
+    parsed.push_back(detail::read_frame(frame));
+    if (i > 0) detail::check_frame_follows(parsed[i - 1], parsed[i], frame.pointer());
+  }
+  return parsed;
+}
 
 namespace {
 
@@ -270,7 +269,7 @@ nlohmann::json to_native_json(const Scene& scene) {
                            {"normal", vec_json(object.normal)}};
     if (!object.room_id.empty()) node["room"] = object.room_id;
     if (!object.normal_given) node["normal_estimated"] = true;
-    if (object.visible_frames_given) node["visible_frames"] = object.visible_frames;
+    if (object.visible_frames_given) node["visible_frames"] = scene.visible_frames_of(object).to_vector();
     if (!object.attributes.empty()) node["attributes"] = object.attributes;
     out["objects"].push_back(node);
   }
@@ -294,7 +293,7 @@ nlohmann::json to_native_json(const Scene& scene) {
       out["frames"].push_back(node);
     }
   }
-  if (!scene.declared_counts.empty()) out["object_counts"] = scene.declared_counts;
+  if (!scene.declared_counts.empty()) out["object_counts"] = scene.declared_counts.get();
   return out;
 }
 

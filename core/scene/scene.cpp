@@ -1,5 +1,6 @@
 #include <algorithm>
 
+#include "scene/import_support.h"
 #include "scene/scene.h"
 
 namespace graft::scene {
@@ -44,9 +45,23 @@ const Node& or_not_found(const Node* node, const char* layer, const std::string&
 }  // namespace
 
 void Scene::index_ids() {
-  floor_positions = positions_of(floors);
-  room_positions = positions_of(rooms);
-  object_positions = positions_of(objects);
+  floor_positions = positions_of(floors.get());
+  room_positions = positions_of(rooms.get());
+  object_positions = positions_of(objects.get());
+}
+
+size_t Scene::position_of(const ObjectNode& object) const {
+  const ObjectNode* first = objects.data();
+  if (&object >= first && &object < first + objects.size()) return static_cast<size_t>(&object - first);
+  const auto it = object_positions.find(object.id);  // an object of another version of this scene
+  if (it == object_positions.end()) get_object(object.id);
+  return it->second;
+}
+
+const VisibleFrames& Scene::visible_frames_of(const ObjectNode& object) const {
+  static const VisibleFrames none;
+  const size_t position = position_of(object);
+  return position < visible_frames.size() ? visible_frames[position] : none;
 }
 
 bool Scene::has_building(const std::string& building_id) const { return find_building(building_id) != nullptr; }
@@ -59,21 +74,21 @@ const BuildingNode& Scene::get_building(const std::string& building_id) const {
 
 bool Scene::has_floor(const std::string& floor_id) const { return floor_positions.count(floor_id) > 0; }
 const FloorNode* Scene::find_floor(const std::string& floor_id) const {
-  return find_in(floors, floor_positions, floor_id);
+  return find_in(floors.get(), floor_positions, floor_id);
 }
 const FloorNode& Scene::get_floor(const std::string& floor_id) const {
   return or_not_found(find_floor(floor_id), "floor", floor_id, id);
 }
 
 bool Scene::has_room(const std::string& room_id) const { return room_positions.count(room_id) > 0; }
-const RoomNode* Scene::find_room(const std::string& room_id) const { return find_in(rooms, room_positions, room_id); }
+const RoomNode* Scene::find_room(const std::string& room_id) const { return find_in(rooms.get(), room_positions, room_id); }
 const RoomNode& Scene::get_room(const std::string& room_id) const {
   return or_not_found(find_room(room_id), "room", room_id, id);
 }
 
 bool Scene::has_object(const std::string& object_id) const { return object_positions.count(object_id) > 0; }
 const ObjectNode* Scene::find_object(const std::string& object_id) const {
-  return find_in(objects, object_positions, object_id);
+  return find_in(objects.get(), object_positions, object_id);
 }
 const ObjectNode& Scene::get_object(const std::string& object_id) const {
   return or_not_found(find_object(object_id), "object", object_id, id);
@@ -164,6 +179,37 @@ std::string Scene::instance_label(const ObjectNode& object) const {
     if (&objects[it->second[k]] == &object) return object.label + "#" + std::to_string(k + 1);
   }
   return object.label;
+}
+
+namespace detail {
+
+void check_frame_follows(const Frame& previous, const Frame& frame, const std::string& frame_pointer) {
+  // Chronological order is what the de-duplication window and appearance
+  // order count in, so frames must arrive in it.
+  if (frame.index <= previous.index) {
+    throw json_input::InputError(json_input::pointer_append(frame_pointer, "index"),
+                                 "frame indices must increase (got " + std::to_string(frame.index) + " after " +
+                                     std::to_string(previous.index) + ")");
+  }
+  if (frame.timestamp < previous.timestamp) {
+    throw json_input::InputError(json_input::pointer_append(frame_pointer, "timestamp"),
+                                 "frames must be in chronological order");
+  }
+}
+
+}  // namespace detail
+
+Scene with_frames_appended(const Scene& base, std::vector<Frame> frames, const std::string& pointer) {
+  if (frames.empty()) throw json_input::InputError(pointer, "give at least one frame to append");
+  const Frame* previous = base.frames.empty() ? nullptr : &base.frames.back();
+  for (size_t i = 0; i < frames.size(); ++i) {
+    if (previous) detail::check_frame_follows(*previous, frames[i], json_input::pointer_append(pointer, std::to_string(i)));
+    previous = &frames[i];
+  }
+  Scene next = base;
+  next.version = {};
+  next.frames.append(std::move(frames));
+  return next;
 }
 
 std::string LoadFailure::message() const {

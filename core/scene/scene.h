@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "common/error.h"
+#include "common/implicit_sharing.h"
 #include "common/json_input.h"
 #include "geometry/geometry.h"
 
@@ -59,7 +60,9 @@ struct ObjectNode {
   // importer estimated it (VSI-Bench boxes carry none). Only a given normal may
   // decide an answer on its own (the rules backbone).
   bool normal_given = false;
-  std::vector<int> visible_frames;  // frame indices (given, or computed at load)
+  // Whether the source lists the frames that show the object (its V_i, kept
+  // in Scene::visible_frames); when it does, no frame outside that list
+  // counts as showing it, whatever the geometry says.
   bool visible_frames_given = false;
   nlohmann::json attributes = nlohmann::json::object();
 };
@@ -101,6 +104,14 @@ struct SceneVersion {
   bool operator==(const SceneVersion& other) const { return counter == other.counter && hash == other.hash; }
 };
 
+// The frame indices that show one object (its V_i), in frame order.
+using VisibleFrames = ChunkedSequence<int>;
+
+// Copying a Scene copies no node, frame or index: the layers, frames,
+// visible-frame sets and indexes are implicitly shared (common/implicit_sharing.h),
+// so a new version that only appends frames shares everything else with the
+// old one. A published scene (ScenePtr) is never written; writes happen while
+// one thread builds a scene, and detach what they touch from older versions.
 struct Scene {
   std::string id;
   SceneVersion version;
@@ -109,19 +120,31 @@ struct Scene {
   std::filesystem::path base_dir;  // folder that image paths are relative to
   std::string dataset;          // free text, e.g. "scannet"
   std::optional<BuildingNode> building;
-  std::vector<FloorNode> floors;
-  std::vector<RoomNode> rooms;
-  std::vector<ObjectNode> objects;
-  std::vector<Frame> frames;    // chronological
-  std::map<std::string, int> declared_counts;  // class key -> count given by the source
+  SharedVector<FloorNode> floors;
+  SharedVector<RoomNode> rooms;
+  SharedVector<ObjectNode> objects;
+  ChunkedSequence<Frame> frames;  // chronological: indices increase, timestamps never go back
+  // V_i per object, parallel to `objects` (given by the source, or computed
+  // by the ego module); may be shorter than `objects` before that: read it
+  // through visible_frames_of. Beside the graph rather than in its nodes, so
+  // appending frames extends the sets without copying a node.
+  SharedVector<VisibleFrames> visible_frames;
+  SharedMap<std::map<std::string, int>> declared_counts;  // class key -> count given by the source
 
   // Filled by index(): class key (folded spelling) -> object positions in `objects`.
-  std::map<std::string, std::vector<size_t>> class_index;
+  SharedMap<std::map<std::string, std::vector<size_t>>> class_index;
   std::shared_ptr<const ClassVocabulary> vocabulary;
 
   // Filled by index_ids() (every loader calls it, and index()): node id ->
   // position in its layer's vector.
-  std::unordered_map<std::string, size_t> floor_positions, room_positions, object_positions;
+  SharedMap<std::unordered_map<std::string, size_t>> floor_positions, room_positions, object_positions;
+
+  // The object's V_i (empty when neither given nor computed). `object` is one
+  // of this scene's objects, or one with the id of one of them.
+  const VisibleFrames& visible_frames_of(const ObjectNode& object) const;
+  // The position of `object` in `objects` (as for visible_frames_of); throws
+  // NotFound when the scene has no object with its id.
+  size_t position_of(const ObjectNode& object) const;
 
   // Builds class_index with the vocabulary, and the id index (call once, before sharing).
   void index(std::shared_ptr<const ClassVocabulary> vocab);
@@ -211,6 +234,21 @@ std::vector<Scene> load_scene_file(const std::filesystem::path& file,
                                    const json_input::Limits& limits = {});
 // The native format, for writers such as the sample-scene generator.
 nlohmann::json to_native_json(const Scene& scene);
+
+// Posed frames in the native format's frame shape, from the array `frames`
+// (e.g. the "frames" of a request body): each frame's index must exceed the
+// one before it and its timestamp must not be earlier. Throws
+// json_input::InputError with the pointer of the value at fault.
+std::vector<Frame> parse_frames(const json_input::Reader& frames);
+
+// A new version of `base` with `frames` appended after its own, sharing
+// base's graph, frames, visible-frame sets and indexes (nothing is copied;
+// the ego module's extend_visible_frames then extends the sets). The first
+// new index must exceed base's last and timestamps must not go back; an empty
+// list is refused. Errors are json_input::InputError naming `pointer`/<i>/index
+// or /timestamp (`pointer`: where the frames came from in the request). The
+// version is cleared: the registry that publishes the result sets it.
+Scene with_frames_appended(const Scene& base, std::vector<Frame> frames, const std::string& pointer = "/frames");
 
 struct StoreOptions {
   std::shared_ptr<const ClassVocabulary> vocabulary;

@@ -38,10 +38,7 @@ class ExportAgreement : public ::testing::Test {
     temp_ = new graft::testing::TempDir("exports");
     native_store_ = SceneStore::load({kSceneFile}, store_options());
     Scene recomputed = *native_store_->get("apartment");
-    for (auto& object : recomputed.objects) {
-      object.visible_frames.clear();
-      object.visible_frames_given = false;
-    }
+    for (auto& object : recomputed.objects) object.visible_frames_given = false;
     graft::ego::compute_visible_frames(recomputed, {});
     recomputed_ = new Scene(recomputed);
     graft::scenegen::write_exports(*native_store_->get("apartment"), temp_->path());

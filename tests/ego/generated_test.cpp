@@ -193,7 +193,7 @@ TEST_F(SampleApartment, TopRankedFrameShowsTheObjectLargeAndCentral) {
     const size_t surface = surface_of(id);
     std::vector<double> shares;
     for (size_t t = 0; t < scene_->frames.size(); ++t) {
-      const auto v = graft::ego::score_object(*targets[0], scene_->frames[t], Params());
+      const auto v = graft::ego::score_object(*scene_, *targets[0], scene_->frames[t], Params());
       if (v.visible && v.corners_in_image >= 6) shares.push_back(pixel_share(t, surface));
     }
     std::nth_element(shares.begin(), shares.begin() + shares.size() / 2, shares.end());
@@ -226,14 +226,15 @@ TEST_F(SampleApartment, GivenVisibleFramesAreWhereTheObjectShows) {
     ASSERT_TRUE(object.visible_frames_given) << object.id;
     const size_t surface = surface_of(object.id);
     for (const auto& frame : scene_->frames) {
-      const bool listed = std::count(object.visible_frames.begin(), object.visible_frames.end(), frame.index) > 0;
+      const auto& given = scene_->visible_frames_of(object);
+      const bool listed = std::count(given.begin(), given.end(), frame.index) > 0;
       if (listed) {
         EXPECT_TRUE(seen_by_rays(frame.camera, surface)) << object.id << " frame " << frame.index;
         continue;
       }
       graft::scene::ObjectNode unlisted = object;
       unlisted.visible_frames_given = false;
-      const auto view = graft::ego::score_object(unlisted, frame, Params());
+      const auto view = graft::ego::score_object(*scene_, unlisted, frame, Params());
       if (!view.visible || !view.anchor_is_center) continue;
       const auto hit = sg::nearest_surface(apartment_->surfaces, frame.camera, *view.anchor_pixel);
       if (hit && apartment_->surfaces[hit->surface].id != object.id) ++occluded_gate_passes;
@@ -259,11 +260,49 @@ TEST_F(SampleApartment, StoreComputesVisibleFrameSetsWhenTheFileHasNone) {
     EXPECT_FALSE(object.visible_frames_given);
     std::vector<int> expected;
     for (const auto& frame : computed->frames)
-      if (graft::ego::score_object(object, frame, Params()).visible) expected.push_back(frame.index);
-    EXPECT_EQ(object.visible_frames, expected) << object.id;
+      if (graft::ego::score_object(*computed, object, frame, Params()).visible) expected.push_back(frame.index);
+    EXPECT_EQ(computed->visible_frames_of(object).to_vector(), expected) << object.id;
     with_views += !expected.empty();
   }
   EXPECT_GE(with_views, 25);  // the walk sees most of the apartment
+}
+
+// The apartment's walk arriving in uneven batches, as a robot streams it:
+// after each append the incrementally extended V_i equal the full
+// computation on the frames so far, exactly, and the objects are never copied.
+TEST_F(SampleApartment, VisibleFramesExtendedBatchByBatchEqualTheFullComputation) {
+  graft::scene::Scene whole = *scene_;
+  for (auto& object : whole.objects) object.visible_frames_given = false;
+  whole.objects[3].visible_frames_given = true;  // one keeps its given set
+  graft::ego::compute_visible_frames(whole, Params());
+  const std::vector<graft::scene::Frame> walk = whole.frames.to_vector();
+
+  graft::scene::Scene current = whole;
+  current.frames = std::vector<graft::scene::Frame>(walk.begin(), walk.begin() + 1);
+  graft::ego::compute_visible_frames(current, Params());
+  const graft::scene::ObjectNode* nodes = current.objects.data();
+  for (size_t end : {2, 3, 17, 18, 80, 81, 82, 150}) {
+    end = std::min(end, walk.size());
+    const size_t first = current.frames.size();
+    current = graft::scene::with_frames_appended(current, std::vector<graft::scene::Frame>(
+                                                              walk.begin() + static_cast<std::ptrdiff_t>(first),
+                                                              walk.begin() + static_cast<std::ptrdiff_t>(end)));
+    graft::ego::extend_visible_frames(current, first, Params());
+  }
+  current = graft::scene::with_frames_appended(
+      current, std::vector<graft::scene::Frame>(walk.begin() + static_cast<std::ptrdiff_t>(current.frames.size()), walk.end()));
+  graft::ego::extend_visible_frames(current, 150, Params());
+
+  ASSERT_EQ(current.frames.size(), walk.size());
+  EXPECT_EQ(current.objects.data(), nodes);
+  int with_views = 0;
+  for (const auto& object : current.objects) {
+    EXPECT_EQ(current.visible_frames_of(object), whole.visible_frames_of(object)) << object.id;
+    with_views += !current.visible_frames_of(object).empty();
+  }
+  EXPECT_GE(with_views, 25);
+  EXPECT_EQ(current.visible_frames_of(current.objects[3]).to_vector(),
+            scene_->visible_frames_of(scene_->objects[3]).to_vector());
 }
 
 // A generated walk whose visiting order is known by construction: a person

@@ -168,12 +168,12 @@ TEST(EgoRanking, ObjectIdsSelectSingleInstances) {
 
 TEST(EgoRanking, AGivenVisibleFrameSetGatesOtherFramesOut) {
   Scene s = walk_scene();
-  s.objects[0].visible_frames = {100 + 2 * 40, 100 + 2 * 50};
+  s.visible_frames = {{100 + 2 * 40, 100 + 2 * 50}, {}};
   s.objects[0].visible_frames_given = true;
   const auto r = rank(s, "mug", 4, 0);
   EXPECT_EQ(positions(r), (std::vector<size_t>{40, 50}));
   EXPECT_EQ(r.candidate_frames, 2u);
-  const auto view = graft::ego::score_object(s.objects[0], s.frames[10], Params());
+  const auto view = graft::ego::score_object(s, s.objects[0], s.frames[10], Params());
   EXPECT_FALSE(view.listed);
   EXPECT_FALSE(view.visible);
   EXPECT_TRUE(view.corners_pass && view.depth_pass && view.angle_pass);
@@ -181,14 +181,45 @@ TEST(EgoRanking, AGivenVisibleFrameSetGatesOtherFramesOut) {
 
 TEST(EgoVisibleFrames, ComputedForObjectsWithoutAGivenSet) {
   Scene s = walk_scene();
-  s.objects[1].visible_frames = {100};
+  s.visible_frames = {{}, {100}};
   s.objects[1].visible_frames_given = true;
   graft::ego::compute_visible_frames(s, Params());
   std::vector<int> expected;
   for (int t = 0; t <= 56; ++t) expected.push_back(100 + 2 * t);
-  EXPECT_EQ(s.objects[0].visible_frames, expected);
+  EXPECT_EQ(s.visible_frames_of(s.objects[0]).to_vector(), expected);
   EXPECT_FALSE(s.objects[0].visible_frames_given);
-  EXPECT_EQ(s.objects[1].visible_frames, std::vector<int>{100});  // given sets are kept
+  EXPECT_EQ(s.visible_frames_of(s.objects[1]).to_vector(), std::vector<int>{100});  // given sets are kept
+}
+
+// Appending frames extends V_i by scoring the new frames alone, and the sets
+// equal a full recomputation; the objects are not copied for it.
+TEST(EgoVisibleFrames, ExtendingAfterAnAppendEqualsComputingFromScratch) {
+  const Scene whole = [] {
+    Scene s = walk_scene();
+    s.visible_frames = {{}, {100, 150}};
+    s.objects[1].visible_frames_given = true;
+    graft::ego::compute_visible_frames(s, Params());
+    return s;
+  }();
+  Scene grown = whole;
+  grown.frames = std::vector<Frame>(whole.frames.begin(), whole.frames.begin() + 7);
+  graft::ego::compute_visible_frames(grown, Params());
+  for (size_t end : {8, 20, 33, 59, 60}) {
+    const size_t first = grown.frames.size();
+    const Scene before = grown;
+    grown = graft::scene::with_frames_appended(
+        grown, std::vector<Frame>(whole.frames.begin() + static_cast<std::ptrdiff_t>(first),
+                                  whole.frames.begin() + static_cast<std::ptrdiff_t>(end)));
+    graft::ego::extend_visible_frames(grown, first, Params());
+    EXPECT_EQ(grown.objects.data(), before.objects.data()) << end;  // the graph stays shared
+    // The mug's computed set is the full computation's up to the last frame so far.
+    const auto expected = whole.visible_frames_of(whole.objects[0]).to_vector();
+    const auto prefix_end = std::upper_bound(expected.begin(), expected.end(), grown.frames.back().index);
+    EXPECT_EQ(grown.visible_frames_of(grown.objects[0]).to_vector(), std::vector<int>(expected.begin(), prefix_end))
+        << "after " << end;
+    EXPECT_EQ(grown.visible_frames_of(grown.objects[1]).to_vector(), (std::vector<int>{100, 150}));  // given: kept
+  }
+  EXPECT_EQ(grown.visible_frames_of(grown.objects[0]).size(), 57u);
 }
 
 int status_of(const std::function<void()>& call) {
@@ -206,7 +237,7 @@ TEST(EgoErrors, BadInputGetsTheRightStatus) {
   const Scene s = walk_scene();
   Scene empty = s;
   empty.frames.clear();
-  for (auto& o : empty.objects) o.visible_frames.clear();
+  empty.visible_frames.clear();
   Params p;
   const auto mug = graft::ego::resolve_targets(s, {"mug"}, {});
   EXPECT_EQ(status_of([&] { graft::ego::resolve_targets(s, {"piano"}, {}); }), 404);
@@ -342,7 +373,7 @@ TEST(EgoRanking, BatchedCountsEqualScoringEachFrameOnItsOwn) {
     int count = 0;
     double sum = 0;
     for (const auto* target : targets) {
-      const auto view = graft::ego::score_object(*target, s.frames[t], p);
+      const auto view = graft::ego::score_object(s, *target, s.frames[t], p);
       count += view.visible;
       sum += view.visible ? view.score : 0.0;
     }

@@ -393,11 +393,12 @@ TEST_F(LoaderTest, CompletionHookRunsAndItsFailureIsListed) {
   options.complete_scene = [](graft::scene::Scene& scene) {
     if (scene.id == "second") throw std::runtime_error("cannot complete");
     if (scene.id == "third") throw std::bad_alloc();
-    scene.objects[0].visible_frames = {1};
+    scene.visible_frames[0] = {1};
   };
   const auto store = SceneStore::load({temp_.path()}, options);
   ASSERT_EQ(store->scenes().size(), 1u);
-  EXPECT_EQ(store->get("flat")->objects[0].visible_frames, std::vector<int>({1}));
+  const auto flat = store->get("flat");
+  EXPECT_EQ(flat->visible_frames_of(flat->objects[0]).to_vector(), std::vector<int>({1}));
   ASSERT_EQ(store->failures().size(), 2u);
   EXPECT_EQ(store->failures()[0].problem, "cannot complete");
   EXPECT_NE(store->failures()[1].file.find("third.json"), std::string::npos);
