@@ -1,0 +1,121 @@
+// What a live scene's writes cost before the registry swaps the new version
+// in: appending 100 posed frames (with their visible-frame sets) to a
+// 10,000-frame scene, against rebuilding that scene; and reading, validating,
+// indexing and computing the visible-frame sets of a 200-object scene
+// document (a PUT).
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "common/json_input.h"
+#include "ego/ego.h"
+
+namespace {
+
+using graft::scene::Frame;
+using graft::scene::Scene;
+
+// The bundled apartment walk (231 frames) repeated to `frames` frames, its
+// objects' sets computed by the gate.
+Scene apartment_walk(int frames) {
+  auto scenes = graft::scene::load_scene_file(std::string(GRAFT_SAMPLE_DIR) + "/apartment/scene.json");
+  Scene scene = std::move(scenes.front());
+  const std::vector<Frame> walk = scene.frames.to_vector();
+  scene.frames.clear();
+  for (int t = 0; t < frames; ++t) {
+    Frame f = walk[t % walk.size()];
+    f.index = t;
+    f.timestamp = 0.25 * t;
+    scene.frames.push_back(f);
+  }
+  for (auto& o : scene.objects) o.visible_frames_given = false;
+  scene.index(std::make_shared<const graft::scene::ClassVocabulary>());
+  graft::ego::compute_visible_frames(scene, graft::ego::Params());
+  return scene;
+}
+
+// Frames `first`.. `first + count` of the walk continued, as a POST body's "frames" array.
+nlohmann::json more_frames(const Scene& walk, int first, int count) {
+  Scene page;
+  for (int t = first; t < first + count; ++t) {
+    Frame f = walk.frames[static_cast<size_t>(t) % 231];
+    f.index = t;
+    f.timestamp = 0.25 * t;
+    page.frames.push_back(f);
+  }
+  return graft::scene::to_native_json(page)["frames"];
+}
+
+void BM_Append100FramesTo10000FrameScene(benchmark::State& state) {
+  const auto base = std::make_shared<const Scene>(apartment_walk(10000));
+  const nlohmann::json body = {{"frames", more_frames(*base, 10000, 100)}};
+  const graft::ego::Params params;
+  for (auto _ : state) {
+    const graft::json_input::Reader frames = graft::json_input::Reader(body).field("frames");
+    Scene next = graft::scene::with_frames_appended(*base, graft::scene::parse_frames(frames));
+    graft::ego::extend_visible_frames(next, base->frames.size(), params);
+    benchmark::DoNotOptimize(next.frames.size());
+  }
+  state.counters["objects"] = static_cast<double>(base->objects.size());
+}
+BENCHMARK(BM_Append100FramesTo10000FrameScene)->Unit(benchmark::kMicrosecond);
+
+// The same new version the way a copy would build it: every frame and node
+// copied, every set computed again over the 10,100 frames.
+void BM_Rebuild10100FrameSceneFromScratch(benchmark::State& state) {
+  const auto base = std::make_shared<const Scene>(apartment_walk(10000));
+  const nlohmann::json body = {{"frames", more_frames(*base, 10000, 100)}};
+  const graft::ego::Params params;
+  for (auto _ : state) {
+    const graft::json_input::Reader frames = graft::json_input::Reader(body).field("frames");
+    Scene next;
+    next.objects = std::vector<graft::scene::ObjectNode>(base->objects.get());
+    next.index(base->vocabulary);
+    std::vector<Frame> all = base->frames.to_vector();
+    for (Frame& f : graft::scene::parse_frames(frames)) all.push_back(std::move(f));
+    next.frames = std::move(all);
+    graft::ego::compute_visible_frames(next, params);
+    benchmark::DoNotOptimize(next.frames.size());
+  }
+}
+BENCHMARK(BM_Rebuild10100FrameSceneFromScratch)->Unit(benchmark::kMicrosecond);
+
+// The apartment document with its 34 objects cloned (shifted 1 cm per copy,
+// new ids) to 200 objects, without given visible-frame sets, as text.
+std::string scene_document_200_objects() {
+  auto scenes = graft::scene::load_scene_file(std::string(GRAFT_SAMPLE_DIR) + "/apartment/scene.json");
+  nlohmann::json doc = graft::scene::to_native_json(scenes.front());
+  const nlohmann::json originals = doc["objects"];
+  doc["objects"] = nlohmann::json::array();
+  for (size_t i = 0; doc["objects"].size() < 200; ++i) {
+    nlohmann::json object = originals[i % originals.size()];
+    object.erase("visible_frames");
+    object["id"] = object["id"].get<std::string>() + "_" + std::to_string(i);
+    object["box"]["center"][0] = object["box"]["center"][0].get<double>() + 0.01 * static_cast<double>(i / originals.size());
+    doc["objects"].push_back(object);
+  }
+  return doc.dump();
+}
+
+void BM_PutScene200ObjectsParseValidateIndexVisibility(benchmark::State& state) {
+  const std::string text = scene_document_200_objects();
+  const auto vocabulary = std::make_shared<const graft::scene::ClassVocabulary>(
+      graft::scene::ClassVocabulary::with_default_synonyms());
+  size_t frames = 0;
+  for (auto _ : state) {
+    const nlohmann::json document = graft::json_input::parse(text);
+    graft::scene::ParsedFile parsed = graft::scene::parse_scenes(document, "put.json");
+    Scene& scene = parsed.scenes.front();
+    scene.index(vocabulary);
+    graft::ego::compute_visible_frames(scene, graft::ego::Params());
+    frames = scene.frames.size();
+    benchmark::DoNotOptimize(scene.visible_frames.size());
+  }
+  state.counters["document_bytes"] = static_cast<double>(text.size());
+  state.counters["frames"] = static_cast<double>(frames);
+}
+BENCHMARK(BM_PutScene200ObjectsParseValidateIndexVisibility)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
