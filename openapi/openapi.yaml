@@ -1396,6 +1396,82 @@ paths:
           $ref: '#/components/responses/Unavailable'
         default:
           $ref: '#/components/responses/OtherError'
+    post:
+      tags: [scenes]
+      operationId: appendFrames
+      summary: Append posed frames to a scene the API owns (admin).
+      description: |
+        `{"frames": [...]}` in the native format's frame shape (index,
+        timestamp, world_from_cam, intrinsics, image), or a tar archive
+        (`application/x-tar`) with that document as `frames.json` at its top
+        and the images its frames name. The first new index must exceed the
+        scene's last and timestamps must not go back. The result is a new
+        version that shares the unchanged graph and frames with the old one
+        (nothing is copied) and whose visible-frame sets are extended by the
+        new frames alone; its hash chains the old one's with the appended
+        frames. Images are stored in the scene's folder. A scene of a file is
+        a 409: PUT it with `take_over=true` first.
+      security:
+        - adminKey: []
+      parameters:
+        - $ref: '#/components/parameters/IfMatch'
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              type: object
+              required: [frames]
+              additionalProperties: false
+              properties:
+                frames:
+                  type: array
+                  minItems: 1
+                  items: {type: object}
+          application/x-tar:
+            schema:
+              type: string
+              format: binary
+      responses:
+        '200':
+          description: The new version.
+          headers:
+            X-Graft-Scene-Version:
+              $ref: '#/components/headers/SceneVersion'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/SceneWritten'
+              example:
+                id: stream
+                created: false
+                owner: api
+                format: graft.scene/1
+                objects: 7
+                rooms: 2
+                frames: 5
+                appended: 3
+                scene_version: 2-4e1d0a9c33b7f215
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          $ref: '#/components/responses/Conflict'
+        '412':
+          $ref: '#/components/responses/PreconditionFailed'
+        '413':
+          $ref: '#/components/responses/PayloadTooLarge'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '503':
+          $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
     options:
       tags: [ego]
       operationId: preflightListFrames

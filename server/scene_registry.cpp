@@ -245,7 +245,7 @@ ReloadReport SceneRegistry::load_paths(bool first) {
       }
       (existing != next->scenes.end() ? report.replaced : report.added).push_back(id);
       loaded.version = {next_counter(id), std::move(hash)};
-      next->scenes[id] = RegisteredScene{publish(std::move(loaded), nullptr), SceneOwner::File, file};
+      next->scenes[id] = RegisteredScene{publish(std::move(loaded), nullptr), SceneOwner::File, file, nullptr};
     }
   }
   for (auto it = next->scenes.begin(); it != next->scenes.end();) {

@@ -102,6 +102,11 @@ std::string raw_exchange(int port, const std::string& bytes, int timeout_s) {
   return reply;
 }
 
+json without_version(json body) {
+  body.erase("scene_version");
+  return body;
+}
+
 const json kDistance = {{"class_a", "table"}, {"class_b", "sofa"}};
 const json kDirection = {{"standing", "table"}, {"facing", "sofa"}, {"target", "stove"}, {"classes", {"stove"}}};
 
@@ -291,6 +296,102 @@ TEST(LiveScenes, WritesNeedAnAdminKeyCheckedBeforeTheBody) {
   EXPECT_EQ(log.find(kAdminKey), std::string::npos) << "the log shows the admin key";
 }
 
+// Frames following apartment_scene()'s two (indices 0 and 1): `count` more,
+// each 0.5 s and 0.2 m after the one before.
+json next_frames(int first, int count) {
+  json frames = json::array();
+  for (int i = 0; i < count; ++i) {
+    json frame = apartment_scene()["frames"][1];
+    frame["index"] = first + i;
+    frame["timestamp"] = 0.5 * (first + i);
+    frame["world_from_cam"]["translation"][0] = 1.2 + 0.2 * (first + i - 1);
+    frame["world_from_cam"]["translation"][1] = 0.5;  // nearer: the sofa comes within d_max
+    frame.erase("image");
+    frames.push_back(frame);
+  }
+  return frames;
+}
+
+Reply post_frames(httplib::Client& c, const std::string& scene, const std::string& body,
+                  const char* type = "application/json") {
+  return to_reply(c.Post(("/v1/scenes/" + scene + "/frames").c_str(), kAdmin, body, type));
+}
+
+TEST(LiveScenes, AppendedFramesAreANewVersionRankedLikeAWholeUpload) {
+  Live live = start_live("live_frames", scene_folder("live_frames_scenes"));
+  httplib::Client& c = *live.client;
+  const Reply created = put(c, "/v1/scenes/stream", apartment_scene().dump());
+  ASSERT_EQ(created.status, 201) << created.raw;
+  const std::string v1 = created.body["scene_version"];
+
+  const Reply appended = post_frames(c, "stream", json{{"frames", next_frames(2, 3)}}.dump());
+  ASSERT_EQ(appended.status, 200) << appended.raw;
+  EXPECT_EQ(appended.body["appended"], 3);
+  EXPECT_EQ(appended.body["frames"], 5);
+  const std::string v2 = appended.body["scene_version"];
+  EXPECT_EQ(counter_of(v2), 2);
+  EXPECT_NE(hash_of(v2), hash_of(v1));
+  EXPECT_EQ(get(c, "/v1/scenes/stream/frames").body["frames"].size(), 5u);
+
+  // The same frames uploaded whole rank the same: the visible-frame sets grew
+  // incrementally to what a full load computes.
+  json whole = apartment_scene();
+  for (const auto& frame : next_frames(2, 3)) whole["frames"].push_back(frame);
+  ASSERT_EQ(put(c, "/v1/scenes/whole", whole.dump()).status, 201);
+  for (const json& ask : {json{{"classes", {"sofa"}}, {"k", 5}}, json{{"classes", {"table", "stove"}}, {"k", 5}}}) {
+    const Reply streamed = post(c, "/v1/scenes/stream/frames/rank", ask);
+    const Reply loaded = post(c, "/v1/scenes/whole/frames/rank", ask);
+    ASSERT_EQ(streamed.status, 200) << streamed.raw;
+    json expected = without_version(loaded.body);
+    expected["scene_id"] = "stream";
+    EXPECT_EQ(without_version(streamed.body), expected);
+  }
+  EXPECT_EQ(post(c, "/v1/scenes/stream/frames/rank", json{{"classes", {"sofa"}}}).body["candidate_frames"], 3)
+      << "the appended frames see the sofa; the first two do not";
+  const Reply order = post(c, "/v1/scenes/stream/appearance-order", json{{"classes", {"sofa", "stove", "table"}}});
+  json whole_order = without_version(post(c, "/v1/scenes/whole/appearance-order", json{{"classes", {"sofa", "stove", "table"}}}).body);
+  whole_order["scene_id"] = "stream";
+  EXPECT_EQ(without_version(order.body), whole_order);
+
+  // Frames that do not follow the scene's are refused, naming the value; nothing changes.
+  expect_error(post_frames(c, "stream", json{{"frames", next_frames(3, 1)}}.dump()), 400, "invalid_request_error",
+               "/frames/0/index");
+  expect_error(post_frames(c, "stream", json{{"frames", json::array()}}.dump()), 400, "invalid_request_error", "/frames");
+  expect_error(post_frames(c, "stream", json{{"frames", next_frames(9, 1)}, {"extra", 1}}.dump()), 400,
+               "invalid_request_error", "extra");
+  expect_error(post_frames(c, "test_apartment", json{{"frames", next_frames(2, 1)}}.dump()), 409, "conflict_error",
+               "belongs to its file");
+  expect_error(post_frames(c, "nowhere", json{{"frames", next_frames(2, 1)}}.dump()), 404, "not_found_error", "nowhere");
+  EXPECT_EQ(get(c, "/v1/scenes/stream").body["version"], v2);
+
+  // With images: a tar of frames.json and the files it names.
+  const fs::path upload = make_temp_dir("live_frames_upload");
+  fs::create_directories(upload / "img");
+  json frames = next_frames(5, 1);
+  frames[0]["image"] = "img/5.jpg";
+  write_json(upload / "frames.json", json{{"frames", frames}});
+  std::ofstream(upload / "img" / "5.jpg", std::ios::binary) << "\xff\xd8 frame five";
+  const std::string archive = (upload / "frames.tar").string();
+  ASSERT_EQ(std::system(("tar -cf " + archive + " -C " + upload.string() + " frames.json img").c_str()), 0);
+  std::ifstream in(archive, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const Reply with_images = post_frames(c, "stream", bytes, "application/x-tar");
+  ASSERT_EQ(with_images.status, 200) << with_images.raw;
+  const auto image = c.Get("/v1/scenes/stream/frames/5/image");
+  ASSERT_TRUE(image);
+  EXPECT_EQ(image->status, 200);
+  EXPECT_EQ(image->body, "\xff\xd8 frame five");
+
+  frames = next_frames(6, 1);
+  frames[0]["image"] = "img/6.jpg";
+  write_json(upload / "frames.json", json{{"frames", frames}});
+  ASSERT_EQ(std::system(("tar -cf " + archive + " -C " + upload.string() + " frames.json").c_str()), 0);
+  std::ifstream in2(archive, std::ios::binary);
+  const std::string missing((std::istreambuf_iterator<char>(in2)), std::istreambuf_iterator<char>());
+  expect_error(post_frames(c, "stream", missing, "application/x-tar"), 400, "invalid_request_error", "/frames/0/image");
+  EXPECT_EQ(get(c, "/v1/scenes/stream").body["frames"], 6);
+}
+
 // Waits until GET /v1/scenes satisfies `done`.
 bool wait_for_scenes(httplib::Client& c, const std::function<bool(const json&)>& done) {
   for (int i = 0; i < 500; ++i) {
@@ -352,11 +453,6 @@ TEST(LiveScenes, ReloadSwapsChangedKeepsFailedAndDropsRemoved) {
 struct Expected {
   json distance, direction;
 };
-
-json without_version(json body) {
-  body.erase("scene_version");
-  return body;
-}
 
 TEST(LiveScenes, AThousandReplacementsUnderEightHammeringClients) {
   Live live = start_live("live_hammer", scene_folder("live_hammer_scenes"));

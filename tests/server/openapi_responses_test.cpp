@@ -297,6 +297,13 @@ void exercise_scene_writes(Recorder& r, const std::string& admin_key) {
   r.send("POST", "/v1/admin/reload", "");                            // 401
   r.send("GET", "/v1/admin/reload", "", admin);                      // 405
   r.send("OPTIONS", "/v1/admin/reload");
+  const json frame = {{"index", 9},
+                      {"timestamp", 9.0},
+                      {"world_from_cam", {{"rotation", {{1, 0, 0}, {0, 0, 1}, {0, -1, 0}}}, {"translation", {1, -1, 1.5}}}},
+                      {"intrinsics", {{"fx", 500}, {"fy", 500}, {"cx", 320}, {"cy", 240}, {"width", 640}, {"height", 480}}}};
+  r.send("POST", "/v1/scenes/kitchen/frames", json{{"frames", {frame}}}.dump(), admin);
+  r.send("POST", "/v1/scenes/kitchen/frames", json{{"frames", {frame}}}.dump(), admin);  // 400: index 9 again
+  r.send("POST", "/v1/scenes/apartment/frames", json{{"frames", {frame}}}.dump(), admin);  // 409
   r.send("DELETE", "/v1/scenes/kitchen", "", admin);
   r.send("DELETE", "/v1/scenes/kitchen", "", admin);                 // 404
   r.send("DELETE", "/v1/scenes/apartment", "", admin);               // 409
