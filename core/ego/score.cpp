@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <set>
 
@@ -61,9 +62,6 @@ nlohmann::json Params::to_json() const {
 namespace detail {
 namespace {
 
-// Lanes of all-ones (true) or zero (false), as vector comparisons return them.
-using Mask = long long __attribute__((vector_size(32)));
-
 #if defined(__GNUC__)
 #define GRAFT_ALWAYS_INLINE inline __attribute__((always_inline))
 #define GRAFT_LAMBDA_INLINE __attribute__((always_inline))
@@ -72,30 +70,65 @@ using Mask = long long __attribute__((vector_size(32)));
 #define GRAFT_LAMBDA_INLINE
 #endif
 
-// The frame loop is compiled twice on x86-64 with GCC, once for AVX2 (four
-// doubles per instruction) and once for the baseline, and the loader picks
-// one when the program starts. Both round identically (no fused multiply-add),
-// so a ranking never depends on the machine.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define GRAFT_AVX2_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define GRAFT_AVX2_CLONES
-#endif
+// The corner test takes four corners per instruction (AVX2, or two SSE2
+// registers), or all eight (AVX-512). Masks hold lanes of all-ones (true) or
+// zero (false), as vector comparisons return them.
+template <int kWidth>
+struct Wide;
+template <>
+struct Wide<4> {
+  using Lanes = detail::Lanes;
+  using Mask = long long __attribute__((vector_size(32)));
+};
+template <>
+struct Wide<8> {
+  using Lanes = double __attribute__((vector_size(64)));
+  using Mask = long long __attribute__((vector_size(64)));
+};
 
-// Which corners are in front of the camera and inside the image: lane i of
-// inside[h] is corner 4h + i. U >= 0 is tested as U > -denorm_min (the same
-// for every double, NaN included), so all four rows compare strictly.
-GRAFT_ALWAYS_INLINE void corners_inside(const PreparedBox& box, const PreparedCamera& camera, Mask inside[2]) {
+// Which corners are in front of the camera and inside the image: inside[i]
+// is all-ones for corner i; returns their count. U >= 0 is tested as U >
+// -denorm_min (the same for every double, NaN included), so all four rows
+// compare strictly. Both widths evaluate each row as ((a x + b y) + c z) + d.
+template <int kWidth>
+GRAFT_ALWAYS_INLINE int corners_inside(const PreparedBox& box, const PreparedCamera& camera, long long inside[8]) {
+  using Lanes = typename Wide<kWidth>::Lanes;
+  using Mask = typename Wide<kWidth>::Mask;
   constexpr double kBelowZero = -std::numeric_limits<double>::denorm_min();
-  for (int h = 0; h < 2; ++h) {
+  Mask total{};
+  for (int h = 0; h < 8 / kWidth; ++h) {
+    Lanes x, y, z;  // corners h * kWidth onwards
+    std::memcpy(&x, reinterpret_cast<const char*>(box.corner_x) + sizeof x * h, sizeof x);
+    std::memcpy(&y, reinterpret_cast<const char*>(box.corner_y) + sizeof y * h, sizeof y);
+    std::memcpy(&z, reinterpret_cast<const char*>(box.corner_z) + sizeof z * h, sizeof z);
     Mask all = ~Mask{};
-    for (int f = 0; f < 4; ++f) {
-      const Lanes* row = camera.row[f];
-      const Lanes value = row[0] * box.corner_x[h] + row[1] * box.corner_y[h] + row[2] * box.corner_z[h] + row[3];
-      const double bound = f < 2 ? kBelowZero : 0.0;
-      all &= value > Lanes{bound, bound, bound, bound};
+    auto test_row = [&](int f) GRAFT_LAMBDA_INLINE {
+      const detail::Lanes* row = camera.row[f];
+      Lanes value;
+      if constexpr (kWidth == 4) {
+        value = row[0] * x + row[1] * y + row[2] * z + row[3];
+      } else {  // a scalar operand goes to every lane
+        value = row[0][0] * x + row[1][0] * y + row[2][0] * z + row[3][0];
+      }
+      const Lanes bound = (f < 2 ? kBelowZero : 0.0) - Lanes{};  // in every lane (x - 0 is x)
+      all &= value > bound;
+    };
+    if constexpr (kWidth == 8) {
+      // Rolled: unrolled, GCC 12 splits these AVX-512 comparisons into scalar ones.
+#pragma GCC unroll 1
+      for (int f = 0; f < 4; ++f) test_row(f);
+    } else {
+      for (int f = 0; f < 4; ++f) test_row(f);
     }
-    inside[h] = all;
+    std::memcpy(inside + kWidth * h, &all, sizeof all);
+    total += all;
+  }
+  if constexpr (kWidth == 8) {  // halving sums
+    total += __builtin_shuffle(total, Mask{4, 5, 6, 7, 0, 1, 2, 3});
+    total += __builtin_shuffle(total, Mask{2, 3, 0, 1, 6, 7, 4, 5});
+    return -static_cast<int>(total[0] + total[1]);
+  } else {
+    return -static_cast<int>(total[0] + total[1] + total[2] + total[3]);
   }
 }
 
@@ -111,6 +144,7 @@ GRAFT_ALWAYS_INLINE bool facing(double dot, double distance, double cos_tau) {
   return dot / distance >= cos_tau;
 }
 
+template <int kWidth>
 GRAFT_ALWAYS_INLINE ViewScore score_prepared(const PreparedBox& box, const PreparedCamera& prepared,
                                              const Params& params, Detail detail) {
   const geometry::PinholeCamera& camera = *prepared.camera;
@@ -130,10 +164,8 @@ GRAFT_ALWAYS_INLINE ViewScore score_prepared(const PreparedBox& box, const Prepa
   // whatever the corners say, and ranking needs no more.
   if (detail == Detail::GateOnly && !(view.depth_pass && view.angle_pass)) return view;
 
-  Mask inside[2];
-  corners_inside(box, prepared, inside);
-  const Mask per_lane = inside[0] + inside[1];  // minus the in-image corners among lanes i and 4 + i
-  const int n = -static_cast<int>(per_lane[0] + per_lane[1] + per_lane[2] + per_lane[3]);
+  long long inside[8];
+  const int n = corners_inside<kWidth>(box, prepared, inside);
   view.corners_in_image = n;
   view.corners_pass = n >= params.min_corners;
   view.visible = view.corners_pass && view.depth_pass && view.angle_pass;
@@ -152,7 +184,7 @@ GRAFT_ALWAYS_INLINE ViewScore score_prepared(const PreparedBox& box, const Prepa
     Vec2 sum = Vec2::Zero();
     int projected = 0;
     for (int i = 0; i < 8; ++i) {
-      if (!inside[i / 4][i % 4]) continue;
+      if (!inside[i]) continue;
       Vec3 corner = center_cam;
       for (int k = 0; k < 3; ++k) corner += (i >> k & 1 ? 1.0 : -1.0) * axes_cam.col(k);
       if (const auto pixel = camera.project_cam(corner)) {
@@ -200,9 +232,10 @@ GRAFT_ALWAYS_INLINE void apply_listing(ViewScore& view, bool listed) {
   if (!view.visible) view.score = 0.0;
 }
 
+template <int kWidth>
 GRAFT_ALWAYS_INLINE ViewScore score_target_inline(const PreparedTarget& target, const PreparedCamera& camera,
                                                   size_t position, const Params& params, Detail detail) {
-  ViewScore view = score_prepared(target.box, camera, params, detail);
+  ViewScore view = score_prepared<kWidth>(target.box, camera, params, detail);
   if (!target.listed.empty()) apply_listing(view, target.listed[position] != 0);
   return view;
 }
@@ -237,45 +270,97 @@ PreparedTarget prepare(const scene::Scene& scene, const scene::ObjectNode& objec
 }
 
 ViewScore score_box(const PreparedBox& box, const PreparedCamera& camera, const Params& params, Detail detail) {
-  return score_prepared(box, camera, params, detail);
+  return score_prepared<4>(box, camera, params, detail);
 }
 
 ViewScore score_target(const PreparedTarget& target, const PreparedCamera& camera, size_t position,
                        const Params& params, Detail detail) {
-  return score_target_inline(target, camera, position, params, detail);
+  return score_target_inline<4>(target, camera, position, params, detail);
 }
 
 // Every frame with every target, the frame's camera prepared once for all of
 // them; `visit(frame position, target index, score)` sees each visible view
 // (the score alone, so the view itself never has to live in memory).
-template <class Visit>
+template <int kWidth, class Visit>
 GRAFT_ALWAYS_INLINE void for_each_view(const scene::Scene& scene, const std::vector<PreparedTarget>& targets,
                                        const Params& params, Visit&& visit) {
   PreparedCamera camera;
   for (size_t t = 0; t < scene.frames.size(); ++t) {
     fill_camera(camera, scene.frames[t].camera);
     for (size_t i = 0; i < targets.size(); ++i) {
-      const ViewScore view = score_target_inline(targets[i], camera, t, params, Detail::GateOnly);
+      const ViewScore view = score_target_inline<kWidth>(targets[i], camera, t, params, Detail::GateOnly);
       if (view.visible) visit(t, i, view.score);
     }
   }
 }
 
-GRAFT_AVX2_CLONES void visible_counts(const scene::Scene& scene, const std::vector<PreparedTarget>& targets,
-                                      const Params& params, std::vector<int>& count, std::vector<double>& sum) {
+template <int kWidth>
+GRAFT_ALWAYS_INLINE void count_views(const scene::Scene& scene, const std::vector<PreparedTarget>& targets,
+                                     const Params& params, std::vector<int>& count, std::vector<double>& sum) {
   count.assign(scene.frames.size(), 0);
   sum.assign(scene.frames.size(), 0.0);
-  for_each_view(scene, targets, params, [&](size_t t, size_t, double score) GRAFT_LAMBDA_INLINE {
+  for_each_view<kWidth>(scene, targets, params, [&](size_t t, size_t, double score) GRAFT_LAMBDA_INLINE {
     ++count[t];
     sum[t] += score;
   });
 }
 
-GRAFT_AVX2_CLONES void visible_positions(const scene::Scene& scene, const std::vector<PreparedTarget>& targets,
-                                         const Params& params, std::vector<std::vector<size_t>>& positions) {
+template <int kWidth>
+GRAFT_ALWAYS_INLINE void position_views(const scene::Scene& scene, const std::vector<PreparedTarget>& targets,
+                                        const Params& params, std::vector<std::vector<size_t>>& positions) {
   positions.assign(targets.size(), {});
-  for_each_view(scene, targets, params,
-                [&](size_t t, size_t i, double) GRAFT_LAMBDA_INLINE { positions[i].push_back(t); });
+  for_each_view<kWidth>(scene, targets, params,
+                        [&](size_t t, size_t i, double) GRAFT_LAMBDA_INLINE { positions[i].push_back(t); });
+}
+
+// On x86-64 with GCC the frame loop is compiled three times, for AVX-512
+// (x86-64-v4), AVX2 and the baseline, and the one the CPU runs is picked per
+// call. All round identically (score.cpp is built without fused multiply-add),
+// so a ranking never depends on the machine.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define GRAFT_X86_DISPATCH 1
+namespace {
+__attribute__((target("arch=x86-64-v4"))) void count_views_avx512(
+    const scene::Scene& scene, const std::vector<PreparedTarget>& targets, const Params& params,
+    std::vector<int>& count, std::vector<double>& sum) {
+  count_views<8>(scene, targets, params, count, sum);
+}
+__attribute__((target("avx2"))) void count_views_avx2(const scene::Scene& scene,
+                                                      const std::vector<PreparedTarget>& targets,
+                                                      const Params& params, std::vector<int>& count,
+                                                      std::vector<double>& sum) {
+  count_views<4>(scene, targets, params, count, sum);
+}
+__attribute__((target("arch=x86-64-v4"))) void position_views_avx512(
+    const scene::Scene& scene, const std::vector<PreparedTarget>& targets, const Params& params,
+    std::vector<std::vector<size_t>>& positions) {
+  position_views<8>(scene, targets, params, positions);
+}
+__attribute__((target("avx2"))) void position_views_avx2(const scene::Scene& scene,
+                                                         const std::vector<PreparedTarget>& targets,
+                                                         const Params& params,
+                                                         std::vector<std::vector<size_t>>& positions) {
+  position_views<4>(scene, targets, params, positions);
+}
+}  // namespace
+#endif
+
+void visible_counts(const scene::Scene& scene, const std::vector<PreparedTarget>& targets, const Params& params,
+                    std::vector<int>& count, std::vector<double>& sum) {
+#ifdef GRAFT_X86_DISPATCH
+  if (__builtin_cpu_supports("x86-64-v4")) return count_views_avx512(scene, targets, params, count, sum);
+  if (__builtin_cpu_supports("avx2")) return count_views_avx2(scene, targets, params, count, sum);
+#endif
+  count_views<4>(scene, targets, params, count, sum);
+}
+
+void visible_positions(const scene::Scene& scene, const std::vector<PreparedTarget>& targets, const Params& params,
+                       std::vector<std::vector<size_t>>& positions) {
+#ifdef GRAFT_X86_DISPATCH
+  if (__builtin_cpu_supports("x86-64-v4")) return position_views_avx512(scene, targets, params, positions);
+  if (__builtin_cpu_supports("avx2")) return position_views_avx2(scene, targets, params, positions);
+#endif
+  position_views<4>(scene, targets, params, positions);
 }
 
 }  // namespace detail

@@ -17,7 +17,8 @@ using Lanes = double __attribute__((vector_size(32), aligned(32)));
 
 // A box as the score needs it: centre, the three half-extent vectors (world),
 // and its corners in world coordinates, corner i taking + on axis k when bit
-// k of i is set (OrientedBox::corners()); corners 0-3 in lanes [0], 4-7 in [1].
+// k of i is set (OrientedBox::corners()); corners 0-3 in lanes [0], 4-7 in [1]
+// (so the eight follow each other in memory, for a test of all eight at once).
 struct PreparedBox {
   Vec3 center;
   geometry::Mat3 half_axes;  // column k = box axis k * half extent k
