@@ -110,8 +110,8 @@ GRAFT_ALWAYS_INLINE int corners_inside(const PreparedBox& box, const PreparedCam
       } else {  // a scalar operand goes to every lane
         value = row[0][0] * x + row[1][0] * y + row[2][0] * z + row[3][0];
       }
-      const Lanes bound = (f < 2 ? kBelowZero : 0.0) - Lanes{};  // in every lane (x - 0 is x)
-      all &= value > bound;
+      static constexpr double kBound[4] = {kBelowZero, kBelowZero, 0.0, 0.0};
+      all &= value > kBound[f] - Lanes{};  // the bound in every lane (x - 0 is x)
     };
     if constexpr (kWidth == 8) {
       // Rolled: unrolled, GCC 12 splits these AVX-512 comparisons into scalar ones.
