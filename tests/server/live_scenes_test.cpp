@@ -216,6 +216,16 @@ TEST(LiveScenes, FolderFormatsTravelAsTarAndServeTheirImages) {
                "exactly one scene file");
   expect_error(put(c, "/v1/scenes/scan", "not a tar archive at all", kAdmin, "application/x-tar"), 400,
                "invalid_request_error", "");
+  // A text format names the line at fault.
+  fs::create_directories(upload / "house");
+  std::ofstream(upload / "house" / "scan.house") << "ASCII 1.1\nQ 1 2 3\n";
+  ASSERT_EQ(std::system(("tar -cf " + archive + " -C " + (upload / "house").string() + " scan.house").c_str()), 0);
+  std::ifstream in3(archive, std::ios::binary);
+  const std::string house((std::istreambuf_iterator<char>(in3)), std::istreambuf_iterator<char>());
+  const Reply bad_line = put(c, "/v1/scenes/scan", house, kAdmin, "application/x-tar");
+  expect_error(bad_line, 400, "invalid_request_error", "scan.house line 2");
+  EXPECT_EQ(bad_line.body["error"]["details"]["line"], 2);
+  EXPECT_EQ(bad_line.body["error"]["details"]["file"], "scan.house");
   // JSON and tar only, and tar only on the admin routes.
   expect_error(put(c, "/v1/scenes/scan", "a=1", kAdmin, "text/plain"), 415, "unsupported_media_type_error",
                "application/x-tar");
