@@ -46,10 +46,16 @@ nlohmann::json more_frames(const Scene& walk, int first, int count) {
   return graft::scene::to_native_json(page)["frames"];
 }
 
+// The published 10,000-frame scene and a body of 100 more frames for it.
+struct AppendWorkload {
+  std::shared_ptr<const Scene> base = std::make_shared<const Scene>(apartment_walk(10000));
+  nlohmann::json body = {{"frames", more_frames(*base, 10000, 100)}};
+  graft::ego::Params params;
+};
+
 void BM_Append100FramesTo10000FrameScene(benchmark::State& state) {
-  const auto base = std::make_shared<const Scene>(apartment_walk(10000));
-  const nlohmann::json body = {{"frames", more_frames(*base, 10000, 100)}};
-  const graft::ego::Params params;
+  const AppendWorkload work;
+  const auto& [base, body, params] = work;
   for (auto _ : state) {
     const graft::json_input::Reader frames = graft::json_input::Reader(body).field("frames");
     Scene next = graft::scene::with_frames_appended(*base, graft::scene::parse_frames(frames));
@@ -63,9 +69,8 @@ BENCHMARK(BM_Append100FramesTo10000FrameScene)->Unit(benchmark::kMicrosecond);
 // The same new version the way a copy would build it: every frame and node
 // copied, every set computed again over the 10,100 frames.
 void BM_Rebuild10100FrameSceneFromScratch(benchmark::State& state) {
-  const auto base = std::make_shared<const Scene>(apartment_walk(10000));
-  const nlohmann::json body = {{"frames", more_frames(*base, 10000, 100)}};
-  const graft::ego::Params params;
+  const AppendWorkload work;
+  const auto& [base, body, params] = work;
   for (auto _ : state) {
     const graft::json_input::Reader frames = graft::json_input::Reader(body).field("frames");
     Scene next;
