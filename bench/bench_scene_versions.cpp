@@ -53,35 +53,39 @@ struct AppendWorkload {
   graft::ego::Params params;
 };
 
+// One measured step each, out of line so callgrind can count it alone
+// (--toggle-collect='*append_version*' and so on).
+__attribute__((noinline)) Scene append_version(const AppendWorkload& work) {
+  const graft::json_input::Reader frames = graft::json_input::Reader(work.body).field("frames");
+  Scene next = graft::scene::with_frames_appended(*work.base, graft::scene::parse_frames(frames));
+  graft::ego::extend_visible_frames(next, work.base->frames.size(), work.params);
+  return next;
+}
+
 void BM_Append100FramesTo10000FrameScene(benchmark::State& state) {
   const AppendWorkload work;
-  const auto& [base, body, params] = work;
-  for (auto _ : state) {
-    const graft::json_input::Reader frames = graft::json_input::Reader(body).field("frames");
-    Scene next = graft::scene::with_frames_appended(*base, graft::scene::parse_frames(frames));
-    graft::ego::extend_visible_frames(next, base->frames.size(), params);
-    benchmark::DoNotOptimize(next.frames.size());
-  }
-  state.counters["objects"] = static_cast<double>(base->objects.size());
+  for (auto _ : state) benchmark::DoNotOptimize(append_version(work).frames.size());
+  state.counters["objects"] = static_cast<double>(work.base->objects.size());
 }
 BENCHMARK(BM_Append100FramesTo10000FrameScene)->Unit(benchmark::kMicrosecond);
 
 // The same new version the way a copy would build it: every frame and node
 // copied, every set computed again over the 10,100 frames.
+__attribute__((noinline)) Scene rebuild_version(const AppendWorkload& work) {
+  const graft::json_input::Reader frames = graft::json_input::Reader(work.body).field("frames");
+  Scene next;
+  next.objects = std::vector<graft::scene::ObjectNode>(work.base->objects.get());
+  next.index(work.base->vocabulary);
+  std::vector<Frame> all = work.base->frames.to_vector();
+  for (Frame& f : graft::scene::parse_frames(frames)) all.push_back(std::move(f));
+  next.frames = std::move(all);
+  graft::ego::compute_visible_frames(next, work.params);
+  return next;
+}
+
 void BM_Rebuild10100FrameSceneFromScratch(benchmark::State& state) {
   const AppendWorkload work;
-  const auto& [base, body, params] = work;
-  for (auto _ : state) {
-    const graft::json_input::Reader frames = graft::json_input::Reader(body).field("frames");
-    Scene next;
-    next.objects = std::vector<graft::scene::ObjectNode>(base->objects.get());
-    next.index(base->vocabulary);
-    std::vector<Frame> all = base->frames.to_vector();
-    for (Frame& f : graft::scene::parse_frames(frames)) all.push_back(std::move(f));
-    next.frames = std::move(all);
-    graft::ego::compute_visible_frames(next, params);
-    benchmark::DoNotOptimize(next.frames.size());
-  }
+  for (auto _ : state) benchmark::DoNotOptimize(rebuild_version(work).frames.size());
 }
 BENCHMARK(BM_Rebuild10100FrameSceneFromScratch)->Unit(benchmark::kMicrosecond);
 
@@ -102,17 +106,23 @@ std::string scene_document_200_objects() {
   return doc.dump();
 }
 
+__attribute__((noinline)) Scene put_document(const std::string& text,
+                                             const std::shared_ptr<const graft::scene::ClassVocabulary>& vocabulary) {
+  const nlohmann::json document = graft::json_input::parse(text);
+  graft::scene::ParsedFile parsed = graft::scene::parse_scenes(document, "put.json");
+  Scene& scene = parsed.scenes.front();
+  scene.index(vocabulary);
+  graft::ego::compute_visible_frames(scene, graft::ego::Params());
+  return std::move(scene);
+}
+
 void BM_PutScene200ObjectsParseValidateIndexVisibility(benchmark::State& state) {
   const std::string text = scene_document_200_objects();
   const auto vocabulary = std::make_shared<const graft::scene::ClassVocabulary>(
       graft::scene::ClassVocabulary::with_default_synonyms());
   size_t frames = 0;
   for (auto _ : state) {
-    const nlohmann::json document = graft::json_input::parse(text);
-    graft::scene::ParsedFile parsed = graft::scene::parse_scenes(document, "put.json");
-    Scene& scene = parsed.scenes.front();
-    scene.index(vocabulary);
-    graft::ego::compute_visible_frames(scene, graft::ego::Params());
+    const Scene scene = put_document(text, vocabulary);
     frames = scene.frames.size();
     benchmark::DoNotOptimize(scene.visible_frames.size());
   }
