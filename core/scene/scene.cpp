@@ -53,9 +53,7 @@ void Scene::index_ids() {
 size_t Scene::position_of(const ObjectNode& object) const {
   const ObjectNode* first = objects.data();
   if (&object >= first && &object < first + objects.size()) return static_cast<size_t>(&object - first);
-  const auto it = object_positions.find(object.id);  // an object of another version of this scene
-  if (it == object_positions.end()) get_object(object.id);
-  return it->second;
+  return position_of(get_object(object.id));  // one of another version of this scene, found by id
 }
 
 const VisibleFrames& Scene::visible_frames_of(const ObjectNode& object) const {

@@ -163,6 +163,12 @@ TEST(WithFramesAppended, ACopyThatIsWrittenDetachesAndLeavesTheOriginal) {
   EXPECT_EQ(original.count_of("chair"), 2);
   EXPECT_EQ(copy.count_of("chair"), 9);
   EXPECT_EQ(copy.rooms.data(), original.rooms.data());  // the layers not written stay shared
+  // A node of the other version is found by its id; a stranger is NotFound.
+  EXPECT_EQ(copy.position_of(original.objects[2]), 2u);
+  EXPECT_EQ(copy.visible_frames_of(original.objects[2]).to_vector(), std::vector<int>{0});
+  graft::scene::ObjectNode stranger;
+  stranger.id = "piano_1";
+  EXPECT_THROW(copy.visible_frames_of(stranger), graft::Error);
 }
 
 TEST(WithFramesAppended, StreamingOneFrameAtATimeKeepsFewBlocks) {
