@@ -258,9 +258,9 @@ GRAFT_ALWAYS_INLINE void for_each_view(const scene::Scene& scene, size_t first,
   const auto& frames = scene.frames;
   for (size_t c = first < frames.size() ? frames.chunk_of(first) : frames.chunk_count(); c < frames.chunk_count(); ++c) {
     const std::vector<scene::Frame>& chunk = frames.chunk(c);
-    const size_t start = frames.chunk_start(c);
-    for (size_t t = std::max(first, start); t < start + chunk.size(); ++t) {
-      fill_camera(camera, chunk[t - start].camera);
+    size_t t = std::max(first, frames.chunk_start(c));
+    for (auto frame = chunk.begin() + static_cast<std::ptrdiff_t>(t - frames.chunk_start(c)); frame != chunk.end(); ++frame, ++t) {
+      fill_camera(camera, frame->camera);
       for (size_t i = 0; i < targets.size(); ++i) {
         const ViewScore view = score_target_inline(targets[i], camera, t, params, Detail::GateOnly);
         if (view.visible) visit(t, i, view.score);
