@@ -46,37 +46,46 @@ nlohmann::json more_frames(const Scene& walk, int first, int count) {
   return graft::scene::to_native_json(page)["frames"];
 }
 
+// The published 10,000-frame scene and a body of 100 more frames for it.
+struct AppendWorkload {
+  std::shared_ptr<const Scene> base = std::make_shared<const Scene>(apartment_walk(10000));
+  nlohmann::json body = {{"frames", more_frames(*base, 10000, 100)}};
+  graft::ego::Params params;
+};
+
+// One measured step each, out of line so callgrind can count it alone
+// (--toggle-collect='*append_version*' and so on).
+__attribute__((noinline)) Scene append_version(const AppendWorkload& work) {
+  const graft::json_input::Reader frames = graft::json_input::Reader(work.body).field("frames");
+  Scene next = graft::scene::with_frames_appended(*work.base, graft::scene::parse_frames(frames));
+  graft::ego::extend_visible_frames(next, work.base->frames.size(), work.params);
+  return next;
+}
+
 void BM_Append100FramesTo10000FrameScene(benchmark::State& state) {
-  const auto base = std::make_shared<const Scene>(apartment_walk(10000));
-  const nlohmann::json body = {{"frames", more_frames(*base, 10000, 100)}};
-  const graft::ego::Params params;
-  for (auto _ : state) {
-    const graft::json_input::Reader frames = graft::json_input::Reader(body).field("frames");
-    Scene next = graft::scene::with_frames_appended(*base, graft::scene::parse_frames(frames));
-    graft::ego::extend_visible_frames(next, base->frames.size(), params);
-    benchmark::DoNotOptimize(next.frames.size());
-  }
-  state.counters["objects"] = static_cast<double>(base->objects.size());
+  const AppendWorkload work;
+  for (auto _ : state) benchmark::DoNotOptimize(append_version(work).frames.size());
+  state.counters["objects"] = static_cast<double>(work.base->objects.size());
 }
 BENCHMARK(BM_Append100FramesTo10000FrameScene)->Unit(benchmark::kMicrosecond);
 
 // The same new version the way a copy would build it: every frame and node
 // copied, every set computed again over the 10,100 frames.
+__attribute__((noinline)) Scene rebuild_version(const AppendWorkload& work) {
+  const graft::json_input::Reader frames = graft::json_input::Reader(work.body).field("frames");
+  Scene next;
+  next.objects = std::vector<graft::scene::ObjectNode>(work.base->objects.get());
+  next.index(work.base->vocabulary);
+  std::vector<Frame> all = work.base->frames.to_vector();
+  for (Frame& f : graft::scene::parse_frames(frames)) all.push_back(std::move(f));
+  next.frames = std::move(all);
+  graft::ego::compute_visible_frames(next, work.params);
+  return next;
+}
+
 void BM_Rebuild10100FrameSceneFromScratch(benchmark::State& state) {
-  const auto base = std::make_shared<const Scene>(apartment_walk(10000));
-  const nlohmann::json body = {{"frames", more_frames(*base, 10000, 100)}};
-  const graft::ego::Params params;
-  for (auto _ : state) {
-    const graft::json_input::Reader frames = graft::json_input::Reader(body).field("frames");
-    Scene next;
-    next.objects = std::vector<graft::scene::ObjectNode>(base->objects.get());
-    next.index(base->vocabulary);
-    std::vector<Frame> all = base->frames.to_vector();
-    for (Frame& f : graft::scene::parse_frames(frames)) all.push_back(std::move(f));
-    next.frames = std::move(all);
-    graft::ego::compute_visible_frames(next, params);
-    benchmark::DoNotOptimize(next.frames.size());
-  }
+  const AppendWorkload work;
+  for (auto _ : state) benchmark::DoNotOptimize(rebuild_version(work).frames.size());
 }
 BENCHMARK(BM_Rebuild10100FrameSceneFromScratch)->Unit(benchmark::kMicrosecond);
 
@@ -97,17 +106,23 @@ std::string scene_document_200_objects() {
   return doc.dump();
 }
 
+__attribute__((noinline)) Scene put_document(const std::string& text,
+                                             const std::shared_ptr<const graft::scene::ClassVocabulary>& vocabulary) {
+  const nlohmann::json document = graft::json_input::parse(text);
+  graft::scene::ParsedFile parsed = graft::scene::parse_scenes(document, "put.json");
+  Scene& scene = parsed.scenes.front();
+  scene.index(vocabulary);
+  graft::ego::compute_visible_frames(scene, graft::ego::Params());
+  return std::move(scene);
+}
+
 void BM_PutScene200ObjectsParseValidateIndexVisibility(benchmark::State& state) {
   const std::string text = scene_document_200_objects();
   const auto vocabulary = std::make_shared<const graft::scene::ClassVocabulary>(
       graft::scene::ClassVocabulary::with_default_synonyms());
   size_t frames = 0;
   for (auto _ : state) {
-    const nlohmann::json document = graft::json_input::parse(text);
-    graft::scene::ParsedFile parsed = graft::scene::parse_scenes(document, "put.json");
-    Scene& scene = parsed.scenes.front();
-    scene.index(vocabulary);
-    graft::ego::compute_visible_frames(scene, graft::ego::Params());
+    const Scene scene = put_document(text, vocabulary);
     frames = scene.frames.size();
     benchmark::DoNotOptimize(scene.visible_frames.size());
   }
