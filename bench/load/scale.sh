@@ -128,8 +128,9 @@ wait "$answers_pid" || true
 report "(b) tool calls + 200 answers" model_tool floor_tool
 report "(b) /health + 200 answers" model_health floor_health
 cat "$work/answers.out"
-# The server's own view (access log: first byte to last byte written).
-grep ' /v1/answer ' "$work/graft.err" | awk '{ sub(/ms$/, "", $NF); n[$(NF-1)]++; if ($NF > max[$(NF-1)]) max[$(NF-1)] = $NF }
+# The server's own view (access log: "<time> <method> <path> <status> <ms>ms <request id>",
+# the latency from first byte to last byte written).
+grep ' /v1/answer ' "$work/graft.err" | awk '{ ms = $(NF-1); sub(/ms$/, "", ms); s = $(NF-2); n[s]++; if (ms + 0 > max[s]) max[s] = ms + 0 }
   END { for (s in n) printf "server side: /v1/answer %s x%d, slowest %.1f ms\n", s, n[s], max[s] }'
 curl -sf "http://127.0.0.1:$mock_port/_mock/requests" | python3 -c '
 import json, sys
