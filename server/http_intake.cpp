@@ -24,9 +24,9 @@ constexpr std::size_t kChunkLineBytes = 1024;
 
 Error bad_request(const std::string& message) { return Error(ErrorKind::InvalidRequest, message); }
 
-Error body_too_large(std::size_t limit, const std::string& setting) {
+Error body_too_large(std::size_t limit, const char* setting) {
   return Error(ErrorKind::PayloadTooLarge, "request body is larger than the limit of " +
-                                               std::to_string(limit) + " bytes (" + setting + ")");
+                                               std::to_string(limit) + " bytes (" + std::string(setting) + ")");
 }
 
 Error head_too_large(const std::string& what, std::size_t limit, const char* setting) {
@@ -206,12 +206,8 @@ bool is_json_media_type(const std::string& content_type) {
 }
 
 // Framing, coding and media type, decided from the head alone.
-bool is_tar_media_type(const std::string& content_type) {
-  const std::string type = lower(text::trim(std::string_view(content_type).substr(0, content_type.find(';')), text::kHttpSpace));
-  return type == "application/x-tar" || type == "application/tar";
-}
 
-void check_head(const IntakeLimits& limits, RequestHead& head) {
+void check_head(RequestHead& head) {
   const httplib::Request& req = head.request;
   const bool http11 = req.version == "HTTP/1.1";
   const std::size_t hosts = req.get_header_value_count("Host");
@@ -324,7 +320,7 @@ class BodySink {
  private:
   std::string& body_;
   std::size_t limit_;
-  const std::string& setting_;
+  const char* setting_;
   bool gzip_;
   z_stream stream_{};
   bool received_ = false;
@@ -343,7 +339,7 @@ void copy_bytes(ConnectionInput& in, const IntakeLimits& limits, Clock::time_poi
   }
 }
 
-std::size_t parse_chunk_size(const std::string& line, std::size_t limit, const std::string& setting) {
+std::size_t parse_chunk_size(const std::string& line, std::size_t limit, const char* setting) {
   const std::string_view digits = std::string_view(line).substr(0, line.find(';'));
   if (digits.empty() || digits.size() > 16) throw bad_request("malformed chunk size line");
   std::size_t size = 0;
@@ -386,6 +382,11 @@ ConnectionInput::Fill ConnectionInput::fill(Clock::time_point deadline) {
 
 void ConnectionInput::consume(std::size_t n) { start_ += std::min(n, buffer_.size() - start_); }
 
+bool is_tar_media_type(const std::string& content_type) {
+  const std::string type = lower(text::trim(std::string_view(content_type).substr(0, content_type.find(';')), text::kHttpSpace));
+  return type == "application/x-tar" || type == "application/tar";
+}
+
 void read_head(ConnectionInput& in, const IntakeLimits& limits, Clock::time_point deadline,
                RequestHead& head) {
   std::size_t budget = limits.max_header_bytes;
@@ -411,7 +412,7 @@ void read_head(ConnectionInput& in, const IntakeLimits& limits, Clock::time_poin
   head.body = limits.body_rules ? limits.body_rules(head.request)
                                 : BodyRules{limits.body_limit_bytes, "server.body_limit_bytes",
                                             limits.read_timeout_s, false};
-  check_head(limits, head);
+  check_head(head);
 }
 
 void read_body(ConnectionInput& in, const IntakeLimits& limits, Clock::time_point deadline,

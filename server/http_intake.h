@@ -22,7 +22,7 @@ using Clock = std::chrono::steady_clock;
 // is read, so that a route may allow more than the others.
 struct BodyRules {
   std::size_t limit_bytes = 0;                    // decoded and on the wire
-  std::string limit_setting = "server.body_limit_bytes";  // named in a 413
+  const char* limit_setting = "server.body_limit_bytes";  // named in a 413 (a literal: no copy per request)
   int read_timeout_s = 0;                         // the whole request (head and body) must arrive in it
   bool archives = false;                          // application/x-tar is accepted besides JSON
 };
@@ -72,6 +72,10 @@ struct RequestHead {
   BodyRules body;                 // what the body may be (IntakeLimits::body_rules)
   bool archive = false;           // the body is a tar archive (Content-Type application/x-tar)
 };
+
+// application/x-tar or application/tar, parameters and case aside: the
+// archives an admin route accepts (BodyRules::archives).
+bool is_tar_media_type(const std::string& content_type);
 
 // Reads and checks the head into `head` (method and path are set as soon as
 // the request line is read, for the log). The body's deadline is

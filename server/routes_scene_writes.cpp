@@ -8,6 +8,7 @@
 // Each write is logged on stderr with the versions before and after.
 #include <cstdio>
 
+#include "http_intake.h"
 #include "routes.h"
 
 namespace graft::server {
@@ -30,10 +31,8 @@ WriteConditions conditions_of(const RouteRequest& req) {
   return conditions;
 }
 
-bool is_archive(const RouteRequest& req) {
-  const std::string type = req.http.get_header_value("Content-Type");
-  return type.rfind("application/x-tar", 0) == 0 || type.rfind("application/tar", 0) == 0;
-}
+// The intake let a tar body through only for a tar media type; read it as one.
+bool is_archive(const RouteRequest& req) { return is_tar_media_type(req.http.get_header_value("Content-Type")); }
 
 std::string log_version(const std::optional<scene::SceneVersion>& version) {
   return version ? version->text() : std::string("none");

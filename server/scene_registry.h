@@ -120,8 +120,9 @@ class SceneRegistry {
   bool abandon_loading();
 
  private:
-  // Shared with the loader thread and with every published version's
-  // deleter, so neither ever touches a destroyed registry.
+  // Shared with every published version's deleter, which may run after the
+  // registry is gone. (The first load's thread uses the registry itself: a
+  // shutdown that abandons it ends the process without destroying it.)
   struct Shared {
     std::shared_ptr<const SceneCatalog> catalog;  // std::atomic_load/store only
     std::mutex failure_mutex;

@@ -78,12 +78,7 @@ fs::path entry_point(const std::vector<scene::TarFile>& files, const fs::path& f
   for (const auto& file : files) {
     if (file.path.find('/') != std::string::npos) continue;
     top.push_back(file.path);
-    const fs::path name(file.path);
-    const bool label_space = file.path.size() > 16 &&
-                             file.path.compare(file.path.size() - 16, 16, ".labelspace.json") == 0;
-    if ((name.extension() == ".json" && !label_space) || name.extension() == ".house") {
-      candidates.push_back(file.path);
-    }
+    if (scene::is_scene_file_name(file.path)) candidates.push_back(file.path);
   }
   if (candidates.size() == 1) return folder / candidates.front();
   std::string listed;

@@ -258,6 +258,9 @@ struct StoreOptions {
   json_input::Limits json_limits;  // for every scene file (config limits.scene_json)
 };
 
+// What a folder walk loads: JSON scene files and Matterport3D house files, not
+// the label-space files (*.labelspace.json) that sit beside Spark-DSG graphs.
+bool is_scene_file_name(const std::filesystem::path& path);
 // Every *.json and *.house file under each folder given (recursively, sorted)
 // and every file given; a path that is neither is added to `failures`.
 std::vector<std::filesystem::path> find_scene_files(const std::vector<std::filesystem::path>& paths,

@@ -92,10 +92,6 @@ std::vector<Scene> load_scene_file(const std::filesystem::path& file, const json
   return std::move(parsed.scenes);
 }
 
-namespace {
-
-// What a folder walk loads: JSON scene files and Matterport3D house files, not
-// the label-space files that sit beside Spark-DSG graphs.
 bool is_scene_file_name(const std::filesystem::path& path) {
   const std::string name = path.filename().string();
   const auto ends_with = [&](const std::string& tail) {
@@ -103,8 +99,6 @@ bool is_scene_file_name(const std::filesystem::path& path) {
   };
   return (ends_with(".json") && !ends_with(".labelspace.json")) || ends_with(".house");
 }
-
-}  // namespace
 
 std::vector<std::filesystem::path> find_scene_files(const std::vector<std::filesystem::path>& paths,
                                                     std::vector<LoadFailure>& failures) {
