@@ -1,5 +1,5 @@
 // The floor for the HTTP load figures: a bare cpp-httplib server that answers
-// every GET and POST with one constant JSON body, no parsing, no routing, no
+// every GET, POST and PUT with one constant JSON body, no parsing, no routing, no
 // log. What the library and the kernel cost on this machine, measured in the
 // same run as graft-server so each figure can be given as a ratio to it.
 //
@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   };
   server.Get(".*", reply);
   server.Post(".*", reply);
+  server.Put(".*", reply);  // the floor of a scene upload (bench/load/live_memory.py)
   const int port = server.bind_to_any_port("127.0.0.1");
   if (port <= 0) return 1;
   std::printf("listening on %d\n", port);

@@ -3,9 +3,11 @@
 key, PUTs the sample scene (35 objects, 231 frames) under a new id N times, alternating two
 contents, and prints the server's resident memory (VmRSS) and graft_scene_versions_live before,
 during and after. Versions are freed when no request holds them, so the live count stays at the
-served scenes; RSS shows what the allocator keeps.
+served scenes; RSS shows what the allocator keeps. The same N PUTs to the bare cpp-httplib floor
+(bench/load/floor_server.cpp, a constant reply) in the same run give the HTTP cost of the upload
+alone, so the PUT time is also given as a ratio to it.
 
-    python3 bench/load/live_memory.py build/server/graft-server [N]
+    python3 bench/load/live_memory.py BUILD_DIR [N]
 """
 import json
 import os
@@ -16,7 +18,9 @@ import tempfile
 import time
 import urllib.request
 
-binary = sys.argv[1]
+build = sys.argv[1]
+binary = os.path.join(build, "server", "graft-server")
+floor_binary = os.path.join(build, "bench", "load-floor-server")
 count = int(sys.argv[2]) if len(sys.argv) > 2 else 1000
 repo = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sample = os.path.join(repo, "data", "sample", "apartment", "scene.json")
@@ -29,8 +33,8 @@ port = int(server.stdout.readline().decode().rsplit(":", 1)[1])
 base = f"http://127.0.0.1:{port}"
 
 
-def call(method, path, body=None):
-    request = urllib.request.Request(base + path, data=body, method=method,
+def call(method, path, body=None, at=None):
+    request = urllib.request.Request((at or base) + path, data=body, method=method,
                                      headers={"Authorization": "Bearer bench-admin", "Content-Type": "application/json"})
     with urllib.request.urlopen(request, timeout=60) as reply:
         return reply.read()
@@ -65,7 +69,19 @@ try:
         if (i + 1) % (count // 4) == 0:
             print(f"after {i + 1} replacements: RSS {rss_kb() / 1024:.1f} MiB, live versions {live_versions()}")
     seconds = time.monotonic() - started
-    print(f"{count} replacements in {seconds:.2f} s ({1000 * seconds / count:.2f} ms each, one client, sequential)")
+    floor = subprocess.Popen([floor_binary, "16"], stdout=subprocess.PIPE)
+    try:
+        floor_base = f"http://127.0.0.1:{int(floor.stdout.readline().decode().split()[-1])}"
+        started = time.monotonic()
+        for i in range(count):
+            call("PUT", "/v1/scenes/live", contents[i % 2], at=floor_base)
+        floor_seconds = time.monotonic() - started
+    finally:
+        floor.terminate()
+        floor.wait(timeout=10)
+    print(f"{count} replacements in {seconds:.2f} s ({1000 * seconds / count:.2f} ms each, one client, sequential); "
+          f"the floor took {1000 * floor_seconds / count:.2f} ms per PUT of the same body "
+          f"(graft {seconds / floor_seconds:.1f}x the floor)")
 finally:
     server.terminate()
     server.wait(timeout=10)
