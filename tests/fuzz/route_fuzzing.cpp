@@ -61,7 +61,10 @@ void add_query(httplib::Request& request, std::string_view query) {
   }
 }
 
-void check_response(const httplib::Request& request, const httplib::Response& res) {
+// `pattern`: the route pattern the router matched ("" for none): "mcp" and
+// "/mcp" both reach the /mcp route, so the route, not the path, says which
+// error shape applies.
+void check_response(const httplib::Request& request, const std::string& pattern, const httplib::Response& res) {
   const std::string what = request.method + " " + request.path + " -> " + std::to_string(res.status);
   if (res.status < 200 || res.status > 599) fail(what + ": no status set");
   if (res.status == 500) fail(what + ": " + res.body);
@@ -82,7 +85,7 @@ void check_response(const httplib::Request& request, const httplib::Response& re
   }
   if (res.status < 400) return;
   // /mcp refuses in JSON-RPC's own error shape (its transport says so).
-  if (request.path == "/mcp" && body.is_object() && body.value("jsonrpc", "") == "2.0" && body.contains("error") &&
+  if (pattern == "/mcp" && body.is_object() && body.value("jsonrpc", "") == "2.0" && body.contains("error") &&
       body["error"].is_object() && body["error"]["code"].is_number_integer() && body["error"]["message"].is_string())
     return;
   const nlohmann::json* error = body.is_object() && body.contains("error") ? &body["error"] : nullptr;
@@ -117,9 +120,12 @@ int fuzz_routes(const std::vector<RouteTemplate>& routes, const uint8_t* data, s
     request.set_header("Content-Type", "application/json");
   }
   httplib::Response res;
-  s.router.dispatch(s.router.match(request.method, request.path), request, res);
+  const Router::Match match = s.router.match(request.method, request.path);
+  s.router.dispatch(match, request, res);
   if (res.status == -1) res.status = 200;  // what httplib sends for a handler that set no status
-  check_response(request, res);
+  static const std::string kNoPattern;
+  check_response(request, match.pattern >= 0 ? s.router.patterns()[static_cast<size_t>(match.pattern)] : kNoPattern,
+                 res);
   return 0;
 }
 
