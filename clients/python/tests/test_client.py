@@ -1,24 +1,23 @@
 """graft_client against the real graft-server binary on a loopback port (the bundled sample
-apartment), a stub HTTP server for the loading retries, and a real offline pip install.
+apartment); test_transport.py covers retries and connections against stub servers, and
+test_install.py the offline installs.
 
 Run by ctest with GRAFT_SERVER_BINARY, GRAFT_CONFIG_FILE and GRAFT_SAMPLE_DIR set; by hand:
     GRAFT_SERVER_BINARY=build/server/graft-server GRAFT_CONFIG_FILE=config/graft.json \\
     GRAFT_SAMPLE_DIR=data/sample PYTHONPATH=clients/python python3 -m unittest discover clients/python/tests
 """
 
-import http.server
 import json
 import os
-import socket
 import subprocess
 import sys
 import tempfile
-import threading
 import unittest
 import urllib.request
 from pathlib import Path
 
-from graft_client import BevView, GraftClient, GraftError
+from graft_client import (AuthenticationError, BadRequestError, BevView, ConflictError, GraftClient, GraftError,
+                          NotFoundError, PreconditionFailedError)
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
@@ -116,17 +115,52 @@ class RealServer(ServerFixture):
         self.assertFalse(reply["needs_model"])
         self.assertEqual(reply["module"], "tools")
 
-    def test_errors_carry_the_error_shape(self) -> None:
-        with self.assertRaises(GraftError) as missing:
+    def test_errors_are_classes_carrying_the_error_shape_and_request_id(self) -> None:
+        with self.assertRaises(NotFoundError) as missing:
             self.graft.count("no-such-scene", "chair")
         self.assertEqual(missing.exception.status, 404)
         self.assertEqual(missing.exception.type, "not_found_error")
-        with self.assertRaises(GraftError) as bad:
+        self.assertRegex(missing.exception.request_id, r"^[0-9a-f]{32}$")
+        self.assertIn(missing.exception.request_id, str(missing.exception))
+        with self.assertRaises(BadRequestError) as bad:
             self.graft.tool("apartment", "count", {"class": 7})
+        self.assertIsInstance(bad.exception, GraftError)
         self.assertEqual(bad.exception.status, 400)
         self.assertEqual(bad.exception.type, "invalid_request_error")
         self.assertEqual(bad.exception.details.get("field"), "/class")
         self.assertTrue(bad.exception.message)
+        self.assertNotEqual(bad.exception.request_id, missing.exception.request_id)
+
+    def test_one_connection_serves_every_call(self) -> None:
+        with GraftClient(self.graft.base_url) as graft:
+            graft.health()
+            first = graft._connection.sock.getsockname()
+            for _ in range(5):
+                graft.count("apartment", "chair")
+            self.assertEqual(graft._connection.sock.getsockname(), first, "the same local port: one connection")
+        self.assertIsNone(graft._connection, "the with block closed it")
+
+
+class KeyedServer(ServerFixture):
+    """Inbound API keys: GRAFT_API_KEY is the client's default key."""
+
+    extra_env = {"GRAFT_API_KEYS": "py-api-key"}
+
+    @classmethod
+    def setUpClass(cls) -> None:
+        os.environ["GRAFT_API_KEY"] = "py-api-key"  # the fixture's own client reads it
+        try:
+            super().setUpClass()
+        finally:
+            del os.environ["GRAFT_API_KEY"]
+
+    def test_the_key_comes_from_the_environment_and_a_wrong_one_is_refused(self) -> None:
+        self.assertEqual(self.graft.api_key, "py-api-key")
+        self.assertEqual(self.graft.count("apartment", "chair")["result"]["classes"][0]["count"], 5)
+        with self.assertRaises(AuthenticationError) as refused:
+            GraftClient(self.graft.base_url, api_key="wrong").count("apartment", "chair")
+        self.assertEqual(refused.exception.status, 401)
+        self.assertEqual(refused.exception.type, "authentication_error")
 
 
 class AgentLoopExample(ServerFixture):
@@ -180,22 +214,22 @@ class LiveScenes(ServerFixture):
         self.assertEqual(self.graft.count("copy", "chair")["scene_version"], version)
         self.assertEqual(self.graft.scenes()["scenes"][0]["version"].split("-")[0], "1")
 
-        with self.assertRaises(GraftError) as stale:
+        with self.assertRaises(PreconditionFailedError) as stale:
             admin.put_scene("copy", graph, if_match="1-0000000000000000")
         self.assertEqual((stale.exception.status, stale.exception.type), (412, "precondition_failed_error"))
         self.assertEqual(stale.exception.details["scene_version"], version)
         replaced = admin.put_scene("copy", graph, if_match=version)
         self.assertEqual(replaced["scene_version"].split("-"), ["2", version.split("-")[1]])
 
-        with self.assertRaises(GraftError) as unowned:
+        with self.assertRaises(ConflictError) as unowned:
             admin.put_scene("apartment", graph)
         self.assertEqual(unowned.exception.status, 409)
-        with self.assertRaises(GraftError) as keyless:
+        with self.assertRaises(AuthenticationError) as keyless:
             self.graft.put_scene("copy", graph)
         self.assertEqual(keyless.exception.status, 401)
 
         self.assertEqual(admin.delete_scene("copy")["scene_version"], replaced["scene_version"])
-        with self.assertRaises(GraftError) as gone:
+        with self.assertRaises(NotFoundError) as gone:
             self.graft.scene("copy")
         self.assertEqual(gone.exception.status, 404)
         self.assertEqual(admin.reload()["unchanged"], ["apartment"])
@@ -217,82 +251,6 @@ class LiveScenes(ServerFixture):
         served = self.graft.frame_image("tarred", graph["frames"][0]["index"])
         self.assertEqual(served.data, image.data)
         self.assertEqual(served.scene_version, created["scene_version"])
-
-
-class LoadingStub(http.server.BaseHTTPRequestHandler):
-    """Answers 503 (the server's loading reply) `busy` times, then 200."""
-
-    busy = 0
-    calls = 0
-
-    def do_GET(self) -> None:  # noqa: N802 (http.server's name)
-        type(self).calls += 1
-        loading = type(self).calls <= type(self).busy
-        body = (json.dumps({"error": {"code": 503, "type": "unavailable", "message": "scenes are loading",
-                                      "details": {}}}) if loading else json.dumps({"status": "ok"})).encode()
-        self.send_response(503 if loading else 200)
-        self.send_header("Content-Type", "application/json")
-        if loading:
-            self.send_header("Retry-After", "0")
-        self.send_header("Content-Length", str(len(body)))
-        self.end_headers()
-        self.wfile.write(body)
-
-    def log_message(self, *args) -> None:
-        pass
-
-
-class Retries(unittest.TestCase):
-    def serve(self, busy: int) -> str:
-        LoadingStub.busy, LoadingStub.calls = busy, 0
-        stub = http.server.ThreadingHTTPServer(("127.0.0.1", 0), LoadingStub)
-        threading.Thread(target=stub.serve_forever, daemon=True).start()
-        self.addCleanup(stub.server_close)
-        self.addCleanup(stub.shutdown)
-        return f"http://127.0.0.1:{stub.server_address[1]}"
-
-    def test_a_loading_server_is_retried_until_it_answers(self) -> None:
-        graft = GraftClient(self.serve(busy=3), loading_retries=5)
-        self.assertEqual(graft.health(), {"status": "ok"})
-        self.assertEqual(LoadingStub.calls, 4)
-
-    def test_the_retries_end_with_the_503(self) -> None:
-        graft = GraftClient(self.serve(busy=100), loading_retries=2)
-        with self.assertRaises(GraftError) as caught:
-            graft.health()
-        self.assertEqual(caught.exception.status, 503)
-        self.assertEqual(caught.exception.retry_after, 0.0)
-        self.assertEqual(LoadingStub.calls, 3)
-
-    def test_a_refused_connection_is_a_transport_error(self) -> None:
-        with socket.socket() as s:  # a port nothing listens on: bound, never listening
-            s.bind(("127.0.0.1", 0))
-            graft = GraftClient(f"http://127.0.0.1:{s.getsockname()[1]}", loading_retries=0, timeout_s=5)
-            with self.assertRaises(GraftError) as caught:
-                graft.health()
-        self.assertEqual(caught.exception.type, "transport_error")
-
-
-class OfflineInstall(unittest.TestCase):
-    def test_pip_installs_it_without_a_registry(self) -> None:
-        if subprocess.run([sys.executable, "-m", "pip", "--version"], capture_output=True).returncode != 0:
-            if os.environ.get("CI"):
-                self.fail("pip is missing (python3-pip); scripts/install-deps.sh installs it")
-            self.skipTest("pip is not installed (apt-get install python3-pip python3-setuptools)")
-        package = Path(__file__).resolve().parents[1]
-        with tempfile.TemporaryDirectory() as target, tempfile.TemporaryDirectory() as build:
-            # A copy, so the build's egg-info and build/ never land in the source tree.
-            subprocess.run(["cp", "-r", str(package), build], check=True)
-            done = subprocess.run([sys.executable, "-m", "pip", "install", "--no-build-isolation", "--no-index",
-                                   "--no-deps", "--target", target, str(Path(build) / package.name)],
-                                  capture_output=True, text=True)
-            self.assertEqual(done.returncode, 0, done.stdout + done.stderr)
-            check = subprocess.run([sys.executable, "-c", "import graft_client, sys; print(graft_client.__file__)"],
-                                   capture_output=True, text=True, cwd=target,
-                                   env={"PATH": os.environ.get("PATH", ""), "PYTHONPATH": target})
-            self.assertEqual(check.returncode, 0, check.stderr)
-            self.assertTrue(check.stdout.startswith(target), check.stdout)
-            self.assertTrue((Path(target) / "graft_client" / "py.typed").exists())
 
 
 if __name__ == "__main__":
