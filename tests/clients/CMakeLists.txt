@@ -47,14 +47,18 @@ target_compile_definitions(bev_sheet_test PRIVATE
 add_dependencies(bev_sheet_test graft-bev-sheet)
 gtest_discover_tests(bev_sheet_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
 
-# The Python client (clients/python) against the real server, under Debian's
-# interpreter where there is one: its setuptools and wheel come from apt, which
-# the offline-install test needs (a pyenv or venv python may lack them).
+# The Python client (clients/python) against the real server and stub servers,
+# under Debian's interpreter where there is one; then `pip install clients/python`
+# offline in a venv, under pyenv's Pythons and on Debian's python3 (test_install.py,
+# each variant skipped with its reason where its Python is absent).
 find_program(GRAFT_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT GRAFT_SYSTEM_PYTHON)
   find_program(GRAFT_SYSTEM_PYTHON NAMES python3 REQUIRED)
 endif()
 add_test(NAME python_client
-         COMMAND ${GRAFT_SYSTEM_PYTHON} -m unittest discover -s ${PROJECT_SOURCE_DIR}/clients/python/tests -v)
+         COMMAND ${GRAFT_SYSTEM_PYTHON} -m unittest discover -s ${PROJECT_SOURCE_DIR}/clients/python/tests -p "test_[ct]*.py" -v)
 set_tests_properties(python_client PROPERTIES TIMEOUT 180 ENVIRONMENT
   "PYTHONPATH=${PROJECT_SOURCE_DIR}/clients/python;GRAFT_SERVER_BINARY=$<TARGET_FILE:graft-server>;GRAFT_MOCK_MODEL_BINARY=$<TARGET_FILE:mock-model-server>;GRAFT_CONFIG_FILE=${PROJECT_SOURCE_DIR}/config/graft.json;GRAFT_SAMPLE_DIR=${GRAFT_SAMPLE_DIR}")
+add_test(NAME python_client_install
+         COMMAND ${GRAFT_SYSTEM_PYTHON} -m unittest discover -s ${PROJECT_SOURCE_DIR}/clients/python/tests -p "test_install.py" -v)
+set_tests_properties(python_client_install PROPERTIES TIMEOUT 600)

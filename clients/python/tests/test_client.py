@@ -56,6 +56,7 @@ class ServerFixture(unittest.TestCase):
 
     @classmethod
     def tearDownClass(cls) -> None:
+        cls.graft.close()
         cls.server.terminate()
         cls.server.wait(timeout=10)
         cls.server.stdout.close()
@@ -141,6 +142,21 @@ class RealServer(ServerFixture):
         self.assertIsNone(graft._connection, "the with block closed it")
 
 
+class ReadmeExample(ServerFixture):
+    """The README's Python example, run as written against the real server."""
+
+    def test_the_readme_example_runs(self) -> None:
+        readme = (Path(__file__).resolve().parents[3] / "README.md").read_text(encoding="utf-8")
+        section = readme[readme.index("## Python client"):]
+        example = section[section.index("```python\n") + len("```python\n"):section.index("```\n", section.index("```python"))]
+        self.assertIn('"http://127.0.0.1:8080"', example)
+        script = example.replace('"http://127.0.0.1:8080"', repr(self.graft.base_url))
+        done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60,
+                              env={**os.environ, "PYTHONPATH": str(Path(__file__).resolve().parents[1])})
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertEqual(done.stdout, "5\n")
+
+
 class KeyedServer(ServerFixture):
     """Inbound API keys: GRAFT_API_KEY is the client's default key."""
 
@@ -157,8 +173,8 @@ class KeyedServer(ServerFixture):
     def test_the_key_comes_from_the_environment_and_a_wrong_one_is_refused(self) -> None:
         self.assertEqual(self.graft.api_key, "py-api-key")
         self.assertEqual(self.graft.count("apartment", "chair")["result"]["classes"][0]["count"], 5)
-        with self.assertRaises(AuthenticationError) as refused:
-            GraftClient(self.graft.base_url, api_key="wrong").count("apartment", "chair")
+        with self.assertRaises(AuthenticationError) as refused, GraftClient(self.graft.base_url, api_key="wrong") as other:
+            other.count("apartment", "chair")
         self.assertEqual(refused.exception.status, 401)
         self.assertEqual(refused.exception.type, "authentication_error")
 
@@ -206,6 +222,7 @@ class LiveScenes(ServerFixture):
 
     def test_put_replace_delete_with_versions(self) -> None:
         admin = GraftClient(self.graft.base_url, admin_key="py-admin-key", timeout_s=30)
+        self.addCleanup(admin.close)
         graph = self.graft.scene_graph("apartment")
         created = admin.put_scene("copy", graph)
         self.assertTrue(created["created"])
@@ -238,6 +255,7 @@ class LiveScenes(ServerFixture):
         import io
         import tarfile
         admin = GraftClient(self.graft.base_url, admin_key="py-admin-key", timeout_s=30)
+        self.addCleanup(admin.close)
         graph = self.graft.scene_graph("apartment")
         image = self.graft.frame_image("apartment", graph["frames"][0]["index"])
         self.assertEqual(image.scene_version, self.graft.scene("apartment")["version"])
