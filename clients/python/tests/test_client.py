@@ -12,12 +12,14 @@ import os
 import subprocess
 import sys
 import tempfile
+import threading
+import time
 import unittest
 import urllib.request
 from pathlib import Path
 
 from graft_client import (AuthenticationError, BadRequestError, BevView, ConflictError, GraftClient, GraftError,
-                          NotFoundError, PreconditionFailedError)
+                          NotFoundError, PreconditionFailedError, RateLimitError)
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
@@ -211,6 +213,64 @@ class AgentLoopExample(ServerFixture):
         self.assertEqual(tool_turn["role"], "tool")
         expected = self.graft.distance("apartment", "sofa", "tv")["result"]
         self.assertEqual(json.loads(tool_turn["content"]), expected)
+
+
+class BusyModel(ServerFixture):
+    """The model gate full (model.max_concurrent 1, model.max_queue 0): the second answer gets a
+    429 with Retry-After, and the client waits it out and is answered."""
+
+    @classmethod
+    def setUpClass(cls) -> None:
+        cls.mock = subprocess.Popen([_required_env("GRAFT_MOCK_MODEL_BINARY"), "--port", "0", "--model", "mock-vlm"],
+                                    stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
+        cls.model_url = f"http://127.0.0.1:{int(cls.mock.stdout.readline().decode().split()[-1])}"
+        cls.extra_args = ["--set", f"model.base_url={cls.model_url}/v1", "--set", "model.model=mock-vlm",
+                          "--set", "model.max_concurrent=1", "--set", "model.max_queue=0"]
+        super().setUpClass()
+
+    @classmethod
+    def tearDownClass(cls) -> None:
+        super().tearDownClass()
+        cls.mock.terminate()
+        cls.mock.wait(timeout=10)
+        cls.mock.stdout.close()
+
+    def mock_call(self, path: str, body=None):
+        data = json.dumps(body).encode() if body is not None else None
+        request = urllib.request.Request(self.model_url + path, data, {"Content-Type": "application/json"})
+        with urllib.request.urlopen(request, timeout=10) as reply:
+            return json.loads(reply.read() or b"null")
+
+    def test_a_full_model_gate_is_waited_out(self) -> None:
+        self.mock_call("/_mock/script", [{"fault": "delay", "ms": 1500, "text": "The sofa is grey."},
+                                         {"text": "The sofa is blue."}])
+        first: dict = {}
+        question = "What color is the sofa?"
+        holder = threading.Thread(target=lambda: first.update(self.graft.answer("apartment", question, backbone="mllm")))
+        with GraftClient(self.graft.base_url, timeout_s=30) as other:
+            holder.start()
+            while not [r for r in self.mock_call("/_mock/requests")["requests"] if r["path"] == "/v1/chat/completions"]:
+                time.sleep(0.02)  # the first answer holds the model's one place
+            second = other.answer("apartment", question, backbone="mllm")
+        holder.join(30)
+        self.assertEqual(first["answer_text"], "The sofa is grey.")
+        self.assertEqual(second["answer_text"], "The sofa is blue.")
+        with urllib.request.urlopen(self.graft.base_url + "/metrics", timeout=10) as reply:
+            metrics = reply.read().decode()
+        self.assertRegex(metrics, r'graft_http_requests_total\{route="/v1/answer",status="429"\} [1-9]',
+                         "the second answer was refused with 429 before it was answered")
+        with GraftClient(self.graft.base_url, max_retries=0) as impatient:
+            self.mock_call("/_mock/script", [{"fault": "delay", "ms": 1500, "text": "late"}])
+            holder = threading.Thread(target=lambda: self.graft.answer("apartment", question, backbone="mllm"))
+            holder.start()
+            while len([r for r in self.mock_call("/_mock/requests")["requests"]
+                       if r["path"] == "/v1/chat/completions"]) < 3:
+                time.sleep(0.02)
+            with self.assertRaises(RateLimitError) as refused:
+                impatient.answer("apartment", question, backbone="mllm")
+            holder.join(30)
+        self.assertGreaterEqual(refused.exception.retry_after, 1)
+        self.assertIn("model.max_concurrent", refused.exception.message)
 
 
 class LiveScenes(ServerFixture):
