@@ -10,7 +10,9 @@
 // (exactly, as NXX, or as `default`); its content type must be one the response
 // lists; a JSON body must match the schema (OpenAPI 3.1 = JSON Schema 2020-12,
 // checked with ajv's 2020 mode over the spec's components), a PNG or JPEG body
-// must carry that format's signature, and required headers must be present.
+// must carry that format's signature, an event stream whose content names an
+// `x-event-data` schema must hold events of it closed by `data: [DONE]`, and
+// required headers must be present.
 // Every operation must have at least one validated 2xx reply (not with
 // --partial, for a run that exercises only some operations), and every
 // `example` in the spec must match its own schema. Exit status 1 on any
@@ -139,6 +141,7 @@ function bodyProblem(exchange, content) {
     const signature = SIGNATURES[mediaType];
     return body.subarray(0, signature.length).equals(signature) ? null : `the body does not start with the ${mediaType} signature`;
   }
+  if (content[mediaType]['x-event-data']) return eventStreamProblem(body.toString('utf8'), content[mediaType]['x-event-data']);
   if (mediaType !== 'application/json' && !mediaType.endsWith('+json')) return null;
   let value;
   try {
@@ -148,6 +151,27 @@ function bodyProblem(exchange, content) {
   }
   const validate = validatorFor(content[mediaType].schema ?? {});
   return validate(value) ? null : `the body does not match the schema: ${describeErrors(validate.errors)}`;
+}
+
+// A server-sent event stream whose events are each one `data:` line of JSON
+// matching `schema`, closed by `data: [DONE]` (the stream OpenAI's API sends).
+function eventStreamProblem(text, schema) {
+  if (!text.endsWith('\n\n')) return 'the event stream does not end with a blank line';
+  const events = text.slice(0, -2).split('\n\n');
+  if (events.pop() !== 'data: [DONE]') return 'the event stream does not close with data: [DONE]';
+  if (events.length === 0) return 'the event stream has no event before [DONE]';
+  const validate = validatorFor(schema);
+  for (const [i, event] of events.entries()) {
+    if (!event.startsWith('data: ') || event.includes('\n')) return `event ${i} is not one data: line`;
+    let value;
+    try {
+      value = JSON.parse(event.slice('data: '.length));
+    } catch (e) {
+      return `event ${i} is not JSON: ${e.message}`;
+    }
+    if (!validate(value)) return `event ${i} does not match the schema: ${describeErrors(validate.errors)}`;
+  }
+  return null;
 }
 
 const operationsWith2xx = new Set();

@@ -96,6 +96,8 @@ tags:
     description: Egocentric frames - ranked by how clearly they show objects, and appearance order.
   - name: answer
     description: Orchestration - a question in, one module's evidence, an answer out.
+  - name: openai
+    description: OpenAI's models and chat completions API over the scenes (graft/<scene_id>), for OpenAI SDKs and chat UIs.
   - name: mcp
     description: The same operations as Model Context Protocol tools (Streamable HTTP transport).
   - name: inspector
@@ -1997,6 +1999,289 @@ paths:
         default:
           $ref: '#/components/responses/OtherError'
 
+  /v1/models:
+    get:
+      tags: [openai]
+      operationId: listModels
+      summary: The scenes as OpenAI models, graft/<scene_id> (OpenAI's `GET /v1/models`).
+      description: |
+        One model per served scene, named `graft/<scene_id>`: the name to
+        give `POST /v1/chat/completions`. `created` is when this server
+        started; `graft` carries the scene id and its current version.
+      responses:
+        '200':
+          description: The models.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ModelList'
+              example:
+                object: list
+                data:
+                  - {id: graft/apartment, object: model, created: 1766368800, owned_by: graft,
+                     graft: {scene_id: apartment, scene_version: 1-ab12cd34ef567890}}
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        '503':
+          $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
+    options:
+      tags: [openai]
+      operationId: preflightListModels
+      summary: The path's methods, and the CORS preflight answer for a listed origin.
+      security: []
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '400':
+          $ref: '#/components/responses/HostNotAllowed'
+        default:
+          $ref: '#/components/responses/OtherError'
+
+  /v1/models/graft/{scene_id}:
+    parameters:
+      - $ref: '#/components/parameters/SceneId'
+    get:
+      tags: [openai]
+      operationId: getModel
+      summary: One scene as an OpenAI model (OpenAI's `GET /v1/models/{model}` for graft/<scene_id>).
+      description: |
+        The SDKs send the model name as one path segment, its slash escaped
+        (`graft%2Fapartment`) or not; both reach this operation.
+      responses:
+        '200':
+          description: The model.
+          headers:
+            X-Graft-Scene-Version:
+              $ref: '#/components/headers/SceneVersion'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Model'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        '503':
+          $ref: '#/components/responses/Unavailable'
+        default:
+          $ref: '#/components/responses/OtherError'
+    options:
+      tags: [openai]
+      operationId: preflightGetModel
+      summary: The path's methods, and the CORS preflight answer for a listed origin.
+      security: []
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '400':
+          $ref: '#/components/responses/HostNotAllowed'
+        default:
+          $ref: '#/components/responses/OtherError'
+
+  /v1/chat/completions:
+    post:
+      tags: [openai]
+      operationId: createChatCompletion
+      summary: Ask a scene a question through OpenAI's chat completions API.
+      description: |
+        `POST /v1/answer` in OpenAI's shape, for OpenAI SDKs and chat UIs:
+        `model` is `graft/<scene_id>` (`GET /v1/models` lists them), the text
+        of the last `user` message is the question (earlier messages are not
+        read: each question is answered on its own, from the scene's
+        evidence), and the `graft` extension member takes what `/v1/answer`
+        takes besides `scene_id` and `question` (`options`, `backbone`,
+        `routing`, `method`, `k`, `include_evidence`), refused alike with the
+        pointer under `/graft`. With the OpenAI Python SDK pass it as
+        `extra_body={"graft": {...}}`; with the TypeScript SDK as a member of
+        the request.
+
+        The reply is a chat completion whose `choices[0].message.content` is
+        the answer text (`answer_text` of `/v1/answer`; when the rules
+        backbone needs a model, a sentence saying so with the reason), and
+        whose `graft` member is the whole `/v1/answer` reply (the answer,
+        module, evidence, model call and timings). `id` is `chatcmpl-`
+        followed by the request's `X-Request-Id`; `usage` counts the
+        answering model call's tokens (zeros for a rules answer).
+
+        `stream: true` answers `text/event-stream` in OpenAI's chunk format
+        (`ChatCompletionChunk` events, each `data: {...}` and a blank line):
+        the role, then the content, then a chunk with `finish_reason: stop`
+        and the `graft` member, then (with `stream_options.include_usage`) a
+        chunk with empty `choices` and the `usage`, then `data: [DONE]`. The
+        answer is made whole before the first chunk is sent (a model's reply
+        becomes an option letter or a number only once it is complete), so
+        the content comes as one delta. A request refused before answering
+        gets the JSON error reply, as OpenAI's API does.
+
+        Sampling members OpenAI clients send (`temperature`, `top_p`,
+        `max_tokens`, `max_completion_tokens`, `presence_penalty`,
+        `frequency_penalty`, `seed`, `stop`, `user`, `metadata`, `store`,
+        `reasoning_effort`, `service_tier`) are accepted and not used: the
+        model call is configured by the server's `model` section. Other
+        members (`tools`, `response_format`, `logprobs`, ...) and `n` other
+        than 1 are refused with 400, as are image, audio and file content
+        parts in the question. Keys, host checks and errors are those of
+        every route: the one error shape is OpenAI's.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/ChatCompletionRequest'
+            example:
+              model: graft/apartment
+              messages:
+                - {role: user, content: "If I am standing by the sofa and facing the tv, is the stove to my front-left, front-right, back-left, or back-right?"}
+              graft:
+                options: [A. back-right, B. front-right, C. front-left, D. back-left]
+      responses:
+        '200':
+          description: The answer as a chat completion, or its chunks when `stream` is true.
+          headers:
+            X-Graft-Scene-Version:
+              $ref: '#/components/headers/SceneVersion'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ChatCompletion'
+              example:
+                id: chatcmpl-4bf92f3577b34da6a3ce929d0e0e4736
+                object: chat.completion
+                created: 1766368800
+                model: graft/apartment
+                choices:
+                  - index: 0
+                    message: {role: assistant, content: C. front-left, refusal: null}
+                    logprobs: null
+                    finish_reason: stop
+                usage: {prompt_tokens: 0, completion_tokens: 0, total_tokens: 0}
+                graft:
+                  scene_id: apartment
+                  scene_version: 1-ab12cd34ef567890
+                  answer: C
+                  answer_text: C. front-left
+                  family: object_rel_direction_hard
+                  module: bev
+                  backbone: rules
+                  needs_model: false
+                  timings_ms: {parse: 0.353, evidence: 18.643, model: 0.0, total: 19.037}
+            text/event-stream:
+              schema:
+                type: string
+                description: |
+                  Events `data: <ChatCompletionChunk as JSON>` each followed by
+                  a blank line, closed by `data: [DONE]`.
+              # What each event's data is (check_responses.mjs checks every event).
+              x-event-data:
+                type: object
+                description: "One event of a streamed answer (`stream: true`)."
+                required: [id, object, created, model, choices]
+                properties:
+                  id: {type: string}
+                  object: {const: chat.completion.chunk}
+                  created: {type: integer}
+                  model: {type: string}
+                  choices:
+                    type: array
+                    maxItems: 1
+                    items:
+                      type: object
+                      required: [index, delta, finish_reason]
+                      properties:
+                        index: {const: 0}
+                        delta:
+                          type: object
+                          properties:
+                            role: {const: assistant}
+                            content: {type: string}
+                        logprobs: {type: 'null'}
+                        finish_reason: {enum: [stop, null]}
+                  usage:
+                    description: With `stream_options.include_usage`, null but in the last chunk.
+                    oneOf:
+                      - $ref: '#/components/schemas/ChatUsage'
+                      - type: 'null'
+                  graft: {$ref: '#/components/schemas/ChatAnswer'}
+        '400':
+          description: |
+            A missing or mistyped member, an unknown member, no `user`
+            message, a question that is empty or not text, `n` other than 1,
+            or what `/v1/answer` refuses in the `graft` member.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '404':
+          description: The model is not `graft/<scene_id>`, or names no served scene.
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+              example:
+                error:
+                  code: 404
+                  type: not_found_error
+                  message: "/model: model 'gpt-4o' is not served here; the models are graft/<scene_id>, listed by GET /v1/models"
+                  details: {field: /model}
+        '405':
+          $ref: '#/components/responses/MethodNotAllowed'
+        '413':
+          $ref: '#/components/responses/PayloadTooLarge'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '422':
+          description: The question matches no known question form (as `/v1/answer`).
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+        '429':
+          description: The model is busy (as `/v1/answer`); `Retry-After` says when to retry.
+          headers:
+            Retry-After:
+              description: Seconds to wait before retrying.
+              schema: {type: integer, minimum: 1}
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+        '502':
+          description: The model server failed or sent a malformed reply (as `/v1/answer`).
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+        '503':
+          $ref: '#/components/responses/Unavailable'
+        '504':
+          description: The model did not answer within `model.timeout_s` (as `/v1/answer`).
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Error'
+        default:
+          $ref: '#/components/responses/OtherError'
+    options:
+      tags: [openai]
+      operationId: preflightCreateChatCompletion
+      summary: The path's methods, and the CORS preflight answer for a listed origin.
+      security: []
+      responses:
+        '204':
+          $ref: '#/components/responses/Preflight'
+        '400':
+          $ref: '#/components/responses/HostNotAllowed'
+        default:
+          $ref: '#/components/responses/OtherError'
+
   /:
     get:
       tags: [inspector]
@@ -3441,3 +3726,130 @@ components:
             evidence: {type: number}
             model: {type: number}
             total: {type: number}
+    Model:
+      type: object
+      required: [id, object, created, owned_by]
+      properties:
+        id: {type: string, pattern: '^graft/.+$'}
+        object: {const: model}
+        created: {type: integer, description: When this server started (Unix seconds).}
+        owned_by: {const: graft}
+        graft:
+          type: object
+          required: [scene_id, scene_version]
+          properties:
+            scene_id: {type: string}
+            scene_version: {$ref: '#/components/schemas/SceneVersion'}
+    ModelList:
+      type: object
+      required: [object, data]
+      properties:
+        object: {const: list}
+        data:
+          type: array
+          items: {$ref: '#/components/schemas/Model'}
+    ChatMessage:
+      type: object
+      required: [role]
+      description: |
+        Any message of a conversation; only the last `user` message is read,
+        its `content` a string or an array of `text` parts.
+      properties:
+        role: {type: string, minLength: 1}
+        content:
+          oneOf:
+            - type: string
+            - type: array
+              items:
+                type: object
+                required: [type, text]
+                additionalProperties: false
+                properties:
+                  type: {const: text}
+                  text: {type: string}
+            - type: 'null'
+    ChatCompletionRequest:
+      type: object
+      required: [model, messages]
+      additionalProperties: false
+      properties:
+        model: {type: string, pattern: '^graft/.+$', description: 'graft/<scene_id>, as GET /v1/models lists.'}
+        messages:
+          type: array
+          minItems: 1
+          items: {$ref: '#/components/schemas/ChatMessage'}
+        stream: {type: boolean, default: false}
+        stream_options:
+          type: object
+          additionalProperties: false
+          properties:
+            include_usage: {type: boolean, default: false}
+        n: {const: 1}
+        graft:
+          type: object
+          additionalProperties: false
+          description: The members of `AnswerRequest` besides `scene_id` and `question`.
+          properties:
+            options: {$ref: '#/components/schemas/AnswerRequest/properties/options'}
+            backbone: {$ref: '#/components/schemas/AnswerRequest/properties/backbone'}
+            routing: {$ref: '#/components/schemas/AnswerRequest/properties/routing'}
+            method: {$ref: '#/components/schemas/AnswerRequest/properties/method'}
+            k: {$ref: '#/components/schemas/AnswerRequest/properties/k'}
+            include_evidence: {$ref: '#/components/schemas/AnswerRequest/properties/include_evidence'}
+        temperature: {description: Accepted; not used.}
+        top_p: {description: Accepted; not used.}
+        max_tokens: {description: Accepted; not used.}
+        max_completion_tokens: {description: Accepted; not used.}
+        presence_penalty: {description: Accepted; not used.}
+        frequency_penalty: {description: Accepted; not used.}
+        seed: {description: Accepted; not used.}
+        stop: {description: Accepted; not used.}
+        user: {description: Accepted; not used.}
+        metadata: {description: Accepted; not used.}
+        store: {description: Accepted; not used.}
+        reasoning_effort: {description: Accepted; not used.}
+        service_tier: {description: Accepted; not used.}
+    ChatUsage:
+      type: object
+      required: [prompt_tokens, completion_tokens, total_tokens]
+      description: The answering model call's token counts; zeros for a rules answer.
+      properties:
+        prompt_tokens: {type: integer, minimum: 0}
+        completion_tokens: {type: integer, minimum: 0}
+        total_tokens: {type: integer, minimum: 0}
+    ChatAnswer:
+      description: The reply of `POST /v1/answer`, with the scene's version.
+      allOf:
+        - $ref: '#/components/schemas/AnswerResult'
+        - type: object
+          required: [scene_version]
+          properties:
+            scene_version: {$ref: '#/components/schemas/SceneVersion'}
+    ChatCompletion:
+      type: object
+      required: [id, object, created, model, choices, usage, graft]
+      properties:
+        id: {type: string, description: '`chatcmpl-` and the X-Request-Id.'}
+        object: {const: chat.completion}
+        created: {type: integer}
+        model: {type: string}
+        choices:
+          type: array
+          minItems: 1
+          maxItems: 1
+          items:
+            type: object
+            required: [index, message, finish_reason]
+            properties:
+              index: {const: 0}
+              message:
+                type: object
+                required: [role, content]
+                properties:
+                  role: {const: assistant}
+                  content: {type: string}
+                  refusal: {type: 'null'}
+              logprobs: {type: 'null'}
+              finish_reason: {const: stop}
+        usage: {$ref: '#/components/schemas/ChatUsage'}
+        graft: {$ref: '#/components/schemas/ChatAnswer'}

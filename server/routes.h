@@ -41,6 +41,7 @@
 #include "http.h"
 
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
@@ -53,6 +54,10 @@
 #include "metrics.h"
 #include "scene/scene.h"
 #include "scene_registry.h"
+
+namespace graft::answer {
+class Orchestrator;
+}
 
 namespace graft::server {
 
@@ -145,7 +150,12 @@ void register_scene_routes(Router& router, const ServerContext& context);
 void register_tool_routes(Router& router, const ServerContext& context);
 void register_bev_routes(Router& router, const ServerContext& context);
 void register_ego_routes(Router& router, const ServerContext& context);
+// POST /v1/answer; it registers the chat routes below with its orchestrator.
 void register_answer_routes(Router& router, const ServerContext& context);
+// POST /v1/chat/completions and GET /v1/models: the OpenAI-compatible front
+// door, answering through the orchestrator /v1/answer uses.
+void register_chat_routes(Router& router, const ServerContext& context,
+                          std::shared_ptr<const answer::Orchestrator> orchestrator);
 void register_metrics_routes(Router& router, const ServerContext& context);
 // GET /, the inspector's files and GET /openapi.yaml, built into the binary.
 void register_inspector_routes(Router& router, const ServerContext& context);

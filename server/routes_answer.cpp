@@ -1,7 +1,7 @@
 // POST /v1/answer: a question in, one module's evidence gathered, an answer out.
-#include <limits>
-
+// The chat completion routes share its orchestrator, and so its model gate.
 #include "answer/answer.h"
+#include "answer_fields.h"
 #include "common/json_input.h"
 #include "model_backbone.h"
 #include "request_id.h"
@@ -20,17 +20,15 @@ answer::Settings answer_settings(const Config& config) {
 }
 
 answer::AnswerRequest parse_answer_request(const json_input::Reader& body) {
-  body.allow_only({"scene_id", "question", "options", "backbone", "routing", "method", "k", "include_evidence"});
+  static const std::vector<std::string_view> known = [] {
+    std::vector<std::string_view> names = {"scene_id", "question"};
+    names.insert(names.end(), answer_field_names().begin(), answer_field_names().end());
+    return names;
+  }();
+  body.allow_only(known);
   answer::AnswerRequest request;
   request.question = body.field("question").nonempty_string();
-  if (const auto v = body.optional("backbone")) request.backbone = v->nonempty_string();
-  if (const auto v = body.optional("routing")) request.routing = v->nonempty_string();
-  if (const auto v = body.optional("method")) request.method = v->nonempty_string();
-  request.options = body.optional_nonempty_strings("options");
-  // The orchestrator checks k against its own bound; here it only must fit an int.
-  if (const auto v = body.optional("k"))
-    request.k = static_cast<int>(v->integer(std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
-  if (const auto v = body.optional("include_evidence")) request.include_evidence = v->boolean();
+  read_answer_fields(body, request);
   return request;
 }
 
@@ -50,6 +48,7 @@ void register_answer_routes(Router& router, const ServerContext& context) {
     out["scene_id"] = scene->id;
     send_scene_json(res, *scene, std::move(out));
   });
+  register_chat_routes(router, context, orchestrator);
 }
 
 }  // namespace graft::server

@@ -138,3 +138,15 @@ target_compile_definitions(inspector_test PRIVATE
   GRAFT_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output/inspector"
   GRAFT_SHARED_DIR="${GRAFT_SHARED_DIR}")
 gtest_discover_tests(inspector_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 180)
+
+# POST /v1/chat/completions and GET /v1/models: the official openai npm
+# package (openapi/openai_check.mjs, pinned with the other node tooling)
+# against the real binary and the real mock model, and the raw replies.
+add_executable(chat_completions_test chat_completions_test.cpp)
+target_link_libraries(chat_completions_test PRIVATE graft_server_test_support)
+target_compile_definitions(chat_completions_test PRIVATE
+  GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}"
+  GRAFT_OPENAPI_DIR="${PROJECT_SOURCE_DIR}/openapi"
+  GRAFT_SHARED_DIR="${GRAFT_SHARED_DIR}")
+graft_use_mock_model(chat_completions_test)
+gtest_discover_tests(chat_completions_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 180)

@@ -228,6 +228,26 @@ void exercise_every_operation(Recorder& r, mock_model::MockProcess& mock) {
   ask({{"question", "What color is the sofa?"}, {"backbone", "mllm"}});
   r.send("GET", "/v1/answer");
 
+  // The OpenAI-compatible routes: the models, a completion (rules and model
+  // backed), a stream, and refusals.
+  r.send("GET", "/v1/models");
+  r.send("GET", "/v1/models/graft/apartment");
+  r.send("GET", "/v1/models/graft/nope");
+  const json count_turn = json::array({{{"role", "user"}, {"content", "How many chair(s) are in this room?"}}});
+  r.post("/v1/chat/completions", {{"model", "graft/apartment"}, {"messages", count_turn}});
+  r.post("/v1/chat/completions", {{"model", "graft/apartment"}, {"messages", count_turn}, {"stream", true},
+                                  {"stream_options", {{"include_usage", true}}}});
+  mock.script(json::array({{{"text", "(C) front-left."}}}));
+  r.post("/v1/chat/completions",
+         {{"model", "graft/apartment"},
+          {"messages", json::array({{{"role", "user"}, {"content", direction_question}}})},
+          {"graft", {{"options", options}, {"backbone", "mllm"}}}});
+  r.post("/v1/chat/completions", {{"model", "gpt-4o"}, {"messages", count_turn}});
+  r.post("/v1/chat/completions", {{"model", "graft/apartment"}});
+  r.post("/v1/chat/completions", {{"model", "graft/apartment"}, {"messages", json::array({{{"role", "user"}, {"content", "Sing me a song."}}})}});
+  r.send("GET", "/v1/chat/completions");
+  r.send("POST", "/v1/models");
+
   // /mcp: a request, a batch, a notification, a parse error, a refused
   // protocol version, and GET (no server-initiated stream).
   const json call = {{"jsonrpc", "2.0"}, {"id", 1}, {"method", "tools/call"},
@@ -266,7 +286,8 @@ void exercise_every_operation(Recorder& r, mock_model::MockProcess& mock) {
   for (const std::string& path : std::vector<std::string>{"/health", "/ready", "/metrics", "/v1/scenes", s, s + "/graph", "/v1/tools",
                                  s + "/tools/count", s + "/tools/size", s + "/tools/distance", s + "/tools/proximity",
                                  s + "/tools/room", s + "/bev/relative-direction", s + "/bev/route", s + "/frames",
-                                 s + "/frames/0/image", s + "/frames/rank", s + "/appearance-order", "/v1/answer"}) {
+                                 s + "/frames/0/image", s + "/frames/rank", s + "/appearance-order", "/v1/answer",
+                                 "/v1/models", "/v1/models/graft/apartment", "/v1/chat/completions"}) {
     r.send("OPTIONS", path);
   }
   r.send("OPTIONS", "/v1/answer", "", {{"Origin", "https://app.example"}, {"Access-Control-Request-Method", "POST"}});
@@ -361,13 +382,13 @@ TEST(OpenApiResponses, KeyedRepliesAsDocumented) {
   r.send("GET", "/ready");
   r.send("OPTIONS", "/v1/answer");
   for (const std::string& path : std::vector<std::string>{"/metrics", "/v1/scenes", s, s + "/graph", "/v1/tools", s + "/frames",
-                                 s + "/frames/0/image"}) {
+                                 s + "/frames/0/image", "/v1/models", "/v1/models/graft/apartment"}) {
     r.send("GET", path);
     r.send("GET", path, "", {{"Authorization", "Basic b3BlbmFwaTprZXk="}});
   }
   for (const std::string& path : std::vector<std::string>{s + "/tools/count", s + "/tools/size", s + "/tools/distance", s + "/tools/proximity",
                                  s + "/tools/room", s + "/bev/relative-direction", s + "/bev/route", s + "/frames/rank",
-                                 s + "/appearance-order", std::string("/v1/answer")}) {
+                                 s + "/appearance-order", std::string("/v1/answer"), std::string("/v1/chat/completions")}) {
     r.post(path, json::object());
     r.post(path, json::object(), {{"Authorization", "Bearer not-the-key"}});
   }
