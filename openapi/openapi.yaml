@@ -3752,8 +3752,9 @@ components:
       type: object
       required: [role]
       description: |
-        Any message of a conversation; only the last `user` message is read,
-        its `content` a string or an array of `text` parts.
+        Any message of a conversation. Only the last `user` message is read:
+        its `content` must be a string or an array of `text` parts
+        (`{type: text, text}`), and hold more than white space.
       properties:
         role: {type: string, minLength: 1}
         content:
@@ -3762,10 +3763,9 @@ components:
             - type: array
               items:
                 type: object
-                required: [type, text]
-                additionalProperties: false
+                required: [type]
                 properties:
-                  type: {const: text}
+                  type: {type: string}
                   text: {type: string}
             - type: 'null'
     ChatCompletionRequest:
