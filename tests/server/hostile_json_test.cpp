@@ -59,6 +59,9 @@ const std::string kRank = "/v1/scenes/test_apartment/frames/rank";
 const std::string kOrder = "/v1/scenes/test_apartment/appearance-order";
 const std::string kAnswer = "/v1/answer";
 const std::string kCount = R"("scene_id":"test_apartment","question":"How many chair(s) are in this room?")";
+const std::string kChat = "/v1/chat/completions";
+const std::string kAsk =
+    R"("model":"graft/test_apartment","messages":[{"role":"user","content":"How many chair(s) are in this room?"}])";
 const std::string kInvalid = "invalid_request_error";
 
 std::vector<Case> client_cases() {
@@ -193,6 +196,23 @@ std::vector<Case> client_cases() {
        "/backbone", "must be one of rules, mllm"},
       {"answer: 1e400 as k", kAnswer, "{" + kCount + ",\"k\":1e400}", 400, kInvalid, "/k", "number is not finite"},
       {"answer: array body", kAnswer, "[]", 400, kInvalid, "/", "must be an object, got array"},
+      // The chat completions front door: the same reader, the pointers of its own body.
+      {"chat: null optional members are absent", kChat,
+       "{" + kAsk + ",\"stream\":null,\"n\":null,\"graft\":null,\"temperature\":null}", 200, "", std::nullopt, ""},
+      {"chat: 1 MB question", kChat,
+       R"({"model":"graft/test_apartment","messages":[{"role":"user","content":")" + big + "\"}]}", 400, kInvalid,
+       "/messages/0/content", "string longer than 65536 bytes"},
+      {"chat: messages nested 60,000 deep", kChat, "{\"model\":\"graft/test_apartment\",\"messages\":" + nested(kDeep) + "}",
+       400, kInvalid, deep_pointer("/messages", 2), "nested deeper than 64 levels"},
+      {"chat: 10,001 content parts", kChat,
+       R"({"model":"graft/test_apartment","messages":[{"role":"user","content":)" + many_items + "}]}", 400, kInvalid,
+       "/messages/0/content", "more than 10000 items"},
+      {"chat: graft.k 2^32 + 5", kChat, "{" + kAsk + ",\"graft\":{\"k\":4294967301}}", 400, kInvalid, "/graft/k",
+       "got 4294967301"},
+      {"chat: unknown graft.backbone", kChat, "{" + kAsk + ",\"graft\":{\"backbone\":\"oracle\"}}", 400, kInvalid,
+       "/graft/backbone", "must be one of rules, mllm"},
+      {"chat: model a number", kChat, R"({"model":7,"messages":[]})", 400, kInvalid, "/model",
+       "must be a non-empty string, got integer"},
   };
 }
 
