@@ -29,9 +29,9 @@ using nlohmann::json;
 
 constexpr std::string_view kModelPrefix = "graft/";
 
-// Members of an OpenAI chat request that steer sampling. They are accepted so
-// that a client's defaults do not fail, and not used: the answer comes from
-// the scene's evidence and the model settings of this server's config.
+// The members a chat request may hold. The sampling ones are accepted so that
+// a client's defaults do not fail, and not used: the answer comes from the
+// scene's evidence and the model settings of this server's config.
 const std::vector<std::string_view>& chat_field_names() {
   static const std::vector<std::string_view> names = {
       "model", "messages", "stream", "stream_options", "n", "graft",
