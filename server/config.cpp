@@ -9,6 +9,7 @@
 #include "config_overrides.h"
 #include "cors.h"
 #include "host_check.h"
+#include "mllm/dialect.h"
 
 namespace graft::server {
 namespace fs = std::filesystem;
@@ -158,7 +159,12 @@ ModelSettings read_model(Section s) {
   m.attempt_timeout_s = s.number("attempt_timeout_s", 0.001, 3600);
   m.retries = static_cast<int>(s.integer("retries", 0, 10));
   m.max_images = static_cast<int>(s.integer("max_images", 0, 64));
+  m.dialect = s.text("dialect");
+  if (!mllm::find_dialect(m.dialect)) {
+    s.fail("dialect", "must be one of " + mllm::dialect_list() + ", got '" + m.dialect + "'");
+  }
   m.max_tokens = static_cast<int>(s.integer("max_tokens", 1, 1000000));
+  m.context_tokens = static_cast<int>(s.integer("context_tokens", 0, 10000000));
   m.tool_calls = s.flag("tool_calls");
   m.check_ready = s.flag("check_ready");
   m.check_interval_s = s.number("check_interval_s", 0.1, 3600);

@@ -82,6 +82,9 @@ mllm::ClientConfig model_client_config(const ModelSettings& model, const json_in
   c.max_reply_bytes = model.max_reply_bytes;
   c.max_images = model.max_images;
   c.reply_limits = reply_limits;
+  c.dialect = model.dialect;
+  c.tool_calls = model.tool_calls;
+  c.context_tokens = model.context_tokens;
   return c;
 }
 
@@ -107,11 +110,6 @@ std::unique_ptr<answer::Backbone::Admission> ChatBackbone::admit() const {
 }
 
 answer::ModelReply ChatBackbone::complete(const answer::ModelRequest& request) const {
-  if (!request.tools.is_null() && !tool_calls_) {
-    throw Error(ErrorKind::InvalidRequest,
-                "routing 'model' needs a model server with tool calling, which model.tool_calls = false "
-                "turns off; use routing 'rules'");
-  }
   const auto started = ModelGate::Clock::now();
   const auto seconds = [&] { return std::chrono::duration<double>(ModelGate::Clock::now() - started).count(); };
   using Outcome = ServerMetrics::ModelOutcome;
@@ -139,7 +137,7 @@ answer::ModelReply ChatBackbone::call(const answer::ModelRequest& request) const
   }
   mllm::ChatRequest chat;
   chat.deadline_ms = std::chrono::ceil<std::chrono::milliseconds>(deadline - ModelGate::Clock::now()).count();
-  chat.temperature = 0.0;  // answers should be reproducible
+  chat.temperature = 0.0;  // answers should be reproducible (dialects whose models refuse it send none)
   chat.max_tokens = max_tokens_;  // servers default to unbounded: a rambling reply would burn the deadline
   chat.tools = request.tools;
   chat.request_id = request.request_id;

@@ -28,10 +28,7 @@ class ChatBackbone : public answer::Backbone {
   // Every call is counted in `metrics` by outcome, with its duration.
   ChatBackbone(mllm::ClientConfig config, const ModelSettings& dialect, std::shared_ptr<ModelGate> gate,
                ServerMetrics& metrics)
-      : client_(std::move(config)), max_tokens_(dialect.max_tokens), tool_calls_(dialect.tool_calls),
-        gate_(std::move(gate)), metrics_(metrics) {}
-  // Throws InvalidRequest before any call when the request needs tool calling
-  // and model.tool_calls is off.
+      : client_(std::move(config)), max_tokens_(dialect.max_tokens), gate_(std::move(gate)), metrics_(metrics) {}
   answer::ModelReply complete(const answer::ModelRequest& request) const override;
   std::unique_ptr<Admission> admit() const override;
   std::string name() const override { return client_.config().model; }
@@ -42,7 +39,6 @@ class ChatBackbone : public answer::Backbone {
 
   mllm::ChatClient client_;
   int max_tokens_;
-  bool tool_calls_;
   std::shared_ptr<ModelGate> gate_;
   ServerMetrics& metrics_;
 };

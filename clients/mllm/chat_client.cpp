@@ -6,7 +6,10 @@
 #include <random>
 #include <thread>
 
+#include <cstdio>
+
 #include "common/error.h"
+#include "dialect_wire.h"
 #include "http_post.h"
 #include "wire_format.h"
 
@@ -41,8 +44,14 @@ Failure judge_transport(const detail::HttpResult& r, const std::string& endpoint
   const std::string who = "model endpoint " + endpoint;
   Failure f{ErrorKind::Upstream, "request to " + who + " failed: " + r.curl_error, false, 0, {}, {}};
   switch (r.transport) {
+    case Transport::Refused:
+      // Nothing listens there now: a server restarting or being rolled over
+      // listens again soon, so this is retried until the deadline.
+      f.message = who + " is unreachable (connection refused): " + r.curl_error;
+      f.retryable = true;
+      break;
     case Transport::Unreachable:
-      // Nothing listens there: retrying within one request would only hold the worker.
+      // No such host or route: retrying within one request would only hold the worker.
       f.message = who + " is unreachable: " + r.curl_error;
       break;
     case Transport::TimedOut:
@@ -86,7 +95,9 @@ long backoff_ms(const ClientConfig& config, int attempt, const std::optional<lon
 
 }  // namespace
 
-ChatClient::ChatClient(ClientConfig config) : config_(std::move(config)) {
+ChatClient::ChatClient(ClientConfig config)
+    : config_(std::move(config)), dialect_(&dialect_named(config_.dialect)),
+      pool_(config_.reuse_connections ? std::make_unique<detail::ConnectionPool>() : nullptr) {
   const std::string& url = config_.base_url;
   require(url.rfind("http://", 0) == 0 || url.rfind("https://", 0) == 0, "base_url",
           "must start with http:// or https://, got '" + url + "'");
@@ -99,9 +110,10 @@ ChatClient::ChatClient(ClientConfig config) : config_(std::move(config)) {
   require(config_.backoff_max_ms >= 0, "backoff_max_ms", "must not be negative");
   require(config_.max_images >= 0, "max_images", "must not be negative");
   require(config_.max_reply_bytes > 0, "max_reply_bytes", "must be positive");
+  require(config_.context_tokens >= 0, "context_tokens", "must not be negative");
   base_url_ = url;
   while (!base_url_.empty() && base_url_.back() == '/') base_url_.pop_back();
-  endpoint_ = base_url_ + "/chat/completions";
+  endpoint_ = dialect_->ollama_native_api ? detail::ollama_chat_endpoint(base_url_) : base_url_ + "/chat/completions";
   if (!config_.api_key_env.empty()) {
     const char* key = std::getenv(config_.api_key_env.c_str());
     require(key != nullptr && *key != '\0', "api_key_env",
@@ -110,7 +122,15 @@ ChatClient::ChatClient(ClientConfig config) : config_(std::move(config)) {
   }
 }
 
-json ChatClient::request_body(const ChatRequest& request) const {
+ChatClient::~ChatClient() = default;
+
+bool ChatClient::tools_by_prompt() const {
+  return !config_.tool_calls || dialect_->tool_routing == ToolRouting::Prompt || tools_refused_.load();
+}
+
+json ChatClient::request_body(const ChatRequest& request) const { return body_for(request, tools_by_prompt()); }
+
+json ChatClient::body_for(const ChatRequest& request, bool by_prompt) const {
   json messages = json::array();
   if (!request.system.empty()) messages.push_back({{"role", "system"}, {"content", request.system}});
   if (!request.history.is_array()) {
@@ -128,17 +148,59 @@ json ChatClient::request_body(const ChatRequest& request) const {
                 {{"images", images}, {"max_images", config_.max_images}});
   }
 
-  json body = {{"model", config_.model}, {"messages", std::move(messages)}, {"stream", false}};
-  if (!request.tools.is_null()) {
-    if (!request.tools.is_array()) {
-      throw Error(ErrorKind::InvalidRequest, "chat request tools must be an array");
-    }
-    body["tools"] = request.tools;
+  if (!request.tools.is_null() && !request.tools.is_array()) {
+    throw Error(ErrorKind::InvalidRequest, "chat request tools must be an array");
   }
-  if (!request.tool_choice.is_null()) body["tool_choice"] = request.tool_choice;
-  if (request.temperature) body["temperature"] = *request.temperature;
-  if (request.max_tokens) body["max_tokens"] = *request.max_tokens;
+  if (by_prompt) messages = detail::prompt_routing_messages(messages, request.tools);
+  json body = {{"model", config_.model}, {"messages", std::move(messages)}, {"stream", false}};
+  if (!by_prompt && !request.tools.is_null()) body["tools"] = request.tools;
+  if (!by_prompt && !request.tool_choice.is_null()) body["tool_choice"] = request.tool_choice;
+  if (request.temperature && dialect_->sends_temperature) body["temperature"] = *request.temperature;
+  if (request.max_tokens) body[dialect_->token_limit_field] = *request.max_tokens;
+  if (dialect_->ollama_native_api) {
+    return detail::ollama_chat_request(body, dialect_->token_limit_field, config_.context_tokens);
+  }
   return body;
+}
+
+ChatReply ChatClient::read_reply(const std::string& body, const ChatRequest& request, bool by_prompt) const {
+  ChatReply reply;
+  if (dialect_->ollama_native_api) {
+    json parsed;
+    try {
+      parsed = json_input::parse(body, config_.reply_limits);
+    } catch (const json_input::InputError& e) {
+      throw Error(ErrorKind::Upstream, "malformed reply from " + endpoint_ + ": body at " + e.where() + ": " + e.problem(),
+                  {{"endpoint", endpoint_}});
+    }
+    detail::read_completion(detail::completion_from_ollama(parsed, endpoint_), endpoint_, *dialect_, reply,
+                            config_.reply_limits);
+  } else {
+    detail::parse_completion(body, endpoint_, *dialect_, reply, config_.reply_limits);
+  }
+  reply.tools_by_prompt = by_prompt && !request.tools.is_null();
+  if (reply.tools_by_prompt && reply.tool_calls.empty()) {
+    if (auto call = detail::tool_call_in_text(reply.text, request.tools, config_.reply_limits)) {
+      reply.tool_calls.push_back(std::move(*call));
+      reply.text.clear();
+    }
+  }
+  if (reply.finish_reason != "length") return reply;
+  // Cut off at the token limit: with nothing left to read (a thinking model
+  // that spent it all thinking) the caller would see an empty answer and no cause.
+  const bool nothing = reply.text.empty() && reply.tool_calls.empty();
+  if (!nothing && dialect_->cut_off == CutOffReply::ErrorWhenEmpty) return reply;
+  const std::string limit = request.max_tokens ? std::to_string(*request.max_tokens) : std::string("unset");
+  const std::string where = !nothing                  ? "mid-answer"
+                            : reply.reasoning.empty() ? "before it answered"
+                                                      : "while it was still thinking, before it answered";
+  json details = {{"endpoint", endpoint_}, {"finish_reason", "length"}, {"reasoning_chars", reply.reasoning.size()}};
+  if (request.max_tokens) details["max_tokens"] = *request.max_tokens;
+  if (reply.completion_tokens) details["completion_tokens"] = *reply.completion_tokens;
+  throw Error(ErrorKind::Upstream,
+              "the model's reply from " + endpoint_ + " was cut off at its token limit (finish_reason \"length\") " +
+                  where + "; raise model.max_tokens (now " + limit + ")",
+              std::move(details));
 }
 
 std::vector<std::string> ChatClient::headers() const {
@@ -157,7 +219,7 @@ std::vector<std::string> ChatClient::list_models(long timeout_ms) const {
   options.total_timeout_ms = std::max(1L, timeout_ms);
   options.connect_timeout_ms = std::min(config_.connect_timeout_ms, options.total_timeout_ms);
   options.max_reply_bytes = config_.max_reply_bytes;
-  const detail::HttpResult result = detail::http_get(url, headers(), options);
+  const detail::HttpResult result = detail::http_get(pool_.get(), url, headers(), options);
   if (result.transport != detail::Transport::Ok) {
     const Failure f = judge_transport(result, url);
     throw Error(f.kind, f.message, {{"endpoint", url}});
@@ -180,7 +242,11 @@ std::vector<std::string> ChatClient::list_models(long timeout_ms) const {
 }
 
 ChatReply ChatClient::complete(const ChatRequest& request) const {
-  const std::string body = request_body(request).dump();
+  bool by_prompt = tools_by_prompt();
+  std::string body = body_for(request, by_prompt).dump();
+  // Whether a refusal could be about tools: the request offers some, or
+  // carries the calls of an earlier turn.
+  bool carries_tools = !by_prompt && (!request.tools.is_null() || body.find("\"tool_calls\"") != std::string::npos);
   std::vector<std::string> headers = this->headers();
   // Only visible ASCII: a line break would let the id write headers of its own.
   const bool visible = std::all_of(request.request_id.begin(), request.request_id.end(),
@@ -193,6 +259,7 @@ ChatReply ChatClient::complete(const ChatRequest& request) const {
   std::optional<Failure> last;
   std::vector<long> waits;
   int attempt = 0;
+  int retries = 0;  // of failures other than a refused connection, which only the deadline bounds
   for (;;) {
     ++attempt;
     // At least 1 ms: libcurl reads a timeout of 0 as "wait forever".
@@ -201,11 +268,10 @@ ChatReply ChatClient::complete(const ChatRequest& request) const {
     options.total_timeout_ms = std::min(config_.request_timeout_ms, remaining);
     options.connect_timeout_ms = std::min(config_.connect_timeout_ms, options.total_timeout_ms);
     options.max_reply_bytes = config_.max_reply_bytes;
-    const detail::HttpResult result = detail::http_post_json(endpoint_, body, headers, options);
+    const detail::HttpResult result = detail::http_post_json(pool_.get(), endpoint_, body, headers, options);
 
     if (result.transport == detail::Transport::Ok && result.status >= 200 && result.status < 300) {
-      ChatReply reply;
-      detail::parse_completion(result.body, endpoint_, reply, config_.reply_limits);
+      ChatReply reply = read_reply(result.body, request, by_prompt);
       reply.raw_body = result.body;
       reply.attempts = attempt;
       reply.backoff_ms = std::move(waits);
@@ -215,8 +281,22 @@ ChatReply ChatClient::complete(const ChatRequest& request) const {
     }
     last = result.transport == detail::Transport::Ok ? judge_status(result, endpoint_)
                                                      : judge_transport(result, endpoint_);
-    if (!last->retryable || attempt > config_.max_retries) break;
-    const long wait = backoff_ms(config_, attempt, last->retry_after_ms);
+    if (carries_tools && last->upstream_status && detail::refuses_tools(last->upstream_status, last->upstream.message)) {
+      // The server or its chat template cannot take tools: ask again at once
+      // with them in the prompt, and keep doing so.
+      if (!tools_refused_.exchange(true)) {
+        std::fprintf(stderr, "graft-server: %s refused tools (%s); routing uses the JSON-in-text prompt from now on\n",
+                     endpoint_.c_str(), last->upstream.message.c_str());
+      }
+      by_prompt = true;
+      carries_tools = false;
+      body = body_for(request, true).dump();
+      continue;
+    }
+    const bool refused = result.transport == detail::Transport::Refused;
+    if (!last->retryable || (!refused && retries >= config_.max_retries)) break;
+    if (!refused) ++retries;
+    const long wait = backoff_ms(config_, refused ? std::min(attempt, 16) : retries, last->retry_after_ms);
     if (wait >= ms_until(deadline)) {  // sleeping would overrun the deadline: give up now
       if (last->retry_after_ms) {
         last->message += "; its Retry-After of " + std::to_string(*last->retry_after_ms) +

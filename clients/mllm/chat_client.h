@@ -1,22 +1,32 @@
 // Client for OpenAI-compatible chat-completions servers (OpenAI, vLLM,
-// llama.cpp, Ollama) over libcurl.
+// llama.cpp, Ollama) over libcurl, in the dialect the server speaks
+// (dialect.h). Connections are kept open between calls.
 //
 // Every failure is a graft::Error: the endpoint unreachable or dropping the
 // connection -> Upstream (502), no answer in time -> UpstreamTimeout (504),
 // an upstream error status or a reply that is not a chat completion ->
-// Upstream with the upstream's own message, a request that breaks our limits
-// -> InvalidRequest (400) before anything is sent. A call never takes longer
-// than ClientConfig::deadline_ms, retries included.
+// Upstream with the upstream's own message, a reply cut off at the token
+// limit with nothing to read -> Upstream naming model.max_tokens, a request
+// that breaks our limits -> InvalidRequest (400) before anything is sent. A
+// refused connection (a server restarting) is retried until the deadline. A
+// call never takes longer than ClientConfig::deadline_ms, retries included.
 #pragma once
 
+#include <atomic>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "common/json_input.h"
+#include "mllm/dialect.h"
 
 namespace graft::mllm {
+
+namespace detail {
+class ConnectionPool;
+}
 
 struct ClientConfig {
   std::string base_url = "http://127.0.0.1:8000/v1";  // POSTs to <base_url>/chat/completions
@@ -33,6 +43,10 @@ struct ClientConfig {
   int max_images = 8;               // image parts allowed in one request
   size_t max_reply_bytes = 16u << 20;
   json_input::Limits reply_limits;  // what a reply's JSON may hold (depth, sizes)
+  std::string dialect = "openai";   // dialect_named(): how this server is spoken to and read
+  bool tool_calls = true;           // false: routing always by the JSON-in-text prompt
+  int context_tokens = 0;           // Ollama's options.num_ctx; 0 = the server's own (OLLAMA_CONTEXT_LENGTH)
+  bool reuse_connections = true;    // false: a new connection per request (to measure what reuse saves)
 };
 
 // One piece of a user message: text, or an image sent as a base64 data: URL.
@@ -71,7 +85,8 @@ struct ChatRequest {
 };
 
 struct ChatReply {
-  std::string text;  // assistant content ("" when the model only called tools)
+  std::string text;  // assistant content without reasoning ("" when the model only called tools)
+  std::string reasoning;  // what the model thought, when the server sent or the text showed it
   std::vector<ToolCall> tool_calls;
   std::string finish_reason;
   std::string model;  // as the server reports it
@@ -83,6 +98,7 @@ struct ChatReply {
   // The wait computed before each retry (attempts - 1 entries); a failed call
   // carries the same list as details.backoff_ms.
   std::vector<long> backoff_ms;
+  bool tools_by_prompt = false;  // the call offered its tools in the JSON-in-text prompt
 };
 
 // Message builders for ChatRequest::history.
@@ -97,12 +113,17 @@ class ChatClient {
   // Throws InvalidRequest naming the field for a bad config, or when
   // api_key_env names a variable that is not set.
   explicit ChatClient(ClientConfig config);
+  ~ChatClient();
 
-  // Thread-safe; each call uses its own connection.
+  // Thread-safe; calls at once use connections of their own.
   ChatReply complete(const ChatRequest& request) const;
 
-  // The JSON body complete() would send (validates the request the same way).
+  // The JSON body complete() would send now (validates the request the same way).
   nlohmann::json request_body(const ChatRequest& request) const;
+
+  // Whether tools go in the prompt: set by the dialect or tool_calls, or
+  // learnt from the server's refusal of them (then for the client's life).
+  bool tools_by_prompt() const;
 
   // The model ids the server lists at <base_url>/models (one GET within
   // timeout_ms, no retries): how a readiness check learns that the server is
@@ -111,11 +132,17 @@ class ChatClient {
 
   const ClientConfig& config() const { return config_; }
   const std::string& endpoint() const { return endpoint_; }
+  const Dialect& dialect() const { return *dialect_; }
 
  private:
   std::vector<std::string> headers() const;
+  nlohmann::json body_for(const ChatRequest& request, bool tools_by_prompt) const;
+  ChatReply read_reply(const std::string& body, const ChatRequest& request, bool tools_by_prompt) const;
 
   ClientConfig config_;
+  const Dialect* dialect_;
+  std::unique_ptr<detail::ConnectionPool> pool_;  // null without reuse_connections
+  mutable std::atomic<bool> tools_refused_{false};
   std::string base_url_;  // without trailing '/'
   std::string endpoint_;
   std::string api_key_;

@@ -103,7 +103,7 @@ size_t on_header(char* data, size_t size, size_t count, void* user) {
 Transport classify(CURLcode code) {
   switch (code) {
     case CURLE_OK: return Transport::Ok;
-    case CURLE_COULDNT_CONNECT:
+    case CURLE_COULDNT_CONNECT: return Transport::Refused;
     case CURLE_COULDNT_RESOLVE_HOST:
     case CURLE_COULDNT_RESOLVE_PROXY: return Transport::Unreachable;
     case CURLE_OPERATION_TIMEDOUT: return Transport::TimedOut;
@@ -115,13 +115,38 @@ Transport classify(CURLcode code) {
   }
 }
 
+// A handle for one request, from the pool when there is one, back to it after.
+class Lease {
+ public:
+  explicit Lease(ConnectionPool* pool)
+      : pool_(pool), handle_(pool ? static_cast<CURL*>(pool->take()) : curl_easy_init()) {
+    // Options of the last request go; its open connection stays.
+    if (pool_ && handle_) curl_easy_reset(handle_);
+  }
+  ~Lease() {
+    if (!handle_) return;
+    if (pool_) {
+      pool_->give_back(handle_);
+    } else {
+      curl_easy_cleanup(handle_);
+    }
+  }
+  Lease(const Lease&) = delete;
+  Lease& operator=(const Lease&) = delete;
+  CURL* get() const { return handle_; }
+
+ private:
+  ConnectionPool* pool_;
+  CURL* handle_;
+};
+
 // body: the JSON to POST, or nothing for a GET.
-HttpResult perform(const std::string& url, const std::string* body,
+HttpResult perform(ConnectionPool* pool, const std::string& url, const std::string* body,
                    const std::vector<std::string>& headers, const PostOptions& options) {
   init_curl_once();
   HttpResult result;
-  std::unique_ptr<CURL, decltype(&curl_easy_cleanup)> curl(curl_easy_init(), curl_easy_cleanup);
-  if (!curl) {
+  const Lease curl(pool);
+  if (!curl.get()) {
     result.curl_error = "curl_easy_init failed";
     return result;
   }
@@ -171,14 +196,36 @@ HttpResult perform(const std::string& url, const std::string* body,
 
 }  // namespace
 
-HttpResult http_post_json(const std::string& url, const std::string& body,
-                          const std::vector<std::string>& headers, const PostOptions& options) {
-  return perform(url, &body, headers, options);
+ConnectionPool::~ConnectionPool() {
+  for (void* handle : idle_) curl_easy_cleanup(static_cast<CURL*>(handle));
 }
 
-HttpResult http_get(const std::string& url, const std::vector<std::string>& headers,
+void* ConnectionPool::take() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!idle_.empty()) {
+      void* handle = idle_.back();
+      idle_.pop_back();
+      return handle;
+    }
+  }
+  init_curl_once();
+  return curl_easy_init();
+}
+
+void ConnectionPool::give_back(void* handle) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  idle_.push_back(handle);
+}
+
+HttpResult http_post_json(ConnectionPool* pool, const std::string& url, const std::string& body,
+                          const std::vector<std::string>& headers, const PostOptions& options) {
+  return perform(pool, url, &body, headers, options);
+}
+
+HttpResult http_get(ConnectionPool* pool, const std::string& url, const std::vector<std::string>& headers,
                     const PostOptions& options) {
-  return perform(url, nullptr, headers, options);
+  return perform(pool, url, nullptr, headers, options);
 }
 
 }  // namespace graft::mllm::detail

@@ -3,6 +3,7 @@
 // another attempt.
 #pragma once
 
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -11,7 +12,8 @@ namespace graft::mllm::detail {
 
 enum class Transport {
   Ok,           // an HTTP response arrived (any status)
-  Unreachable,  // refused, no route, DNS failure: the server is not there
+  Refused,      // nothing listens there (yet): a server restarting or rolling over
+  Unreachable,  // no route, DNS failure: the server is not there
   TimedOut,     // connect or total timeout hit
   Dropped,      // the connection closed before a complete response
   TooLarge,     // the reply exceeded the size cap
@@ -39,9 +41,28 @@ struct PostOptions {
   size_t max_reply_bytes = 0;
 };
 
-HttpResult http_post_json(const std::string& url, const std::string& body,
+// libcurl handles kept between requests, so each keeps its open connection
+// (and TLS session) to the server for the next request: one per request in
+// flight at the busiest moment, which the model gate bounds. Thread-safe.
+class ConnectionPool {
+ public:
+  ConnectionPool() = default;
+  ConnectionPool(const ConnectionPool&) = delete;
+  ConnectionPool& operator=(const ConnectionPool&) = delete;
+  ~ConnectionPool();
+
+  void* take();             // an idle handle, or a new one (null when libcurl cannot make one)
+  void give_back(void* handle);
+
+ private:
+  std::mutex mutex_;
+  std::vector<void*> idle_;
+};
+
+// `pool` may be null: the request then opens and closes a connection of its own.
+HttpResult http_post_json(ConnectionPool* pool, const std::string& url, const std::string& body,
                           const std::vector<std::string>& headers, const PostOptions& options);
-HttpResult http_get(const std::string& url, const std::vector<std::string>& headers,
+HttpResult http_get(ConnectionPool* pool, const std::string& url, const std::vector<std::string>& headers,
                     const PostOptions& options);
 
 }  // namespace graft::mllm::detail

@@ -116,9 +116,10 @@ UpstreamError upstream_error(const std::string& body, const json_input::Limits& 
   return {shortened(body), ""};
 }
 
-std::string without_think_blocks(const std::string& text) {
+SplitText split_reasoning(const std::string& text, bool lone_close_ends_reasoning) {
   static const std::string kOpen = "<think>", kClose = "</think>";
-  std::string out;
+  SplitText split;
+  std::string& out = split.answer;
   size_t at = 0;
   for (;;) {
     const size_t open = text.find(kOpen, at);
@@ -128,12 +129,21 @@ std::string without_think_blocks(const std::string& text) {
     }
     out.append(text, at, open - at);
     const size_t close = text.find(kClose, open + kOpen.size());
+    const size_t thought_end = close == std::string::npos ? text.size() : close;
+    split.reasoning.append(text, open + kOpen.size(), thought_end - open - kOpen.size());
     if (close == std::string::npos) break;
     at = close + kClose.size();
   }
+  if (lone_close_ends_reasoning) {
+    if (const size_t close = out.find(kClose); close != std::string::npos) {
+      split.reasoning.insert(0, out, 0, close);
+      out.erase(0, close + kClose.size());
+    }
+  }
   // A model that thought first usually starts its answer on a new line.
   const size_t first = out.find_first_not_of(" \t\r\n");
-  return first == std::string::npos ? std::string() : out.substr(first);
+  out = first == std::string::npos ? std::string() : out.substr(first);
+  return split;
 }
 
 namespace {
@@ -190,14 +200,19 @@ std::optional<long> token_count(const json& usage, const char* key) {
 
 }  // namespace
 
-void parse_completion(const std::string& body, const std::string& endpoint, ChatReply& reply,
-                      const json_input::Limits& limits) {
+void parse_completion(const std::string& body, const std::string& endpoint, const Dialect& dialect,
+                      ChatReply& reply, const json_input::Limits& limits) {
   json parsed;
   try {
     parsed = json_input::parse(body, limits);
   } catch (const json_input::InputError& e) {
     malformed(endpoint, "body at " + e.where() + ": " + e.problem());
   }
+  read_completion(parsed, endpoint, dialect, reply, limits);
+}
+
+void read_completion(const json& parsed, const std::string& endpoint, const Dialect& dialect, ChatReply& reply,
+                     const json_input::Limits& limits) {
   if (!parsed.is_object()) malformed(endpoint, "body is not a JSON object");
   const auto choices = parsed.find("choices");
   if (choices == parsed.end() || !choices->is_array() || choices->empty()) {
@@ -208,7 +223,17 @@ void parse_completion(const std::string& body, const std::string& endpoint, Chat
     malformed(endpoint, "choices[0].message is missing");
   }
   const json& message = choice["message"];
-  reply.text = without_think_blocks(content_text(message.value("content", json(nullptr)), endpoint));
+  SplitText split =
+      split_reasoning(content_text(message.value("content", json(nullptr)), endpoint), dialect.lone_close_ends_reasoning);
+  reply.text = std::move(split.answer);
+  reply.reasoning = std::move(split.reasoning);
+  for (const std::string& field : dialect.reasoning_fields) {
+    const auto it = message.find(field);
+    if (it != message.end() && it->is_string() && !it->get_ref<const std::string&>().empty()) {
+      reply.reasoning = it->get<std::string>() + reply.reasoning;
+      break;
+    }
+  }
 
   reply.tool_calls.clear();
   if (message.contains("tool_calls") && !message["tool_calls"].is_null()) {

@@ -7,6 +7,7 @@
 
 #include "common/json_input.h"
 #include "mllm/chat_client.h"
+#include "mllm/dialect.h"
 
 namespace graft::mllm::detail {
 
@@ -26,16 +27,28 @@ UpstreamError upstream_error(const std::string& body, const json_input::Limits& 
 
 // Reasoning models (Qwen3, DeepSeek-R1 and their llama.cpp/vLLM builds without
 // a reasoning parser) put their thinking in <think>...</think> before the
-// answer: the text without those blocks. An unclosed block (the reply was cut
-// off while thinking) leaves only what came before it.
-std::string without_think_blocks(const std::string& text);
+// answer. `answer` is the text without those blocks (an unclosed block, cut
+// off while thinking, leaves only what came before it) and, when
+// `lone_close_ends_reasoning`, without everything up to a closing </think>
+// that has no opening tag (the template put <think> into the prompt, as
+// vLLM's reasoning parsers read it); `reasoning` is what was removed.
+struct SplitText {
+  std::string answer;
+  std::string reasoning;
+};
+SplitText split_reasoning(const std::string& text, bool lone_close_ends_reasoning = true);
 
-// Reads a chat.completion body into `reply` (text, tool calls, finish reason,
-// usage, model). The body, and tool-call arguments sent as a JSON string, are
-// parsed by json_input within `limits`. Throws graft::Error(Upstream,
-// "malformed reply from <endpoint>: <reason>") when the reader refuses them
-// (the reason carries the JSON pointer) or the body is not a chat completion.
-void parse_completion(const std::string& body, const std::string& endpoint, ChatReply& reply,
-                      const json_input::Limits& limits = {});
+// Reads a chat.completion body into `reply` (text without reasoning, tool
+// calls, finish reason, usage, model, the reasoning removed or sent in the
+// dialect's reasoning fields). The body, and tool-call arguments sent as a
+// JSON string, are parsed by json_input within `limits`. Throws
+// graft::Error(Upstream, "malformed reply from <endpoint>: <reason>") when
+// the reader refuses them (the reason carries the JSON pointer) or the body
+// is not a chat completion.
+void parse_completion(const std::string& body, const std::string& endpoint, const Dialect& dialect,
+                      ChatReply& reply, const json_input::Limits& limits = {});
+// The same for a body already parsed (e.g. converted from Ollama's own shape).
+void read_completion(const nlohmann::json& parsed, const std::string& endpoint, const Dialect& dialect,
+                     ChatReply& reply, const json_input::Limits& limits = {});
 
 }  // namespace graft::mllm::detail

@@ -1,7 +1,8 @@
 // mock-model-server: a real HTTP process that speaks OpenAI chat completions
-// for tests. Replies come from a script (POST /_mock/script), consumed in
-// order, with injectable faults; every model request is recorded
-// (GET /_mock/requests) so tests can assert what a client sent.
+// for tests, and Ollama's native /api/chat. Replies come from a script (POST
+// /_mock/script), consumed in order, with injectable faults and replies
+// recorded from real servers ({"raw": body}); every model request is
+// recorded (GET /_mock/requests) so tests can assert what a client sent.
 //
 //   mock-model-server --port P [--host H] [--model NAME] [--require-api-key KEY] [--threads N]
 //
@@ -54,6 +55,9 @@ class MockState {
         {"path", req.path},
         {"headers", headers},
         {"arrival_ms", std::chrono::duration<double, std::milli>(Clock::now() - start_).count()},
+        // The client's end of the TCP connection: the same port on two
+        // requests means the client kept the connection open.
+        {"remote_port", req.remote_port},
         {"arrival_unix_ms", std::chrono::duration_cast<std::chrono::milliseconds>(
                                 std::chrono::system_clock::now().time_since_epoch())
                                 .count()},
@@ -163,7 +167,8 @@ void send_json(httplib::Response& res, int status, const json& body) {
   res.set_content(body.dump(), "application/json");
 }
 
-void handle_chat(MockState& state, const std::string& required_key, const httplib::Request& req,
+// POST /v1/chat/completions, or Ollama's native POST /api/chat when `ollama`.
+void handle_chat(MockState& state, const std::string& required_key, bool ollama, const httplib::Request& req,
                  httplib::Response& res) {
   const json body = json::parse(req.body, nullptr, /*allow_exceptions=*/false);
   const size_t seq = state.record(req, body);
@@ -177,7 +182,9 @@ void handle_chat(MockState& state, const std::string& required_key, const httpli
     send_json(res, 400, mock_model::error_body(400, "body is not valid JSON", "openai"));
     return;
   }
-  if (const std::string problem = mock_model::chat_request_problem(body); !problem.empty()) {
+  if (const std::string problem =
+          ollama ? mock_model::ollama_request_problem(body) : mock_model::chat_request_problem(body);
+      !problem.empty()) {
     state.set_outcome(seq, "rejected 400");
     send_json(res, 400, mock_model::error_body(400, problem, "openai"));
     return;
@@ -222,10 +229,16 @@ void handle_chat(MockState& state, const std::string& required_key, const httpli
     drop_connection(req);
     return;
   }
+  if (item.contains("raw")) {
+    state.set_outcome(seq, "raw");
+    send_json(res, 200, item["raw"]);
+    return;
+  }
   const bool has_reply = item.contains("text") || item.contains("tool_call");
   const json reply = has_reply ? item : kInitialDefault;
   state.set_outcome(seq, reply.contains("tool_call") ? "tool_call" : "text");
-  send_json(res, 200, mock_model::completion_body(reply, body, static_cast<long>(seq)));
+  send_json(res, 200, ollama ? mock_model::ollama_chat_body(reply, body)
+                             : mock_model::completion_body(reply, body, static_cast<long>(seq)));
 }
 
 void handle_script(MockState& state, const httplib::Request& req, httplib::Response& res) {
@@ -297,7 +310,10 @@ int main(int argc, char** argv) {
   server.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
 
   server.Post("/v1/chat/completions", [&](const httplib::Request& req, httplib::Response& res) {
-    handle_chat(state, required_key, req, res);
+    handle_chat(state, required_key, false, req, res);
+  });
+  server.Post("/api/chat", [&](const httplib::Request& req, httplib::Response& res) {
+    handle_chat(state, required_key, true, req, res);
   });
   server.Get("/v1/models", [&](const httplib::Request& req, httplib::Response& res) {
     state.set_outcome(state.record(req, json(nullptr)), "models");

@@ -46,7 +46,7 @@ class MockProcess {
   // What a chat client's base_url should be.
   std::string base_url() const { return "http://127.0.0.1:" + std::to_string(port_) + "/v1"; }
 
-  // Appends items to the reply script ({"text"}, {"tool_call"}, {"fault", ...}).
+  // Appends items to the reply script ({"text"}, {"tool_call"}, {"raw": body}, {"fault", ...}).
   void script(const nlohmann::json& items) { call("POST", "/_mock/script", items); }
   // The reply used whenever the script is empty.
   void set_default(const nlohmann::json& item) { call("POST", "/_mock/default", item); }
@@ -55,11 +55,11 @@ class MockProcess {
   // Every recorded model request: method, path, headers (lower-case names),
   // body, arrival_ms, image_count, outcome.
   nlohmann::json requests() { return call("GET", "/_mock/requests", nullptr)["requests"]; }
-  // Only the POST /v1/chat/completions ones.
+  // Only the chat ones: POST /v1/chat/completions and Ollama's /api/chat.
   nlohmann::json chat_requests() {
     nlohmann::json chats = nlohmann::json::array();
     for (const auto& r : requests()) {
-      if (r["path"] == "/v1/chat/completions") chats.push_back(r);
+      if (r["path"] == "/v1/chat/completions" || r["path"] == "/api/chat") chats.push_back(r);
     }
     return chats;
   }

@@ -183,8 +183,59 @@ std::string chat_request_problem(const json& body) {
   return "";
 }
 
+std::string ollama_request_problem(const json& body) {
+  if (!body.is_object()) return "body must be a JSON object";
+  if (!body.contains("model") || !body["model"].is_string() || body["model"].get<std::string>().empty()) {
+    return "model is required";
+  }
+  // Ollama streams unless told not to.
+  if (body.value("stream", true)) return "stream must be false (the mock does not stream)";
+  if (!body.contains("messages") || !body["messages"].is_array() || body["messages"].empty()) {
+    return "messages must be a non-empty array";
+  }
+  for (size_t i = 0; i < body["messages"].size(); ++i) {
+    const json& m = body["messages"][i];
+    const std::string at = "messages[" + std::to_string(i) + "]";
+    if (!m.is_object() || !m.contains("role") || !m["role"].is_string()) return at + ".role is required";
+    if (!m.contains("content") || !m["content"].is_string()) return at + ".content must be a string";
+    for (const json& image : m.value("images", json::array())) {
+      if (!image.is_string() || starts_with(image.get<std::string>(), "data:")) {
+        return at + ".images must be base64 strings without a data: prefix";
+      }
+    }
+    for (const json& call : m.value("tool_calls", json::array())) {
+      if (!call.contains("function") || !call["function"].value("arguments", json()).is_object()) {
+        return at + ".tool_calls[].function.arguments must be an object";
+      }
+    }
+  }
+  if (body.contains("options") && !body["options"].is_object()) return "options must be an object";
+  for (const char* openai_only : {"max_tokens", "max_completion_tokens", "tool_choice", "temperature"}) {
+    if (body.contains(openai_only)) return std::string(openai_only) + " is not a field of /api/chat (options holds them)";
+  }
+  return "";
+}
+
+json ollama_chat_body(const json& item, const json& request) {
+  json message = {{"role", "assistant"}, {"content", item.value("text", "")}};
+  if (item.contains("tool_call")) {
+    const json& call = item["tool_call"];
+    message["tool_calls"] = json::array(
+        {{{"function", {{"name", call["name"]}, {"arguments", call.value("arguments", json::object())}}}}});
+  }
+  return {{"model", request["model"]},
+          {"created_at", "2025-01-01T00:00:00Z"},
+          {"message", message},
+          {"done", true},
+          {"done_reason", item.value("finish_reason", "stop")},
+          {"prompt_eval_count", 10},
+          {"eval_count", word_count(item.value("text", ""))}};
+}
+
 std::string script_item_problem(const json& item, const std::string& where) {
   if (!item.is_object()) return where + " must be an object";
+  // A reply recorded from a real server, answered verbatim with status 200.
+  if (item.contains("raw")) return item["raw"].is_object() ? "" : where + ".raw must be a JSON object";
   if (item.contains("text") && !item["text"].is_string()) return where + ".text must be a string";
   if (item.contains("tool_call")) {
     const json& call = item["tool_call"];
