@@ -458,16 +458,55 @@ TEST_F(ChatClientTest, ConnectionDroppedEveryTimeIs502) {
   EXPECT_EQ(mock_->chat_requests().size(), 2u);
 }
 
-TEST_F(ChatClientTest, UnreachableEndpointIs502NamingIt) {
+TEST_F(ChatClientTest, ARefusedConnectionIsRetriedUntilTheDeadlineThen502NamingIt) {
   const graft::testing::ClosedPort refused;  // held for the whole test
   ClientConfig c = config();
   c.base_url = "http://127.0.0.1:" + std::to_string(refused.port()) + "/v1";
+  c.deadline_ms = 300;
+  c.max_retries = 0;  // a refused connection is bounded by the deadline, not the retry count
   const Error e = expect_error([&] { ChatClient(c).complete(question("Anyone?")); });
   EXPECT_EQ(e.kind(), ErrorKind::Upstream);
   EXPECT_EQ(e.status(), 502);
   EXPECT_NE(std::string(e.what()).find(c.base_url + "/chat/completions"), std::string::npos) << e.what();
-  EXPECT_NE(std::string(e.what()).find("unreachable"), std::string::npos) << e.what();
-  EXPECT_EQ(e.details()["attempts"], 1);
+  EXPECT_NE(std::string(e.what()).find("connection refused"), std::string::npos) << e.what();
+  EXPECT_GT(e.details()["attempts"].get<int>(), 1);
+  for (const long wait : backoff_of(e)) EXPECT_LE(wait, c.backoff_max_ms);
+}
+
+TEST_F(ChatClientTest, AServerThatStartsListeningWithinTheDeadlineAnswers) {
+  // A model server restarting: its port refuses connections, then listens again.
+  int port = 0;
+  {
+    const graft::testing::ClosedPort reserved;
+    port = reserved.port();
+  }
+  ClientConfig c = config();
+  c.base_url = "http://127.0.0.1:" + std::to_string(port) + "/v1";
+  c.max_retries = 0;
+  std::unique_ptr<mock_model::MockProcess> restarted;
+  std::thread restart([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    restarted = std::make_unique<mock_model::MockProcess>(std::vector<std::string>{"--port", std::to_string(port)});
+  });
+  const ChatReply reply = ChatClient(c).complete(question("Up again?"));
+  restart.join();
+  EXPECT_EQ(reply.text, "mock reply");  // the restarted server's default
+  EXPECT_GT(reply.attempts, 1);
+  EXPECT_EQ(restarted->chat_requests().size(), 1u);
+}
+
+TEST_F(ChatClientTest, CallsInTurnShareOneConnection) {
+  const ChatClient client(config());
+  for (int i = 0; i < 3; ++i) client.complete(question("Again?"));
+  ClientConfig fresh = config();
+  fresh.reuse_connections = false;
+  const ChatClient unpooled(fresh);
+  for (int i = 0; i < 2; ++i) unpooled.complete(question("Again?"));
+  const json sent = mock_->chat_requests();
+  ASSERT_EQ(sent.size(), 5u);
+  EXPECT_EQ(sent[0]["remote_port"], sent[1]["remote_port"]);
+  EXPECT_EQ(sent[1]["remote_port"], sent[2]["remote_port"]);
+  EXPECT_NE(sent[3]["remote_port"], sent[4]["remote_port"]);
 }
 
 TEST_F(ChatClientTest, ConcurrentCallsEachGetOneScriptedReply) {
