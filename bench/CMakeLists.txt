@@ -12,3 +12,7 @@ target_link_libraries(load-floor-server PRIVATE PkgConfig::HTTPLIB Threads::Thre
 
 # bench_live measures the server's scene registry, so it links the server library.
 target_link_libraries(bench_live PRIVATE graft_server_lib)
+
+# bench_model_client calls the real mock model server through the model client.
+target_link_libraries(bench_model_client PRIVATE graft_mllm)
+graft_use_mock_model(bench_model_client)

@@ -24,6 +24,11 @@ services:
     environment:
       GRAFT__MODEL__BASE_URL: http://model:8000/v1
       GRAFT__MODEL__MODEL: ${GRAFT_MODEL:-Qwen/Qwen2.5-VL-7B-Instruct}
+      GRAFT__MODEL__DIALECT: vllm
+      # Qwen2.5-VL's multimodal chat template has no tools section: vLLM takes
+      # the tools and the model never sees them, so routing "model" asks for
+      # its call in a JSON-in-text prompt. true for models whose template has one.
+      GRAFT__MODEL__TOOL_CALLS: ${GRAFT_MODEL_TOOL_CALLS:-false}
       # Empty means no key (vLLM started without --api-key needs none).
       GRAFT_MODEL_API_KEY: ${GRAFT_MODEL_API_KEY:-}
       # Inbound keys, comma-separated: required (server.api_keys_env names it).

@@ -179,7 +179,9 @@ ChatReply ChatClient::read_reply(const std::string& body, const ChatRequest& req
     detail::parse_completion(body, endpoint_, *dialect_, reply, config_.reply_limits);
   }
   reply.tools_by_prompt = by_prompt && !request.tools.is_null();
-  if (reply.tools_by_prompt && reply.tool_calls.empty()) {
+  // Read a call from the text in native mode too: a server whose tool parser
+  // is off, or a template that dropped the tools, leaves the model writing it.
+  if (!request.tools.is_null() && reply.tool_calls.empty()) {
     if (auto call = detail::tool_call_in_text(reply.text, request.tools, config_.reply_limits)) {
       reply.tool_calls.push_back(std::move(*call));
       reply.text.clear();

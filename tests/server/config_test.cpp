@@ -53,6 +53,8 @@ TEST(Config, ProjectConfigHasThePaperDefaults) {
   EXPECT_EQ(c.model.connect_timeout_s, 2);
   EXPECT_EQ(c.model.max_reply_bytes, 16u << 20);
   EXPECT_EQ(c.model.api_key_env, "GRAFT_MODEL_API_KEY");
+  EXPECT_EQ(c.model.dialect, "openai");
+  EXPECT_EQ(c.model.context_tokens, 0);
 }
 
 // The served vocabulary must match the one the tools are tested with.
@@ -110,6 +112,10 @@ TEST(Config, EveryProblemNamesFileAndPath) {
             std::string::npos);
   EXPECT_NE(problem_with({{"model", {{"base_url", "localhost:8000"}}}}).find("/model/base_url"),
             std::string::npos);
+  EXPECT_EQ(problem_with({{"model", {{"dialect", "tgi"}}}}),
+            "config /etc/graft/test.json: /model/dialect: must be one of openai, openai-reasoning, vllm, llama.cpp, "
+            "ollama, got 'tgi'");
+  EXPECT_NE(problem_with({{"model", {{"context_tokens", -1}}}}).find("/model/context_tokens"), std::string::npos);
   EXPECT_NE(problem_with({{"synonyms", {{"tv", 3}}}}).find("/synonyms/tv"), std::string::npos);
   EXPECT_NE(problem_with({{"scenes", {"a", ""}}}).find("/scenes/1"), std::string::npos);
   EXPECT_NE(problem_with({{"model", "x"}}).find("/model: must be an object"), std::string::npos);

@@ -1,7 +1,9 @@
 // The model.* dialect settings through the real graft-server binary and a
-// real mock model server: max_tokens on every call, tool_choice only with the
-// routing tools, tools turned off for servers without tool calling, and the
-// optional readiness check of the model server.
+// real mock model server: max_tokens on every call in the dialect's field,
+// tool_choice only with the routing tools, routing by a JSON-in-text prompt
+// for servers without tool calling (set, or learnt from their refusal), a
+// reply cut off at max_tokens, Ollama's context size, and the optional
+// readiness check of the model server.
 #include <gtest/gtest.h>
 
 #include "closed_port.h"
@@ -74,18 +76,86 @@ TEST(ModelDialect, MaxTokensOnEveryCallAndToolChoiceOnlyWithTheRoutingTools) {
   EXPECT_EQ(sent[0]["body"]["max_tokens"], 77);
 }
 
-TEST(ModelDialect, WithToolCallsOffModelRoutingIsA400AndTheModelIsNotCalled) {
+TEST(ModelDialect, WithToolCallsOffModelRoutingAsksForTheCallInTheText) {
   mock_model::MockProcess mock({"--model", "vlm"});
   Served s("dialect_no_tools", {{"base_url", mock.base_url()}, {"model", "vlm"}, {"tool_calls", false}});
   ASSERT_TRUE(wait_until_ready(*s.client)) << s.server->log();
+  mock.script(json::array({{{"text", R"(The call: {"name": "count", "arguments": {"class": "chair"}})"}}, {{"text", "5"}}}));
   const Reply r = s.answer({{"question", "How many chair(s) are in this room?"}, {"routing", "model"}});
-  EXPECT_EQ(r.status, 400) << r.raw;
-  EXPECT_EQ(r.body["error"]["type"], "invalid_request_error");
-  EXPECT_NE(r.raw.find("model.tool_calls"), std::string::npos) << r.raw;
-  EXPECT_EQ(mock.chat_requests().size(), 0u);
-  // Plain model answers still work.
-  mock.script(json::array({{{"text", "beige"}}}));
-  EXPECT_EQ(s.answer({{"question", "What color is the sofa?"}, {"backbone", "mllm"}}).status, 200);
+  ASSERT_EQ(r.status, 200) << r.raw;
+  EXPECT_EQ(r.body["module"], "tools");
+  EXPECT_EQ(r.body["evidence"]["call"]["name"], "count");
+  const json sent = mock.chat_requests();
+  ASSERT_EQ(sent.size(), 2u);
+  for (const json& request : sent) {
+    EXPECT_FALSE(request["body"].contains("tools"));
+    EXPECT_FALSE(request["body"].contains("tool_choice"));
+    for (const json& message : request["body"]["messages"]) {
+      EXPECT_NE(message["role"], "tool") << request["body"].dump();
+      EXPECT_FALSE(message.contains("tool_calls")) << request["body"].dump();
+    }
+  }
+  EXPECT_NE(sent[0]["body"]["messages"][0]["content"].get<std::string>().find("- count: "), std::string::npos);
+}
+
+TEST(ModelDialect, AServerThatRefusesToolsIsAskedAgainWithThePrompt) {
+  mock_model::MockProcess mock({"--model", "vlm"});
+  Served s("dialect_refused_tools", {{"base_url", mock.base_url()}, {"model", "vlm"}, {"dialect", "llama.cpp"}});
+  ASSERT_TRUE(wait_until_ready(*s.client)) << s.server->log();
+  // llama.cpp's server started without --jinja.
+  mock.script(json::array({{{"fault", "status"}, {"status", 500}, {"message", "tools param requires --jinja flag"}},
+                           {{"text", R"({"name": "count", "arguments": {"class": "chair"}})"}},
+                           {{"text", "5"}}}));
+  const Reply r = s.answer({{"question", "How many chair(s) are in this room?"}, {"routing", "model"}});
+  ASSERT_EQ(r.status, 200) << r.raw;
+  EXPECT_EQ(r.body["evidence"]["call"]["name"], "count");
+  EXPECT_EQ(mock.chat_requests().size(), 3u);
+  EXPECT_NE(s.server->log().find("refused tools"), std::string::npos) << s.server->log();
+}
+
+TEST(ModelDialect, AReplyCutOffAtMaxTokensIsA502NamingTheSetting) {
+  mock_model::MockProcess mock({"--model", "vlm"});
+  Served s("dialect_cut_off", {{"base_url", mock.base_url()}, {"model", "vlm"}, {"dialect", "vllm"}, {"max_tokens", 40}});
+  ASSERT_TRUE(wait_until_ready(*s.client)) << s.server->log();
+  // A thinking model without a reasoning parser, still thinking at the limit.
+  mock.script(json::array({{{"text", "Okay, the sofa is at x = 2.1 and the tv"}, {"finish_reason", "length"}}}));
+  const Reply cut = s.answer({{"question", "What color is the sofa?"}, {"backbone", "mllm"}});
+  // No </think> came: the text is an answer to this dialect, cut short but there.
+  EXPECT_EQ(cut.status, 200) << cut.raw;
+  mock.script(json::array({{{"text", "<think>Okay, the sofa is at x = 2.1 and the tv"}, {"finish_reason", "length"}}}));
+  const Reply r = s.answer({{"question", "What color is the sofa?"}, {"backbone", "mllm"}});
+  EXPECT_EQ(r.status, 502) << r.raw;
+  EXPECT_EQ(r.body["error"]["type"], "upstream_error");
+  EXPECT_NE(r.raw.find("raise model.max_tokens (now 40)"), std::string::npos) << r.raw;
+}
+
+TEST(ModelDialect, EachDialectSendsItsOwnFields) {
+  mock_model::MockProcess mock({"--model", "vlm"});
+  {
+    Served s("dialect_reasoning", {{"base_url", mock.base_url()}, {"model", "vlm"}, {"dialect", "openai-reasoning"},
+                                   {"max_tokens", 4000}});
+    ASSERT_TRUE(wait_until_ready(*s.client)) << s.server->log();
+    mock.script(json::array({{{"text", "beige"}}}));
+    ASSERT_EQ(s.answer({{"question", "What color is the sofa?"}, {"backbone", "mllm"}}).status, 200);
+    const json body = mock.chat_requests()[0]["body"];
+    EXPECT_EQ(body["max_completion_tokens"], 4000);
+    EXPECT_FALSE(body.contains("max_tokens"));
+    EXPECT_FALSE(body.contains("temperature"));
+  }
+  mock.reset();
+  {
+    Served s("dialect_ollama", {{"base_url", mock.base_url()}, {"model", "vlm"}, {"dialect", "ollama"},
+                                {"context_tokens", 32768}});
+    ASSERT_TRUE(wait_until_ready(*s.client)) << s.server->log();
+    mock.script(json::array({{{"text", "beige"}}}));
+    const Reply r = s.answer({{"question", "What color is the sofa?"}, {"backbone", "mllm"}});
+    ASSERT_EQ(r.status, 200) << r.raw;
+    EXPECT_EQ(r.body["answer_text"], "beige");
+    const json sent = mock.chat_requests()[0];
+    EXPECT_EQ(sent["path"], "/api/chat");
+    EXPECT_EQ(sent["body"]["options"]["num_ctx"], 32768);
+    EXPECT_EQ(sent["body"]["options"]["num_predict"], 512);
+  }
 }
 
 TEST(ModelDialect, ReadinessWaitsForTheModelServerToServeTheConfiguredModel) {
