@@ -127,17 +127,24 @@ long word_count(const std::string& text) {
   return n;
 }
 
-}  // namespace
-
-std::string chat_request_problem(const json& body) {
+// What both APIs require: an object with a model, messages and no streaming
+// (`streams_by_default`: Ollama streams unless told not to).
+std::string envelope_problem(const json& body, bool streams_by_default) {
   if (!body.is_object()) return "body must be a JSON object";
   if (!body.contains("model") || !body["model"].is_string() || body["model"].get<std::string>().empty()) {
     return "model is required";
   }
-  if (body.value("stream", false)) return "stream: true is not supported by the mock";
+  if (body.value("stream", streams_by_default)) return "stream must be false (the mock does not stream)";
   if (!body.contains("messages") || !body["messages"].is_array() || body["messages"].empty()) {
     return "messages must be a non-empty array";
   }
+  return "";
+}
+
+}  // namespace
+
+std::string chat_request_problem(const json& body) {
+  if (std::string p = envelope_problem(body, false); !p.empty()) return p;
   const json& messages = body["messages"];
   for (size_t i = 0; i < messages.size(); ++i) {
     if (std::string p = message_problem(messages[i], "messages[" + std::to_string(i) + "]"); !p.empty()) {
@@ -184,15 +191,7 @@ std::string chat_request_problem(const json& body) {
 }
 
 std::string ollama_request_problem(const json& body) {
-  if (!body.is_object()) return "body must be a JSON object";
-  if (!body.contains("model") || !body["model"].is_string() || body["model"].get<std::string>().empty()) {
-    return "model is required";
-  }
-  // Ollama streams unless told not to.
-  if (body.value("stream", true)) return "stream must be false (the mock does not stream)";
-  if (!body.contains("messages") || !body["messages"].is_array() || body["messages"].empty()) {
-    return "messages must be a non-empty array";
-  }
+  if (std::string p = envelope_problem(body, true); !p.empty()) return p;
   for (size_t i = 0; i < body["messages"].size(); ++i) {
     const json& m = body["messages"][i];
     const std::string at = "messages[" + std::to_string(i) + "]";

@@ -81,9 +81,10 @@ TEST(ModelDialect, WithToolCallsOffModelRoutingAsksForTheCallInTheText) {
   Served s("dialect_no_tools", {{"base_url", mock.base_url()}, {"model", "vlm"}, {"tool_calls", false}});
   ASSERT_TRUE(wait_until_ready(*s.client)) << s.server->log();
   mock.script(json::array({{{"text", R"(The call: {"name": "count", "arguments": {"class": "chair"}})"}}, {{"text", "5"}}}));
-  const Reply r = s.answer({{"question", "How many chair(s) are in this room?"}, {"routing", "model"}});
+  const Reply r = s.answer({{"question", "How many chair(s) are in this room?"}, {"routing", "model"}, {"backbone", "mllm"}});
   ASSERT_EQ(r.status, 200) << r.raw;
   EXPECT_EQ(r.body["module"], "tools");
+  EXPECT_EQ(r.body["answer"], 5);
   EXPECT_EQ(r.body["evidence"]["call"]["name"], "count");
   const json sent = mock.chat_requests();
   ASSERT_EQ(sent.size(), 2u);
@@ -106,10 +107,11 @@ TEST(ModelDialect, AServerThatRefusesToolsIsAskedAgainWithThePrompt) {
   mock.script(json::array({{{"fault", "status"}, {"status", 500}, {"message", "tools param requires --jinja flag"}},
                            {{"text", R"({"name": "count", "arguments": {"class": "chair"}})"}},
                            {{"text", "5"}}}));
-  const Reply r = s.answer({{"question", "How many chair(s) are in this room?"}, {"routing", "model"}});
+  const Reply r =
+      s.answer({{"question", "How many chair(s) are in this room?"}, {"routing", "model"}, {"backbone", "mllm"}});
   ASSERT_EQ(r.status, 200) << r.raw;
   EXPECT_EQ(r.body["evidence"]["call"]["name"], "count");
-  EXPECT_EQ(mock.chat_requests().size(), 3u);
+  EXPECT_EQ(mock.chat_requests().size(), 3u);  // refused, routed by the prompt, answered
   EXPECT_NE(s.server->log().find("refused tools"), std::string::npos) << s.server->log();
 }
 
