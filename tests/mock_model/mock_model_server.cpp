@@ -308,6 +308,11 @@ int main(int argc, char** argv) {
   MockState state(model);
   httplib::Server server;
   server.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
+  // As real model servers do (llama.cpp's server turns Nagle off, Python's
+  // asyncio under vLLM and Go under Ollama by default): httplib writes a
+  // reply's head and body in two writes, and on a kept-open connection Nagle
+  // would hold the body until the client's delayed ACK of the head.
+  server.set_tcp_nodelay(true);
 
   server.Post("/v1/chat/completions", [&](const httplib::Request& req, httplib::Response& res) {
     handle_chat(state, required_key, false, req, res);

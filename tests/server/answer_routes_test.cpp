@@ -203,7 +203,9 @@ TEST(AnswerRoutesUnreachableModel, ModelDownIs502NamingTheEndpoint) {
   const fs::path dir = make_temp_dir("answer_unreachable");
   const ClosedPort refused;  // bound, never listening: connections are refused
   const std::string base_url = "http://127.0.0.1:" + std::to_string(refused.port()) + "/v1";
-  write_config(dir / "graft.json", {{"model", {{"base_url", base_url}, {"retries", 0}}}});
+  // A refused connection is retried until the call's deadline, whatever model.retries says.
+  write_config(dir / "graft.json",
+               {{"model", {{"base_url", base_url}, {"retries", 0}, {"timeout_s", 1}, {"attempt_timeout_s", 1}}}});
   ServerProcess server({GRAFT_SERVER_BINARY, "--config", (dir / "graft.json").string(), "--scenes",
                         kSampleScene, "--port", "0"},
                        dir / "server.log");
@@ -214,6 +216,8 @@ TEST(AnswerRoutesUnreachableModel, ModelDownIs502NamingTheEndpoint) {
   EXPECT_EQ(r.status, 502) << r.raw;
   EXPECT_EQ(r.body["error"]["type"], "upstream_error");
   EXPECT_NE(r.body["error"]["message"].get<std::string>().find(base_url), std::string::npos) << r.raw;
+  EXPECT_NE(r.raw.find("connection refused"), std::string::npos) << r.raw;
+  EXPECT_GT(r.body["error"]["details"]["attempts"].get<int>(), 1) << r.raw;
 }
 
 // The key named by model.api_key_env reaches the model as a bearer token: the
