@@ -3,10 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <cstdio>
 #include <random>
 #include <thread>
-
-#include <cstdio>
 
 #include "common/error.h"
 #include "dialect_wire.h"
@@ -165,19 +164,9 @@ json ChatClient::body_for(const ChatRequest& request, bool by_prompt) const {
 
 ChatReply ChatClient::read_reply(const std::string& body, const ChatRequest& request, bool by_prompt) const {
   ChatReply reply;
-  if (dialect_->ollama_native_api) {
-    json parsed;
-    try {
-      parsed = json_input::parse(body, config_.reply_limits);
-    } catch (const json_input::InputError& e) {
-      throw Error(ErrorKind::Upstream, "malformed reply from " + endpoint_ + ": body at " + e.where() + ": " + e.problem(),
-                  {{"endpoint", endpoint_}});
-    }
-    detail::read_completion(detail::completion_from_ollama(parsed, endpoint_), endpoint_, *dialect_, reply,
-                            config_.reply_limits);
-  } else {
-    detail::parse_completion(body, endpoint_, *dialect_, reply, config_.reply_limits);
-  }
+  const json parsed = detail::parse_body(body, endpoint_, config_.reply_limits);
+  detail::read_completion(dialect_->ollama_native_api ? detail::completion_from_ollama(parsed, endpoint_) : parsed,
+                          endpoint_, *dialect_, reply, config_.reply_limits);
   reply.tools_by_prompt = by_prompt && !request.tools.is_null();
   // Read a call from the text in native mode too: a server whose tool parser
   // is off, or a template that dropped the tools, leaves the model writing it.

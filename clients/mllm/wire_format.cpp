@@ -200,15 +200,12 @@ std::optional<long> token_count(const json& usage, const char* key) {
 
 }  // namespace
 
-void parse_completion(const std::string& body, const std::string& endpoint, const Dialect& dialect,
-                      ChatReply& reply, const json_input::Limits& limits) {
-  json parsed;
+json parse_body(const std::string& body, const std::string& endpoint, const json_input::Limits& limits) {
   try {
-    parsed = json_input::parse(body, limits);
+    return json_input::parse(body, limits);
   } catch (const json_input::InputError& e) {
     malformed(endpoint, "body at " + e.where() + ": " + e.problem());
   }
-  read_completion(parsed, endpoint, dialect, reply, limits);
 }
 
 void read_completion(const json& parsed, const std::string& endpoint, const Dialect& dialect, ChatReply& reply,

@@ -38,16 +38,17 @@ struct SplitText {
 };
 SplitText split_reasoning(const std::string& text, bool lone_close_ends_reasoning = true);
 
-// Reads a chat.completion body into `reply` (text without reasoning, tool
-// calls, finish reason, usage, model, the reasoning removed or sent in the
-// dialect's reasoning fields). The body, and tool-call arguments sent as a
-// JSON string, are parsed by json_input within `limits`. Throws
+// A reply body as JSON, read by json_input within `limits`. Throws
 // graft::Error(Upstream, "malformed reply from <endpoint>: <reason>") when
-// the reader refuses them (the reason carries the JSON pointer) or the body
-// is not a chat completion.
-void parse_completion(const std::string& body, const std::string& endpoint, const Dialect& dialect,
-                      ChatReply& reply, const json_input::Limits& limits = {});
-// The same for a body already parsed (e.g. converted from Ollama's own shape).
+// the reader refuses it (the reason carries the JSON pointer).
+nlohmann::json parse_body(const std::string& body, const std::string& endpoint, const json_input::Limits& limits = {});
+
+// Reads a chat.completion into `reply` (text without reasoning, tool calls,
+// finish reason, usage, model, the reasoning removed or sent in the
+// dialect's reasoning fields). Tool-call arguments sent as a JSON string are
+// read within `limits`. Throws graft::Error(Upstream, "malformed reply from
+// <endpoint>: <reason>") when they are refused or `parsed` is not a chat
+// completion.
 void read_completion(const nlohmann::json& parsed, const std::string& endpoint, const Dialect& dialect,
                      ChatReply& reply, const json_input::Limits& limits = {});
 
