@@ -1,2 +1,2 @@
-add_library(graft_metrics metrics.cpp ptb_tokenizer.cpp caption_metrics.cpp porter_stemmer.cpp scanqa_metrics.cpp)
+add_library(graft_metrics metrics.cpp scoring_rules.cpp ptb_tokenizer.cpp caption_metrics.cpp porter_stemmer.cpp scanqa_metrics.cpp)
 target_link_libraries(graft_metrics PUBLIC graft_common)

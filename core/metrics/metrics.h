@@ -1,14 +1,18 @@
-// VSI-Bench scoring: Mean Relative Accuracy for numeric answers,
-// exact match of the option letter for multiple choice, per-task aggregation
-// with the three relative-direction variants averaged into one task, and the
-// overall score as the unweighted mean of the tasks. Shared by `graft eval`
-// and the tests.
+// VSI-Bench scoring under a named, versioned rule (scoring_rules.h): Mean
+// Relative Accuracy for numeric answers, case-blind exact match of the first
+// word for multiple choice, per-task aggregation with the three
+// relative-direction variants averaged into one task, and the overall score
+// as the unweighted mean of the tasks, each computed in the order and the
+// floating point of the benchmark's reference code so the numbers are the
+// same to the last bit (docs/SCORING.md). Shared by `graft eval`, `graft
+// score` and the tests.
 #pragma once
 
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace graft::metrics {
@@ -28,23 +32,51 @@ const QuestionType& question_type(const std::string& name);
 // The eight tasks, in the benchmark's table order.
 const std::vector<std::string>& benchmark_tasks();
 
-// MRA in [0, 1]: the share of thresholds theta in {0.50, 0.55, ..., 0.95} with
-// |prediction - truth| / |truth| <= 1 - theta.
+// How a rule reads an answer. Both read multiple choice alike; they differ
+// in the number they take from a numeric answer.
+enum class VsibenchRule {
+  // The benchmark authors' code (and lmms-eval until July 2026): the first
+  // space-separated word, trailing dots removed, read as Python's float()
+  // reads it ("3." -> 3, "3cm" -> nothing).
+  Reference,
+  // lmms-eval since July 2026: the first number anywhere or the first run of
+  // English number words, whichever comes first ("There are three" -> 3).
+  LmmsCurrent,
+};
+
+// MRA in [0, 1]: the share of the ten thresholds 1 - theta, theta from
+// numpy.linspace(.5, .95, 10), with |prediction - truth| / truth <= 1 - theta,
+// compared in double precision without slack. The division is by the truth
+// itself, as the reference does (a negative truth passes every threshold); a
+// zero truth is the caller's to refuse.
 double mean_relative_accuracy(double prediction, double truth);
-// The leading number of an answer ("2.1", " 228 cm"), or nothing.
-std::optional<double> parse_number(const std::string& text);
-// The option letter of an answer as VSI-Bench reads it: the first word with a
-// trailing '.' removed ("B", "B.", "B. towel" -> "B").
-std::string option_letter(const std::string& text);
+// The reference's reading of an answer's first word: split at the first ' ',
+// trailing '.' removed, then surrounding whitespace ("b. towel" -> "b",
+// " B" -> "", "3.\n" -> "3.").
+std::string first_word(const std::string& text);
+// Python's float() of a text: surrounding whitespace, a sign, digits with
+// single '_' between them, a fraction, an exponent, or inf/infinity/nan in any
+// case; nothing otherwise (ASCII digits only).
+std::optional<double> python_float(std::string_view text);
+// The number a rule reads from a numeric answer, or nothing.
+std::optional<double> read_number(const std::string& answer, VsibenchRule rule);
+
+// The mean numpy (and so pandas) computes: pairwise summation, then / n.
+double numpy_mean(const std::vector<double>& values);
+// Python's round(x, 6), as current lmms-eval rounds each aggregate.
+double lmms_eval_rounded(double x);
 
 // The score of one answer in [0, 1]. An unreadable prediction scores 0; an
-// unreadable ground truth is InvalidRequest (the question file is at fault).
+// unreadable ground truth, or a zero one against a readable prediction (the
+// reference divides by it and fails), is InvalidRequest: the question file is
+// at fault.
 double score_answer(const std::string& question_type, const std::string& prediction,
-                    const std::string& ground_truth);
+                    const std::string& ground_truth, VsibenchRule rule = VsibenchRule::Reference);
 
 struct TaskScore {
   std::string task;
-  double score = 0;  // percent, 0..100
+  double fraction = 0;  // the reference's 0..1 value
+  double score = 0;     // percent, 0..100: fraction * 100, as the reference reports it
   int questions = 0;
   // For the relative-direction task: each variant's own percent, which are
   // averaged into `score`; empty for the other tasks.
@@ -67,13 +99,15 @@ class Scoreboard {
   // Scores one answer and adds it; returns its score in [0, 1]. An empty
   // prediction is no answer.
   double add_answer(const std::string& question_type, const std::string& prediction,
-                    const std::string& ground_truth);
+                    const std::string& ground_truth, VsibenchRule rule = VsibenchRule::Reference);
 
   // The tasks that have questions, in benchmark order.
   std::vector<TaskScore> tasks() const;
   std::optional<TaskScore> task(const std::string& task) const;
   // Unweighted mean of the task scores present (percent); nothing when empty.
   std::optional<double> overall() const;
+  // The same in 0..1, summed in the reference's order.
+  std::optional<double> overall_fraction() const;
   int questions() const;
   int answered() const;
 
@@ -81,7 +115,7 @@ class Scoreboard {
   //  "overall", "questions", "answered"}
   nlohmann::json to_json() const;
   // The metric keys lmms-eval's vsibench task writes, each task's score as
-  // `scale` * its mean (scale 1: lmms-eval's 0-1; 100: percent):
+  // `scale` * its 0..1 value (scale 1: lmms-eval's 0-1; 100: percent):
   // "<task>_accuracy" for multiple choice, "<task>_mra" for numeric answers,
   // "vsibench_overall" the mean of the tasks present.
   nlohmann::json lmms_eval_metrics(double scale) const;
@@ -89,13 +123,12 @@ class Scoreboard {
   std::string table() const;
 
  private:
-  struct Sum {
-    double total = 0;
-    int count = 0;
+  struct Scores {
+    std::vector<double> all;  // in the order added: the reference's mean sums pairwise
     double answered_total = 0;
     int answered = 0;
   };
-  std::map<std::string, Sum> by_type_;  // question type -> running sum
+  std::map<std::string, Scores> by_type_;  // question type (sorted, as pandas groups) -> scores
 };
 
 }  // namespace graft::metrics

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "metrics/metrics.h"
 
 namespace graft::metrics {
 namespace {
@@ -33,7 +34,7 @@ double unigram_f(const std::string& prediction, const std::string& answer) {
   const auto p = split_words(prediction), a = split_words(answer);
   if (p.empty() || a.empty()) return 0.0;
   const double precision = share_found(p, a), recall = share_found(a, p);
-  return precision + recall == 0 ? 0.0 : 2 * precision * recall / (precision + recall);
+  return precision + recall == 0 ? 0.0 : 2 * (recall * precision) / (recall + precision);
 }
 
 }  // namespace
@@ -61,6 +62,12 @@ bool scanqa_exact_match(const std::string& prediction, const std::vector<std::st
   return std::find(answers.begin(), answers.end(), prediction) != answers.end();
 }
 
+bool scanqa_refined_match(const std::string& prediction, const std::vector<std::string>& answers) {
+  const std::string normalised = normalize_scanqa_answer(prediction);
+  return std::any_of(answers.begin(), answers.end(),
+                     [&](const std::string& answer) { return normalize_scanqa_answer(answer) == normalised; });
+}
+
 double scanqa_f_value(const std::string& prediction, const std::vector<std::string>& answers) {
   if (scanqa_exact_match(prediction, answers)) return 1.0;
   double best = 0;
@@ -78,6 +85,27 @@ std::string scanqa_question_class(std::string_view q) {
   return "Other";
 }
 
+void ScanqaScores::add(const ScanqaItem& item) {
+  const std::vector<std::string> ranked = item.predictions.empty() ? std::vector<std::string>{""} : item.predictions;
+  const std::string& top = ranked.front();
+  ++questions;
+  top1_.push_back(scanqa_exact_match(top, item.answers) ? 1 : 0);
+  top10_.push_back(std::any_of(ranked.begin(), ranked.end(),
+                               [&](const std::string& p) { return scanqa_exact_match(p, item.answers); })
+                       ? 1
+                       : 0);
+  f_.push_back(scanqa_f_value(top, item.answers));
+  em_r_.push_back(scanqa_refined_match(top, item.answers) ? 1 : 0);
+}
+
+void ScanqaScores::finish() {
+  if (questions == 0) return;
+  top1_em = numpy_mean(top1_) * 100;
+  top10_em = numpy_mean(top10_) * 100;
+  f_value = numpy_mean(f_) * 100;
+  em_r = numpy_mean(em_r_) * 100;
+}
+
 ScanqaReport score_scanqa(const std::vector<ScanqaItem>& items) {
   if (items.empty()) throw Error(ErrorKind::InvalidRequest, "no ScanQA questions to score");
   ScanqaReport report;
@@ -87,36 +115,33 @@ ScanqaReport score_scanqa(const std::vector<ScanqaItem>& items) {
       throw Error(ErrorKind::InvalidRequest, "question " + item.question_id + " has no answers",
                   {{"field", "answers"}, {"question_id", item.question_id}});
     }
-    const double em = scanqa_exact_match(item.prediction, item.answers) ? 1.0 : 0.0;
-    const double f = scanqa_f_value(item.prediction, item.answers);
-    report.em1 += em;
-    report.f_value += f;
-    ScanqaClassScore& cls = report.by_class[scanqa_question_class(item.question)];
-    ++cls.questions;
-    cls.em1 += em;
-    cls.f_value += f;
-    corpus.push_back({item.prediction, item.answers});
+    report.all.add(item);
+    report.by_class[scanqa_question_class(item.question)].add(item);
+    corpus.push_back({normalize_scanqa_answer(item.predictions.empty() ? "" : item.predictions.front()), item.answers});
   }
-  report.questions = static_cast<int>(items.size());
-  report.em1 *= 100.0 / report.questions;
-  report.f_value *= 100.0 / report.questions;
-  for (auto& [name, cls] : report.by_class) {
-    cls.em1 *= 100.0 / cls.questions;
-    cls.f_value *= 100.0 / cls.questions;
-  }
+  report.all.finish();
+  for (auto& [name, cls] : report.by_class) cls.finish();
   report.captions = caption_scores(corpus);
   return report;
 }
 
+namespace {
+
+nlohmann::json exact_scores(const ScanqaScores& s) {
+  return {{"questions", s.questions},
+          {"Top1 (EM)", s.top1_em},
+          {"Top10 (EM)", s.top10_em},
+          {"Top1 (F-value)", s.f_value},
+          {"EM-R", s.em_r}};
+}
+
+}  // namespace
+
 nlohmann::json ScanqaReport::to_json() const {
   nlohmann::json out = captions.to_json();
-  out["questions"] = questions;
-  out["EM@1"] = em1;
-  out["F-value"] = f_value;
+  out.update(exact_scores(all));
   nlohmann::json classes = nlohmann::json::object();
-  for (const auto& [name, cls] : by_class) {
-    classes[name] = {{"questions", cls.questions}, {"EM@1", cls.em1}, {"F-value", cls.f_value}};
-  }
+  for (const auto& [name, cls] : by_class) classes[name] = exact_scores(cls);
   out["classes"] = classes;
   return out;
 }
@@ -128,10 +153,12 @@ std::string ScanqaReport::table() const {
     std::snprintf(line, sizeof line, "%-24s %8.2f\n", name, value);
     out += line;
   };
-  std::snprintf(line, sizeof line, "%-24s %8d\n", "questions", questions);
+  std::snprintf(line, sizeof line, "%-24s %8d\n", "questions", all.questions);
   out += line;
-  row("EM@1", em1);
-  row("F-value (lemma-free)", f_value);
+  row("Top1 (EM)", all.top1_em);
+  row("Top10 (EM)", all.top10_em);
+  row("Top1 (F-value) lemma-free", all.f_value);
+  row("EM-R (normalised)", all.em_r);
   row("BLEU-1", captions.bleu[0]);
   row("BLEU-2", captions.bleu[1]);
   row("BLEU-3", captions.bleu[2]);
@@ -139,10 +166,12 @@ std::string ScanqaReport::table() const {
   row("METEOR (exact+stem)", captions.meteor);
   row("ROUGE-L", captions.rouge_l);
   row("CIDEr", captions.cider);
-  std::snprintf(line, sizeof line, "%-24s %9s %8s %8s\n", "class", "questions", "EM@1", "F-value");
+  std::snprintf(line, sizeof line, "%-24s %9s %8s %8s %8s %8s\n", "class", "questions", "Top1 EM", "Top10 EM",
+                "F-value", "EM-R");
   out += line;
   for (const auto& [name, cls] : by_class) {
-    std::snprintf(line, sizeof line, "%-24s %9d %8.2f %8.2f\n", name.c_str(), cls.questions, cls.em1, cls.f_value);
+    std::snprintf(line, sizeof line, "%-24s %9d %8.2f %8.2f %8.2f %8.2f\n", name.c_str(), cls.questions, cls.top1_em,
+                  cls.top10_em, cls.f_value, cls.em_r);
     out += line;
   }
   return out;

@@ -1,4 +1,4 @@
-// VSI-Bench scoring: MRA thresholds, answer reading, per-task aggregation.
+// VSI-Bench scoring: answer reading under each rule, per-task aggregation.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,58 +9,40 @@
 namespace graft::metrics {
 namespace {
 
-TEST(MeanRelativeAccuracy, CountsThePassedThresholds) {
-  EXPECT_DOUBLE_EQ(mean_relative_accuracy(2.0, 2.0), 1.0);
-  // 5 % off passes every threshold down to theta = 0.95 (the boundary counts).
-  EXPECT_DOUBLE_EQ(mean_relative_accuracy(2.1, 2.0), 1.0);
-  EXPECT_DOUBLE_EQ(mean_relative_accuracy(1.9, 2.0), 1.0);
-  // 7 % off misses only theta = 0.95; 10 % off too.
-  EXPECT_DOUBLE_EQ(mean_relative_accuracy(2.14, 2.0), 0.9);
-  EXPECT_DOUBLE_EQ(mean_relative_accuracy(2.2, 2.0), 0.9);
-  EXPECT_DOUBLE_EQ(mean_relative_accuracy(1.8, 2.0), 0.9);
-  EXPECT_DOUBLE_EQ(mean_relative_accuracy(2.5, 2.0), 0.6);  // 25 %: theta <= 0.75
-  EXPECT_DOUBLE_EQ(mean_relative_accuracy(3.0, 2.0), 0.1);  // 50 %: only theta = 0.5
-  EXPECT_DOUBLE_EQ(mean_relative_accuracy(3.02, 2.0), 0.0);
-  EXPECT_DOUBLE_EQ(mean_relative_accuracy(-2.0, 2.0), 0.0);
+// The per-answer numbers themselves are pinned by the reference's own output
+// in vsibench_golden_test.cpp; these check the readings' edges by name.
+TEST(FirstWord, SplitsAtTheFirstSpaceOnly) {
+  EXPECT_EQ(first_word("B. towel"), "B");
+  EXPECT_EQ(first_word(" B"), "");  // a leading space leaves an empty first word
+  EXPECT_EQ(first_word("B\nbecause"), "B\nbecause");
+  EXPECT_EQ(first_word("3.\n"), "3.");  // the dots go before the whitespace
 }
 
-TEST(MeanRelativeAccuracy, ZeroTruthAndNonFiniteInput) {
-  EXPECT_DOUBLE_EQ(mean_relative_accuracy(0.0, 0.0), 1.0);
-  EXPECT_DOUBLE_EQ(mean_relative_accuracy(0.01, 0.0), 0.0);
-  EXPECT_DOUBLE_EQ(mean_relative_accuracy(NAN, 2.0), 0.0);
-  EXPECT_DOUBLE_EQ(mean_relative_accuracy(INFINITY, 2.0), 0.0);
+TEST(PythonFloat, AcceptsWhatFloatAccepts) {
+  EXPECT_EQ(python_float("3."), 3.0);
+  EXPECT_EQ(python_float(" +1_000 "), 1000.0);
+  EXPECT_EQ(python_float(".5e1"), 5.0);
+  EXPECT_TRUE(std::isinf(*python_float("-Infinity")));
+  EXPECT_TRUE(std::isnan(*python_float("nan")));
+  EXPECT_TRUE(std::isinf(*python_float("1e999")));
+  for (const char* bad : {"3cm", "1__0", "_1", "1_", ".", "1e", "- 3", "", "0x10", "3,0"}) {
+    EXPECT_FALSE(python_float(bad).has_value()) << bad;
+  }
 }
 
-TEST(ParseNumber, ReadsTheLeadingNumber) {
-  EXPECT_EQ(parse_number("2.1"), 2.1);
-  EXPECT_EQ(parse_number(" 228 cm"), 228.0);
-  EXPECT_EQ(parse_number("+3"), 3.0);
-  EXPECT_EQ(parse_number("-1.5"), -1.5);
-  EXPECT_EQ(parse_number("1e3"), 1000.0);
-  EXPECT_FALSE(parse_number("about 3").has_value());
-  EXPECT_FALSE(parse_number("").has_value());
-  EXPECT_FALSE(parse_number("inf").has_value());
-  EXPECT_FALSE(parse_number("nan").has_value());
+TEST(ReadNumber, TheRulesPartOnWordsAndUnits) {
+  EXPECT_FALSE(read_number("3cm", VsibenchRule::Reference).has_value());
+  EXPECT_EQ(read_number("3cm", VsibenchRule::LmmsCurrent), 3.0);
+  EXPECT_FALSE(read_number("There are three", VsibenchRule::Reference).has_value());
+  EXPECT_EQ(read_number("There are three", VsibenchRule::LmmsCurrent), 3.0);
+  EXPECT_EQ(read_number("three hundred and twenty-one", VsibenchRule::LmmsCurrent), 321.0);
+  EXPECT_EQ(read_number("one apple, room 2", VsibenchRule::LmmsCurrent), 1.0);
 }
 
-TEST(OptionLetter, FirstWordWithoutTrailingDots) {
-  EXPECT_EQ(option_letter("B"), "B");
-  EXPECT_EQ(option_letter("B."), "B");
-  EXPECT_EQ(option_letter("  B. towel"), "B");
-  EXPECT_EQ(option_letter(""), "");
-}
-
-TEST(ScoreAnswer, NumericTasksUseMra) {
-  EXPECT_DOUBLE_EQ(score_answer("object_size_estimation", "227.6", "228"), 1.0);
-  EXPECT_DOUBLE_EQ(score_answer("object_abs_distance", "0.44", "0.4"), 0.9);
-  EXPECT_DOUBLE_EQ(score_answer("object_counting", "3", "2"), 0.1);
-  EXPECT_DOUBLE_EQ(score_answer("room_size_estimation", "no idea", "30.2"), 0.0);
-}
-
-TEST(ScoreAnswer, MultipleChoiceIsExactMatchOfTheLetter) {
-  EXPECT_DOUBLE_EQ(score_answer("object_rel_distance", "B. towel", "B"), 1.0);
+TEST(ScoreAnswer, MultipleChoiceIgnoresCase) {
+  EXPECT_DOUBLE_EQ(score_answer("obj_appearance_order", "b", "B"), 1.0);
+  EXPECT_DOUBLE_EQ(score_answer("object_rel_distance", "b. towel", "B"), 1.0);
   EXPECT_DOUBLE_EQ(score_answer("route_planning", "C", "B"), 0.0);
-  EXPECT_DOUBLE_EQ(score_answer("obj_appearance_order", "b", "B"), 0.0);  // case-sensitive, as VSI-Bench
 }
 
 TEST(ScoreAnswer, BadQuestionDataIsInvalidRequest) {
@@ -79,6 +61,8 @@ TEST(ScoreAnswer, BadQuestionDataIsInvalidRequest) {
     EXPECT_EQ(e.details()["field"], "ground_truth");
   }
   EXPECT_THROW(score_answer("object_rel_distance", "A", " "), Error);
+  // The reference divides by the ground truth: a zero one cannot be scored.
+  EXPECT_THROW(score_answer("object_counting", "0", "0"), Error);
 }
 
 TEST(Scoreboard, RelativeDirectionVariantsWeighEqually) {

@@ -1,4 +1,4 @@
-// ScanQA's EM@1, its lemma-free F-value, question classes and answer normalisation.
+// ScanQA's Top1/Top10 EM, EM-R, its lemma-free F-value, question classes and answer normalisation.
 #include "metrics/scanqa_metrics.h"
 
 #include <gtest/gtest.h>
@@ -30,6 +30,18 @@ TEST(ScanqaFValue, BestUnigramHarmonicMeanOverAnswers) {
   EXPECT_EQ(scanqa_f_value("", {"chair"}), 0.0);
 }
 
+TEST(ScanqaScore, RawExactMatchBesideTheRefinedOne) {
+  // score.py compares the answers as given: "Brown." is no "brown"; EM-R
+  // normalises both sides; Top10 finds the right answer third.
+  const ScanqaReport r = score_scanqa({{"q1", "What color is the chair?", {"brown"}, {"Brown."}},
+                                       {"q2", "What is it?", {"chair"}, {"table", "desk", "chair"}}});
+  EXPECT_DOUBLE_EQ(r.all.top1_em, 0.0);
+  EXPECT_DOUBLE_EQ(r.all.top10_em, 50.0);
+  EXPECT_DOUBLE_EQ(r.all.em_r, 50.0);
+  EXPECT_TRUE(scanqa_refined_match("The Brown chair!", {"the brown chair"}));
+  EXPECT_FALSE(scanqa_exact_match("The Brown chair!", {"the brown chair"}));
+}
+
 TEST(ScanqaQuestionClass, TheScorersFirstMatchRules) {
   EXPECT_EQ(scanqa_question_class("Where is the brown chair placed?"), "Place");
   EXPECT_EQ(scanqa_question_class("How many chairs are there?"), "Number");
@@ -49,25 +61,27 @@ TEST(ScanqaScore, WorkedTwoQuestionRun) {
   // BLEU-1: c = 1 + 3, r = 1 + 2 (closest), c > r; clipped 1-grams 1 + 2 = 3: 3/4 = 75.
   // ROUGE-L: q1 1; q2 P = max(2/3, 1/3), R = max(1, 1/2):
   //   2.44 (2/3) / (1 + 1.44 (2/3)) = 0.829932; mean 0.914966 -> 91.4966.
-  const ScanqaReport r = score_scanqa({{"q1", "What color is the chair?", {"brown"}, "brown"},
-                                       {"q2", "Where is the lamp?", {"on table", "on desk"}, "on the table"}});
-  EXPECT_EQ(r.questions, 2);
-  EXPECT_DOUBLE_EQ(r.em1, 50.0);
-  EXPECT_NEAR(r.f_value, 90.0, 1e-9);
+  const ScanqaReport r = score_scanqa({{"q1", "What color is the chair?", {"brown"}, {"brown"}},
+                                       {"q2", "Where is the lamp?", {"on table", "on desk"}, {"on the table"}}});
+  EXPECT_EQ(r.all.questions, 2);
+  EXPECT_DOUBLE_EQ(r.all.top1_em, 50.0);
+  EXPECT_DOUBLE_EQ(r.all.top10_em, 50.0);
+  EXPECT_DOUBLE_EQ(r.all.em_r, 50.0);
+  EXPECT_NEAR(r.all.f_value, 90.0, 1e-9);
   EXPECT_NEAR(r.captions.bleu[0], 75.0, 1e-6);
   EXPECT_NEAR(r.captions.rouge_l, 100 * (1 + 2.44 * (2.0 / 3) / (1 + 1.44 * 2.0 / 3)) / 2, 1e-9);
-  EXPECT_DOUBLE_EQ(r.by_class.at("Color").em1, 100.0);
-  EXPECT_DOUBLE_EQ(r.by_class.at("Place").em1, 0.0);
+  EXPECT_DOUBLE_EQ(r.by_class.at("Color").top1_em, 100.0);
+  EXPECT_DOUBLE_EQ(r.by_class.at("Place").top1_em, 0.0);
   EXPECT_NEAR(r.by_class.at("Place").f_value, 80.0, 1e-9);
   const auto json = r.to_json();
-  EXPECT_EQ(json["EM@1"], 50.0);
+  EXPECT_EQ(json["Top1 (EM)"], 50.0);
   EXPECT_EQ(json["classes"]["Place"]["questions"], 1);
   EXPECT_NE(r.table().find("METEOR (exact+stem)"), std::string::npos);
 }
 
 TEST(ScanqaScore, RefusesQuestionsWithoutAnswers) {
   EXPECT_THROW(score_scanqa({}), Error);
-  EXPECT_THROW(score_scanqa({{"q1", "What is it?", {}, "chair"}}), Error);
+  EXPECT_THROW(score_scanqa({{"q1", "What is it?", {}, {"chair"}}}), Error);
 }
 
 }  // namespace
