@@ -39,6 +39,17 @@ struct Located {
   std::string where;  // "file" or "file:line"
 };
 
+// An lmms-eval sample line holds the document vsibench's process_results
+// returned under its metric key: one key before April 2026, one per metric since.
+const json* lmms_eval_document(const json& record) {
+  if (!record.is_object() || !record.contains("doc_id")) return nullptr;
+  for (const char* key : {"vsibench_score", "vsibench_overall"}) {
+    const auto it = record.find(key);
+    if (it != record.end() && it->is_object()) return &*it;
+  }
+  return nullptr;
+}
+
 std::vector<Located> located_records(const std::string& path) {
   const std::string content = read_file(path);
   std::vector<Located> out;
@@ -49,7 +60,10 @@ std::vector<Located> located_records(const std::string& path) {
   if (lines) {
     try {
       const json whole = json_input::parse(content, file_limits());
-      if (!whole.contains("questions")) return {{whole, path}};
+      if (!whole.contains("questions")) {
+        const json* doc = lmms_eval_document(whole);
+        return {{doc ? json(*doc) : whole, path}};
+      }
       lines = false;
     } catch (const InputError&) {
     }
@@ -72,7 +86,9 @@ std::vector<Located> located_records(const std::string& path) {
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     const std::string where = path + ":" + std::to_string(n);
     try {
-      out.push_back({json_input::parse(line, file_limits()), where});
+      json record = json_input::parse(line, file_limits());
+      if (const json* doc = lmms_eval_document(record)) record = json(*doc);
+      out.push_back({std::move(record), where});
     } catch (const InputError& e) {
       throw std::runtime_error(where + ": " + e.where() + ": " + e.problem());
     }
@@ -135,6 +151,8 @@ std::vector<VsibenchQuestion> read_vsibench(const std::string& path) {
     q.question = r.field("question").nonempty_string();
     q.ground_truth = text_or_number(r.field("ground_truth"));
     q.options = strings_or_empty(r, "options");
+    if (auto dataset = r.optional("dataset")) q.dataset = dataset->string();
+    if (auto id = r.optional("id")) q.id = id->integer(0);
     return q;
   });
 }
@@ -155,25 +173,36 @@ std::vector<ScanqaQuestion> read_scanqa(const std::string& path) {
   });
 }
 
-std::map<std::string, std::string> read_predictions(const std::string& path, const std::string& benchmark) {
-  std::map<std::string, std::string> out;
-  const auto rows = read_each<std::pair<std::string, std::string>>(path, [&](const Reader& r) {
+std::map<std::string, std::vector<std::string>> read_predictions(const std::string& path, const std::string& benchmark) {
+  std::map<std::string, std::vector<std::string>> out;
+  using Row = std::pair<std::string, std::vector<std::string>>;
+  const auto rows = read_each<Row>(path, [&](const Reader& r) {
     r.expect_object();
-    std::string answer;
-    if (auto top = r.optional("answer_top10")) {
-      answer = top->size() ? top->at(0).string() : "";
+    std::vector<std::string> answers;
+    if (r.optional("answer_top10")) {
+      answers = strings_or_empty(r, "answer_top10");
     } else if (auto prediction = r.optional("prediction")) {
-      answer = text_or_number(*prediction);
+      answers = {text_or_number(*prediction)};
     } else {
-      answer = text_or_number(r.field("answer"));
+      answers = {text_or_number(r.field("answer"))};
     }
-    if (benchmark == "scanqa") return std::make_pair(r.field("question_id").nonempty_string(), answer);
-    return std::make_pair(vsibench_key(r.field("scene_name").nonempty_string(), r.field("question").string(),
-                                       strings_or_empty(r, "options")),
-                          answer);
+    if (benchmark == "scanqa") return Row(r.field("question_id").nonempty_string(), answers);
+    return Row(vsibench_key(r.field("scene_name").nonempty_string(), r.field("question").string(),
+                            strings_or_empty(r, "options")),
+               answers);
   });
-  for (const auto& [key, answer] : rows) out[key] = answer;
+  for (const auto& [key, answers] : rows) out[key] = answers;
   return out;
+}
+
+bool is_lmms_eval_samples(const std::string& path) {
+  const std::string content = read_file(path);
+  const std::string first = content.substr(0, content.find('\n'));
+  try {
+    return lmms_eval_document(json_input::parse(first, file_limits())) != nullptr;
+  } catch (const InputError&) {
+    return false;
+  }
 }
 
 }  // namespace graft::cli

@@ -7,6 +7,7 @@
 
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,8 @@ std::vector<nlohmann::json> read_records(const std::string& path);
 struct VsibenchQuestion {
   std::string scene_name, question_type, question, ground_truth;
   std::vector<std::string> options;
+  std::string dataset;          // "scannet", "arkitscenes", ...; empty when the file has none
+  std::optional<long long> id;  // VSI-Bench's question id, when the file has it
   // Matches a prediction to its question: scene, question text and options
   // (VSI-Bench's files carry no question id).
   std::string key() const;
@@ -32,10 +35,15 @@ struct ScanqaQuestion {
 };
 std::vector<ScanqaQuestion> read_scanqa(const std::string& path);
 
-// Predictions by key: for ScanQA the question_id, with the answer from
-// "answer_top10"[0] (ScanQA's own prediction files), "prediction" or "answer";
-// for VSI-Bench VsibenchQuestion::key() of the record's scene_name, question
-// and options, with the answer from "prediction" or "answer".
-std::map<std::string, std::string> read_predictions(const std::string& path, const std::string& benchmark);
+// Predictions by key, each the ranked answers (one unless ScanQA's
+// "answer_top10" gives more): for ScanQA the question_id, the answers from
+// "answer_top10" (ScanQA's pred.json), "prediction" or "answer"; for VSI-Bench
+// VsibenchQuestion::key() of the record's scene_name, question and options,
+// the answer from "prediction" or "answer". A line of an lmms-eval samples
+// file is read as the processed document it holds under "vsibench_score"
+// (lmms-eval before April 2026) or "vsibench_overall" (since).
+std::map<std::string, std::vector<std::string>> read_predictions(const std::string& path, const std::string& benchmark);
+// The file is an lmms-eval samples file (its questions and answers are in it).
+bool is_lmms_eval_samples(const std::string& path);
 
 }  // namespace graft::cli

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "metrics/scoring_rules.h"
+
 namespace graft::cli {
 
 struct Options {
@@ -14,12 +16,19 @@ struct Options {
   std::string report;     // eval: the legacy report file
   std::string output;     // eval: results folder; score: JSON file; report: file prefix
   std::string benchmark;  // score / eval: vsibench or scanqa
+  std::string scoring;    // score / eval: a rule of metrics/scoring_rules.h; empty: the benchmark's default
+  std::string output_format = "graft";  // eval: graft or lmms-eval
+  std::string model;      // eval, lmms-eval format: the model folder; empty: from the method and backbone
   std::vector<std::string> options, positional;
   int k = 0, limit = 0, timeout_s = 120, concurrency = 1;
   bool raw_json = false;
+  bool mixed_scoring = false;  // report: allow runs scored by different rules in one table
 };
 
 [[noreturn]] void usage_error(const std::string& message);
 Options parse_args(int argc, char** argv);
+// The rule --scoring names for the benchmark (its default when empty); an
+// unknown one is a usage error naming the known ones.
+const metrics::ScoringRule& scoring_rule_of(const Options& o);
 
 }  // namespace graft::cli

@@ -10,10 +10,12 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
 #include "benchmark_files.h"
+#include "lmms_eval_output.h"
 #include "common/json_input.h"
 #include "metrics/metrics.h"
 #include "metrics/scanqa_metrics.h"
@@ -34,6 +36,8 @@ struct EvalQuestion {
   std::string key;  // matches a sample line to its question on resume
   std::string scene, question, question_type, ground_truth, question_id;
   std::vector<std::string> options, answers;
+  std::string dataset;  // VSI-Bench's source dataset, when the file names it
+  std::optional<long long> id;
 };
 
 std::vector<EvalQuestion> load_questions(const Options& o) {
@@ -41,11 +45,12 @@ std::vector<EvalQuestion> load_questions(const Options& o) {
   for (const std::string& path : o.positional) {
     if (o.benchmark == "scanqa") {
       for (ScanqaQuestion& q : read_scanqa(path)) {
-        out.push_back({q.question_id, q.scene_id, q.question, "", "", q.question_id, {}, std::move(q.answers)});
+        out.push_back({q.question_id, q.scene_id, q.question, "", "", q.question_id, {}, std::move(q.answers), "", {}});
       }
     } else {
       for (VsibenchQuestion& q : read_vsibench(path)) {
-        out.push_back({q.key(), q.scene_name, q.question, q.question_type, q.ground_truth, "", q.options, {}});
+        out.push_back({q.key(), q.scene_name, q.question, q.question_type, q.ground_truth, "", q.options, {},
+                       q.dataset, q.id});
       }
     }
   }
@@ -88,9 +93,24 @@ std::string answer_text(const json& answer) {
   return answer.is_string() ? answer.get<std::string>() : answer.dump();
 }
 
+// Scores a sample line under the rule (again, for lines an earlier run wrote).
+void rescore(const metrics::ScoringRule& rule, json& line) {
+  const std::string prediction = line.value("prediction", std::string());
+  if (rule.benchmark == "scanqa") {
+    const std::vector<std::string> answers = line.value("answers", std::vector<std::string>{});
+    const bool scored = !answers.empty();
+    line["score"] = scored && metrics::scanqa_exact_match(prediction, answers) ? 1.0 : 0.0;
+    line["em_r"] = scored && metrics::scanqa_refined_match(prediction, answers) ? 1.0 : 0.0;
+    line["f_value"] = scored ? metrics::scanqa_f_value(prediction, answers) : 0.0;
+  } else {
+    line["score"] = metrics::score_answer(line["question_type"], prediction, line["ground_truth"], rule.vsibench);
+  }
+  line["scoring"] = rule.label();
+}
+
 // One question's sample line, scored.
-json sample(const Options& o, const EvalQuestion& q, size_t doc_id, const Reply& reply, int attempts,
-            double client_ms) {
+json sample(const Options& o, const metrics::ScoringRule& rule, const EvalQuestion& q, size_t doc_id,
+            const Reply& reply, int attempts, double client_ms) {
   json line = {{"doc_id", doc_id}, {"key", q.key}, {"scene_name", q.scene}, {"question", q.question},
                {"options", q.options}, {"status", reply.status}, {"attempts", attempts}};
   if (o.benchmark == "scanqa") {
@@ -104,7 +124,6 @@ json sample(const Options& o, const EvalQuestion& q, size_t doc_id, const Reply&
   std::string prediction;
   if (reply.status == 200) {
     prediction = answer_text(reply.body.value("answer", json()));
-    if (o.benchmark == "scanqa") prediction = metrics::normalize_scanqa_answer(prediction);
     line["module"] = reply.body.value("module", "");
     line["family"] = reply.body.value("family", "");
     line["needs_model"] = reply.body.value("needs_model", false);
@@ -121,12 +140,8 @@ json sample(const Options& o, const EvalQuestion& q, size_t doc_id, const Reply&
   }
   line["timings_ms"]["client"] = client_ms;
   line["prediction"] = prediction;
-  if (o.benchmark == "scanqa") {
-    line["score"] = q.answers.empty() ? 0.0 : (metrics::scanqa_exact_match(prediction, q.answers) ? 1.0 : 0.0);
-    line["f_value"] = q.answers.empty() ? 0.0 : metrics::scanqa_f_value(prediction, q.answers);
-  } else {
-    line["score"] = metrics::score_answer(q.question_type, prediction, q.ground_truth);
-  }
+  if (o.benchmark == "scanqa") line["answer_top10"] = {prediction};
+  rescore(rule, line);
   return line;
 }
 
@@ -199,7 +214,8 @@ json score(const Options& o, const std::vector<json>& lines, json& legacy_report
   if (o.benchmark == "scanqa") {
     std::vector<metrics::ScanqaItem> items;
     for (const json& line : lines) {
-      items.push_back({line["question_id"], line["question"], line["answers"], line["prediction"]});
+      items.push_back({line["question_id"], line["question"], line["answers"],
+                       line.value("answer_top10", std::vector<std::string>{line.value("prediction", "")})});
     }
     const metrics::ScanqaReport report = metrics::score_scanqa(items);
     std::cout << report.table();
@@ -227,6 +243,29 @@ json score(const Options& o, const std::vector<json>& lines, json& legacy_report
           {"tasks", board.to_json()["tasks"]}};
 }
 
+// The run as lmms-eval writes one: each question's document as VSI-Bench's
+// dataset has it (its id, else the question's place in the run).
+LmmsEvalRun lmms_eval_run(const Options& o, const metrics::ScoringRule& rule, const std::vector<EvalQuestion>& questions,
+                          const std::vector<json>& lines) {
+  LmmsEvalRun run;
+  run.model = o.model.empty() ? "graft_" + o.method + "_" + o.backbone : o.model;
+  run.rule = &rule;
+  run.config = {{"model", run.model},
+                {"model_args", "server=" + o.server + ",backbone=" + o.backbone + ",routing=" + o.routing +
+                                   ",method=" + o.method + ",k=" + std::to_string(o.k)},
+                {"batch_size", o.concurrency},
+                {"limit", o.limit > 0 ? json(o.limit) : json(nullptr)},
+                {"bootstrap_iters", 0},
+                {"gen_kwargs", ""}};
+  for (size_t i = 0; i < questions.size(); ++i) {
+    const EvalQuestion& q = questions[i];
+    const auto doc = vsibench_document(q.id ? *q.id : static_cast<long long>(i), q.dataset, q.scene, q.question_type,
+                                       q.question, q.options, q.ground_truth);
+    run.samples.push_back({doc, lines[i].value("prediction", std::string()), lines[i]["score"].get<double>()});
+  }
+  return run;
+}
+
 void write_json(const fs::path& path, const json& value) {
   std::ofstream out(path);
   out << value.dump(2) << "\n";
@@ -240,6 +279,11 @@ int run_eval(const Options& given) {
   if (o.benchmark.empty()) o.benchmark = "vsibench";
   if (o.positional.empty()) usage_error("eval needs at least one questions file");
   o.raw_json = true;  // the evidence, for the samples' summary
+  const metrics::ScoringRule& rule = scoring_rule_of(o);
+  if (o.output_format == "lmms-eval" && o.benchmark != "vsibench") {
+    usage_error("--output-format lmms-eval writes VSI-Bench runs only (lmms-eval has no ScanQA task)");
+  }
+  if (o.output_format == "lmms-eval" && o.output.empty()) usage_error("--output-format lmms-eval needs --output DIR");
   const std::vector<EvalQuestion> questions = load_questions(o);
 
   const fs::path samples_path = o.output.empty() ? fs::path() : fs::path(o.output) / ("samples_" + o.benchmark + ".jsonl");
@@ -272,7 +316,7 @@ int run_eval(const Options& given) {
       const Reply reply = ask(client, o, q, attempts);
       const double ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
       if (reply.status == 0) throw std::runtime_error(error_message(reply.body));
-      json line = sample(o, q, pending[n], reply, attempts, ms);
+      json line = sample(o, rule, q, pending[n], reply, attempts, ms);
       std::lock_guard<std::mutex> lock(mutex);
       if (samples_out.is_open()) samples_out << line.dump() << "\n" << std::flush;
       progress.completed(reply.status != 200);
@@ -301,7 +345,8 @@ int run_eval(const Options& given) {
   int errors = 0, needs_model = 0;
   std::map<std::string, int> unresolved;  // phrase -> questions naming it
   for (const EvalQuestion& q : questions) {
-    const json& line = done.at(q.key);
+    json& line = done.at(q.key);
+    rescore(rule, line);  // an earlier run may have scored under another rule
     errors += line.value("status", 0) != 200 ? 1 : 0;
     needs_model += line.value("needs_model", false) ? 1 : 0;
     for (const json& phrase : line.value("unresolved", json::array())) ++unresolved[phrase.get<std::string>()];
@@ -323,12 +368,17 @@ int run_eval(const Options& given) {
   if (!o.output.empty()) {
     results["n-samples"] = {{o.benchmark, {{"original", questions.size()}, {"effective", questions.size()}}}};
     results["config"] = config;
+    results["scoring"] = rule.to_json();
     results["graft"] = {{"errors", errors}, {"needs_model", needs_model}, {"seconds", seconds},
                         {"asked", progress.asked()}, {"questions_per_second", rate},
                         {"unresolved_phrases", unresolved}};
     write_json(fs::path(o.output) / "results.json", results);
     std::cerr << "results in " << (fs::path(o.output) / "results.json").string() << " and " << samples_path.string()
               << "\n";
+  }
+  if (o.output_format == "lmms-eval") {
+    const LmmsEvalFiles files = write_lmms_eval(o.output, lmms_eval_run(o, rule, questions, lines));
+    std::cerr << "lmms-eval files: " << files.results.string() << " and " << files.samples.string() << "\n";
   }
   if (!o.report.empty()) {
     legacy["backbone"] = o.backbone;

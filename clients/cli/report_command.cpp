@@ -36,13 +36,15 @@ const std::vector<Metric>& metrics_of(const std::string& benchmark) {
       {"route_planning_accuracy", "Route Plan", 28.9},    {"obj_appearance_order_accuracy", "App. Order", 46.8},
       {"vsibench_overall", "Overall", 50.0}};
   static const std::vector<Metric> scanqa = {
-      {"EM@1", "EM@1", -1},     {"F-value", "F-value", -1}, {"BLEU-1", "BLEU-1", 34.2}, {"BLEU-4", "BLEU-4", 9.8},
+      {"Top1 (EM)", "Top1 EM", -1}, {"EM-R", "EM-R", -1}, {"Top1 (F-value)", "F-value", -1},
+      {"BLEU-1", "BLEU-1", 34.2}, {"BLEU-4", "BLEU-4", 9.8},
       {"METEOR", "METEOR", 21.7}, {"ROUGE-L", "ROUGE-L", 38.0}, {"CIDEr", "CIDEr", 73.6}};
   return benchmark == "scanqa" ? scanqa : vsibench;
 }
 
 struct Run {
   std::string label;
+  std::string scoring;  // "vsibench v1"; older results.json files do not say
   std::map<std::string, double> percent;  // metric key -> value
 };
 
@@ -67,7 +69,12 @@ Run read_run(const std::string& given, std::string& benchmark) {
   const json config = doc.value("config", json::object());
   run.label = path.parent_path().filename().string();
   if (run.label.empty()) run.label = path.stem().string();
-  run.label += " (" + config.value("backbone", std::string("?")) + ", " + config.value("method", std::string("?")) + ")";
+  const json scoring = doc.value("scoring", json::object());
+  run.scoring = scoring.contains("name") ? scoring.value("name", std::string()) + " v" +
+                                               std::to_string(scoring.value("version", 0))
+                                         : "unrecorded";
+  run.label += " (" + config.value("backbone", std::string("?")) + ", " + config.value("method", std::string("?")) +
+               "; scoring " + run.scoring + ")";
   for (const auto& [key, value] : by_benchmark.begin()->items()) {
     const std::string bare = key.substr(0, key.rfind(",none"));
     if (value.is_number()) run.percent[bare] = value.get<double>();
@@ -205,6 +212,15 @@ int run_report(const Options& o) {
   std::string benchmark;
   std::vector<Run> runs;
   for (const std::string& path : o.positional) runs.push_back(read_run(path, benchmark));
+  // Numbers scored by different rules are not comparable: say so or refuse.
+  std::map<std::string, std::string> rules;  // scoring -> first run with it
+  for (const Run& run : runs) rules.emplace(run.scoring, run.label);
+  if (rules.size() > 1 && !o.mixed_scoring) {
+    std::string named;
+    for (const auto& [rule, label] : rules) named += (named.empty() ? "" : "; ") + rule + " (" + label + ")";
+    throw std::runtime_error("the runs were scored by different rules: " + named +
+                             "; rescore them under one (graft score --scoring NAME) or pass --mixed-scoring");
+  }
 
   // The metrics some run reports, in the benchmark's table order.
   std::vector<const Metric*> shown;
@@ -237,7 +253,14 @@ int run_report(const Options& o) {
   const std::string prefix = o.output.empty() ? "report" : o.output;
   write_png(prefix + ".png", layout, shown, series);
   std::ofstream(prefix + ".svg") << svg(layout, shown, series);
-  const std::string table = markdown(shown, series);
+  std::string table = markdown(shown, series);
+  if (rules.size() > 1) {
+    table += "\nNote: these runs were scored by different rules (";
+    for (auto it = rules.begin(); it != rules.end(); ++it) table += (it == rules.begin() ? "" : ", ") + it->first;
+    table += "); their numbers are not comparable.\n";
+  } else {
+    table += "\nScoring: " + rules.begin()->first + ".\n";
+  }
   std::ofstream(prefix + ".md") << table;
   std::cout << table;
   std::cerr << "report written to " << prefix << ".png, " << prefix << ".svg and " << prefix << ".md\n";

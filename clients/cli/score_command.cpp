@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "benchmark_files.h"
+#include "lmms_eval_output.h"
 #include "metrics/metrics.h"
 #include "metrics/scanqa_metrics.h"
 
@@ -19,52 +20,70 @@ const char* kMeteorNote =
     "paraphrase table, weighs function words apart, stems with Snowball and searches for the alignment "
     "with the fewest chunks, so its scores are higher where answers use synonyms or paraphrases";
 const char* kFValueNote = "the F-value compares words as written; ScanQA's scorer lemmatises them with WordNet first";
+const char* kEmRNote =
+    "EM-R is the refined exact match of later generative-model papers: both sides lower-cased, first line only, "
+    "punctuation dropped; Top1 (EM) and Top10 (EM) compare the answers as given, as ScanQA's scorer does";
+
+using Predictions = std::map<std::string, std::vector<std::string>>;
 
 // Counts the predictions no gold question asked for.
 template <typename Keys>
-int unmatched(const std::map<std::string, std::string>& predictions, const Keys& gold_keys) {
+int unmatched(const Predictions& predictions, const Keys& gold_keys) {
   int n = 0;
   for (const auto& entry : predictions) n += gold_keys.count(entry.first) ? 0 : 1;
   return n;
 }
 
-json score_scanqa_files(const Options& o, const std::map<std::string, std::string>& predictions) {
+// The gold files: those given, or the predictions file itself when it is an
+// lmms-eval samples file (each line carries its question).
+std::vector<std::string> gold_files(const Options& o) {
+  if (o.positional.size() > 1) return {o.positional.begin() + 1, o.positional.end()};
+  if (o.benchmark == "vsibench" && is_lmms_eval_samples(o.positional[0])) return {o.positional[0]};
+  usage_error("score needs PREDICTIONS and at least one GOLD file (an lmms-eval samples file is its own)");
+}
+
+json score_scanqa_files(const std::vector<std::string>& gold, const Predictions& predictions) {
   std::vector<metrics::ScanqaItem> items;
   std::map<std::string, bool> asked;
   int missing = 0;
-  for (size_t g = 1; g < o.positional.size(); ++g) {
-    for (const ScanqaQuestion& q : read_scanqa(o.positional[g])) {
+  for (const std::string& path : gold) {
+    for (const ScanqaQuestion& q : read_scanqa(path)) {
       if (q.answers.empty()) {
-        throw std::runtime_error(o.positional[g] + ": question " + q.question_id +
+        throw std::runtime_error(path + ": question " + q.question_id +
                                  " has no answers (ScanQA's test splits cannot be scored)");
       }
       const auto it = predictions.find(q.question_id);
       if (it == predictions.end()) ++missing;
-      const std::string prediction = it == predictions.end() ? "" : metrics::normalize_scanqa_answer(it->second);
-      items.push_back({q.question_id, q.question, q.answers, prediction});
+      items.push_back({q.question_id, q.question, q.answers,
+                       it == predictions.end() ? std::vector<std::string>{} : it->second});
       asked[q.question_id] = true;
     }
   }
   const metrics::ScanqaReport report = metrics::score_scanqa(items);
   std::cout << report.table();
-  json out = {{"scores", report.to_json()},
-              {"notes", {{"METEOR", kMeteorNote}, {"F-value", kFValueNote}}},
-              {"questions", report.questions},
-              {"missing", missing},
-              {"unmatched", unmatched(predictions, asked)}};
-  return out;
+  return {{"scores", report.to_json()},
+          {"notes", {{"METEOR", kMeteorNote}, {"F-value", kFValueNote}, {"EM-R", kEmRNote}}},
+          {"questions", report.all.questions},
+          {"missing", missing},
+          {"unmatched", unmatched(predictions, asked)}};
 }
 
-json score_vsibench_files(const Options& o, const std::map<std::string, std::string>& predictions) {
+json score_vsibench_files(const std::vector<std::string>& gold, const Predictions& predictions,
+                          const metrics::ScoringRule& rule, LmmsEvalRun& run) {
   metrics::Scoreboard board;
   std::map<std::string, bool> asked;
   int missing = 0;
-  for (size_t g = 1; g < o.positional.size(); ++g) {
-    for (const VsibenchQuestion& q : read_vsibench(o.positional[g])) {
+  for (const std::string& path : gold) {
+    for (const VsibenchQuestion& q : read_vsibench(path)) {
       const auto it = predictions.find(q.key());
       if (it == predictions.end()) ++missing;
-      board.add_answer(q.question_type, it == predictions.end() ? "" : it->second, q.ground_truth);
+      const std::string answer = it == predictions.end() || it->second.empty() ? "" : it->second.front();
+      const double score = board.add_answer(q.question_type, answer, q.ground_truth, rule.vsibench);
       asked[q.key()] = true;
+      const long long id = q.id ? *q.id : static_cast<long long>(run.samples.size());
+      run.samples.push_back({vsibench_document(id, q.dataset, q.scene_name, q.question_type, q.question, q.options,
+                                               q.ground_truth),
+                             answer, score});
     }
   }
   std::cout << board.table();
@@ -80,17 +99,35 @@ json score_vsibench_files(const Options& o, const std::map<std::string, std::str
 
 int run_score(const Options& o) {
   if (o.benchmark.empty()) usage_error("score needs --benchmark vsibench|scanqa");
-  if (o.positional.size() < 2) usage_error("score needs PREDICTIONS and at least one GOLD file");
+  if (o.positional.empty()) usage_error("score needs PREDICTIONS and at least one GOLD file");
+  const metrics::ScoringRule& rule = scoring_rule_of(o);
+  const bool lmms_eval = o.output_format == "lmms-eval";
+  if (lmms_eval && (o.benchmark != "vsibench" || o.output.empty())) {
+    usage_error("--output-format lmms-eval writes VSI-Bench scores into --output DIR");
+  }
+  const std::vector<std::string> gold = gold_files(o);
   const auto predictions = read_predictions(o.positional[0], o.benchmark);
-  json out = o.benchmark == "scanqa" ? score_scanqa_files(o, predictions) : score_vsibench_files(o, predictions);
+  std::cout << "scoring: " << rule.label() << " (" << rule.reference << ")\n";
+  LmmsEvalRun run;
+  run.model = o.model.empty() ? "graft_score" : o.model;
+  run.rule = &rule;
+  run.config = {{"model", run.model}, {"model_args", "predictions=" + o.positional[0]}, {"bootstrap_iters", 0}};
+  json out = o.benchmark == "scanqa" ? score_scanqa_files(gold, predictions)
+                                     : score_vsibench_files(gold, predictions, rule, run);
   out["benchmark"] = o.benchmark;
+  out["scoring"] = rule.to_json();
   out["predictions"] = o.positional[0];
-  out["gold"] = std::vector<std::string>(o.positional.begin() + 1, o.positional.end());
+  out["gold"] = gold;
   if (out["missing"].get<int>() > 0) {
     std::cout << out["missing"].get<int>() << " questions had no prediction (scored as empty answers)\n";
   }
   if (out["unmatched"].get<int>() > 0) {
     std::cout << out["unmatched"].get<int>() << " predictions matched no question (ignored)\n";
+  }
+  if (lmms_eval) {
+    const LmmsEvalFiles files = write_lmms_eval(o.output, run);
+    std::cerr << "lmms-eval files: " << files.results.string() << " and " << files.samples.string() << "\n";
+    return 0;
   }
   const std::string path = o.output.empty() ? o.positional[0] + ".scores.json" : o.output;
   std::ofstream file(path);

@@ -157,7 +157,7 @@ std::string ScanqaReport::table() const {
   out += line;
   row("Top1 (EM)", all.top1_em);
   row("Top10 (EM)", all.top10_em);
-  row("Top1 (F-value) lemma-free", all.f_value);
+  row("Top1 F-value (no lemma)", all.f_value);
   row("EM-R (normalised)", all.em_r);
   row("BLEU-1", captions.bleu[0]);
   row("BLEU-2", captions.bleu[1]);
