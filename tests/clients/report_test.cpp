@@ -27,7 +27,8 @@ std::string read_text(const fs::path& path) {
 }
 
 // A results.json as `graft eval --output` writes it.
-void write_results(const fs::path& dir, const std::string& benchmark, const json& percent, const std::string& backbone) {
+void write_results(const fs::path& dir, const std::string& benchmark, const json& percent, const std::string& backbone,
+                   const std::string& scoring = "vsibench") {
   fs::create_directories(dir);
   json fraction = json::object(), prefixed = json::object();
   for (const auto& [key, value] : percent.items()) {
@@ -36,7 +37,8 @@ void write_results(const fs::path& dir, const std::string& benchmark, const json
   }
   std::ofstream(dir / "results.json") << json({{"results", {{benchmark, fraction}}},
                                                {"results_percent", {{benchmark, prefixed}}},
-                                               {"config", {{"backbone", backbone}, {"method", "graft"}}}})
+                                               {"config", {{"backbone", backbone}, {"method", "graft"}}},
+                                               {"scoring", {{"name", scoring}, {"version", 1}}}})
                                              .dump();
 }
 
@@ -53,8 +55,10 @@ TEST(GraftReport, TwoRunsAndThePapersRow) {
   const std::string table = read_text(temp / "out.md");
   EXPECT_EQ(table, run.out);
   EXPECT_NE(table.find("| run | Obj. Count | Route Plan | Overall |"), std::string::npos) << table;
-  EXPECT_NE(table.find("| rules (rules, graft) | 100.0 | 0.0 | 50.0 |"), std::string::npos) << table;
-  EXPECT_NE(table.find("| mllm (mllm, graft) | 40.0 | - | 40.0 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| rules (rules, graft; scoring vsibench v1) | 100.0 | 0.0 | 50.0 |"), std::string::npos)
+      << table;
+  EXPECT_NE(table.find("| mllm (mllm, graft; scoring vsibench v1) | 40.0 | - | 40.0 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("Scoring: vsibench v1."), std::string::npos) << table;
   EXPECT_NE(table.find("| paper: GraFT, Qwen2.5-VL-7B (published) | 44.6 | 28.9 | 50.0 |"), std::string::npos)
       << table;
 
@@ -67,7 +71,27 @@ TEST(GraftReport, TwoRunsAndThePapersRow) {
   size_t rects = 0;
   for (size_t at = svg.find("<rect"); at != std::string::npos; at = svg.find("<rect", at + 1)) ++rects;
   EXPECT_EQ(rects, 3u + 2u + 3u + 1u + 3u);
-  EXPECT_NE(svg.find("<title>mllm (mllm, graft): 40.0</title>"), std::string::npos);
+  EXPECT_NE(svg.find("<title>mllm (mllm, graft; scoring vsibench v1): 40.0</title>"), std::string::npos);
+}
+
+// Runs scored by different rules are not one table's numbers: refused, or
+// with --mixed-scoring drawn under a note that says so.
+TEST(GraftReport, RunsScoredByDifferentRules) {
+  const TempDir temp("graft-report");
+  write_results(temp / "ref", "vsibench", {{"object_counting_mra", 40.0}}, "rules", "vsibench");
+  write_results(temp / "cur", "vsibench", {{"object_counting_mra", 55.0}}, "rules", "vsibench-lmms-current");
+  CliResult run = graft_report({"--output", (temp / "out").string(), (temp / "ref").string(), (temp / "cur").string()});
+  EXPECT_EQ(run.status, 1);
+  EXPECT_NE(run.err.find("scored by different rules"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("vsibench-lmms-current v1"), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(temp / "out.md"));
+  run = graft_report({"--mixed-scoring", "--output", (temp / "out").string(), (temp / "ref").string(),
+                      (temp / "cur").string()});
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.out.find("scored by different rules (vsibench v1, vsibench-lmms-current v1)"), std::string::npos)
+      << run.out;
+  EXPECT_NE(run.out.find("| cur (rules, graft; scoring vsibench-lmms-current v1) | 55.0 |"), std::string::npos)
+      << run.out;
 }
 
 TEST(GraftReport, RefusesMixedBenchmarksAndForeignFiles) {
