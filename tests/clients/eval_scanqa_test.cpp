@@ -74,8 +74,9 @@ mock_model::MockProcess* EvalScanqa::mock_ = nullptr;
 ServerProcess* EvalScanqa::server_ = nullptr;
 std::string* EvalScanqa::url_ = nullptr;
 
-// Every question goes to the model, which says "Silver." to all: normalised to
-// "silver", exact for the refrigerator's colour only: EM@1 = 1/4.
+// Every question goes to the model, which says "Silver." to all. Under ScanQA's
+// scorer that is no answer as given (Top1 EM 0); normalised it is "silver",
+// right for the refrigerator's colour only: EM-R = 1/4.
 TEST_F(EvalScanqa, ModelBackboneReadsTwoRetrievedFramesPerQuestion) {
   mock_->set_default({{"text", "Silver."}});
   const TempDir out("graft-eval-out");
@@ -88,8 +89,11 @@ TEST_F(EvalScanqa, ModelBackboneReadsTwoRetrievedFramesPerQuestion) {
   const auto lines = samples(out / "samples_scanqa.jsonl");
   ASSERT_EQ(lines.size(), 4u);
   const json& fridge = lines.at("apartment-0");
-  EXPECT_EQ(fridge["prediction"], "silver");
-  EXPECT_EQ(fridge["score"], 1.0);
+  EXPECT_EQ(fridge["prediction"], "Silver.");
+  EXPECT_EQ(fridge["answer_top10"], json({"Silver."}));
+  EXPECT_EQ(fridge["score"], 0.0);
+  EXPECT_EQ(fridge["em_r"], 1.0);
+  EXPECT_EQ(fridge["scoring"], "scanqa v1");
   EXPECT_EQ(fridge["family"], "visual_attribute");
   EXPECT_EQ(fridge["module"], "ego");
   // At most k = 2 frames (Table A1), and the model saw the ones the evidence lists.
@@ -115,9 +119,11 @@ TEST_F(EvalScanqa, ModelBackboneReadsTwoRetrievedFramesPerQuestion) {
   }
 
   const json results = read_json_file(out / "results.json");
-  EXPECT_DOUBLE_EQ(results["results"]["scanqa"]["EM@1,none"].get<double>(), 0.25);
-  EXPECT_DOUBLE_EQ(results["results_percent"]["scanqa"]["EM@1,none"].get<double>(), 25.0);
+  EXPECT_DOUBLE_EQ(results["results"]["scanqa"]["Top1 (EM),none"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(results["results"]["scanqa"]["EM-R,none"].get<double>(), 0.25);
+  EXPECT_DOUBLE_EQ(results["results_percent"]["scanqa"]["EM-R,none"].get<double>(), 25.0);
   EXPECT_EQ(results["results"]["scanqa"]["METEOR_stages,none"], "exact+stem");
+  EXPECT_EQ(results["scoring"]["name"], "scanqa");
   EXPECT_EQ(results["config"]["concurrency"], 4);
   EXPECT_EQ(results["n-samples"]["scanqa"]["original"], 4);
 }
@@ -153,7 +159,7 @@ TEST_F(EvalScanqa, RulesBackboneAndResume) {
   EXPECT_EQ(lines.at("apartment-0")["needs_model"], true);
   EXPECT_EQ(lines.at("apartment-0")["prediction"], "");
   const json results = read_json_file(out / "results.json");
-  EXPECT_DOUBLE_EQ(results["results"]["scanqa"]["EM@1,none"].get<double>(), 0.25);
+  EXPECT_DOUBLE_EQ(results["results"]["scanqa"]["Top1 (EM),none"].get<double>(), 0.25);
   EXPECT_EQ(mock_->chat_requests().size(), 0u);
 }
 

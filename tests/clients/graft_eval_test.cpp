@@ -58,7 +58,8 @@ TEST(GraftEval, RulesBackboneOnTheSharedQuestions) {
   ASSERT_TRUE(wait_ready(client)) << server.log();
 
   std::string command = std::string(GRAFT_CLI_BINARY) + " eval --server http://127.0.0.1:" +
-                        std::to_string(server.port()) + " --report " + (dir / "report.json").string();
+                        std::to_string(server.port()) + " --report " + (dir / "report.json").string() +
+                        " --output " + (dir / "run").string() + " --output-format lmms-eval";
   for (const auto& entry : fs::directory_iterator(kData / "questions")) command += " " + entry.path().string();
   command += " > " + (dir / "table.txt").string() + " 2> " + (dir / "progress.txt").string();
   // Questions the server refuses (unparseable wordings) are errors: exit code 1.
@@ -96,6 +97,31 @@ TEST(GraftEval, RulesBackboneOnTheSharedQuestions) {
   // The phrases no scene class matched are listed (the route's absent column).
   EXPECT_GE(report["unresolved_phrases"].value("column", 0), 1) << report["unresolved_phrases"].dump();
   EXPECT_NE(table.find("unresolved phrases"), std::string::npos);
+
+  // The same run in lmms-eval's files: its folder per model, its date-stamped
+  // names, one sample line per question carrying the dataset's columns.
+  std::ifstream graft_results(dir / "run" / "results.json");
+  EXPECT_EQ(nlohmann::json::parse(graft_results)["scoring"]["name"], "vsibench");
+  fs::path lmms_results, lmms_samples;
+  for (const auto& entry : fs::directory_iterator(dir / "run" / "graft_graft_rules")) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() > 13 && name.substr(name.size() - 13) == "_results.json") lmms_results = entry.path();
+    if (name.find("_samples_vsibench.jsonl") != std::string::npos) lmms_samples = entry.path();
+  }
+  ASSERT_FALSE(lmms_results.empty());
+  ASSERT_FALSE(lmms_samples.empty());
+  std::ifstream results_in(lmms_results);
+  const auto results = nlohmann::json::parse(results_in);
+  EXPECT_EQ(results["n-samples"]["vsibench"]["effective"], 291);
+  EXPECT_EQ(results["results"]["vsibench"]["object_counting_mra,none"].get<double>(), 1.0);
+  std::ifstream samples_in(lmms_samples);
+  int lines = 0;
+  for (std::string line; std::getline(samples_in, line); ++lines) {
+    const auto doc = nlohmann::json::parse(line)["vsibench_overall"];
+    EXPECT_FALSE(doc["dataset"].get<std::string>().empty());
+    EXPECT_TRUE(doc.contains("id") && doc.contains("scene_name") && doc.contains("prediction"));
+  }
+  EXPECT_EQ(lines, 291);
 }
 
 // Appearance-order and route questions on scenes whose frames were imported:
