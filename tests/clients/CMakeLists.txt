@@ -58,3 +58,10 @@ add_test(NAME python_client
          COMMAND ${GRAFT_SYSTEM_PYTHON} -m unittest discover -s ${PROJECT_SOURCE_DIR}/clients/python/tests -v)
 set_tests_properties(python_client PROPERTIES TIMEOUT 180 ENVIRONMENT
   "PYTHONPATH=${PROJECT_SOURCE_DIR}/clients/python;GRAFT_SERVER_BINARY=$<TARGET_FILE:graft-server>;GRAFT_MOCK_MODEL_BINARY=$<TARGET_FILE:mock-model-server>;GRAFT_CONFIG_FILE=${PROJECT_SOURCE_DIR}/config/graft.json;GRAFT_SAMPLE_DIR=${GRAFT_SAMPLE_DIR}")
+
+# GraFT's lmms-eval files read the way lmms-eval's table printer reads them
+# (standard library only; see the test's docstring for what it mirrors).
+add_test(NAME lmms_eval_reads_graft_files
+         COMMAND ${GRAFT_SYSTEM_PYTHON} -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/lmms_eval -v)
+set_tests_properties(lmms_eval_reads_graft_files PROPERTIES TIMEOUT 60 ENVIRONMENT
+  "GRAFT_CLI_BINARY=$<TARGET_FILE:graft>;GRAFT_CLI_FIXTURES=${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
