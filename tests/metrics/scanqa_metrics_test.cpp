@@ -57,7 +57,7 @@ TEST(ScanqaScore, WorkedTwoQuestionRun) {
   // q1: "brown" in ["brown"]: EM 1, F 1.
   // q2: "on the table" vs ["on table", "on desk"]: EM 0;
   //     F vs "on table" = 2 (2/3)(1) / (5/3) = 0.8, vs "on desk" 0.4: F = 0.8.
-  // EM@1 = 50, F = (1 + 0.8) / 2 = 90.
+  // Top1 EM = 50, F = (1 + 0.8) / 2 = 90.
   // BLEU-1: c = 1 + 3, r = 1 + 2 (closest), c > r; clipped 1-grams 1 + 2 = 3: 3/4 = 75.
   // ROUGE-L: q1 1; q2 P = max(2/3, 1/3), R = max(1, 1/2):
   //   2.44 (2/3) / (1 + 1.44 (2/3)) = 0.829932; mean 0.914966 -> 91.4966.
