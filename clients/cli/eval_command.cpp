@@ -381,6 +381,7 @@ int run_eval(const Options& given) {
     std::cerr << "lmms-eval files: " << files.results.string() << " and " << files.samples.string() << "\n";
   }
   if (!o.report.empty()) {
+    legacy["scoring"] = rule.to_json();
     legacy["backbone"] = o.backbone;
     legacy["routing"] = o.routing;
     legacy["method"] = o.method;

@@ -74,6 +74,7 @@ TEST(GraftEval, RulesBackboneOnTheSharedQuestions) {
   std::ifstream report_in(dir / "report.json");
   const auto report = nlohmann::json::parse(report_in);
   EXPECT_EQ(report["questions"], 291);
+  EXPECT_EQ(report["scoring"]["name"], "vsibench");
   EXPECT_EQ(report["answers"].size(), 291u);
   EXPECT_DOUBLE_EQ(task_score(report, "object_counting"), 100.0);
   EXPECT_DOUBLE_EQ(task_score(report, "object_size_estimation"), 100.0);
