@@ -173,7 +173,8 @@ std::vector<ScanqaQuestion> read_scanqa(const std::string& path) {
   });
 }
 
-std::map<std::string, std::vector<std::string>> read_predictions(const std::string& path, const std::string& benchmark) {
+std::map<std::string, std::vector<std::string>> read_predictions(const std::string& path,
+                                                                 const std::string& benchmark) {
   std::map<std::string, std::vector<std::string>> out;
   using Row = std::pair<std::string, std::vector<std::string>>;
   const auto rows = read_each<Row>(path, [&](const Reader& r) {

@@ -42,7 +42,8 @@ std::vector<ScanqaQuestion> read_scanqa(const std::string& path);
 // the answer from "prediction" or "answer". A line of an lmms-eval samples
 // file is read as the processed document it holds under "vsibench_score"
 // (lmms-eval before April 2026) or "vsibench_overall" (since).
-std::map<std::string, std::vector<std::string>> read_predictions(const std::string& path, const std::string& benchmark);
+std::map<std::string, std::vector<std::string>> read_predictions(const std::string& path,
+                                                                 const std::string& benchmark);
 // The file is an lmms-eval samples file (its questions and answers are in it).
 bool is_lmms_eval_samples(const std::string& path);
 

@@ -245,8 +245,8 @@ json score(const Options& o, const std::vector<json>& lines, json& legacy_report
 
 // The run as lmms-eval writes one: each question's document as VSI-Bench's
 // dataset has it (its id, else the question's place in the run).
-LmmsEvalRun lmms_eval_run(const Options& o, const metrics::ScoringRule& rule, const std::vector<EvalQuestion>& questions,
-                          const std::vector<json>& lines) {
+LmmsEvalRun lmms_eval_run(const Options& o, const metrics::ScoringRule& rule,
+                          const std::vector<EvalQuestion>& questions, const std::vector<json>& lines) {
   LmmsEvalRun run;
   run.model = o.model.empty() ? "graft_" + o.method + "_" + o.backbone : o.model;
   run.rule = &rule;

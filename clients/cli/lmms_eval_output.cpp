@@ -138,7 +138,8 @@ LmmsEvalFiles write_lmms_eval(const fs::path& dir, const LmmsEvalRun& run) {
     task[name + "_stderr_clt,none"] = "N/A";
     task[name + "_stderr_clustered,none"] = "N/A";
     higher[name] = true;
-    metric_list.push_back({{"metric", name}, {"aggregation", "vsibench_aggregate_" + name}, {"higher_is_better", true}});
+    metric_list.push_back(
+        {{"metric", name}, {"aggregation", "vsibench_aggregate_" + name}, {"higher_is_better", true}});
   }
   task["samples"] = run.samples.size();
   const json scoring = run.rule->to_json();

@@ -202,7 +202,9 @@ double pairwise_sum(const double* a, size_t n) {
 
 }  // namespace
 
-double numpy_mean(const std::vector<double>& values) { return pairwise_sum(values.data(), values.size()) / values.size(); }
+double numpy_mean(const std::vector<double>& values) {
+  return pairwise_sum(values.data(), values.size()) / values.size();
+}
 
 double lmms_eval_rounded(double x) {
   // Both print the exactly rounded decimal; reading it back gives Python's float.

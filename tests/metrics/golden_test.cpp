@@ -83,11 +83,9 @@ TEST(VsibenchGolden, AggregatesMatchToTheLastBit) {
     if (rule.vsibench == VsibenchRule::Reference) {
       EXPECT_EQ(*board.overall(), expected["overall"].get<double>());
       for (const TaskScore& t : board.tasks()) {
-        const std::string key = t.task + (question_type(t.task == "object_rel_direction" ? "object_rel_direction_easy"
-                                                                                          : t.task)
-                                                          .kind == AnswerKind::Numeric
-                                              ? "_MRA:.5:.95:.05"
-                                              : "_accuracy");
+        // The reference's own key names: MRA for numeric tasks, accuracy for choices.
+        const bool numeric = t.task != "object_rel_direction" && question_type(t.task).kind == AnswerKind::Numeric;
+        const std::string key = t.task + (numeric ? "_MRA:.5:.95:.05" : "_accuracy");
         EXPECT_EQ(t.score, expected[key].get<double>()) << key;
       }
     } else {
