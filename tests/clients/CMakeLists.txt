@@ -62,3 +62,10 @@ set_tests_properties(python_client PROPERTIES TIMEOUT 180 ENVIRONMENT
 add_test(NAME python_client_install
          COMMAND ${GRAFT_SYSTEM_PYTHON} -m unittest discover -s ${PROJECT_SOURCE_DIR}/clients/python/tests -p "test_install.py" -v)
 set_tests_properties(python_client_install PROPERTIES TIMEOUT 600)
+
+# GraFT's lmms-eval files read the way lmms-eval's table printer reads them
+# (standard library only; see the test's docstring for what it mirrors).
+add_test(NAME lmms_eval_reads_graft_files
+         COMMAND ${GRAFT_SYSTEM_PYTHON} -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/lmms_eval -v)
+set_tests_properties(lmms_eval_reads_graft_files PROPERTIES TIMEOUT 60 ENVIRONMENT
+  "GRAFT_CLI_BINARY=$<TARGET_FILE:graft>;GRAFT_CLI_FIXTURES=${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
