@@ -3,6 +3,10 @@ cmake_minimum_required(VERSION 3.18)
 # libFuzzer targets (tests/fuzz, run by scripts/fuzz.sh) need clang; the normal
 # build stays with the default compiler. Use a build folder of its own.
 option(GRAFT_FUZZ "build the libFuzzer targets with clang, ASan and UBSan" OFF)
+# OFF builds the programs only (the server, the clients and the mock model
+# server): no test, benchmark or GoogleTest, so a test-only dependency never
+# breaks an image build.
+option(BUILD_TESTING "build the tests and benchmarks" ON)
 if(GRAFT_FUZZ AND NOT CMAKE_CXX_COMPILER)
   set(CMAKE_CXX_COMPILER clang++)
 endif()
@@ -40,23 +44,29 @@ find_package(PkgConfig REQUIRED)
 # Debian builds cpp-httplib as a library with OpenSSL/zlib/brotli enabled; its
 # pkg-config file carries the matching defines so our class layout agrees.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-find_package(GTest REQUIRED)
-find_package(benchmark QUIET)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  find_package(benchmark QUIET)
+endif()
 
 # Where the bundled sample scene lives; the server loads it when --scenes is absent.
 set(GRAFT_SAMPLE_DIR "${CMAKE_SOURCE_DIR}/data/sample" CACHE PATH "bundled sample scenes")
 set(GRAFT_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "shared public data (optional)")
 
-enable_testing()
 add_subdirectory(core)
 add_subdirectory(clients)
 if(EXISTS "${CMAKE_SOURCE_DIR}/server/CMakeLists.txt")
   add_subdirectory(server)
 endif()
-if(GRAFT_FUZZ)
+if(NOT BUILD_TESTING)
+  # The mock model server is a program of its own (the compose stack runs it).
+  add_subdirectory(tests/mock_model)
+elseif(GRAFT_FUZZ)
+  enable_testing()
   # Only what the fuzz targets need: the unit tests and benchmarks stay in the g++ build.
   add_subdirectory(tests/fuzz)
 else()
+  enable_testing()
   add_subdirectory(tests)
   if(benchmark_FOUND)
     add_subdirectory(bench)

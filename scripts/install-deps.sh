@@ -1,9 +1,16 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages GraFT server builds against, when any is missing.
+# With --container: only what scripts/container-test.sh runs the image with
+# (a Docker engine, compose 1.29 and debootstrap for a local base image).
 set -euo pipefail
 
-packages=(build-essential cmake pkg-config libeigen3-dev libopencv-dev libcpp-httplib-dev
-          nlohmann-json3-dev libcurl4-openssl-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev)
+if [[ "${1:-}" == --container ]]; then
+  packages=(docker.io docker-compose debootstrap)
+  GRAFT_WITH_DEV_TOOLS=0
+else
+  packages=(build-essential cmake pkg-config libeigen3-dev libopencv-dev libcpp-httplib-dev
+              nlohmann-json3-dev libcurl4-openssl-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev)
+fi
 # npm lints the OpenAPI file in the test run; wrk drives the HTTP load benchmark;
 # python3-yaml reads the compose and Kubernetes files in tests/deploy;
 # python3-pip, -setuptools and -wheel install the Python client offline in its tests;
