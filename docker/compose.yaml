@@ -1,38 +1,71 @@
-# GraFT server beside an OpenAI-compatible model server.
+# GraFT server beside an OpenAI-compatible model server. Runs on compose v2
+# (`docker compose`) and on Debian's docker-compose 1.29:
 #
 #   docker compose -f docker/compose.yaml --profile gpu up   # vLLM serving Qwen2.5-VL (NVIDIA GPU)
 #   docker compose -f docker/compose.yaml --profile cpu up   # the project's mock model, no GPU
 #
-# Either model service answers as http://model:8000/v1 on the compose network.
+# Each profile has its own GraFT service (`graft` beside vLLM, `graft-cpu`
+# beside the mock), both from the same definition below: a service cannot
+# wait for a model that only one profile starts. Either model service answers
+# as http://model:8000/v1 on the compose network.
 # GraFT listens on every interface of its container, so it needs inbound API
 # keys: export GRAFT_API_KEYS=key1[,key2...] first (compose stops with a message
 # otherwise) and send `Authorization: Bearer key1`. It is also published on
 # loopback only; put a TLS-terminating proxy in front before exposing it.
 # Scenes: graft.scene/1 or VSI-Bench meta files in docker/scenes are loaded at start;
-# `docker compose kill -s HUP graft` reloads them. Live scene writes (PUT/DELETE
-# /v1/scenes/{id}) need admin keys: export GRAFT_ADMIN_KEYS=admin1 (unset: refused).
+# `docker compose kill -s HUP graft` (or graft-cpu) reloads them. Live scene writes
+# (PUT/DELETE /v1/scenes/{id}) need admin keys: export GRAFT_ADMIN_KEYS=admin1
+# (unset: refused); they are kept in the live-scenes volume.
+# GRAFT_IMAGE and GRAFT_MOCK_IMAGE name the images (built here when absent).
+
+x-hardening: &hardening
+  restart: unless-stopped
+  read_only: true
+  cap_drop: [ALL]
+  security_opt: ["no-new-privileges:true"]
+
+x-graft: &graft
+  <<: *hardening
+  image: ${GRAFT_IMAGE:-graft-server:0.1.0}
+  build:
+    context: ..
+    dockerfile: docker/Dockerfile
+    target: graft
+  ports: ["127.0.0.1:${GRAFT_PORT:-8080}:8080"]
+  volumes: ["./scenes:/scenes:ro", "live-scenes:/var/lib/graft/scenes"]
+  command: ["--scenes", "/opt/graft/sample", "/scenes"]
+  environment:
+    GRAFT__MODEL__BASE_URL: http://model:8000/v1
+    GRAFT__MODEL__MODEL: ${GRAFT_MODEL:-Qwen/Qwen2.5-VL-7B-Instruct}
+    # Empty means no key (vLLM started without --api-key needs none).
+    GRAFT_MODEL_API_KEY: ${GRAFT_MODEL_API_KEY:-}
+    # Inbound keys, comma-separated: required (server.api_keys_env names it).
+    GRAFT_API_KEYS: ${GRAFT_API_KEYS:?set GRAFT_API_KEYS to the comma-separated API keys clients will send}
+    # Admin keys for scene writes and reload; empty: writes are refused.
+    GRAFT_ADMIN_KEYS: ${GRAFT_ADMIN_KEYS:-}
+  # On SIGTERM answers in flight finish; a model call may take model.timeout_s
+  # (60 s by default), and compose would kill the server after 10 s.
+  stop_grace_period: 75s
+  # Here, not only in the image: compose 1.29 reads health from this file.
+  healthcheck:
+    test: ["CMD", "curl", "-fsS", "http://127.0.0.1:8080/ready"]
+    interval: 5s
+    timeout: 3s
+    retries: 3
+    start_period: 30s
+
 services:
   graft:
-    build:
-      context: ..
-      dockerfile: docker/Dockerfile
-      target: graft
-    restart: unless-stopped
-    ports: ["127.0.0.1:${GRAFT_PORT:-8080}:8080"]
-    volumes: ["./scenes:/scenes:ro"]
-    command: ["--scenes", "/opt/graft/sample", "/scenes"]
-    environment:
-      GRAFT__MODEL__BASE_URL: http://model:8000/v1
-      GRAFT__MODEL__MODEL: ${GRAFT_MODEL:-Qwen/Qwen2.5-VL-7B-Instruct}
-      # Empty means no key (vLLM started without --api-key needs none).
-      GRAFT_MODEL_API_KEY: ${GRAFT_MODEL_API_KEY:-}
-      # Inbound keys, comma-separated: required (server.api_keys_env names it).
-      GRAFT_API_KEYS: ${GRAFT_API_KEYS:?set GRAFT_API_KEYS to the comma-separated API keys clients will send}
-      # Admin keys for scene writes and reload; empty: writes are refused.
-      GRAFT_ADMIN_KEYS: ${GRAFT_ADMIN_KEYS:-}
+    <<: *graft
+    profiles: ["gpu"]
     depends_on:
-      vllm: {condition: service_healthy, required: false}
-      mock-model: {condition: service_healthy, required: false}
+      vllm: {condition: service_healthy}
+
+  graft-cpu:
+    <<: *graft
+    profiles: ["cpu"]
+    depends_on:
+      mock-model: {condition: service_healthy}
 
   vllm:
     profiles: ["gpu"]
@@ -74,12 +107,21 @@ services:
           devices: [{driver: nvidia, count: 1, capabilities: [gpu]}]
 
   mock-model:
+    <<: *hardening
     profiles: ["cpu"]
+    image: ${GRAFT_MOCK_IMAGE:-graft-mock-model:0.1.0}
     build:
       context: ..
       dockerfile: docker/Dockerfile
       target: mock-model
-    restart: unless-stopped
+    healthcheck:
+      test: ["CMD", "curl", "-fsS", "http://127.0.0.1:8000/v1/models"]
+      interval: 5s
+      timeout: 3s
+      retries: 3
     networks:
       default:
         aliases: [model]
+
+volumes:
+  live-scenes: {}

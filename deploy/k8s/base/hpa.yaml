@@ -1,7 +1,6 @@
 # Tool, BEV and frame traffic is CPU-bound: scale on CPU. For model-bound
-# traffic scale on the model queue instead: the /metrics gauge
-# graft_model_calls_queued as a Pods metric through the Prometheus adapter
-# (README, "Deployment").
+# traffic, deploy/k8s/queue-autoscaling adds the model queue (the /metrics gauge
+# graft_model_calls_queued as a Pods metric through the Prometheus adapter).
 apiVersion: autoscaling/v2
 kind: HorizontalPodAutoscaler
 metadata:
