@@ -12,7 +12,8 @@
 # keys: export GRAFT_API_KEYS=key1[,key2...] first (compose stops with a message
 # otherwise) and send `Authorization: Bearer key1`. It is also published on
 # loopback only; put a TLS-terminating proxy in front before exposing it.
-# Scenes: graft.scene/1 or VSI-Bench meta files in docker/scenes are loaded at start;
+# Scenes: graft.scene/1 or VSI-Bench meta files in docker/scenes (or GRAFT_SCENES_DIR)
+# are loaded at start;
 # `docker compose kill -s HUP graft` (or graft-cpu) reloads them. Live scene writes
 # (PUT/DELETE /v1/scenes/{id}) need admin keys: export GRAFT_ADMIN_KEYS=admin1
 # (unset: refused); they are kept in the live-scenes volume.
@@ -32,7 +33,7 @@ x-graft: &graft
     dockerfile: docker/Dockerfile
     target: graft
   ports: ["127.0.0.1:${GRAFT_PORT:-8080}:8080"]
-  volumes: ["./scenes:/scenes:ro", "live-scenes:/var/lib/graft/scenes"]
+  volumes: ["${GRAFT_SCENES_DIR:-./scenes}:/scenes:ro", "live-scenes:/var/lib/graft/scenes"]
   command: ["--scenes", "/opt/graft/sample", "/scenes"]
   environment:
     GRAFT__MODEL__BASE_URL: http://model:8000/v1

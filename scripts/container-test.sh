@@ -36,11 +36,15 @@ cleanup() {
 }
 trap cleanup EXIT
 
-if command -v kubectl >/dev/null 2>&1; then
-  python3 tests/deploy/container_test.py --repo "$repo" Kubernetes
-  say "Kubernetes manifests checked"
-else
+# The Kubernetes checks read the server's effective settings from a build here.
+server="${GRAFT_SERVER_BINARY:-build/server/graft-server}"
+if ! command -v kubectl >/dev/null 2>&1; then
   skip "kubectl is absent: deploy/k8s is not rendered or checked"
+elif [[ ! -x "$server" ]]; then
+  skip "$server is not built (scripts/build.sh): deploy/k8s is not checked"
+else
+  python3 tests/deploy/container_test.py --repo "$repo" --server "$server" Kubernetes
+  say "Kubernetes manifests checked"
 fi
 
 if command -v dpkg >/dev/null 2>&1; then scripts/install-deps.sh --container; fi

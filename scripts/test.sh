@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # One command for all tests: installs what is missing, builds, installs the
-# pinned OpenAPI linter, and runs every test with ctest. Under CI=true a
-# missing shared data folder (GRAFT_SHARED_DIR) or linter fails the run;
+# pinned OpenAPI linter, and runs every test with ctest, the fuzzers and the
+# container test. Under CI=true a missing shared data folder
+# (GRAFT_SHARED_DIR), linter, engine or kubectl fails the run;
 # elsewhere those tests skip with a message, and the last line counts skips.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -22,3 +23,4 @@ else
 fi
 if ((ctest_status != 0)); then exit "$ctest_status"; fi
 scripts/fuzz.sh 20  # then every libFuzzer target for 20 s on its corpus (clang build in build-fuzz/)
+scripts/container-test.sh  # then the image, the compose stack and the Kubernetes manifests, run

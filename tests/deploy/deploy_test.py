@@ -1,9 +1,7 @@
 #!/usr/bin/env python3
-"""Checks the container and Kubernetes set-up against the real binaries.
-
-Where a Docker engine answers (`docker info`), the compose stack's CPU profile
-is built and started and GraFT is asked a question through it. Where none does
-(the usual case here), the test checks what it can without one:
+"""Checks the container and Kubernetes set-up against the real binaries,
+without an engine or a cluster (scripts/container-test.sh builds and runs the
+image and renders the manifests: tests/deploy/container_test.py):
   * the runtime stage of docker/Dockerfile installs every Debian package that
     provides a shared library graft-server links;
   * the exact command line and environment compose gives the graft service
@@ -11,6 +9,8 @@ is built and started and GraFT is asked a question through it. Where none does
     binary against the real mock model (run with its own compose entrypoint),
     with only the container paths and ports mapped onto this machine; the
     healthcheck route turns 200 and an answer goes through the model;
+  * both compose services carry the image's healthchecks (compose 1.29 reads
+    health only from the file) and wait out the server's drain on stop;
   * every probe path and port the Kubernetes manifests name is one the server
     serves.
 """
@@ -35,42 +35,10 @@ except ImportError:  # ctest reads 77 as skipped; under CI a skip is a failure
     print("deploy_test: skipped: PyYAML is missing (Debian package python3-yaml)")
     sys.exit(1 if os.environ.get("CI") == "true" else 77)
 
+from deploy_support import (DRAIN_MARGIN_S, GIVEN, compose_value, dockerfile_stages, drain_s,
+                            duration_s, free_port, http_get, http_post_json, stage_chain, wait_for)
+
 ARGS = None
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def dockerfile_stages(path):
-    """Stage name -> list of (instruction, argument text), continuation lines joined."""
-    stages, current = {}, None
-    with open(path) as f:
-        text = f.read().replace("\\\n", " ")
-    for line in text.splitlines():
-        line = line.strip()
-        if not line or line.startswith("#"):
-            continue
-        instruction, _, rest = line.partition(" ")
-        instruction = instruction.upper()
-        if instruction == "FROM":
-            m = re.match(r"(\S+)(?:\s+AS\s+(\S+))?", rest, re.IGNORECASE)
-            current = m.group(2) or m.group(1)
-            stages[current] = [("FROM", m.group(1))]
-        elif current:
-            stages[current].append((instruction, rest.strip()))
-    return stages
-
-
-def stage_chain(stages, name):
-    """The instructions of a stage, its FROM ancestors' first."""
-    out = []
-    while name in stages:
-        out = stages[name][1:] + out
-        name = stages[name][0][1]
-    return out
 
 
 def apt_packages(instructions):
@@ -99,57 +67,6 @@ def env_of(instructions):
                 key, _, value = item.partition("=")
                 env[key] = value
     return env
-
-
-# What the test exports before `compose up`: compose refuses to start without it.
-GIVEN = {"GRAFT_API_KEYS": "deploy-test-key-1,deploy-test-key-2"}
-
-
-def compose_value(text):
-    """Compose's ${VAR:-default} with the variable unset, as a fresh shell has it,
-    and ${VAR:?message} (a required variable) with the value the test gives."""
-    text = re.sub(r"\$\{[A-Za-z_][A-Za-z0-9_]*:-([^}]*)\}", r"\1", str(text))
-    return re.sub(r"\$\{([A-Za-z_][A-Za-z0-9_]*):\?[^}]*\}", lambda m: GIVEN[m.group(1)], text)
-
-
-def http_get(url, timeout=5):
-    try:
-        with urllib.request.urlopen(url, timeout=timeout) as r:
-            return r.status, r.read()
-    except urllib.error.HTTPError as e:
-        return e.code, e.read()
-
-
-def http_post_json(url, body, timeout=30, key=None):
-    headers = {"Content-Type": "application/json"}
-    if key:
-        headers["Authorization"] = "Bearer " + key
-    request = urllib.request.Request(url, data=json.dumps(body).encode(), headers=headers)
-    try:
-        with urllib.request.urlopen(request, timeout=timeout) as r:
-            return r.status, json.loads(r.read())
-    except urllib.error.HTTPError as e:
-        return e.code, json.loads(e.read())
-
-
-def wait_for(url, status=200, seconds=30):
-    deadline = time.time() + seconds
-    last = None
-    while time.time() < deadline:
-        try:
-            last = http_get(url, timeout=2)[0]
-            if last == status:
-                return True
-        except (urllib.error.URLError, ConnectionError, socket.timeout):
-            pass
-        time.sleep(0.1)
-    raise AssertionError(f"{url} did not answer {status} within {seconds}s (last: {last})")
-
-
-def docker_engine_answers():
-    if not shutil.which("docker"):
-        return False
-    return subprocess.run(["docker", "info"], capture_output=True).returncode == 0
 
 
 class Container(unittest.TestCase):
@@ -184,15 +101,36 @@ class Container(unittest.TestCase):
         self.assertEqual(missing, [], "runtime stage lacks packages for these libraries")
 
     def test_healthchecks_probe_routes_the_servers_serve(self):
-        graft_health = [r for i, r in stage_chain(self.stages, "graft") if i == "HEALTHCHECK"]
-        self.assertEqual(len(graft_health), 1)
-        self.assertIn("/ready", graft_health[0])
-        mock_health = [r for i, r in stage_chain(self.stages, "mock-model") if i == "HEALTHCHECK"]
-        self.assertIn("/v1/models", mock_health[0])
+        for stage, service, path in [("graft", "graft-cpu", "/ready"), ("graft", "graft", "/ready"),
+                                     ("mock-model", "mock-model", "/v1/models")]:
+            image_checks = [r for i, r in stage_chain(self.stages, stage) if i == "HEALTHCHECK"]
+            self.assertEqual(len(image_checks), 1, stage)
+            self.assertIn(path, image_checks[0])
+            test = self.compose["services"][service]["healthcheck"]["test"]
+            self.assertEqual(test[:3], ["CMD", "curl", "-fsS"], service)
+            self.assertTrue(test[3].startswith("http://127.0.0.1:") and test[3].endswith(path), test)
+
+    def test_compose_waits_for_the_model_in_the_same_profile(self):
+        services = self.compose["services"]
+        for graft, model in [("graft", "vllm"), ("graft-cpu", "mock-model")]:
+            self.assertEqual(services[graft]["profiles"], services[model]["profiles"])
+            self.assertEqual(services[graft]["depends_on"],
+                             {model: {"condition": "service_healthy"}})
+            self.assertIn("model", services[model]["networks"]["default"]["aliases"])
+            self.assertIn("healthcheck", services[model])
+
+    def test_compose_stop_waits_out_the_drain(self):
+        effective = json.loads(subprocess.run(
+            [ARGS.server, "--config", os.path.join(ARGS.repo, "config", "graft.json"), "--print-config"],
+            capture_output=True, text=True, check=True).stdout)
+        for name in ["graft", "graft-cpu"]:
+            grace = duration_s(self.compose["services"][name]["stop_grace_period"])
+            self.assertGreaterEqual(grace, drain_s(effective) + DRAIN_MARGIN_S, name)
 
     def test_compose_publishes_graft_on_loopback_only(self):
-        for mapping in self.compose["services"]["graft"]["ports"]:
-            self.assertTrue(compose_value(mapping).startswith("127.0.0.1:"), mapping)
+        for name in ["graft", "graft-cpu"]:
+            for mapping in self.compose["services"][name]["ports"]:
+                self.assertTrue(compose_value(mapping).startswith("127.0.0.1:"), mapping)
 
     def test_vllm_command_uses_the_current_flag_syntax(self):
         command = [compose_value(c) for c in self.compose["services"]["vllm"]["command"]]
@@ -203,9 +141,8 @@ class Container(unittest.TestCase):
         self.assertIn("--max-model-len", command)
         self.assertNotIn(":latest", self.compose["services"]["vllm"]["image"])
 
-    @unittest.skipIf(docker_engine_answers(), "a Docker engine answers: ComposeStack runs instead")
     def test_compose_command_line_runs_against_the_mock_model(self):
-        graft = self.compose["services"]["graft"]
+        graft = self.compose["services"]["graft-cpu"]
         graft_stage = stage_chain(self.stages, "graft")
         mock_stage = stage_chain(self.stages, "mock-model")
         mock_port, graft_port = free_port(), free_port()
@@ -217,12 +154,13 @@ class Container(unittest.TestCase):
         scenes = tempfile.mkdtemp(prefix="graft-deploy-scenes-")
         container_paths = {"/etc/graft/graft.json": os.path.join(ARGS.repo, "config", "graft.json"),
                            "/opt/graft/sample": os.path.join(ARGS.repo, "data", "sample"),
-                           "/scenes": scenes}
+                           "/scenes": scenes,
+                           "/var/lib/graft/scenes": os.path.join(scenes, "live")}
         argv = exec_form(graft_stage, "ENTRYPOINT") + [compose_value(c) for c in graft["command"]]
         argv = [ARGS.server if a == "graft-server" else container_paths.get(a, a) for a in argv]
 
         env = {"PATH": os.environ.get("PATH", "/usr/bin:/bin")}
-        env.update(env_of(graft_stage))
+        env.update({k: container_paths.get(v, v) for k, v in env_of(graft_stage).items()})
         env.update({k: compose_value(v) for k, v in graft["environment"].items()})
         self.assertEqual(env["GRAFT_MODEL_API_KEY"], "", "compose's default key is empty")
         self.assertIn("--host", argv)  # listening on every interface: keys are required
@@ -258,38 +196,21 @@ class Container(unittest.TestCase):
         self.assertIn("without an API key", err.decode(errors="replace"))
 
 
-@unittest.skipUnless(docker_engine_answers(), "no Docker engine answers `docker info`")
-class ComposeStack(unittest.TestCase):
-    def test_cpu_profile_answers(self):
-        compose = ["docker", "compose", "-f", os.path.join(ARGS.repo, "docker", "compose.yaml"),
-                   "--profile", "cpu"]
-        port = free_port()
-        env = dict(os.environ, GRAFT_PORT=str(port), **GIVEN)
-        subprocess.run(compose + ["up", "-d", "--build", "--wait"], env=env, check=True)
-        try:
-            wait_for(f"http://127.0.0.1:{port}/ready", seconds=120)
-            status, body = http_post_json(f"http://127.0.0.1:{port}/v1/answer", {
-                "scene_id": "apartment", "backbone": "mllm",
-                "question": "How many chair(s) are in this room?"}, key="deploy-test-key-1")
-            self.assertEqual(status, 200, body)
-        finally:
-            subprocess.run(compose + ["down"], env=env)
-
-
 class Kubernetes(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        folder = os.path.join(ARGS.repo, "deploy", "k8s")
+        folder = os.path.join(ARGS.repo, "deploy", "k8s", "base")
+        with open(os.path.join(folder, "kustomization.yaml")) as f:
+            resources = yaml.safe_load(f)["resources"]
         cls.documents = []
-        for name in sorted(os.listdir(folder)):
-            if name.endswith(".yaml"):
-                with open(os.path.join(folder, name)) as f:
-                    cls.documents += [d for d in yaml.safe_load_all(f) if d]
+        for name in resources:
+            with open(os.path.join(folder, name)) as f:
+                cls.documents += [d for d in yaml.safe_load_all(f) if d]
         cls.kinds = {d["kind"]: d for d in cls.documents}
 
     def test_every_kind_is_there(self):
         for kind in ["Deployment", "Service", "ConfigMap", "HorizontalPodAutoscaler",
-                     "PersistentVolumeClaim"]:
+                     "PersistentVolumeClaim", "PodDisruptionBudget"]:
             self.assertIn(kind, self.kinds)
 
     def test_probes_and_ports_are_served(self):
