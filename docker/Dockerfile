@@ -15,7 +15,16 @@ RUN apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-ins
       nlohmann-json3-dev libcurl4-openssl-dev libssl-dev \
     && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
-COPY . .
+# Only what the programs are built from: edits to docs, tests or deployment
+# files reuse the compiled layer.
+COPY CMakeLists.txt ./
+COPY config config
+COPY openapi/openapi.yaml openapi/
+COPY core core
+COPY clients clients
+COPY server server
+COPY tests/mock_model tests/mock_model
+COPY data/sample data/sample
 # Programs only (BUILD_TESTING=OFF): no test dependency can break the image.
 RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF \
       -DGRAFT_SAMPLE_DIR=/opt/graft/sample \

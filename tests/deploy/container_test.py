@@ -32,7 +32,7 @@ import urllib.request
 
 import yaml
 
-from deploy_support import (DRAIN_MARGIN_S, dockerfile_stages, drain_s, free_port,
+from deploy_support import (DRAIN_MARGIN_S, dockerfile_stages, drain_s, env_of, free_port,
                             http_get, http_post_json, stage_chain, wait_for)
 
 ARGS = None
@@ -97,7 +97,9 @@ class Kubernetes(unittest.TestCase):
         cls.pod = cls.deployment["spec"]["template"]["spec"]
         cls.container = cls.pod["containers"][0]
         cls.configmaps = {d["metadata"]["name"]: d for d in cls.documents if d["kind"] == "ConfigMap"}
-        settings = {}
+        # What the container sees: the image's ENV, then the pod's.
+        settings = env_of(stage_chain(dockerfile_stages(os.path.join(ARGS.repo, "docker", "Dockerfile")),
+                                      "graft"))
         for source in cls.container.get("envFrom", []):
             settings.update(cls.configmaps[source["configMapRef"]["name"]]["data"])
         settings.update({e["name"]: e["value"] for e in cls.container["env"] if "value" in e})

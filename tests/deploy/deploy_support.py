@@ -2,6 +2,7 @@
 variables, and plain HTTP with the standard library."""
 import json
 import re
+import shlex
 import socket
 import time
 import urllib.error
@@ -41,6 +42,17 @@ def stage_chain(stages, name):
         out = stages[name][1:] + out
         name = stages[name][0][1]
     return out
+
+
+def env_of(instructions):
+    """The ENV a stage's instructions set."""
+    env = {}
+    for instruction, rest in instructions:
+        if instruction == "ENV":
+            for item in shlex.split(rest):
+                key, _, value = item.partition("=")
+                env[key] = value
+    return env
 
 
 # What the test exports before `compose up`: compose refuses to start without it.

@@ -20,14 +20,10 @@ import os
 import re
 import shlex
 import shutil
-import socket
 import subprocess
 import sys
 import tempfile
-import time
 import unittest
-import urllib.error
-import urllib.request
 
 try:
     import yaml
@@ -35,8 +31,8 @@ except ImportError:  # ctest reads 77 as skipped; under CI a skip is a failure
     print("deploy_test: skipped: PyYAML is missing (Debian package python3-yaml)")
     sys.exit(1 if os.environ.get("CI") == "true" else 77)
 
-from deploy_support import (DRAIN_MARGIN_S, GIVEN, compose_value, dockerfile_stages, drain_s,
-                            duration_s, free_port, http_get, http_post_json, stage_chain, wait_for)
+from deploy_support import (DRAIN_MARGIN_S, compose_value, dockerfile_stages, drain_s,
+                            duration_s, env_of, free_port, http_get, http_post_json, stage_chain, wait_for)
 
 ARGS = None
 
@@ -57,16 +53,6 @@ def exec_form(instructions, wanted):
         if instruction == wanted:
             found = json.loads(rest)
     return found
-
-
-def env_of(instructions):
-    env = {}
-    for instruction, rest in instructions:
-        if instruction == "ENV":
-            for item in shlex.split(rest):
-                key, _, value = item.partition("=")
-                env[key] = value
-    return env
 
 
 class Container(unittest.TestCase):
