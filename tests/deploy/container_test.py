@@ -74,9 +74,13 @@ def one(documents, kind):
 def documented_secrets(repo):
     """Secret name -> keys, from the `kubectl create secret generic` commands the
     README and the manifests' comments give the operator."""
-    texts = [open(os.path.join(repo, "README.md")).read()]
+    paths = [os.path.join(repo, "README.md")]
     for folder, _, names in os.walk(os.path.join(repo, "deploy", "k8s")):
-        texts += [open(os.path.join(folder, n)).read() for n in names if n.endswith(".yaml")]
+        paths += [os.path.join(folder, n) for n in names if n.endswith(".yaml")]
+    texts = []
+    for path in paths:
+        with open(path) as f:
+            texts.append(f.read())
     secrets = {}
     for text in texts:
         for command in re.findall(r"kubectl create secret generic [^`\n]*(?:\n[^`\n#]*--from[^`\n]*)*",
