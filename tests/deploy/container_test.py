@@ -380,7 +380,8 @@ class ComposeStack(unittest.TestCase):
     def test_z_sigterm_lets_answers_in_flight_finish(self):
         in_flight = 3
         self.mock_post("/_mock/reset", {})
-        self.mock_post("/_mock/script", [{"fault": "delay", "ms": 3000, "text": "There are 4 chairs."}] * in_flight)
+        reply = "There are 4 chairs (scripted, delayed)."
+        self.mock_post("/_mock/script", [{"fault": "delay", "ms": 3000, "text": reply}] * in_flight)
         question = {"scene_id": "apartment", "backbone": "mllm",
                     "question": "How many chair(s) are in this room?"}
         with concurrent.futures.ThreadPoolExecutor(in_flight) as pool:
@@ -395,7 +396,7 @@ class ComposeStack(unittest.TestCase):
             for answer in answers:
                 status, body = answer.result()
                 self.assertEqual(status, 200, body)
-                self.assertIn("4", json.dumps(body["answer"]))
+                self.assertEqual(body["answer_text"], reply)
         state = json.loads(docker("inspect", "-f", "{{json .State}}", self.graft))
         self.assertFalse(state["Running"])
         self.assertEqual(state["ExitCode"], 0)
