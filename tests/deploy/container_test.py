@@ -240,7 +240,10 @@ class Kubernetes(unittest.TestCase):
 
 
 def docker(*argv, check=True):
-    return subprocess.run(["docker", *argv], capture_output=True, text=True, check=check).stdout.strip()
+    """What a docker command prints, its stderr after its stdout (`docker logs`
+    replays a container's stderr there)."""
+    done = subprocess.run(["docker", *argv], capture_output=True, text=True, check=check)
+    return (done.stdout + done.stderr).strip() if argv[0] == "logs" else done.stdout.strip()
 
 
 class ComposeStack(unittest.TestCase):
@@ -328,9 +331,7 @@ class ComposeStack(unittest.TestCase):
     def test_b_a_tool_call_needs_the_key(self):
         with open(os.path.join(ARGS.repo, "data", "sample", "apartment", "scene.json")) as f:
             scene = json.load(f)
-        with open(os.path.join(ARGS.repo, "config", "graft.json")) as f:
-            synonyms = json.load(f)["synonyms"]
-        chairs = [o for o in scene["objects"] if synonyms.get(o["class"], o["class"]) == "chair"]
+        chairs = sorted(o["id"] for o in scene["objects"] if o["class"] == "chair")
         self.assertGreater(len(chairs), 0)
         url = self.base + "/v1/scenes/apartment/tools/count"
         status, body = http_post_json(url, {"class": "chair"})
@@ -338,7 +339,8 @@ class ComposeStack(unittest.TestCase):
         self.assertEqual(body["error"]["code"], 401)
         status, body = http_post_json(url, {"class": "chair"}, key=API_KEY)
         self.assertEqual(status, 200, body)
-        self.assertEqual(body["result"]["count"], len(chairs), body)
+        [counted] = body["result"]["classes"]
+        self.assertEqual((counted["count"], sorted(counted["instance_ids"])), (len(chairs), chairs))
 
     def test_b_a_bev_png_comes_back(self):
         body = json.dumps({"standing": "bed", "facing": "wardrobe", "target": "desk"}).encode()
@@ -365,15 +367,13 @@ class ComposeStack(unittest.TestCase):
         self.assertEqual(chats[-1]["body"]["model"], "mock-model")
 
     def test_c_an_upload_lands_in_the_live_volume(self):
-        with open(os.path.join(ARGS.repo, "data", "sample", "apartment", "scene.json")) as f:
-            scene = json.load(f)
-        scene["scene_id"] = "uploaded"
-        scene.pop("frames", None)
+        with open(os.path.join(ARGS.repo, "data", "sample", "apartment", "scene.json"), "rb") as f:
+            scene = f.read()
         request = urllib.request.Request(
-            self.base + "/v1/scenes/uploaded", data=json.dumps(scene).encode(), method="PUT",
+            self.base + "/v1/scenes/uploaded", data=scene, method="PUT",
             headers={"Content-Type": "application/json", "Authorization": "Bearer " + ADMIN_KEY})
         with urllib.request.urlopen(request, timeout=30) as r:
-            self.assertIn(r.status, (200, 201))
+            self.assertEqual(r.status, 201)
         files = docker("exec", self.graft, "find", "/var/lib/graft/scenes", "-name", "uploaded.json")
         self.assertTrue(files.endswith("/uploaded.json"), files)
 
@@ -381,7 +381,8 @@ class ComposeStack(unittest.TestCase):
         in_flight = 3
         self.mock_post("/_mock/reset", {})
         reply = "There are 4 chairs (scripted, delayed)."
-        self.mock_post("/_mock/script", [{"fault": "delay", "ms": 3000, "text": reply}] * in_flight)
+        # Long enough for compose to start up and send the signal mid-call.
+        self.mock_post("/_mock/script", [{"fault": "delay", "ms": 10000, "text": reply}] * in_flight)
         question = {"scene_id": "apartment", "backbone": "mllm",
                     "question": "How many chair(s) are in this room?"}
         with concurrent.futures.ThreadPoolExecutor(in_flight) as pool:
@@ -400,7 +401,12 @@ class ComposeStack(unittest.TestCase):
         state = json.loads(docker("inspect", "-f", "{{json .State}}", self.graft))
         self.assertFalse(state["Running"])
         self.assertEqual(state["ExitCode"], 0)
-        self.assertIn("SIGTERM received", docker("logs", self.graft))
+        # The server's stderr, in order: the signal came before the answers were sent.
+        log = docker("logs", self.graft).splitlines()
+        signal = [i for i, line in enumerate(log) if "SIGTERM received" in line]
+        answered = [i for i, line in enumerate(log) if "POST /v1/answer 200" in line][-in_flight:]
+        self.assertEqual(len(signal), 1, log)
+        self.assertLess(signal[0], min(answered), "SIGTERM came after the answers: none was in flight")
 
 
 if __name__ == "__main__":
