@@ -43,7 +43,7 @@ if ! command -v kubectl >/dev/null 2>&1; then
 elif [[ ! -x "$server" ]]; then
   skip "$server is not built (scripts/build.sh): deploy/k8s is not checked"
 else
-  python3 tests/deploy/container_test.py --repo "$repo" --server "$server" Kubernetes
+  python3 tests/deploy/container_test.py --repo "$repo" --server "$server" Kubernetes || status=1
   say "Kubernetes manifests checked"
 fi
 
@@ -103,6 +103,6 @@ for target in graft mock-model; do
 done
 
 python3 tests/deploy/container_test.py --repo "$repo" --compose "$compose" \
-  --graft-image "$graft_image" --mock-image "$mock_image" ComposeStack
+  --graft-image "$graft_image" --mock-image "$mock_image" ComposeStack || status=1
 say "compose stack checked"
 exit "$status"
