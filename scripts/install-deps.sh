@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages GraFT server builds against, when any is missing.
 # With --container: only what scripts/container-test.sh runs the image with
-# (a Docker engine, compose 1.29 and debootstrap for a local base image).
+# (a Docker engine, compose 1.29 and debootstrap for a local base image), and
+# only the commands missing: an engine or compose from elsewhere is kept.
 set -euo pipefail
 
 if [[ "${1:-}" == --container ]]; then
-  packages=(docker.io docker-compose debootstrap)
+  packages=()
+  command -v dockerd >/dev/null 2>&1 || packages+=(docker.io)
+  docker compose version >/dev/null 2>&1 || command -v docker-compose >/dev/null 2>&1 || packages+=(docker-compose)
+  command -v debootstrap >/dev/null 2>&1 || packages+=(debootstrap)
   GRAFT_WITH_DEV_TOOLS=0
 else
   packages=(build-essential cmake pkg-config libeigen3-dev libopencv-dev libcpp-httplib-dev
