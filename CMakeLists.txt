@@ -40,6 +40,7 @@ find_package(PkgConfig REQUIRED)
 # Debian builds cpp-httplib as a library with OpenSSL/zlib/brotli enabled; its
 # pkg-config file carries the matching defines so our class layout agrees.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+pkg_check_modules(HIREDIS REQUIRED IMPORTED_TARGET hiredis)
 find_package(GTest REQUIRED)
 find_package(benchmark QUIET)
 

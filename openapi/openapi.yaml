@@ -2454,6 +2454,7 @@ components:
                 - upstream_error
                 - upstream_timeout
                 - unavailable_error
+                - store_unavailable_error
             message:
               type: string
               description: What went wrong, naming the field, file or name at fault.

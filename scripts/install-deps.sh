@@ -3,16 +3,19 @@
 set -euo pipefail
 
 packages=(build-essential cmake pkg-config libeigen3-dev libopencv-dev libcpp-httplib-dev
-          nlohmann-json3-dev libcurl4-openssl-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev)
+          nlohmann-json3-dev libcurl4-openssl-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev
+          libhiredis-dev)
 # npm lints the OpenAPI file in the test run; wrk drives the HTTP load benchmark;
 # python3-yaml reads the compose and Kubernetes files in tests/deploy;
 # python3-pip, -setuptools and -wheel install the Python client offline in its tests;
 # chromium loads the inspector page in tests/server/inspector_test;
 # clang with its runtimes (libFuzzer, ASan, UBSan: libclang-rt-14-dev) and
 # llvm-symbolizer (llvm-14) build and run the fuzz targets (scripts/fuzz.sh);
-# prometheus brings promtool, which checks the /metrics text in the tests.
+# prometheus brings promtool, which checks the /metrics text in the tests;
+# redis-server is the shared scene store the multi-replica tests start (live.store redis).
 [[ "${GRAFT_WITH_DEV_TOOLS:-1}" == 1 ]] && packages+=(nodejs npm wrk clang libclang-rt-14-dev llvm-14 python3-yaml prometheus
-                                                  python3-pip python3-setuptools python3-wheel chromium)
+                                                  python3-pip python3-setuptools python3-wheel chromium
+                                                  redis-server)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -7,10 +7,11 @@ add_library(graft_server_lib STATIC ${GRAFT_SERVER_SOURCES})
 target_include_directories(graft_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # graft_mllm: the model client (clients/mllm), used by the answer route;
 # zlib: gzip request bodies, inflated by the intake within the body limit;
-# OpenSSL's libcrypto: SHA-256 and the constant-time compare of inbound API keys.
+# OpenSSL's libcrypto: SHA-256 and the constant-time compare of inbound API keys;
+# hiredis: the client of the shared scene store (live.store redis).
 find_package(OpenSSL REQUIRED)
 target_link_libraries(graft_server_lib PUBLIC graft_core graft_mllm PkgConfig::HTTPLIB Threads::Threads
-  PRIVATE ZLIB::ZLIB OpenSSL::Crypto)
+  PRIVATE ZLIB::ZLIB OpenSSL::Crypto PkgConfig::HIREDIS)
 
 # The inspector page and the API description, built into the binary.
 set(GRAFT_ASSETS

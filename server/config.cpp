@@ -9,6 +9,7 @@
 #include "config_overrides.h"
 #include "cors.h"
 #include "host_check.h"
+#include "scene_store_redis.h"
 
 namespace graft::server {
 namespace fs = std::filesystem;
@@ -143,6 +144,26 @@ LiveSettings read_live(Section s) {
   LiveSettings l;
   l.data_dir = s.text_or_empty("data_dir");
   l.max_scene_bytes = static_cast<std::uintmax_t>(s.integer("max_scene_bytes", 1024, 1LL << 50));
+  l.store = s.text("store");
+  if (l.store != "local" && l.store != "redis") s.fail("store", "must be \"local\" or \"redis\", got '" + l.store + "'");
+  l.redis_url = s.text_or_empty("redis_url");
+  if (l.store == "redis") {
+    try {
+      RedisStoreSettings::from_url(l.redis_url);
+    } catch (const Error& e) {
+      s.fail("redis_url", e.message());
+    }
+    // Redis holds a value (a scene's body) of at most proto-max-bulk-len, 512 MiB by default.
+    if (l.max_scene_bytes > (std::uintmax_t{512} << 20)) {
+      s.fail("max_scene_bytes", "must be at most 536870912 (512 MiB, Redis's largest value) with live.store \"redis\"");
+    }
+  }
+  l.redis_password_env = s.text_or_empty("redis_password_env");
+  l.require_store = s.flag("require_store");
+  l.ready_while_store_down = s.flag("ready_while_store_down");
+  l.resync_s = s.number("resync_s", 0.1, 3600);
+  l.store_timeout_s = s.number("store_timeout_s", 0.05, 60);
+  l.reconnect_max_s = s.number("reconnect_max_s", 0.05, 60);
   s.finish();
   return l;
 }

@@ -76,6 +76,17 @@ struct LiveSettings {
   // version; "" = a graft-scenes folder in the system's temporary directory.
   std::filesystem::path data_dir;
   std::uintmax_t max_scene_bytes = 0;  // one scene's files together
+  // Where the API's scenes live: "local" (this process) or "redis" (shared by
+  // every replica, scene_store_redis.h), at redis_url with the password in
+  // the environment variable redis_password_env ("" = none).
+  std::string store;
+  std::string redis_url;
+  std::string redis_password_env;
+  bool require_store = false;          // /ready waits for the store's first read
+  bool ready_while_store_down = true;  // false: /ready is 503 while the store is down
+  double resync_s = 0;                 // full comparison with the store
+  double store_timeout_s = 0;          // connect and each command
+  double reconnect_max_s = 0;          // the reconnect backoff's cap
 };
 
 // "limits": what the one JSON reader (json_input) accepts, per origin of the

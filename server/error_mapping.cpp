@@ -31,7 +31,8 @@ void send_json(httplib::Response& res, const json& body, int status) {
 void send_error(httplib::Response& res, const Error& error) {
   send_json(res, error.to_json(), error.status());
   const json& details = error.details();
-  if (error.kind() == ErrorKind::RateLimited && details.is_object() && details.contains("retry_after_s"))
+  const bool retry_later = error.kind() == ErrorKind::RateLimited || error.kind() == ErrorKind::StoreUnavailable;
+  if (retry_later && details.is_object() && details.contains("retry_after_s"))
     res.set_header("Retry-After", details["retry_after_s"].dump());
   if (error.kind() == ErrorKind::Authentication) res.set_header("WWW-Authenticate", "Bearer realm=\"graft\"");
 }

@@ -74,6 +74,17 @@ int main(int argc, char** argv) {
     ego::extend_visible_frames(scene, first_new, params);
   };
   SceneRegistry registry(uploads);
+  if (config.live.store == "redis") {
+    RedisStoreSettings store = RedisStoreSettings::from_url(config.live.redis_url);  // checked with the config
+    const char* password = config.live.redis_password_env.empty() ? nullptr : std::getenv(config.live.redis_password_env.c_str());
+    if (password) store.password = password;
+    store.timeout_s = config.live.store_timeout_s;
+    store.resync_s = config.live.resync_s;
+    store.reconnect_max_s = config.live.reconnect_max_s;
+    std::fprintf(stderr, "graft-server: live scenes are shared through Redis at %s:%d/%d\n", store.host.c_str(),
+                 store.port, store.db);
+    registry.use_store(std::make_unique<RedisSceneStore>(std::move(store)), config.live.require_store);
+  }
   ServerMetrics metrics;
   const ServerContext context{config, registry, metrics};
   Router router;

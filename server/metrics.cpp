@@ -161,6 +161,16 @@ std::string ServerMetrics::render() const {
          "Scene versions in memory: the served ones and older ones still held by a request.");
   sample(out, "graft_scene_versions_live", "", std::to_string(registry_ ? registry_->live_versions() : 0));
 
+  if (const auto store = registry_ ? registry_->store_status() : std::nullopt) {
+    header(out, "graft_scene_store_up", "gauge", "1 while the shared scene store (live.store redis) is followed.");
+    sample(out, "graft_scene_store_up", "", store->up ? "1" : "0");
+    header(out, "graft_scene_store_lag_seconds", "gauge",
+           "From the last change notice's commit in the store to its arrival here.");
+    sample(out, "graft_scene_store_lag_seconds", "", std::to_string(store->lag_s));
+    header(out, "graft_scene_store_reconnects_total", "counter", "Connections to the scene store made again after a loss.");
+    sample(out, "graft_scene_store_reconnects_total", "", std::to_string(store->reconnects));
+  }
+
   header(out, "graft_build_info", "gauge", "The server's version; always 1.");
   sample(out, "graft_build_info", "version=\"" + escape_label_value(GRAFT_VERSION) + "\"", "1");
   return out;

@@ -1,5 +1,6 @@
 // GET /health (the process is up) and GET /ready (scenes are loaded and, when
-// model.check_ready is on, the model server lists the configured model).
+// model.check_ready is on, the model server lists the configured model; with
+// live.ready_while_store_down false, the scene store is up).
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
@@ -89,6 +90,10 @@ void register_health_routes(Router& router, const ServerContext& context) {
   }
   router.get("/ready", [&context, readiness](const RouteRequest&, httplib::Response& res) {
     const auto catalog = context.registry.require_catalog();  // 503 while loading
+    const auto store = context.registry.store_status();
+    if (store && !store->up && !context.config.live.ready_while_store_down) {
+      throw Error(ErrorKind::Unavailable, "the scene store is down: " + store->error);
+    }
     nlohmann::json body = {{"status", "ready"},
                            {"scenes", catalog->scenes.size()},
                            {"failed", catalog->failures.size()},

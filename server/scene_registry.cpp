@@ -8,6 +8,33 @@
 
 namespace graft::server {
 
+namespace {
+
+// Writes that lose to other replicas' commits this often in a row give up.
+constexpr int kCommitAttempts = 8;
+
+scene::SceneVersion parse_version(const std::string& text) {
+  const auto dash = text.find('-');
+  return {std::stoull(text.substr(0, dash)), text.substr(dash + 1)};
+}
+
+// What the store holds for an entry: the version of a scene it owns, none
+// ("") for a file's scene.
+std::string stored_state(const RegisteredScene* entry) {
+  return entry && entry->owner == SceneOwner::Api ? entry->scene->version.text() : "";
+}
+
+struct RemoveOnFailure {
+  const std::filesystem::path& path;
+  bool keep = false;
+  ~RemoveOnFailure() {
+    std::error_code ignored;
+    if (!keep) std::filesystem::remove_all(path, ignored);
+  }
+};
+
+}  // namespace
+
 const char* owner_name(SceneOwner owner) { return owner == SceneOwner::File ? "file" : "api"; }
 
 nlohmann::json ReloadReport::to_json() const {
@@ -31,6 +58,7 @@ SceneRegistry::SceneRegistry(UploadSettings settings) : settings_(std::move(sett
 
 SceneRegistry::~SceneRegistry() {
   if (loader_.joinable()) loader_.join();
+  store_.reset();  // stops following before what it follows into goes
   // Published versions' deleters hold shared_: drop the catalog so they, and
   // the uploads' folders, are freed now instead of never.
   store_catalog(nullptr);
@@ -43,6 +71,16 @@ void SceneRegistry::start_loading(std::vector<std::filesystem::path> paths) {
     try {
       std::lock_guard<std::mutex> lock(write_mutex_);
       const ReloadReport report = load_paths(true);
+      if (store_) {
+        store_->follow({[this](const std::string& id, const std::string& state) {
+                          std::lock_guard<std::mutex> follow_lock(write_mutex_);
+                          follow(id, state);
+                        },
+                        [this] {
+                          std::lock_guard<std::mutex> follow_lock(write_mutex_);
+                          resync();
+                        }});
+      }
       std::fprintf(stderr, "graft-server: loaded %zu scenes (%zu failed) in %.3f s\n", report.added.size(),
                    report.failed.size(), report.seconds);
       for (const auto& failure : report.failed) {
@@ -66,7 +104,23 @@ bool SceneRegistry::abandon_loading() {
 
 std::shared_ptr<const SceneCatalog> SceneRegistry::catalog() const { return std::atomic_load(&shared_->catalog); }
 
+void SceneRegistry::use_store(std::unique_ptr<RedisSceneStore> store, bool required) {
+  store_ = std::move(store);
+  store_required_ = required;
+}
+
+std::optional<RedisSceneStore::Status> SceneRegistry::store_status() const {
+  if (!store_) return std::nullopt;
+  return store_->status();
+}
+
 std::shared_ptr<const SceneCatalog> SceneRegistry::require_catalog() const {
+  if (store_required_ && !store_loaded_) {
+    throw Error(ErrorKind::Unavailable, "scenes are still loading from the scene store (live.store redis" +
+                                            (store_->status().error.empty() ? std::string(")")
+                                                                            : "; " + store_->status().error + ")") +
+                                            "; retry when GET /ready is 200");
+  }
   if (auto loaded = catalog()) return loaded;
   std::lock_guard<std::mutex> lock(shared_->failure_mutex);
   if (!shared_->failure.empty())
@@ -131,15 +185,32 @@ SceneRegistry::Written SceneRegistry::put(const std::string& scene_id, std::stri
     // Refuse early what the conditions refuse; the upload is then staged
     // without the lock, so a large one never holds up other writers.
     std::lock_guard<std::mutex> lock(write_mutex_);
+    require_catalog();
+    catch_up(scene_id);
     writable(*require_catalog(), scene_id, conditions);
     counter = next_counter(scene_id);
   }
   StagedScene staged = stage_scene(scene_id, body, tar, counter, settings_);
-  staged.scene.version = {counter, content_hash(staged.scene)};
+  const std::string hash = content_hash(staged.scene);
 
   std::lock_guard<std::mutex> lock(write_mutex_);
-  const auto now = require_catalog();
-  const RegisteredScene* previous = writable(*now, scene_id, conditions);  // another writer may have come first
+  std::shared_ptr<const SceneCatalog> now;
+  const RegisteredScene* previous = nullptr;
+  for (int attempt = 1;; ++attempt) {
+    now = require_catalog();
+    previous = writable(*now, scene_id, conditions);  // another writer may have come first
+    if (!store_) {
+      staged.scene.version = {counter, hash};
+      break;
+    }
+    const RedisSceneStore::Commit committed = store_->commit(RedisSceneStore::Op::Put, scene_id, stored_state(previous),
+                                                             last_counter_[scene_id], hash, body, tar);
+    if (committed.done) {
+      staged.scene.version = adopt(scene_id, committed.state);
+      break;
+    }
+    lost_race(scene_id, committed.state, attempt);
+  }
   auto next = std::make_shared<SceneCatalog>(*now);
   std::shared_ptr<SceneFolder> folder = staged.folder;
   Written written{publish(std::move(staged.scene), std::move(staged.folder)), std::nullopt};
@@ -150,58 +221,91 @@ SceneRegistry::Written SceneRegistry::put(const std::string& scene_id, std::stri
   return written;
 }
 
-SceneRegistry::Written SceneRegistry::append_frames(const std::string& scene_id, FramesUpload upload,
-                                                    const WriteConditions& conditions) {
-  std::lock_guard<std::mutex> lock(write_mutex_);
-  const auto now = require_catalog();
-  const RegisteredScene* current = writable(*now, scene_id, conditions);
-  if (!current) throw Error(ErrorKind::NotFound, "scene '" + scene_id + "' is not loaded");
-  if (current->owner != SceneOwner::Api || !current->folder) {
-    throw Error(ErrorKind::Conflict,
-                "frames can be appended to scenes the API owns; scene '" + scene_id +
-                    "' belongs to its file: PUT it with take_over=true first",
-                nlohmann::json{{"owner", "file"}});
-  }
-  const scene::Scene& base = *current->scene;
-  const std::uintmax_t used = current->folder->bytes();
+scene::Scene SceneRegistry::appended(const RegisteredScene& current, FramesUpload& upload,
+                                    const std::filesystem::path& images) const {
+  const scene::Scene& base = *current.scene;
+  const std::uintmax_t used = current.folder->bytes();
   if (used + upload.archive.size() > settings_.max_scene_bytes) {
     throw Error(ErrorKind::PayloadTooLarge, "the scene would hold more than " +
                                                 std::to_string(settings_.max_scene_bytes) +
                                                 " bytes (live.max_scene_bytes; it holds " + std::to_string(used) + ")");
   }
-  const std::uint64_t counter = next_counter(scene_id);
-  // The images go into a folder of this version's own inside the scene's
-  // folder, so no file an older version serves is ever replaced.
-  const std::filesystem::path images = base.base_dir / ("appended-v" + std::to_string(counter));
-  struct RemoveOnFailure {
-    const std::filesystem::path& path;
-    bool keep = false;
-    ~RemoveOnFailure() {
-      std::error_code ignored;
-      if (!keep) std::filesystem::remove_all(path, ignored);
-    }
-  } guard{images};
   store_frame_images(upload, images, base.base_dir, settings_.max_scene_bytes - used);
   const size_t first_new = base.frames.size();
   scene::Scene next_scene = scene::with_frames_appended(base, std::move(upload.frames));
   if (settings_.extend_scene) settings_.extend_scene(next_scene, first_new);
-  next_scene.version = {counter, chained_hash(base.version.hash, upload.frames_json)};
-  guard.keep = true;
+  next_scene.version.hash = chained_hash(base.version.hash, upload.frames_json);
+  return next_scene;
+}
 
-  auto next = std::make_shared<SceneCatalog>(*now);
-  Written written{publish(std::move(next_scene), current->folder), base.version};
-  next->scenes[scene_id] = RegisteredScene{written.scene, SceneOwner::Api, {}, current->folder};
-  store_catalog(std::move(next));
-  return written;
+SceneRegistry::Written SceneRegistry::append_frames(const std::string& scene_id, FramesUpload upload,
+                                                    const WriteConditions& conditions) {
+  std::lock_guard<std::mutex> lock(write_mutex_);
+  require_catalog();
+  catch_up(scene_id);
+  for (int attempt = 1;; ++attempt) {
+    const auto now = require_catalog();
+    const RegisteredScene* current = writable(*now, scene_id, conditions);
+    if (!current) throw Error(ErrorKind::NotFound, "scene '" + scene_id + "' is not loaded");
+    if (current->owner != SceneOwner::Api || !current->folder) {
+      throw Error(ErrorKind::Conflict,
+                  "frames can be appended to scenes the API owns; scene '" + scene_id +
+                      "' belongs to its file: PUT it with take_over=true first",
+                  nlohmann::json{{"owner", "file"}});
+    }
+    const std::uint64_t counter = next_counter(scene_id);
+    // The images go into a folder of this version's own inside the scene's
+    // folder, so no file an older version serves is ever replaced.
+    const std::filesystem::path images = current->scene->base_dir / ("appended-v" + std::to_string(counter));
+    RemoveOnFailure guard{images};
+    FramesUpload attempt_upload = upload;  // a lost race builds again from the winner's version
+    scene::Scene next_scene = appended(*current, attempt_upload, images);
+    if (!store_) {
+      next_scene.version.counter = counter;
+    } else {
+      // The store keeps the frames as a body read_frames_upload reads back.
+      const std::string body = upload.archive.empty() ? "{\"frames\":" + upload.frames_json + "}" : std::string();
+      const RedisSceneStore::Commit committed =
+          store_->commit(RedisSceneStore::Op::Append, scene_id, current->scene->version.text(), last_counter_[scene_id],
+                         next_scene.version.hash, upload.archive.empty() ? std::string_view(body) : upload.archive,
+                         !upload.archive.empty());
+      if (!committed.done) {
+        lost_race(scene_id, committed.state, attempt);
+        continue;
+      }
+      next_scene.version = adopt(scene_id, committed.state);
+    }
+    guard.keep = true;
+    auto next = std::make_shared<SceneCatalog>(*now);
+    Written written{publish(std::move(next_scene), current->folder), current->scene->version};
+    next->scenes[scene_id] = RegisteredScene{written.scene, SceneOwner::Api, {}, current->folder};
+    store_catalog(std::move(next));
+    return written;
+  }
 }
 
 scene::SceneVersion SceneRegistry::remove(const std::string& scene_id, const WriteConditions& conditions) {
   std::lock_guard<std::mutex> lock(write_mutex_);
-  const auto now = require_catalog();
-  const RegisteredScene* found = writable(*now, scene_id, conditions);
-  if (!found) throw Error(ErrorKind::NotFound, "scene '" + scene_id + "' is not loaded");
+  require_catalog();
+  catch_up(scene_id);
+  std::shared_ptr<const SceneCatalog> now;
+  const RegisteredScene* found = nullptr;
+  for (int attempt = 1;; ++attempt) {
+    now = require_catalog();
+    found = writable(*now, scene_id, conditions);
+    if (!found) throw Error(ErrorKind::NotFound, "scene '" + scene_id + "' is not loaded");
+    if (!store_) break;
+    const RedisSceneStore::Commit committed =
+        store_->commit(RedisSceneStore::Op::Remove, scene_id, stored_state(found), last_counter_[scene_id], "", "", false);
+    if (committed.done) {
+      followed_[scene_id] = committed.state;
+      break;
+    }
+    lost_race(scene_id, committed.state, attempt);
+  }
   const scene::SceneVersion removed = found->scene->version;
-  if (found->owner == SceneOwner::File) taken_over_.insert(scene_id);
+  // The store's tombstone hides a file's scene on every replica; here too.
+  if (found->owner == SceneOwner::File || store_) taken_over_.insert(scene_id);
   auto next = std::make_shared<SceneCatalog>(*now);
   next->scenes.erase(scene_id);
   store_catalog(std::move(next));
@@ -265,6 +369,113 @@ ReloadReport SceneRegistry::load_paths(bool first) {
   if (first) next->load_seconds = report.seconds;
   store_catalog(std::move(next));
   return report;
+}
+
+void SceneRegistry::catch_up(const std::string& scene_id) {
+  if (store_) follow(scene_id, store_->state_of(scene_id));
+}
+
+void SceneRegistry::follow(const std::string& scene_id, const std::string& state) {
+  const auto followed = followed_.find(scene_id);
+  if ((followed == followed_.end() ? std::string() : followed->second) == state) return;
+  follow_record(scene_id, store_->fetch(scene_id));
+}
+
+void SceneRegistry::follow_record(const std::string& scene_id, RedisSceneStore::Record record) {
+  const auto now = catalog();
+  const auto it = now->scenes.find(scene_id);
+  const RegisteredScene* local = it == now->scenes.end() ? nullptr : &it->second;
+  if (record.parts.empty()) {
+    // Deleted by the API (a file's scene too), or unknown to the store
+    // (then only the API's scene goes).
+    const bool deleted = record.state == RedisSceneStore::kDeleted;
+    if (deleted) taken_over_.insert(scene_id);
+    if (local && (deleted || local->owner == SceneOwner::Api)) {
+      auto next = std::make_shared<SceneCatalog>(*now);
+      next->scenes.erase(scene_id);
+      store_catalog(std::move(next));
+      std::fprintf(stderr, "graft-server: scene '%s' deleted by another replica: version %s\n", scene_id.c_str(),
+                   local->scene->version.text().c_str());
+    }
+    followed_[scene_id] = record.state;
+    return;
+  }
+  try {
+    // Build on the version served here when the store's parts continue it
+    // (appended frames), else from the first part.
+    std::size_t first = 0;
+    std::optional<RegisteredScene> built;
+    for (std::size_t i = record.parts.size(); i-- > 0;) {
+      if (local && local->owner == SceneOwner::Api && local->folder && record.parts[i].version == local->scene->version.text()) {
+        built = *local;
+        first = i + 1;
+        break;
+      }
+    }
+    for (std::size_t i = first; i < record.parts.size(); ++i) {
+      const RedisSceneStore::Part& part = record.parts[i];
+      scene::Scene next_scene;
+      std::shared_ptr<SceneFolder> folder;
+      if (i == 0) {
+        StagedScene staged = stage_scene(scene_id, part.body, part.tar, next_counter(scene_id), settings_);
+        next_scene = std::move(staged.scene);
+        folder = std::move(staged.folder);
+      } else {
+        if (!built) throw Error(ErrorKind::Internal, "frames stored without their scene");
+        FramesUpload upload = read_frames_upload(part.body, part.tar, settings_.store.json_limits);
+        const std::filesystem::path images =
+            built->scene->base_dir / ("appended-v" + std::to_string(next_counter(scene_id)));
+        RemoveOnFailure guard{images};
+        next_scene = appended(*built, upload, images);
+        guard.keep = true;
+        folder = built->folder;
+      }
+      next_scene.version = parse_version(part.version);
+      last_counter_[scene_id] = std::max(last_counter_[scene_id], next_scene.version.counter);
+      built = RegisteredScene{publish(std::move(next_scene), folder), SceneOwner::Api, {}, folder};
+    }
+    if (first < record.parts.size()) {
+      if (local && local->owner == SceneOwner::File) taken_over_.insert(scene_id);
+      auto next = std::make_shared<SceneCatalog>(*now);
+      next->scenes[scene_id] = std::move(*built);
+      store_catalog(std::move(next));
+      std::fprintf(stderr, "graft-server: scene '%s' followed from the store: version %s -> %s\n", scene_id.c_str(),
+                   local ? local->scene->version.text().c_str() : "none", record.parts.back().version.c_str());
+    }
+    followed_[scene_id] = record.parts.back().version;
+  } catch (const Error& e) {
+    if (e.kind() == ErrorKind::StoreUnavailable) throw;
+    // Kept as it was; the next resync tries again.
+    std::fprintf(stderr, "graft-server: scene '%s' at %s in the store cannot be served here: %s\n", scene_id.c_str(),
+                 record.state.c_str(), e.message().c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "graft-server: scene '%s' at %s in the store cannot be served here: %s\n", scene_id.c_str(),
+                 record.state.c_str(), e.what());
+  }
+}
+
+void SceneRegistry::resync() {
+  std::map<std::string, std::string> states = store_->states();
+  for (const auto& [id, state] : followed_) states.emplace(id, "");  // gone from the store (flushed)
+  for (const auto& [id, state] : states) follow(id, state);
+  store_loaded_ = true;
+}
+
+scene::SceneVersion SceneRegistry::adopt(const std::string& scene_id, const std::string& state) {
+  followed_[scene_id] = state;
+  const scene::SceneVersion version = parse_version(state);
+  last_counter_[scene_id] = std::max(last_counter_[scene_id], version.counter);
+  return version;
+}
+
+void SceneRegistry::lost_race(const std::string& scene_id, const std::string& state, int attempt) {
+  if (attempt >= kCommitAttempts) {
+    throw Error(ErrorKind::StoreUnavailable,
+                "scene '" + scene_id + "' changed on other replicas during " + std::to_string(kCommitAttempts) +
+                    " attempts to write it; retry",
+                nlohmann::json{{"retry_after_s", 1}});
+  }
+  follow(scene_id, state);
 }
 
 }  // namespace graft::server

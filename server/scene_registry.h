@@ -16,6 +16,13 @@
 // reload changes it; a scene created by PUT belongs to the API, and a reload
 // leaves it alone. A write on a file's scene is a 409 unless it takes it over
 // (it then belongs to the API: a reload no longer touches that id).
+//
+// With a shared store (live.store "redis", scene_store_redis.h) the API's
+// scenes live in the store: a write catches up with the store, is checked
+// as above, is committed with a compare-and-set on the state it was built
+// on (the store's counter names the version), and is published here only
+// then; the notices of other replicas' commits, and a resync every
+// live.resync_s, swap their versions in through the same catalog.
 #pragma once
 
 #include <atomic>
@@ -31,6 +38,7 @@
 #include <vector>
 
 #include "scene/scene.h"
+#include "scene_store_redis.h"
 #include "scene_upload.h"
 
 namespace graft::server {
@@ -77,6 +85,13 @@ class SceneRegistry {
   SceneRegistry(const SceneRegistry&) = delete;
   SceneRegistry& operator=(const SceneRegistry&) = delete;
   ~SceneRegistry();
+
+  // Commits the API's scenes to `store` and follows it, from the end of the
+  // first load on; call before start_loading. When `required`, the catalog
+  // is unavailable (503) until the store has been read once.
+  void use_store(std::unique_ptr<RedisSceneStore> store, bool required);
+  // The store's status; none without one.
+  std::optional<RedisSceneStore::Status> store_status() const;
 
   // Starts the first load of `paths` on a background thread (once).
   void start_loading(std::vector<std::filesystem::path> paths);
@@ -138,6 +153,20 @@ class SceneRegistry {
   static const RegisteredScene* writable(const SceneCatalog& catalog, const std::string& scene_id,
                                          const WriteConditions& conditions);
   void store_catalog(std::shared_ptr<const SceneCatalog> next);
+  // The scene `current` becomes with `upload`'s frames appended, their
+  // images written to `images`; its version's hash set, not its counter.
+  scene::Scene appended(const RegisteredScene& current, FramesUpload& upload, const std::filesystem::path& images) const;
+
+  // The shared store's side, with write_mutex_ held. catch_up: the id as
+  // the store has it now; follow: the id at `state` (as a notice tells);
+  // resync: every id; adopt: a committed state, as the version it names;
+  // lost_race: another replica committed first: catch up (or give up).
+  void catch_up(const std::string& scene_id);
+  void follow(const std::string& scene_id, const std::string& state);
+  void follow_record(const std::string& scene_id, RedisSceneStore::Record record);
+  void resync();
+  scene::SceneVersion adopt(const std::string& scene_id, const std::string& state);
+  void lost_race(const std::string& scene_id, const std::string& state, int attempt);
 
   const UploadSettings settings_;
   std::shared_ptr<Shared> shared_ = std::make_shared<Shared>();
@@ -145,6 +174,10 @@ class SceneRegistry {
   std::mutex write_mutex_;  // one writer at a time; readers never take it
   std::map<std::string, std::uint64_t> last_counter_;  // under write_mutex_
   std::set<std::string> taken_over_;                   // ids a reload must leave alone
+  std::unique_ptr<RedisSceneStore> store_;             // none: live.store "local"
+  bool store_required_ = false;
+  std::atomic<bool> store_loaded_{false};
+  std::map<std::string, std::string> followed_;  // under write_mutex_: each id's store state served here
   std::thread loader_;
 };
 

@@ -24,6 +24,7 @@ enum class ErrorKind {
   Upstream,         // 502 upstream_error
   UpstreamTimeout,  // 504 upstream_timeout
   Unavailable,      // 503 unavailable_error
+  StoreUnavailable,  // 503 store_unavailable_error: the shared scene store is unreachable (details.retry_after_s)
 };
 
 inline int http_status(ErrorKind kind) {
@@ -43,6 +44,7 @@ inline int http_status(ErrorKind kind) {
     case ErrorKind::Upstream: return 502;
     case ErrorKind::UpstreamTimeout: return 504;
     case ErrorKind::Unavailable: return 503;
+    case ErrorKind::StoreUnavailable: return 503;
   }
   return 500;
 }
@@ -64,6 +66,7 @@ inline const char* error_type(ErrorKind kind) {
     case ErrorKind::Upstream: return "upstream_error";
     case ErrorKind::UpstreamTimeout: return "upstream_timeout";
     case ErrorKind::Unavailable: return "unavailable_error";
+    case ErrorKind::StoreUnavailable: return "store_unavailable_error";
   }
   return "server_error";
 }

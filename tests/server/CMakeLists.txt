@@ -19,6 +19,12 @@ add_executable(live_scenes_test live_scenes_test.cpp)
 target_link_libraries(live_scenes_test PRIVATE graft_server_test_support)
 gtest_discover_tests(live_scenes_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
 
+# Live scenes shared by replicas through a real redis-server (Debian's; the
+# tests start it on a free loopback port).
+add_executable(shared_scenes_test shared_scenes_test.cpp)
+target_link_libraries(shared_scenes_test PRIVATE graft_server_test_support)
+gtest_discover_tests(shared_scenes_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
+
 add_executable(server_test server_test.cpp)
 target_link_libraries(server_test PRIVATE graft_server_test_support)
 gtest_discover_tests(server_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
