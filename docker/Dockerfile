@@ -11,7 +11,7 @@
 FROM debian:12-slim AS build
 RUN apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       build-essential cmake pkg-config libeigen3-dev libopencv-dev libcpp-httplib-dev \
-      nlohmann-json3-dev libcurl4-openssl-dev libssl-dev libgtest-dev libgmock-dev \
+      nlohmann-json3-dev libcurl4-openssl-dev libssl-dev libgtest-dev libgmock-dev libhiredis-dev \
     && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
@@ -23,7 +23,7 @@ RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release -DGRAFT_SAMPLE_DIR=/opt/graf
 FROM debian:12-slim AS runtime
 RUN apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libopencv-core406 libopencv-imgproc406 libopencv-imgcodecs406 libcpp-httplib0.11 \
-      libcurl4 ca-certificates curl \
+      libcurl4 libhiredis0.14 ca-certificates curl \
     && rm -rf /var/lib/apt/lists/* && useradd --system --home /opt/graft graft
 COPY --from=build /src/data/sample /opt/graft/sample
 COPY --from=build /src/config/graft.json /etc/graft/graft.json

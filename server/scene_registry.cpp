@@ -1,5 +1,6 @@
 #include "scene_registry.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
