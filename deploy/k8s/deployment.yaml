@@ -33,8 +33,9 @@ spec:
               valueFrom:
                 secretKeyRef: {name: graft-api-keys, key: keys}
             # Admin keys for scene writes and reload (server.admin_keys_env);
-            # without the Secret, writes are refused (403). Each replica holds
-            # its own live scenes: write to every pod, or run one replica.
+            # without the Secret, writes are refused (403). Live scenes are
+            # shared by every pod with the component deploy/k8s/redis (else
+            # each pod holds its own).
             #   kubectl create secret generic graft-admin-keys --from-literal=keys=ADMIN1
             - name: GRAFT_ADMIN_KEYS
               valueFrom:
