@@ -2412,7 +2412,7 @@ components:
               type: unsupported_media_type_error
               message: "a request body must be JSON (Content-Type: application/json), got 'application/x-www-form-urlencoded'"
     Unavailable:
-      description: Scenes are still loading (or loading failed as a whole); retry when `GET /ready` is 200.
+      description: Scenes are still loading (or loading failed as a whole); retry when `GET /ready` is 200. A scene write with `live.store` "redis" while the store is unreachable is a 503 `store_unavailable_error` with `Retry-After`.
       content:
         application/json:
           schema:

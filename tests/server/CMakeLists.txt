@@ -23,6 +23,8 @@ gtest_discover_tests(live_scenes_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 30
 # tests start it on a free loopback port).
 add_executable(shared_scenes_test shared_scenes_test.cpp)
 target_link_libraries(shared_scenes_test PRIVATE graft_server_test_support)
+# running_in_ci (shared_data.h) turns a missing redis-server into a failure under CI=true.
+target_compile_definitions(shared_scenes_test PRIVATE GRAFT_SHARED_DIR="${GRAFT_SHARED_DIR}")
 gtest_discover_tests(shared_scenes_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)
 
 add_executable(server_test server_test.cpp)

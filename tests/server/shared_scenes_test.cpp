@@ -334,7 +334,9 @@ TEST(SharedScenes, RedisKilledUnderTrafficThenBackEveryReplicaConverges) {
                                             "application/json");
       ASSERT_TRUE(res);
       refused = to_reply(res);
-      if (res->status == 503) EXPECT_EQ(res->get_header_value("Retry-After"), "1");
+      if (res->status == 503) {
+        EXPECT_EQ(res->get_header_value("Retry-After"), "1");
+      }
     } while (refused.status != 503 && std::chrono::steady_clock::now() < give_up);
     expect_error(refused, 503, "store_unavailable_error", "scene store");
     EXPECT_EQ(get(*replica->client, "/ready").status, 200) << "ready stays 200 while the store is down";
@@ -441,7 +443,9 @@ TEST(SharedScenes, AThousandReplacementsOverThreeReplicasUnderEightHammeringClie
       break;
     }
     const std::string version = written.body["scene_version"];
-    if (!last.empty()) EXPECT_GT(counter_of(version), counter_of(last)) << "versions out of order";
+    if (!last.empty()) {
+      EXPECT_GT(counter_of(version), counter_of(last)) << "versions out of order";
+    }
     last = version;
   }
   for (auto& replica : replicas) EXPECT_EQ(await_version(*replica.client, "live", last), last);
