@@ -25,6 +25,9 @@ std::string stored_state(const RegisteredScene* entry) {
   return entry && entry->owner == SceneOwner::Api ? entry->scene->version.text() : "";
 }
 
+// What the store's counter must exceed: the version replaced, maybe a file's.
+std::uint64_t counter_floor(const RegisteredScene* entry) { return entry ? entry->scene->version.counter : 0; }
+
 struct RemoveOnFailure {
   const std::filesystem::path& path;
   bool keep = false;
@@ -205,7 +208,7 @@ SceneRegistry::Written SceneRegistry::put(const std::string& scene_id, std::stri
       break;
     }
     const RedisSceneStore::Commit committed = store_->commit(RedisSceneStore::Op::Put, scene_id, stored_state(previous),
-                                                             last_counter_[scene_id], hash, body, tar);
+                                                             counter_floor(previous), hash, body, tar);
     if (committed.done) {
       staged.scene.version = adopt(scene_id, committed.state);
       break;
@@ -267,7 +270,7 @@ SceneRegistry::Written SceneRegistry::append_frames(const std::string& scene_id,
       // The store keeps the frames as a body read_frames_upload reads back.
       const std::string body = upload.archive.empty() ? "{\"frames\":" + upload.frames_json + "}" : std::string();
       const RedisSceneStore::Commit committed =
-          store_->commit(RedisSceneStore::Op::Append, scene_id, current->scene->version.text(), last_counter_[scene_id],
+          store_->commit(RedisSceneStore::Op::Append, scene_id, current->scene->version.text(), counter_floor(current),
                          next_scene.version.hash, upload.archive.empty() ? std::string_view(body) : upload.archive,
                          !upload.archive.empty());
       if (!committed.done) {
@@ -297,7 +300,7 @@ scene::SceneVersion SceneRegistry::remove(const std::string& scene_id, const Wri
     if (!found) throw Error(ErrorKind::NotFound, "scene '" + scene_id + "' is not loaded");
     if (!store_) break;
     const RedisSceneStore::Commit committed =
-        store_->commit(RedisSceneStore::Op::Remove, scene_id, stored_state(found), last_counter_[scene_id], "", "", false);
+        store_->commit(RedisSceneStore::Op::Remove, scene_id, stored_state(found), counter_floor(found), "", "", false);
     if (committed.done) {
       followed_[scene_id] = committed.state;
       break;

@@ -17,21 +17,20 @@ namespace {
 const std::string kPrefix = "graft:";
 
 // KEYS: index, scene, counter. ARGV: id, op, expected, counter floor, hash,
-// body, tar, channel. Returns {1, new state} or {0, current state}.
+// body, tar, channel. Returns {1, new state} or {0, current state}. The
+// counter is read and set in the script, so it is the store's: global and
+// never reused.
 const char* const kCommitScript = R"lua(
 local current = redis.call('HGET', KEYS[1], ARGV[1])
 if not current or current == 'deleted' then current = '' end
 if current ~= ARGV[3] then return {0, current} end
+-- Above every counter a replica gave the id (its file's versions) too.
+local counter = math.max(tonumber(redis.call('GET', KEYS[3]) or '0'), tonumber(ARGV[4]))
 local state = 'deleted'
 if ARGV[2] == 'remove' then
   redis.call('DEL', KEYS[2])
 else
-  local counter = redis.call('INCR', KEYS[3])
-  local floor = tonumber(ARGV[4])
-  if counter <= floor then
-    counter = floor + 1
-    redis.call('SET', KEYS[3], counter)
-  end
+  counter = counter + 1
   state = string.format('%d', counter) .. '-' .. ARGV[5]
   local n = 0
   if ARGV[2] == 'put' then
@@ -41,6 +40,7 @@ else
   end
   redis.call('HSET', KEYS[2], 'n', n + 1, 'v' .. n, state, 'b' .. n, ARGV[6], 't' .. n, ARGV[7])
 end
+redis.call('SET', KEYS[3], string.format('%d', counter))
 redis.call('HSET', KEYS[1], ARGV[1], state)
 local now = redis.call('TIME')
 redis.call('PUBLISH', ARGV[8], ARGV[1] .. '\n' .. state .. '\n' .. now[1] .. '.' .. string.format('%06d', now[2]))

@@ -8,7 +8,7 @@
 //   scene:<id>     hash: the version's parts, n and for i < n: v<i> (the
 //                  version after part i), b<i> (the body as sent: the PUT's
 //                  document or tar, then each appended frames body), t<i> ("1": tar)
-//   counter:<id>   the id's version counter (INCR: global, never reused)
+//   counter:<id>   the id's last version counter (global, never reused)
 //   changes:<db>   the channel each commit publishes "<id>\n<state>\n<store time>" on
 // A commit is one Lua script: it checks the id's state against the one the
 // writer built on (compare-and-set), takes the next counter, stores the parts
@@ -73,8 +73,8 @@ class RedisSceneStore {
 
   // Commits `op` when the id's state is `expected` ("" also matches
   // kDeleted). Put and Append store `body` as a part under the version
-  // "<counter>-<hash>", the counter above `counter_floor` (this replica's
-  // own counters for the id). Throws Error StoreUnavailable when the store
+  // "<counter>-<hash>", the counter above the store's and `counter_floor`
+  // (the version replaced here, maybe a file's). Throws Error StoreUnavailable when the store
   // cannot be reached or this replica does not follow it right now.
   Commit commit(Op op, const std::string& scene_id, const std::string& expected, std::uint64_t counter_floor,
                 const std::string& hash, std::string_view body, bool tar);

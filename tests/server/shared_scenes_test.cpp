@@ -205,7 +205,11 @@ TEST(SharedScenes, APutOnOneReplicaIsServedByTheOthersUnderItsVersion) {
   EXPECT_NE(post(*a.client, "/v1/scenes/kitchen/tools/distance", kDistance).body["result"], on_a.body["result"]);
 
   // The configured scenes stay each replica's own, under their file.
-  EXPECT_EQ(get(*b.client, "/v1/scenes/test_apartment").body["owner"], "file");
+  std::map<std::string, std::string> owners;
+  const Reply list = get(*b.client, "/v1/scenes");
+  for (const auto& scene : list.body["scenes"]) owners[scene["id"]] = scene["owner"];
+  EXPECT_EQ(owners["kitchen"], "api");
+  EXPECT_EQ(owners["test_apartment"], "file");
   EXPECT_EQ(metric(*c.client, "graft_scene_store_up"), 1);
 }
 
@@ -382,7 +386,10 @@ TEST(SharedScenes, AReplicaStartedAfterAHundredWritesServesAllOfThem) {
     ASSERT_TRUE(written.status == 200 || written.status == 201) << written.raw;
     versions[id] = written.body["scene_version"];
   }
-  ASSERT_EQ(post(*a.client, "/v1/scenes/scene-3/frames", json{{"frames", next_frames(2, 2)}}).status, 200);
+  const auto appended = a.client->Post("/v1/scenes/scene-3/frames", kAdmin, json{{"frames", next_frames(2, 2)}}.dump(),
+                                       "application/json");
+  ASSERT_TRUE(appended);
+  ASSERT_EQ(appended->status, 200) << appended->body;
   versions["scene-3"] = get(*a.client, "/v1/scenes/scene-3").body["version"];
   ASSERT_EQ(del(*b.client, "/v1/scenes/scene-7").status, 200);
   versions.erase("scene-7");
