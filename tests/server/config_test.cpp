@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "config.h"
+#include "scene_store_redis.h"
 #include "fixtures.h"
 #include "scene/scene.h"
 
@@ -113,6 +114,33 @@ TEST(Config, EveryProblemNamesFileAndPath) {
   EXPECT_NE(problem_with({{"synonyms", {{"tv", 3}}}}).find("/synonyms/tv"), std::string::npos);
   EXPECT_NE(problem_with({{"scenes", {"a", ""}}}).find("/scenes/1"), std::string::npos);
   EXPECT_NE(problem_with({{"model", "x"}}).find("/model: must be an object"), std::string::npos);
+}
+
+TEST(Config, TheSharedSceneStoreIsCheckedWithTheConfig) {
+  const json redis = {{"store", "redis"}, {"max_scene_bytes", 1 << 20}};
+  EXPECT_EQ(problem_with({{"live", redis}}), "");
+  EXPECT_NE(problem_with({{"live", {{"store", "memcached"}}}}).find("/live/store: must be \"local\" or \"redis\""),
+            std::string::npos);
+  json with_password = redis;
+  with_password["redis_url"] = "redis://graft:secret@redis:6379/0";
+  EXPECT_NE(problem_with({{"live", with_password}}).find("live.redis_password_env"), std::string::npos);
+  json tls = redis;
+  tls["redis_url"] = "rediss://redis:6380";
+  EXPECT_NE(problem_with({{"live", tls}}).find("TLS"), std::string::npos);
+  json bad_port = redis;
+  bad_port["redis_url"] = "redis://redis:99999/0";
+  EXPECT_NE(problem_with({{"live", bad_port}}).find("/live/redis_url"), std::string::npos);
+  // Redis's largest value bounds a scene.
+  EXPECT_NE(problem_with({{"live", {{"store", "redis"}}}}).find("/live/max_scene_bytes: must be at most 536870912"),
+            std::string::npos);
+  EXPECT_NE(problem_with({{"live", {{"resync_s", 0}}}}).find("/live/resync_s"), std::string::npos);
+
+  const RedisStoreSettings parsed = RedisStoreSettings::from_url("redis://fleet@10.0.0.7:6380/3");
+  EXPECT_EQ(parsed.host, "10.0.0.7");
+  EXPECT_EQ(parsed.port, 6380);
+  EXPECT_EQ(parsed.db, 3);
+  EXPECT_EQ(parsed.username, "fleet");
+  EXPECT_EQ(RedisStoreSettings::from_url("redis://redis").port, 6379);
 }
 
 TEST(Config, UnreadableOrInvalidFileIsNamed) {

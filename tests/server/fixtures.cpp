@@ -120,6 +120,20 @@ void write_json(const std::filesystem::path& file, const json& document) {
   std::ofstream(file) << document.dump(1);
 }
 
+nlohmann::json next_frames(int first, int count) {
+  nlohmann::json frames = nlohmann::json::array();
+  for (int i = 0; i < count; ++i) {
+    nlohmann::json frame = apartment_scene()["frames"][1];
+    frame["index"] = first + i;
+    frame["timestamp"] = 0.5 * (first + i);
+    frame["world_from_cam"]["translation"][0] = 1.2 + 0.2 * (first + i - 1);
+    frame["world_from_cam"]["translation"][1] = 0.5;  // nearer: the sofa comes within d_max
+    frame.erase("image");
+    frames.push_back(frame);
+  }
+  return frames;
+}
+
 void write_scene_folder(const std::filesystem::path& folder) {
   write_json(folder / "apartment.json", apartment_scene());
   write_json(folder / "studio.json", studio_scene());

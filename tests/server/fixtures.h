@@ -17,6 +17,9 @@ std::filesystem::path make_temp_dir(const std::string& name);
 nlohmann::json apartment_scene();
 // One room, a bed and two "night stand" objects, no frames.
 nlohmann::json studio_scene();
+// Frames following apartment_scene()'s two (indices 0 and 1): `count` more,
+// each 0.5 s and 0.2 m after the one before, the sofa within d_max.
+nlohmann::json next_frames(int first, int count);
 // VSI-Bench meta layout with scenes "scene0999_00" and "41000001".
 nlohmann::json vsibench_meta();
 // A native scene with `objects` unit boxes on a grid (for slow loading).

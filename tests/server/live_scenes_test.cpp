@@ -306,22 +306,6 @@ TEST(LiveScenes, WritesNeedAnAdminKeyCheckedBeforeTheBody) {
   EXPECT_EQ(log.find(kAdminKey), std::string::npos) << "the log shows the admin key";
 }
 
-// Frames following apartment_scene()'s two (indices 0 and 1): `count` more,
-// each 0.5 s and 0.2 m after the one before.
-json next_frames(int first, int count) {
-  json frames = json::array();
-  for (int i = 0; i < count; ++i) {
-    json frame = apartment_scene()["frames"][1];
-    frame["index"] = first + i;
-    frame["timestamp"] = 0.5 * (first + i);
-    frame["world_from_cam"]["translation"][0] = 1.2 + 0.2 * (first + i - 1);
-    frame["world_from_cam"]["translation"][1] = 0.5;  // nearer: the sofa comes within d_max
-    frame.erase("image");
-    frames.push_back(frame);
-  }
-  return frames;
-}
-
 Reply post_frames(httplib::Client& c, const std::string& scene, const std::string& body,
                   const char* type = "application/json") {
   return to_reply(c.Post(("/v1/scenes/" + scene + "/frames").c_str(), kAdmin, body, type));

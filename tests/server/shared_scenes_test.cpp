@@ -264,21 +264,6 @@ TEST(SharedScenes, ADeleteOnOneReplicaIsA404OnTheOther) {
   EXPECT_GT(counter_of(again.body["scene_version"]), counter_of(v1));
 }
 
-// Frames following apartment_scene()'s two (indices 0 and 1).
-json next_frames(int first, int count) {
-  json frames = json::array();
-  for (int i = 0; i < count; ++i) {
-    json frame = apartment_scene()["frames"][1];
-    frame["index"] = first + i;
-    frame["timestamp"] = 0.5 * (first + i);
-    frame["world_from_cam"]["translation"][0] = 1.2 + 0.2 * (first + i - 1);
-    frame["world_from_cam"]["translation"][1] = 0.5;
-    frame.erase("image");
-    frames.push_back(frame);
-  }
-  return frames;
-}
-
 TEST(SharedScenes, FramesAppendedOnOneReplicaRankIdenticallyOnAnother) {
   GRAFT_REQUIRE_REDIS();
   RedisServer redis(make_temp_dir("shared_frames_redis"));
