@@ -293,7 +293,9 @@ TEST(SharedScenes, FramesAppendedOnOneReplicaRankIdenticallyOnAnother) {
 TEST(SharedScenes, RedisKilledUnderTrafficThenBackEveryReplicaConverges) {
   GRAFT_REQUIRE_REDIS();
   RedisServer redis(make_temp_dir("shared_fault_redis"));
-  Replica a = start_replica("shared_fault_a", redis), b = start_replica("shared_fault_b", redis);
+  // B asks for /ready to follow the store; A keeps the default (ready while reads serve).
+  Replica a = start_replica("shared_fault_a", redis),
+          b = start_replica("shared_fault_b", redis, {{"ready_while_store_down", false}});
   const Reply created = put(*a.client, "/v1/scenes/live", apartment_scene().dump());
   ASSERT_EQ(created.status, 201) << created.raw;
   const std::string v1 = created.body["scene_version"];
@@ -328,9 +330,15 @@ TEST(SharedScenes, RedisKilledUnderTrafficThenBackEveryReplicaConverges) {
       }
     } while (refused.status != 503 && std::chrono::steady_clock::now() < give_up);
     expect_error(refused, 503, "store_unavailable_error", "scene store");
-    EXPECT_EQ(get(*replica->client, "/ready").status, 200) << "ready stays 200 while the store is down";
+    // The follower may learn of the loss a moment after a write did.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (metric(*replica->client, "graft_scene_store_up") != 0 && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
     EXPECT_EQ(metric(*replica->client, "graft_scene_store_up"), 0);
   }
+  EXPECT_EQ(get(*a.client, "/ready").status, 200) << "ready stays 200 while the store is down";
+  expect_error(get(*b.client, "/ready"), 503, "unavailable_error", "scene store");
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const int reads_while_down = reads.load();
   redis.start();  // the same port and append-only file: every acknowledged write is back
@@ -349,6 +357,7 @@ TEST(SharedScenes, RedisKilledUnderTrafficThenBackEveryReplicaConverges) {
     EXPECT_EQ(counter_of(written.body["scene_version"]), counter_of(last) + 1) << "the counter survived the restart";
     last = written.body["scene_version"];
   }
+  EXPECT_EQ(get(*b.client, "/ready").status, 200);
   for (Replica* replica : {&a, &b}) {
     EXPECT_EQ(await_version(*replica->client, "live", last), last);
     EXPECT_GE(metric(*replica->client, "graft_scene_store_reconnects_total"), 1);
