@@ -12,7 +12,7 @@ FROM debian:12-slim AS build
 # Before any source is copied, so source changes reuse this layer.
 RUN apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       build-essential cmake pkg-config libeigen3-dev libopencv-dev libcpp-httplib-dev \
-      nlohmann-json3-dev libcurl4-openssl-dev libssl-dev \
+      nlohmann-json3-dev libcurl4-openssl-dev libssl-dev libhiredis-dev \
     && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 # Only what the programs are built from: edits to docs, tests or deployment
@@ -35,7 +35,7 @@ RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF \
 FROM debian:12-slim AS runtime
 RUN apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libopencv-core406 libopencv-imgproc406 libopencv-imgcodecs406 libcpp-httplib0.11 \
-      libcurl4 ca-certificates curl \
+      libcurl4 libhiredis0.14 ca-certificates curl \
     && rm -rf /var/lib/apt/lists/* \
     && groupadd --system --gid 10001 graft \
     && useradd --system --uid 10001 --gid 10001 --home-dir /opt/graft --no-create-home graft \

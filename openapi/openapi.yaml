@@ -2697,7 +2697,7 @@ components:
               type: unsupported_media_type_error
               message: "a request body must be JSON (Content-Type: application/json), got 'application/x-www-form-urlencoded'"
     Unavailable:
-      description: Scenes are still loading (or loading failed as a whole); retry when `GET /ready` is 200.
+      description: Scenes are still loading (or loading failed as a whole); retry when `GET /ready` is 200. A scene write with `live.store` "redis" while the store is unreachable is a 503 `store_unavailable_error` with `Retry-After`.
       content:
         application/json:
           schema:
@@ -2739,6 +2739,7 @@ components:
                 - upstream_error
                 - upstream_timeout
                 - unavailable_error
+                - store_unavailable_error
             message:
               type: string
               description: What went wrong, naming the field, file or name at fault.
