@@ -1,7 +1,8 @@
 # Everything but main() is a library, so tests can check config parsing and
 # routing in process as well as through the real binary. Every server/*.cpp is
 # part of it: a module adds its routes_<module>.cpp without editing this file.
-file(GLOB GRAFT_SERVER_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+file(GLOB GRAFT_SERVER_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp"
+     "${CMAKE_CURRENT_SOURCE_DIR}/http/*.cpp")
 list(REMOVE_ITEM GRAFT_SERVER_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/main.cpp")
 add_library(graft_server_lib STATIC ${GRAFT_SERVER_SOURCES})
 target_include_directories(graft_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -95,6 +95,11 @@ HttpSettings read_http(Section s) {
   h.write_timeout_s = static_cast<int>(s.integer("write_timeout_s", 1, 3600));
   h.keep_alive_max_count = static_cast<int>(s.integer("keep_alive_max_count", 1, 1000000));
   h.keep_alive_timeout_s = static_cast<int>(s.integer("keep_alive_timeout_s", 1, 3600));
+  h.header_timeout_s = static_cast<int>(s.integer("header_timeout_s", 1, 3600));
+  h.max_connections = static_cast<std::size_t>(s.integer("max_connections", 1, 1000000));
+  h.max_connections_per_address = static_cast<std::size_t>(s.integer("max_connections_per_address", 1, 1000000));
+  h.drain_grace_s = static_cast<int>(s.integer("drain_grace_s", 0, 3600));
+  h.drain_timeout_s = static_cast<int>(s.integer("drain_timeout_s", 0, 86400));
   h.access_log = s.flag("access_log");
   h.api_keys_env = s.text_or_empty("api_keys_env");
   h.api_keys_file = s.text_or_empty("api_keys_file");

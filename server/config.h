@@ -24,7 +24,8 @@ struct HttpSettings {
   std::string host;
   int port = 0;               // 0 = any free port (the chosen one is printed)
   // Workers for everything but model calls (which get their own, see
-  // worker_pool_size); one open connection, idle or not, holds one worker.
+  // worker_pool_size); a connection holds one only while its complete
+  // request is being answered (server/http/reactor.h).
   int threads = 0;
   std::size_t body_limit_bytes = 0;  // larger bodies (decoded or on the wire) get 413
   std::size_t max_header_count = 0;  // more header fields get 431
@@ -33,6 +34,11 @@ struct HttpSettings {
   int write_timeout_s = 0;
   int keep_alive_max_count = 0;  // requests per connection before it is closed
   int keep_alive_timeout_s = 0;  // idle seconds before a keep-alive connection is closed
+  int header_timeout_s = 0;      // the request line and headers must arrive in it
+  std::size_t max_connections = 0;              // beyond: the longest idle closed, else 503
+  std::size_t max_connections_per_address = 0;  // from one client address; beyond: 429
+  int drain_grace_s = 0;    // after SIGTERM: /ready is 503 and new connections still served
+  int drain_timeout_s = 0;  // after SIGTERM: the longest wait for requests in flight
   bool access_log = true;        // one line per request on stderr
   // Inbound API keys (api_keys.h): the NAME of the variable holding a
   // comma-separated list, and a file of one key per line; "" = not used.

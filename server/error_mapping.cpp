@@ -31,7 +31,9 @@ void send_json(httplib::Response& res, const json& body, int status) {
 void send_error(httplib::Response& res, const Error& error) {
   send_json(res, error.to_json(), error.status());
   const json& details = error.details();
-  if (error.kind() == ErrorKind::RateLimited && details.is_object() && details.contains("retry_after_s"))
+  // 429 and 503 may say when to come back (the model gate, the connection caps).
+  const bool retryable = error.kind() == ErrorKind::RateLimited || error.kind() == ErrorKind::Unavailable;
+  if (retryable && details.is_object() && details.contains("retry_after_s"))
     res.set_header("Retry-After", details["retry_after_s"].dump());
   if (error.kind() == ErrorKind::Authentication) res.set_header("WWW-Authenticate", "Bearer realm=\"graft\"");
 }

@@ -95,6 +95,8 @@ void FrontDoor::serve(httplib::Request& request, httplib::Response& response, st
   const Router::Match match = router_.match(request.method, request.path);
   try {
     if (refusal) std::rethrow_exception(refusal);
+    if (draining_ && match.pattern >= 0 && match.pattern == ready_pattern_)
+      throw Error(ErrorKind::Unavailable, "the server is shutting down: it finishes the requests it has");
     admit(request, match);
     if (request.method == "OPTIONS" && match.pattern >= 0) {
       const std::string allow = router_.allow(request.path);

@@ -13,6 +13,8 @@
 // step 4 instead, and are refused with 403 when no admin key is configured;
 // their heads are checked before their bodies are read (body_rules), so an
 // upload without a valid admin key is refused before a byte of it is read.
+// Once start_draining() is called (SIGTERM), /ready answers 503 so load
+// balancers stop sending new work while the server finishes what it has.
 // GET /health and /ready skip steps 3 and 4: probes (kubelet, load balancers)
 // send no key and use the pod's address as Host. OPTIONS skips step 4:
 // browsers send preflights without credentials. The inspector's files and
@@ -24,6 +26,7 @@
 
 #include "http.h"
 
+#include <atomic>
 #include <exception>
 #include <vector>
 
@@ -50,6 +53,9 @@ class FrontDoor {
   // is admitted (it throws the refusal otherwise); the server's own for the rest.
   BodyRules body_rules(const httplib::Request& head) const;
 
+  // Safe from any thread: /ready answers 503 from now on.
+  void start_draining() { draining_ = true; }
+
  private:
   void admit(const httplib::Request& request, const Router::Match& match) const;
   void admit_admin(const httplib::Request& request) const;
@@ -62,6 +68,7 @@ class FrontDoor {
   const Router& router_;
   ServerMetrics& metrics_;
   int health_pattern_ = -1, ready_pattern_ = -1;
+  std::atomic<bool> draining_{false};
   std::vector<int> keyless_patterns_;  // the embedded files (embedded_assets.h)
 };
 

@@ -38,15 +38,18 @@ Error unsupported(const std::string& message) {
   return Error(ErrorKind::UnsupportedMediaType, message);
 }
 
+std::string late_request_message(const IntakeLimits& limits) {
+  return "the request did not arrive in full within server.read_timeout_s (" +
+         std::to_string(limits.read_timeout_s) + " s)";
+}
+
 // Fills `in` or throws: a request cut short is lost, one that is too slow is
 // refused naming the deadline.
 void fill_or_throw(ConnectionInput& in, const IntakeLimits& limits, Clock::time_point deadline) {
   switch (in.fill(deadline)) {
     case ConnectionInput::Fill::Data: return;
     case ConnectionInput::Fill::Closed: throw ConnectionLost{};
-    case ConnectionInput::Fill::TimedOut:
-      throw bad_request("the request did not arrive in full within server.read_timeout_s (" +
-                        std::to_string(limits.read_timeout_s) + " s)");
+    case ConnectionInput::Fill::TimedOut: throw bad_request(late_request_message(limits));
   }
 }
 
@@ -353,7 +356,7 @@ std::size_t parse_chunk_size(const std::string& line, std::size_t limit, const c
 
 }  // namespace
 
-ConnectionInput::Fill ConnectionInput::fill(Clock::time_point deadline) {
+void ConnectionInput::compact() {
   if (start_ == buffer_.size()) {
     buffer_.clear();
     start_ = 0;
@@ -361,7 +364,10 @@ ConnectionInput::Fill ConnectionInput::fill(Clock::time_point deadline) {
     buffer_.erase(0, start_);
     start_ = 0;
   }
-  char chunk[kReadChunk];
+}
+
+ConnectionInput::Fill ConnectionInput::fill(Clock::time_point deadline) {
+  if (buffered_only_) throw NeedMoreBytes{};
   while (true) {
     const auto left = std::chrono::ceil<std::chrono::milliseconds>(deadline - Clock::now());
     if (left.count() <= 0) return Fill::TimedOut;
@@ -370,13 +376,26 @@ ConnectionInput::Fill ConnectionInput::fill(Clock::time_point deadline) {
     if (ready < 0 && errno == EINTR) continue;
     if (ready == 0) return Fill::TimedOut;
     if (ready < 0) return Fill::Closed;
+    switch (receive_now()) {
+      case Receive::Data: return Fill::Data;
+      case Receive::Closed: return Fill::Closed;
+      case Receive::Empty: continue;
+    }
+  }
+}
+
+ConnectionInput::Receive ConnectionInput::receive_now() {
+  compact();
+  char chunk[kReadChunk];
+  while (true) {
     const ssize_t n = recv(fd_, chunk, sizeof chunk, MSG_DONTWAIT);
     if (n > 0) {
       buffer_.append(chunk, static_cast<std::size_t>(n));
-      return Fill::Data;
+      return Receive::Data;
     }
-    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) continue;
-    return Fill::Closed;
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) return Receive::Empty;
+    return Receive::Closed;
   }
 }
 
@@ -452,6 +471,95 @@ void read_body(ConnectionInput& in, const IntakeLimits& limits, Clock::time_poin
     }
   }
   sink.finish();
+}
+
+PendingRequest::Progress PendingRequest::advance(ConnectionInput& in, const IntakeLimits& limits) {
+  in.set_buffered_only(true);
+  if (!head_read_) {
+    if (in.pending().empty()) return Progress::NeedMore;
+    const std::size_t mark = in.mark();
+    try {
+      read_head(in, limits, Clock::time_point::max(), head_);
+    } catch (const NeedMoreBytes&) {
+      in.rewind(mark);
+      head_ = RequestHead();
+      return Progress::NeedMore;
+    } catch (...) {
+      refusal_ = std::current_exception();
+      return Progress::Complete;
+    }
+    head_read_ = true;
+    continue_due_ = head_.expects_continue;
+  }
+  return body_streams(limits) || body_buffered(in.pending(), limits) ? Progress::Complete
+                                                                     : Progress::NeedMore;
+}
+
+bool PendingRequest::body_streams(const IntakeLimits& limits) const {
+  return head_read_ && !refusal_ && (head_.archive || head_.body.limit_bytes > limits.body_limit_bytes);
+}
+
+// True once `bytes` (from the body's first byte) hold the whole body, or the
+// framing is already wrong: read_body then refuses it without waiting.
+bool PendingRequest::body_buffered(std::string_view bytes, const IntakeLimits& limits) {
+  if (head_.framing == RequestHead::Framing::None) return true;
+  if (head_.framing == RequestHead::Framing::Length) return bytes.size() >= head_.content_length;
+  while (true) {
+    const std::string_view rest = bytes.substr(std::min(chunk_offset_, bytes.size()));
+    const std::size_t lf = rest.find('\n');
+    if (lf == std::string_view::npos)
+      return rest.size() >= (in_trailers_ ? limits.max_header_bytes : kChunkLineBytes);
+    if (lf == 0 || rest[lf - 1] != '\r') return true;
+    if (in_trailers_) {
+      if (lf == 1) return true;  // the empty line that ends the trailers
+      chunk_offset_ += lf + 1;
+      if (chunk_offset_ - trailers_at_ > limits.max_header_bytes) return true;
+      continue;
+    }
+    std::size_t size = 0;
+    try {
+      size = parse_chunk_size(std::string(rest.substr(0, lf - 1)), head_.body.limit_bytes - chunk_bytes_,
+                              head_.body.limit_setting);
+    } catch (const Error&) {
+      return true;
+    }
+    if (size == 0) {
+      in_trailers_ = true;
+      chunk_offset_ += lf + 1;
+      trailers_at_ = chunk_offset_;
+      continue;
+    }
+    const std::size_t next = chunk_offset_ + lf + 1 + size + 2;  // the data and its CRLF
+    if (next > bytes.size()) return false;
+    chunk_offset_ = next;
+    chunk_bytes_ += size;
+  }
+}
+
+Clock::time_point PendingRequest::deadline(const IntakeLimits& limits) const {
+  const int seconds = head_read_ ? head_.body.read_timeout_s
+                                 : std::min(limits.header_timeout_s, limits.read_timeout_s);
+  return started_ + std::chrono::seconds(seconds);
+}
+
+void PendingRequest::refuse_late_head(const IntakeLimits& limits) {
+  const bool header_deadline = limits.header_timeout_s < limits.read_timeout_s;
+  refusal_ = std::make_exception_ptr(bad_request(
+      header_deadline ? "the request head did not arrive in full within server.header_timeout_s (" +
+                            std::to_string(limits.header_timeout_s) + " s)"
+                      : late_request_message(limits)));
+}
+
+void PendingRequest::read_rest(ConnectionInput& in, const IntakeLimits& limits) {
+  if (refusal_) return;
+  in.set_buffered_only(false);
+  try {
+    read_body(in, limits, started_ + std::chrono::seconds(head_.body.read_timeout_s), head_);
+  } catch (const ConnectionLost&) {
+    throw;
+  } catch (...) {
+    refusal_ = std::current_exception();
+  }
 }
 
 }  // namespace graft::server

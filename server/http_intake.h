@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstddef>
 #include <functional>
+#include <exception>
 #include <string>
 #include <string_view>
 
@@ -32,30 +33,49 @@ struct IntakeLimits {
   std::size_t max_header_count = 0;
   std::size_t max_header_bytes = 0;  // request line and header lines, CRLFs included
   int read_timeout_s = 0;            // the whole request (head and body) must arrive in it
+  int header_timeout_s = 0;          // the request line and headers must arrive in it
   // The rules for one request from its checked head; empty: the limits above
   // and JSON bodies only. It may throw a refusal (a 401 before an upload is read).
   std::function<BodyRules(const httplib::Request& head)> body_rules;
 };
 
-// One connection's input: poll(2)-bounded reads against a deadline, bytes
-// past the current request kept for the next one (pipelining).
+// One connection's input: bytes received and not yet parsed, bytes past the
+// current request kept for the next one (pipelining). The event loop receives
+// without waiting (receive_now) and parses in buffered-only mode, where
+// running out of bytes throws NeedMoreBytes instead of waiting; a worker
+// reading a large upload waits on the socket with fill().
 class ConnectionInput {
  public:
   enum class Fill { Data, Closed, TimedOut };
+  enum class Receive { Data, Closed, Empty };
   explicit ConnectionInput(int fd) : fd_(fd) {}
 
-  // Reads whatever is available, waiting until `deadline` for at least one byte.
+  // Reads whatever is available, waiting until `deadline` for at least one
+  // byte; in buffered-only mode throws NeedMoreBytes instead.
   Fill fill(Clock::time_point deadline);
+  // One read of what the socket holds now, without waiting (Empty: nothing yet).
+  Receive receive_now();
+  void set_buffered_only(bool on) { buffered_only_ = on; }
+
   std::string_view pending() const {
     return std::string_view(buffer_).substr(start_);
   }
   void consume(std::size_t n);
+  // A parse that ran out of bytes in buffered-only mode starts again from its mark.
+  std::size_t mark() const { return start_; }
+  void rewind(std::size_t mark) { start_ = mark; }
 
  private:
+  void compact();
+
   int fd_;
+  bool buffered_only_ = false;
   std::string buffer_;
   std::size_t start_ = 0;
 };
+
+// The bytes buffered so far end before the request does (buffered-only mode).
+struct NeedMoreBytes {};
 
 // The peer closed or reset the connection in the middle of a request.
 struct ConnectionLost {};
@@ -87,5 +107,59 @@ void read_head(ConnectionInput& in, const IntakeLimits& limits, Clock::time_poin
 // Reads the body into head.request.body, decoded. Throws like read_head.
 void read_body(ConnectionInput& in, const IntakeLimits& limits, Clock::time_point deadline,
                RequestHead& head);
+
+// One request assembled from a connection's bytes as they arrive, so that a
+// worker is given the connection only once the request is complete: its head
+// read and checked (body_rules included) and, for a body within
+// server.body_limit_bytes, its last byte buffered (Content-Length counted, the
+// chunked framing walked). A request whose body rules allow more (an admin
+// upload) is complete once its head is: a worker reads its body (read_body).
+// A refused head is complete too: the refusal is what is answered.
+class PendingRequest {
+ public:
+  enum class Progress { NeedMore, Complete };
+
+  // Parses what `in` holds (buffered-only: it never waits). `started` is when
+  // the request's first byte came. After the head is read, continue_due()
+  // says a "100 Continue" is to be sent now.
+  Progress advance(ConnectionInput& in, const IntakeLimits& limits);
+  // When the request must be complete: the header deadline until the head is
+  // read, then the whole-request deadline (read_timeout_s, or the route's).
+  Clock::time_point deadline(const IntakeLimits& limits) const;
+  // The deadline passed with the head unread: the refusal naming the setting.
+  void refuse_late_head(const IntakeLimits& limits);
+  // On a worker, once complete: decodes the body into head().request.body
+  // (reading from the socket for a body read there), or records its refusal.
+  // Throws ConnectionLost when the peer goes away.
+  void read_rest(ConnectionInput& in, const IntakeLimits& limits);
+
+  bool continue_due() {
+    const bool due = continue_due_;
+    continue_due_ = false;
+    return due;
+  }
+  bool head_read() const { return head_read_; }
+  // The body is read on a worker instead of buffered first.
+  bool body_streams(const IntakeLimits& limits) const;
+  RequestHead& head() { return head_; }
+  const std::exception_ptr& refusal() const { return refusal_; }
+  Clock::time_point started() const { return started_; }
+  void start(Clock::time_point at) { started_ = at; }
+
+ private:
+  bool body_buffered(std::string_view bytes, const IntakeLimits& limits);
+
+  RequestHead head_;
+  std::exception_ptr refusal_;
+  Clock::time_point started_{};
+  bool head_read_ = false;
+  bool continue_due_ = false;
+  // The chunked framing walked so far: where the next chunk-size line starts
+  // (from the body's start), the chunk bytes before it, and the trailers.
+  std::size_t chunk_offset_ = 0;
+  std::size_t chunk_bytes_ = 0;
+  bool in_trailers_ = false;
+  std::size_t trailers_at_ = 0;
+};
 
 }  // namespace graft::server

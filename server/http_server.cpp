@@ -6,24 +6,28 @@ namespace graft::server {
 
 namespace {
 
-// Enough for every worker's connection to arrive at once, twice over.
-constexpr int kListenBacklog = 1024;
-
-ConnectionLoop::Settings loop_settings(const HttpSettings& s, std::size_t workers, const FrontDoor& front_door) {
-  ConnectionLoop::Settings loop;
-  loop.workers = workers;
-  loop.intake.body_limit_bytes = s.body_limit_bytes;
-  loop.intake.max_header_count = s.max_header_count;
-  loop.intake.max_header_bytes = s.max_header_bytes;
-  loop.intake.read_timeout_s = s.read_timeout_s;
-  loop.intake.body_rules = [&front_door](const httplib::Request& head) { return front_door.body_rules(head); };
-  loop.keep_alive_timeout = std::chrono::seconds(s.keep_alive_timeout_s);
-  loop.keep_alive_max_count = static_cast<std::size_t>(s.keep_alive_max_count);
-  loop.write_timeout = std::chrono::seconds(s.write_timeout_s);
-  return loop;
+Reactor::Settings reactor_settings(const HttpSettings& s, std::size_t workers, const FrontDoor& front_door) {
+  Reactor::Settings r;
+  r.host = s.host;
+  r.port = s.port;
+  r.workers = workers;
+  r.intake.body_limit_bytes = s.body_limit_bytes;
+  r.intake.max_header_count = s.max_header_count;
+  r.intake.max_header_bytes = s.max_header_bytes;
+  r.intake.read_timeout_s = s.read_timeout_s;
+  r.intake.header_timeout_s = s.header_timeout_s;
+  r.intake.body_rules = [&front_door](const httplib::Request& head) { return front_door.body_rules(head); };
+  r.keep_alive_timeout = std::chrono::seconds(s.keep_alive_timeout_s);
+  r.keep_alive_max_count = static_cast<std::size_t>(s.keep_alive_max_count);
+  r.write_timeout = std::chrono::seconds(s.write_timeout_s);
+  r.max_connections = s.max_connections;
+  r.max_connections_per_address = s.max_connections_per_address;
+  r.drain_grace = std::chrono::seconds(s.drain_grace_s);
+  r.drain_timeout = std::chrono::seconds(s.drain_timeout_s);
+  return r;
 }
 
-ConnectionLoop::Logger access_logger(AccessLog* log) {
+Reactor::Logger access_logger(AccessLog* log) {
   if (!log) return nullptr;
   return [log](const httplib::Request& req, const httplib::Response& res,
                std::chrono::duration<double> elapsed) {
@@ -36,41 +40,25 @@ ConnectionLoop::Logger access_logger(AccessLog* log) {
 
 }  // namespace
 
-HttpServer::HttpServer(const HttpSettings& settings, std::size_t workers, const FrontDoor& front_door)
-    : settings_(settings),
+HttpServer::HttpServer(const HttpSettings& settings, std::size_t workers, FrontDoor& front_door,
+                       ServerMetrics& metrics)
+    : front_door_(front_door),
       access_log_(settings.access_log ? std::make_unique<AccessLog>(stderr) : nullptr),
-      server_(loop_settings(settings, workers, front_door),
+      server_(reactor_settings(settings, workers, front_door),
               // The front door and the router decide 404/405 themselves, so
               // every request goes to them.
               [&front_door](httplib::Request& req, httplib::Response& res, std::exception_ptr refusal) {
                 front_door.serve(req, res, refusal);
               },
-              access_logger(access_log_.get())) {
-  // httplib's default also sets SO_REUSEPORT, which lets a second server bind
-  // the same port and silently take half the connections. SO_REUSEADDR alone
-  // still allows a restart while old connections sit in TIME_WAIT.
-  server_.set_socket_options([](socket_t sock) {
-    int yes = 1;
-    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
-  });
+              access_logger(access_log_.get()), metrics.connections()) {}
+
+int HttpServer::bind() { return server_.bind(); }
+
+bool HttpServer::run() { return server_.run(); }
+
+void HttpServer::stop() {
+  front_door_.start_draining();
+  server_.drain();
 }
-
-int HttpServer::bind() {
-  const int port = settings_.port == 0 ? server_.bind_to_any_port(settings_.host)
-                                       : (server_.bind_to_port(settings_.host, settings_.port)
-                                              ? settings_.port
-                                              : -1);
-  if (port <= 0) {
-    throw Error(ErrorKind::Internal, "cannot listen on " + settings_.host + ":" +
-                                         std::to_string(settings_.port) +
-                                         " (address in use or not available)");
-  }
-  server_.widen_listen_backlog(kListenBacklog);
-  return port;
-}
-
-bool HttpServer::run() { return server_.listen_after_bind(); }
-
-void HttpServer::stop() { server_.shut_down(); }
 
 }  // namespace graft::server

@@ -1,7 +1,8 @@
-// The HTTP layer: the connection loop configured from HttpSettings (body and
-// header limits, deadlines, keep-alive) with a fixed pool of `workers`
-// (worker_pool_size(config)), every request (refused ones included) handed to
-// the FrontDoor, and an access log line per request on stderr.
+// The HTTP layer: the event loop (server/http/reactor.h) configured from
+// HttpSettings (body and header limits, deadlines, keep-alive, connection
+// caps, the drain) with a fixed pool of `workers` (worker_pool_size(config)),
+// every request (refused ones included) handed to the FrontDoor, and an
+// access log line per request on stderr.
 #pragma once
 
 #include "http.h"
@@ -10,29 +11,30 @@
 
 #include "access_log.h"
 #include "config.h"
-#include "connection_loop.h"
 #include "front_door.h"
+#include "http/reactor.h"
+#include "metrics.h"
 
 namespace graft::server {
 
 class HttpServer {
  public:
-  HttpServer(const HttpSettings& settings, std::size_t workers, const FrontDoor& front_door);
+  HttpServer(const HttpSettings& settings, std::size_t workers, FrontDoor& front_door, ServerMetrics& metrics);
 
   // Binds the socket (port 0 picks a free one) and returns the bound port;
   // throws graft::Error (Internal) when the address cannot be bound.
   int bind();
-  // Serves until stop(); returns once the workers have finished, false when
-  // the listener failed.
+  // Serves until a drain ends; false when requests were still in flight at
+  // server.drain_timeout_s (the caller ends the process without them).
   bool run();
-  // Safe from any thread: stops accepting, closes idle connections at once and
-  // lets busy ones finish their request.
+  // Safe from any thread, before run() too: /ready turns 503 and the
+  // graceful drain starts (Reactor::drain).
   void stop();
 
  private:
-  const HttpSettings& settings_;
+  FrontDoor& front_door_;
   std::unique_ptr<AccessLog> access_log_;  // outlives server_: declared before it
-  ConnectionLoop server_;
+  Reactor server_;
 };
 
 }  // namespace graft::server

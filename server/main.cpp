@@ -2,7 +2,6 @@
 #include <pthread.h>
 
 #include <atomic>
-#include <chrono>
 #include <csignal>
 #include <memory>
 #include <cstdio>
@@ -96,7 +95,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "graft-server: %s\n", e.what());
     return 2;
   }
-  HttpServer http(config.http, worker_pool_size(config), *front_door);
+  raise_open_file_limit();  // each connection is a descriptor
+  HttpServer http(config.http, worker_pool_size(config), *front_door, metrics);
 
   int port = 0;
   try {
@@ -123,22 +123,18 @@ int main(int argc, char** argv) {
     if (!serving) return;  // woken by main after run() ended by itself
     std::fprintf(stderr, "graft-server: %s received, shutting down\n",
                  received == SIGINT ? "SIGINT" : "SIGTERM");
-    // httplib ignores stop() until its listener runs, and a signal can come
-    // before that: repeat until run() has returned.
-    while (serving) {
-      http.stop();
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
+    http.stop();  // the drain: run() returns when it is over
   });
-  const bool listened = http.run();
+  const bool drained = http.run();
   serving = false;
   pthread_kill(watcher.native_handle(), SIGTERM);  // wakes the watcher if no signal came
   watcher.join();
   const bool abandoned = registry.abandon_loading();
-  if (!listened) {
-    std::fprintf(stderr, "graft-server: the listener failed\n");
-    if (abandoned) std::_Exit(1);
-    return 1;
+  if (!drained) {
+    // Their workers still run: end without waiting for (or destroying under) them.
+    std::fprintf(stderr, "graft-server: stopped with requests still in flight at server.drain_timeout_s\n");
+    std::fflush(stderr);
+    std::_Exit(0);
   }
   std::fprintf(stderr, "graft-server: stopped\n");
   // A first load still running uses the registry: end without destroying it.

@@ -161,6 +161,24 @@ std::string ServerMetrics::render() const {
          "Scene versions in memory: the served ones and older ones still held by a request.");
   sample(out, "graft_scene_versions_live", "", std::to_string(registry_ ? registry_->live_versions() : 0));
 
+  header(out, "graft_http_connections_open", "gauge", "Client connections open (at most server.max_connections).");
+  sample(out, "graft_http_connections_open", "", std::to_string(connections_.open.load(std::memory_order_relaxed)));
+  static const char* const kRefusedSettings[] = {"server.max_connections", "server.max_connections_per_address"};
+  header(out, "graft_http_connections_refused_total", "counter", "New connections refused, by the setting at its limit.");
+  for (int i = 0; i < ConnectionStats::kRefusedKinds; ++i) {
+    sample(out, "graft_http_connections_refused_total", std::string("setting=\"") + kRefusedSettings[i] + "\"",
+           std::to_string(load(connections_.refused_by[i])));
+  }
+  static const char* const kClosedSettings[] = {"server.max_connections", "server.keep_alive_timeout_s",
+                                                "server.header_timeout_s", "server.read_timeout_s",
+                                                "server.write_timeout_s"};
+  header(out, "graft_http_connections_closed_total", "counter",
+         "Connections the server closed because of a limit, by the setting.");
+  for (int i = 0; i < ConnectionStats::kClosedKinds; ++i) {
+    sample(out, "graft_http_connections_closed_total", std::string("setting=\"") + kClosedSettings[i] + "\"",
+           std::to_string(load(connections_.closed_by[i])));
+  }
+
   header(out, "graft_build_info", "gauge", "The server's version; always 1.");
   sample(out, "graft_build_info", "version=\"" + escape_label_value(GRAFT_VERSION) + "\"", "1");
   return out;

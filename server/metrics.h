@@ -14,6 +14,14 @@
 //   graft_model_calls_in_flight, graft_model_calls_queued   gauges (model.max_concurrent /
 //                                                    model.max_queue bound them)
 //   graft_scenes_loaded, graft_scenes_failed        gauges (0 while loading)
+//   graft_http_connections_open                     gauge, connections held by the event loop
+//   graft_http_connections_refused_total{setting}   counter: new connections refused (503/429)
+//                                                    by server.max_connections or
+//                                                    server.max_connections_per_address
+//   graft_http_connections_closed_total{setting}    counter: connections the server closed
+//                                                    because of a limit (server.max_connections:
+//                                                    the longest idle one, to make room; the
+//                                                    keep-alive, header, read and write deadlines)
 //   graft_build_info{version}                       always 1
 #pragma once
 
@@ -48,6 +56,20 @@ class Histogram {
 // A label value as the exposition format quotes it (\\, \" and \n escaped).
 std::string escape_label_value(const std::string& value);
 
+// What the event loop counts about connections (it writes, a scrape reads).
+struct ConnectionStats {
+  enum class Refused { MaxConnections, MaxConnectionsPerAddress };
+  enum class Closed { MaxConnections, KeepAliveTimeout, HeaderTimeout, ReadTimeout, WriteTimeout };
+  static constexpr int kRefusedKinds = 2, kClosedKinds = 5;
+
+  void refused(Refused why) { refused_by[static_cast<int>(why)].fetch_add(1, std::memory_order_relaxed); }
+  void closed(Closed why) { closed_by[static_cast<int>(why)].fetch_add(1, std::memory_order_relaxed); }
+
+  std::atomic<std::int64_t> open{0};
+  std::atomic<std::uint64_t> refused_by[kRefusedKinds] = {};
+  std::atomic<std::uint64_t> closed_by[kClosedKinds] = {};
+};
+
 class ServerMetrics {
  public:
   enum class ModelOutcome { Ok, Timeout, UpstreamError, RateLimited, InvalidRequest, Error };
@@ -60,6 +82,7 @@ class ServerMetrics {
   // What to read the gauges from (both may be absent: the gauges are 0).
   void watch_model_gate(std::shared_ptr<const ModelGate> gate) { gate_ = std::move(gate); }
   void watch_scenes(const SceneRegistry* registry) { registry_ = registry; }
+  ConnectionStats& connections() { return connections_; }
 
   // `route` is a set_routes index or kUnmatched.
   void record_request(int route, int status, double seconds);
@@ -81,6 +104,7 @@ class ServerMetrics {
   std::vector<std::unique_ptr<Histogram>> model_duration_;  // by outcome
   std::shared_ptr<const ModelGate> gate_;
   const SceneRegistry* registry_ = nullptr;
+  ConnectionStats connections_;
 };
 
 }  // namespace graft::server

@@ -2,8 +2,7 @@
 
 namespace graft::server {
 
-WorkerPool::WorkerPool(std::size_t workers, std::function<void()> on_saturated)
-    : on_saturated_(std::move(on_saturated)) {
+WorkerPool::WorkerPool(std::size_t workers) {
   threads_.reserve(workers);
   for (std::size_t i = 0; i < workers; ++i) threads_.emplace_back([this] { work(); });
 }
@@ -11,14 +10,11 @@ WorkerPool::WorkerPool(std::size_t workers, std::function<void()> on_saturated)
 WorkerPool::~WorkerPool() { shutdown(); }
 
 void WorkerPool::enqueue(std::function<void()> job) {
-  bool saturated = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     jobs_.push_back(std::move(job));
-    saturated = jobs_.size() > idle_workers_;
   }
   wake_.notify_one();
-  if (saturated && on_saturated_) on_saturated_();
 }
 
 void WorkerPool::shutdown() {
@@ -37,9 +33,7 @@ void WorkerPool::work() {
     std::function<void()> job;
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      ++idle_workers_;
       wake_.wait(lock, [this] { return stopping_ || !jobs_.empty(); });
-      --idle_workers_;
       if (jobs_.empty()) return;  // stopping, nothing left to run
       job = std::move(jobs_.front());
       jobs_.pop_front();

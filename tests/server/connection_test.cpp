@@ -1,6 +1,6 @@
 // The real graft-server under real connection patterns: many clients at once,
-// keep-alive limits, an idle connection, a client that never reads its reply,
-// and the access log switched off.
+// keep-alive limits, an idle connection, the connection cap, a client that
+// never reads its reply, and the access log switched off.
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <poll.h>
@@ -196,7 +196,7 @@ TEST(ServerConnections, KeepAliveServesUpToTheMaxCountOnOneConnection) {
 }
 
 // An idle keep-alive connection is closed by the server (keep_alive_timeout_s),
-// so idle clients cannot hold workers.
+// so idle clients do not hold their connections forever.
 TEST(ServerConnections, IdleKeepAliveConnectionIsClosedByTheServer) {
   const fs::path dir = make_temp_dir("keep-alive-idle");
   prepare(dir, {{"keep_alive_timeout_s", 1}, {"threads", 1}});
@@ -210,17 +210,17 @@ TEST(ServerConnections, IdleKeepAliveConnectionIsClosedByTheServer) {
   ASSERT_EQ(head.rfind("HTTP/1.1 200", 0), 0u) << head;
   EXPECT_EQ(head.find("Connection: close"), std::string::npos) << "kept alive at first";
   EXPECT_EQ(idle.drain_until_closed(), 0);
-  // Its worker is free again.
   EXPECT_EQ(get(probe, "/v1/scenes/test_studio").status, 200);
 }
 
-// Every worker held by an idle keep-alive connection (threads 2 plus one
-// model place: 3 workers) and a fourth client arrives: the connection idle
-// longest is closed to free a worker, long before keep_alive_timeout_s, and
-// the newer idle ones stay open and usable.
-TEST(ServerConnections, SaturatedWorkersCloseTheLongestIdleConnectionFirst) {
-  const fs::path dir = make_temp_dir("saturated");
-  prepare(dir, {{"threads", 2}, {"keep_alive_timeout_s", 600}});
+// server.max_connections 3, three idle keep-alive connections, a fourth
+// client: the connection idle longest is closed to make room and the newer
+// idle ones stay open and usable. With none idle (each has a request half
+// sent), a new client gets 503 with Retry-After naming the setting, and the
+// held ones are answered when their requests complete.
+TEST(ServerConnections, ConnectionCapClosesTheLongestIdleFirstThenRefuses) {
+  const fs::path dir = make_temp_dir("connection-cap");
+  prepare(dir, {{"threads", 2}, {"keep_alive_timeout_s", 600}, {"max_connections", 3}});
   ServerProcess server(server_args(dir), dir / "log");
   {
     httplib::Client probe("127.0.0.1", server.port());
@@ -233,18 +233,43 @@ TEST(ServerConnections, SaturatedWorkersCloseTheLongestIdleConnectionFirst) {
     ASSERT_TRUE(idle.back()->send_text(kGetStudio));
     const auto [head, body] = idle.back()->read_response();
     ASSERT_EQ(head.rfind("HTTP/1.1 200", 0), 0u) << "idle " << i << ": " << head;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // distinct idle-since times
   }
-  // Only a connection quiet for half a second counts as idle rather than busy.
-  std::this_thread::sleep_for(std::chrono::milliseconds(600));
 
-  RawConnection fresh(server.port());
-  ASSERT_TRUE(fresh.send_text(kGetStudio));
-  const auto [head, body] = fresh.read_response();
+  auto fresh = std::make_unique<RawConnection>(server.port());
+  ASSERT_TRUE(fresh->send_text(kGetStudio));
+  const auto [head, body] = fresh->read_response();
   EXPECT_EQ(head.rfind("HTTP/1.1 200", 0), 0u) << "the new client was not served: " << head;
   EXPECT_EQ(idle[0]->drain_until_closed(), 0) << "the longest idle connection is the one closed";
   ASSERT_TRUE(idle[2]->send_text(kGetStudio));
   EXPECT_EQ(idle[2]->read_response().first.rfind("HTTP/1.1 200", 0), 0u) << "the newest idle one still serves";
+
+  // None idle: each held connection has a request whose head the server has
+  // read (its 100 Continue says so) and whose body is still to come.
+  std::vector<RawConnection*> busy = {idle[1].get(), idle[2].get(), fresh.get()};
+  for (RawConnection* c : busy) {
+    ASSERT_TRUE(c->send_text("POST /health HTTP/1.1\r\nHost: localhost\r\nContent-Type: application/json\r\n"
+                             "Content-Length: 2\r\nExpect: 100-continue\r\n\r\n"));
+    ASSERT_EQ(c->read_response().first.rfind("HTTP/1.1 100 Continue", 0), 0u);
+  }
+  RawConnection refused(server.port());
+  const auto [refused_head, refused_body] = refused.read_response();
+  EXPECT_EQ(refused_head.rfind("HTTP/1.1 503", 0), 0u) << refused_head;
+  EXPECT_NE(refused_head.find("Retry-After: "), std::string::npos) << refused_head;
+  EXPECT_NE(refused_head.find("Connection: close"), std::string::npos) << refused_head;
+  EXPECT_NE(refused_body.find("server.max_connections"), std::string::npos) << refused_body;
+  EXPECT_EQ(json::parse(refused_body)["error"]["type"], "unavailable_error") << refused_body;
+  for (RawConnection* c : busy) {
+    ASSERT_TRUE(c->send_text("{}"));
+    EXPECT_EQ(c->read_response().first.rfind("HTTP/1.1 405", 0), 0u) << "the held request is answered";
+  }
+  ASSERT_TRUE(fresh->send_text("GET /metrics HTTP/1.1\r\nHost: localhost\r\n\r\n"));
+  const std::string metrics = fresh->read_response().second;
+  EXPECT_NE(metrics.find("graft_http_connections_refused_total{setting=\"server.max_connections\"} 1"),
+            std::string::npos)
+      << metrics;
+  EXPECT_NE(metrics.find("graft_http_connections_closed_total{setting=\"server.max_connections\"} 1"),
+            std::string::npos)
+      << metrics;
 }
 
 // A client that asks for a large reply and never reads it: once the socket
