@@ -142,7 +142,7 @@ class Reactor::Loop {
     const int fd;
     const std::uint64_t id;
     const std::string address;
-    const bool counted;  // towards server.max_connections and the per-address cap
+    bool counted;  // towards server.max_connections and the per-address cap (not once lingering)
     State state = State::Idle;
     ConnectionInput in;
     PendingRequest request;
@@ -182,6 +182,7 @@ class Reactor::Loop {
   void settle(Connection& c, State state, bool armed, Clock::time_point at);
   void start_linger(Connection& c);
   void close_connection(Connection& c);
+  void release(Connection& c);
   void set_timer(Connection& c, Clock::time_point when, ConnectionStats::Closed closes);
   void set_request_timer(Connection& c);
   void clear_timer(Connection& c);
@@ -509,6 +510,7 @@ void Reactor::Loop::dispatch(Connection& c) {
 
 void Reactor::Loop::start_linger(Connection& c) {
   leave_idle(c);
+  release(c);  // on its way out: room for a new connection
   c.state = State::Lingering;
   shutdown(c.fd, SHUT_WR);
   c.dropped = 0;
@@ -520,14 +522,18 @@ void Reactor::Loop::start_linger(Connection& c) {
 void Reactor::Loop::close_connection(Connection& c) {
   clear_timer(c);
   leave_idle(c);
-  if (c.counted) {
-    --counted_;
-    stats_.open.fetch_sub(1, std::memory_order_relaxed);
-    const auto found = per_address_.find(c.address);
-    if (found != per_address_.end() && --found->second == 0) per_address_.erase(found);
-  }
+  release(c);
   close(c.fd);  // also takes it out of the epoll set
   connections_.erase(c.id);
+}
+
+void Reactor::Loop::release(Connection& c) {
+  if (!c.counted) return;
+  c.counted = false;
+  --counted_;
+  stats_.open.fetch_sub(1, std::memory_order_relaxed);
+  const auto found = per_address_.find(c.address);
+  if (found != per_address_.end() && --found->second == 0) per_address_.erase(found);
 }
 
 // Timers and the idle list
@@ -588,7 +594,7 @@ void Reactor::Loop::expire_timers(Clock::time_point now) {
         }
         break;
       default:  // idle for keep_alive_timeout_s, or a response not read within write_timeout_s
-        if (c.counted) stats_.closed(c.timer_closes);
+        if (c.counted) stats_.closed(c.timer_closes);  // not a refused connection's
         close_connection(c);
         break;
     }
@@ -669,7 +675,7 @@ Reactor::Loop::State Reactor::Loop::after_response(Connection& c) {
     case After::Close:
       // Bytes still coming would turn the close into a reset that can
       // destroy the response before the client reads it.
-      return c.in.receive_now() == ConnectionInput::Receive::Empty ? State::Closing : State::Lingering;
+      return c.in.receive_now() == ConnectionInput::Receive::Data ? State::Lingering : State::Closing;
     case After::Linger: return State::Lingering;
     case After::KeepAlive: break;
   }

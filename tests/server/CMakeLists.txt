@@ -138,3 +138,11 @@ target_compile_definitions(inspector_test PRIVATE
   GRAFT_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output/inspector"
   GRAFT_SHARED_DIR="${GRAFT_SHARED_DIR}")
 gtest_discover_tests(inspector_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 180)
+
+# The event loop under held, silent and trickling connections, the caps, the
+# header deadline and the drain; the drain's model calls go to the mock model.
+add_executable(event_loop_test event_loop_test.cpp)
+target_link_libraries(event_loop_test PRIVATE graft_server_test_support)
+target_compile_definitions(event_loop_test PRIVATE GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}")
+graft_use_mock_model(event_loop_test)
+gtest_discover_tests(event_loop_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300)

@@ -16,6 +16,7 @@
 
 #include "fixtures.h"
 #include "http_helpers.h"
+#include "raw_connection.h"
 #include "server_process.h"
 
 namespace graft::testing {
@@ -24,8 +25,7 @@ namespace {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-// Long enough that only a hung server reaches it; never a bound on speed.
-constexpr int kHangGuardMs = 20000;
+constexpr int kHangGuardMs = RawConnection::kHangGuardMs;
 
 std::vector<std::string> server_args(const fs::path& dir) {
   return {GRAFT_SERVER_BINARY, "--config", (dir / "graft.json").string(), "--scenes",
@@ -46,80 +46,6 @@ size_t occurrences(const std::string& text, const std::string& needle) {
   for (size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) ++n;
   return n;
 }
-
-// A raw loopback connection, for what httplib::Client hides.
-class RawConnection {
- public:
-  // receive_buffer > 0 shrinks the socket's receive buffer before connecting.
-  explicit RawConnection(int port, int receive_buffer = 0) {
-    fd_ = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
-    if (receive_buffer > 0) setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &receive_buffer, sizeof receive_buffer);
-    sockaddr_in addr{};
-    addr.sin_family = AF_INET;
-    addr.sin_port = htons(static_cast<uint16_t>(port));
-    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    connected_ = connect(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
-  }
-  ~RawConnection() { close(fd_); }
-  RawConnection(const RawConnection&) = delete;
-  RawConnection& operator=(const RawConnection&) = delete;
-
-  bool connected() const { return connected_; }
-
-  bool send_text(const std::string& text) {
-    return send(fd_, text.data(), text.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(text.size());
-  }
-
-  // One response: its head (status line and headers) and body, read by
-  // Content-Length. Empty head: the server closed first.
-  std::pair<std::string, std::string> read_response() {
-    size_t head_end;
-    while ((head_end = pending_.find("\r\n\r\n")) == std::string::npos) {
-      if (!receive_more()) return {};
-    }
-    const std::string head = pending_.substr(0, head_end + 2);
-    pending_.erase(0, head_end + 4);
-    size_t length = 0;
-    const auto at = head.find("Content-Length: ");
-    if (at != std::string::npos) length = std::stoul(head.substr(at + 16));
-    while (pending_.size() < length) {
-      if (!receive_more()) break;
-    }
-    std::string body = pending_.substr(0, length);
-    pending_.erase(0, body.size());
-    return {head, body};
-  }
-
-  // Reads until the server closes the connection; returns how many bytes
-  // came, or -1 when it did not close within the hang guard.
-  long drain_until_closed() {
-    long total = static_cast<long>(pending_.size());
-    pending_.clear();
-    char buffer[65536];
-    for (;;) {
-      pollfd p{fd_, POLLIN, 0};
-      if (poll(&p, 1, kHangGuardMs) <= 0) return -1;
-      const ssize_t n = recv(fd_, buffer, sizeof buffer, 0);
-      if (n <= 0) return total;  // EOF or reset: the server let go
-      total += n;
-    }
-  }
-
- private:
-  bool receive_more() {
-    pollfd p{fd_, POLLIN, 0};
-    if (poll(&p, 1, kHangGuardMs) <= 0) return false;
-    char buffer[4096];
-    const ssize_t n = recv(fd_, buffer, sizeof buffer, 0);
-    if (n <= 0) return false;
-    pending_.append(buffer, static_cast<size_t>(n));
-    return true;
-  }
-
-  int fd_ = -1;
-  bool connected_ = false;
-  std::string pending_;
-};
 
 const std::string kGetStudio = "GET /v1/scenes/test_studio HTTP/1.1\r\nHost: localhost\r\n\r\n";
 
