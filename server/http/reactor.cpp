@@ -443,12 +443,13 @@ void Reactor::Loop::on_event(Connection& c, std::uint32_t events) {
   }
 }
 
+// One read per event: re-arming reports what is left, and a request that is
+// complete after the first read (the usual case) costs no read that finds nothing.
 void Reactor::Loop::read_available(Connection& c) {
-  while (true) {
-    const bool had_bytes = !c.in.pending().empty();
-    const auto received = c.in.receive_now();
-    if (received == ConnectionInput::Receive::Closed) return close_connection(c);
-    if (received == ConnectionInput::Receive::Empty) break;
+  const bool had_bytes = !c.in.pending().empty();
+  const auto received = c.in.receive_now();
+  if (received == ConnectionInput::Receive::Closed) return close_connection(c);
+  if (received == ConnectionInput::Receive::Data) {
     if (c.state == State::Idle) {
       leave_idle(c);
       c.state = State::Reading;
