@@ -13,16 +13,15 @@
 
 #include <atomic>
 #include <cerrno>
-#include <iterator>
 #include <list>
 #include <map>
 #include <mutex>
 #include <optional>
+#include <thread>
 #include <unordered_map>
 #include <vector>
 
 #include "common/error.h"
-#include "worker_pool.h"
 
 namespace graft::server {
 
@@ -35,9 +34,8 @@ constexpr auto kLingerQuiet = std::chrono::milliseconds(100);
 constexpr std::size_t kLingerBytes = 1 << 20;
 // Descriptors run out (EMFILE): accepting pauses this long instead of spinning.
 constexpr auto kAcceptPause = std::chrono::milliseconds(100);
-// The longest the loop sleeps: hand-backs from workers that need no prompt
-// action (a keep-alive timer to start) are taken within it.
-constexpr auto kLongestSleep = std::chrono::milliseconds(200);
+// How often the timekeeper looks at the deadlines: they are kept to within it.
+constexpr auto kTimerTick = std::chrono::milliseconds(100);
 constexpr int kListenBacklog = 4096;  // the kernel caps it at net.core.somaxconn
 constexpr int kEventBatch = 256;
 constexpr std::uint64_t kListenerId = 0, kWakeId = 1, kFirstConnectionId = 2;
@@ -121,14 +119,12 @@ class Reactor::Loop {
 
   int bind();
   bool run();
-  void request_drain() {
-    drain_requested_ = true;
-    wake();
-  }
+  void request_drain() { drain_requested_ = true; }
 
  private:
-  // Who has the connection: the loop (idle, reading a request, writing a
-  // response, lingering after a refusal), a worker, or nobody (closing).
+  // Who has the connection: the event loop (idle, reading a request,
+  // writing a response, lingering after a refusal), a thread serving its
+  // request (AtWorker), or nobody (closing).
   enum class State { Idle, Reading, AtWorker, Writing, Lingering, Closing };
   // What follows a response once it is written.
   enum class After { KeepAlive, Close, Linger };
@@ -153,33 +149,24 @@ class Reactor::Loop {
     After after = After::KeepAlive;
     std::size_t dropped = 0;  // while lingering
     Clock::time_point linger_end{};
-    // The loop's own: the one deadline, and the place in the idle list.
+    // The one deadline, and the place in the idle list (under the lock).
     Timers::iterator timer;
     bool has_timer = false;
     ConnectionStats::Closed timer_closes = ConnectionStats::Closed::KeepAliveTimeout;
     std::list<std::uint64_t>::iterator idle_at;
     bool in_idle_list = false;
-    Clock::time_point idle_since{};
-    // Events that fired while a worker had it (guarded by handback_mutex_).
-    std::uint32_t stashed_events = 0;
-  };
-  struct Handback {
-    Connection* connection;
-    State state;
-    Clock::time_point at;  // when the worker let go: an idle connection's idle-since
-    std::uint32_t stashed_events;
   };
 
-  // Loop thread.
+  // Under the lock.
   void accept_all();
   void admit(int fd, const sockaddr_storage& addr);
   void refuse_connection(Connection& c, const Error& error);
-  void on_event(Connection& c, std::uint32_t events);
+  void on_event(Connection& c);
   void read_available(Connection& c);
   void write_available(Connection& c);
   void linger_available(Connection& c);
   void dispatch(Connection& c);
-  void settle(Connection& c, State state, bool armed, Clock::time_point at);
+  void settle(Connection& c, State state, Clock::time_point at);
   void start_linger(Connection& c);
   void close_connection(Connection& c);
   void release(Connection& c);
@@ -189,16 +176,15 @@ class Reactor::Loop {
   void enter_idle(Connection& c, Clock::time_point since);
   void leave_idle(Connection& c);
   void expire_timers(Clock::time_point now);
-  void take_handbacks();
   bool drain_step(Clock::time_point now);
   void close_idle(bool fresh_too);
-  Clock::time_point next_wake(Clock::time_point now) const;
+  void follow();
 
-  // Worker threads.
+  // Outside the lock, by the thread that took the connection's request.
   void serve(Connection& c);
   void handback(Connection& c, State state);
 
-  // Either side, while it has the connection.
+  // Whoever has the connection.
   State after_response(Connection& c);
   Next begin_next_request(Connection& c);
   void compose(Connection& c, const RequestHead& head, httplib::Response& res, After after, bool keep_open);
@@ -224,23 +210,27 @@ class Reactor::Loop {
   bool accept_paused_ = false;
   Clock::time_point accept_resumes_{};
 
-  std::mutex handback_mutex_;
-  std::vector<Handback> handbacks_;
+  // Every thread waits on the epoll set and serves the requests it finds
+  // complete itself (no hand-off to another thread); the connection table,
+  // the timers and the idle list are shared under mutex_, which is never held
+  // across a handler.
+  std::mutex mutex_;
+  std::vector<Connection*> ready_;  // dispatched while the lock is held, served after
+  std::vector<std::thread> threads_;
+  bool stopped_ = false;
+  bool drained_ = false;
 
   std::atomic<bool> drain_requested_{false};
   std::atomic<bool> draining_{false};  // workers read it: responses close their connection
   Clock::time_point drain_started_{};
   bool listener_closed_ = false;
-
-  WorkerPool pool_;  // last: its workers stop before the rest is destroyed
 };
 
 Reactor::Loop::Loop(const Settings& settings, Handler handler, Logger logger, ConnectionStats& stats)
     : settings_(settings),
       handler_(std::move(handler)),
       logger_(std::move(logger)),
-      stats_(stats),
-      pool_(settings.workers) {
+      stats_(stats) {
   epoll_ = epoll_create1(EPOLL_CLOEXEC);
   wake_fd_ = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
   if (epoll_ < 0 || wake_fd_ < 0) throw Error(ErrorKind::Internal, "cannot create the event loop");
@@ -251,7 +241,6 @@ Reactor::Loop::Loop(const Settings& settings, Handler handler, Logger logger, Co
 }
 
 Reactor::Loop::~Loop() {
-  pool_.shutdown();
   for (auto& [id, c] : connections_) close(c->fd);
   if (listener_ >= 0 && !listener_closed_) close(listener_);
   close(wake_fd_);
@@ -301,50 +290,76 @@ void Reactor::Loop::wake() {
   [[maybe_unused]] const ssize_t n = write(wake_fd_, &one, sizeof one);
 }
 
+// The calling thread keeps time (deadlines, the paused listener, the
+// drain) while the workers wait on the epoll set without a timeout.
 bool Reactor::Loop::run() {
-  epoll_event events[kEventBatch];
+  for (std::size_t i = 0; i < std::max<std::size_t>(1, settings_.workers); ++i) threads_.emplace_back([this] { follow(); });
+  std::vector<Connection*> serving;
   while (true) {
-    const auto now = Clock::now();
-    const auto wait = std::chrono::ceil<std::chrono::milliseconds>(next_wake(now) - now);
-    const int n = epoll_wait(epoll_, events, kEventBatch, static_cast<int>(std::max<long long>(0, wait.count())));
-    // Hand-backs first: a worker queues its own right after it re-arms the
-    // socket, and an event that comes before is stashed until it is taken.
-    take_handbacks();
-    for (int i = 0; i < n; ++i) {
-      const std::uint64_t id = events[i].data.u64;
-      if (id == kListenerId) {
-        accept_all();
-      } else if (id == kWakeId) {
-        std::uint64_t count = 0;
-        [[maybe_unused]] const ssize_t r = read(wake_fd_, &count, sizeof count);
-      } else if (const auto found = connections_.find(id); found != connections_.end()) {
-        on_event(*found->second, events[i].events);
+    std::this_thread::sleep_for(kTimerTick);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      const auto now = Clock::now();
+      expire_timers(now);
+      if (accept_paused_ && now >= accept_resumes_ && !listener_closed_) {
+        accept_paused_ = false;
+        epoll_event ev{};
+        ev.events = EPOLLIN;
+        ev.data.u64 = kListenerId;
+        epoll_ctl(epoll_, EPOLL_CTL_ADD, listener_, &ev);
       }
-    }
-    take_handbacks();  // those whose events were stashed above
-    const auto after = Clock::now();
-    expire_timers(after);
-    if (accept_paused_ && after >= accept_resumes_ && !listener_closed_) {
-      accept_paused_ = false;
-      epoll_event ev{};
-      ev.events = EPOLLIN;
-      ev.data.u64 = kListenerId;
-      epoll_ctl(epoll_, EPOLL_CTL_ADD, listener_, &ev);
-    }
-    if (drain_requested_ && drain_step(after)) {
-      for (const auto& [id, c] : connections_) {
-        if (c->state == State::AtWorker) return false;
+      if (drain_requested_ && drain_step(now)) {
+        drained_ = true;
+        for (const auto& [id, c] : connections_) {
+          if (c->state == State::AtWorker) drained_ = false;
+        }
+        stopped_ = true;
+        wake();  // left unread: every waiting thread sees it and returns
+        break;
       }
-      return true;
+      serving.swap(ready_);
+    }
+    // Requests whose deadline passed: their refusals are quick.
+    for (Connection* c : serving) serve(*c);
+    serving.clear();
+  }
+  for (std::thread& t : threads_) {
+    // Still serving past server.drain_timeout_s: the caller ends the process.
+    if (drained_) {
+      t.join();
+    } else {
+      t.detach();
     }
   }
+  return drained_;
 }
 
-Clock::time_point Reactor::Loop::next_wake(Clock::time_point now) const {
-  Clock::time_point next = now + kLongestSleep;
-  if (!timers_.empty()) next = std::min(next, timers_.begin()->first);
-  if (accept_paused_) next = std::min(next, accept_resumes_);
-  return next;
+// A worker's life: wait for one event, handle it under the lock, serve the
+// request it completed (if any) outside the lock.
+void Reactor::Loop::follow() {
+  std::vector<Connection*> serving;
+  while (true) {
+    epoll_event event{};
+    const int n = epoll_wait(epoll_, &event, 1, -1);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (stopped_) return;
+      if (n == 1) {
+        const std::uint64_t id = event.data.u64;
+        if (id == kListenerId) {
+          accept_all();
+        } else if (id == kWakeId) {
+          std::uint64_t count = 0;
+          [[maybe_unused]] const ssize_t r = read(wake_fd_, &count, sizeof count);
+        } else if (const auto found = connections_.find(id); found != connections_.end()) {
+          on_event(*found->second);
+        }
+      }
+      serving.swap(ready_);
+    }
+    for (Connection* c : serving) serve(*c);
+    serving.clear();
+  }
 }
 
 // Accepting
@@ -385,7 +400,6 @@ void Reactor::Loop::admit(int fd, const sockaddr_storage& addr) {
                         std::to_string(settings_.max_connections_per_address) + ")",
                     {{"retry_after_s", 1}});
   } else if (counted_ >= settings_.max_connections) {
-    take_handbacks();  // a worker may just have let an idle one go
     if (!idle_.empty()) {
       stats_.closed(ConnectionStats::Closed::MaxConnections);
       close_connection(*connections_.at(idle_.front()));
@@ -428,17 +442,13 @@ void Reactor::Loop::refuse_connection(Connection& c, const Error& error) {
 
 // Events
 
-void Reactor::Loop::on_event(Connection& c, std::uint32_t events) {
+void Reactor::Loop::on_event(Connection& c) {
   switch (c.state) {
     case State::Idle:
     case State::Reading: return read_available(c);
     case State::Writing: return write_available(c);
     case State::Lingering: return linger_available(c);
-    case State::AtWorker: {
-      std::lock_guard<std::mutex> lock(handback_mutex_);
-      c.stashed_events |= events;
-      return;
-    }
+    case State::AtWorker:  // never armed while a thread serves it
     case State::Closing: return;
   }
 }
@@ -467,7 +477,7 @@ void Reactor::Loop::write_available(Connection& c) {
   const State next = after_response(c);
   if (next == State::Writing) return arm(c, kWriteEvents);  // the deadline set when writing began stands
   if (next == State::AtWorker) return dispatch(c);
-  settle(c, next, false, Clock::now());
+  settle(c, next, Clock::now());
 }
 
 void Reactor::Loop::linger_available(Connection& c) {
@@ -484,8 +494,8 @@ void Reactor::Loop::linger_available(Connection& c) {
 }
 
 // The loop has the connection from now on, in `state`: its timer, its idle
-// place, the socket armed for it (unless the worker that handed it back did).
-void Reactor::Loop::settle(Connection& c, State state, bool armed, Clock::time_point at) {
+// place, the socket armed for it.
+void Reactor::Loop::settle(Connection& c, State state, Clock::time_point at) {
   c.state = state;
   switch (state) {
     case State::Idle:
@@ -500,13 +510,13 @@ void Reactor::Loop::settle(Connection& c, State state, bool armed, Clock::time_p
     case State::Closing: return close_connection(c);
     case State::AtWorker: return;
   }
-  if (!armed) arm(c, state == State::Writing ? kWriteEvents : kReadEvents);
+  arm(c, state == State::Writing ? kWriteEvents : kReadEvents);
 }
 
 void Reactor::Loop::dispatch(Connection& c) {
   clear_timer(c);
   c.state = State::AtWorker;
-  pool_.enqueue([this, &c] { serve(c); });
+  ready_.push_back(&c);
 }
 
 void Reactor::Loop::start_linger(Connection& c) {
@@ -557,14 +567,10 @@ void Reactor::Loop::clear_timer(Connection& c) {
   c.has_timer = false;
 }
 
-// Kept in idle-since order: a worker's hand-back can be taken after a newer
-// connection became idle.
+// Under the lock `since` only grows: the list stays in idle-since order.
 void Reactor::Loop::enter_idle(Connection& c, Clock::time_point since) {
   c.state = State::Idle;
-  c.idle_since = since;
-  auto at = idle_.end();
-  while (at != idle_.begin() && connections_.at(*std::prev(at))->idle_since > since) --at;
-  c.idle_at = idle_.insert(at, c.id);
+  c.idle_at = idle_.insert(idle_.end(), c.id);
   c.in_idle_list = true;
   set_timer(c, since + settings_.keep_alive_timeout, ConnectionStats::Closed::KeepAliveTimeout);
 }
@@ -604,40 +610,9 @@ void Reactor::Loop::expire_timers(Clock::time_point now) {
 
 // Workers
 
-void Reactor::Loop::take_handbacks() {
-  std::vector<Handback> taken;
-  {
-    std::lock_guard<std::mutex> lock(handback_mutex_);
-    if (handbacks_.empty()) return;
-    taken.swap(handbacks_);
-    for (Handback& h : taken) {
-      h.stashed_events = h.connection->stashed_events;
-      h.connection->stashed_events = 0;
-    }
-  }
-  for (const Handback& h : taken) {
-    Connection& c = *h.connection;
-    settle(c, h.state, true, h.at);
-    // An event that fired before the hand-back was taken is handled now (in
-    // the states that keep the connection; the others were not armed).
-    const bool kept = h.state == State::Idle || h.state == State::Reading || h.state == State::Writing;
-    if (kept && h.stashed_events != 0) on_event(c, h.stashed_events);
-  }
-}
-
 void Reactor::Loop::handback(Connection& c, State state) {
-  // Armed, then queued: until the loop takes the hand-back it cannot close
-  // the connection, so arming never races a close. An event in between is
-  // stashed by the loop; it is woken to take the hand-back then.
-  if (state == State::Idle || state == State::Reading) arm(c, kReadEvents);
-  if (state == State::Writing) arm(c, kWriteEvents);
-  bool prompt = state == State::Lingering || state == State::Closing;
-  {
-    std::lock_guard<std::mutex> lock(handback_mutex_);
-    handbacks_.push_back({&c, state, Clock::now(), 0});
-    prompt = prompt || c.stashed_events != 0;
-  }
-  if (prompt) wake();
+  std::lock_guard<std::mutex> lock(mutex_);
+  settle(c, state, Clock::now());
 }
 
 void Reactor::Loop::serve(Connection& c) {
@@ -658,6 +633,12 @@ void Reactor::Loop::serve(Connection& c) {
     const bool keep_open =
         !refusal && head.keep_alive && c.served < settings_.keep_alive_max_count && !draining_;
     compose(c, head, res, refusal ? After::Linger : keep_open ? After::KeepAlive : After::Close, keep_open);
+    if (c.after != After::KeepAlive) {
+      // Its last response: a client that reads it and connects again must
+      // find the connection out of the caps already.
+      std::lock_guard<std::mutex> lock(mutex_);
+      release(c);
+    }
     const State next = after_response(c);
     if (next != State::AtWorker) handback(c, next);
     if (logger_) logger_(head.request, res, Clock::now() - started);

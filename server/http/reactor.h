@@ -1,15 +1,16 @@
-// The event loop graft-server serves HTTP/1.1 with (Linux epoll). One thread
-// owns every connection while it is idle, while a request's head and body are
-// arriving (PendingRequest, parsed as bytes come, never waiting), and while a
-// response is being written as the socket drains. A worker from a fixed pool
-// gets a connection only once its request is complete, runs the handler, and
-// writes the response itself when the socket takes it at once (the usual
-// case), handing what is left to the loop; then the connection goes back to
-// the loop (or the worker goes on with a pipelined request already buffered).
+// The event loop graft-server serves HTTP/1.1 with (Linux epoll). The loop
+// holds every connection while it is idle, while a request's head and body
+// are arriving (PendingRequest, parsed as bytes come, never waiting), and
+// while a response is being written as the socket drains. Its threads (the
+// worker pool: server.threads plus the model places) all wait on one epoll
+// set; the one that finds a request complete serves it itself (no hand-off
+// to another thread), writes the response when the socket takes it at once
+// (the usual case) and leaves the rest to the loop, then goes on with a
+// pipelined request already buffered or returns the connection to the loop.
 // So idle, silent, trickling and slow-reading clients cost a descriptor and
-// their buffered bytes, never a worker. Admin uploads (body rules allowing
-// more than server.body_limit_bytes) are read on a worker once their head,
-// admin key included, is admitted.
+// their buffered bytes, never a thread. Admin uploads (body rules allowing
+// more than server.body_limit_bytes) are read by the serving thread once
+// their head, admin key included, is admitted.
 //
 // Limits: server.max_connections (beyond it the connection idle longest is
 // closed, and when none is idle a new one gets 503 with Retry-After),
@@ -45,7 +46,7 @@ class Reactor {
   struct Settings {
     std::string host = "127.0.0.1";
     int port = 0;  // 0: any free port
-    std::size_t workers = 1;
+    std::size_t workers = 1;  // threads serving requests (and waiting on the loop)
     IntakeLimits intake;
     std::chrono::seconds keep_alive_timeout{0};  // idle wait for the next request
     std::size_t keep_alive_max_count = 0;        // requests per connection

@@ -199,8 +199,8 @@ TEST(ServerConnections, ConnectionCapClosesTheLongestIdleFirstThenRefuses) {
 }
 
 // A client that asks for a large reply and never reads it: once the socket
-// buffers are full the write blocks, write_timeout_s ends it, the connection is
-// closed with the reply cut short, and the server serves the next client.
+// buffers are full the rest waits in the server, write_timeout_s ends it, the
+// connection is closed with the reply cut short, and other clients are served.
 TEST(ServerConnections, ClientThatNeverReadsIsCutOffByTheWriteTimeout) {
   const fs::path dir = make_temp_dir("write-timeout");
   prepare(dir, {{"write_timeout_s", 1}, {"threads", 1}});
@@ -219,11 +219,12 @@ TEST(ServerConnections, ClientThatNeverReadsIsCutOffByTheWriteTimeout) {
 
   RawConnection stalled(server.port(), /*receive_buffer=*/4096);
   ASSERT_TRUE(stalled.send_text("GET /v1/scenes/test_apartment/frames/0/image HTTP/1.1\r\nHost: localhost\r\n\r\n"));
-  // The access log line is written once the write has ended: without a write
-  // timeout its worker would stay blocked on `stalled` and it never comes.
+  // The write deadline passes while the client reads nothing: the server
+  // counts the close on /metrics (and serves others meanwhile).
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::milliseconds(kHangGuardMs);
-  while (server.log().find("/frames/0/image") == std::string::npos) {
-    ASSERT_LT(std::chrono::steady_clock::now(), give_up) << "the worker is still stuck writing to a client that never reads";
+  while (get(probe, "/metrics").raw.find("graft_http_connections_closed_total{setting=\"server.write_timeout_s\"} 1") ==
+         std::string::npos) {
+    ASSERT_LT(std::chrono::steady_clock::now(), give_up) << "the stalled connection was never closed by the write deadline";
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   EXPECT_EQ(get(probe, "/v1/scenes/test_studio").status, 200);
