@@ -542,8 +542,8 @@ Clock::time_point PendingRequest::deadline(const IntakeLimits& limits) const {
   return started_ + std::chrono::seconds(seconds);
 }
 
-void PendingRequest::refuse_late_head(const IntakeLimits& limits) {
-  const bool header_deadline = limits.header_timeout_s < limits.read_timeout_s;
+void PendingRequest::refuse_late(const IntakeLimits& limits) {
+  const bool header_deadline = !head_read_ && limits.header_timeout_s < limits.read_timeout_s;
   refusal_ = std::make_exception_ptr(bad_request(
       header_deadline ? "the request head did not arrive in full within server.header_timeout_s (" +
                             std::to_string(limits.header_timeout_s) + " s)"
@@ -552,11 +552,15 @@ void PendingRequest::refuse_late_head(const IntakeLimits& limits) {
 
 void PendingRequest::read_rest(ConnectionInput& in, const IntakeLimits& limits) {
   if (refusal_) return;
-  in.set_buffered_only(false);
+  // A body that is not read here was buffered whole: it never waits.
+  in.set_buffered_only(!body_streams(limits));
   try {
     read_body(in, limits, started_ + std::chrono::seconds(head_.body.read_timeout_s), head_);
   } catch (const ConnectionLost&) {
     throw;
+  } catch (const NeedMoreBytes&) {
+    refusal_ = std::make_exception_ptr(
+        Error(ErrorKind::Internal, "the request was taken for complete before its body ended"));
   } catch (...) {
     refusal_ = std::current_exception();
   }

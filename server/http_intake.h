@@ -126,11 +126,13 @@ class PendingRequest {
   // When the request must be complete: the header deadline until the head is
   // read, then the whole-request deadline (read_timeout_s, or the route's).
   Clock::time_point deadline(const IntakeLimits& limits) const;
-  // The deadline passed with the head unread: the refusal naming the setting.
-  void refuse_late_head(const IntakeLimits& limits);
-  // On a worker, once complete: decodes the body into head().request.body
-  // (reading from the socket for a body read there), or records its refusal.
-  // Throws ConnectionLost when the peer goes away.
+  // The deadline passed: the refusal naming the setting (the header deadline
+  // or server.read_timeout_s).
+  void refuse_late(const IntakeLimits& limits);
+  // On a worker, once complete (or late): decodes the body into
+  // head().request.body, reading from the socket only a body read there
+  // (body_streams), or records its refusal. Throws ConnectionLost when the
+  // peer goes away.
   void read_rest(ConnectionInput& in, const IntakeLimits& limits);
 
   bool continue_due() {

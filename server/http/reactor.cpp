@@ -587,10 +587,9 @@ void Reactor::Loop::expire_timers(Clock::time_point now) {
     clear_timer(c);
     switch (c.state) {
       case State::Reading:
-        // Too slow: a worker answers with the refusal naming the deadline
-        // (a head still unread is refused here; a body, by the intake).
+        // Too slow: answered with the refusal naming the deadline.
         stats_.closed(c.timer_closes);
-        if (!c.request.head_read()) c.request.refuse_late_head(settings_.intake);
+        c.request.refuse_late(settings_.intake);
         dispatch(c);
         break;
       case State::Lingering:
