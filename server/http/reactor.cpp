@@ -13,6 +13,7 @@
 
 #include <atomic>
 #include <cerrno>
+#include <iterator>
 #include <list>
 #include <map>
 #include <mutex>
@@ -155,6 +156,7 @@ class Reactor::Loop {
     ConnectionStats::Closed timer_closes = ConnectionStats::Closed::KeepAliveTimeout;
     std::list<std::uint64_t>::iterator idle_at;
     bool in_idle_list = false;
+    Clock::time_point idle_since{};
   };
 
   // Under the lock.
@@ -182,7 +184,8 @@ class Reactor::Loop {
 
   // Outside the lock, by the thread that took the connection's request.
   void serve(Connection& c);
-  void handback(Connection& c, State state);
+  // `at`: before the response was sent (an idle connection's idle-since).
+  void handback(Connection& c, State state, Clock::time_point at);
 
   // Whoever has the connection.
   State after_response(Connection& c);
@@ -567,10 +570,14 @@ void Reactor::Loop::clear_timer(Connection& c) {
   c.has_timer = false;
 }
 
-// Under the lock `since` only grows: the list stays in idle-since order.
+// Kept in idle-since order: a worker hands its connection back after the
+// client may have seen the response and connected again.
 void Reactor::Loop::enter_idle(Connection& c, Clock::time_point since) {
   c.state = State::Idle;
-  c.idle_at = idle_.insert(idle_.end(), c.id);
+  c.idle_since = since;
+  auto at = idle_.end();
+  while (at != idle_.begin() && connections_.at(*std::prev(at))->idle_since > since) --at;
+  c.idle_at = idle_.insert(at, c.id);
   c.in_idle_list = true;
   set_timer(c, since + settings_.keep_alive_timeout, ConnectionStats::Closed::KeepAliveTimeout);
 }
@@ -609,9 +616,9 @@ void Reactor::Loop::expire_timers(Clock::time_point now) {
 
 // Workers
 
-void Reactor::Loop::handback(Connection& c, State state) {
+void Reactor::Loop::handback(Connection& c, State state, Clock::time_point at) {
   std::lock_guard<std::mutex> lock(mutex_);
-  settle(c, state, Clock::now());
+  settle(c, state, at);
 }
 
 void Reactor::Loop::serve(Connection& c) {
@@ -619,7 +626,7 @@ void Reactor::Loop::serve(Connection& c) {
     try {
       c.request.read_rest(c.in, settings_.intake);
     } catch (const ConnectionLost&) {
-      return handback(c, State::Closing);
+      return handback(c, State::Closing, Clock::now());
     }
     // The request is this worker's from here: the connection may go back to
     // the loop before the access log line is written.
@@ -638,8 +645,9 @@ void Reactor::Loop::serve(Connection& c) {
       std::lock_guard<std::mutex> lock(mutex_);
       release(c);
     }
+    const Clock::time_point sending = Clock::now();
     const State next = after_response(c);
-    if (next != State::AtWorker) handback(c, next);
+    if (next != State::AtWorker) handback(c, next, sending);
     if (logger_) logger_(head.request, res, Clock::now() - started);
     if (next != State::AtWorker) return;
   }
