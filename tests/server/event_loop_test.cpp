@@ -187,13 +187,7 @@ TEST(EventLoop, DrainAnswersEveryRequestInFlightThenExitsZero) {
     httplib::Client probe("127.0.0.1", server.port());
     ASSERT_TRUE(wait_until_ready(probe)) << server.log();
   }
-  const json question = {
-      {"scene_id", "apartment"},
-      {"question",
-       "If I am standing by the sofa and facing the tv, is the stove to my front-left, front-right, "
-       "back-left, or back-right?"},
-      {"options", {"A. back-right", "B. front-right", "C. front-left", "D. back-left"}},
-      {"backbone", "mllm"}};
+  const json question = sample_bev_question();
   std::vector<int> statuses(kCalls, 0);
   std::vector<std::string> bodies(kCalls);
   std::vector<std::thread> callers;

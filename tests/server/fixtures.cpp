@@ -144,4 +144,13 @@ std::filesystem::path write_keyed_config(const std::filesystem::path& dir, const
   return dir / "graft.json";
 }
 
+nlohmann::json sample_bev_question() {
+  return {{"scene_id", "apartment"},
+          {"question",
+           "If I am standing by the sofa and facing the tv, is the stove to my front-left, front-right, "
+           "back-left, or back-right?"},
+          {"options", {"A. back-right", "B. front-right", "C. front-left", "D. back-left"}},
+          {"backbone", "mllm"}};
+}
+
 }  // namespace graft::testing

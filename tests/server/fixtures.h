@@ -24,6 +24,10 @@ nlohmann::json grid_scene(const std::string& id, int objects);
 
 void write_json(const std::filesystem::path& file, const nlohmann::json& document);
 
+// A BEV question on the sample apartment (data/sample): with backbone mllm
+// it makes exactly one model call.
+nlohmann::json sample_bev_question();
+
 // Writes apartment.json, studio.json, vsibench_meta_info.json, plus
 // broken.json (object 1 has a negative extent) and not_json.json.
 void write_scene_folder(const std::filesystem::path& folder);

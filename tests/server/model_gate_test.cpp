@@ -24,14 +24,7 @@ using nlohmann::json;
 namespace fs = std::filesystem;
 
 const std::string kSampleScene = std::string(GRAFT_SAMPLE_DIR) + "/apartment/scene.json";
-// A BEV question: with backbone mllm it makes exactly one model call.
-const json kBevQuestion = {
-    {"scene_id", "apartment"},
-    {"question",
-     "If I am standing by the sofa and facing the tv, is the stove to my front-left, front-right, "
-     "back-left, or back-right?"},
-    {"options", {"A. back-right", "B. front-right", "C. front-left", "D. back-left"}},
-    {"backbone", "mllm"}};
+const json kBevQuestion = sample_bev_question();
 // Long enough that only a hung server reaches it; never a bound on speed.
 constexpr int kHangGuardS = 30;
 
