@@ -402,8 +402,8 @@ TEST(ServerLifecycle, SigtermWhileLoadingExitsZero) {
   EXPECT_EQ(server.stop(SIGTERM, 20), 0) << server.log();
 }
 
-// A client that stops halfway through its body holds a worker only until the
-// read timeout: the server then answers or closes, and keeps serving others.
+// A client that stops halfway through its body is cut off at the read
+// timeout: the server then answers or closes, and keeps serving others.
 TEST(ServerLifecycle, StalledClientIsCutOffByTheReadTimeout) {
   const fs::path dir = make_temp_dir("read-timeout");
   write_config(dir / "graft.json", {{"server", {{"read_timeout_s", 1}, {"threads", 1}}}});
