@@ -31,8 +31,10 @@ void send_json(httplib::Response& res, const json& body, int status) {
 void send_error(httplib::Response& res, const Error& error) {
   send_json(res, error.to_json(), error.status());
   const json& details = error.details();
-  const bool retry_later = error.kind() == ErrorKind::RateLimited || error.kind() == ErrorKind::StoreUnavailable;
-  if (retry_later && details.is_object() && details.contains("retry_after_s"))
+  // 429 and 503 may say when to come back (the model gate, the connection caps, the scene store).
+  const bool retryable = error.kind() == ErrorKind::RateLimited || error.kind() == ErrorKind::Unavailable ||
+                         error.kind() == ErrorKind::StoreUnavailable;
+  if (retryable && details.is_object() && details.contains("retry_after_s"))
     res.set_header("Retry-After", details["retry_after_s"].dump());
   if (error.kind() == ErrorKind::Authentication) res.set_header("WWW-Authenticate", "Bearer realm=\"graft\"");
 }

@@ -169,6 +169,22 @@ std::string ServerMetrics::render() const {
     sample(out, "graft_scene_store_lag_seconds", "", std::to_string(store->lag_s));
     header(out, "graft_scene_store_reconnects_total", "counter", "Connections to the scene store made again after a loss.");
     sample(out, "graft_scene_store_reconnects_total", "", std::to_string(store->reconnects));
+  header(out, "graft_http_connections_open", "gauge", "Client connections open (at most server.max_connections).");
+  sample(out, "graft_http_connections_open", "", std::to_string(connections_.open.load(std::memory_order_relaxed)));
+  static const char* const kRefusedSettings[] = {"server.max_connections", "server.max_connections_per_address"};
+  header(out, "graft_http_connections_refused_total", "counter", "New connections refused, by the setting at its limit.");
+  for (int i = 0; i < ConnectionStats::kRefusedKinds; ++i) {
+    sample(out, "graft_http_connections_refused_total", std::string("setting=\"") + kRefusedSettings[i] + "\"",
+           std::to_string(load(connections_.refused_by[i])));
+  }
+  static const char* const kClosedSettings[] = {"server.max_connections", "server.keep_alive_timeout_s",
+                                                "server.header_timeout_s", "server.read_timeout_s",
+                                                "server.write_timeout_s"};
+  header(out, "graft_http_connections_closed_total", "counter",
+         "Connections the server closed because of a limit, by the setting.");
+  for (int i = 0; i < ConnectionStats::kClosedKinds; ++i) {
+    sample(out, "graft_http_connections_closed_total", std::string("setting=\"") + kClosedSettings[i] + "\"",
+           std::to_string(load(connections_.closed_by[i])));
   }
 
   header(out, "graft_build_info", "gauge", "The server's version; always 1.");

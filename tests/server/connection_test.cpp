@@ -1,6 +1,6 @@
 // The real graft-server under real connection patterns: many clients at once,
-// keep-alive limits, an idle connection, a client that never reads its reply,
-// and the access log switched off.
+// keep-alive limits, an idle connection, the connection cap, a client that
+// never reads its reply, and the access log switched off.
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <poll.h>
@@ -16,6 +16,7 @@
 
 #include "fixtures.h"
 #include "http_helpers.h"
+#include "raw_connection.h"
 #include "server_process.h"
 
 namespace graft::testing {
@@ -24,8 +25,7 @@ namespace {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-// Long enough that only a hung server reaches it; never a bound on speed.
-constexpr int kHangGuardMs = 20000;
+constexpr int kHangGuardMs = RawConnection::kHangGuardMs;
 
 std::vector<std::string> server_args(const fs::path& dir) {
   return {GRAFT_SERVER_BINARY, "--config", (dir / "graft.json").string(), "--scenes",
@@ -46,80 +46,6 @@ size_t occurrences(const std::string& text, const std::string& needle) {
   for (size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) ++n;
   return n;
 }
-
-// A raw loopback connection, for what httplib::Client hides.
-class RawConnection {
- public:
-  // receive_buffer > 0 shrinks the socket's receive buffer before connecting.
-  explicit RawConnection(int port, int receive_buffer = 0) {
-    fd_ = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
-    if (receive_buffer > 0) setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &receive_buffer, sizeof receive_buffer);
-    sockaddr_in addr{};
-    addr.sin_family = AF_INET;
-    addr.sin_port = htons(static_cast<uint16_t>(port));
-    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    connected_ = connect(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
-  }
-  ~RawConnection() { close(fd_); }
-  RawConnection(const RawConnection&) = delete;
-  RawConnection& operator=(const RawConnection&) = delete;
-
-  bool connected() const { return connected_; }
-
-  bool send_text(const std::string& text) {
-    return send(fd_, text.data(), text.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(text.size());
-  }
-
-  // One response: its head (status line and headers) and body, read by
-  // Content-Length. Empty head: the server closed first.
-  std::pair<std::string, std::string> read_response() {
-    size_t head_end;
-    while ((head_end = pending_.find("\r\n\r\n")) == std::string::npos) {
-      if (!receive_more()) return {};
-    }
-    const std::string head = pending_.substr(0, head_end + 2);
-    pending_.erase(0, head_end + 4);
-    size_t length = 0;
-    const auto at = head.find("Content-Length: ");
-    if (at != std::string::npos) length = std::stoul(head.substr(at + 16));
-    while (pending_.size() < length) {
-      if (!receive_more()) break;
-    }
-    std::string body = pending_.substr(0, length);
-    pending_.erase(0, body.size());
-    return {head, body};
-  }
-
-  // Reads until the server closes the connection; returns how many bytes
-  // came, or -1 when it did not close within the hang guard.
-  long drain_until_closed() {
-    long total = static_cast<long>(pending_.size());
-    pending_.clear();
-    char buffer[65536];
-    for (;;) {
-      pollfd p{fd_, POLLIN, 0};
-      if (poll(&p, 1, kHangGuardMs) <= 0) return -1;
-      const ssize_t n = recv(fd_, buffer, sizeof buffer, 0);
-      if (n <= 0) return total;  // EOF or reset: the server let go
-      total += n;
-    }
-  }
-
- private:
-  bool receive_more() {
-    pollfd p{fd_, POLLIN, 0};
-    if (poll(&p, 1, kHangGuardMs) <= 0) return false;
-    char buffer[4096];
-    const ssize_t n = recv(fd_, buffer, sizeof buffer, 0);
-    if (n <= 0) return false;
-    pending_.append(buffer, static_cast<size_t>(n));
-    return true;
-  }
-
-  int fd_ = -1;
-  bool connected_ = false;
-  std::string pending_;
-};
 
 const std::string kGetStudio = "GET /v1/scenes/test_studio HTTP/1.1\r\nHost: localhost\r\n\r\n";
 
@@ -196,7 +122,7 @@ TEST(ServerConnections, KeepAliveServesUpToTheMaxCountOnOneConnection) {
 }
 
 // An idle keep-alive connection is closed by the server (keep_alive_timeout_s),
-// so idle clients cannot hold workers.
+// so idle clients do not hold their connections forever.
 TEST(ServerConnections, IdleKeepAliveConnectionIsClosedByTheServer) {
   const fs::path dir = make_temp_dir("keep-alive-idle");
   prepare(dir, {{"keep_alive_timeout_s", 1}, {"threads", 1}});
@@ -210,17 +136,17 @@ TEST(ServerConnections, IdleKeepAliveConnectionIsClosedByTheServer) {
   ASSERT_EQ(head.rfind("HTTP/1.1 200", 0), 0u) << head;
   EXPECT_EQ(head.find("Connection: close"), std::string::npos) << "kept alive at first";
   EXPECT_EQ(idle.drain_until_closed(), 0);
-  // Its worker is free again.
   EXPECT_EQ(get(probe, "/v1/scenes/test_studio").status, 200);
 }
 
-// Every worker held by an idle keep-alive connection (threads 2 plus one
-// model place: 3 workers) and a fourth client arrives: the connection idle
-// longest is closed to free a worker, long before keep_alive_timeout_s, and
-// the newer idle ones stay open and usable.
-TEST(ServerConnections, SaturatedWorkersCloseTheLongestIdleConnectionFirst) {
-  const fs::path dir = make_temp_dir("saturated");
-  prepare(dir, {{"threads", 2}, {"keep_alive_timeout_s", 600}});
+// server.max_connections 3, three idle keep-alive connections, a fourth
+// client: the connection idle longest is closed to make room and the newer
+// idle ones stay open and usable. With none idle (each has a request half
+// sent), a new client gets 503 with Retry-After naming the setting, and the
+// held ones are answered when their requests complete.
+TEST(ServerConnections, ConnectionCapClosesTheLongestIdleFirstThenRefuses) {
+  const fs::path dir = make_temp_dir("connection-cap");
+  prepare(dir, {{"threads", 2}, {"keep_alive_timeout_s", 600}, {"max_connections", 3}});
   ServerProcess server(server_args(dir), dir / "log");
   {
     httplib::Client probe("127.0.0.1", server.port());
@@ -233,23 +159,48 @@ TEST(ServerConnections, SaturatedWorkersCloseTheLongestIdleConnectionFirst) {
     ASSERT_TRUE(idle.back()->send_text(kGetStudio));
     const auto [head, body] = idle.back()->read_response();
     ASSERT_EQ(head.rfind("HTTP/1.1 200", 0), 0u) << "idle " << i << ": " << head;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // distinct idle-since times
   }
-  // Only a connection quiet for half a second counts as idle rather than busy.
-  std::this_thread::sleep_for(std::chrono::milliseconds(600));
 
-  RawConnection fresh(server.port());
-  ASSERT_TRUE(fresh.send_text(kGetStudio));
-  const auto [head, body] = fresh.read_response();
+  auto fresh = std::make_unique<RawConnection>(server.port());
+  ASSERT_TRUE(fresh->send_text(kGetStudio));
+  const auto [head, body] = fresh->read_response();
   EXPECT_EQ(head.rfind("HTTP/1.1 200", 0), 0u) << "the new client was not served: " << head;
   EXPECT_EQ(idle[0]->drain_until_closed(), 0) << "the longest idle connection is the one closed";
   ASSERT_TRUE(idle[2]->send_text(kGetStudio));
   EXPECT_EQ(idle[2]->read_response().first.rfind("HTTP/1.1 200", 0), 0u) << "the newest idle one still serves";
+
+  // None idle: each held connection has a request whose head the server has
+  // read (its 100 Continue says so) and whose body is still to come.
+  std::vector<RawConnection*> busy = {idle[1].get(), idle[2].get(), fresh.get()};
+  for (RawConnection* c : busy) {
+    ASSERT_TRUE(c->send_text("POST /health HTTP/1.1\r\nHost: localhost\r\nContent-Type: application/json\r\n"
+                             "Content-Length: 2\r\nExpect: 100-continue\r\n\r\n"));
+    ASSERT_EQ(c->read_response().first.rfind("HTTP/1.1 100 Continue", 0), 0u);
+  }
+  RawConnection refused(server.port());
+  const auto [refused_head, refused_body] = refused.read_response();
+  EXPECT_EQ(refused_head.rfind("HTTP/1.1 503", 0), 0u) << refused_head;
+  EXPECT_NE(refused_head.find("Retry-After: "), std::string::npos) << refused_head;
+  EXPECT_NE(refused_head.find("Connection: close"), std::string::npos) << refused_head;
+  EXPECT_NE(refused_body.find("server.max_connections"), std::string::npos) << refused_body;
+  EXPECT_EQ(json::parse(refused_body)["error"]["type"], "unavailable_error") << refused_body;
+  for (RawConnection* c : busy) {
+    ASSERT_TRUE(c->send_text("{}"));
+    EXPECT_EQ(c->read_response().first.rfind("HTTP/1.1 405", 0), 0u) << "the held request is answered";
+  }
+  ASSERT_TRUE(fresh->send_text("GET /metrics HTTP/1.1\r\nHost: localhost\r\n\r\n"));
+  const std::string metrics = fresh->read_response().second;
+  EXPECT_NE(metrics.find("graft_http_connections_refused_total{setting=\"server.max_connections\"} 1"),
+            std::string::npos)
+      << metrics;
+  EXPECT_NE(metrics.find("graft_http_connections_closed_total{setting=\"server.max_connections\"} 1"),
+            std::string::npos)
+      << metrics;
 }
 
 // A client that asks for a large reply and never reads it: once the socket
-// buffers are full the write blocks, write_timeout_s ends it, the connection is
-// closed with the reply cut short, and the server serves the next client.
+// buffers are full the rest waits in the server, write_timeout_s ends it, the
+// connection is closed with the reply cut short, and other clients are served.
 TEST(ServerConnections, ClientThatNeverReadsIsCutOffByTheWriteTimeout) {
   const fs::path dir = make_temp_dir("write-timeout");
   prepare(dir, {{"write_timeout_s", 1}, {"threads", 1}});
@@ -268,11 +219,12 @@ TEST(ServerConnections, ClientThatNeverReadsIsCutOffByTheWriteTimeout) {
 
   RawConnection stalled(server.port(), /*receive_buffer=*/4096);
   ASSERT_TRUE(stalled.send_text("GET /v1/scenes/test_apartment/frames/0/image HTTP/1.1\r\nHost: localhost\r\n\r\n"));
-  // The access log line is written once the write has ended: without a write
-  // timeout its worker would stay blocked on `stalled` and it never comes.
+  // The write deadline passes while the client reads nothing: the server
+  // counts the close on /metrics (and serves others meanwhile).
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::milliseconds(kHangGuardMs);
-  while (server.log().find("/frames/0/image") == std::string::npos) {
-    ASSERT_LT(std::chrono::steady_clock::now(), give_up) << "the worker is still stuck writing to a client that never reads";
+  while (get(probe, "/metrics").raw.find("graft_http_connections_closed_total{setting=\"server.write_timeout_s\"} 1") ==
+         std::string::npos) {
+    ASSERT_LT(std::chrono::steady_clock::now(), give_up) << "the stalled connection was never closed by the write deadline";
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   EXPECT_EQ(get(probe, "/v1/scenes/test_studio").status, 200);
