@@ -403,6 +403,8 @@ paths:
           $ref: '#/components/responses/UnsupportedMediaType'
         '503':
           $ref: '#/components/responses/Unavailable'
+        '507':
+          $ref: '#/components/responses/InsufficientStorage'
         default:
           $ref: '#/components/responses/OtherError'
     delete:
@@ -2126,22 +2128,15 @@ paths:
         content:
           application/json:
             schema:
-              oneOf:
-                - $ref: '#/components/schemas/JsonRpcMessage'
-                - type: array
-                  minItems: 1
-                  items: {$ref: '#/components/schemas/JsonRpcMessage'}
+              $ref: '#/components/schemas/JsonRpcMessage'
             example: {jsonrpc: '2.0', id: 1, method: tools/call, params: {name: count, arguments: {scene_id: apartment, class: chair}}}
       responses:
         '200':
-          description: The reply to a request (an array of replies to a batch).
+          description: The reply to a request. A batch (a JSON array, removed in 2025-06-18) is a 400 with JSON-RPC error -32600.
           content:
             application/json:
               schema:
-                oneOf:
-                  - $ref: '#/components/schemas/JsonRpcReply'
-                  - type: array
-                    items: {$ref: '#/components/schemas/JsonRpcReply'}
+                $ref: '#/components/schemas/JsonRpcReply'
               example: {jsonrpc: '2.0', id: 1, result: {}}
         '202':
           description: Notifications or responses only; nothing to answer.
@@ -2384,6 +2379,19 @@ components:
               code: 500
               type: server_error
               message: internal server error
+    InsufficientStorage:
+      description: |
+        The data directory (`live.data_dir`) has no room for the upload;
+        nothing changed.
+      content:
+        application/json:
+          schema:
+            $ref: '#/components/schemas/Error'
+          example:
+            error:
+              code: 507
+              type: insufficient_storage_error
+              message: "no room for the upload in the data directory (live.data_dir)"
     PayloadTooLarge:
       description: |
         The body is larger than `server.body_limit_bytes`, counted on the
@@ -2451,6 +2459,7 @@ components:
                 - header_fields_too_large_error
                 - rate_limit_error
                 - server_error
+                - insufficient_storage_error
                 - upstream_error
                 - upstream_timeout
                 - unavailable_error

@@ -1,6 +1,9 @@
 #include "config.h"
 
+#include <unistd.h>
+
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string_view>
@@ -143,6 +146,7 @@ LiveSettings read_live(Section s) {
   LiveSettings l;
   l.data_dir = s.text_or_empty("data_dir");
   l.max_scene_bytes = static_cast<std::uintmax_t>(s.integer("max_scene_bytes", 1024, 1LL << 50));
+  l.malloc_arena_max = static_cast<int>(s.integer("malloc_arena_max", 0, 1024));
   s.finish();
   return l;
 }
@@ -168,8 +172,28 @@ ModelSettings read_model(Section s) {
   m.backoff_base_s = s.number("backoff_base_s", 0, 3600);
   m.backoff_max_s = s.number("backoff_max_s", 0, 3600);
   m.max_reply_bytes = static_cast<std::size_t>(s.integer("max_reply_bytes", 1024, 1LL << 30));
+  if (m.attempt_timeout_s > m.timeout_s)
+    s.fail("attempt_timeout_s", "must be at most model.timeout_s (" + json(m.timeout_s).dump() +
+                                    "): one attempt cannot outlast the call it is part of");
   s.finish();
   return m;
+}
+
+// Why uploads could not be stored in `dir` (nothing when they can): it must
+// be a folder the server may write in, or be creatable in one.
+std::optional<std::string> data_dir_problem(const fs::path& dir) {
+  if (dir.empty()) return std::nullopt;  // the system's temporary directory
+  std::error_code ec;
+  fs::path existing = dir;
+  while (!existing.empty() && !fs::exists(existing, ec)) existing = existing.parent_path();
+  if (existing.empty()) existing = ".";
+  if (!fs::is_directory(existing, ec)) {
+    return existing == dir ? std::string("'") + dir.string() + "' is not a folder"
+                           : "'" + dir.string() + "' lies under '" + existing.string() + "', which is not a folder";
+  }
+  if (::access(existing.c_str(), W_OK | X_OK) != 0)
+    return "'" + existing.string() + "' is not a folder the server may write in";
+  return std::nullopt;
 }
 
 // A value that follows a flag, e.g. the H of `--host H`.
@@ -194,6 +218,9 @@ Config parse_config(const json& document, const fs::path& file) {
     for (const fs::path& p : root.paths("scenes")) {
       config.scenes.push_back(p.is_relative() ? file.parent_path() / p : p);
     }
+    config.scenes_root = root.text_or_empty("scenes_root");
+    if (!config.scenes_root.empty() && config.scenes_root.is_relative())
+      config.scenes_root = file.parent_path() / config.scenes_root;
     config.synonyms = root.string_map("synonyms");
     config.ego = read_ego(root.object("ego"));
     config.bev = bev::Settings::from_json(root.module_section("bev"));
@@ -201,6 +228,7 @@ Config parse_config(const json& document, const fs::path& file) {
     config.live = read_live(root.object("live"));
     if (!config.live.data_dir.empty() && config.live.data_dir.is_relative())
       config.live.data_dir = file.parent_path() / config.live.data_dir;
+    if (const auto problem = data_dir_problem(config.live.data_dir)) config_error(file, "/live/data_dir", *problem);
     config.model = read_model(root.object("model"));
     config.limits = read_limits(root.object("limits"));
     root.finish();

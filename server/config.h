@@ -76,6 +76,7 @@ struct LiveSettings {
   // version; "" = a graft-scenes folder in the system's temporary directory.
   std::filesystem::path data_dir;
   std::uintmax_t max_scene_bytes = 0;  // one scene's files together
+  int malloc_arena_max = 0;            // allocator.h; 0 = the C library's default
 };
 
 // "limits": what the one JSON reader (json_input) accepts, per origin of the
@@ -92,6 +93,8 @@ struct Config {
   // Scene files or folders; relative ones are resolved against the config
   // file's folder. Empty: the bundled sample scene.
   std::vector<std::filesystem::path> scenes;
+  // Where a configured manifest may reach (scene_manifest.h); empty: its own folder.
+  std::filesystem::path scenes_root;
   std::map<std::string, std::string> synonyms;  // alias -> canonical class name
   // "ego": frame-retrieval defaults (paper Table A1), checked by the ego module
   // itself; requests override them with ego::Params::from_json(body, ego).

@@ -76,12 +76,27 @@ void FrontDoor::admit_admin(const httplib::Request& request) const {
     throw Error(ErrorKind::Authentication, "the admin key is not valid");
 }
 
+namespace {
+
+// Whether the head says a body, or a coding of one, follows: the intake's
+// checks of those (media type, coding, length) then wait for the key check.
+bool announces_body(const httplib::Request& head) {
+  return head.has_header("Transfer-Encoding") || head.has_header("Content-Encoding") ||
+         head.has_header("Content-Type") ||
+         (head.has_header("Content-Length") && head.get_header_value("Content-Length") != "0");
+}
+
+}  // namespace
+
 BodyRules FrontDoor::body_rules(const httplib::Request& head) const {
-  // Only writes are admin routes: reads skip the match.
-  if (head.method != "GET" && head.method != "HEAD" && head.method != "OPTIONS") {
+  // Reads without a body skip the match (serve admits them).
+  const bool writes = head.method != "GET" && head.method != "HEAD" && head.method != "OPTIONS";
+  if (writes || announces_body(head)) {
     const Router::Match match = router_.match(head.method, head.path);
+    // Who asks is settled before what the body may be: a client without a
+    // valid key learns none of the limits (401 before 413 or 415).
+    admit(head, match);
     if (router_.is_admin(match)) {
-      admit(head, match);
       return BodyRules{settings_.admin_body_limit_bytes, "server.admin_body_limit_bytes",
                        settings_.admin_read_timeout_s, true};
     }

@@ -10,9 +10,11 @@
 //   5. OPTIONS on a known path: 204 with Allow (and the CORS preflight
 //      headers for a listed origin); other methods go to the router.
 // Admin routes (Router::admin: scene writes, reload) take an admin key in
-// step 4 instead, and are refused with 403 when no admin key is configured;
-// their heads are checked before their bodies are read (body_rules), so an
-// upload without a valid admin key is refused before a byte of it is read.
+// step 4 instead, and are refused with 403 when no admin key is configured.
+// Steps 3 and 4 run on the head of every request that writes or announces a
+// body (body_rules), before the intake checks its media type, coding and
+// length: a client without a valid key gets 401, never a 413 or 415 telling
+// it the server's rules, and an upload is refused before a byte of it is read.
 // GET /health and /ready skip steps 3 and 4: probes (kubelet, load balancers)
 // send no key and use the pod's address as Host. OPTIONS skips step 4:
 // browsers send preflights without credentials. The inspector's files and
@@ -45,9 +47,10 @@ class FrontDoor {
   // `refusal`: why the intake refused the request, or null.
   void serve(httplib::Request& request, httplib::Response& response, std::exception_ptr refusal) const;
 
-  // The intake's rules for a request's body (IntakeLimits::body_rules): the
-  // admin limit, deadline and tar archives for an admin route, once its head
-  // is admitted (it throws the refusal otherwise); the server's own for the rest.
+  // The intake's rules for a request's body (IntakeLimits::body_rules), once
+  // a head with a body is admitted (it throws the refusal otherwise): the
+  // admin limit, deadline and tar archives for an admin route; the server's
+  // own for the rest.
   BodyRules body_rules(const httplib::Request& head) const;
 
  private:

@@ -39,12 +39,61 @@ bool is_loopback_address(std::string_view host) {
   return dots == 3;
 }
 
+namespace {
+
+bool is_hex(char c) { return std::isxdigit(static_cast<unsigned char>(c)) != 0; }
+
+// RFC 3986 reg-name or IPv4address: unreserved, sub-delims and %XX.
+bool is_reg_name(std::string_view name) {
+  for (std::size_t i = 0; i < name.size(); ++i) {
+    const char c = name[i];
+    if (c == '%') {
+      if (i + 2 >= name.size() || !is_hex(name[i + 1]) || !is_hex(name[i + 2])) return false;
+      i += 2;
+    } else if (!std::isalnum(static_cast<unsigned char>(c)) &&
+               std::string_view("-._~!$&'()*+,;=").find(c) == std::string_view::npos) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// An IP-literal's inside: an IPv6 address (hex, ':' and a dotted tail).
+bool is_ipv6_text(std::string_view text) {
+  if (text.find(':') == std::string_view::npos) return false;
+  for (char c : text)
+    if (!is_hex(c) && c != ':' && c != '.') return false;
+  return true;
+}
+
+// Empty or 1-5 digits up to 65535.
+bool is_port(std::string_view port) {
+  if (port.size() > 5) return false;
+  unsigned value = 0;
+  for (char c : port) {
+    if (!std::isdigit(static_cast<unsigned char>(c))) return false;
+    value = value * 10 + static_cast<unsigned>(c - '0');
+  }
+  return value <= 65535;
+}
+
+}  // namespace
+
 std::string_view host_without_port(std::string_view host_header) {
+  std::string_view host = host_header, rest;
   if (!host_header.empty() && host_header.front() == '[') {
     const std::size_t close = host_header.find(']');
-    return close == std::string_view::npos ? host_header : host_header.substr(0, close + 1);
+    if (close == std::string_view::npos || !is_ipv6_text(host_header.substr(1, close - 1))) return {};
+    host = host_header.substr(0, close + 1);
+    rest = host_header.substr(close + 1);
+  } else {
+    const std::size_t colon = host_header.find(':');
+    host = host_header.substr(0, colon);
+    if (colon != std::string_view::npos) rest = host_header.substr(colon);
+    if (!is_reg_name(host)) return {};
   }
-  return host_header.substr(0, host_header.find(':'));
+  if (!rest.empty() && (rest.front() != ':' || !is_port(rest.substr(1)))) return {};
+  return host;
 }
 
 bool is_host_entry(const std::string& entry) {

@@ -19,7 +19,9 @@ namespace graft::server {
 // 127.0.0.0/8, ::1 (bare or in brackets) and "localhost".
 bool is_loopback_address(std::string_view host);
 
-// The host part of a Host header value: "[::1]:8080" -> "[::1]", "a.b:80" -> "a.b".
+// The host part of a Host header value: "[::1]:8080" -> "[::1]", "a.b:80" -> "a.b";
+// empty unless the value is an RFC 3986 host with an optional numeric port
+// ("[::1]evil", "localhost:abc" and "a b" are no host at all).
 std::string_view host_without_port(std::string_view host_header);
 
 // "*", or a name or address without port, path or space (IPv6 in brackets):

@@ -339,14 +339,16 @@ void copy_bytes(ConnectionInput& in, const IntakeLimits& limits, Clock::time_poi
   }
 }
 
-std::size_t parse_chunk_size(const std::string& line, std::size_t limit, const char* setting) {
+// A chunk's size, refused when it does not fit in what is `left` of the body
+// limit (the message names the limit in force, not what is left of it).
+std::size_t parse_chunk_size(const std::string& line, std::size_t left, const BodyRules& rules) {
   const std::string_view digits = std::string_view(line).substr(0, line.find(';'));
   if (digits.empty() || digits.size() > 16) throw bad_request("malformed chunk size line");
   std::size_t size = 0;
   for (char c : digits) {
     if (hex_value(c) < 0) throw bad_request("malformed chunk size line");
     size = size * 16 + static_cast<std::size_t>(hex_value(c));
-    if (size > limit) throw body_too_large(limit, setting);
+    if (size > left) throw body_too_large(rules.limit_bytes, rules.limit_setting);
   }
   return size;
 }
@@ -427,7 +429,7 @@ void read_body(ConnectionInput& in, const IntakeLimits& limits, Clock::time_poin
     while (true) {
       const std::size_t size = parse_chunk_size(
           read_line(in, limits, deadline, kChunkLineBytes, chunk_line_too_long),
-          head.body.limit_bytes - wire_bytes, head.body.limit_setting);
+          head.body.limit_bytes - wire_bytes, head.body);
       if (size == 0) break;
       wire_bytes += size;
       copy_bytes(in, limits, deadline, size, sink);

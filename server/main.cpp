@@ -12,6 +12,7 @@
 
 #include <unistd.h>  // environ
 
+#include "allocator.h"
 #include "config.h"
 #include "config_overrides.h"
 #include "front_door.h"
@@ -60,12 +61,14 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  limit_malloc_arenas(config.live.malloc_arena_max);
   UploadSettings uploads;
   uploads.data_dir = config.live.data_dir.empty() ? std::filesystem::temp_directory_path() / "graft-scenes"
                                                   : config.live.data_dir;
   uploads.max_scene_bytes = config.live.max_scene_bytes;
   uploads.store.vocabulary = std::make_shared<scene::ClassVocabulary>(config.synonyms);
   uploads.store.json_limits = config.limits.scene_json;
+  uploads.store.scenes_root = config.scenes_root;  // configured manifests; every upload gets its own
   // Objects without visible-frame sets get them from the ego module's gate.
   uploads.store.complete_scene = [params = config.ego](scene::Scene& scene) {
     ego::compute_visible_frames(scene, params);

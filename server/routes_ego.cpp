@@ -70,7 +70,8 @@ void register_ego_routes(Router& router, const ServerContext& context) {
     body.allow_only({"classes", "object_ids", "k", "params"});
     const auto targets = ego::resolve_targets(*scene, body.optional_nonempty_strings("classes"),
                                               body.optional_nonempty_strings("object_ids"));
-    const auto ranking = ego::rank_frames(*scene, targets, ego::Params::from_request(body, context.config.ego));
+    const auto ranking = ego::rank_frames(*scene, targets, ego::Params::from_request(body, context.config.ego),
+                                          context.config.answer.max_frame_scores);
     send_scene_json(res, *scene, ego::to_json(*scene, ranking));
   });
 
@@ -81,7 +82,8 @@ void register_ego_routes(Router& router, const ServerContext& context) {
                 const Reader body(json_body);
                 body.allow_only({"classes", "params"});
                 const auto order = ego::appearance_order(*scene, body.optional_nonempty_strings("classes"),
-                                                         ego::Params::from_request(body, context.config.ego));
+                                                         ego::Params::from_request(body, context.config.ego),
+                                                         context.config.answer.max_frame_scores);
                 send_scene_json(res, *scene, ego::to_json(*scene, order));
               });
 }

@@ -1,5 +1,6 @@
 // POST /mcp: the Model Context Protocol over its Streamable HTTP transport
-// (JSON-RPC 2.0; protocol 2025-06-18, 2025-03-26 accepted in negotiation).
+// (JSON-RPC 2.0; protocol 2025-06-18, 2025-03-26 accepted in negotiation;
+// batches, which 2025-06-18 removed, are refused for both).
 // Each tool is one of this server's REST operations (mcp_tools.h), run by
 // dispatching an in-process request through the same router: validation,
 // limits and errors are exactly the REST route's. The front door has already
@@ -88,19 +89,20 @@ class McpEndpoint {
       send_json(res, rpc_error(nullptr, kParseError, std::string("parse error: ") + e.what()), 400);
       return;
     }
-    // A batch (2025-03-26) answers with the replies to its requests, in order.
-    json replies = json::array();
-    if (message.is_array() && !message.empty()) {
-      for (const json& item : message)
-        if (auto reply = answer(item, http)) replies.push_back(std::move(*reply));
-    } else if (auto reply = answer(message, http)) {
-      replies.push_back(std::move(*reply));
+    // Batches left JSON-RPC-over-MCP in 2025-06-18; refusing them keeps one
+    // HTTP request the price of one message, whatever the array would hold.
+    if (message.is_array()) {
+      send_json(res, rpc_error(nullptr, kInvalidRequest,
+                               "JSON-RPC batches are not accepted (MCP 2025-06-18): send one message per request"),
+                400);
+      return;
     }
-    if (replies.empty()) {  // notifications and responses only
+    std::optional<json> reply = answer(message, http);
+    if (!reply) {  // a notification or a response
       res.status = 202;
       return;
     }
-    send_json(res, message.is_array() ? replies : replies[0]);
+    send_json(res, *reply);
   }
 
  private:

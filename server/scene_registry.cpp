@@ -1,8 +1,11 @@
 #include "scene_registry.h"
 
+
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
+#include "allocator.h"
 #include "common/error.h"
 #include "scene_version.h"
 
@@ -86,8 +89,10 @@ scene::ScenePtr SceneRegistry::publish(scene::Scene scene, std::shared_ptr<Scene
   // The deleter holds the folder, so its files last as long as a version that reads them.
   return scene::ScenePtr(new scene::Scene(std::move(scene)),
                          [shared = shared_, folder = std::move(folder)](const scene::Scene* done) {
+                           const std::size_t nodes = done->objects.size() + done->frames.size();
                            delete done;
                            shared->live.fetch_sub(1);
+                           return_freed_memory(nodes);
                          });
 }
 
@@ -220,6 +225,21 @@ ReloadReport SceneRegistry::load_paths(bool first) {
   auto next = std::make_shared<SceneCatalog>(*before);
   ReloadReport report;
   const std::vector<std::filesystem::path> files = scene::find_scene_files(paths_, report.failed);
+  // A configured file or folder that is absent now (an unmounted volume, a
+  // file being replaced) keeps serving what it held: only a path taken out
+  // of the configuration, or a file gone from a folder still there, removes.
+  std::vector<std::filesystem::path> absent;
+  for (const auto& path : paths_) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) absent.push_back(path.lexically_normal());
+  }
+  const auto under_absent_path = [&](const std::filesystem::path& file) {
+    const std::filesystem::path normal = file.lexically_normal();
+    return std::any_of(absent.begin(), absent.end(), [&](const std::filesystem::path& path) {
+      const auto relative = normal.lexically_relative(path);
+      return !relative.empty() && *relative.begin() != "..";
+    });
+  };
   std::set<std::string> seen;
   std::set<std::filesystem::path> failed_files;
   for (const auto& file : files) {
@@ -252,7 +272,7 @@ ReloadReport SceneRegistry::load_paths(bool first) {
     const RegisteredScene& entry = it->second;
     if (entry.owner != SceneOwner::File || seen.count(it->first)) {
       ++it;
-    } else if (failed_files.count(entry.file)) {
+    } else if (failed_files.count(entry.file) || under_absent_path(entry.file)) {
       report.kept.push_back(it->first);
       ++it;
     } else {

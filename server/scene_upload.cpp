@@ -1,6 +1,6 @@
 #include "scene_upload.h"
 
-#include <fstream>
+#include <cerrno>
 #include <random>
 #include <set>
 
@@ -68,6 +68,9 @@ std::shared_ptr<SceneFolder> new_folder(const UploadSettings& settings, const st
     const fs::path path = parent / ("v" + std::to_string(counter) + tail);
     if (fs::create_directory(path, ec)) return std::make_shared<SceneFolder>(path);
   }
+  if (ec.value() == ENOSPC || ec.value() == EDQUOT) {
+    throw Error(ErrorKind::InsufficientStorage, "no room for the upload in the data directory (live.data_dir)");
+  }
   throw Error(ErrorKind::Internal, "cannot create a folder for the scene under the data directory (live.data_dir): " +
                                        (ec ? ec.message() : std::string("name taken")));
 }
@@ -87,12 +90,6 @@ fs::path entry_point(const std::vector<scene::TarFile>& files, const fs::path& f
               "the archive must hold exactly one scene file (*.json or *.house) at its top level; it holds " +
                   (listed.empty() ? std::string("none") : (candidates.empty() ? "only " : "") + listed),
               nlohmann::json{{"top_level_files", candidates.empty() ? top : candidates}});
-}
-
-void write_file(const fs::path& path, std::string_view bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  if (!out) throw Error(ErrorKind::Internal, "cannot write the upload under the data directory (live.data_dir)");
 }
 
 }  // namespace
@@ -122,11 +119,13 @@ StagedScene stage_scene(const std::string& scene_id, std::string_view body, bool
     limits.max_total_bytes = settings.max_scene_bytes;
     file = entry_point(scene::extract_tar(body, folder->path() / "scene", limits), folder->path() / "scene");
   } else {
-    fs::create_directory(folder->path() / "scene");
+    scene::write_new_file(folder->path() / "scene", scene_id + ".json", body);
     file = folder->path() / "scene" / (scene_id + ".json");
-    write_file(file, body);
   }
-  scene::ParsedFile parsed = scene::load_ready_scenes(file, settings.store);
+  // Whatever the document names stays inside the upload (confined_path.h).
+  scene::StoreOptions confined = settings.store;
+  confined.scenes_root = folder->path() / "scene";
+  scene::ParsedFile parsed = scene::load_ready_scenes(file, confined);
   if (!parsed.failures.empty()) throw load_refusal(parsed.failures.front(), folder->path() / "scene");
   if (parsed.scenes.size() != 1) {
     std::string ids;

@@ -6,6 +6,8 @@
 #include <random>
 #include <thread>
 
+#include <curl/curl.h>
+
 #include "common/error.h"
 #include "http_post.h"
 #include "wire_format.h"
@@ -54,6 +56,10 @@ Failure judge_transport(const detail::HttpResult& r, const std::string& endpoint
       break;
     case Transport::TooLarge:
       f.message = who + " sent a reply over model.max_reply_bytes";
+      break;
+    case Transport::HeadersTooLarge:
+      f.message = who + " sent reply headers over the limit of " + std::to_string(detail::kMaxReplyHeaderBytes) +
+                  " bytes in all (" + std::to_string(CURL_MAX_HTTP_HEADER) + " for one header)";
       break;
     case Transport::Failed:
     case Transport::Ok:

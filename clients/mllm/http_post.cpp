@@ -23,6 +23,8 @@ struct Sink {
   std::string body;
   size_t max_bytes = 0;
   bool overflow = false;
+  size_t header_bytes = 0;
+  bool headers_overflow = false;
   std::optional<long> retry_after_ms;      // from Retry-After
   std::optional<long> retry_after_ms_hdr;  // from retry-after-ms, which wins
 };
@@ -88,6 +90,11 @@ std::optional<long> parse_retry_after_ms(const std::string& raw) {
 size_t on_header(char* data, size_t size, size_t count, void* user) {
   auto* sink = static_cast<Sink*>(user);
   const size_t n = size * count;
+  sink->header_bytes += n;
+  if (sink->header_bytes > kMaxReplyHeaderBytes) {
+    sink->headers_overflow = true;
+    return 0;  // stops the transfer
+  }
   std::string line(data, n);
   const auto colon = line.find(':');
   if (colon != std::string::npos) {
@@ -156,6 +163,9 @@ HttpResult perform(const std::string& url, const std::string* body,
   const CURLcode code = curl_easy_perform(h);
   if (code == CURLE_WRITE_ERROR && sink.overflow) {
     result.transport = Transport::TooLarge;
+  } else if ((code == CURLE_WRITE_ERROR && sink.headers_overflow) || code == CURLE_OUT_OF_MEMORY) {
+    // libcurl reports a header over its own cap as running out of memory.
+    result.transport = Transport::HeadersTooLarge;
   } else {
     result.transport = classify(code);
   }

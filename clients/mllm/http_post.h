@@ -15,8 +15,13 @@ enum class Transport {
   TimedOut,     // connect or total timeout hit
   Dropped,      // the connection closed before a complete response
   TooLarge,     // the reply exceeded the size cap
+  HeadersTooLarge,  // the reply's headers exceeded kMaxReplyHeaderBytes (or libcurl's cap per header)
   Failed,       // any other libcurl failure
 };
+
+// The reply headers read from a model server, all together; libcurl itself
+// refuses any one header over CURL_MAX_HTTP_HEADER (100 KiB).
+inline constexpr size_t kMaxReplyHeaderBytes = 64 * 1024;
 
 // Retry-After values saturate at a year: any larger wait means the same
 // (longer than any call's deadline), and a year in ms never overflows a long.

@@ -88,6 +88,9 @@ const char* module_name(Module module);
 struct Budgets {
   int max_k = 32;        // the largest k a request may ask for, in [1, 1000]
   int video_frames = 8;  // frames the "video" baseline sends when a request names no k, in [1, max_k]
+  // Frame scores (frames x targets) one request may cost, for the ranking
+  // routes and the ego evidence alike (ego::rank_frames), in [1000, 1e12].
+  std::size_t max_frame_scores = 2000000;
   // Every key required, no others; a wrong type or range throws
   // json_input::InputError with its pointer.
   static Budgets from_json(const json_input::Reader& section);

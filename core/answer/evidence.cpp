@@ -38,7 +38,7 @@ Evidence ego_frames(const scene::Scene& scene, const ModuleCall& call, const Set
   const Reader args(call.arguments);
   const auto targets = ego::resolve_targets(scene, args.optional_nonempty_strings("classes"),
                                             args.optional_nonempty_strings("object_ids"));
-  EgoFrames frames{ego::rank_frames(scene, targets, ego::Params::from_request(args, s.ego)), {}};
+  EgoFrames frames{ego::rank_frames(scene, targets, ego::Params::from_request(args, s.ego), s.budgets.max_frame_scores), {}};
   std::vector<ModelImage> read;
   for (const auto& ranked : frames.ranking.frames) {
     if (auto image = images(scene, scene.frames[ranked.position])) {

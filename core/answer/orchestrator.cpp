@@ -102,14 +102,17 @@ std::string question_block(const query::ParsedQuestion& q) {
 }  // namespace
 
 Budgets Budgets::from_json(const json_input::Reader& section) {
-  section.allow_only({"max_k", "video_frames"});
+  section.allow_only({"max_k", "video_frames", "max_frame_scores"});
   Budgets budgets;
   budgets.max_k = static_cast<int>(section.field("max_k").integer(1, 1000));
   budgets.video_frames = static_cast<int>(section.field("video_frames").integer(1, budgets.max_k));
+  budgets.max_frame_scores = static_cast<std::size_t>(section.field("max_frame_scores").integer(1000, 1000000000000LL));
   return budgets;
 }
 
-json Budgets::to_json() const { return {{"max_k", max_k}, {"video_frames", video_frames}}; }
+json Budgets::to_json() const {
+  return {{"max_k", max_k}, {"video_frames", video_frames}, {"max_frame_scores", max_frame_scores}};
+}
 
 const char* module_name(Module module) {
   switch (module) {

@@ -204,15 +204,16 @@ std::vector<Vec2> estimate_marker(const Vec2& center) {
 }
 
 void check_canvas(int width, int height, const CanvasLimits& limits) {
-  auto check = [](const char* field, int value, int max) {
+  auto check = [](const char* field, int value, int max, const char* setting) {
     if (value < kMinCanvasSide || value > max)
       throw Error(ErrorKind::InvalidRequest, std::string("'") + field + "' must be between " +
                                                  std::to_string(kMinCanvasSide) + " and " +
-                                                 std::to_string(max) + " pixels, got " +
-                                                 std::to_string(value));
+                                                 std::to_string(max) + " pixels (the limit " + setting +
+                                                 "), got " + std::to_string(value),
+                  nlohmann::json{{"limit", setting}});
   };
-  check("width", width, limits.max_width);
-  check("height", height, limits.max_height);
+  check("width", width, limits.max_width, "bev.max_width");
+  check("height", height, limits.max_height, "bev.max_height");
 }
 
 ObserverTransform heading_up(const Vec2& origin_world, const Vec2& heading) {

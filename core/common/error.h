@@ -21,6 +21,7 @@ enum class ErrorKind {
   HeaderFieldsTooLarge,  // 431 header_fields_too_large_error
   RateLimited,      // 429 rate_limit_error (details.retry_after_s becomes Retry-After)
   Internal,         // 500 server_error
+  InsufficientStorage,  // 507 insufficient_storage_error: the data directory's disk is full
   Upstream,         // 502 upstream_error
   UpstreamTimeout,  // 504 upstream_timeout
   Unavailable,      // 503 unavailable_error
@@ -40,6 +41,7 @@ inline int http_status(ErrorKind kind) {
     case ErrorKind::HeaderFieldsTooLarge: return 431;
     case ErrorKind::RateLimited: return 429;
     case ErrorKind::Internal: return 500;
+    case ErrorKind::InsufficientStorage: return 507;
     case ErrorKind::Upstream: return 502;
     case ErrorKind::UpstreamTimeout: return 504;
     case ErrorKind::Unavailable: return 503;
@@ -61,6 +63,7 @@ inline const char* error_type(ErrorKind kind) {
     case ErrorKind::HeaderFieldsTooLarge: return "header_fields_too_large_error";
     case ErrorKind::RateLimited: return "rate_limit_error";
     case ErrorKind::Internal: return "server_error";
+    case ErrorKind::InsufficientStorage: return "insufficient_storage_error";
     case ErrorKind::Upstream: return "upstream_error";
     case ErrorKind::UpstreamTimeout: return "upstream_timeout";
     case ErrorKind::Unavailable: return "unavailable_error";

@@ -96,8 +96,11 @@ struct Ranking {
 // keeps the top k, skipping a frame within dedup_window positions of one
 // already kept. Throws InvalidRequest for a scene without frames, no targets,
 // or k outside [1, frame count].
+// `max_scores` is what one request may spend (answer.max_frame_scores): when
+// frames x targets exceeds it, InvalidRequest naming it before any frame is
+// scored; 0 = no limit (offline tools).
 Ranking rank_frames(const scene::Scene& scene, const std::vector<const scene::ObjectNode*>& targets,
-                    const Params& params);
+                    const Params& params, std::size_t max_scores = 0);
 
 struct ClassAppearance {
   std::string query;                  // the class as asked
@@ -116,9 +119,10 @@ struct AppearanceOrder {
 // For each class, the first frame (chronologically) in which any instance's
 // score exceeds params.visibility_threshold; classes ordered by those frames.
 // Throws InvalidRequest for an empty or repeated class list or a scene without
-// frames, NotFound for an unknown class.
+// frames, NotFound for an unknown class; `max_scores` bounds frames x the
+// classes' instances as for rank_frames.
 AppearanceOrder appearance_order(const scene::Scene& scene, const std::vector<std::string>& classes,
-                                 const Params& params);
+                                 const Params& params, std::size_t max_scores = 0);
 
 // Fills V_i (frames passing the gate) for every object whose set was not given
 // in the scene file. Meant for scene::StoreOptions::complete_scene.

@@ -27,12 +27,28 @@ std::vector<const scene::ObjectNode*> resolve_targets(const scene::Scene& scene,
   return targets;
 }
 
+namespace {
+
+// Refuses a request whose frame scoring would cost more than its budget,
+// before any of it is done.
+void check_score_budget(size_t frames, size_t targets, size_t max_scores) {
+  if (max_scores == 0 || targets == 0 || frames <= max_scores / targets) return;
+  throw Error(ErrorKind::InvalidRequest,
+              "scoring " + std::to_string(frames) + " frames for " + std::to_string(targets) + " objects is over the " +
+                  std::to_string(max_scores) + " frame scores one request may cost (answer.max_frame_scores); "
+                  "ask for fewer classes or objects",
+              {{"limit", "answer.max_frame_scores"}, {"max", max_scores}});
+}
+
+}  // namespace
+
 Ranking rank_frames(const scene::Scene& scene, const std::vector<const scene::ObjectNode*>& targets,
-                    const Params& params) {
+                    const Params& params, std::size_t max_scores) {
   params.validate();
   detail::require_frames(scene);
   if (targets.empty()) throw Error(ErrorKind::InvalidRequest, "no target objects to rank frames for");
   const size_t n_frames = scene.frames.size();
+  check_score_budget(n_frames, targets.size(), max_scores);
   if (static_cast<size_t>(params.k) > n_frames) {
     throw Error(ErrorKind::InvalidRequest,
                 "k: " + std::to_string(params.k) + " exceeds the scene's " + std::to_string(n_frames) + " frames",
@@ -88,12 +104,15 @@ Ranking rank_frames(const scene::Scene& scene, const std::vector<const scene::Ob
 }
 
 AppearanceOrder appearance_order(const scene::Scene& scene, const std::vector<std::string>& classes,
-                                 const Params& params) {
+                                 const Params& params, std::size_t max_scores) {
   params.validate();
   if (classes.empty()) {
     throw Error(ErrorKind::InvalidRequest, "classes: give at least one class", {{"field", "/classes"}});
   }
   detail::require_frames(scene);
+  size_t instances = 0;
+  for (const auto& name : classes) instances += scene.instances_of(name).size();  // NotFound for an unknown class
+  check_score_budget(scene.frames.size(), instances, max_scores);
   AppearanceOrder order;
   std::map<std::vector<std::string>, std::string> seen_keys;  // resolved class keys -> the query naming them
   for (const auto& name : classes) {

@@ -228,7 +228,9 @@ ParsedFile parse_scenes(const nlohmann::json& document, const std::filesystem::p
 // .house file, detected by its first line, within max_array_items lines), collecting
 // per-scene failures. Throws SceneFormatError for I/O errors, JSON the reader
 // refuses (syntax, depth, sizes, non-finite numbers) and unknown formats.
-ParsedFile read_scene_file(const std::filesystem::path& file, const json_input::Limits& limits = {});
+// A manifest's paths stay inside scene_manifest.h's manifest_root(file, scenes_root).
+ParsedFile read_scene_file(const std::filesystem::path& file, const json_input::Limits& limits = {},
+                           const std::filesystem::path& scenes_root = {});
 // Strict: every scene in the file, or SceneFormatError for the first bad one.
 std::vector<Scene> load_scene_file(const std::filesystem::path& file,
                                    const json_input::Limits& limits = {});
@@ -256,6 +258,9 @@ struct StoreOptions {
   // computes them); may be empty.
   std::function<void(Scene&)> complete_scene;
   json_input::Limits json_limits;  // for every scene file (config limits.scene_json)
+  // A manifest in this folder may name paths anywhere in it; empty: only in
+  // the manifest's own folder (scene_manifest.h).
+  std::filesystem::path scenes_root;
 };
 
 // What a folder walk loads: JSON scene files and Matterport3D house files, not

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "scene/confined_path.h"
 #include "scene/posed_frames.h"
 
 namespace graft::scene {
@@ -13,16 +14,51 @@ bool is_scene_manifest(const nlohmann::json& document) {
   return document.is_object() && document.contains("format") && document["format"] == "graft.manifest/1";
 }
 
-ParsedFile read_scene_manifest(const nlohmann::json& document, const fs::path& file, size_t max_lines,
-                               const std::function<ParsedFile(const fs::path&)>& read_listed) {
+namespace {
+
+// `folder` lies in `root` (both as the file system resolves them).
+bool lies_in(const fs::path& folder, const fs::path& root) {
+  std::error_code ec;
+  const fs::path relative = fs::weakly_canonical(folder, ec).lexically_relative(fs::weakly_canonical(root, ec));
+  return !ec && !relative.empty() && *relative.begin() != "..";
+}
+
+// A path the manifest names, beneath `root` as the manifest's folder is
+// (`base_in_root`); nothing, with the failure listed, when it leaves `root`.
+std::optional<fs::path> confined(const Reader& entry, const fs::path& root, const fs::path& base_in_root,
+                                 const fs::path& file, std::vector<LoadFailure>& failures) {
+  const std::string named = entry.nonempty_string();
+  std::optional<std::string> problem = lexical_confinement_problem(named);
+  const fs::path in_root = (base_in_root / named).lexically_normal();
+  if (!problem) problem = confinement_problem(root, in_root.string());
+  if (problem) {
+    failures.push_back(LoadFailure{file.string(), entry.pointer(), "'" + named + "' " + *problem});
+    return std::nullopt;
+  }
+  return root / in_root;
+}
+
+}  // namespace
+
+fs::path manifest_root(const fs::path& file, const fs::path& scenes_root) {
+  const fs::path own = file.parent_path().empty() ? fs::path(".") : file.parent_path();
+  return !scenes_root.empty() && lies_in(own, scenes_root) ? scenes_root : own;
+}
+
+ParsedFile read_scene_manifest(const nlohmann::json& document, const fs::path& file, const fs::path& root_folder,
+                               size_t max_lines, const std::function<ParsedFile(const fs::path&)>& read_listed) {
   const Reader root(document);
   root.allow_only({"format", "scenes", "frames"});
-  const fs::path base = file.parent_path();
+  std::error_code ec;
+  const fs::path base = file.parent_path().empty() ? fs::path(".") : file.parent_path();
+  const fs::path base_in_root = fs::weakly_canonical(base, ec).lexically_relative(fs::weakly_canonical(root_folder, ec));
   ParsedFile parsed;
   const Reader scenes = root.field("scenes");
   for (size_t i = 0; i < scenes.size(); ++i) {
+    const std::optional<fs::path> listed = confined(scenes.at(i), root_folder, base_in_root, file, parsed.failures);
+    if (!listed) continue;
     try {
-      ParsedFile one = read_listed(base / scenes.at(i).nonempty_string());
+      ParsedFile one = read_listed(*listed);
       for (auto& scene : one.scenes) parsed.scenes.push_back(std::move(scene));
       parsed.failures.insert(parsed.failures.end(), one.failures.begin(), one.failures.end());
     } catch (const SceneFormatError& e) {
@@ -31,7 +67,6 @@ ParsedFile read_scene_manifest(const nlohmann::json& document, const fs::path& f
   }
   if (!root.has("frames")) return parsed;
   for (const auto& [scene_id, folder_reader] : root.field("frames").members()) {
-    const fs::path folder = base / folder_reader.nonempty_string();
     const std::string& id = scene_id;  // C++17 lambdas cannot capture a structured binding
     auto scene = std::find_if(parsed.scenes.begin(), parsed.scenes.end(),
                               [&](const Scene& s) { return s.id == id; });
@@ -40,9 +75,14 @@ ParsedFile read_scene_manifest(const nlohmann::json& document, const fs::path& f
                                             "no scene '" + scene_id + "' in the listed scene files"});
       continue;
     }
+    const std::optional<fs::path> folder = confined(folder_reader, root_folder, base_in_root, file, parsed.failures);
+    if (!folder) {
+      parsed.scenes.erase(scene);  // without its frames it would answer differently
+      continue;
+    }
     try {
-      scene->frames = read_posed_frames(folder, max_lines);
-      scene->base_dir = folder;
+      scene->frames = read_posed_frames(*folder, max_lines);
+      scene->base_dir = *folder;
     } catch (const SceneFormatError& e) {
       // Without its frames the scene would answer differently: it does not load.
       LoadFailure failure = e.failure();

@@ -62,7 +62,7 @@ namespace {
 // A scene file of any format; a manifest only when `manifest_allowed` (the
 // files a manifest lists are never manifests themselves).
 ParsedFile read_any_scene_file(const std::filesystem::path& file, const json_input::Limits& limits,
-                               bool manifest_allowed) {
+                               const std::filesystem::path& scenes_root, bool manifest_allowed) {
   const std::string contents = detail::read_text_file(file);
   if (looks_like_mp3d_house(contents)) {
     return with_id_index(ParsedFile{{parse_mp3d_house(contents, file, limits.max_array_items)}, {}});
@@ -71,9 +71,9 @@ ParsedFile read_any_scene_file(const std::filesystem::path& file, const json_inp
     const nlohmann::json document = json_input::parse(contents, limits);
     if (!is_scene_manifest(document)) return parse_scenes(document, file);
     if (!manifest_allowed) fail_file(file, "a scene manifest cannot list another manifest");
-    return read_scene_manifest(document, file, limits.max_array_items,
+    return read_scene_manifest(document, file, manifest_root(file, scenes_root), limits.max_array_items,
                                [&](const std::filesystem::path& listed) {
-                                 return read_any_scene_file(listed, limits, false);
+                                 return read_any_scene_file(listed, limits, scenes_root, false);
                                });
   } catch (const json_input::InputError& e) {
     throw SceneFormatError(LoadFailure{file.string(), e.where(), e.problem()});
@@ -82,8 +82,9 @@ ParsedFile read_any_scene_file(const std::filesystem::path& file, const json_inp
 
 }  // namespace
 
-ParsedFile read_scene_file(const std::filesystem::path& file, const json_input::Limits& limits) {
-  return read_any_scene_file(file, limits, true);
+ParsedFile read_scene_file(const std::filesystem::path& file, const json_input::Limits& limits,
+                           const std::filesystem::path& scenes_root) {
+  return read_any_scene_file(file, limits, scenes_root, true);
 }
 
 std::vector<Scene> load_scene_file(const std::filesystem::path& file, const json_input::Limits& limits) {
@@ -135,7 +136,7 @@ ParsedFile load_ready_scenes(const std::filesystem::path& file, const StoreOptio
   ParsedFile parsed;
   // Whatever went wrong with the file becomes its failure, never an exception.
   try {
-    parsed = read_scene_file(file, options.json_limits);
+    parsed = read_scene_file(file, options.json_limits, options.scenes_root);
   } catch (const SceneFormatError& e) {
     return ParsedFile{{}, {e.failure()}};
   } catch (const std::exception& e) {

@@ -1,7 +1,11 @@
 #include "scene/tar_archive.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
-#include <fstream>
+#include <cerrno>
+#include <cstring>
 #include <set>
 
 #include "common/error.h"
@@ -10,6 +14,9 @@ namespace graft::scene {
 namespace {
 
 constexpr size_t kBlock = 512;
+// Linux's NAME_MAX and PATH_MAX less room for the folder an upload lands in:
+// longer names are the sender's fault, refused before anything is written.
+constexpr size_t kMaxNamePart = 255, kMaxPath = 3072;
 
 // Header fields (offset, length), POSIX.1-1988 ustar.
 struct Field {
@@ -89,13 +96,30 @@ std::string normalised(std::string_view path, size_t offset) {
     const size_t end = std::min(path.find('/', start), path.size());
     const std::string_view part = path.substr(start, end - start);
     if (part == "..") refuse(offset, "path '" + std::string(path) + "' leaves the archive ('..')");
+    if (part.size() > kMaxNamePart) {
+      refuse(offset, "a name in path '" + std::string(path.substr(0, 64)) + "...' is " + std::to_string(part.size()) +
+                         " bytes; at most " + std::to_string(kMaxNamePart) + " are accepted");
+    }
     if (!part.empty() && part != ".") {
       if (!out.empty()) out += '/';
       out += part;
     }
     start = end + 1;
   }
+  if (out.size() > kMaxPath) {
+    refuse(offset, "a path of " + std::to_string(out.size()) + " bytes; at most " + std::to_string(kMaxPath) +
+                       " are accepted");
+  }
   return out;
+}
+
+[[noreturn]] void refuse_write(int error, const std::string& relative) {
+  if (error == ENOSPC || error == EDQUOT) {
+    throw Error(ErrorKind::InsufficientStorage,
+                "no room to write '" + relative + "' in the data directory (live.data_dir)");
+  }
+  if (error == ENAMETOOLONG) throw Error(ErrorKind::InvalidRequest, "the file system refuses the name '" + relative + "' as too long");
+  throw Error(ErrorKind::Internal, "could not write '" + relative + "': " + std::strerror(error));
 }
 
 // The "path" record of a pax extended header ("LEN key=value\n" records).
@@ -188,12 +212,35 @@ std::vector<TarFile> read_tar(std::string_view archive, const TarLimits& limits)
   return files;
 }
 
+void write_new_file(const std::filesystem::path& folder, const std::string& relative, std::string_view bytes) {
+  namespace fs = std::filesystem;
+  const fs::path target = folder / fs::path(relative);
+  std::error_code ec;
+  fs::create_directories(target.parent_path(), ec);
+  if (ec) refuse_write(ec.value(), relative);
+  const int fd = ::open(target.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0) refuse_write(errno, relative);
+  for (size_t written = 0; written < bytes.size();) {
+    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int error = n < 0 ? errno : ENOSPC;
+      ::close(fd);
+      refuse_write(error, relative);
+    }
+    written += static_cast<size_t>(n);
+  }
+  if (::close(fd) != 0) refuse_write(errno, relative);
+}
+
 std::vector<TarFile> extract_tar(std::string_view archive, const std::filesystem::path& folder,
                                  const TarLimits& limits) {
   std::vector<TarFile> files = read_tar(archive, limits);
   namespace fs = std::filesystem;
-  if (fs::exists(folder)) throw Error(ErrorKind::Internal, "extract_tar: " + folder.string() + " already exists");
-  fs::create_directories(folder);
+  if (fs::exists(folder)) throw Error(ErrorKind::Internal, "extract_tar: the target folder already exists");
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (ec) refuse_write(ec.value(), ".");
   std::set<std::string> file_paths;
   for (const TarFile& f : files) file_paths.insert(f.path);
   for (const TarFile& f : files) {
@@ -203,11 +250,7 @@ std::vector<TarFile> extract_tar(std::string_view archive, const std::filesystem
         throw Error(ErrorKind::InvalidRequest, "tar archive: '" + f.path.substr(0, slash) + "' is a file and a folder");
       }
     }
-    const fs::path target = folder / fs::path(f.path);
-    fs::create_directories(target.parent_path());
-    std::ofstream out(target, std::ios::binary);
-    out.write(f.bytes.data(), static_cast<std::streamsize>(f.bytes.size()));
-    if (!out) throw Error(ErrorKind::Internal, "could not write " + target.string());
+    write_new_file(folder, f.path, f.bytes);
   }
   return files;
 }

@@ -29,7 +29,14 @@ struct TarFile {
 // naming the entry and its byte offset for anything refused.
 std::vector<TarFile> read_tar(std::string_view archive, const TarLimits& limits = {});
 
-// read_tar, then each file written under `folder` (created; it must not exist).
+// Writes `bytes` to folder/relative, creating the folders on the way. Errors
+// name `relative`, never `folder`: InsufficientStorage (507) when the disk or
+// quota is full, InvalidRequest when the file system refuses the name as too
+// long, Internal otherwise.
+void write_new_file(const std::filesystem::path& folder, const std::string& relative, std::string_view bytes);
+
+// read_tar, then each file written under `folder` (created; it must not exist)
+// by write_new_file.
 std::vector<TarFile> extract_tar(std::string_view archive, const std::filesystem::path& folder,
                                  const TarLimits& limits = {});
 

@@ -217,6 +217,12 @@ void handle_chat(MockState& state, const std::string& required_key, const httpli
                     "application/json");
     return;
   }
+  if (fault == "headers") {  // a normal reply behind one header of `bytes` bytes
+    state.set_outcome(seq, "headers");
+    res.set_header("X-Mock-Padding", std::string(item["bytes"].get<size_t>(), 'p'));
+    send_json(res, 200, mock_model::completion_body(kInitialDefault, body, static_cast<long>(seq)));
+    return;
+  }
   if (fault == "drop") {
     state.set_outcome(seq, "drop");
     drop_connection(req);

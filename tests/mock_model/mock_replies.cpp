@@ -227,8 +227,13 @@ std::string script_item_problem(const json& item, const std::string& where) {
     }
   } else if (fault == "malformed") {
     if (item.contains("body") && !item["body"].is_string()) return where + ".body must be a string";
+  } else if (fault == "headers") {
+    if (!item.contains("bytes") || !item["bytes"].is_number_integer() || item["bytes"].get<long>() < 1 ||
+        item["bytes"].get<long>() > (64L << 20)) {
+      return where + ".bytes must be an integer in 1..67108864";
+    }
   } else if (fault != "drop") {
-    return where + ".fault '" + fault + "' is not one of delay, status, malformed, drop";
+    return where + ".fault '" + fault + "' is not one of delay, status, malformed, drop, headers";
   }
   return "";
 }

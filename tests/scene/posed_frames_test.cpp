@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "scene/posed_frames.h"
 #include "scene/scene.h"
@@ -192,6 +193,67 @@ TEST(SceneManifest, BadEntriesAreListedAndTheRestLoads) {
   const auto typo = SceneStore::load({dir / "typo.json"}, {});
   ASSERT_EQ(typo->failures().size(), 1u);
   EXPECT_EQ(typo->failures()[0].json_path, "/scene");
+}
+
+// A manifest reaches nothing outside its folder (or the scenes_root it lies
+// in): absolute paths, '..' and symbolic links out are failures naming the
+// entry's pointer, and the file behind them is never read.
+TEST(SceneManifest, PathsStayInsideTheManifestsFolder) {
+  graft::testing::TempDir dir;
+  write_meta(dir / "outside" / "meta.json");
+  write_scannet(dir / "outside" / "scene0011_00");
+  write_meta(dir / "root" / "meta.json");
+  fs::create_directory_symlink(dir / "outside" / "scene0011_00", dir / "root" / "linked_frames");
+  fs::create_directory_symlink(dir / "outside", dir / "root" / "linked_meta");
+  write(dir / "root" / "scenes.json",
+        R"({"format": "graft.manifest/1",
+            "scenes": ["/etc/passwd", "../outside/meta.json", "linked_meta/meta.json", "meta.json"],
+            "frames": {"scene0011_00": "linked_frames", "scene0012_00": "/proc/self"}})");
+  const auto store = SceneStore::load({dir / "root" / "scenes.json"}, {});
+  std::map<std::string, std::string> failed;  // pointer -> problem
+  for (const auto& f : store->failures()) failed[f.json_path] += f.problem;
+  EXPECT_NE(failed["/scenes/0"].find("is absolute"), std::string::npos) << failed["/scenes/0"];
+  EXPECT_NE(failed["/scenes/1"].find("leaves the folder"), std::string::npos) << failed["/scenes/1"];
+  EXPECT_NE(failed["/scenes/2"].find("through a symbolic link"), std::string::npos) << failed["/scenes/2"];
+  EXPECT_NE(failed["/frames/scene0011_00"].find("through a symbolic link"), std::string::npos);
+  EXPECT_NE(failed["/frames/scene0012_00"].find("is absolute"), std::string::npos);
+  EXPECT_FALSE(failed.count("/scenes/3")) << "its own meta.json loads";
+  // The scenes whose frames were refused do not load.
+  EXPECT_FALSE(store->find("scene0011_00"));
+  EXPECT_FALSE(store->find("scene0012_00"));
+
+  // An operator's scenes_root above both folders lets the links resolve, inside it.
+  graft::scene::StoreOptions wide;
+  wide.scenes_root = dir.path();
+  write(dir / "root" / "wide.json", R"({"format": "graft.manifest/1", "scenes": ["linked_meta/meta.json"],
+                                         "frames": {"scene0011_00": "linked_frames"}})");
+  const auto widened = SceneStore::load({dir / "root" / "wide.json"}, wide);
+  EXPECT_TRUE(widened->failures().empty()) << widened->failures().front().message();
+  ASSERT_TRUE(widened->find("scene0011_00"));
+  EXPECT_EQ(widened->get("scene0011_00")->frames.size(), 2u);
+  // Still nothing outside scenes_root itself.
+  write(dir / "root" / "wider.json", R"({"format": "graft.manifest/1", "scenes": ["../../meta.json"]})");
+  const auto wider = SceneStore::load({dir / "root" / "wider.json"}, wide);
+  ASSERT_EQ(wider->failures().size(), 1u);
+  EXPECT_NE(wider->failures()[0].problem.find("leaves the folder"), std::string::npos);
+}
+
+// A frame's image path is refused at load when it is absolute or leaves the folder.
+TEST(SceneManifest, NativeFrameImagesMayNotPointOutside) {
+  graft::testing::TempDir dir;
+  for (const std::string image : {"/etc/passwd", "../../secret.jpg", "a/../../b.jpg"}) {
+    const nlohmann::json scene = {
+        {"format", "graft.scene/1"}, {"scene_id", "s"},
+        {"objects", nlohmann::json::array({{{"id", "a"}, {"class", "chair"},
+                                            {"box", {{"center", {0, 0, 0.5}}, {"extents", {1, 1, 1}}}}}})},
+        {"frames", nlohmann::json::array({{{"index", 0}, {"timestamp", 0}, {"image", image},
+                                           {"world_from_cam", {{"rotation", {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}}, {"translation", {0, 0, 1}}}},
+                                           {"intrinsics", {{"fx", 500}, {"fy", 500}, {"cx", 320}, {"cy", 240}, {"width", 640}, {"height", 480}}}}})}};
+    write(dir / "s.json", scene.dump());
+    const auto store = SceneStore::load({dir / "s.json"}, {});
+    ASSERT_EQ(store->failures().size(), 1u) << image;
+    EXPECT_EQ(store->failures()[0].json_path, "/frames/0/image") << image;
+  }
 }
 
 }  // namespace

@@ -117,6 +117,44 @@ TEST_F(InboundKeys, EveryOtherRouteNeedsOneOfTheKeys) {
   EXPECT_EQ(get(port(), "/v1/scenes/nowhere", {{"Authorization", "Bearer beta-key-0002"}})->status, 404);
 }
 
+// Without a valid key no body rule is told: each bad body gets the 401 that
+// the same body with a key would have got a 413 or 415 for.
+TEST_F(InboundKeys, TheKeyIsCheckedBeforeAnyRuleOfTheBody) {
+  struct Case {
+    const char* what;
+    std::string head_lines;
+    int status_with_key;
+  };
+  const std::string json_body = R"({"scene_id":"apartment","question":"How many chairs?"})";
+  const std::vector<Case> cases = {
+      {"text/plain", "Content-Type: text/plain\r\nContent-Length: 5\r\n\r\nhello", 415},
+      {"Content-Encoding br", "Content-Type: application/json\r\nContent-Encoding: br\r\nContent-Length: " +
+                                  std::to_string(json_body.size()) + "\r\n\r\n" + json_body, 415},
+      {"2 MB body", "Content-Type: application/json\r\nContent-Length: 2097152\r\n\r\n{", 413},
+      {"form body", "Content-Type: application/x-www-form-urlencoded\r\nContent-Length: 3\r\n\r\na=1", 415},
+      {"chunked text", "Content-Type: text/plain\r\nTransfer-Encoding: chunked\r\n\r\n1\r\na\r\n0\r\n\r\n", 415},
+  };
+  for (const Case& c : cases) {
+    for (const std::string key : {"", "Authorization: Bearer wrong\r\n"}) {
+      const std::string reply = raw_exchange(
+          port(), "POST /v1/answer HTTP/1.1\r\nHost: 127.0.0.1\r\n" + key + c.head_lines, 10);
+      EXPECT_EQ(reply.rfind("HTTP/1.1 401", 0), 0u) << c.what << (key.empty() ? "" : " (wrong key)") << ": " << reply;
+      EXPECT_EQ(reply.find("server.body_limit_bytes"), std::string::npos) << c.what << ": " << reply;
+      EXPECT_EQ(reply.find("must be JSON"), std::string::npos) << "the 401 names no media type rule: " << reply;
+      EXPECT_EQ(reply.find("not supported"), std::string::npos) << "nor a coding rule: " << reply;
+    }
+    const std::string keyed = raw_exchange(
+        port(), "POST /v1/answer HTTP/1.1\r\nHost: 127.0.0.1\r\nAuthorization: Bearer beta-key-0002\r\n" + c.head_lines, 10);
+    EXPECT_EQ(keyed.rfind("HTTP/1.1 " + std::to_string(c.status_with_key), 0), 0u) << c.what << " with the key: " << keyed;
+  }
+  // A read with a coding it cannot have is no exception.
+  const std::string coded_get =
+      raw_exchange(port(), "GET /v1/scenes HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Encoding: br\r\n\r\n", 10);
+  EXPECT_EQ(coded_get.rfind("HTTP/1.1 401", 0), 0u) << coded_get;
+  // Probes stay open whatever they carry.
+  EXPECT_EQ(get(port(), "/health")->status, 200);
+}
+
 TEST_F(InboundKeys, PreflightsNeedNoKey) {
   httplib::Client client("127.0.0.1", port());
   const auto result = client.Options("/v1/answer");
@@ -221,6 +259,11 @@ TEST(HostAllowList, OnLoopbackByDefaultOnlyLoopbackNamesAreAnswered) {
   expect_error(to_reply(refused), 400, "invalid_request_error", "server.allowed_hosts");
   EXPECT_EQ(to_reply(refused).body["error"]["details"]["host"], "rebound.attacker.example:" + std::to_string(port));
   EXPECT_FALSE(refused->get_header_value("X-Request-Id").empty());
+  // A loopback name followed by anything but a numeric port is no host at all.
+  for (const std::string host : {"[::1]evil", "localhost:abc", "localhost:99999", "127.0.0.1:80:80", "[::1", "[evil]",
+                                 "localhost:+80", "local host", "localhost@evil.example"})
+    EXPECT_EQ(status_with_host(port, "/v1/scenes", host), 400) << host;
+  EXPECT_EQ(status_with_host(port, "/v1/scenes", "localhost:"), 200) << "RFC 3986 allows an empty port";
   // Probes use the pod's address as Host.
   EXPECT_EQ(status_with_host(port, "/health", "10.1.2.3:8080"), 200);
   EXPECT_EQ(status_with_host(port, "/ready", "10.1.2.3:8080"), 200);

@@ -32,7 +32,7 @@ class AnswerRoutesTest : public ::testing::Test {
     dir_ = new fs::path(make_temp_dir("answer_routes"));
     mock_ = new mock_model::MockProcess();
     write_config(*dir_ / "graft.json",
-                 {{"model", {{"base_url", mock_->base_url()}, {"model", "mock-vlm"}, {"timeout_s", 1.5},
+                 {{"model", {{"base_url", mock_->base_url()}, {"model", "mock-vlm"}, {"timeout_s", 1.5}, {"attempt_timeout_s", 1.5},
                              {"retries", 1}, {"api_key_env", "GRAFT_TEST_UNSET_KEY"}}}});
     server_ = new ServerProcess({GRAFT_SERVER_BINARY, "--config", (*dir_ / "graft.json").string(),
                                  "--scenes", kSampleScene, "--port", "0"},
@@ -167,6 +167,16 @@ TEST_F(AnswerRoutesTest, ModelFaultsBecome502And504AndTheServerKeepsServing) {
   mock_->script(json::array({{{"fault", "malformed"}}}));
   r = answer({{"question", "What color is the sofa?"}, {"backbone", "mllm"}});
   expect_error(r, 502, "upstream_error", "malformed");
+
+  // Headers past the limit name it, whether libcurl's cap on one header or
+  // ours on all of them is hit first (not "Out of memory").
+  for (const int bytes : {200 * 1024, 80 * 1024}) {
+    mock_->reset();
+    mock_->script(json::array({{{"fault", "headers"}, {"bytes", bytes}}, {{"fault", "headers"}, {"bytes", bytes}}}));
+    r = answer({{"question", "What color is the sofa?"}, {"backbone", "mllm"}});
+    expect_error(r, 502, "upstream_error", "reply headers over the limit of 65536 bytes");
+  }
+  mock_->reset();
 
   mock_->script(json::array({{{"text", "I will not pick a tool"}}}));
   r = answer({{"question", "What color is the sofa?"}, {"backbone", "mllm"}, {"routing", "model"}});

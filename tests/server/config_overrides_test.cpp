@@ -35,7 +35,7 @@ std::string refusal(const std::vector<std::string>& set_flags,
 }
 
 TEST(ConfigOverrides, EnvironmentAndFlagsSetTypedValues) {
-  const Config c = resolve_with({"model.timeout_s=12.5", "server.access_log=false"},
+  const Config c = resolve_with({"model.timeout_s=12.5", "model.attempt_timeout_s=12.5", "server.access_log=false"},
                                 {"GRAFT__MODEL__BASE_URL=http://vllm:8000/v1",
                                  "GRAFT__SERVER__PORT=9090", "GRAFT__SCENES=[\"/scenes\"]",
                                  "GRAFT_MODEL_API_KEY=not-a-setting", "PATH=/bin"});

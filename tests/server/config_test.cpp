@@ -46,7 +46,7 @@ TEST(Config, ProjectConfigHasThePaperDefaults) {
   EXPECT_EQ(c.ego.k, 2);
   EXPECT_EQ(c.bev.canvas.width, 640);
   EXPECT_EQ(c.bev.canvas.height, 480);
-  EXPECT_EQ(c.bev.limits.max_width, 4096);
+  EXPECT_EQ(c.bev.limits.max_width, 2048);
   EXPECT_EQ(c.bev.limits.max_height, 4096);
   EXPECT_EQ(c.answer.max_k, 32);
   EXPECT_EQ(c.answer.video_frames, 8);
@@ -93,7 +93,7 @@ TEST(Config, EveryProblemNamesFileAndPath) {
   EXPECT_NE(problem_with({{"ego", {{"k", nullptr}}}}).find("/ego/k: is required"), std::string::npos);
   EXPECT_NE(problem_with({{"ego", {{"kk", 2}}}}).find("/ego/kk: unknown field"),
             std::string::npos);
-  EXPECT_NE(problem_with({{"bev", {{"width", 5000}}}}).find("/bev/width: must be an integer in [1, 4096]"),
+  EXPECT_NE(problem_with({{"bev", {{"width", 5000}}}}).find("/bev/width: must be an integer in [1, 2048]"),
             std::string::npos);
   // So do the BEV and the orchestrator.
   EXPECT_NE(problem_with({{"bev", {{"max_widht", 5000}}}}).find("/bev/max_widht: unknown field"), std::string::npos);
@@ -113,6 +113,25 @@ TEST(Config, EveryProblemNamesFileAndPath) {
   EXPECT_NE(problem_with({{"synonyms", {{"tv", 3}}}}).find("/synonyms/tv"), std::string::npos);
   EXPECT_NE(problem_with({{"scenes", {"a", ""}}}).find("/scenes/1"), std::string::npos);
   EXPECT_NE(problem_with({{"model", "x"}}).find("/model: must be an object"), std::string::npos);
+}
+
+// What one key's range cannot say: settings that contradict each other.
+TEST(Config, SettingsThatContradictEachOtherAreRefusedNamingBoth) {
+  const std::string attempt = problem_with({{"model", {{"timeout_s", 1}, {"attempt_timeout_s", 25}}}});
+  EXPECT_NE(attempt.find("/model/attempt_timeout_s: must be at most model.timeout_s (1"), std::string::npos) << attempt;
+  EXPECT_EQ(problem_with({{"model", {{"timeout_s", 25}, {"attempt_timeout_s", 25}}}}), "");
+
+  const fs::path dir = graft::testing::make_temp_dir("config_data_dir");
+  std::ofstream(dir / "a_file") << "x";
+  const std::string file = problem_with({{"live", {{"data_dir", (dir / "a_file").string()}}}});
+  EXPECT_NE(file.find("/live/data_dir: '" + (dir / "a_file").string() + "' is not a folder"), std::string::npos) << file;
+  const std::string under = problem_with({{"live", {{"data_dir", (dir / "a_file" / "scenes").string()}}}});
+  EXPECT_NE(under.find("/live/data_dir: "), std::string::npos) << under;
+  EXPECT_NE(under.find("which is not a folder"), std::string::npos) << under;
+  EXPECT_EQ(problem_with({{"live", {{"data_dir", (dir / "not_yet" / "scenes").string()}}}}), "")
+      << "a folder that can be created is fine";
+  EXPECT_EQ(problem_with({{"live", {{"data_dir", dir.string()}}}}), "");
+
 }
 
 TEST(Config, UnreadableOrInvalidFileIsNamed) {

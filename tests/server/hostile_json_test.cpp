@@ -235,7 +235,7 @@ class HostileJsonTest : public ::testing::Test {
     write_json(*dir_ / "scenes" / "apartment.json", apartment_scene());
     mock_ = new mock_model::MockProcess();
     write_config(*dir_ / "graft.json",
-                 {{"model", {{"base_url", mock_->base_url()}, {"model", "mock-vlm"}, {"timeout_s", 5},
+                 {{"model", {{"base_url", mock_->base_url()}, {"model", "mock-vlm"}, {"timeout_s", 5}, {"attempt_timeout_s", 5},
                              {"retries", 0}, {"api_key_env", "GRAFT_TEST_UNSET_KEY"}}}});
     server_ = new ServerProcess({GRAFT_SERVER_BINARY, "--config", (*dir_ / "graft.json").string(), "--scenes",
                                  (*dir_ / "scenes").string(), "--port", "0"},

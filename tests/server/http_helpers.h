@@ -1,8 +1,12 @@
 // Small HTTP helpers over httplib::Client for the black-box tests.
 #pragma once
 
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <httplib.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <nlohmann/json.hpp>
@@ -66,6 +70,31 @@ inline bool wait_until_ready(httplib::Client& client, double timeout_s = 60) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   return false;
+}
+
+// Sends `bytes` on a fresh connection and reads until the server closes it
+// (or `timeout_s` passes); what came back.
+inline std::string raw_exchange(int port, const std::string& bytes, int timeout_s) {
+  const int sock = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  std::string reply;
+  if (connect(sock, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0 &&
+      send(sock, bytes.data(), bytes.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(bytes.size())) {
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(timeout_s);
+    char buffer[4096];
+    while (std::chrono::steady_clock::now() < give_up) {
+      pollfd p{sock, POLLIN, 0};
+      if (poll(&p, 1, 100) <= 0) continue;
+      const ssize_t n = recv(sock, buffer, sizeof buffer, 0);
+      if (n <= 0) break;
+      reply.append(buffer, static_cast<size_t>(n));
+    }
+  }
+  close(sock);
+  return reply;
 }
 
 }  // namespace graft::testing

@@ -324,7 +324,8 @@ std::vector<Case> cases() {
          return repeated(post_count("Content-Type: application/json\r\nTransfer-Encoding: chunked\r\n", ""),
                          "10000\r\n" + std::string(0x10000, ' ') + "\r\n", 1024, "0\r\n\r\n");
        },
-       413, kLarge, "server.body_limit_bytes"},
+       // The limit in force, not what was left of it when the chunk came.
+       413, kLarge, "limit of " + std::to_string(kBodyLimit) + " bytes (server.body_limit_bytes)"},
       // Content-Encoding
       refused("encoding_br", post_count("Content-Type: application/json\r\nContent-Encoding: br\r\nContent-Length: 2\r\n", "{}"), 415, kMedia, "'br'"),
       refused("encoding_compress", post_count("Content-Type: application/json\r\nContent-Encoding: compress\r\nContent-Length: 2\r\n", "{}"), 415, kMedia, "'compress'"),

@@ -35,7 +35,8 @@ struct Live {
 };
 
 // A server whose config has one admin key (unless `admin` is false) and its
-// data directory in the test's folder; `scenes` are its configured paths.
+// data directory in the test's folder (unless `patch` names one); `scenes`
+// are its configured paths.
 Live start_live(const std::string& name, const fs::path& scenes, json patch = json::object(), bool admin = true) {
   Live live;
   live.dir = make_temp_dir(name);
@@ -44,7 +45,7 @@ Live start_live(const std::string& name, const fs::path& scenes, json patch = js
   if (patch.contains("server")) server.update(patch["server"]);
   patch["server"] = server;
   if (!patch.contains("live")) patch["live"] = json::object();
-  patch["live"]["data_dir"] = (live.dir / "data").string();
+  if (!patch["live"].contains("data_dir")) patch["live"]["data_dir"] = (live.dir / "data").string();
   write_config(live.dir / "graft.json", patch);
   live.server = start_ready_server(live.dir / "graft.json", scenes, live.dir);
   live.client = std::make_unique<httplib::Client>("127.0.0.1", live.server->port());
@@ -76,31 +77,6 @@ json moved_sofa(json scene, double dy) {
 
 std::string hash_of(const std::string& version) { return version.substr(version.find('-') + 1); }
 long counter_of(const std::string& version) { return std::stol(version.substr(0, version.find('-'))); }
-
-// Sends `bytes` on a fresh connection and reads until the server closes it
-// (or `timeout_s` passes); what came back.
-std::string raw_exchange(int port, const std::string& bytes, int timeout_s) {
-  const int sock = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(static_cast<uint16_t>(port));
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  std::string reply;
-  if (connect(sock, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0 &&
-      send(sock, bytes.data(), bytes.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(bytes.size())) {
-    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(timeout_s);
-    char buffer[4096];
-    while (std::chrono::steady_clock::now() < give_up) {
-      pollfd p{sock, POLLIN, 0};
-      if (poll(&p, 1, 100) <= 0) continue;
-      const ssize_t n = recv(sock, buffer, sizeof buffer, 0);
-      if (n <= 0) break;
-      reply.append(buffer, static_cast<size_t>(n));
-    }
-  }
-  close(sock);
-  return reply;
-}
 
 json without_version(json body) {
   body.erase("scene_version");
@@ -232,6 +208,112 @@ TEST(LiveScenes, FolderFormatsTravelAsTarAndServeTheirImages) {
   expect_error(to_reply(c.Post("/v1/scenes/scan/tools/count", bytes, "application/x-tar")), 415,
                "unsupported_media_type_error", "must be JSON");
   EXPECT_EQ(get(c, "/v1/scenes/scan").body["version"], created.body["scene_version"]);
+}
+
+// The bytes of a tar archive of `names` (space-separated) in `folder`, as GNU tar writes it.
+std::string tar_of(const fs::path& folder, const std::string& names) {
+  const fs::path archive = folder.parent_path() / (folder.filename().string() + ".tar");
+  EXPECT_EQ(std::system(("tar -cf " + archive.string() + " -C " + folder.string() + " " + names).c_str()), 0);
+  std::ifstream in(archive, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// An admin key is no way to read the host's files: every path an upload
+// names stays inside the upload, the refusal names the field, and no reply
+// shows a byte of a file outside it or a server path.
+TEST(LiveScenes, AnUploadReadsNothingOutsideItsFolder) {
+  Live live = start_live("live_confined", scene_folder("live_confined_scenes"));
+  httplib::Client& c = *live.client;
+  const fs::path host = make_temp_dir("live_confined_host");  // files an attacker would like to read
+  write_json(host / "meta.json", vsibench_meta());
+  std::ofstream(host / "secret.jpg") << "SECRET-HOST-BYTES";
+  const auto expect_confined = [&](const Reply& reply, const std::string& field, const std::string& what) {
+    expect_error(reply, 400, "invalid_request_error", "");
+    EXPECT_EQ(reply.body["error"]["details"]["field"], field) << what << ": " << reply.raw;
+    for (const std::string leak : {live.dir.string(), host.string(), std::string("SECRET"), std::string("scene0999_00"),
+                                   std::string("last read"), std::string("root:")})
+      EXPECT_EQ(reply.raw.find(leak), std::string::npos) << what << " shows '" << leak << "': " << reply.raw;
+  };
+
+  const std::string climb = "../../../../../../../../../.." + host.string();
+  for (const std::string& path : {std::string("/proc/self/environ"), std::string("/etc/passwd"), host.string() + "/meta.json",
+                                  climb + "/meta.json"}) {
+    const json manifest = {{"format", "graft.manifest/1"}, {"scenes", {path}}};
+    expect_confined(put(c, "/v1/scenes/esc4", manifest.dump()), "/scenes/0", path);
+  }
+
+  // A tar whose manifest points a frames folder at the host.
+  const fs::path upload = make_temp_dir("live_confined_upload");
+  fs::create_directories(upload / "scan" / "m");
+  write_json(upload / "scan" / "m" / "meta.json", vsibench_meta());
+  for (const std::string& folder : {host.string(), climb, std::string("m/../../..")}) {
+    write_json(upload / "scan" / "manifest.json",
+               {{"format", "graft.manifest/1"}, {"scenes", {"m/meta.json"}}, {"frames", {{"scene0999_00", folder}}}});
+    expect_confined(put(c, "/v1/scenes/esc5", tar_of(upload / "scan", "manifest.json m"), kAdmin, "application/x-tar"),
+                    "/frames/scene0999_00", folder);
+  }
+  // Symbolic links inside the archive, to a folder or a file of the host, are refused as entries.
+  fs::create_directories(upload / "linked");
+  write_json(upload / "linked" / "scene.json", apartment_scene());
+  fs::create_directory_symlink(host, upload / "linked" / "frames");
+  fs::create_symlink(host / "secret.jpg", upload / "linked" / "0.jpg");
+  for (const std::string link : {"frames", "0.jpg"}) {
+    const Reply refused = put(c, "/v1/scenes/esc6", tar_of(upload / "linked", "scene.json " + link), kAdmin,
+                              "application/x-tar");
+    expect_error(refused, 400, "invalid_request_error", "is a symbolic link");
+    EXPECT_EQ(refused.raw.find(host.string()), std::string::npos) << refused.raw;
+  }
+  // A frame image outside the folder, in a plain JSON scene.
+  json scene = apartment_scene();
+  scene["frames"][0]["image"] = host.string() + "/secret.jpg";
+  expect_confined(put(c, "/v1/scenes/esc7", scene.dump()), "/frames/0/image", "absolute image");
+  scene["frames"][0]["image"] = climb + "/secret.jpg";
+  expect_confined(put(c, "/v1/scenes/esc7", scene.dump()), "/frames/0/image", "climbing image");
+
+  // A name the file system cannot hold is the sender's 400, never a 500 with a path.
+  fs::create_directories(upload / "long");
+  write_json(upload / "long" / "scene.json", apartment_scene());
+  std::ofstream(upload / "long" / std::string(250, 'b')) << "x";
+  EXPECT_EQ(put(c, "/v1/scenes/esc8", tar_of(upload / "long", "scene.json " + std::string(250, 'b')), kAdmin,
+                "application/x-tar").status, 201) << "250 bytes fit";
+  // GNU tar renames it on the way into the archive (a long-name record): 300 bytes.
+  ASSERT_EQ(std::system(("tar -cf " + (upload / "too_long.tar").string() + " -C " + (upload / "long").string() +
+                         " --transform='s,^b*$," + std::string(300, 'c') + ",' scene.json " + std::string(250, 'b')).c_str()), 0);
+  std::ifstream too_long_in(upload / "too_long.tar", std::ios::binary);
+  const std::string too_long((std::istreambuf_iterator<char>(too_long_in)), std::istreambuf_iterator<char>());
+  ASSERT_NE(too_long.find(std::string(300, 'c')), std::string::npos);
+  const Reply refused_name = put(c, "/v1/scenes/esc9", too_long, kAdmin, "application/x-tar");
+  expect_error(refused_name, 400, "invalid_request_error", "at most 255 are accepted");
+  EXPECT_EQ(refused_name.raw.find(live.dir.string()), std::string::npos) << refused_name.raw;
+
+  // Nothing was published but the one good upload, and the server still serves.
+  EXPECT_EQ(get(c, "/v1/scenes/esc4").status, 404);
+  EXPECT_EQ(get(c, "/v1/scenes/esc5").status, 404);
+  EXPECT_EQ(to_reply(c.Get("/v1/scenes/esc5/frames/0/image")).status, 404);
+  EXPECT_EQ(get(c, "/v1/scenes/esc8").status, 200);
+}
+
+// A data directory without room: 507, nothing published, nothing left behind.
+TEST(LiveScenes, AFullDiskIsInsufficientStorage) {
+  const fs::path disk = make_temp_dir("live_full_disk") / "disk";
+  fs::create_directories(disk);
+  if (std::system(("mount -t tmpfs -o size=256k tmpfs " + disk.string() + " 2>/dev/null").c_str()) != 0)
+    GTEST_SKIP() << "cannot mount a small tmpfs here (needs root or CAP_SYS_ADMIN)";
+  struct Unmount {
+    fs::path path;
+    ~Unmount() { std::system(("umount -l " + path.string()).c_str()); }
+  } unmount{disk};
+  Live live = start_live("live_full", scene_folder("live_full_scenes"), {{"live", {{"data_dir", disk.string()}}}});
+  httplib::Client& c = *live.client;
+  const fs::path upload = make_temp_dir("live_full_upload");
+  fs::create_directories(upload / "scan");
+  write_json(upload / "scan" / "scene.json", apartment_scene());
+  std::ofstream(upload / "scan" / "big.bin", std::ios::binary) << std::string(600 * 1024, 'z');
+  const Reply full = put(c, "/v1/scenes/big", tar_of(upload / "scan", "scene.json big.bin"), kAdmin, "application/x-tar");
+  expect_error(full, 507, "insufficient_storage_error", "no room");
+  EXPECT_EQ(full.raw.find(disk.string()), std::string::npos) << full.raw;
+  EXPECT_EQ(get(c, "/v1/scenes/big").status, 404);
+  EXPECT_EQ(put(c, "/v1/scenes/small", apartment_scene().dump()).status, 201) << "the space was given back";
 }
 
 TEST(LiveScenes, FileScenesNeedTakeOverAndIfMatchGuardsWrites) {
@@ -459,6 +541,39 @@ TEST(LiveScenes, ReloadSwapsChangedKeepsFailedAndDropsRemoved) {
       << live.server->log();
 }
 
+// A configured folder or file that is briefly absent (an unmounted volume)
+// empties nothing: it is listed under failed and its scenes keep serving.
+TEST(LiveScenes, ReloadKeepsTheScenesOfAnAbsentPath) {
+  const fs::path mount = make_temp_dir("live_absent_scenes") / "volume";
+  fs::create_directories(mount);
+  write_json(mount / "studio.json", studio_scene());
+  write_json(mount / "apartment.json", apartment_scene());
+  Live live = start_live("live_absent", mount);
+  httplib::Client& c = *live.client;
+  const auto reload = [&] { return to_reply(c.Post("/v1/admin/reload", kAdmin, "", "application/json")); };
+  const auto first = versions(get(c, "/v1/scenes").body);
+  ASSERT_EQ(first.size(), 2u);
+
+  fs::rename(mount, mount.string() + ".away");
+  Reply report = reload();
+  ASSERT_EQ(report.status, 200) << report.raw;
+  EXPECT_EQ(report.body["removed"], json::array()) << report.raw;
+  EXPECT_EQ(report.body["kept"], json::array({"test_apartment", "test_studio"})) << report.raw;
+  ASSERT_EQ(report.body["failed"].size(), 1u) << report.raw;
+  EXPECT_NE(report.body["failed"][0]["problem"].get<std::string>().find("no such file or folder"), std::string::npos);
+  EXPECT_EQ(versions(get(c, "/v1/scenes").body), first);
+  EXPECT_EQ(post(c, "/v1/scenes/test_apartment/tools/count", json{{"class", "chair"}}).status, 200);
+
+  fs::rename(mount.string() + ".away", mount);
+  report = reload();
+  EXPECT_EQ(report.body["unchanged"].size(), 2u) << report.raw;
+  EXPECT_EQ(report.body["failed"].size(), 0u) << report.raw;
+  // A file gone from a folder that is there is a removal, as before.
+  fs::remove(mount / "studio.json");
+  report = reload();
+  EXPECT_EQ(report.body["removed"], json::array({"test_studio"})) << report.raw;
+}
+
 // One content's replies, computed once, keyed by its hash.
 struct Expected {
   json distance, direction;
@@ -536,6 +651,45 @@ TEST(LiveScenes, AThousandReplacementsUnderEightHammeringClients) {
     if (line.rfind("VmRSS", 0) == 0 || line.rfind("VmHWM", 0) == 0) std::printf("after 1000 replacements: %s\n", line.c_str());
   }
   std::printf("%d replies checked, %zu versions seen, %zu live versions\n", checked.load(), versions_seen.size(), served);
+}
+
+long rss_kb(int pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+  return -1;
+}
+
+size_t live_version_gauge(httplib::Client& c) {
+  const auto metrics = c.Get("/metrics");
+  std::smatch found;
+  if (!metrics || !std::regex_search(metrics->body, found, std::regex("graft_scene_versions_live (\\d+)"))) return 0;
+  return std::stoul(found[1]);
+}
+
+// A large scene's memory comes back when it is deleted: the live-version
+// gauge returns to the served scenes, and the resident size after three
+// PUT/DELETE cycles stays near the first's (generously: within 20 % plus
+// 48 MiB) instead of growing by the scene's size each time.
+TEST(LiveScenes, ALargeDeleteGivesItsMemoryBack) {
+  Live live = start_live("live_memory", scene_folder("live_memory_scenes"));
+  httplib::Client& c = *live.client;
+  c.set_read_timeout(300, 0);
+  const size_t served = get(c, "/v1/scenes").body["scenes"].size();
+  const std::string big = grid_scene("big", 50000).dump();
+  std::vector<long> after_delete;
+  long with_scene = 0;
+  for (int cycle = 0; cycle < 3; ++cycle) {
+    ASSERT_EQ(put(c, "/v1/scenes/big", big).status, 201);
+    EXPECT_EQ(live_version_gauge(c), served + 1);
+    with_scene = std::max(with_scene, rss_kb(live.server->pid()));
+    ASSERT_EQ(del(c, "/v1/scenes/big").status, 200);
+    EXPECT_EQ(live_version_gauge(c), served) << "cycle " << cycle;
+    after_delete.push_back(rss_kb(live.server->pid()));
+  }
+  std::printf("RSS with the scene %ld KiB; after each DELETE %ld, %ld, %ld KiB\n", with_scene, after_delete[0],
+              after_delete[1], after_delete[2]);
+  EXPECT_LE(after_delete[2], after_delete[0] * 6 / 5 + 48 * 1024) << "memory kept growing with each cycle";
 }
 
 }  // namespace

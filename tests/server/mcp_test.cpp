@@ -170,14 +170,14 @@ TEST_F(McpTest, NotificationsBatchesAndGet) {
   const Reply client_response = rpc(json{{"jsonrpc", "2.0"}, {"id", 9}, {"result", json::object()}});
   EXPECT_EQ(client_response.status, 202) << "a response from the client needs no answer";
 
+  // Batches (removed in 2025-06-18) are refused whole, none of their calls run.
   const Reply batch = rpc(json::array({request("ping", json::object(), "a"),
                                        {{"jsonrpc", "2.0"}, {"method", "notifications/initialized"}},
                                        request("tools/list", json::object(), "b")}));
-  ASSERT_EQ(batch.status, 200) << batch.raw;
-  ASSERT_TRUE(batch.body.is_array());
-  ASSERT_EQ(batch.body.size(), 2u) << "one reply per request, none for the notification";
-  EXPECT_EQ(batch.body[0]["id"], "a");
-  EXPECT_EQ(batch.body[1]["result"]["tools"].size(), 12u);
+  EXPECT_EQ(batch.status, 400) << batch.raw;
+  EXPECT_EQ(batch.body["error"]["code"], -32600) << batch.raw;
+  EXPECT_NE(batch.body["error"]["message"].get<std::string>().find("batches are not accepted"), std::string::npos);
+  EXPECT_EQ(rpc(json::array()).body["error"]["code"], -32600) << "an empty batch too";
 
   httplib::Client client("127.0.0.1", server_->port());
   const Reply get_stream = get(client, "/mcp");

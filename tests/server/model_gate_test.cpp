@@ -135,7 +135,7 @@ TEST_F(ModelGateTest, CallsBeyondTheQueueGetRateLimitedAndCheapRoutesStayServed)
 // for the place, which leaves it 0.5 s, too little: 504. Were the wait not
 // counted it would get 3.5 s and its answer.
 TEST_F(ModelGateTest, TimeQueuedCountsAgainstTheModelTimeout) {
-  start({{"max_concurrent", 1}, {"max_queue", 1}, {"timeout_s", 2}});
+  start({{"max_concurrent", 1}, {"max_queue", 1}, {"timeout_s", 2}, {"attempt_timeout_s", 2}});
   mock_.set_default({{"fault", "delay"}, {"ms", 1500}, {"text", "(C) front-left."}});
 
   Outcome first, second;

@@ -317,7 +317,7 @@ TEST(OpenApiResponses, EveryOperationRepliesAsDocumented) {
   write_json(dir / "scenes" / "tricky" / "scene.json", tricky_frames_scene());
   mock_model::MockProcess mock;
   write_config(dir / "graft.json",
-               {{"model", {{"base_url", mock.base_url()}, {"model", "mock-vlm"}, {"timeout_s", 1.5},
+               {{"model", {{"base_url", mock.base_url()}, {"model", "mock-vlm"}, {"timeout_s", 1.5}, {"attempt_timeout_s", 1.5},
                            {"retries", 1}, {"api_key_env", "GRAFT_TEST_UNSET_KEY"}}},
                 {"server", {{"cors_allowed_origins", {"https://app.example"}},
                             {"admin_keys_file", (dir / "admin.keys").string()}}},
