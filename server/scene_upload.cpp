@@ -5,6 +5,7 @@
 #include <set>
 
 #include "common/error.h"
+#include "scene/confined_path.h"
 #include "scene/tar_archive.h"
 
 namespace graft::server {
@@ -37,6 +38,12 @@ void check_scene_id(const std::string& scene_id) {
     throw Error(ErrorKind::InvalidRequest,
                 "a scene id is 1-128 characters of A-Z a-z 0-9 . _ - and does not start with '.'");
   }
+}
+
+void check_image_path(const scene::Frame& frame, const std::string& pointer) {
+  if (frame.image_path.empty()) return;
+  if (const auto problem = scene::lexical_confinement_problem(frame.image_path))
+    throw json_input::InputError(pointer + "/image", "the image path " + *problem);
 }
 
 namespace {
@@ -73,6 +80,12 @@ std::shared_ptr<SceneFolder> new_folder(const UploadSettings& settings, const st
   }
   throw Error(ErrorKind::Internal, "cannot create a folder for the scene under the data directory (live.data_dir): " +
                                        (ec ? ec.message() : std::string("name taken")));
+}
+
+// Frame images are served from the upload's folder only: one named outside
+// it is refused now, naming the frame, rather than at its first GET.
+void check_image_paths(const scene::Scene& scene, const std::string& pointer) {
+  for (size_t i = 0; i < scene.frames.size(); ++i) check_image_path(scene.frames[i], pointer + "/" + std::to_string(i));
 }
 
 // The archive's one scene file at its top level (what a folder walk would load).
@@ -134,6 +147,7 @@ StagedScene stage_scene(const std::string& scene_id, std::string_view body, bool
                                                " scenes" + (ids.empty() ? "" : " (" + ids + (parsed.scenes.size() > 5 ? ", ..." : "") + ")") +
                                                "; a PUT carries exactly one");
   }
+  check_image_paths(parsed.scenes.front(), "/frames");
   StagedScene staged{std::move(parsed.scenes.front()), std::move(folder)};
   staged.scene.id = scene_id;  // the path names the scene, whatever the document calls it
   return staged;
@@ -157,6 +171,7 @@ FramesUpload read_frames_upload(std::string_view body, bool tar, const json_inpu
   const json_input::Reader root(parsed);
   root.allow_only({"frames"});
   upload.frames = scene::parse_frames(root.field("frames"));
+  for (size_t i = 0; i < upload.frames.size(); ++i) check_image_path(upload.frames[i], "/frames/" + std::to_string(i));
   upload.frames_json = parsed["frames"].dump();
   return upload;
 }

@@ -81,6 +81,10 @@ FramesUpload read_frames_upload(std::string_view body, bool tar, const json_inpu
 void store_frame_images(FramesUpload& upload, const std::filesystem::path& folder,
                         const std::filesystem::path& base_dir, std::uintmax_t max_bytes);
 
+// Throws json_input::InputError at `pointer`/image when the frame's image is
+// absolute or leaves the scene's folder (confined_path.h).
+void check_image_path(const scene::Frame& frame, const std::string& pointer);
+
 // A LoadFailure as the one error shape: its message with the server's own
 // folders left out, and details {file, field, line} relative to `folder`.
 Error load_refusal(const scene::LoadFailure& failure, const std::filesystem::path& folder);

@@ -14,6 +14,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import urllib.error
 import urllib.request
 
 build = sys.argv[1]
@@ -35,8 +36,11 @@ base = f"http://127.0.0.1:{port}"
 def call(method, path, body=None):
     request = urllib.request.Request(base + path, data=body, method=method,
                                      headers={"Authorization": "Bearer bench-admin", "Content-Type": "application/json"})
-    with urllib.request.urlopen(request, timeout=600) as reply:
-        return reply.read()
+    try:
+        with urllib.request.urlopen(request, timeout=600) as reply:
+            return reply.read()
+    except urllib.error.HTTPError as error:
+        sys.exit(f"{method} {path}: {error.code} {error.read()[:300]!r}")
 
 
 def rss_mb():
@@ -51,7 +55,8 @@ def live_versions():
 def grid_scene(count):
     return {"format": "graft.scene/1", "scene_id": "big",
             "objects": [{"id": f"o{i}", "class": f"box{i % 50}",
-                         "box": {"center": [2.0 * (i % 300), 2.0 * (i // 300), 0.5], "extents": [1, 1, 1]}}
+                         "box": {"center": [2.0 * (i % 300), 2.0 * (i // 300), 0.5], "extents": [1, 1, 1],
+                                 "rotation": [1, 0, 0, 0]}, "normal": [0, 0, 1]}
                         for i in range(count)]}
 
 

@@ -4,7 +4,6 @@
 #include <map>
 #include <sstream>
 
-#include "scene/confined_path.h"
 #include "scene/import_support.h"
 #include "scene/json_geometry.h"
 #include "scene/scene.h"
@@ -128,12 +127,7 @@ Frame read_frame(const Reader& reader) {
   frame.camera.cy = intrinsics.field("cy").number();
   frame.camera.width = static_cast<int>(intrinsics.field("width").integer(1, kMaxInt));
   frame.camera.height = static_cast<int>(intrinsics.field("height").integer(1, kMaxInt));
-  if (reader.has("image")) {
-    const Reader image = reader.field("image");
-    frame.image_path = image.nonempty_string();
-    // Images are served from the scene's folder only; say so at load, not at the first GET.
-    if (auto problem = lexical_confinement_problem(frame.image_path)) image.fail("'" + frame.image_path + "' " + *problem);
-  }
+  if (reader.has("image")) frame.image_path = reader.field("image").nonempty_string();
   return frame;
 }
 

@@ -32,7 +32,8 @@ std::optional<fs::path> confined(const Reader& entry, const fs::path& root, cons
   const fs::path in_root = (base_in_root / named).lexically_normal();
   if (!problem) problem = confinement_problem(root, in_root.string());
   if (problem) {
-    failures.push_back(LoadFailure{file.string(), entry.pointer(), "'" + named + "' " + *problem});
+    // The pointer names the entry; the path itself is not repeated (it may be a host path).
+    failures.push_back(LoadFailure{file.string(), entry.pointer(), "the path " + *problem});
     return std::nullopt;
   }
   return root / in_root;

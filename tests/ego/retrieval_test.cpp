@@ -95,6 +95,28 @@ TEST(EgoRanking, ScoresFollowDistance) {
   EXPECT_FALSE(r.fallback);
 }
 
+// A request's frame scores are counted before any is computed: 60 frames x
+// 2 targets is 120, refused under a budget of 119 and ranked at 120.
+TEST(EgoRanking, TheFrameScoreBudgetIsCheckedBeforeScoring) {
+  const Scene s = walk_scene();
+  Params p;
+  p.k = 1;
+  const auto both = graft::ego::resolve_targets(s, {"mug", "ghost"}, {});
+  try {
+    graft::ego::rank_frames(s, both, p, 119);
+    FAIL() << "ranked over the budget";
+  } catch (const graft::Error& e) {
+    EXPECT_EQ(e.kind(), graft::ErrorKind::InvalidRequest);
+    EXPECT_NE(e.message().find("scoring 60 frames for 2 objects is over the 119 frame scores"), std::string::npos)
+        << e.message();
+    EXPECT_NE(e.message().find("answer.max_frame_scores"), std::string::npos);
+  }
+  EXPECT_EQ(graft::ego::rank_frames(s, both, p, 120).frames.size(), 1u);
+  EXPECT_THROW(graft::ego::appearance_order(s, {"mug", "ghost"}, p, 119), graft::Error);
+  EXPECT_EQ(graft::ego::appearance_order(s, {"mug", "ghost"}, p, 120).classes.size(), 2u);
+  EXPECT_EQ(graft::ego::rank_frames(s, both, p).frames.size(), 1u) << "0: no budget";
+}
+
 TEST(EgoRanking, DeduplicationWindowSkipsNeighboursOfChosenFrames) {
   const Scene s = walk_scene();
   // Window 15: 12 and 30 and 50 fall near 10 or 40; then every remaining frame

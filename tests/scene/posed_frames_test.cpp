@@ -238,22 +238,4 @@ TEST(SceneManifest, PathsStayInsideTheManifestsFolder) {
   EXPECT_NE(wider->failures()[0].problem.find("leaves the folder"), std::string::npos);
 }
 
-// A frame's image path is refused at load when it is absolute or leaves the folder.
-TEST(SceneManifest, NativeFrameImagesMayNotPointOutside) {
-  graft::testing::TempDir dir;
-  for (const std::string image : {"/etc/passwd", "../../secret.jpg", "a/../../b.jpg"}) {
-    const nlohmann::json scene = {
-        {"format", "graft.scene/1"}, {"scene_id", "s"},
-        {"objects", nlohmann::json::array({{{"id", "a"}, {"class", "chair"},
-                                            {"box", {{"center", {0, 0, 0.5}}, {"extents", {1, 1, 1}}}}}})},
-        {"frames", nlohmann::json::array({{{"index", 0}, {"timestamp", 0}, {"image", image},
-                                           {"world_from_cam", {{"rotation", {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}}, {"translation", {0, 0, 1}}}},
-                                           {"intrinsics", {{"fx", 500}, {"fy", 500}, {"cx", 320}, {"cy", 240}, {"width", 640}, {"height", 480}}}}})}};
-    write(dir / "s.json", scene.dump());
-    const auto store = SceneStore::load({dir / "s.json"}, {});
-    ASSERT_EQ(store->failures().size(), 1u) << image;
-    EXPECT_EQ(store->failures()[0].json_path, "/frames/0/image") << image;
-  }
-}
-
 }  // namespace

@@ -141,6 +141,12 @@ std::vector<Case> client_cases() {
        400, kInvalid, "/facing_mode", "must be a string, got integer"},
       {"bev: unknown field", kRoute, R"({"start":"sofa","facing":"table","target":"stove","via":["x"]})", 400,
        kInvalid, "/via", "unknown field"},
+      {"bev: a canvas over the cap costs nothing", kRoute,
+       R"({"start":"sofa","facing":"table","target":"stove","width":4096,"height":4096})", 400, kInvalid, "/width",
+       "between 128 and 2048 pixels (the limit bev.max_width)"},
+      {"bev: a tall canvas over the cap", kDirection,
+       R"({"standing":"table","facing":"sofa","target":"stove","width":640,"height":2049})", 400, kInvalid, "/height",
+       "bev.max_height"},
 
       // Ego: frames/rank and appearance-order.
       {"ego: params nested 60,000 deep", kRank, R"({"classes":["sofa"],"params":)" + nested(kDeep) + "}", 400,
