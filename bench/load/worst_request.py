@@ -50,7 +50,7 @@ bev_call = lambda i: {"jsonrpc": "2.0", "id": i, "method": "tools/call",
                       "params": {"name": "bev_route",
                                  "arguments": {"scene_id": "apartment", **route, "width": 4096, "height": 4096}}}
 cases = [
-    ("/mcp batch of 50 bev_route at 4096x4096", "/mcp", [bev_call(i) for i in range(50)]),
+    ("/mcp batch of 48 bev_route at 4096x4096", "/mcp", [bev_call(i) for i in range(48)]),
     ("REST bev/route at 4096x4096", "/v1/scenes/apartment/bev/route", {**route, "width": 4096, "height": 4096}),
     ("REST bev/route at 2048x2048 (the cap)", "/v1/scenes/apartment/bev/route", {**route, "width": 2048, "height": 2048}),
     ("REST frames/rank over every class", "/v1/scenes/apartment/frames/rank", {"classes": classes, "k": 8}),

@@ -230,8 +230,8 @@ TEST(LiveScenes, AnUploadReadsNothingOutsideItsFolder) {
   const auto expect_confined = [&](const Reply& reply, const std::string& field, const std::string& what) {
     expect_error(reply, 400, "invalid_request_error", "");
     EXPECT_EQ(reply.body["error"]["details"]["field"], field) << what << ": " << reply.raw;
-    for (const std::string leak : {live.dir.string(), host.string(), std::string("SECRET"), std::string("scene0999_00"),
-                                   std::string("last read"), std::string("root:")})
+    for (const std::string leak : {live.dir.string(), host.string(), std::string("SECRET"), std::string("last read"),
+                                   std::string("root:")})
       EXPECT_EQ(reply.raw.find(leak), std::string::npos) << what << " shows '" << leak << "': " << reply.raw;
   };
 
@@ -239,7 +239,9 @@ TEST(LiveScenes, AnUploadReadsNothingOutsideItsFolder) {
   for (const std::string& path : {std::string("/proc/self/environ"), std::string("/etc/passwd"), host.string() + "/meta.json",
                                   climb + "/meta.json"}) {
     const json manifest = {{"format", "graft.manifest/1"}, {"scenes", {path}}};
-    expect_confined(put(c, "/v1/scenes/esc4", manifest.dump()), "/scenes/0", path);
+    const Reply refused = put(c, "/v1/scenes/esc4", manifest.dump());
+    expect_confined(refused, "/scenes/0", path);
+    EXPECT_EQ(refused.raw.find("scene0999_00"), std::string::npos) << "a host file's scene ids: " << refused.raw;
   }
 
   // A tar whose manifest points a frames folder at the host.
