@@ -14,7 +14,8 @@ namespace graft::scene {
 // Why `relative` may not be read beneath `root` (worded without either path,
 // so it can be shown to whoever sent the document), or nothing when it may.
 // After the lexical checks the path is opened beneath `root` with openat2's
-// RESOLVE_BENEATH, which resolves symbolic links but never out of `root`;
+// RESOLVE_BENEATH, which resolves relative symbolic links but never out of
+// `root`, and refuses absolute ones (a link to /x, even inside `root`);
 // where the kernel lacks openat2, each part is opened with O_NOFOLLOW and any
 // symbolic link on the way is refused. A path that does not exist is not an
 // escape: the reader reports it as missing.

@@ -203,11 +203,14 @@ TEST(SceneManifest, PathsStayInsideTheManifestsFolder) {
   write_meta(dir / "outside" / "meta.json");
   write_scannet(dir / "outside" / "scene0011_00");
   write_meta(dir / "root" / "meta.json");
-  fs::create_directory_symlink(dir / "outside" / "scene0011_00", dir / "root" / "linked_frames");
-  fs::create_directory_symlink(dir / "outside", dir / "root" / "linked_meta");
+  // Relative links: an absolute one never resolves beneath a folder (RESOLVE_BENEATH refuses it).
+  fs::create_directory_symlink("../outside/scene0011_00", dir / "root" / "linked_frames");
+  fs::create_directory_symlink("../outside", dir / "root" / "linked_meta");
+  fs::create_directory_symlink(dir / "root", dir / "root" / "absolute_link");
   write(dir / "root" / "scenes.json",
         R"({"format": "graft.manifest/1",
-            "scenes": ["/etc/passwd", "../outside/meta.json", "linked_meta/meta.json", "meta.json"],
+            "scenes": ["/etc/passwd", "../outside/meta.json", "linked_meta/meta.json", "meta.json",
+                       "absolute_link/meta.json"],
             "frames": {"scene0011_00": "linked_frames", "scene0012_00": "/proc/self"}})");
   const auto store = SceneStore::load({dir / "root" / "scenes.json"}, {});
   std::map<std::string, std::string> failed;  // pointer -> problem
@@ -218,6 +221,7 @@ TEST(SceneManifest, PathsStayInsideTheManifestsFolder) {
   EXPECT_NE(failed["/frames/scene0011_00"].find("through a symbolic link"), std::string::npos);
   EXPECT_NE(failed["/frames/scene0012_00"].find("is absolute"), std::string::npos);
   EXPECT_FALSE(failed.count("/scenes/3")) << "its own meta.json loads";
+  EXPECT_NE(failed["/scenes/4"].find("through a symbolic link"), std::string::npos) << failed["/scenes/4"];
   // The scenes whose frames were refused do not load.
   EXPECT_FALSE(store->find("scene0011_00"));
   EXPECT_FALSE(store->find("scene0012_00"));

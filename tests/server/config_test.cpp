@@ -47,7 +47,7 @@ TEST(Config, ProjectConfigHasThePaperDefaults) {
   EXPECT_EQ(c.bev.canvas.width, 640);
   EXPECT_EQ(c.bev.canvas.height, 480);
   EXPECT_EQ(c.bev.limits.max_width, 2048);
-  EXPECT_EQ(c.bev.limits.max_height, 4096);
+  EXPECT_EQ(c.bev.limits.max_height, 2048);
   EXPECT_EQ(c.answer.max_k, 32);
   EXPECT_EQ(c.answer.video_frames, 8);
   EXPECT_EQ(c.model.connect_timeout_s, 2);

@@ -298,7 +298,7 @@ std::vector<Case> cases() {
       refused("te_chunked_twice", post_count("Content-Type: application/json\r\nTransfer-Encoding: chunked, chunked\r\n", chunked("{}")), 400, kBad, "only chunked"),
       refused("te_misspelt", post_count("Content-Type: application/json\r\nTransfer-Encoding: xchunked\r\n", chunked("{}")), 400, kBad, "only chunked"),
       refused("te_space_before_colon", post_count("Content-Type: application/json\r\nTransfer-Encoding : chunked\r\n", chunked("{}")), 400, kBad, "malformed header line"),
-      refused("te_in_http10", "POST " + kCount + " HTTP/1.0\r\nContent-Type: application/json\r\nTransfer-Encoding: chunked\r\n\r\n" + chunked("{}"), 400, kBad, "HTTP/1.0"),
+      refused("te_in_http10", "POST " + kCount + " HTTP/1.0\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\nTransfer-Encoding: chunked\r\n\r\n" + chunked("{}"), 400, kBad, "HTTP/1.0"),
       refused("obs_fold_header", post_count("Content-Type: application/json\r\nX-Long: a\r\n b\r\nContent-Length: 2\r\n", "{}"), 400, kBad, "malformed header line"),
       refused("bare_lf_lines", "GET /health HTTP/1.1\nHost: localhost\n\n", 400, kBad, "bare LF"),
       refused("bare_cr_in_header", "GET /health HTTP/1.1\r\nHost: localhost\r\nX-A: b\rc\r\n\r\n", 400, kBad, "bare CR"),
