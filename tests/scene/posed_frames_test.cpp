@@ -204,14 +204,15 @@ TEST(SceneManifest, PathsStayInsideTheManifestsFolder) {
   write_scannet(dir / "outside" / "scene0011_00");
   write_meta(dir / "root" / "meta.json");
   // Relative links: an absolute one never resolves beneath a folder (RESOLVE_BENEATH refuses it).
-  fs::create_directory_symlink("../outside/scene0011_00", dir / "root" / "linked_frames");
+  fs::create_directories(dir / "root" / "links");  // the link keeps the scan's name (ScanNet reads <scan>.txt)
+  fs::create_directory_symlink("../../outside/scene0011_00", dir / "root" / "links" / "scene0011_00");
   fs::create_directory_symlink("../outside", dir / "root" / "linked_meta");
   fs::create_directory_symlink(dir / "root", dir / "root" / "absolute_link");
   write(dir / "root" / "scenes.json",
         R"({"format": "graft.manifest/1",
             "scenes": ["/etc/passwd", "../outside/meta.json", "linked_meta/meta.json", "meta.json",
                        "absolute_link/meta.json"],
-            "frames": {"scene0011_00": "linked_frames", "scene0012_00": "/proc/self"}})");
+            "frames": {"scene0011_00": "links/scene0011_00", "scene0012_00": "/proc/self"}})");
   const auto store = SceneStore::load({dir / "root" / "scenes.json"}, {});
   std::map<std::string, std::string> failed;  // pointer -> problem
   for (const auto& f : store->failures()) failed[f.json_path] += f.problem;
@@ -230,7 +231,7 @@ TEST(SceneManifest, PathsStayInsideTheManifestsFolder) {
   graft::scene::StoreOptions wide;
   wide.scenes_root = dir.path();
   write(dir / "root" / "wide.json", R"({"format": "graft.manifest/1", "scenes": ["linked_meta/meta.json"],
-                                         "frames": {"scene0011_00": "linked_frames"}})");
+                                         "frames": {"scene0011_00": "links/scene0011_00"}})");
   const auto widened = SceneStore::load({dir / "root" / "wide.json"}, wide);
   EXPECT_TRUE(widened->failures().empty()) << widened->failures().front().message();
   ASSERT_TRUE(widened->find("scene0011_00"));
