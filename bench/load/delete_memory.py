@@ -17,6 +17,8 @@ import time
 import urllib.error
 import urllib.request
 
+from readiness import wait_until_ready
+
 build = sys.argv[1]
 objects = int(sys.argv[2]) if len(sys.argv) > 2 else 100000
 extra = sys.argv[3:]
@@ -61,12 +63,7 @@ def grid_scene(count):
 
 
 try:
-    while True:
-        try:
-            call("GET", "/ready")
-            break
-        except Exception:
-            time.sleep(0.05)
+    wait_until_ready(base)
     body = json.dumps(grid_scene(objects)).encode()
     curve = [rss_mb()]
     print(f"ready: RSS {curve[0]:.0f} MB, live versions {live_versions()}; "

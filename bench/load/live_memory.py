@@ -18,6 +18,8 @@ import tempfile
 import time
 import urllib.request
 
+from readiness import wait_until_ready
+
 build = sys.argv[1]
 binary = os.path.join(build, "server", "graft-server")
 floor_binary = os.path.join(build, "bench", "load-floor-server")
@@ -50,12 +52,7 @@ def live_versions():
 
 
 try:
-    while True:
-        try:
-            call("GET", "/ready")
-            break
-        except Exception:
-            time.sleep(0.05)
+    wait_until_ready(base)
     scene = json.load(open(sample))
     moved = json.loads(json.dumps(scene))
     moved["objects"][0]["box"]["center"][0] += 0.1

@@ -11,9 +11,10 @@ import json
 import os
 import subprocess
 import sys
-import time
 import urllib.error
 import urllib.request
+
+from readiness import wait_until_ready
 
 build = sys.argv[1]
 binary = os.path.join(build, "server", "graft-server")
@@ -57,12 +58,7 @@ cases = [
     ("REST appearance-order of every class", "/v1/scenes/apartment/appearance-order", {"classes": classes}),
 ]
 try:
-    while True:
-        try:
-            urllib.request.urlopen(base + "/ready", timeout=5)
-            break
-        except Exception:
-            time.sleep(0.05)
+    wait_until_ready(base)
     for name, path, document in cases:
         body = json.dumps(document).encode()
         assert len(body) <= 10240, (name, len(body))
