@@ -502,13 +502,26 @@ std::map<std::string, std::string> versions(const json& list) {
   return out;
 }
 
-TEST(LiveScenes, ReloadSwapsChangedKeepsFailedAndDropsRemoved) {
-  const fs::path scenes = make_temp_dir("live_reload_scenes");
+Reply admin_reload(httplib::Client& c) { return to_reply(c.Post("/v1/admin/reload", kAdmin, "", "application/json")); }
+
+// Two scene files in a folder of their own, served by a live server.
+struct ReloadSetup {
+  fs::path scenes;
+  Live live;
+};
+ReloadSetup start_reloadable(const std::string& name, const fs::path& scenes) {
+  fs::create_directories(scenes);
   write_json(scenes / "studio.json", studio_scene());
   write_json(scenes / "apartment.json", apartment_scene());
-  Live live = start_live("live_reload", scenes);
+  return ReloadSetup{scenes, start_live(name, scenes)};
+}
+
+TEST(LiveScenes, ReloadSwapsChangedKeepsFailedAndDropsRemoved) {
+  ReloadSetup setup = start_reloadable("live_reload", make_temp_dir("live_reload_scenes"));
+  const fs::path& scenes = setup.scenes;
+  Live& live = setup.live;
   httplib::Client& c = *live.client;
-  const auto reload = [&] { return to_reply(c.Post("/v1/admin/reload", kAdmin, "", "application/json")); };
+  const auto reload = [&] { return admin_reload(c); };
   const auto first = versions(get(c, "/v1/scenes").body);
 
   Reply report = reload();
@@ -546,13 +559,10 @@ TEST(LiveScenes, ReloadSwapsChangedKeepsFailedAndDropsRemoved) {
 // A configured folder or file that is briefly absent (an unmounted volume)
 // empties nothing: it is listed under failed and its scenes keep serving.
 TEST(LiveScenes, ReloadKeepsTheScenesOfAnAbsentPath) {
-  const fs::path mount = make_temp_dir("live_absent_scenes") / "volume";
-  fs::create_directories(mount);
-  write_json(mount / "studio.json", studio_scene());
-  write_json(mount / "apartment.json", apartment_scene());
-  Live live = start_live("live_absent", mount);
-  httplib::Client& c = *live.client;
-  const auto reload = [&] { return to_reply(c.Post("/v1/admin/reload", kAdmin, "", "application/json")); };
+  ReloadSetup setup = start_reloadable("live_absent", make_temp_dir("live_absent_scenes") / "volume");
+  const fs::path& mount = setup.scenes;
+  httplib::Client& c = *setup.live.client;
+  const auto reload = [&] { return admin_reload(c); };
   const auto first = versions(get(c, "/v1/scenes").body);
   ASSERT_EQ(first.size(), 2u);
 
