@@ -230,7 +230,7 @@ TEST(LiveScenes, AnUploadReadsNothingOutsideItsFolder) {
   const auto expect_confined = [&](const Reply& reply, const std::string& field, const std::string& what) {
     expect_error(reply, 400, "invalid_request_error", "");
     EXPECT_EQ(reply.body["error"]["details"]["field"], field) << what << ": " << reply.raw;
-    for (const std::string leak : {live.dir.string(), host.string(), std::string("SECRET"), std::string("last read"),
+    for (const std::string& leak : {live.dir.string(), host.string(), std::string("SECRET"), std::string("last read"),
                                    std::string("root:")})
       EXPECT_EQ(reply.raw.find(leak), std::string::npos) << what << " shows '" << leak << "': " << reply.raw;
   };
