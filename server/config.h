@@ -95,6 +95,7 @@ struct LiveSettings {
   double resync_s = 0;                 // full comparison with the store
   double store_timeout_s = 0;          // connect and each command
   double reconnect_max_s = 0;          // the reconnect backoff's cap
+  int malloc_arena_max = 0;            // allocator.h; 0 = the C library's default
 };
 
 // "limits": what the one JSON reader (json_input) accepts, per origin of the
@@ -111,6 +112,8 @@ struct Config {
   // Scene files or folders; relative ones are resolved against the config
   // file's folder. Empty: the bundled sample scene.
   std::vector<std::filesystem::path> scenes;
+  // Where a configured manifest may reach (scene_manifest.h); empty: its own folder.
+  std::filesystem::path scenes_root;
   std::map<std::string, std::string> synonyms;  // alias -> canonical class name
   // "ego": frame-retrieval defaults (paper Table A1), checked by the ego module
   // itself; requests override them with ego::Params::from_json(body, ego).

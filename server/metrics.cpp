@@ -169,6 +169,8 @@ std::string ServerMetrics::render() const {
     sample(out, "graft_scene_store_lag_seconds", "", std::to_string(store->lag_s));
     header(out, "graft_scene_store_reconnects_total", "counter", "Connections to the scene store made again after a loss.");
     sample(out, "graft_scene_store_reconnects_total", "", std::to_string(store->reconnects));
+  }
+
   header(out, "graft_http_connections_open", "gauge", "Client connections open (at most server.max_connections).");
   sample(out, "graft_http_connections_open", "", std::to_string(connections_.open.load(std::memory_order_relaxed)));
   static const char* const kRefusedSettings[] = {"server.max_connections", "server.max_connections_per_address"};

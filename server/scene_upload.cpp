@@ -1,10 +1,11 @@
 #include "scene_upload.h"
 
-#include <fstream>
+#include <cerrno>
 #include <random>
 #include <set>
 
 #include "common/error.h"
+#include "scene/confined_path.h"
 #include "scene/tar_archive.h"
 
 namespace graft::server {
@@ -39,6 +40,12 @@ void check_scene_id(const std::string& scene_id) {
   }
 }
 
+void check_image_path(const scene::Frame& frame, const std::string& pointer) {
+  if (frame.image_path.empty()) return;
+  if (const auto problem = scene::lexical_confinement_problem(frame.image_path))
+    throw json_input::InputError(pointer + "/image", "the image path " + *problem);
+}
+
 namespace {
 
 std::string relative_text(const std::string& path, const fs::path& folder) {
@@ -68,8 +75,17 @@ std::shared_ptr<SceneFolder> new_folder(const UploadSettings& settings, const st
     const fs::path path = parent / ("v" + std::to_string(counter) + tail);
     if (fs::create_directory(path, ec)) return std::make_shared<SceneFolder>(path);
   }
+  if (ec.value() == ENOSPC || ec.value() == EDQUOT) {
+    throw Error(ErrorKind::InsufficientStorage, "no room for the upload in the data directory (live.data_dir)");
+  }
   throw Error(ErrorKind::Internal, "cannot create a folder for the scene under the data directory (live.data_dir): " +
                                        (ec ? ec.message() : std::string("name taken")));
+}
+
+// Frame images are served from the upload's folder only: one named outside
+// it is refused now, naming the frame, rather than at its first GET.
+void check_image_paths(const scene::Scene& scene, const std::string& pointer) {
+  for (size_t i = 0; i < scene.frames.size(); ++i) check_image_path(scene.frames[i], pointer + "/" + std::to_string(i));
 }
 
 // The archive's one scene file at its top level (what a folder walk would load).
@@ -87,12 +103,6 @@ fs::path entry_point(const std::vector<scene::TarFile>& files, const fs::path& f
               "the archive must hold exactly one scene file (*.json or *.house) at its top level; it holds " +
                   (listed.empty() ? std::string("none") : (candidates.empty() ? "only " : "") + listed),
               nlohmann::json{{"top_level_files", candidates.empty() ? top : candidates}});
-}
-
-void write_file(const fs::path& path, std::string_view bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  if (!out) throw Error(ErrorKind::Internal, "cannot write the upload under the data directory (live.data_dir)");
 }
 
 }  // namespace
@@ -122,11 +132,13 @@ StagedScene stage_scene(const std::string& scene_id, std::string_view body, bool
     limits.max_total_bytes = settings.max_scene_bytes;
     file = entry_point(scene::extract_tar(body, folder->path() / "scene", limits), folder->path() / "scene");
   } else {
-    fs::create_directory(folder->path() / "scene");
+    scene::write_new_file(folder->path() / "scene", scene_id + ".json", body);
     file = folder->path() / "scene" / (scene_id + ".json");
-    write_file(file, body);
   }
-  scene::ParsedFile parsed = scene::load_ready_scenes(file, settings.store);
+  // Whatever the document names stays inside the upload (confined_path.h).
+  scene::StoreOptions confined = settings.store;
+  confined.scenes_root = folder->path() / "scene";
+  scene::ParsedFile parsed = scene::load_ready_scenes(file, confined);
   if (!parsed.failures.empty()) throw load_refusal(parsed.failures.front(), folder->path() / "scene");
   if (parsed.scenes.size() != 1) {
     std::string ids;
@@ -135,6 +147,7 @@ StagedScene stage_scene(const std::string& scene_id, std::string_view body, bool
                                                " scenes" + (ids.empty() ? "" : " (" + ids + (parsed.scenes.size() > 5 ? ", ..." : "") + ")") +
                                                "; a PUT carries exactly one");
   }
+  check_image_paths(parsed.scenes.front(), "/frames");
   StagedScene staged{std::move(parsed.scenes.front()), std::move(folder)};
   staged.scene.id = scene_id;  // the path names the scene, whatever the document calls it
   return staged;
@@ -158,6 +171,7 @@ FramesUpload read_frames_upload(std::string_view body, bool tar, const json_inpu
   const json_input::Reader root(parsed);
   root.allow_only({"frames"});
   upload.frames = scene::parse_frames(root.field("frames"));
+  for (size_t i = 0; i < upload.frames.size(); ++i) check_image_path(upload.frames[i], "/frames/" + std::to_string(i));
   upload.frames_json = parsed["frames"].dump();
   return upload;
 }

@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "scene/posed_frames.h"
 #include "scene/scene.h"
@@ -192,6 +193,54 @@ TEST(SceneManifest, BadEntriesAreListedAndTheRestLoads) {
   const auto typo = SceneStore::load({dir / "typo.json"}, {});
   ASSERT_EQ(typo->failures().size(), 1u);
   EXPECT_EQ(typo->failures()[0].json_path, "/scene");
+}
+
+// A manifest reaches nothing outside its folder (or the scenes_root it lies
+// in): absolute paths, '..' and symbolic links out are failures naming the
+// entry's pointer, and the file behind them is never read.
+TEST(SceneManifest, PathsStayInsideTheManifestsFolder) {
+  graft::testing::TempDir dir;
+  write_meta(dir / "outside" / "meta.json");
+  write_scannet(dir / "outside" / "scene0011_00");
+  write_meta(dir / "root" / "meta.json");
+  // Relative links: an absolute one never resolves beneath a folder (RESOLVE_BENEATH refuses it).
+  fs::create_directories(dir / "root" / "links");  // the link keeps the scan's name (ScanNet reads <scan>.txt)
+  fs::create_directory_symlink("../../outside/scene0011_00", dir / "root" / "links" / "scene0011_00");
+  fs::create_directory_symlink("../outside", dir / "root" / "linked_meta");
+  fs::create_directory_symlink(dir / "root", dir / "root" / "absolute_link");
+  write(dir / "root" / "scenes.json",
+        R"({"format": "graft.manifest/1",
+            "scenes": ["/etc/passwd", "../outside/meta.json", "linked_meta/meta.json", "meta.json",
+                       "absolute_link/meta.json"],
+            "frames": {"scene0011_00": "links/scene0011_00", "scene0012_00": "/proc/self"}})");
+  const auto store = SceneStore::load({dir / "root" / "scenes.json"}, {});
+  std::map<std::string, std::string> failed;  // pointer -> problem
+  for (const auto& f : store->failures()) failed[f.json_path] += f.problem;
+  EXPECT_NE(failed["/scenes/0"].find("is absolute"), std::string::npos) << failed["/scenes/0"];
+  EXPECT_NE(failed["/scenes/1"].find("leaves the folder"), std::string::npos) << failed["/scenes/1"];
+  EXPECT_NE(failed["/scenes/2"].find("through a symbolic link"), std::string::npos) << failed["/scenes/2"];
+  EXPECT_NE(failed["/frames/scene0011_00"].find("through a symbolic link"), std::string::npos);
+  EXPECT_NE(failed["/frames/scene0012_00"].find("is absolute"), std::string::npos);
+  EXPECT_FALSE(failed.count("/scenes/3")) << "its own meta.json loads";
+  EXPECT_NE(failed["/scenes/4"].find("through a symbolic link"), std::string::npos) << failed["/scenes/4"];
+  // The scenes whose frames were refused do not load.
+  EXPECT_FALSE(store->find("scene0011_00"));
+  EXPECT_FALSE(store->find("scene0012_00"));
+
+  // An operator's scenes_root above both folders lets the links resolve, inside it.
+  graft::scene::StoreOptions wide;
+  wide.scenes_root = dir.path();
+  write(dir / "root" / "wide.json", R"({"format": "graft.manifest/1", "scenes": ["linked_meta/meta.json"],
+                                         "frames": {"scene0011_00": "links/scene0011_00"}})");
+  const auto widened = SceneStore::load({dir / "root" / "wide.json"}, wide);
+  EXPECT_TRUE(widened->failures().empty()) << widened->failures().front().message();
+  ASSERT_TRUE(widened->find("scene0011_00"));
+  EXPECT_EQ(widened->get("scene0011_00")->frames.size(), 2u);
+  // Still nothing outside scenes_root itself.
+  write(dir / "root" / "wider.json", R"({"format": "graft.manifest/1", "scenes": ["../../meta.json"]})");
+  const auto wider = SceneStore::load({dir / "root" / "wider.json"}, wide);
+  ASSERT_EQ(wider->failures().size(), 1u);
+  EXPECT_NE(wider->failures()[0].problem.find("leaves the folder"), std::string::npos);
 }
 
 }  // namespace

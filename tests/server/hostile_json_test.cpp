@@ -144,6 +144,12 @@ std::vector<Case> client_cases() {
        400, kInvalid, "/facing_mode", "must be a string, got integer"},
       {"bev: unknown field", kRoute, R"({"start":"sofa","facing":"table","target":"stove","via":["x"]})", 400,
        kInvalid, "/via", "unknown field"},
+      {"bev: a canvas over the cap costs nothing", kRoute,
+       R"({"start":"sofa","facing":"table","target":"stove","width":4096,"height":4096})", 400, kInvalid, "/width",
+       "between 128 and 2048 pixels (the limit bev.max_width)"},
+      {"bev: a tall canvas over the cap", kDirection,
+       R"({"standing":"table","facing":"sofa","target":"stove","width":640,"height":2049})", 400, kInvalid, "/height",
+       "bev.max_height"},
 
       // Ego: frames/rank and appearance-order.
       {"ego: params nested 60,000 deep", kRank, R"({"classes":["sofa"],"params":)" + nested(kDeep) + "}", 400,
@@ -255,7 +261,7 @@ class HostileJsonTest : public ::testing::Test {
     write_json(*dir_ / "scenes" / "apartment.json", apartment_scene());
     mock_ = new mock_model::MockProcess();
     write_config(*dir_ / "graft.json",
-                 {{"model", {{"base_url", mock_->base_url()}, {"model", "mock-vlm"}, {"timeout_s", 5},
+                 {{"model", {{"base_url", mock_->base_url()}, {"model", "mock-vlm"}, {"timeout_s", 5}, {"attempt_timeout_s", 5},
                              {"retries", 0}, {"api_key_env", "GRAFT_TEST_UNSET_KEY"}}}});
     server_ = new ServerProcess({GRAFT_SERVER_BINARY, "--config", (*dir_ / "graft.json").string(), "--scenes",
                                  (*dir_ / "scenes").string(), "--port", "0"},
