@@ -155,6 +155,19 @@ std::string read_text_file(const std::filesystem::path& file) {
   return text.str();
 }
 
+std::optional<std::filesystem::path> resolve_inside(const std::filesystem::path& folder,
+                                                    const std::string& relative) {
+  if (relative.empty()) return std::nullopt;
+  std::error_code ec;
+  const auto base = std::filesystem::canonical(folder, ec);
+  if (ec) return std::nullopt;
+  const auto path = std::filesystem::canonical(base / relative, ec);
+  if (ec || !std::filesystem::is_regular_file(path, ec)) return std::nullopt;
+  const auto rel = path.lexically_relative(base);
+  if (rel.empty() || *rel.begin() == "..") return std::nullopt;
+  return path;
+}
+
 std::string image_if_present(const std::filesystem::path& folder, const std::string& relative) {
   std::error_code ec;
   return std::filesystem::is_regular_file(folder / relative, ec) ? relative : "";

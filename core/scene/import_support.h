@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -73,6 +74,11 @@ void for_each_record(std::string_view text, const std::filesystem::path& file, s
 
 // A whole file; SceneFormatError naming it when it cannot be read.
 std::string read_text_file(const std::filesystem::path& file);
+
+// `relative` resolved beneath `folder` through symlinks, when it names a
+// regular file there; nothing when it is absent or resolves outside.
+std::optional<std::filesystem::path> resolve_inside(const std::filesystem::path& folder,
+                                                    const std::string& relative);
 
 // `relative` when it names a regular file inside `folder`, else "" (a frame
 // whose image is absent is still a posed frame).

@@ -99,15 +99,14 @@ const Frame* Scene::find_frame(int frame_index) const {
 }
 
 std::optional<std::filesystem::path> Scene::resolve_inside(const std::string& relative_path) const {
-  if (relative_path.empty()) return std::nullopt;
-  std::error_code ec;
-  const auto base = std::filesystem::canonical(base_dir.empty() ? "." : base_dir, ec);
-  if (ec) return std::nullopt;
-  const auto path = std::filesystem::canonical(base / relative_path, ec);
-  if (ec || !std::filesystem::is_regular_file(path, ec)) return std::nullopt;
-  const auto rel = path.lexically_relative(base);
-  if (rel.empty() || *rel.begin() == "..") return std::nullopt;
-  return path;
+  return detail::resolve_inside(base_dir.empty() ? "." : base_dir, relative_path);
+}
+
+nlohmann::json Perception::to_json() const {
+  nlohmann::json out = {{"setting", setting}};
+  if (!detector.empty()) out["detector"] = detector;
+  if (!parameters.empty()) out["parameters"] = parameters;
+  return out;
 }
 
 std::vector<std::string> Scene::resolve_class_keys(const std::string& name) const {

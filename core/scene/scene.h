@@ -107,6 +107,16 @@ struct SceneVersion {
 // The frame indices that show one object (its V_i), in frame order.
 using VisibleFrames = ChunkedSequence<int>;
 
+// How the graph's objects were obtained, as the paper's tables tell runs
+// apart: "ground_truth" (annotations) or "detected" (a detector's output, see
+// scene/detections.h), with the detector and the settings that filtered it.
+struct Perception {
+  std::string setting = "ground_truth";
+  std::string detector;                                   // e.g. "mask3d"; empty for ground truth
+  nlohmann::json parameters = nlohmann::json::object();  // thresholds, label space, counts
+  nlohmann::json to_json() const;
+};
+
 // Copying a Scene copies no node, frame or index: the layers, frames,
 // visible-frame sets and indexes are implicitly shared (common/implicit_sharing.h),
 // so a new version that only appends frames shares everything else with the
@@ -119,6 +129,7 @@ struct Scene {
   std::filesystem::path source_file;
   std::filesystem::path base_dir;  // folder that image paths are relative to
   std::string dataset;          // free text, e.g. "scannet"
+  Perception perception;
   std::optional<BuildingNode> building;
   SharedVector<FloorNode> floors;
   SharedVector<RoomNode> rooms;

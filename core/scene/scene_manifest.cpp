@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "scene/detections.h"
 #include "scene/posed_frames.h"
 
 namespace graft::scene {
@@ -16,10 +17,12 @@ bool is_scene_manifest(const nlohmann::json& document) {
 ParsedFile read_scene_manifest(const nlohmann::json& document, const fs::path& file, size_t max_lines,
                                const std::function<ParsedFile(const fs::path&)>& read_listed) {
   const Reader root(document);
-  root.allow_only({"format", "scenes", "frames"});
+  root.allow_only({"format", "scenes", "detections", "frames"});
   const fs::path base = file.parent_path();
   ParsedFile parsed;
-  const Reader scenes = root.field("scenes");
+  // A manifest of detections alone lists no scene files.
+  static const nlohmann::json kNoScenes = nlohmann::json::array();
+  const Reader scenes = root.has("detections") && !root.has("scenes") ? Reader(kNoScenes, "/scenes") : root.field("scenes");
   for (size_t i = 0; i < scenes.size(); ++i) {
     try {
       ParsedFile one = read_listed(base / scenes.at(i).nonempty_string());
@@ -27,6 +30,17 @@ ParsedFile read_scene_manifest(const nlohmann::json& document, const fs::path& f
       parsed.failures.insert(parsed.failures.end(), one.failures.begin(), one.failures.end());
     } catch (const SceneFormatError& e) {
       parsed.failures.push_back(e.failure());
+    }
+  }
+  if (root.has("detections")) {
+    for (const auto& [scene_id, entry] : root.field("detections").members()) {
+      try {
+        parsed.scenes.push_back(read_detected_scene(entry, scene_id, file, max_lines));
+      } catch (const SceneFormatError& e) {
+        parsed.failures.push_back(e.failure());
+      } catch (const json_input::InputError& e) {
+        parsed.failures.push_back(LoadFailure{file.string(), e.where(), e.problem()});
+      }
     }
   }
   if (!root.has("frames")) return parsed;

@@ -5,6 +5,13 @@
 //    "scenes": ["meta/scannet_meta_info_val.json"],
 //    "frames": {"scene0011_00": "scannet/scene0011_00"}}
 //
+// "detections" builds scenes from a detector's output instead (scene id ->
+// entry, see read_detected_scene in scene/detections.h), e.g.
+//    "detections": {"scene0011_00": {"kind": "mask3d", "predictions":
+//      "mask3d/scene0011_00.txt", "mesh": "scans/scene0011_00_vh_clean_2.ply",
+//      "label_space": "scannet200"}}
+// ("scenes" may then be left out); frames attach to those scenes too.
+//
 // Paths are relative to the manifest. Each frames folder is read as its
 // dataset's tools export it (posed_frames.h) and becomes the scene's folder:
 // frame images resolve, and are served, only inside it. A listed file that
