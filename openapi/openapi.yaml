@@ -2513,7 +2513,7 @@ components:
     SceneFacts:
       type: object
       description: What the scene list and the scene detail both say about a scene.
-      required: [id, version, format, dataset, objects, frames]
+      required: [id, version, format, dataset, objects, frames, perception]
       properties:
         id:
           type: string
@@ -2522,7 +2522,9 @@ components:
         format:
           type: string
           description: The format the scene was loaded from.
-          enum: [graft.scene/1, vsibench.meta, spark_dsg.json, mp3d.house]
+          enum: [graft.scene/1, vsibench.meta, spark_dsg.json, mp3d.house, detections.mask3d, detections.mmdet3d]
+        perception:
+          $ref: '#/components/schemas/Perception'
         dataset:
           type: string
         objects:
@@ -2531,6 +2533,29 @@ components:
         frames:
           type: integer
           description: Posed frame count.
+
+    Perception:
+      type: object
+      description: |
+        How the graph's objects were obtained, as the paper's tables tell
+        runs apart: `ground_truth` (annotations) or `detected` (a
+        detector's output through a manifest's `detections`).
+      required: [setting]
+      properties:
+        setting:
+          type: string
+          enum: [ground_truth, detected]
+        detector:
+          type: string
+          enum: [mask3d, mmdet3d]
+        parameters:
+          type: object
+          description: |
+            The label space, score threshold, NMS IoU, trim gap and room
+            cell size used, and how many detections were read, dropped
+            under the threshold, dropped as structure (wall, floor,
+            ceiling), removed as duplicates, and kept as objects.
+          additionalProperties: true
 
     SceneSummary:
       allOf:

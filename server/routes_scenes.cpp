@@ -17,7 +17,8 @@ json scene_summary(const scene::Scene& scene) {
           {"dataset", scene.dataset},
           {"objects", scene.objects.size()},
           {"rooms", scene.rooms.size()},
-          {"frames", scene.frames.size()}};
+          {"frames", scene.frames.size()},
+          {"perception", scene.perception.to_json()}};
 }
 
 json scene_detail(const scene::Scene& scene) {

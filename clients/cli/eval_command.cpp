@@ -10,6 +10,7 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <set>
 #include <stdexcept>
 #include <thread>
 
@@ -35,6 +36,27 @@ struct EvalQuestion {
   std::string scene, question, question_type, ground_truth, question_id;
   std::vector<std::string> options, answers;
 };
+
+// The perception setting of the questions' scenes as the server reports it
+// (GET /v1/scenes): "setting" is ground_truth, detected, or mixed when the
+// scenes differ; "scenes" maps each scene to its perception object.
+json perception_of(const Options& o, const std::vector<EvalQuestion>& questions) {
+  ServerClient client(o);
+  const Reply list = client.get("/v1/scenes");
+  json scenes = json::object();
+  std::set<std::string> settings;
+  if (list.status == 200 && list.body.contains("scenes")) {
+    for (const json& scene : list.body["scenes"]) {
+      const std::string id = scene.value("id", "");
+      const bool asked = std::any_of(questions.begin(), questions.end(), [&](const EvalQuestion& q) { return q.scene == id; });
+      if (!asked || !scene.contains("perception")) continue;
+      scenes[id] = scene["perception"];
+      settings.insert(scene["perception"].value("setting", "ground_truth"));
+    }
+  }
+  const std::string setting = settings.empty() ? "unknown" : settings.size() == 1 ? *settings.begin() : "mixed";
+  return {{"setting", setting}, {"scenes", scenes}};
+}
 
 std::vector<EvalQuestion> load_questions(const Options& o) {
   std::vector<EvalQuestion> out;
@@ -317,15 +339,17 @@ int run_eval(const Options& given) {
   std::cout << "unresolved phrases (" << unresolved.size() << "):";
   for (const auto& [phrase, n] : unresolved) std::cout << " '" << phrase << "' x" << n;
   std::cout << "\n";
+  const json perception = perception_of(o, questions);
+  std::cout << "perception: " << perception["setting"].get<std::string>() << "\n";
   const json config = {{"server", o.server},           {"backbone", o.backbone}, {"routing", o.routing},
                        {"method", o.method},           {"k", o.k},               {"concurrency", o.concurrency},
-                       {"questions", o.positional}};
+                       {"questions", o.positional},    {"perception", perception["setting"]}};
   if (!o.output.empty()) {
     results["n-samples"] = {{o.benchmark, {{"original", questions.size()}, {"effective", questions.size()}}}};
     results["config"] = config;
     results["graft"] = {{"errors", errors}, {"needs_model", needs_model}, {"seconds", seconds},
                         {"asked", progress.asked()}, {"questions_per_second", rate},
-                        {"unresolved_phrases", unresolved}};
+                        {"unresolved_phrases", unresolved}, {"perception", perception["scenes"]}};
     write_json(fs::path(o.output) / "results.json", results);
     std::cerr << "results in " << (fs::path(o.output) / "results.json").string() << " and " << samples_path.string()
               << "\n";
@@ -334,6 +358,7 @@ int run_eval(const Options& given) {
     legacy["backbone"] = o.backbone;
     legacy["routing"] = o.routing;
     legacy["method"] = o.method;
+    legacy["perception"] = perception;
     legacy["needs_model"] = needs_model;
     legacy["errors"] = errors;
     legacy["unresolved_phrases"] = unresolved;

@@ -67,7 +67,10 @@ Run read_run(const std::string& given, std::string& benchmark) {
   const json config = doc.value("config", json::object());
   run.label = path.parent_path().filename().string();
   if (run.label.empty()) run.label = path.stem().string();
-  run.label += " (" + config.value("backbone", std::string("?")) + ", " + config.value("method", std::string("?")) + ")";
+  run.label += " (" + config.value("backbone", std::string("?")) + ", " + config.value("method", std::string("?"));
+  // Ground-truth and realistic-perception runs side by side, as the paper's tables.
+  if (config.contains("perception")) run.label += ", " + config.value("perception", std::string("?"));
+  run.label += ")";
   for (const auto& [key, value] : by_benchmark.begin()->items()) {
     const std::string bare = key.substr(0, key.rfind(",none"));
     if (value.is_number()) run.percent[bare] = value.get<double>();

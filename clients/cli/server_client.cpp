@@ -27,6 +27,14 @@ Reply ServerClient::post(const std::string& path, const nlohmann::json& body) {
   return reply;
 }
 
+Reply ServerClient::get(const std::string& path) {
+  auto res = client_.Get(path.c_str());
+  if (!res) {
+    return {0, {{"error", {{"message", "cannot reach the server: " + httplib::to_string(res.error())}}}}, -1};
+  }
+  return {res->status, nlohmann::json::parse(res->body, nullptr, false), -1};
+}
+
 nlohmann::json answer_request(const Options& o, const std::string& scene, const std::string& question,
                               const nlohmann::json& options) {
   nlohmann::json body = {{"scene_id", scene},   {"question", question}, {"backbone", o.backbone},

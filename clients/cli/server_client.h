@@ -21,6 +21,7 @@ class ServerClient {
  public:
   explicit ServerClient(const Options& options);
   Reply post(const std::string& path, const nlohmann::json& body);
+  Reply get(const std::string& path);
 
  private:
   httplib::Client client_;

@@ -145,6 +145,19 @@ Scene parse_native(const nlohmann::json& document, const std::filesystem::path& 
   scene.base_dir = file.parent_path();
   scene.id = root.field("scene_id").nonempty_string();
   if (root.has("dataset")) scene.dataset = root.field("dataset").string();
+  if (root.has("perception")) {
+    const Reader perception = root.field("perception");
+    perception.allow_only({"setting", "detector", "parameters"});
+    scene.perception.setting = perception.field("setting").string();
+    if (scene.perception.setting != "ground_truth" && scene.perception.setting != "detected") {
+      perception.field("setting").fail("must be \"ground_truth\" or \"detected\"");
+    }
+    if (perception.has("detector")) scene.perception.detector = perception.field("detector").string();
+    if (perception.has("parameters")) {
+      perception.field("parameters").expect_object();
+      scene.perception.parameters = perception.field("parameters").value();
+    }
+  }
 
   LayerOfId layer_of;
   if (root.has("building")) {
@@ -239,6 +252,7 @@ nlohmann::json vec_json(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 nlohmann::json to_native_json(const Scene& scene) {
   nlohmann::json out = {{"format", "graft.scene/1"}, {"scene_id", scene.id}};
   if (!scene.dataset.empty()) out["dataset"] = scene.dataset;
+  if (scene.perception.setting != "ground_truth") out["perception"] = scene.perception.to_json();
   if (scene.building) {
     out["building"] = {{"id", scene.building->id},
                        {"class", scene.building->label},

@@ -13,6 +13,11 @@ namespace {
 using detail::TextRecord;
 
 constexpr size_t kMaxHeaderBytes = 64 * 1024;
+// Coordinates are metres of a reconstruction: beyond this one is corrupt (and
+// would overflow the box and grid arithmetic).
+constexpr double kMaxCoordinate = 1e6;
+
+bool usable(const Vec3& p) { return p.allFinite() && p.cwiseAbs().maxCoeff() <= kMaxCoordinate; }
 
 enum class Scalar { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
 
@@ -210,8 +215,9 @@ std::vector<Vec3> read_binary(const Header& header, std::string_view bytes, cons
         }
       }
       if (!vertices) continue;
-      if (!p.allFinite()) {
-        throw SceneFormatError(LoadFailure{file.string(), "", "vertex " + std::to_string(i) + " is not finite"});
+      if (!usable(p)) {
+        throw SceneFormatError(LoadFailure{file.string(), "", "vertex " + std::to_string(i) +
+                                                                  " is not finite or lies beyond 1e6 m"});
       }
       out.push_back(p);
     }
@@ -255,6 +261,7 @@ std::vector<Vec3> read_ascii(const Header& header, std::string_view bytes, const
         ++field;
       }
       r.require(field);
+      if (!usable(p)) r.fail("the vertex lies beyond 1e6 m");
       out.push_back(p);
     }
     if (vertices) return out;

@@ -4,7 +4,8 @@
 // and `property` lines, `end_header`), then each element's records in order.
 // The `vertex` element must have scalar x, y and z properties of any PLY
 // scalar type; other properties, and elements before it (lists included),
-// are skipped; elements after it are not read.
+// are skipped; elements after it are not read. Coordinates must be finite
+// and within 1e6 m of the origin.
 //
 // A small reader rather than a library: Debian's libopen3d-dev (the one
 // maintained PLY reader there, with PCL's) would pull Open3D and its

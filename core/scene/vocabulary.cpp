@@ -144,6 +144,8 @@ ClassVocabulary ClassVocabulary::with_default_synonyms() {
       {"loveseat", "sofa"},
       {"love seat", "sofa"},
       {"fire place", "fireplace"},
+      // Detector class names (UniDet3D's ARKitScenes and MultiScan lists).
+      {"tv monitor", "tv"},
   });
 }
 

@@ -119,6 +119,7 @@ TEST_F(EvalScanqa, ModelBackboneReadsTwoRetrievedFramesPerQuestion) {
   EXPECT_DOUBLE_EQ(results["results_percent"]["scanqa"]["EM@1,none"].get<double>(), 25.0);
   EXPECT_EQ(results["results"]["scanqa"]["METEOR_stages,none"], "exact+stem");
   EXPECT_EQ(results["config"]["concurrency"], 4);
+  EXPECT_EQ(results["config"]["perception"], "ground_truth");  // the server's scenes are annotation graphs
   EXPECT_EQ(results["n-samples"]["scanqa"]["original"], 4);
 }
 

@@ -27,17 +27,31 @@ std::string read_text(const fs::path& path) {
 }
 
 // A results.json as `graft eval --output` writes it.
-void write_results(const fs::path& dir, const std::string& benchmark, const json& percent, const std::string& backbone) {
+void write_results(const fs::path& dir, const std::string& benchmark, const json& percent, const std::string& backbone,
+                   const std::string& perception = "") {
   fs::create_directories(dir);
   json fraction = json::object(), prefixed = json::object();
   for (const auto& [key, value] : percent.items()) {
     prefixed[key + ",none"] = value;
     fraction[key + ",none"] = value.get<double>() / 100;
   }
+  json config = {{"backbone", backbone}, {"method", "graft"}};
+  if (!perception.empty()) config["perception"] = perception;
   std::ofstream(dir / "results.json") << json({{"results", {{benchmark, fraction}}},
                                                {"results_percent", {{benchmark, prefixed}}},
-                                               {"config", {{"backbone", backbone}, {"method", "graft"}}}})
+                                               {"config", config}})
                                              .dump();
+}
+
+// Runs on ground-truth and on detected graphs are told apart, as the paper's tables.
+TEST(GraftReport, RunsSayTheirPerceptionSetting) {
+  const TempDir temp("graft-report");
+  write_results(temp / "gt", "vsibench", {{"object_counting_mra", 90.0}}, "rules", "ground_truth");
+  write_results(temp / "det", "vsibench", {{"object_counting_mra", 60.0}}, "rules", "detected");
+  const CliResult run = graft_report({"--output", (temp / "out").string(), (temp / "gt").string(), (temp / "det").string()});
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.out.find("| gt (rules, graft, ground_truth) | 90.0 |"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("| det (rules, graft, detected) | 60.0 |"), std::string::npos) << run.out;
 }
 
 TEST(GraftReport, TwoRunsAndThePapersRow) {

@@ -205,6 +205,11 @@ TEST(Detections, Mask3dThroughTheManifestFromAnAsciiPly) {
   ASSERT_TRUE(scene->rooms[0].floor_area.has_value());
   EXPECT_NEAR(*scene->rooms[0].floor_area, 61 * 41 * 0.01, 1e-9);
   EXPECT_EQ(scene->get_object("chair_1").room_id, scene->rooms[0].id);
+
+  // The native document keeps the provenance.
+  const auto again = graft::scene::parse_scenes(graft::scene::to_native_json(*scene), dir / "again.json");
+  ASSERT_EQ(again.scenes.size(), 1u);
+  EXPECT_EQ(again.scenes[0].perception.to_json(), scene->perception.to_json());
 }
 
 TEST(Detections, Mask3dFromABinaryPlyGivesTheSameBoxes) {

@@ -7,6 +7,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <fstream>
 #include <memory>
 #include <regex>
 
@@ -123,6 +124,7 @@ TEST_F(ServerTest, SceneDetailHasRoomsClassesAndFrames) {
   ASSERT_EQ(r.status, 200) << r.raw;
   EXPECT_EQ(r.body["id"], "test_apartment");
   EXPECT_EQ(r.body["frames"], 2);
+  EXPECT_EQ(r.body["perception"], json({{"setting", "ground_truth"}}));
   ASSERT_EQ(r.body["rooms"].size(), 2u);
   EXPECT_EQ(r.body["rooms"][0]["id"], "living");
   EXPECT_EQ(r.body["rooms"][0]["floor_id"], "f1");
@@ -502,6 +504,39 @@ TEST(ServerCommandLine, PortInUseExits1) {
                         output, 20),
             1);
   EXPECT_NE(output.find("cannot listen"), std::string::npos) << output;
+}
+
+// A scene built from a detector's boxes (a manifest's "detections") is served
+// like any other, and says how it was built.
+TEST(DetectedScenes, ServeTheirPerceptionAndAnswerTools) {
+  const fs::path dir = make_temp_dir("detected");
+  fs::create_directories(dir / "scenes" / "preds");
+  std::ofstream(dir / "scenes" / "preds" / "scene0002_00.json")
+      << R"({"labels_3d": [2, 2, 4], "scores_3d": [0.9, 0.8, 0.7],
+             "bboxes_3d": [[1, 2, 0, 0.6, 0.4, 0.8, 0], [3, 2, 0, 0.6, 0.4, 0.8, 0], [2, 0, 0, 1.2, 0.8, 0.7, 0]],
+             "box_type_3d": "Depth"})";
+  std::ofstream(dir / "scenes" / "manifest.json")
+      << R"({"format": "graft.manifest/1", "detections": {"scene0002_00": {"kind": "mmdet3d",
+             "predictions": "preds/scene0002_00.json", "label_space": "unidet3d_scannet", "score_threshold": 0.3}}})";
+  write_config(dir / "graft.json", json::object());
+  const auto server = start_ready_server(dir / "graft.json", dir / "scenes", dir);
+  httplib::Client client("127.0.0.1", server->port());
+  const Reply r = get(client, "/v1/scenes/scene0002_00");
+  ASSERT_EQ(r.status, 200) << r.raw;
+  EXPECT_EQ(r.body["format"], "detections.mmdet3d");
+  EXPECT_EQ(r.body["perception"]["setting"], "detected");
+  EXPECT_EQ(r.body["perception"]["detector"], "mmdet3d");
+  EXPECT_EQ(r.body["perception"]["parameters"]["score_threshold"], 0.3);
+  EXPECT_EQ(r.body["perception"]["parameters"]["objects"], 3);
+  const Reply distance = post(client, "/v1/scenes/scene0002_00/tools/distance",
+                              json{{"class_a", "chair_1"}, {"class_b", "chair_2"}});
+  ASSERT_EQ(distance.status, 200) << distance.raw;
+  EXPECT_NEAR(distance.body["result"]["distance"].get<double>(), 1.4, 1e-9);  // centres 2 m apart, 0.6 m wide
+  // The native graph keeps the provenance, so a PUT of it stays "detected".
+  const Reply graph = get(client, "/v1/scenes/scene0002_00/graph");
+  ASSERT_EQ(graph.status, 200) << graph.raw;
+  EXPECT_EQ(graph.body["perception"]["setting"], "detected");
+  fs::remove_all(dir);
 }
 
 }  // namespace
