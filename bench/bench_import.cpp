@@ -174,6 +174,100 @@ void BM_LoadManifestScanNetPP1000Frames(benchmark::State& state) {
 }
 BENCHMARK(BM_LoadManifestScanNetPP1000Frames)->Unit(benchmark::kMillisecond);
 
+// Realistic perception: a manifest's Mask3D detections over a 100,000-vertex
+// reconstruction, as ScanNet's _vh_clean_2.ply is laid out (float x y z, uchar
+// colours, then 200,000 faces the reader never reaches), in binary or ASCII,
+// with 50 instance masks of 2,000 vertices each (one 0/1 line per vertex).
+fs::path write_mask3d_scene(const fs::path& dir, bool binary) {
+  constexpr int kVertices = 100000, kFaces = 200000, kMasks = 50, kPerMask = 2000;
+  std::mt19937 rng(20261222);
+  std::uniform_real_distribution<float> room(0.0f, 8.0f), height(0.0f, 2.5f);
+  std::string ply = std::string("ply\nformat ") + (binary ? "binary_little_endian" : "ascii") +
+                    " 1.0\nelement vertex " + std::to_string(kVertices) +
+                    "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar green\n"
+                    "property uchar blue\nelement face " + std::to_string(kFaces) +
+                    "\nproperty list uchar int vertex_indices\nend_header\n";
+  char line[96];
+  for (int i = 0; i < kVertices; ++i) {
+    // Each mask's vertices are a 0.5 m cluster on a 0.6 m grid (no two
+    // overlap); the rest are the room's surfaces.
+    const int mask = i / kPerMask;
+    float p[3] = {room(rng), room(rng), height(rng)};
+    if (mask < kMasks) {
+      p[0] = 0.6f * (mask % 10) + 0.5f * (room(rng) / 8.0f);
+      p[1] = 0.6f * (mask / 10) + 0.5f * (room(rng) / 8.0f);
+      p[2] = 0.5f * (height(rng) / 2.5f);
+    }
+    const unsigned char rgb[3] = {120, 130, 140};
+    if (binary) {
+      ply.append(reinterpret_cast<const char*>(p), sizeof p);  // the benchmark machine is little-endian
+      ply.append(reinterpret_cast<const char*>(rgb), sizeof rgb);
+    } else {
+      std::snprintf(line, sizeof line, "%.6f %.6f %.6f 120 130 140\n", p[0], p[1], p[2]);
+      ply += line;
+    }
+  }
+  for (int f = 0; f < kFaces; ++f) {
+    const int v[3] = {f % kVertices, (f + 1) % kVertices, (f + 2) % kVertices};
+    if (binary) {
+      ply.push_back(3);
+      ply.append(reinterpret_cast<const char*>(v), sizeof v);
+    } else {
+      std::snprintf(line, sizeof line, "3 %d %d %d\n", v[0], v[1], v[2]);
+      ply += line;
+    }
+  }
+  write(dir / "scene0000_00_vh_clean_2.ply", ply);
+  std::string list;
+  for (int m = 0; m < kMasks; ++m) {
+    std::string bits;
+    bits.reserve(2 * kVertices);
+    for (int i = 0; i < kVertices; ++i) bits += (i / kPerMask == m) ? "1\n" : "0\n";
+    write(dir / "pred_mask" / ("scene0000_00_" + std::to_string(m) + ".txt"), bits);
+    list += "pred_mask/scene0000_00_" + std::to_string(m) + ".txt 5 0.9\n";
+  }
+  write(dir / "scene0000_00.txt", list);
+  write(dir / "manifest.json",
+        R"({"format": "graft.manifest/1", "detections": {"scene0000_00": {"kind": "mask3d",
+            "predictions": "scene0000_00.txt", "mesh": "scene0000_00_vh_clean_2.ply", "label_space": "scannet20"}}})");
+  return dir / "manifest.json";
+}
+
+long peak_rss_kib() {
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  long value = 0;
+  while (status >> key) {
+    if (key == "VmHWM:") {
+      status >> value;
+      return value;
+    }
+  }
+  return 0;
+}
+
+void load_mask3d(benchmark::State& state, bool binary) {
+  const fs::path dir = fs::temp_directory_path() / ("bench_import_" + std::to_string(getpid()) + "_mask3d");
+  const fs::path manifest = write_mask3d_scene(dir, binary);
+  const long before = peak_rss_kib();
+  size_t objects = 0;
+  for (auto _ : state) {
+    const auto parsed = graft::scene::read_scene_file(manifest);
+    objects = parsed.scenes.empty() ? 0 : parsed.scenes.front().objects.size();
+    benchmark::DoNotOptimize(objects);
+  }
+  state.counters["objects"] = static_cast<double>(objects);
+  // The growth of the process's peak resident set over the run: meaningful
+  // when this benchmark runs alone (--benchmark_filter).
+  state.counters["peak_rss_growth_MiB"] = static_cast<double>(peak_rss_kib() - before) / 1024.0;
+  fs::remove_all(dir);
+}
+
+void BM_LoadMask3d100kVertexBinaryPly(benchmark::State& state) { load_mask3d(state, true); }
+BENCHMARK(BM_LoadMask3d100kVertexBinaryPly)->Unit(benchmark::kMillisecond);
+void BM_LoadMask3d100kVertexAsciiPly(benchmark::State& state) { load_mask3d(state, false); }
+BENCHMARK(BM_LoadMask3d100kVertexAsciiPly)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

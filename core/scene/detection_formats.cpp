@@ -125,7 +125,30 @@ std::vector<MaskPrediction> read_mask_list(std::string_view text, const std::fil
   return out;
 }
 
+namespace {
+
+// The common case, "0\n" or "1\n" per vertex, read without splitting records;
+// nothing when the text is anything else (the checked reader then names the line).
+std::optional<std::vector<size_t>> plain_mask(std::string_view text, size_t vertex_count) {
+  std::vector<size_t> selected;
+  size_t values = 0, i = 0;
+  while (i < text.size()) {
+    if ((text[i] != '0' && text[i] != '1') || values == vertex_count) return std::nullopt;
+    if (text[i] == '1') selected.push_back(values);
+    ++values;
+    ++i;
+    if (i < text.size() && text[i] == '\r') ++i;
+    if (i < text.size() && text[i] != '\n') return std::nullopt;
+    ++i;
+  }
+  if (values != vertex_count) return std::nullopt;
+  return selected;
+}
+
+}  // namespace
+
 std::vector<size_t> read_mask(std::string_view text, const std::filesystem::path& file, size_t vertex_count) {
+  if (auto plain = plain_mask(text, vertex_count)) return std::move(*plain);
   std::vector<size_t> selected;
   size_t values = 0;
   detail::for_each_record(text, file, vertex_count + 1, [&](const TextRecord& r) {
