@@ -19,6 +19,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Reads `file` once per iteration; the objects of its first scene.
+size_t objects_loaded(benchmark::State& state, const fs::path& file) {
+  size_t objects = 0;
+  for (auto _ : state) {
+    const auto parsed = graft::scene::read_scene_file(file);
+    objects = parsed.scenes.empty() ? 0 : parsed.scenes.front().objects.size();
+    benchmark::DoNotOptimize(objects);
+  }
+  return objects;
+}
+
 // A meta file holding one scene whose `per_class` boxes sit at distinct random
 // places with random yaws; every 1,000th box repeats the one before it
 // verbatim, as a few real scenes do.
@@ -50,13 +61,7 @@ void BM_ImportVsiBench20000Boxes(benchmark::State& state) {
     std::ofstream out(file);
     out << meta_file_text(20000);
   }
-  size_t objects = 0;
-  for (auto _ : state) {
-    const auto parsed = graft::scene::read_scene_file(file);
-    objects = parsed.scenes.empty() ? 0 : parsed.scenes.front().objects.size();
-    benchmark::DoNotOptimize(objects);
-  }
-  state.counters["objects"] = static_cast<double>(objects);
+  state.counters["objects"] = static_cast<double>(objects_loaded(state, file));
   state.counters["file_MB"] = static_cast<double>(fs::file_size(file)) / 1e6;
   fs::remove(file);
 }
@@ -250,13 +255,7 @@ void load_mask3d(benchmark::State& state, bool binary) {
   const fs::path dir = fs::temp_directory_path() / ("bench_import_" + std::to_string(getpid()) + "_mask3d");
   const fs::path manifest = write_mask3d_scene(dir, binary);
   const long before = peak_rss_kib();
-  size_t objects = 0;
-  for (auto _ : state) {
-    const auto parsed = graft::scene::read_scene_file(manifest);
-    objects = parsed.scenes.empty() ? 0 : parsed.scenes.front().objects.size();
-    benchmark::DoNotOptimize(objects);
-  }
-  state.counters["objects"] = static_cast<double>(objects);
+  state.counters["objects"] = static_cast<double>(objects_loaded(state, manifest));
   // The growth of the process's peak resident set over the run: meaningful
   // when this benchmark runs alone (--benchmark_filter).
   state.counters["peak_rss_growth_MiB"] = static_cast<double>(peak_rss_kib() - before) / 1024.0;

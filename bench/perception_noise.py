@@ -246,10 +246,13 @@ def main():
         qs = apartment_questions(apartment)
         json.dump({"scene_name": apartment["scene_id"], "questions": qs}, open(qfile, "w"))
         _, samples = run_eval([apartment_file], [qfile], os.path.join(folder, "reference"))
+        # Only what the ground-truth run answered from the graph is a reference.
         by_question = {s["question"]: s for s in samples}
-        for q in qs:
-            answer = by_question[q["question"]]
-            q["ground_truth"] = str(answer.get("prediction", answer.get("resps", ["0"])))
+        answered = [q for q in qs if by_question[q["question"]].get("status") == 200
+                    and not by_question[q["question"]].get("needs_model", False)]
+        for q in answered:
+            q["ground_truth"] = str(by_question[q["question"]]["prediction"])
+        qs = answered
         json.dump({"scene_name": apartment["scene_id"], "questions": qs}, open(qfile, "w"))
         study("Sample apartment (%d template questions; reference: the ground-truth run's answers)" % len(qs),
               [apartment_file], {apartment["scene_id"]: (native_boxes(apartment), "sample")}, [qfile], folder,

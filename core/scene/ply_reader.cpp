@@ -187,14 +187,27 @@ class BinaryBody {
   const std::filesystem::path& file_;
 };
 
-std::vector<Vec3> read_binary(const Header& header, std::string_view bytes, const std::filesystem::path& file) {
-  BinaryBody body(bytes, header.body_offset, file);
+// Walks the elements in order up to the vertex element, whose records
+// `read(element, xyz, skip_only, out)` reads (the others it only skips).
+template <class ReadRecords>
+std::vector<Vec3> vertices_of(const Header& header, std::string_view bytes, const std::filesystem::path& file,
+                              ReadRecords read) {
   for (const Element& element : header.elements) {
     const bool vertices = element.name == "vertex";
     std::array<size_t, 3> at{};
     if (vertices) at = xyz_positions(element, file);
     std::vector<Vec3> out;
     if (vertices) out.reserve(std::min(element.count, bytes.size()));  // a count the file cannot hold reserves nothing more
+    read(element, at, !vertices, out);
+    if (vertices) return out;
+  }
+  TextRecord(file, header.lines, "").fail("the header declares no vertex element");
+}
+
+std::vector<Vec3> read_binary(const Header& header, std::string_view bytes, const std::filesystem::path& file) {
+  BinaryBody body(bytes, header.body_offset, file);
+  return vertices_of(header, bytes, file, [&](const Element& element, const std::array<size_t, 3>& at, bool skip,
+                                              std::vector<Vec3>& out) {
     // A record of no properties has no bytes: there is nothing to skip.
     const size_t records = element.properties.empty() ? 0 : element.count;
     for (size_t i = 0; i < records; ++i) {
@@ -211,19 +224,17 @@ std::vector<Vec3> read_binary(const Header& header, std::string_view bytes, cons
         }
         const double value = body.scalar(property.type);
         for (int c = 0; c < 3; ++c) {
-          if (vertices && at[c] == k) p[c] = value;
+          if (at[c] == k) p[c] = value;
         }
       }
-      if (!vertices) continue;
+      if (skip) continue;
       if (!usable(p)) {
         throw SceneFormatError(LoadFailure{file.string(), "", "vertex " + std::to_string(i) +
                                                                   " is not finite or lies beyond 1e6 m"});
       }
       out.push_back(p);
     }
-    if (vertices) return out;
-  }
-  TextRecord(file, header.lines, "").fail("the header declares no vertex element");
+  });
 }
 
 std::vector<Vec3> read_ascii(const Header& header, std::string_view bytes, const std::filesystem::path& file) {
@@ -239,15 +250,11 @@ std::vector<Vec3> read_ascii(const Header& header, std::string_view bytes, const
       if (!r.empty()) return r;
     }
   };
-  for (const Element& element : header.elements) {
-    const bool vertices = element.name == "vertex";
-    std::array<size_t, 3> at{};
-    if (vertices) at = xyz_positions(element, file);
-    std::vector<Vec3> out;
-    if (vertices) out.reserve(std::min(element.count, bytes.size()));  // a count the file cannot hold reserves nothing more
+  return vertices_of(header, bytes, file, [&](const Element& element, const std::array<size_t, 3>& at, bool skip,
+                                              std::vector<Vec3>& out) {
     for (size_t i = 0; i < element.count; ++i) {
       const TextRecord r = next_record();
-      if (!vertices) continue;
+      if (skip) continue;
       Vec3 p = Vec3::Zero();
       size_t field = 0;
       for (size_t k = 0; k < element.properties.size(); ++k) {
@@ -264,9 +271,7 @@ std::vector<Vec3> read_ascii(const Header& header, std::string_view bytes, const
       if (!usable(p)) r.fail("the vertex lies beyond 1e6 m");
       out.push_back(p);
     }
-    if (vertices) return out;
-  }
-  TextRecord(file, header.lines, "").fail("the header declares no vertex element");
+  });
 }
 
 }  // namespace
