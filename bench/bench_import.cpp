@@ -254,10 +254,12 @@ long peak_rss_kib() {
 void load_mask3d(benchmark::State& state, bool binary) {
   const fs::path dir = fs::temp_directory_path() / ("bench_import_" + std::to_string(getpid()) + "_mask3d");
   const fs::path manifest = write_mask3d_scene(dir, binary);
+  // Reset the peak resident set to the current one (Linux: "5" to clear_refs), so
+  // the peak after the loads is what loading added, not what writing the files took.
+  std::ofstream("/proc/self/clear_refs") << "5";
   const long before = peak_rss_kib();
   state.counters["objects"] = static_cast<double>(objects_loaded(state, manifest));
-  // The growth of the process's peak resident set over the run: meaningful
-  // when this benchmark runs alone (--benchmark_filter).
+  // The growth of the process's peak resident set over the loads.
   state.counters["peak_rss_growth_MiB"] = static_cast<double>(peak_rss_kib() - before) / 1024.0;
   fs::remove_all(dir);
 }

@@ -170,6 +170,7 @@ def free_port():
 
 def run_eval(scene_paths, question_files, out_dir):
     port = free_port()
+    os.makedirs(os.path.dirname(out_dir), exist_ok=True)
     log = open(out_dir + ".server.log", "w")
     server = subprocess.Popen([SERVER, "--config", CONFIG, "--host", "127.0.0.1", "--port", str(port), "--scenes"]
                               + scene_paths, stdout=log, stderr=log)
