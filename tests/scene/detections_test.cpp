@@ -303,6 +303,8 @@ TEST(Detections, LabelSpacesMapTheDetectorsIds) {
   EXPECT_EQ(scannet200->at(1191), "mattress");
   EXPECT_EQ(graft::scene::named_label_space("scannet20")->at(39), "otherfurniture");
   EXPECT_EQ(graft::scene::named_label_space("unidet3d_arkitscenes")->at(15), "tv_monitor");
+  // ...which the vocabulary meets with the questions' "tv".
+  EXPECT_EQ(graft::scene::ClassVocabulary::with_default_synonyms().fold("tv_monitor"), "tv");
   EXPECT_EQ(graft::scene::named_label_space("unidet3d_scannetpp")->size(), 84u);
   EXPECT_FALSE(graft::scene::named_label_space("coco"));
 }
