@@ -73,8 +73,10 @@ Run read_run(const std::string& given, std::string& benchmark) {
   run.scoring = scoring.contains("name") ? scoring.value("name", std::string()) + " v" +
                                                std::to_string(scoring.value("version", 0))
                                          : "unrecorded";
-  run.label += " (" + config.value("backbone", std::string("?")) + ", " + config.value("method", std::string("?")) +
-               "; scoring " + run.scoring + ")";
+  run.label += " (" + config.value("backbone", std::string("?")) + ", " + config.value("method", std::string("?"));
+  // Ground-truth and realistic-perception runs side by side, as the paper's tables.
+  if (config.contains("perception")) run.label += ", " + config.value("perception", std::string("?"));
+  run.label += "; scoring " + run.scoring + ")";
   for (const auto& [key, value] : by_benchmark.begin()->items()) {
     const std::string bare = key.substr(0, key.rfind(",none"));
     if (value.is_number()) run.percent[bare] = value.get<double>();

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "scene/confined_path.h"
+#include "scene/detections.h"
 #include "scene/posed_frames.h"
 
 namespace graft::scene {
@@ -49,12 +50,14 @@ fs::path manifest_root(const fs::path& file, const fs::path& scenes_root) {
 ParsedFile read_scene_manifest(const nlohmann::json& document, const fs::path& file, const fs::path& root_folder,
                                size_t max_lines, const std::function<ParsedFile(const fs::path&)>& read_listed) {
   const Reader root(document);
-  root.allow_only({"format", "scenes", "frames"});
+  root.allow_only({"format", "scenes", "detections", "frames"});
   std::error_code ec;
   const fs::path base = file.parent_path().empty() ? fs::path(".") : file.parent_path();
   const fs::path base_in_root = fs::weakly_canonical(base, ec).lexically_relative(fs::weakly_canonical(root_folder, ec));
   ParsedFile parsed;
-  const Reader scenes = root.field("scenes");
+  // A manifest of detections alone lists no scene files.
+  static const nlohmann::json kNoScenes = nlohmann::json::array();
+  const Reader scenes = root.has("detections") && !root.has("scenes") ? Reader(kNoScenes, "/scenes") : root.field("scenes");
   for (size_t i = 0; i < scenes.size(); ++i) {
     const std::optional<fs::path> listed = confined(scenes.at(i), root_folder, base_in_root, file, parsed.failures);
     if (!listed) continue;
@@ -64,6 +67,17 @@ ParsedFile read_scene_manifest(const nlohmann::json& document, const fs::path& f
       parsed.failures.insert(parsed.failures.end(), one.failures.begin(), one.failures.end());
     } catch (const SceneFormatError& e) {
       parsed.failures.push_back(e.failure());
+    }
+  }
+  if (root.has("detections")) {
+    for (const auto& [scene_id, entry] : root.field("detections").members()) {
+      try {
+        parsed.scenes.push_back(read_detected_scene(entry, scene_id, file, max_lines));
+      } catch (const SceneFormatError& e) {
+        parsed.failures.push_back(e.failure());
+      } catch (const json_input::InputError& e) {
+        parsed.failures.push_back(LoadFailure{file.string(), e.where(), e.problem()});
+      }
     }
   }
   if (!root.has("frames")) return parsed;

@@ -125,6 +125,7 @@ TEST_F(EvalScanqa, ModelBackboneReadsTwoRetrievedFramesPerQuestion) {
   EXPECT_EQ(results["results"]["scanqa"]["METEOR_stages,none"], "exact+stem");
   EXPECT_EQ(results["scoring"]["name"], "scanqa");
   EXPECT_EQ(results["config"]["concurrency"], 4);
+  EXPECT_EQ(results["config"]["perception"], "ground_truth");  // the server's scenes are annotation graphs
   EXPECT_EQ(results["n-samples"]["scanqa"]["original"], 4);
 }
 
