@@ -520,8 +520,7 @@ bool PendingRequest::body_buffered(std::string_view bytes, const IntakeLimits& l
     }
     std::size_t size = 0;
     try {
-      size = parse_chunk_size(std::string(rest.substr(0, lf - 1)), head_.body.limit_bytes - chunk_bytes_,
-                              head_.body.limit_setting);
+      size = parse_chunk_size(std::string(rest.substr(0, lf - 1)), head_.body.limit_bytes - chunk_bytes_, head_.body);
     } catch (const Error&) {
       return true;
     }

@@ -147,6 +147,8 @@ TEST(Config, TheSharedSceneStoreIsCheckedWithTheConfig) {
   EXPECT_EQ(parsed.db, 3);
   EXPECT_EQ(parsed.username, "fleet");
   EXPECT_EQ(RedisStoreSettings::from_url("redis://redis").port, 6379);
+}
+
 // What one key's range cannot say: settings that contradict each other.
 TEST(Config, SettingsThatContradictEachOtherAreRefusedNamingBoth) {
   const std::string attempt = problem_with({{"model", {{"timeout_s", 1}, {"attempt_timeout_s", 25}}}});
