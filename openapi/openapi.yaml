@@ -243,6 +243,7 @@ paths:
                   id: apartment
                   objects: 35
                   owner: file
+                  perception: {setting: ground_truth}
                   rooms: 4
                   version: 1-5b0e7c2f9d41a683
         '401':
@@ -293,6 +294,7 @@ paths:
                 frames: 231
                 id: apartment
                 objects: 35
+                perception: {setting: ground_truth}
                 scene_version: 1-5b0e7c2f9d41a683
                 version: 1-5b0e7c2f9d41a683
                 rooms:

@@ -360,7 +360,7 @@ TEST(Detections, MalformedFilesAreRefusedNamingFileAndLine) {
                  "scene0001_00.txt line 2: expected 'pred_mask/<file>.txt <label_id> <confidence>'");
   expect_refusal("pred_mask/scene0001_00_1.txt 3 high\n", "scene0001_00.txt line 1: field 3 ('high') is not a finite number");
   expect_refusal("pred_mask/scene0001_00_1.txt 2000 0.9\n", "scene0001_00.txt line 1: label id 2000 is not in the label space");
-  expect_refusal("../../etc/passwd 3 0.9\n", "is not a file inside the manifest's folder");
+  expect_refusal("../../etc/passwd 3 0.9\n", "line 1: mask '../../etc/passwd': the path leaves the folder it must stay in");
   write(dir / "mask3d" / "pred_mask" / "bad.txt", "0\n1\n2\n");
   expect_refusal("pred_mask/bad.txt 3 0.9\n", "bad.txt line 3: expected 0 or 1");
   write(dir / "mask3d" / "pred_mask" / "short.txt", "0\n1\n");

@@ -170,7 +170,9 @@ TEST(EventLoop, HeadThatNeverEndsIsRefusedNamingTheHeaderDeadline) {
 // its full answer, nothing is reset, and the process exits 0.
 TEST(EventLoop, DrainAnswersEveryRequestInFlightThenExitsZero) {
   constexpr int kCalls = 50;
-  mock_model::MockProcess mock;
+  // A thread per call and more: the model client keeps its connections open,
+  // and each kept connection holds one of the mock's threads while idle.
+  mock_model::MockProcess mock({"--threads", "64"});
   mock.set_default({{"fault", "delay"}, {"ms", 4000}, {"text", "(C) front-left."}});
   const fs::path dir = make_temp_dir("event-loop-drain");
   write_config(dir / "graft.json",
@@ -211,7 +213,14 @@ TEST(EventLoop, DrainAnswersEveryRequestInFlightThenExitsZero) {
   ASSERT_EQ(kill(server.pid(), SIGTERM), 0);
   httplib::Client probe("127.0.0.1", server.port());
   probe.set_read_timeout(30, 0);
-  const Reply ready = get(probe, "/ready");
+  // The signal reaches the server's watcher thread a moment after kill()
+  // returns: ask until the drain shows (the calls in flight last seconds).
+  Reply ready = get(probe, "/ready");
+  const auto drain_seen_by = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (ready.status == 200 && std::chrono::steady_clock::now() < drain_seen_by) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    ready = get(probe, "/ready");
+  }
   EXPECT_EQ(ready.status, 503) << "/ready during the drain: " << ready.raw;
 
   for (auto& caller : callers) caller.join();
