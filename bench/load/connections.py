@@ -367,6 +367,7 @@ def main():
     if not (shutil.which("nginx") or os.path.exists("/usr/sbin/nginx")):
         sys.exit("nginx is not installed (apt-get install nginx-light)")
     work = tempfile.mkdtemp(prefix="graft-connections-")
+    os.chmod(work, 0o755)  # nginx workers run as nobody and must read bev.png
     rows = []
     graft, port = start_graft(args.build, work, args)
     try:
