@@ -7,7 +7,8 @@ library only; wrk drives the tool calls.
                             [--fresh 200] [--duration 5]
 
 Per server:
-  base    wrk -t2 -c8 tool calls (POST /v1/scenes/apartment/tools/distance)
+  base    wrk -t2 -c8 tool calls (POST /v1/scenes/apartment/tools/distance), and
+          --fresh new connections one after another, each timed to its first reply
   (a)     --idle keep-alive connections held (one request each, then silent):
           fresh connections' first request p50/p99, the same wrk run, RSS
   (b)     --held clients trickling their request head one byte per second
@@ -288,6 +289,7 @@ def measure(name, port, pid, args, bev_request):
     row = {"server": name}
     print("%s: base" % name, flush=True)
     row["base_rps"] = wrk(port, args.duration)
+    row["base_fresh"] = fresh(port, args.fresh)
     rss_before = rss_kb(pid) if pid else None
     print("%s: (a) %d idle" % (name, args.idle), flush=True)
     held = Holder(port, "idle", args.idle, b"GET /health HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n")
@@ -334,10 +336,10 @@ def table(rows, args):
         print("| %s | %.0f | %.0f (%+.0f %%) | %.0f (%+.0f %%) | %.0f (%+.0f %%) |" % (
             r["server"], r["base_rps"], r["a_rps"], 100 * (r["a_rps"] / r["base_rps"] - 1),
             r["b_rps"], 100 * (r["b_rps"] / r["base_rps"] - 1), r["c_rps"], 100 * (r["c_rps"] / r["base_rps"] - 1)))
-    print("\n| server | fresh p50 / p99 ms: (a) idle | (b) trickling | (c) slow readers | closed or cut off by the server (a/b/c) |")
-    print("| --- | --- | --- | --- | --- |")
+    print("\n| server | fresh p50 / p99 ms: alone | (a) idle | (b) trickling | (c) slow readers | closed or cut off by the server (a/b/c) |")
+    print("| --- | --- | --- | --- | --- | --- |")
     for r in rows:
-        print("| %s | %s | %s | %s | %d / %d / %d |" % (r["server"], f(r["a_fresh"]), f(r["b_fresh"]), f(r["c_fresh"]),
+        print("| %s | %s | %s | %s | %s | %d / %d / %d |" % (r["server"], f(r["base_fresh"]), f(r["a_fresh"]), f(r["b_fresh"]), f(r["c_fresh"]),
                                                        r["a_closed"], r["b_cut"], r["c_cut"]))
     for r in rows:
         print("%s: (c) %d sockets with unsent bytes in the kernel, %.0f KB" % ((r["server"],) + r["c_unsent"]))
