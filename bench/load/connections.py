@@ -35,6 +35,8 @@ import tempfile
 import time
 import urllib.request
 
+from clients import percentile  # bench/load/clients.py, beside this file
+
 HOST = "127.0.0.1"
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 TOOL_PATH = "/v1/scenes/apartment/tools/distance"
@@ -48,11 +50,6 @@ def raise_nofile():
     _, hard = resource.getrlimit(resource.RLIMIT_NOFILE)
     resource.setrlimit(resource.RLIMIT_NOFILE, (hard, hard))
     return hard
-
-
-def percentile(values, p):
-    values = sorted(values)
-    return values[min(len(values) - 1, int(round(p / 100.0 * (len(values) - 1))))]
 
 
 def read_response(sock):
