@@ -218,6 +218,7 @@ def wait_listening(proc, out_path):
         if proc.poll() is not None:
             break
         time.sleep(0.1)
+    proc.kill()
     sys.exit("graft-server did not start; see %s" % out_path)
 
 
@@ -238,6 +239,7 @@ def start_graft(build, work, args):
             return proc, port
         except OSError:
             time.sleep(0.1)
+    proc.kill()
     sys.exit("graft-server never got ready")
 
 
@@ -279,6 +281,7 @@ http {
             return proc, port
         except OSError:
             time.sleep(0.1)
+    proc.kill()
     sys.exit("nginx did not start; see %s/nginx.err" % work)
 
 
