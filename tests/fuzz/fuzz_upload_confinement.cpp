@@ -1,0 +1,243 @@
+// A scene upload (PUT /v1/scenes/{id}) staged exactly as the server stages it
+// (server::stage_scene: the tar extracted or the JSON written into a fresh
+// upload folder, then load_ready_scenes confined to it), followed by what
+// GET .../frames/{i}/image reads. Byte 0 picks the body: even, the rest is a
+// tar archive; odd, the rest is a JSON document (a manifest, a native scene)
+// in which every "$OUT" becomes the absolute path of a folder outside the
+// sandbox, so seeds can name host paths that exist.
+//
+// Checked, with the open family (open, openat, their 64 forms, fopen, and
+// openat2 through syscall) interposed while an upload is handled: every file
+// opened resolves (readlink of /proc/self/fd/N, so symbolic links count)
+// inside the sandbox, and no absolute path outside it is even tried; a
+// refusal is a 4xx whose message and details hold neither the sandbox's
+// absolute path nor the content of the sentinel file outside it.
+#include <dlfcn.h>
+#include <fcntl.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <cstdarg>
+#include <filesystem>
+#include <fstream>
+
+#include "common/error.h"
+#include "common/json_input.h"
+#include "ego/ego.h"
+#include "fuzz_support.h"
+#include "scene_upload.h"
+
+using namespace graft;
+using graft::fuzz::fail;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kSentinel = "graft-fuzz-sentinel-7c1e9a";
+
+struct Sandbox {
+  fs::path top;      // removed at exit
+  fs::path inside;   // where uploads go: every open must resolve beneath it
+  fs::path outside;  // holds the sentinel (and a picture) no upload may read
+};
+
+const Sandbox& sandbox() {
+  static const Sandbox* const box = [] {
+    const fs::path dir = fs::exists("/dev/shm") ? "/dev/shm" : "/tmp";
+    auto* b = new Sandbox;
+    b->top = fs::canonical(dir) / ("graft_fuzz_upload_" + std::to_string(getpid()));
+    b->inside = b->top / "sandbox";
+    b->outside = b->top / "outside";
+    fs::create_directories(b->inside / "data");
+    fs::create_directories(b->outside / "frames");
+    for (const fs::path& file : {b->outside / "secret.json", b->outside / "secret.jpg", b->outside / "frames" / "0.jpg"}) {
+      std::ofstream(file) << kSentinel;
+    }
+    std::atexit([] { std::error_code ignored; fs::remove_all(sandbox().top, ignored); });
+    return b;
+  }();
+  return *box;
+}
+
+// Set while an upload is handled, on this thread only (libFuzzer's own files
+// are opened outside that window); cleared inside a check so it opens nothing.
+thread_local bool armed = false;
+
+bool beneath(const std::string& path, const std::string& root) {
+  return path == root || (path.size() > root.size() && path.compare(0, root.size(), root) == 0 && path[root.size()] == '/');
+}
+
+void check_opened(int fd, const char* asked) {
+  if (!armed) return;
+  const int saved = errno;
+  armed = false;
+  const std::string root = sandbox().inside.string();
+  if (fd >= 0) {
+    char target[4096];
+    const std::string link = "/proc/self/fd/" + std::to_string(fd);
+    const ssize_t n = readlink(link.c_str(), target, sizeof target - 1);
+    if (n < 0) fail("cannot read " + link + " after opening " + asked);
+    target[n] = '\0';
+    if (!beneath(target, root)) fail(std::string("opened outside the sandbox: ") + target + " (asked for " + asked + ")");
+  } else if (asked[0] == '/') {
+    const std::string normal = fs::path(asked).lexically_normal().string();
+    if (!beneath(normal, root)) fail(std::string("tried to open outside the sandbox: ") + asked);
+  }
+  armed = true;
+  errno = saved;
+}
+
+template <typename Function>
+Function real(const char* name) {
+  void* symbol = dlsym(RTLD_NEXT, name);
+  if (!symbol) fail(std::string("no ") + name + " to forward to");
+  return reinterpret_cast<Function>(symbol);
+}
+
+mode_t mode_argument(int flags, va_list args) {
+  return (flags & O_CREAT) || (flags & O_TMPFILE) == O_TMPFILE ? static_cast<mode_t>(va_arg(args, int)) : 0;
+}
+
+}  // namespace
+
+// The interposed open family: each call goes on to libc's, then is checked.
+extern "C" {
+
+int open(const char* path, int flags, ...) {
+  va_list args;
+  va_start(args, flags);
+  const mode_t mode = mode_argument(flags, args);
+  va_end(args);
+  static const auto next = real<int (*)(const char*, int, ...)>("open");
+  const int fd = next(path, flags, mode);
+  check_opened(fd, path);
+  return fd;
+}
+
+int open64(const char* path, int flags, ...) {
+  va_list args;
+  va_start(args, flags);
+  const mode_t mode = mode_argument(flags, args);
+  va_end(args);
+  static const auto next = real<int (*)(const char*, int, ...)>("open64");
+  const int fd = next(path, flags, mode);
+  check_opened(fd, path);
+  return fd;
+}
+
+int openat(int dir, const char* path, int flags, ...) {
+  va_list args;
+  va_start(args, flags);
+  const mode_t mode = mode_argument(flags, args);
+  va_end(args);
+  static const auto next = real<int (*)(int, const char*, int, ...)>("openat");
+  const int fd = next(dir, path, flags, mode);
+  check_opened(fd, path);
+  return fd;
+}
+
+int openat64(int dir, const char* path, int flags, ...) {
+  va_list args;
+  va_start(args, flags);
+  const mode_t mode = mode_argument(flags, args);
+  va_end(args);
+  static const auto next = real<int (*)(int, const char*, int, ...)>("openat64");
+  const int fd = next(dir, path, flags, mode);
+  check_opened(fd, path);
+  return fd;
+}
+
+FILE* fopen(const char* path, const char* mode) {
+  static const auto next = real<FILE* (*)(const char*, const char*)>("fopen");
+  FILE* file = next(path, mode);
+  check_opened(file ? fileno(file) : -1, path);
+  return file;
+}
+
+FILE* fopen64(const char* path, const char* mode) {
+  static const auto next = real<FILE* (*)(const char*, const char*)>("fopen64");
+  FILE* file = next(path, mode);
+  check_opened(file ? fileno(file) : -1, path);
+  return file;
+}
+
+// openat2 has no libc wrapper: callers reach it through syscall(). Six
+// arguments are always read (the x86-64 and AArch64 ABIs pass them in
+// registers), which ASan would call an overflow of the caller's frame.
+__attribute__((no_sanitize("address"))) long syscall(long number, ...) {
+  va_list args;
+  va_start(args, number);
+  long a[6];
+  for (long& value : a) value = va_arg(args, long);
+  va_end(args);
+  static const auto next = real<long (*)(long, ...)>("syscall");
+  const long result = next(number, a[0], a[1], a[2], a[3], a[4], a[5]);
+#ifdef SYS_openat2
+  if (number == SYS_openat2) check_opened(static_cast<int>(result), reinterpret_cast<const char*>(a[1]));
+#endif
+  return result;
+}
+
+}  // extern "C"
+
+namespace {
+
+const server::UploadSettings& settings() {
+  static const server::UploadSettings* const s = [] {
+    auto* u = new server::UploadSettings;
+    u->data_dir = sandbox().inside / "data";
+    u->max_scene_bytes = 1 << 20;
+    u->store.complete_scene = [](scene::Scene& scene) { ego::compute_visible_frames(scene, ego::Params{}); };
+    return u;
+  }();
+  return *s;
+}
+
+void check_refusal(int status, const std::string& text) {
+  if (status < 400 || status >= 500) fail("a refusal that is not a 4xx (" + std::to_string(status) + "): " + text);
+  if (text.find(sandbox().top.string()) != std::string::npos) fail("a refusal names a server path: " + text);
+  if (text.find(kSentinel) != std::string::npos) fail("a refusal holds a host file's content: " + text);
+}
+
+// What GET .../frames/{i}/image reads (the route's own reader).
+void serve_images(const scene::Scene& scene) {
+  for (const auto& frame : scene.frames) {
+    if (frame.image_path.empty()) continue;
+    try {
+      const std::string bytes = ego::read_frame_image(scene, frame.index).bytes;
+      if (bytes.find(kSentinel) != std::string::npos) fail("frame " + std::to_string(frame.index) + " serves a host file");
+    } catch (const Error& e) {
+      check_refusal(e.status(), e.to_json().dump());
+    }
+  }
+}
+
+std::string with_outside_paths(std::string text) {
+  const std::string outside = sandbox().outside.string();
+  for (size_t at = text.find("$OUT"); at != std::string::npos; at = text.find("$OUT", at + outside.size())) {
+    text.replace(at, 4, outside);
+  }
+  return text;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  if (size < 1) return 0;
+  const bool tar = data[0] % 2 == 0;
+  const std::string body = tar ? std::string(fuzz::as_text(data + 1, size - 1))
+                               : with_outside_paths(std::string(fuzz::as_text(data + 1, size - 1)));
+  static std::uint64_t counter = 0;
+  const server::UploadSettings& upload = settings();
+  armed = true;
+  try {
+    const server::StagedScene staged = server::stage_scene("fuzz", body, tar, ++counter, upload);
+    serve_images(staged.scene);
+  } catch (const Error& e) {
+    check_refusal(e.status(), e.to_json().dump());
+  } catch (const json_input::InputError& e) {
+    check_refusal(400, e.what());
+  }
+  armed = false;
+  return 0;
+}
