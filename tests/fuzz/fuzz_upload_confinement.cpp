@@ -10,7 +10,7 @@
 // openat2 through syscall) interposed while an upload is handled: every file
 // opened resolves (readlink of /proc/self/fd/N, so symbolic links count)
 // inside the sandbox, and no absolute path outside it is even tried; a
-// refusal is a 4xx whose message and details hold neither the sandbox's
+// refusal is a 4xx (or 507) whose message and details hold neither the sandbox's
 // absolute path nor the content of the sentinel file outside it.
 #include <dlfcn.h>
 #include <fcntl.h>
@@ -49,10 +49,15 @@ const Sandbox& sandbox() {
     b->inside = b->top / "sandbox";
     b->outside = b->top / "outside";
     fs::create_directories(b->inside / "data");
-    fs::create_directories(b->outside / "frames");
-    for (const fs::path& file : {b->outside / "secret.json", b->outside / "secret.jpg", b->outside / "frames" / "0.jpg"}) {
+    // frames/ is a ScanNet frames folder, so a manifest's frames entry aimed at it would read it.
+    const fs::path frames = b->outside / "frames";
+    for (const char* sub : {"color", "pose", "intrinsic"}) fs::create_directories(frames / sub);
+    for (const fs::path& file : {b->outside / "secret.json", b->outside / "secret.jpg", frames / "color" / "0.jpg"}) {
       std::ofstream(file) << kSentinel;
     }
+    std::ofstream(frames / "frames.txt") << "axisAlignment = 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1\n";
+    std::ofstream(frames / "pose" / "0.txt") << "1 0 0 0\n0 1 0 0\n0 0 1 1.5\n0 0 0 1\n";
+    std::ofstream(frames / "intrinsic" / "intrinsic_color.txt") << "500 0 320 0\n0 500 240 0\n0 0 1 0\n0 0 0 1\n";
     std::atexit([] { std::error_code ignored; fs::remove_all(sandbox().top, ignored); });
     return b;
   }();
@@ -67,7 +72,9 @@ bool beneath(const std::string& path, const std::string& root) {
   return path == root || (path.size() > root.size() && path.compare(0, root.size(), root) == 0 && path[root.size()] == '/');
 }
 
-void check_opened(int fd, const char* asked) {
+// `attempt`: also refuse a failed open of an absolute path outside (not for
+// openat2, whose RESOLVE_BENEATH refuses such a path in the kernel).
+void check_opened(int fd, const char* asked, bool attempt = true) {
   if (!armed) return;
   const int saved = errno;
   armed = false;
@@ -79,7 +86,7 @@ void check_opened(int fd, const char* asked) {
     if (n < 0) fail("cannot read " + link + " after opening " + asked);
     target[n] = '\0';
     if (!beneath(target, root)) fail(std::string("opened outside the sandbox: ") + target + " (asked for " + asked + ")");
-  } else if (asked[0] == '/') {
+  } else if (attempt && asked[0] == '/') {
     const std::string normal = fs::path(asked).lexically_normal().string();
     if (!beneath(normal, root)) fail(std::string("tried to open outside the sandbox: ") + asked);
   }
@@ -173,7 +180,7 @@ __attribute__((no_sanitize("address"))) long syscall(long number, ...) {
   static const auto next = real<long (*)(long, ...)>("syscall");
   const long result = next(number, a[0], a[1], a[2], a[3], a[4], a[5]);
 #ifdef SYS_openat2
-  if (number == SYS_openat2) check_opened(static_cast<int>(result), reinterpret_cast<const char*>(a[1]));
+  if (number == SYS_openat2) check_opened(static_cast<int>(result), reinterpret_cast<const char*>(a[1]), false);
 #endif
   return result;
 }
@@ -194,7 +201,8 @@ const server::UploadSettings& settings() {
 }
 
 void check_refusal(int status, const std::string& text) {
-  if (status < 400 || status >= 500) fail("a refusal that is not a 4xx (" + std::to_string(status) + "): " + text);
+  // 507 is a full RAM disk, not a finding.
+  if ((status < 400 || status >= 500) && status != 507) fail("a refusal that is not a 4xx (" + std::to_string(status) + "): " + text);
   if (text.find(sandbox().top.string()) != std::string::npos) fail("a refusal names a server path: " + text);
   if (text.find(kSentinel) != std::string::npos) fail("a refusal holds a host file's content: " + text);
 }
