@@ -10,13 +10,15 @@
 // openat2 through syscall) interposed while an upload is handled: every file
 // opened resolves (readlink of /proc/self/fd/N, so symbolic links count)
 // inside the sandbox, and no absolute path outside it is even tried; a
-// refusal is a 4xx (or 507) whose message and details hold neither the sandbox's
-// absolute path nor the content of the sentinel file outside it.
+// refusal is a 4xx (or 507) whose message and details hold neither the
+// upload folders' absolute path nor the content of a sentinel file outside,
+// unless the body itself held them.
 #include <dlfcn.h>
 #include <fcntl.h>
 #include <sys/syscall.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdarg>
 #include <filesystem>
 #include <fstream>
@@ -200,22 +202,30 @@ const server::UploadSettings& settings() {
   return *s;
 }
 
-void check_refusal(int status, const std::string& text) {
+// The error body as server/error_mapping sends it (bad UTF-8 replaced).
+std::string as_sent(const Error& e) { return e.to_json().dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
+
+// `body` is what the client sent: echoing it back (a parse error's context)
+// tells the client nothing new, so only text it did not send counts.
+void check_refusal(int status, const std::string& text, const std::string& body) {
   // 507 is a full RAM disk, not a finding.
   if ((status < 400 || status >= 500) && status != 507) fail("a refusal that is not a 4xx (" + std::to_string(status) + "): " + text);
-  if (text.find(sandbox().top.string()) != std::string::npos) fail("a refusal names a server path: " + text);
-  if (text.find(kSentinel) != std::string::npos) fail("a refusal holds a host file's content: " + text);
+  const auto leaks = [&](const std::string& secret) {
+    return text.find(secret) != std::string::npos && body.find(secret) == std::string::npos;
+  };
+  if (leaks(sandbox().inside.string())) fail("a refusal names a server path: " + text);
+  if (leaks(kSentinel)) fail("a refusal holds a host file's content: " + text);
 }
 
 // What GET .../frames/{i}/image reads (the route's own reader).
-void serve_images(const scene::Scene& scene) {
+void serve_images(const scene::Scene& scene, const std::string& body) {
   for (const auto& frame : scene.frames) {
     if (frame.image_path.empty()) continue;
     try {
       const std::string bytes = ego::read_frame_image(scene, frame.index).bytes;
       if (bytes.find(kSentinel) != std::string::npos) fail("frame " + std::to_string(frame.index) + " serves a host file");
     } catch (const Error& e) {
-      check_refusal(e.status(), e.to_json().dump());
+      check_refusal(e.status(), as_sent(e), body);
     }
   }
 }
@@ -228,10 +238,38 @@ std::string with_outside_paths(std::string text) {
   return text;
 }
 
+// A crash while armed: libFuzzer's handler then writes the input outside the
+// sandbox, so disarm first and hand the signal on to it.
+struct sigaction previous[NSIG];
+
+void disarm_and_forward(int signal, siginfo_t* info, void* context) {
+  armed = false;
+  const struct sigaction& next = previous[signal];
+  if (next.sa_flags & SA_SIGINFO) {
+    next.sa_sigaction(signal, info, context);
+  } else if (next.sa_handler != SIG_IGN && next.sa_handler != SIG_DFL) {
+    next.sa_handler(signal);
+  } else {
+    sigaction(signal, &next, nullptr);
+    raise(signal);
+  }
+}
+
+void disarm_on_crash() {
+  for (const int signal : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL}) {
+    struct sigaction mine {};
+    mine.sa_sigaction = disarm_and_forward;
+    mine.sa_flags = SA_SIGINFO | SA_NODEFER;
+    sigaction(signal, &mine, &previous[signal]);
+  }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;
+  static const bool handlers = (disarm_on_crash(), true);
+  (void)handlers;
   const bool tar = data[0] % 2 == 0;
   const std::string body = tar ? std::string(fuzz::as_text(data + 1, size - 1))
                                : with_outside_paths(std::string(fuzz::as_text(data + 1, size - 1)));
@@ -240,11 +278,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   armed = true;
   try {
     const server::StagedScene staged = server::stage_scene("fuzz", body, tar, ++counter, upload);
-    serve_images(staged.scene);
+    serve_images(staged.scene, body);
   } catch (const Error& e) {
-    check_refusal(e.status(), e.to_json().dump());
+    check_refusal(e.status(), as_sent(e), body);
   } catch (const json_input::InputError& e) {
-    check_refusal(400, e.what());
+    check_refusal(400, e.what(), body);
+  } catch (const std::exception& e) {
+    armed = false;
+    fail(std::string("an exception the server would answer with 500: ") + e.what());
   }
   armed = false;
   return 0;
