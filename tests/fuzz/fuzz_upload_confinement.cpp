@@ -107,53 +107,53 @@ mode_t mode_argument(int flags, va_list args) {
   return (flags & O_CREAT) || (flags & O_TMPFILE) == O_TMPFILE ? static_cast<mode_t>(va_arg(args, int)) : 0;
 }
 
+int checked(int fd, const char* path) {
+  check_opened(fd, path);
+  return fd;
+}
+
 }  // namespace
 
 // The interposed open family: each call goes on to libc's, then is checked.
 extern "C" {
 
+using OpenFunction = int (*)(const char*, int, ...);
+using OpenAtFunction = int (*)(int, const char*, int, ...);
+
 int open(const char* path, int flags, ...) {
+  static const auto next = real<OpenFunction>("open");
   va_list args;
   va_start(args, flags);
   const mode_t mode = mode_argument(flags, args);
   va_end(args);
-  static const auto next = real<int (*)(const char*, int, ...)>("open");
-  const int fd = next(path, flags, mode);
-  check_opened(fd, path);
-  return fd;
+  return checked(next(path, flags, mode), path);
 }
 
 int open64(const char* path, int flags, ...) {
+  static const auto next = real<OpenFunction>("open64");
   va_list args;
   va_start(args, flags);
   const mode_t mode = mode_argument(flags, args);
   va_end(args);
-  static const auto next = real<int (*)(const char*, int, ...)>("open64");
-  const int fd = next(path, flags, mode);
-  check_opened(fd, path);
-  return fd;
+  return checked(next(path, flags, mode), path);
 }
 
 int openat(int dir, const char* path, int flags, ...) {
+  static const auto next = real<OpenAtFunction>("openat");
   va_list args;
   va_start(args, flags);
   const mode_t mode = mode_argument(flags, args);
   va_end(args);
-  static const auto next = real<int (*)(int, const char*, int, ...)>("openat");
-  const int fd = next(dir, path, flags, mode);
-  check_opened(fd, path);
-  return fd;
+  return checked(next(dir, path, flags, mode), path);
 }
 
 int openat64(int dir, const char* path, int flags, ...) {
+  static const auto next = real<OpenAtFunction>("openat64");
   va_list args;
   va_start(args, flags);
   const mode_t mode = mode_argument(flags, args);
   va_end(args);
-  static const auto next = real<int (*)(int, const char*, int, ...)>("openat64");
-  const int fd = next(dir, path, flags, mode);
-  check_opened(fd, path);
-  return fd;
+  return checked(next(dir, path, flags, mode), path);
 }
 
 FILE* fopen(const char* path, const char* mode) {
