@@ -5,7 +5,9 @@
 #   2. builds the image's two targets from a clean copy of the sources (the
 #      files git tracks or would track: no build tree, no local scenes), runs
 #      docker/compose.yaml with the mock model and checks it through HTTP,
-#      `docker exec` and a SIGTERM with answers in flight, then takes it down.
+#      `docker exec` and a SIGTERM with answers in flight, then takes it down;
+#      then the same stack with docker/compose.redis.yaml (a PUT stored in
+#      Redis survives a restart of GraFT).
 # Both halves are tests/deploy/container_test.py. A missing engine is set up
 # where it can be: Debian's docker.io, docker-compose and debootstrap are
 # installed when their commands are missing, dockerd is started when no
@@ -103,6 +105,6 @@ for target in graft mock-model; do
 done
 
 python3 tests/deploy/container_test.py --repo "$repo" --compose "$compose" \
-  --graft-image "$graft_image" --mock-image "$mock_image" ComposeStack || status=1
-say "compose stack checked"
+  --graft-image "$graft_image" --mock-image "$mock_image" ComposeStack SharedStoreStack || status=1
+say "compose stacks checked (alone, and with the Redis scene store)"
 exit "$status"

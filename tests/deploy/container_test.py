@@ -246,7 +246,29 @@ def docker(*argv, check=True):
     return (done.stdout + done.stderr).strip() if argv[0] == "logs" else done.stdout.strip()
 
 
-class ComposeStack(unittest.TestCase):
+class Stack(unittest.TestCase):
+    """A compose project run from the images built here (cls.compose, cls.env)."""
+
+    @classmethod
+    def compose_run(cls, *argv):
+        done = subprocess.run(cls.compose + list(argv), env=cls.env, capture_output=True, text=True)
+        if done.returncode != 0:
+            raise AssertionError(f"compose {' '.join(argv)} failed:\n{done.stderr}")
+        return done.stdout
+
+    @staticmethod
+    def wait_healthy(container, seconds=120):
+        deadline = time.time() + seconds
+        status = ""
+        while time.time() < deadline:
+            status = docker("inspect", "-f", "{{.State.Health.Status}}", container)
+            if status in ("healthy", "unhealthy"):
+                break
+            time.sleep(0.5)
+        return status
+
+
+class ComposeStack(Stack):
     """One stack for every test here; the last test stops GraFT."""
 
     @classmethod
@@ -278,24 +300,6 @@ class ComposeStack(unittest.TestCase):
             print(docker("logs", "--tail", "20", cls.graft, check=False), file=sys.stderr)
         subprocess.run(cls.compose + ["down", "-v", "-t", "5"], env=cls.env, capture_output=True)
         os.rmdir(cls.scenes)
-
-    @classmethod
-    def compose_run(cls, *argv):
-        done = subprocess.run(cls.compose + list(argv), env=cls.env, capture_output=True, text=True)
-        if done.returncode != 0:
-            raise AssertionError(f"compose {' '.join(argv)} failed:\n{done.stderr}")
-        return done.stdout
-
-    @staticmethod
-    def wait_healthy(container, seconds=120):
-        deadline = time.time() + seconds
-        status = ""
-        while time.time() < deadline:
-            status = docker("inspect", "-f", "{{.State.Health.Status}}", container)
-            if status in ("healthy", "unhealthy"):
-                break
-            time.sleep(0.5)
-        return status
 
     def mock_get(self, path):
         return json.loads(docker("exec", self.mock, "curl", "-fsS", f"http://127.0.0.1:8000{path}"))
@@ -407,6 +411,62 @@ class ComposeStack(unittest.TestCase):
         answered = [i for i, line in enumerate(log) if "POST /v1/answer 200" in line][-in_flight:]
         self.assertEqual(len(signal), 1, log)
         self.assertLess(signal[0], min(answered), "SIGTERM came after the answers: none was in flight")
+
+
+class SharedStoreStack(Stack):
+    """docker/compose.redis.yaml over the cpu stack: a scene PUT through GraFT is
+    committed to the Redis container, and a restarted GraFT serves it again
+    from there (what the shared store promises: restarts lose nothing)."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.port = free_port()
+        cls.scenes = tempfile.mkdtemp(prefix="graft-compose-redis-scenes-")
+        os.chmod(cls.scenes, 0o755)
+        cls.env = dict(os.environ, GRAFT_PORT=str(cls.port), GRAFT_API_KEYS=API_KEY,
+                       GRAFT_ADMIN_KEYS=ADMIN_KEY, GRAFT_SCENES_DIR=cls.scenes,
+                       GRAFT_IMAGE=ARGS.graft_image, GRAFT_MOCK_IMAGE=ARGS.mock_image,
+                       GRAFT_MODEL="mock-model")
+        cls.compose = shlex.split(ARGS.compose) + [
+            "-f", os.path.join(ARGS.repo, "docker", "compose.yaml"),
+            "-f", os.path.join(ARGS.repo, "docker", "compose.redis.yaml"),
+            "-p", f"graft-container-redis-{os.getpid()}", "--profile", "cpu", "--profile", "redis"]
+        cls.compose_run("build", "redis")
+        cls.compose_run("up", "-d", "--no-build")
+        try:
+            cls.graft = cls.compose_run("ps", "-q", "graft-cpu").strip()
+            cls.redis = cls.compose_run("ps", "-q", "redis").strip()
+            cls.health = cls.wait_healthy(cls.graft)
+            cls.base = f"http://127.0.0.1:{cls.port}"
+        except BaseException:
+            cls.tearDownClass()
+            raise
+
+    @classmethod
+    def tearDownClass(cls):
+        subprocess.run(cls.compose + ["down", "-v", "-t", "5"], env=cls.env, capture_output=True)
+        os.rmdir(cls.scenes)
+
+    def scene_versions(self):
+        request = urllib.request.Request(self.base + "/v1/scenes", headers={"Authorization": "Bearer " + API_KEY})
+        with urllib.request.urlopen(request, timeout=30) as r:
+            return {s["id"]: s["version"] for s in json.load(r)["scenes"]}
+
+    def test_a_put_is_stored_in_redis_and_survives_a_restart_of_graft(self):
+        self.assertEqual(self.health, "healthy")
+        with open(os.path.join(ARGS.repo, "data", "sample", "apartment", "scene.json"), "rb") as f:
+            scene = f.read()
+        request = urllib.request.Request(
+            self.base + "/v1/scenes/kitchen", data=scene, method="PUT",
+            headers={"Content-Type": "application/json", "Authorization": "Bearer " + ADMIN_KEY})
+        with urllib.request.urlopen(request, timeout=30) as r:
+            self.assertEqual(r.status, 201)
+            version = json.load(r)["scene_version"]
+        keys = docker("exec", self.redis, "redis-cli", "--scan", "--pattern", "graft:*").split()
+        self.assertIn("graft:scene:kitchen", keys)
+        self.compose_run("restart", "graft-cpu")
+        self.assertEqual(self.wait_healthy(self.graft), "healthy")
+        self.assertEqual(self.scene_versions().get("kitchen"), version)
 
 
 if __name__ == "__main__":

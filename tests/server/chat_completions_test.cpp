@@ -40,7 +40,7 @@ class ChatCompletionsTest : public ::testing::Test {
     std::fclose(keys);
     write_config(*dir_ / "graft.json",
                  {{"server", {{"api_keys_file", (*dir_ / "keys.txt").string()}}},
-                  {"model", {{"base_url", mock_->base_url()}, {"model", "mock-vlm"}, {"timeout_s", 5},
+                  {"model", {{"base_url", mock_->base_url()}, {"model", "mock-vlm"}, {"timeout_s", 5}, {"attempt_timeout_s", 5},
                              {"retries", 0}, {"api_key_env", "GRAFT_TEST_UNSET_KEY"}}}});
     server_ = start_ready_server(*dir_ / "graft.json", kSampleScene, *dir_).release();
   }
