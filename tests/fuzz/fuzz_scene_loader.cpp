@@ -4,7 +4,7 @@
 //
 // The loader reads files only, so each input is written to one temp file.
 // Checked: load never throws (a bad file is listed under failures, naming the
-// file); a file yields scenes or failures, never nothing; every loaded scene
+// file, or for a manifest a file it lists inside its folder); a file yields scenes or failures, never nothing; every loaded scene
 // survives writing it in the native format and parsing it back.
 #include <unistd.h>
 
@@ -59,7 +59,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const auto store = scene::SceneStore::load({scene_file()}, options);
   if (store->scenes().empty() && store->failures().empty()) fail("the file yielded neither scenes nor failures");
   for (const scene::LoadFailure& failure : store->failures()) {
-    if (failure.file != scene_file().string()) fail("a failure does not name the file: " + failure.message());
+    // A manifest's failure may name a file it lists, which is confined to the manifest's folder.
+    const auto relative = std::filesystem::path(failure.file).lexically_normal().lexically_relative(scene_file().parent_path());
+    if (failure.file != scene_file().string() && (relative.empty() || *relative.begin() == ".."))
+      fail("a failure does not name the file or one inside its folder: " + failure.message());
   }
   for (const auto& [id, scene] : store->scenes()) check_round_trip(*scene);
   return 0;
