@@ -250,6 +250,28 @@ class Stack(unittest.TestCase):
     """A compose project run from the images built here (cls.compose, cls.env)."""
 
     @classmethod
+    def define(cls, project, compose_files, profiles):
+        """The project's port, scenes folder, environment and compose command."""
+        cls.port = free_port()
+        cls.scenes = tempfile.mkdtemp(prefix=f"{project}-scenes-")
+        os.chmod(cls.scenes, 0o755)
+        cls.env = dict(os.environ, GRAFT_PORT=str(cls.port), GRAFT_API_KEYS=API_KEY,
+                       GRAFT_ADMIN_KEYS=ADMIN_KEY, GRAFT_SCENES_DIR=cls.scenes,
+                       GRAFT_IMAGE=ARGS.graft_image, GRAFT_MOCK_IMAGE=ARGS.mock_image,
+                       GRAFT_MODEL="mock-model")
+        cls.compose = shlex.split(ARGS.compose) + ["-p", f"{project}-{os.getpid()}"]
+        for name in compose_files:
+            cls.compose += ["-f", os.path.join(ARGS.repo, "docker", name)]
+        for name in profiles:
+            cls.compose += ["--profile", name]
+        cls.base = f"http://127.0.0.1:{cls.port}"
+
+    @classmethod
+    def take_down(cls):
+        subprocess.run(cls.compose + ["down", "-v", "-t", "5"], env=cls.env, capture_output=True)
+        os.rmdir(cls.scenes)
+
+    @classmethod
     def compose_run(cls, *argv):
         done = subprocess.run(cls.compose + list(argv), env=cls.env, capture_output=True, text=True)
         if done.returncode != 0:
@@ -273,23 +295,13 @@ class ComposeStack(Stack):
 
     @classmethod
     def setUpClass(cls):
-        cls.port = free_port()
-        cls.scenes = tempfile.mkdtemp(prefix="graft-compose-scenes-")
-        os.chmod(cls.scenes, 0o755)
-        cls.env = dict(os.environ, GRAFT_PORT=str(cls.port), GRAFT_API_KEYS=API_KEY,
-                       GRAFT_ADMIN_KEYS=ADMIN_KEY, GRAFT_SCENES_DIR=cls.scenes,
-                       GRAFT_IMAGE=ARGS.graft_image, GRAFT_MOCK_IMAGE=ARGS.mock_image,
-                       GRAFT_MODEL="mock-model")
-        cls.compose = shlex.split(ARGS.compose) + [
-            "-f", os.path.join(ARGS.repo, "docker", "compose.yaml"),
-            "-p", f"graft-container-test-{os.getpid()}", "--profile", "cpu"]
+        cls.define("graft-container-test", ["compose.yaml"], ["cpu"])
         cls.compose_run("up", "-d", "--no-build")
         try:
             cls.graft = cls.compose_run("ps", "-q", "graft-cpu").strip()
             cls.mock = cls.compose_run("ps", "-q", "mock-model").strip()
             cls.health = {name: cls.wait_healthy(container)
                           for name, container in [("graft-cpu", cls.graft), ("mock-model", cls.mock)]}
-            cls.base = f"http://127.0.0.1:{cls.port}"
         except BaseException:
             cls.tearDownClass()
             raise
@@ -298,8 +310,7 @@ class ComposeStack(Stack):
     def tearDownClass(cls):
         if cls.__dict__.get("graft"):
             print(docker("logs", "--tail", "20", cls.graft, check=False), file=sys.stderr)
-        subprocess.run(cls.compose + ["down", "-v", "-t", "5"], env=cls.env, capture_output=True)
-        os.rmdir(cls.scenes)
+        cls.take_down()
 
     def mock_get(self, path):
         return json.loads(docker("exec", self.mock, "curl", "-fsS", f"http://127.0.0.1:8000{path}"))
@@ -420,32 +431,20 @@ class SharedStoreStack(Stack):
 
     @classmethod
     def setUpClass(cls):
-        cls.port = free_port()
-        cls.scenes = tempfile.mkdtemp(prefix="graft-compose-redis-scenes-")
-        os.chmod(cls.scenes, 0o755)
-        cls.env = dict(os.environ, GRAFT_PORT=str(cls.port), GRAFT_API_KEYS=API_KEY,
-                       GRAFT_ADMIN_KEYS=ADMIN_KEY, GRAFT_SCENES_DIR=cls.scenes,
-                       GRAFT_IMAGE=ARGS.graft_image, GRAFT_MOCK_IMAGE=ARGS.mock_image,
-                       GRAFT_MODEL="mock-model")
-        cls.compose = shlex.split(ARGS.compose) + [
-            "-f", os.path.join(ARGS.repo, "docker", "compose.yaml"),
-            "-f", os.path.join(ARGS.repo, "docker", "compose.redis.yaml"),
-            "-p", f"graft-container-redis-{os.getpid()}", "--profile", "cpu", "--profile", "redis"]
+        cls.define("graft-container-redis", ["compose.yaml", "compose.redis.yaml"], ["cpu", "redis"])
         cls.compose_run("build", "redis")
         cls.compose_run("up", "-d", "--no-build")
         try:
             cls.graft = cls.compose_run("ps", "-q", "graft-cpu").strip()
             cls.redis = cls.compose_run("ps", "-q", "redis").strip()
             cls.health = cls.wait_healthy(cls.graft)
-            cls.base = f"http://127.0.0.1:{cls.port}"
         except BaseException:
             cls.tearDownClass()
             raise
 
     @classmethod
     def tearDownClass(cls):
-        subprocess.run(cls.compose + ["down", "-v", "-t", "5"], env=cls.env, capture_output=True)
-        os.rmdir(cls.scenes)
+        cls.take_down()
 
     def scene_versions(self):
         request = urllib.request.Request(self.base + "/v1/scenes", headers={"Authorization": "Bearer " + API_KEY})
