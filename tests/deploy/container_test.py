@@ -19,6 +19,7 @@ checks they complete, and takes the stack down.
 """
 import argparse
 import concurrent.futures
+import glob
 import json
 import os
 import re
@@ -73,8 +74,9 @@ def one(documents, kind):
 
 def documented_secrets(repo):
     """Secret name -> keys, from the `kubectl create secret generic` commands the
-    README and the manifests' comments give the operator."""
+    README, the docs and the manifests' comments give the operator."""
     paths = [os.path.join(repo, "README.md")]
+    paths += sorted(glob.glob(os.path.join(repo, "docs", "*.md")))
     for folder, _, names in os.walk(os.path.join(repo, "deploy", "k8s")):
         paths += [os.path.join(folder, n) for n in names if n.endswith(".yaml")]
     texts = []

@@ -82,7 +82,7 @@ spec:
             httpGet: {path: /health, port: http}
             periodSeconds: 2
             failureThreshold: 30
-          # Measured (README, "Deployment"): 52 MB RSS with the sample scene,
+          # Measured (docs/DEPLOYMENT.md): 52 MB RSS with the sample scene,
           # 56 MB with it and all 288 VSI-Bench scenes. Tool calls are
           # CPU-bound and short; model calls wait on the network. The limit
           # holds one scene upload in memory (server.admin_body_limit_bytes,
