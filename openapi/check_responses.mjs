@@ -2,9 +2,11 @@
 //
 //   node check_responses.mjs [--partial] openapi.yaml exchanges.json
 //
-// exchanges.json is an array of {method, path, status, content_type, headers,
-// body, body_hex?}: `body` holds the text of a JSON reply, `body_hex` the
-// bytes of any other reply, hex-encoded. Each exchange must hit a documented path; its
+// exchanges.json is an array of {method, path, status, expected_status,
+// content_type, headers, body, body_hex?}: `body` holds the text of a JSON
+// reply, `body_hex` the bytes of any other reply, hex-encoded. Each exchange
+// must answer exactly its expected_status (a documented status is not
+// enough: a route answering 200 without its key must fail). Each exchange must hit a documented path; its
 // method must be an operation of that path (or the reply is a 405 whose Allow
 // header lists exactly the documented methods); its status must be documented
 // (exactly, as NXX, or as `default`); its content type must be one the response
@@ -180,6 +182,11 @@ let validated = 0;
 
 for (const exchange of exchanges) {
   const where = `${exchange.method} ${exchange.path} -> ${exchange.status}`;
+  if (!Number.isInteger(exchange.expected_status)) {
+    fail(where, 'the exchange names no expected_status');
+  } else if (exchange.status !== exchange.expected_status) {
+    fail(where, `expected status ${exchange.expected_status}`);
+  }
   const template = findPath(exchange.path.split('?')[0]);
   if (!template) {
     fail(where, 'the path is not in the spec');
