@@ -86,6 +86,13 @@ add_executable(config_overrides_test config_overrides_test.cpp)
 target_link_libraries(config_overrides_test PRIVATE graft_server_test_support graft_server_lib)
 gtest_discover_tests(config_overrides_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 
+# Every described operation x {no key, wrong key, API key, admin key} on the
+# real binary, each cell answering as the operation's access demands.
+add_executable(access_matrix_test access_matrix_test.cpp)
+target_link_libraries(access_matrix_test PRIVATE graft_server_test_support)
+target_compile_definitions(access_matrix_test PRIVATE GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}")
+gtest_discover_tests(access_matrix_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+
 # Real replies of every operation checked against openapi/openapi.yaml by
 # openapi/check_responses.mjs (node, pinned ajv + yaml: `npm ci --prefix openapi`);
 # skipped without them, failed under CI=true.
