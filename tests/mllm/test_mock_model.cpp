@@ -2,6 +2,9 @@
 // OpenAI-compatible server, or client tests against it prove little.
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <thread>
+
 #include "mock_suite.h"
 
 using nlohmann::json;
@@ -114,6 +117,51 @@ TEST_F(MockModelTest, RejectsBadScriptsNamingTheItem) {
     }
   }
   EXPECT_EQ(mock_->pending_script(), 0u);  // a bad script queues nothing
+}
+
+// Held replies answer in arrival order, one per released count, and a
+// release given before a hold arrives lets it through at once.
+TEST_F(MockModelTest, HeldRepliesWaitForTheirRelease) {
+  mock_->script(json::array({{{"fault", "hold"}, {"text", "first"}}, {{"fault", "hold"}, {"text", "second"}},
+                             {{"fault", "hold"}, {"text", "third"}}}));
+  std::string first, second;
+  const auto reply_text = [&](std::string& into) {
+    const auto res = post_chat({{"model", "m"}, {"messages", {kUser}}});
+    into = res && res->status == 200 ? json::parse(res->body)["choices"][0]["message"]["content"].get<std::string>()
+                                     : "no reply";
+  };
+  const auto wait_held = [&](int count) {
+    for (int i = 0; i < 3000 && mock_->held() != count; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    return mock_->held() == count;
+  };
+  std::thread a([&] { reply_text(first); });
+  ASSERT_TRUE(wait_held(1));
+  std::thread b([&] { reply_text(second); });
+  ASSERT_TRUE(wait_held(2));
+  EXPECT_TRUE(first.empty() && second.empty()) << "nothing answers before a release";
+  mock_->release(1);
+  a.join();
+  EXPECT_EQ(first, "first");
+  EXPECT_EQ(mock_->held(), 1) << "one release lets one hold answer";
+  mock_->release(2);  // the waiting one, and the next to arrive
+  b.join();
+  EXPECT_EQ(second, "second");
+  std::string third;
+  reply_text(third);
+  EXPECT_EQ(third, "third");
+  EXPECT_EQ(mock_->held(), 0);
+}
+
+TEST_F(MockModelTest, ResetEndsEveryHoldWithoutAReply) {
+  mock_->set_default({{"fault", "hold"}, {"text", "never"}});
+  bool answered = true;
+  std::thread caller([&] { answered = static_cast<bool>(post_chat({{"model", "m"}, {"messages", {kUser}}})); });
+  for (int i = 0; i < 3000 && mock_->held() != 1; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_EQ(mock_->held(), 1);
+  mock_->reset();
+  caller.join();
+  EXPECT_FALSE(answered) << "a hold ended by a reset drops its connection";
+  EXPECT_EQ(mock_->held(), 0);
 }
 
 TEST_F(MockModelTest, ResetForgetsEverything) {

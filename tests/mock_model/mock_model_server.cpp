@@ -3,6 +3,9 @@
 // /_mock/script), consumed in order, with injectable faults and replies
 // recorded from real servers ({"raw": body}); every model request is
 // recorded (GET /_mock/requests) so tests can assert what a client sent.
+// A {"fault": "hold"} item holds its reply until POST /_mock/release
+// {"count": N} releases the N oldest holds (earlier or later ones alike), so
+// a test decides when a slow model answers instead of a clock.
 //
 //   mock-model-server --port P [--host H] [--model NAME] [--require-api-key KEY] [--threads N]
 //
@@ -99,7 +102,7 @@ class MockState {
 
   json snapshot() {
     std::lock_guard<std::mutex> lock(mutex_);
-    return {{"requests", requests_}, {"pending_script", script_.size()}};
+    return {{"requests", requests_}, {"pending_script", script_.size()}, {"held", holding_}};
   }
 
   // Also wakes every delayed reply, so a test's leftovers never leak into the next.
@@ -108,6 +111,8 @@ class MockState {
     script_.clear();
     requests_ = json::array();
     default_ = kInitialDefault;
+    hold_tickets_ = 0;
+    released_through_ = 0;
     ++generation_;
     wake_.notify_all();
   }
@@ -115,6 +120,26 @@ class MockState {
   void stop() {
     std::lock_guard<std::mutex> lock(mutex_);
     stopping_ = true;
+    wake_.notify_all();
+  }
+
+  // Waits until a release covers this hold (holds are numbered in arrival
+  // order); false when a reset or shutdown came first.
+  bool hold() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    const long generation = generation_;
+    const long ticket = hold_tickets_++;
+    ++holding_;
+    wake_.wait(lock, [&] { return stopping_ || generation_ != generation || ticket < released_through_; });
+    --holding_;
+    return !stopping_ && generation_ == generation;
+  }
+
+  // Lets the `count` oldest holds not released yet answer, whether they wait
+  // already or arrive later.
+  void release(long count) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    released_through_ += count;
     wake_.notify_all();
   }
 
@@ -135,6 +160,9 @@ class MockState {
   json requests_ = json::array();
   json default_ = kInitialDefault;
   long generation_ = 0;
+  long hold_tickets_ = 0;      // holds numbered so far
+  long released_through_ = 0;  // holds numbered below this may answer
+  int holding_ = 0;            // holds waiting now
   bool stopping_ = false;
 };
 
@@ -193,6 +221,11 @@ void handle_chat(MockState& state, const std::string& required_key, bool ollama,
   const std::string fault = item.value("fault", "");
   if (fault == "delay" && !state.delay(item["ms"].get<long>())) {
     state.set_outcome(seq, "delay interrupted");
+    drop_connection(req);
+    return;
+  }
+  if (fault == "hold" && !state.hold()) {
+    state.set_outcome(seq, "hold interrupted");
     drop_connection(req);
     return;
   }
@@ -344,6 +377,16 @@ int main(int argc, char** argv) {
     }
     state.set_default(item);
     send_json(res, 200, {{"default", item}});
+  });
+  server.Post("/_mock/release", [&](const httplib::Request& req, httplib::Response& res) {
+    const json body = json::parse(req.body, nullptr, /*allow_exceptions=*/false);
+    if (!body.is_object() || !body.contains("count") || !body["count"].is_number_integer() ||
+        body["count"].get<long>() < 1) {
+      send_json(res, 400, mock_model::error_body(400, "release needs {\"count\": a positive integer}", "openai"));
+      return;
+    }
+    state.release(body["count"].get<long>());
+    send_json(res, 200, {{"released", body["count"]}});
   });
   server.Get("/_mock/requests", [&](const httplib::Request&, httplib::Response& res) {
     send_json(res, 200, state.snapshot());

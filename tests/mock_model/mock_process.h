@@ -5,6 +5,7 @@
 //
 //   mock_model::MockProcess mock;
 //   mock.script({{{"text", "B"}}, {{"fault", "status"}, {"status", 429}}});
+//   mock.set_default({{"fault", "hold"}, {"text", "B"}});  // replies wait for mock.release(n)
 //   ... point the client at mock.base_url() ...
 //   nlohmann::json sent = mock.chat_requests();
 #pragma once
@@ -65,6 +66,11 @@ class MockProcess {
   }
   // Script items not consumed yet.
   size_t pending_script() { return call("GET", "/_mock/requests", nullptr)["pending_script"]; }
+  // Replies of {"fault": "hold"} items waiting for release() now.
+  int held() { return call("GET", "/_mock/requests", nullptr)["held"]; }
+  // Lets the `count` oldest holds not released yet answer (those waiting now
+  // first, then the next to arrive).
+  void release(int count) { call("POST", "/_mock/release", {{"count", count}}); }
 
   // Ends the process (SIGTERM, then SIGKILL if it lingers); idempotent.
   void stop() {

@@ -282,8 +282,8 @@ std::string script_item_problem(const json& item, const std::string& where) {
         item["bytes"].get<long>() > (64L << 20)) {
       return where + ".bytes must be an integer in 1..67108864";
     }
-  } else if (fault != "drop") {
-    return where + ".fault '" + fault + "' is not one of delay, status, malformed, drop, headers";
+  } else if (fault != "drop" && fault != "hold") {
+    return where + ".fault '" + fault + "' is not one of delay, hold, status, malformed, drop, headers";
   }
   return "";
 }
