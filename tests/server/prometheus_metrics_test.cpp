@@ -208,18 +208,22 @@ Exposition parse_exposition(const std::string& text) {
 
 class MetricsScrape : public ::testing::Test {
  protected:
-  void SetUp() override {
+  void SetUp() override { start(json::object()); }
+
+  // (Re)starts the server; `model` overrides the model settings below.
+  void start(const json& model) {
+    server_.reset();
     dir_ = make_temp_dir("metrics");
     write_scene_folder(dir_ / "scenes");
-    write_config(dir_ / "graft.json",
-                 {{"model",
-                   {{"base_url", mock_.base_url()},
-                    {"api_key_env", "GRAFT_TEST_UNSET_KEY"},
-                    {"retries", 0},
-                    {"timeout_s", 2},
-                    {"attempt_timeout_s", 2},
-                    {"max_concurrent", 1},
-                    {"max_queue", 1}}}});
+    json settings = {{"base_url", mock_.base_url()},
+                     {"api_key_env", "GRAFT_TEST_UNSET_KEY"},
+                     {"retries", 0},
+                     {"timeout_s", 2},
+                     {"attempt_timeout_s", 2},
+                     {"max_concurrent", 1},
+                     {"max_queue", 1}};
+    settings.update(model);
+    write_config(dir_ / "graft.json", {{"model", settings}});
     server_ = std::make_unique<ServerProcess>(
         std::vector<std::string>{GRAFT_SERVER_BINARY, "--config", (dir_ / "graft.json").string(), "--scenes",
                                  kSampleScene, (dir_ / "scenes").string(), "--port", "0"},
@@ -267,7 +271,7 @@ TEST_F(MetricsScrape, CountsTheTrafficInTheExpositionFormat) {
   ASSERT_EQ(client.Post("/v1/scenes/apartment/tools/count", "x", "text/plain")->status, 415);
   ASSERT_EQ(client.Delete("/v1/scenes")->status, 405);
 
-  mock_.script({{{"text", "3"}}, {{"fault", "status"}, {"status", 500}}, {{"fault", "delay"}, {"ms", 5000}}});
+  mock_.script({{{"text", "3"}}, {{"fault", "status"}, {"status", 500}}, {{"fault", "hold"}, {"text", "3"}}});
   EXPECT_EQ(answer(), 200);
   EXPECT_EQ(answer(), 502);
   EXPECT_EQ(answer(), 504);
@@ -317,11 +321,15 @@ TEST_F(MetricsScrape, CountsTheTrafficInTheExpositionFormat) {
   EXPECT_EQ(second.value(R"(graft_http_requests_total{route="/metrics",status="200"})"), 1);
 }
 
+// The model holds its replies until released (and the timeout is far off),
+// so the gauges are read while one call is in flight and one queued.
 TEST_F(MetricsScrape, GaugesShowCallsInFlightAndQueuedAndTheRefusal) {
-  mock_.set_default({{"fault", "delay"}, {"ms", 1800}});
-  std::atomic<int> done{0};
+  start({{"timeout_s", 600}, {"attempt_timeout_s", 600}});
+  if (HasFatalFailure()) return;
+  mock_.set_default({{"fault", "hold"}, {"text", "3"}});
+  std::atomic<int> answered{0};
   std::vector<std::thread> calls;
-  for (int i = 0; i < 2; ++i) calls.emplace_back([&] { answer(); ++done; });
+  for (int i = 0; i < 2; ++i) calls.emplace_back([&] { answered += answer() == 200; });
   // Wait (bounded) until both calls are at the gate: one in flight, one queued.
   Exposition busy;
   for (int tries = 0; tries < 2000; ++tries) {
@@ -338,8 +346,10 @@ TEST_F(MetricsScrape, GaugesShowCallsInFlightAndQueuedAndTheRefusal) {
   ASSERT_TRUE(refused);
   EXPECT_EQ(refused->status, 429);
   EXPECT_EQ(refused->get_header_value("X-Request-Id"), "turned-away");
+  EXPECT_EQ(answered.load(), 0) << "a held call was answered";
+  mock_.release(2);
   for (auto& t : calls) t.join();
-  mock_.reset();
+  EXPECT_EQ(answered.load(), 2);
   const Exposition after = scrape_checked();
   EXPECT_EQ(after.value(R"(graft_model_calls_total{outcome="rate_limited"})"), 1);
   EXPECT_EQ(after.value("graft_model_calls_in_flight{}"), 0);
