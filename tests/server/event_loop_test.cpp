@@ -165,15 +165,16 @@ TEST(EventLoop, HeadThatNeverEndsIsRefusedNamingTheHeaderDeadline) {
       << metrics.raw;
 }
 
-// SIGTERM with 50 model calls in flight (the mock model takes 4 s each):
-// /ready turns 503 at once while the server still accepts, every call gets
-// its full answer, nothing is reset, and the process exits 0.
+// SIGTERM with 50 model calls in flight (the mock model holds every reply
+// until the test has seen the drain begin): /ready turns 503 while the server
+// still accepts, every call gets its full answer, nothing is reset, and the
+// process exits 0.
 TEST(EventLoop, DrainAnswersEveryRequestInFlightThenExitsZero) {
   constexpr int kCalls = 50;
   // A thread per call and more: the model client keeps its connections open,
   // and each kept connection holds one of the mock's threads while idle.
   mock_model::MockProcess mock({"--threads", "64"});
-  mock.set_default({{"fault", "delay"}, {"ms", 4000}, {"text", "(C) front-left."}});
+  mock.set_default({{"fault", "hold"}, {"text", "(C) front-left."}});
   const fs::path dir = make_temp_dir("event-loop-drain");
   write_config(dir / "graft.json",
                {{"server", {{"threads", 4}, {"drain_grace_s", 2}, {"drain_timeout_s", 60}}},
@@ -214,7 +215,7 @@ TEST(EventLoop, DrainAnswersEveryRequestInFlightThenExitsZero) {
   httplib::Client probe("127.0.0.1", server.port());
   probe.set_read_timeout(30, 0);
   // The signal reaches the server's watcher thread a moment after kill()
-  // returns: ask until the drain shows (the calls in flight last seconds).
+  // returns: ask until the drain shows (the calls in flight wait for it).
   Reply ready = get(probe, "/ready");
   const auto drain_seen_by = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   while (ready.status == 200 && std::chrono::steady_clock::now() < drain_seen_by) {
@@ -222,7 +223,9 @@ TEST(EventLoop, DrainAnswersEveryRequestInFlightThenExitsZero) {
     ready = get(probe, "/ready");
   }
   EXPECT_EQ(ready.status, 503) << "/ready during the drain: " << ready.raw;
+  EXPECT_EQ(mock.held(), kCalls) << "a call was answered before the drain began";
 
+  mock.release(kCalls);
   for (auto& caller : callers) caller.join();
   for (int i = 0; i < kCalls; ++i) {
     EXPECT_EQ(statuses[i], 200) << "call " << i << ": " << bodies[i];
