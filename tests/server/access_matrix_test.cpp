@@ -10,6 +10,7 @@
 // lists and the table lacks fails the test, so no new route skips the matrix.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -271,6 +272,11 @@ class AccessMatrix : public ::testing::Test {
       }
       EXPECT_EQ(name(fixture->second.access), std::string(name(op.access)))
           << op.key << ": the table's access is not the one the description's security declares";
+    }
+    for (const auto& [key, fixture] : fixtures()) {
+      const bool listed = std::any_of(described.begin(), described.end(),
+                                      [&key = key](const DescribedOperation& op) { return op.key == key; });
+      EXPECT_TRUE(listed) << key << " is in the matrix's table but not in the served description";
     }
     return described;
   }
