@@ -7,9 +7,11 @@ two builds can be proved to answer byte for byte alike.
 
 The server runs on a free loopback port with the repo's config/graft.json, the
 bundled sample scene (data/sample/apartment) and, when GRAFT_SHARED_DIR is set,
-the shared VSI-Bench scenes (GRAFT_SHARED_DIR/data/vsibench/meta). The mock
+the shared VSI-Bench scenes (GRAFT_SHARED_DIR/data/vsibench/meta) and scene
+graphs (GRAFT_SHARED_DIR/data/scenegraphs: Spark-DSG, Matterport3D). The mock
 model (default: the one built beside the server) answers the model-backed
 requests. Replayed, in order:
+  * every loaded scene's summary and graph (what each importer built);
   * every shared question through POST /v1/answer (rules backbone, evidence);
   * the exchanges of the OpenAPI response check: every operation's success
     forms and refusals, the admin writes, and the 401/403 replies with
@@ -202,15 +204,26 @@ def start_server(binary, config_patch, scenes, work, name):
     raise RuntimeError(f"graft-server never became ready; log:\n{(work / f'{name}.log').read_text(errors='replace')}")
 
 
-def shared_questions():
+def shared_data():
+    """The shared scene paths and VSI-Bench questions (none without GRAFT_SHARED_DIR)."""
     shared = os.environ.get("GRAFT_SHARED_DIR", "")
-    folder = Path(shared) / "data" / "vsibench" if shared else None
-    if not folder or not (folder / "questions").is_dir():
-        return None, []
+    data = Path(shared) / "data" if shared else None
+    if not data or not (data / "vsibench" / "questions").is_dir():
+        return [], []
     questions = []
-    for file in sorted((folder / "questions").glob("*.json")):
+    for file in sorted((data / "vsibench" / "questions").glob("*.json")):
         questions.extend(json.loads(file.read_text())["questions"])
-    return folder / "meta", questions
+    graphs = sorted(p for p in (data / "scenegraphs").glob("*") if p.suffix in (".json", ".house"))
+    return [data / "vsibench" / "meta", *graphs], questions
+
+
+def describe_every_scene(r):
+    status, listing = r.send("GET", "/v1/scenes")
+    if status != 200:
+        raise RuntimeError(f"GET /v1/scenes answered {status}")
+    for scene in json.loads(listing)["scenes"]:
+        r.send("GET", f"/v1/scenes/{scene['id']}")
+        r.send("GET", f"/v1/scenes/{scene['id']}/graph")
 
 
 def ask_shared_questions(r, questions):
@@ -411,8 +424,8 @@ def exercise_keyed(r):
 
 
 def record(server_binary, mock_binary, output):
-    meta, questions = shared_questions()
-    scenes = [REPO / "data" / "sample" / "apartment" / "scene.json"] + ([meta] if meta else [])
+    shared_scenes, questions = shared_data()
+    scenes = [REPO / "data" / "sample" / "apartment" / "scene.json", *shared_scenes]
     exchanges = []
     with tempfile.TemporaryDirectory(prefix="graft-record-") as temp:
         work = Path(temp)
@@ -426,8 +439,8 @@ def record(server_binary, mock_binary, output):
             runs = [("open", {"model": model, "live": {"data_dir": str(work / "live-open")},
                               "server": dict(server_patch, cors_allowed_origins=["https://app.example"],
                                              admin_keys_file=str(work / "admin.keys"))},
-                     lambda r: (ask_shared_questions(r, questions), exercise_every_operation(r, mock),
-                                exercise_scene_writes(r))),
+                     lambda r: (describe_every_scene(r), ask_shared_questions(r, questions),
+                                exercise_every_operation(r, mock), exercise_scene_writes(r))),
                     ("keyed", {"model": model, "live": {"data_dir": str(work / "live-keyed")},
                                "server": dict(server_patch, api_keys_file=str(work / "api.keys"))},
                      exercise_keyed)]
