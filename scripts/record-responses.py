@@ -245,6 +245,17 @@ def small_scene():
                          "normal": [0, -1, 0]}]}
 
 
+def tricky_frames_scene():
+    """A scene whose frame images are a missing file and a path out of its folder."""
+    scene = dict(small_scene(), scene_id="tricky")
+    frame = {"timestamp": 0.0,
+             "world_from_cam": {"rotation": [[1, 0, 0], [0, 0, 1], [0, -1, 0]], "translation": [0, -2, 1.2]},
+             "intrinsics": {"fx": 300, "fy": 300, "cx": 160, "cy": 120, "width": 320, "height": 240}}
+    scene["frames"] = [dict(frame, index=0, image="frames/missing.png"),
+                       dict(frame, index=1, timestamp=1.0, image="../secret.png")]
+    return scene
+
+
 def exercise_every_operation(r, mock):
     """The open server's exchanges of openapi_responses_test.cpp."""
     s = SCENE
@@ -283,6 +294,8 @@ def exercise_every_operation(r, mock):
                  "/frames/0/image", "/frames/99999/image", "/frames/first/image"]:
         r.send("GET", s + path)
     r.send("GET", "/v1/scenes/nope/frames")
+    r.send("GET", "/v1/scenes/tricky/frames/0/image")
+    r.send("GET", "/v1/scenes/tricky/frames/1/image")
     r.send("POST", s + "/frames", "{}")
     r.send("POST", s + "/frames/0/image", "{}")
     r.post(s + "/frames/rank", {"classes": ["sofa"], "k": 2})
@@ -431,6 +444,9 @@ def record(server_binary, mock_binary, output):
         work = Path(temp)
         (work / "admin.keys").write_text(ADMIN_KEY + "\n")
         (work / "api.keys").write_text(API_KEY + "\n")
+        (work / "tricky").mkdir()
+        (work / "tricky" / "scene.json").write_text(json.dumps(tricky_frames_scene()))
+        scenes.append(work / "tricky" / "scene.json")
         mock = Mock(mock_binary, work / "mock.log")
         try:
             model = {"base_url": f"http://127.0.0.1:{mock.port}/v1", "model": "mock-vlm", "timeout_s": 1.5,
