@@ -17,14 +17,15 @@ else
               libhiredis-dev)
 fi
 # npm lints the OpenAPI file in the test run; wrk drives the HTTP load benchmark;
-# python3-yaml reads the compose and Kubernetes files in tests/deploy;
+# python3 runs scripts/record-responses.py (its determinism test); python3-yaml
+# reads the compose and Kubernetes files in tests/deploy;
 # python3-pip and python3-venv install the Python client offline in its tests (a venv, --user);
 # chromium loads the inspector page in tests/server/inspector_test;
 # clang with its runtimes (libFuzzer, ASan, UBSan: libclang-rt-14-dev) and
 # llvm-symbolizer (llvm-14) build and run the fuzz targets (scripts/fuzz.sh);
 # prometheus brings promtool, which checks the /metrics text in the tests;
 # redis-server is the shared scene store the multi-replica tests start (live.store redis).
-[[ "${GRAFT_WITH_DEV_TOOLS:-1}" == 1 ]] && packages+=(nodejs npm wrk clang libclang-rt-14-dev llvm-14 python3-yaml prometheus
+[[ "${GRAFT_WITH_DEV_TOOLS:-1}" == 1 ]] && packages+=(nodejs npm wrk clang libclang-rt-14-dev llvm-14 python3 python3-yaml prometheus
                                                   python3-pip python3-venv chromium redis-server)
 
 missing=()

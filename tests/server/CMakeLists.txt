@@ -58,7 +58,7 @@ set_tests_properties(openapi_lint PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 add_test(NAME record_responses_deterministic
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/record_responses_test.sh $<TARGET_FILE:graft-server>
                  $<TARGET_FILE:mock-model-server> ${GRAFT_SHARED_DIR})
-set_tests_properties(record_responses_deterministic PROPERTIES TIMEOUT 300)
+set_tests_properties(record_responses_deterministic PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # /v1/answer end to end: the real server with a real mock model server behind it.
 add_executable(answer_routes_test answer_routes_test.cpp model_dialect_test.cpp)

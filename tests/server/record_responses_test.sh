@@ -5,6 +5,11 @@
 # builds answer alike. Without the shared questions it records the rest and
 # says so, but fails under CI=true.
 set -eu
+if ! command -v python3 >/dev/null 2>&1; then
+  if [ "${CI:-}" = "true" ]; then echo "FAILED: CI=true but python3 is missing"; exit 1; fi
+  echo "skipped: python3 is missing (scripts/install-deps.sh installs it)"
+  exit 77
+fi
 server="$1"
 mock="$2"
 GRAFT_SHARED_DIR="${GRAFT_SHARED_DIR:-$3}"
