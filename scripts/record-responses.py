@@ -28,6 +28,7 @@ import http.client
 import json
 import os
 import re
+import select
 import socket
 import subprocess
 import sys
@@ -63,10 +64,11 @@ def merge_patch(target, patch):
 
 
 def read_listening_port(process, what, pattern):
-    deadline = time.monotonic() + 30
-    line = process.stdout.readline().decode("utf-8", "replace")
+    """The port in the first line the process prints (within 30 s)."""
+    ready, _, _ = select.select([process.stdout], [], [], 30)
+    line = process.stdout.readline().decode("utf-8", "replace") if ready else ""
     match = re.search(pattern, line)
-    if not match or time.monotonic() > deadline:
+    if not match:
         raise RuntimeError(f"{what} did not start (said {line!r})")
     return int(match.group(1))
 
