@@ -1,8 +1,9 @@
 // Spec and server cannot drift: real replies of the real graft-server binary
 // (with the real mock model behind /v1/answer) to every operation - successes,
-// PNG replies and every error the test can provoke - are recorded and checked
-// against openapi/openapi.yaml by openapi/check_responses.mjs (ajv in JSON
-// Schema 2020-12 mode, as OpenAPI 3.1 requires). Without node or the pinned
+// PNG replies and every error the test can provoke, each with the one status
+// it must answer - are recorded and checked against openapi/openapi.yaml by
+// openapi/check_responses.mjs (ajv in JSON Schema 2020-12 mode, as OpenAPI 3.1
+// requires). Without node or the pinned
 // packages (`npm ci --prefix openapi`) the test skips, and fails under CI=true.
 #include <gtest/gtest.h>
 
