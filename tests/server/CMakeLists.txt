@@ -53,6 +53,13 @@ gtest_discover_tests(server_config_test DISCOVERY_TIMEOUT 30)
 add_test(NAME openapi_lint COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/openapi_lint.sh ${PROJECT_SOURCE_DIR}/openapi)
 set_tests_properties(openapi_lint PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 
+# The response recorder (scripts/record-responses.py) recording the built
+# server twice and finding both recordings identical.
+add_test(NAME record_responses_deterministic
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/record_responses_test.sh $<TARGET_FILE:graft-server>
+                 $<TARGET_FILE:mock-model-server> ${GRAFT_SHARED_DIR})
+set_tests_properties(record_responses_deterministic PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 # /v1/answer end to end: the real server with a real mock model server behind it.
 add_executable(answer_routes_test answer_routes_test.cpp model_dialect_test.cpp)
 target_link_libraries(answer_routes_test PRIVATE graft_server_test_support)
@@ -78,6 +85,13 @@ gtest_discover_tests(server_connection_test DISCOVERY_TIMEOUT 30 PROPERTIES TIME
 add_executable(config_overrides_test config_overrides_test.cpp)
 target_link_libraries(config_overrides_test PRIVATE graft_server_test_support graft_server_lib)
 gtest_discover_tests(config_overrides_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+
+# Every described operation x {no key, wrong key, API key, admin key} on the
+# real binary, each cell answering as the operation's access demands.
+add_executable(access_matrix_test access_matrix_test.cpp)
+target_link_libraries(access_matrix_test PRIVATE graft_server_test_support)
+target_compile_definitions(access_matrix_test PRIVATE GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}")
+gtest_discover_tests(access_matrix_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 
 # Real replies of every operation checked against openapi/openapi.yaml by
 # openapi/check_responses.mjs (node, pinned ajv + yaml: `npm ci --prefix openapi`);
