@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 
-#include "embedded_assets.h"
 #include "error_mapping.h"
 #include "request_id.h"
 
@@ -42,13 +41,10 @@ FrontDoor::FrontDoor(const HttpSettings& settings, ApiKeys keys, ApiKeys admin_k
       cors_(settings.cors_allowed_origins),
       router_(router),
       metrics_(metrics),
-      health_pattern_(pattern_index(router, "/health")),
-      ready_pattern_(pattern_index(router, "/ready")) {
-  for (const EmbeddedAsset& asset : embedded_assets()) keyless_patterns_.push_back(pattern_index(router, std::string(asset.url)));
-}
+      ready_pattern_(pattern_index(router, "/ready")) {}
 
 void FrontDoor::admit(const httplib::Request& request, const Router::Match& match) const {
-  if (match.pattern >= 0 && (match.pattern == health_pattern_ || match.pattern == ready_pattern_)) return;
+  if (!router_.checks_host(match)) return;
   if (!hosts_.allows_any()) {
     const auto found = request.headers.find("Host");
     const std::string& host = found == request.headers.end() ? kNoHost : found->second;
@@ -60,7 +56,7 @@ void FrontDoor::admit(const httplib::Request& request, const Router::Match& matc
   }
   if (router_.is_admin(match)) return admit_admin(request);
   if (keys_.empty() || request.method == "OPTIONS") return;
-  if (std::find(keyless_patterns_.begin(), keyless_patterns_.end(), match.pattern) != keyless_patterns_.end()) return;
+  if (router_.is_open(match)) return;
   if (!keys_.accepts(presented_key(request, "an API key")))
     throw Error(ErrorKind::Authentication, "the API key is not valid");
 }

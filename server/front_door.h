@@ -9,7 +9,7 @@
 //      `Authorization: Bearer <key>`;
 //   5. OPTIONS on a known path: 204 with Allow (and the CORS preflight
 //      headers for a listed origin); other methods go to the router.
-// Admin routes (Router::admin: scene writes, reload) take an admin key in
+// Admin operations (operations.h: scene writes, reload) take an admin key in
 // step 4 instead, and are refused with 403 when no admin key is configured.
 // Steps 3 and 4 run on the head of every request that writes or announces a
 // body (body_rules), before the intake checks its media type, coding and
@@ -17,11 +17,12 @@
 // it the server's rules, and an upload is refused before a byte of it is read.
 // Once start_draining() is called (SIGTERM), /ready answers 503 so load
 // balancers stop sending new work while the server finishes what it has.
-// GET /health and /ready skip steps 3 and 4: probes (kubelet, load balancers)
-// send no key and use the pod's address as Host. OPTIONS skips step 4:
-// browsers send preflights without credentials. The inspector's files and
-// /openapi.yaml skip step 4 only: the page holds no data and asks the person
-// using it for the key its API calls then send. Every reply then gets its
+// GET /health and /ready skip steps 3 and 4 (open, and not checking the
+// host): probes (kubelet, load balancers) send no key and use the pod's
+// address as Host. OPTIONS skips step 4: browsers send preflights without
+// credentials. The inspector's files and /openapi.yaml skip step 4 only
+// (open): the page holds no data and asks the person using it for the key
+// its API calls then send. Every reply then gets its
 // X-Request-Id and CORS headers (cors.h), and is counted in the metrics under
 // its route pattern.
 #pragma once
@@ -70,9 +71,8 @@ class FrontDoor {
   const CorsPolicy cors_;
   const Router& router_;
   ServerMetrics& metrics_;
-  int health_pattern_ = -1, ready_pattern_ = -1;
+  int ready_pattern_ = -1;
   std::atomic<bool> draining_{false};
-  std::vector<int> keyless_patterns_;  // the embedded files (embedded_assets.h)
 };
 
 // The start-up rule for keys: on an address other than loopback, no keys is

@@ -89,8 +89,8 @@ int main(int argc, char** argv) {
   }
   ServerMetrics metrics;
   const ServerContext context{config, registry, metrics};
-  Router router;
-  register_all_routes(router, context);
+  const Catalog catalog(context);
+  const Router router(catalog, config.limits.request_json);
   metrics.set_routes(router.patterns());
   std::unique_ptr<FrontDoor> front_door;
   try {

@@ -25,44 +25,42 @@ bool is_parameter(const std::string& segment) {
 }
 
 const std::string kGet = "GET";
+constexpr char kSceneVersionHeader[] = "X-Graft-Scene-Version";
 
 }  // namespace
 
-const std::string& RouteRequest::param(const std::string& name) const {
-  for (const auto& [key, value] : params) {
-    if (key == name) return value;
-  }
-  throw Error(ErrorKind::Internal, "route has no path parameter '" + name + "'");
-}
-
-json RouteRequest::json_object() const {
-  if (http.body.empty()) return json::object();
-  json body = json_input::parse(http.body, json_limits);
-  json_input::Reader(body).expect_object();
-  return body;
-}
-
-void Router::get(const std::string& pattern, RouteHandler handler) {
-  add("GET", pattern, std::move(handler));
-}
-
-void Router::post(const std::string& pattern, RouteHandler handler) {
-  add("POST", pattern, std::move(handler));
-}
-
-void Router::admin(const std::string& method, const std::string& pattern, RouteHandler handler) {
-  add(method, pattern, std::move(handler), Access::Admin);
+Router::Router(const Catalog& catalog, const json_input::Limits& json_limits) : json_limits_(json_limits) {
+  for (const Operation& operation : catalog.operations()) add(operation);
 }
 
 bool Router::is_admin(const Match& match) const {
-  return match.route >= 0 && routes_[static_cast<size_t>(match.route)].access == Access::Admin;
+  return match.route >= 0 && routes_[static_cast<size_t>(match.route)].operation->access == Access::Admin;
 }
 
-void Router::add(const std::string& method, const std::string& pattern, RouteHandler handler, Access access) {
-  auto known = std::find(patterns_.begin(), patterns_.end(), pattern);
-  if (known == patterns_.end()) known = patterns_.insert(patterns_.end(), pattern);
-  Route route{method, static_cast<int>(known - patterns_.begin()), {}, 0, std::move(handler), access};
-  for (std::string_view part : split_path(pattern)) {
+bool Router::is_open(const Match& match) const {
+  return match.pattern >= 0 && pattern_rules_[static_cast<size_t>(match.pattern)].open;
+}
+
+bool Router::checks_host(const Match& match) const {
+  return match.pattern < 0 || pattern_rules_[static_cast<size_t>(match.pattern)].checks_host;
+}
+
+// Operations that fix a parameter of one pattern (the five tools) share its route.
+void Router::add(const Operation& operation) {
+  auto known = std::find(patterns_.begin(), patterns_.end(), operation.path);
+  if (known == patterns_.end()) {
+    known = patterns_.insert(patterns_.end(), operation.path);
+    pattern_rules_.emplace_back();
+  }
+  const int pattern = static_cast<int>(known - patterns_.begin());
+  Pattern& rules = pattern_rules_[static_cast<size_t>(pattern)];
+  rules.open = rules.open && operation.access == Access::Open;
+  rules.checks_host = rules.checks_host || operation.checks_host;
+  for (const Route& route : routes_) {
+    if (route.pattern == pattern && route.method == operation.method) return;
+  }
+  Route route{operation.method, pattern, {}, 0, &operation};
+  for (std::string_view part : split_path(operation.path)) {
     route.segments.emplace_back(part);
     if (!is_parameter(route.segments.back())) ++route.literal_count;
   }
@@ -130,13 +128,29 @@ void Router::run(const Match& match, const httplib::Request& http, httplib::Resp
   }
   const Route& route = routes_[static_cast<size_t>(match.route)];
   const std::vector<std::string_view>& parts = match.parts;
-  RouteRequest request{http, {}, json_limits_};
+  OperationCall::Params params;
   for (size_t i = 0; i < parts.size(); ++i) {
     const std::string& segment = route.segments[i];
-    if (is_parameter(segment))
-      request.params.emplace_back(segment.substr(1, segment.size() - 2), std::string(parts[i]));
+    if (is_parameter(segment)) params.emplace_back(segment.substr(1, segment.size() - 2), std::string(parts[i]));
   }
-  route.handler(request, res);
+  send_reply(res, route.operation->handler(OperationCall(std::move(params), http, json_limits_)));
+}
+
+void send_reply(httplib::Response& res, const OperationReply& reply) {
+  if (!reply.scene_version.empty()) res.set_header(kSceneVersionHeader, reply.scene_version);
+  for (const auto& [name, value] : reply.headers) res.set_header(name, value);
+  switch (reply.kind) {
+    case OperationReply::Kind::Json:
+      send_json(res, reply.body, reply.status);
+      break;
+    case OperationReply::Kind::Bytes:
+      res.status = reply.status;
+      res.set_content(reply.bytes, reply.content_type);
+      break;
+    case OperationReply::Kind::Empty:
+      res.status = reply.status;
+      break;
+  }
 }
 
 }  // namespace graft::server

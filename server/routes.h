@@ -1,41 +1,40 @@
-// The server's flat route table and how a module plugs into it.
+// The router that serves the catalog's operations (operations.h) over HTTP,
+// and the handlers of those operations, each in its module's routes_<module>.cpp.
 //
-// Adding routes for a module (e.g. BEV):
-//   1. Write server/routes_bev.cpp (server/CMakeLists.txt compiles every
-//      server/*.cpp, so no build change is needed):
+// Adding an operation to a module (e.g. BEV):
+//   1. Write its handler in server/routes_bev.cpp (server/CMakeLists.txt
+//      compiles every server/*.cpp) and declare it in `handlers` below:
 //
-//        #include "routes.h"
-//        namespace graft::server {
-//        void register_bev_routes(Router& router, const ServerContext& context) {
-//          router.post("/v1/scenes/{scene_id}/bev/route",
-//                      [&context](const RouteRequest& req, httplib::Response& res) {
-//                        scene::ScenePtr scene = context.scene(req.param("scene_id"));
-//                        const nlohmann::json body = req.json_object();
-//                        const json_input::Reader args(body);
-//                        ... call core, then:
-//                        send_json(res, result);
-//                      });
+//        OperationHandler handlers::bev_route(const ServerContext& context) {
+//          return [&context](const OperationCall& call) {
+//            const scene::ScenePtr scene = context.scene(call.param("scene_id"));
+//            const json_input::Reader args(call.arguments());
+//            ... call core, then:
+//            return OperationReply::scene_json(*scene, result);
+//          };
 //        }
-//        }  // namespace graft::server
 //
-//   2. Declare register_bev_routes below and call it in register_all_routes()
-//      (routes.cpp), one line each.
+//   2. Add its entry (name, method, path, access, request schema, handler)
+//      to the table in operations.cpp; REST, MCP and the tests take it from there.
 //
 // Rules for handlers:
-//   - Read the body with json_input::Reader (common/json_input.h): its
+//   - Read the arguments with json_input::Reader (common/json_input.h): its
 //     refusals carry the field's JSON pointer, which the mapper puts in
 //     details.field. Throw graft::Error for other bad input (or let core throw
-//     it); never write an error body yourself. The one mapper (error_mapping.h)
-//     turns every exception into the one error shape.
-//   - Capture `context` by reference: it outlives the router and the server.
-//   - context.scene(id) throws 503 while scenes load and 404 for an unknown id.
-//   - Scenes are immutable; hold the ScenePtr for the request, take no locks,
-//     and ask for it once (a scene may be replaced while the request runs).
-//   - Reply with send_scene_json / set_scene_version for a scene's results.
-//   - For bytes (PNG, JPEG) use res.set_content(bytes, "image/png").
+//     it); never build an error body yourself. The one mapper (error_mapping.h)
+//     turns every exception into the one error shape, for REST and MCP alike.
+//   - Capture `context` by reference: it outlives the catalog and the server.
+//   - context.scene(id) throws 503 while scenes load and 404 for an unknown id;
+//     look the scene up before reading the arguments.
+//   - Scenes are immutable; hold the ScenePtr for the call, take no locks,
+//     and ask for it once (a scene may be replaced while the call runs).
+//   - Reply with OperationReply::scene_json for a scene's results, and
+//     OperationReply::content for bytes (PNG, JPEG).
+//   - Only operations REST alone offers may read call.http() (query
+//     parameters, conditional headers, raw uploads).
 //   - Settings come from context.config (config.h): bev, ego (ego::Params),
 //     model; add a key to config/graft.json and its reader in config.cpp.
-//   - Describe the route in openapi/openapi.yaml; tests go in tests/server/.
+//   - Describe the operation in openapi/openapi.yaml; tests go in tests/server/.
 #pragma once
 
 #include "http.h"
@@ -50,8 +49,10 @@
 
 #include "common/json_input.h"
 #include "config.h"
+#include "embedded_assets.h"
 #include "error_mapping.h"
 #include "metrics.h"
+#include "operations.h"
 #include "scene/scene.h"
 #include "scene_registry.h"
 
@@ -71,38 +72,15 @@ struct ServerContext {
   scene::ScenePtr scene(const std::string& scene_id) const { return registry.scene(scene_id); }
 };
 
-// One matched request: the HTTP request plus the {name} parts of the path.
-struct RouteRequest {
-  const httplib::Request& http;
-  std::vector<std::pair<std::string, std::string>> params;
-  const json_input::Limits& json_limits;  // limits.request_json
-
-  const std::string& param(const std::string& name) const;
-  // The body as a JSON object, parsed by json_input within json_limits; an
-  // empty body is {}. Invalid JSON, a value beyond a limit or another JSON
-  // type throws json_input::InputError: a 400 naming the pointer.
-  nlohmann::json json_object() const;
-};
-
-using RouteHandler = std::function<void(const RouteRequest&, httplib::Response&)>;
-
 // Patterns are literal segments and {name} segments: "/v1/scenes/{scene_id}".
 // A path that matches no pattern is a 404; one that matches under other
 // methods only is a 405 with an Allow header. HEAD is served by GET routes;
 // OPTIONS is answered for every known path by the front door (front_door.h).
+// The routes are the catalog's operations (operations.h), in its order.
 class Router {
  public:
-  void get(const std::string& pattern, RouteHandler handler);
-  void post(const std::string& pattern, RouteHandler handler);
-  // Who may call a route: anyone the API keys admit, or only an admin key.
-  enum class Access { Api, Admin };
-  void add(const std::string& method, const std::string& pattern, RouteHandler handler,
-           Access access = Access::Api);
-  // A write (scenes, reload): the front door admits admin keys only, and the
-  // intake applies the admin body rules (front_door.h).
-  void admin(const std::string& method, const std::string& pattern, RouteHandler handler);
-  // What request bodies are parsed within (RouteRequest::json_object).
-  void set_json_limits(const json_input::Limits& limits) { json_limits_ = limits; }
+  // `catalog` must outlive the router; bodies are parsed within `json_limits`.
+  Router(const Catalog& catalog, const json_input::Limits& json_limits);
 
   // What a request's method and path match.
   struct Match {
@@ -114,7 +92,12 @@ class Router {
   // The Allow header for a known path: its methods and OPTIONS, "GET, OPTIONS".
   // Only 405s and OPTIONS need it, so match() does not build it.
   std::string allow(const std::string& path) const;
+  // The matched route is an admin operation.
   bool is_admin(const Match& match) const;
+  // Every operation of the matched path is open (any method on it needs no key).
+  bool is_open(const Match& match) const;
+  // The Host allow-list applies to the matched path (not to the probes').
+  bool checks_host(const Match& match) const;
   // Every registered pattern once, in registration order (metrics labels).
   const std::vector<std::string>& patterns() const { return patterns_; }
 
@@ -128,43 +111,66 @@ class Router {
     int pattern;  // index into patterns_
     std::vector<std::string> segments;  // "{name}" marks a parameter
     int literal_count = 0;
-    RouteHandler handler;
-    Access access = Access::Api;
+    const Operation* operation;
   };
+  struct Pattern {
+    bool open = true;         // every operation on it is Access::Open
+    bool checks_host = false;  // one of them checks the Host
+  };
+  void add(const Operation& operation);
   static bool matches(const Route& route, const std::vector<std::string_view>& parts);
   void run(const Match& match, const httplib::Request& http, httplib::Response& res) const;
   std::vector<Route> routes_;
   std::vector<std::string> patterns_;
+  std::vector<Pattern> pattern_rules_;  // by pattern index
   json_input::Limits json_limits_;
 };
 
-// Every reply computed on a scene carries its version (scene::SceneVersion):
-// the X-Graft-Scene-Version header ("3-ab12cd34ef567890"), set on bytes
-// replies (PNG, JPEG) too, and for JSON replies also the "scene_version" member.
-void set_scene_version(httplib::Response& res, const scene::Scene& scene);
-void send_scene_json(httplib::Response& res, const scene::Scene& scene, nlohmann::json body, int status = 200);
+// Writes an operation's reply as the HTTP response.
+void send_reply(httplib::Response& res, const OperationReply& reply);
 
-// One function per module, each in its own routes_<module>.cpp.
-void register_health_routes(Router& router, const ServerContext& context);
-void register_scene_routes(Router& router, const ServerContext& context);
-void register_tool_routes(Router& router, const ServerContext& context);
-void register_bev_routes(Router& router, const ServerContext& context);
-void register_ego_routes(Router& router, const ServerContext& context);
-// POST /v1/answer; it registers the chat routes below with its orchestrator.
-void register_answer_routes(Router& router, const ServerContext& context);
-// POST /v1/chat/completions and GET /v1/models: the OpenAI-compatible front
-// door, answering through the orchestrator /v1/answer uses.
-void register_chat_routes(Router& router, const ServerContext& context,
-                          std::shared_ptr<const answer::Orchestrator> orchestrator);
-void register_metrics_routes(Router& router, const ServerContext& context);
-// GET /, the inspector's files and GET /openapi.yaml, built into the binary.
-void register_inspector_routes(Router& router, const ServerContext& context);
-// POST /mcp: the same operations as MCP tools, dispatched through `router`.
-void register_mcp_routes(Router& router, const ServerContext& context);
-// PUT/DELETE /v1/scenes/{scene_id}, POST .../frames and /v1/admin/reload (admin routes).
-void register_scene_write_routes(Router& router, const ServerContext& context);
-
-// Calls every register_*_routes above.
-void register_all_routes(Router& router, const ServerContext& context);
+// The handlers of the catalog's operations, one group per routes_<module>.cpp.
+// Each captures what it needs from `context`, which outlives it.
+namespace handlers {
+// routes_health.cpp
+OperationHandler health();
+OperationHandler ready(const ServerContext& context);
+// routes_scenes.cpp
+OperationHandler list_scenes(const ServerContext& context);
+OperationHandler describe_scene(const ServerContext& context);
+OperationHandler scene_graph(const ServerContext& context);
+// routes_tools.cpp: /v1/tools serves `definitions`, built by the catalog.
+OperationHandler list_tools(std::shared_ptr<const nlohmann::json> definitions);
+OperationHandler run_tool(const ServerContext& context);
+// routes_bev.cpp
+OperationHandler bev_relative_direction(const ServerContext& context);
+OperationHandler bev_route(const ServerContext& context);
+// routes_ego.cpp
+OperationHandler list_frames(const ServerContext& context);
+OperationHandler frame_image(const ServerContext& context);
+OperationHandler rank_frames(const ServerContext& context);
+OperationHandler appearance_order(const ServerContext& context);
+// routes_answer.cpp: POST /v1/answer; the chat completion routes answer
+// through the same orchestrator, and so its model gate.
+std::shared_ptr<const answer::Orchestrator> make_orchestrator(const ServerContext& context);
+OperationHandler answer(const ServerContext& context, std::shared_ptr<const answer::Orchestrator> orchestrator);
+// routes_chat.cpp: GET /v1/models, GET /v1/models/graft/{scene_id} and
+// POST /v1/chat/completions, the OpenAI-compatible front door.
+OperationHandler list_models(const ServerContext& context);
+OperationHandler get_model(const ServerContext& context);
+OperationHandler chat_completions(const ServerContext& context,
+                                  std::shared_ptr<const answer::Orchestrator> orchestrator);
+// routes_metrics.cpp
+OperationHandler metrics(const ServerContext& context);
+// routes_inspector.cpp: one of the files built into the binary.
+OperationHandler embedded_file(const EmbeddedAsset& asset);
+// routes_mcp.cpp: POST /mcp, offering `catalog`'s MCP tools.
+OperationHandler mcp(const ServerContext& context, const Catalog& catalog);
+// routes_scene_writes.cpp: the admin operations.
+OperationHandler put_scene(const ServerContext& context);
+OperationHandler append_frames(const ServerContext& context);
+OperationHandler delete_scene(const ServerContext& context);
+OperationHandler reload_scenes(const ServerContext& context);
+}  // namespace handlers
 
 }  // namespace graft::server

@@ -4,7 +4,6 @@
 #include "answer_fields.h"
 #include "common/json_input.h"
 #include "model_backbone.h"
-#include "request_id.h"
 #include "routes.h"
 
 namespace graft::server {
@@ -34,21 +33,24 @@ answer::AnswerRequest parse_answer_request(const json_input::Reader& body) {
 
 }  // namespace
 
-void register_answer_routes(Router& router, const ServerContext& context) {
-  auto orchestrator = std::make_shared<const answer::Orchestrator>(
-      answer_settings(context.config), make_chat_backbone(context.config.model, context.config.limits.model_json, context.metrics));
-  router.post("/v1/answer", [&context, orchestrator](const RouteRequest& req, httplib::Response& res) {
-    const nlohmann::json json_body = req.json_object();
-    const json_input::Reader body(json_body);
+std::shared_ptr<const answer::Orchestrator> handlers::make_orchestrator(const ServerContext& context) {
+  return std::make_shared<const answer::Orchestrator>(
+      answer_settings(context.config),
+      make_chat_backbone(context.config.model, context.config.limits.model_json, context.metrics));
+}
+
+OperationHandler handlers::answer(const ServerContext& context,
+                                  std::shared_ptr<const answer::Orchestrator> orchestrator) {
+  return [&context, orchestrator](const OperationCall& call) {
+    const json_input::Reader body(call.arguments());
     answer::AnswerRequest request = parse_answer_request(body);
-    request.request_id = req.http.get_header_value(request_id::kHeader);  // set by the front door
+    request.request_id = call.request_id();
     const scene::ScenePtr scene = context.scene(body.field("scene_id").nonempty_string());
     const answer::AnswerResult result = orchestrator->answer(*scene, request);
     nlohmann::json out = result.to_json(request.include_evidence);
     out["scene_id"] = scene->id;
-    send_scene_json(res, *scene, std::move(out));
-  });
-  register_chat_routes(router, context, orchestrator);
+    return OperationReply::scene_json(*scene, std::move(out));
+  };
 }
 
 }  // namespace graft::server

@@ -13,47 +13,33 @@ namespace {
 
 using json_input::Reader;
 
-bool wants_png(const RouteRequest& req) {
-  return req.http.get_header_value("Accept").find("image/png") != std::string::npos;
-}
-
-void send_view(const RouteRequest& req, httplib::Response& res, const scene::Scene& scene,
-               const bev::Image& image, json body) {
-  const std::string png(image.png.begin(), image.png.end());
-  if (wants_png(req)) {
-    set_scene_version(res, scene);
-    res.set_content(png, "image/png");
-    return;
-  }
+OperationReply view_reply(const OperationCall& call, const scene::Scene& scene, const bev::Image& image, json body) {
+  std::string png(image.png.begin(), image.png.end());
+  if (call.accepts("image/png")) return OperationReply::content(std::move(png), "image/png", &scene);
   body["image"]["media_type"] = "image/png";
   body["image"]["base64"] = base64_encode(png);
   body["scene_id"] = scene.id;
-  send_scene_json(res, scene, std::move(body));
+  return OperationReply::scene_json(scene, std::move(body));
 }
 
 }  // namespace
 
-void register_bev_routes(Router& router, const ServerContext& context) {
-  const bev::CanvasLimits limits = context.config.bev.limits;
-  const bev::CanvasSize canvas = context.config.bev.canvas;
+OperationHandler handlers::bev_relative_direction(const ServerContext& context) {
+  return [&context, limits = context.config.bev.limits, canvas = context.config.bev.canvas](const OperationCall& call) {
+    const scene::ScenePtr scene = context.scene(call.param("scene_id"));
+    const auto request = bev::RelativeDirectionRequest::from_json(Reader(call.arguments()), canvas);
+    const bev::RelativeDirectionResult result = bev::render_relative_direction(*scene, request, limits);
+    return view_reply(call, *scene, result.image, bev::to_json(result));
+  };
+}
 
-  router.post("/v1/scenes/{scene_id}/bev/relative-direction",
-              [&context, limits, canvas](const RouteRequest& req, httplib::Response& res) {
-                const scene::ScenePtr scene = context.scene(req.param("scene_id"));
-                const json json_body = req.json_object();
-                const auto request = bev::RelativeDirectionRequest::from_json(Reader(json_body), canvas);
-                const bev::RelativeDirectionResult result = bev::render_relative_direction(*scene, request, limits);
-                send_view(req, res, *scene, result.image, bev::to_json(result));
-              });
-
-  router.post("/v1/scenes/{scene_id}/bev/route",
-              [&context, limits, canvas](const RouteRequest& req, httplib::Response& res) {
-                const scene::ScenePtr scene = context.scene(req.param("scene_id"));
-                const json json_body = req.json_object();
-                const auto request = bev::RouteRequest::from_json(Reader(json_body), canvas);
-                const bev::RouteResult result = bev::render_route(*scene, request, limits);
-                send_view(req, res, *scene, result.image, bev::to_json(result));
-              });
+OperationHandler handlers::bev_route(const ServerContext& context) {
+  return [&context, limits = context.config.bev.limits, canvas = context.config.bev.canvas](const OperationCall& call) {
+    const scene::ScenePtr scene = context.scene(call.param("scene_id"));
+    const auto request = bev::RouteRequest::from_json(Reader(call.arguments()), canvas);
+    const bev::RouteResult result = bev::render_route(*scene, request, limits);
+    return view_reply(call, *scene, result.image, bev::to_json(result));
+  };
 }
 
 }  // namespace graft::server

@@ -19,7 +19,6 @@
 #include "answer/answer.h"
 #include "answer_fields.h"
 #include "common/json_input.h"
-#include "request_id.h"
 #include "routes.h"
 
 namespace graft::server {
@@ -188,30 +187,34 @@ std::string chunk_stream(const json& head, const std::string& content, json graf
 
 }  // namespace
 
-void register_chat_routes(Router& router, const ServerContext& context,
-                          std::shared_ptr<const answer::Orchestrator> orchestrator) {
-  // A model's `created`: when this server started (scenes carry their versions besides).
-  const std::time_t started = std::time(nullptr);
+// A model's `created`: when this server started (scenes carry their versions besides).
+const std::time_t kStarted = std::time(nullptr);
 
-  router.get("/v1/models", [&context, started](const RouteRequest&, httplib::Response& res) {
+OperationHandler handlers::list_models(const ServerContext& context) {
+  return [&context](const OperationCall&) {
     json models = json::array();
     for (const auto& [id, entry] : context.registry.require_catalog()->scenes)
-      models.push_back(model_object(*entry.scene, started));
-    send_json(res, {{"object", "list"}, {"data", std::move(models)}});
-  });
+      models.push_back(model_object(*entry.scene, kStarted));
+    return OperationReply::json({{"object", "list"}, {"data", std::move(models)}});
+  };
+}
 
-  // The SDKs send the whole name ("graft/apartment") as the last segment,
-  // escaped or not: both arrive here with the slash decoded.
-  router.get("/v1/models/graft/{scene_id}", [&context, started](const RouteRequest& req, httplib::Response& res) {
-    const scene::ScenePtr scene = context.scene(req.param("scene_id"));
-    set_scene_version(res, *scene);
-    send_json(res, model_object(*scene, started));
-  });
+OperationHandler handlers::get_model(const ServerContext& context) {
+  return [&context](const OperationCall& call) {
+    const scene::ScenePtr scene = context.scene(call.param("scene_id"));
+    OperationReply reply = OperationReply::json(model_object(*scene, kStarted));
+    reply.scene_version = scene->version.text();
+    return reply;
+  };
+}
 
-  router.post("/v1/chat/completions", [&context, orchestrator](const RouteRequest& req, httplib::Response& res) {
-    const json json_body = req.json_object();
-    ChatRequest chat = parse_chat_request(json_input::Reader(json_body));
-    const std::string& request_id = req.http.get_header_value(request_id::kHeader);  // set by the front door
+// The front door calls the answer operation's orchestrator directly, as
+// POST /v1/answer does: no request goes through HTTP again.
+OperationHandler handlers::chat_completions(const ServerContext& context,
+                                            std::shared_ptr<const answer::Orchestrator> orchestrator) {
+  return [&context, orchestrator](const OperationCall& call) {
+    ChatRequest chat = parse_chat_request(json_input::Reader(call.arguments()));
+    const std::string& request_id = call.request_id();
     chat.answer.request_id = request_id;
     const scene::ScenePtr scene = context.scene(chat.scene_id);
     answer::AnswerResult result;
@@ -226,13 +229,13 @@ void register_chat_routes(Router& router, const ServerContext& context,
     graft["scene_version"] = scene->version.text();
     const std::string content = content_of(result);
     const std::string model = model_name(scene->id);
-    set_scene_version(res, *scene);
     if (chat.stream) {
-      res.set_header("Cache-Control", "no-cache");
-      res.set_content(chunk_stream(completion_head(request_id, "chat.completion.chunk", model), content,
-                                   std::move(graft), usage_of(result), chat.include_usage),
-                      "text/event-stream");
-      return;
+      OperationReply reply = OperationReply::content(
+          chunk_stream(completion_head(request_id, "chat.completion.chunk", model), content, std::move(graft),
+                       usage_of(result), chat.include_usage),
+          "text/event-stream", scene.get());
+      reply.headers.emplace_back("Cache-Control", "no-cache");
+      return reply;
     }
     json completion = completion_head(request_id, "chat.completion", model);
     completion["choices"] = json::array({{{"index", 0},
@@ -241,8 +244,10 @@ void register_chat_routes(Router& router, const ServerContext& context,
                                           {"finish_reason", "stop"}}});
     completion["usage"] = usage_of(result);
     completion["graft"] = std::move(graft);
-    send_json(res, completion);
-  });
+    OperationReply reply = OperationReply::json(std::move(completion));
+    reply.scene_version = scene->version.text();
+    return reply;
+  };
 }
 
 }  // namespace graft::server

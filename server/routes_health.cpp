@@ -76,11 +76,11 @@ class ModelReadiness {
 
 }  // namespace
 
-void register_health_routes(Router& router, const ServerContext& context) {
-  router.get("/health", [](const RouteRequest&, httplib::Response& res) {
-    send_json(res, {{"status", "ok"}});
-  });
+OperationHandler handlers::health() {
+  return [](const OperationCall&) { return OperationReply::json({{"status", "ok"}}); };
+}
 
+OperationHandler handlers::ready(const ServerContext& context) {
   const ModelSettings& model = context.config.model;
   std::shared_ptr<ModelReadiness> readiness;
   if (model.check_ready && !model.base_url.empty()) {
@@ -88,7 +88,7 @@ void register_health_routes(Router& router, const ServerContext& context) {
         model_client_config(model, context.config.limits.model_json, false),
         std::chrono::milliseconds(std::max(1L, static_cast<long>(model.check_interval_s * 1000))));
   }
-  router.get("/ready", [&context, readiness](const RouteRequest&, httplib::Response& res) {
+  return [&context, readiness](const OperationCall&) {
     const auto catalog = context.registry.require_catalog();  // 503 while loading
     const auto store = context.registry.store_status();
     if (store && !store->up && !context.config.live.ready_while_store_down) {
@@ -104,8 +104,8 @@ void register_health_routes(Router& router, const ServerContext& context) {
       }
       body["model"] = readiness->model();
     }
-    send_json(res, body);
-  });
+    return OperationReply::json(std::move(body));
+  };
 }
 
 }  // namespace graft::server

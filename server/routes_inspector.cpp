@@ -1,7 +1,6 @@
 // GET / (the inspector page), its script and style, and GET /openapi.yaml:
 // files built into the binary. The page calls the API from the browser with
 // the key the user types in; the files themselves carry no data.
-#include "embedded_assets.h"
 #include "routes.h"
 
 namespace graft::server {
@@ -20,19 +19,16 @@ std::string content_type(std::string_view file_name) {
 
 }  // namespace
 
-void register_inspector_routes(Router& router, const ServerContext&) {
-  for (const EmbeddedAsset& asset : embedded_assets()) {
-    router.get(std::string(asset.url), [&asset, type = content_type(asset.file_name)](const RouteRequest&,
-                                                                                   httplib::Response& res) {
-      res.set_content(asset.bytes.data(), asset.bytes.size(), type.c_str());
-      // Same-origin only: the page loads nothing from elsewhere, and frames
-      // and BEVs arrive as data: and blob: URLs.
-      res.set_header("Content-Security-Policy",
-                     "default-src 'self'; img-src 'self' data: blob:; frame-ancestors 'none'");
-      res.set_header("X-Content-Type-Options", "nosniff");
-      res.set_header("Cache-Control", "no-cache");
-    });
-  }
+OperationHandler handlers::embedded_file(const EmbeddedAsset& asset) {
+  return [&asset, type = content_type(asset.file_name)](const OperationCall&) {
+    OperationReply reply = OperationReply::content(std::string(asset.bytes), type);
+    // Same-origin only: the page loads nothing from elsewhere, and frames
+    // and BEVs arrive as data: and blob: URLs.
+    reply.headers = {{"Content-Security-Policy", "default-src 'self'; img-src 'self' data: blob:; frame-ancestors 'none'"},
+                     {"X-Content-Type-Options", "nosniff"},
+                     {"Cache-Control", "no-cache"}};
+    return reply;
+  };
 }
 
 }  // namespace graft::server

@@ -1,9 +1,9 @@
 // POST /mcp: the Model Context Protocol over its Streamable HTTP transport
 // (JSON-RPC 2.0; protocol 2025-06-18, 2025-03-26 accepted in negotiation;
 // batches, which 2025-06-18 removed, are refused for both).
-// Each tool is one of this server's REST operations (mcp_tools.h), run by
-// dispatching an in-process request through the same router: validation,
-// limits and errors are exactly the REST route's. The front door has already
+// Each tool is one of the catalog's operations (operations.h), whose handler
+// is called directly with the tool's arguments: validation, limits and errors
+// are exactly the REST route's. The front door has already
 // checked /mcp's Host and key (front_door.h), as it does for every route; the
 // request id goes along, for the model call of the answer tool.
 // No session state is kept (scenes do not change under a client), so no
@@ -13,7 +13,7 @@
 #include <array>
 
 #include "common/json_input.h"
-#include "mcp_tools.h"
+#include "request_id.h"
 #include "routes.h"
 
 namespace graft::server {
@@ -47,16 +47,11 @@ json rpc_error(const json& id, int code, const std::string& message) {
   return {{"jsonrpc", "2.0"}, {"id", id}, {"error", {{"code", code}, {"message", message}}}};
 }
 
-const McpTool& tool_named(const std::string& name) {
-  for (const McpTool& tool : mcp_tools())
-    if (tool.name == name) return tool;
-  throw RpcError{kInvalidParams, "unknown tool '" + name + "'"};
-}
-
-json tool_listing() {
+json tool_listing(const Catalog& catalog) {
   json tools = json::array();
-  for (const McpTool& tool : mcp_tools()) {
-    tools.push_back({{"name", tool.name}, {"description", tool.description}, {"inputSchema", tool.input_schema}});
+  for (const Operation& op : catalog.operations()) {
+    if (!op.mcp_tool) continue;
+    tools.push_back({{"name", op.name}, {"description", op.description}, {"inputSchema", op.mcp_input_schema()}});
   }
   return {{"tools", std::move(tools)}};
 }
@@ -74,35 +69,31 @@ json initialize_result(const json& params) {
 
 class McpEndpoint {
  public:
-  McpEndpoint(const Router& router, const ServerContext& context) : router_(router), context_(context) {}
+  McpEndpoint(const ServerContext& context, const Catalog& catalog) : context_(context), catalog_(catalog) {}
 
-  void handle(const httplib::Request& http, httplib::Response& res) const {
+  OperationReply handle(const httplib::Request& http) const {
     const std::string version = http.get_header_value("MCP-Protocol-Version");
     if (!version.empty() && !supported_version(version)) {
-      send_json(res, rpc_error(nullptr, kInvalidRequest, "unsupported MCP-Protocol-Version '" + version + "'"), 400);
-      return;
+      return OperationReply::json(
+          rpc_error(nullptr, kInvalidRequest, "unsupported MCP-Protocol-Version '" + version + "'"), 400);
     }
     json message;
     try {
       message = json_input::parse(http.body, context_.config.limits.request_json);
     } catch (const json_input::InputError& e) {
-      send_json(res, rpc_error(nullptr, kParseError, std::string("parse error: ") + e.what()), 400);
-      return;
+      return OperationReply::json(rpc_error(nullptr, kParseError, std::string("parse error: ") + e.what()), 400);
     }
     // Batches left JSON-RPC-over-MCP in 2025-06-18; refusing them keeps one
     // HTTP request the price of one message, whatever the array would hold.
     if (message.is_array()) {
-      send_json(res, rpc_error(nullptr, kInvalidRequest,
-                               "JSON-RPC batches are not accepted (MCP 2025-06-18): send one message per request"),
-                400);
-      return;
+      return OperationReply::json(
+          rpc_error(nullptr, kInvalidRequest,
+                    "JSON-RPC batches are not accepted (MCP 2025-06-18): send one message per request"),
+          400);
     }
     std::optional<json> reply = answer(message, http);
-    if (!reply) {  // a notification or a response
-      res.status = 202;
-      return;
-    }
-    send_json(res, *reply);
+    if (!reply) return OperationReply::empty(202);  // a notification or a response
+    return OperationReply::json(std::move(*reply));
   }
 
  private:
@@ -131,7 +122,7 @@ class McpEndpoint {
   json result_of(const std::string& method, const json& params, const httplib::Request& http) const {
     if (method == "initialize") return initialize_result(params);
     if (method == "ping") return json::object();
-    if (method == "tools/list") return tool_listing();
+    if (method == "tools/list") return tool_listing(catalog_);
     if (method == "tools/call") return call_tool(params, http);
     throw RpcError{kMethodNotFound, "method '" + method + "' is not offered (tools only)"};
   }
@@ -140,34 +131,25 @@ class McpEndpoint {
     if (!params.is_object() || !params.contains("name") || !params["name"].is_string()) {
       throw RpcError{kInvalidParams, "tools/call needs params.name, a string"};
     }
-    const McpTool& tool = tool_named(params["name"]);
+    const Operation* tool = catalog_.mcp_tool(params["name"]);
+    if (!tool) throw RpcError{kInvalidParams, "unknown tool '" + params["name"].get<std::string>() + "'"};
     json arguments = params.value("arguments", json::object());
     if (!arguments.is_object()) throw RpcError{kInvalidParams, "params.arguments must be an object"};
 
-    httplib::Request inner;
-    inner.method = tool.method;
-    inner.path = tool.path;
-    const std::string slot = "{scene_id}";
-    if (const auto at = inner.path.find(slot); at != std::string::npos) {
+    // The path's scene_id comes from the arguments; the rest of the path is the tool's own.
+    OperationCall::Params path_params = tool->fixed_params;
+    if (tool->path.find("{scene_id}") != std::string::npos) {
       const json scene_id = arguments.value("scene_id", json(nullptr));
       if (!scene_id.is_string() || scene_id.get<std::string>().empty() ||
           scene_id.get<std::string>().find('/') != std::string::npos) {
         return tool_error("scene_id: give the id of a loaded scene (list_scenes names them)");
       }
-      inner.path.replace(at, slot.size(), scene_id.get<std::string>());
+      path_params.emplace_back("scene_id", scene_id.get<std::string>());
       arguments.erase("scene_id");
     }
-    if (tool.method == "POST") {
-      inner.body = arguments.dump();
-      inner.headers.emplace("Content-Type", "application/json");
-    } else if (!arguments.empty()) {
-      return tool_error("unexpected arguments: " + arguments.dump());
-    }
-    inner.headers.emplace("Accept", "application/json");
-    if (http.has_header("X-Request-Id")) inner.headers.emplace("X-Request-Id", http.get_header_value("X-Request-Id"));
-    httplib::Response reply;
-    router_.dispatch(router_.match(inner.method, inner.path), inner, reply);
-    return tool_result(tool, reply);
+    if (tool->method != "POST" && !arguments.empty()) return tool_error("unexpected arguments: " + arguments.dump());
+    const OperationCall call(std::move(path_params), std::move(arguments), http.get_header_value(request_id::kHeader));
+    return tool_result(*tool, call_for_mcp(*tool, call));
   }
 
   // A tool's failure is its result, for the model to read (not a protocol error).
@@ -175,13 +157,13 @@ class McpEndpoint {
     return {{"content", json::array({{{"type", "text"}, {"text", message}}})}, {"isError", true}};
   }
 
-  static json tool_result(const McpTool& tool, const httplib::Response& reply) {
-    json body = json::parse(reply.body, nullptr, /*allow_exceptions=*/false);
+  static json tool_result(const Operation& tool, OperationReply reply) {
+    json& body = reply.body;
     if (reply.status >= 400) {
       const bool shaped = body.is_object() && body.contains("error") && body["error"].is_object();
-      const std::string message = shaped ? body["error"].value("message", "") : reply.body;
+      const std::string message = shaped ? body["error"].value("message", "") : body.dump();
       json error = tool_error(std::to_string(reply.status) + " " + message);
-      if (shaped) error["structuredContent"] = body;
+      if (shaped) error["structuredContent"] = std::move(body);
       return error;
     }
     json content = json::array();
@@ -191,21 +173,21 @@ class McpEndpoint {
                          {"mimeType", body["image"].value("media_type", "image/png")}});
       body["image"].erase("base64");  // the picture travels once, as the image content
     }
-    content.push_back({{"type", "text"}, {"text", body.dump()}});
+    // As the REST reply's bytes: invalid UTF-8 (none is expected) replaced, not thrown.
+    content.push_back({{"type", "text"}, {"text", body.dump(-1, ' ', false, json::error_handler_t::replace)}});
     json result = {{"content", std::move(content)}, {"isError", false}};
     if (body.is_object()) result["structuredContent"] = std::move(body);
     return result;
   }
 
-  const Router& router_;
   const ServerContext& context_;
+  const Catalog& catalog_;
 };
-
 }  // namespace
 
-void register_mcp_routes(Router& router, const ServerContext& context) {
-  auto endpoint = std::make_shared<const McpEndpoint>(router, context);
-  router.post("/mcp", [endpoint](const RouteRequest& req, httplib::Response& res) { endpoint->handle(req.http, res); });
+OperationHandler handlers::mcp(const ServerContext& context, const Catalog& catalog) {
+  auto endpoint = std::make_shared<const McpEndpoint>(context, catalog);
+  return [endpoint](const OperationCall& call) { return endpoint->handle(call.http()); };
 }
 
 }  // namespace graft::server

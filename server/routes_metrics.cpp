@@ -5,11 +5,11 @@
 
 namespace graft::server {
 
-void register_metrics_routes(Router& router, const ServerContext& context) {
+OperationHandler handlers::metrics(const ServerContext& context) {
   context.metrics.watch_scenes(&context.registry);
-  router.get("/metrics", [&context](const RouteRequest&, httplib::Response& res) {
-    res.set_content(context.metrics.render(), "text/plain; version=0.0.4; charset=utf-8");
-  });
+  return [&context](const OperationCall&) {
+    return OperationReply::content(context.metrics.render(), "text/plain; version=0.0.4; charset=utf-8");
+  };
 }
 
 }  // namespace graft::server

@@ -15,24 +15,24 @@ namespace graft::server {
 
 namespace {
 
-bool query_flag(const RouteRequest& req, const std::string& name) {
-  if (!req.http.has_param(name)) return false;
-  const std::string value = req.http.get_param_value(name);
+bool query_flag(const httplib::Request& http, const std::string& name) {
+  if (!http.has_param(name)) return false;
+  const std::string value = http.get_param_value(name);
   if (value == "true" || value == "1") return true;
   if (value == "false" || value == "0") return false;
   throw Error(ErrorKind::InvalidRequest, "query parameter " + name + " must be true or false, got '" + value + "'",
               {{"parameter", name}});
 }
 
-WriteConditions conditions_of(const RouteRequest& req) {
+WriteConditions conditions_of(const httplib::Request& http) {
   WriteConditions conditions;
-  conditions.take_over = query_flag(req, "take_over");
-  if (req.http.has_header("If-Match")) conditions.if_match = req.http.get_header_value("If-Match");
+  conditions.take_over = query_flag(http, "take_over");
+  if (http.has_header("If-Match")) conditions.if_match = http.get_header_value("If-Match");
   return conditions;
 }
 
 // The intake let a tar body through only for a tar media type; read it as one.
-bool is_archive(const RouteRequest& req) { return is_tar_media_type(req.http.get_header_value("Content-Type")); }
+bool is_archive(const httplib::Request& http) { return is_tar_media_type(http.get_header_value("Content-Type")); }
 
 std::string log_version(const std::optional<scene::SceneVersion>& version) {
   return version ? version->text() : std::string("none");
@@ -51,45 +51,56 @@ nlohmann::json written_json(const scene::Scene& scene, bool created) {
 
 }  // namespace
 
-void register_scene_write_routes(Router& router, const ServerContext& context) {
-  router.admin("PUT", "/v1/scenes/{scene_id}", [&context](const RouteRequest& req, httplib::Response& res) {
-    const std::string& id = req.param("scene_id");
-    if (req.http.body.empty()) throw Error(ErrorKind::InvalidRequest, "a PUT needs the scene document as its body");
-    const SceneRegistry::Written written = context.registry.put(id, req.http.body, is_archive(req), conditions_of(req));
+OperationHandler handlers::put_scene(const ServerContext& context) {
+  return [&context](const OperationCall& call) {
+    const httplib::Request& http = call.http();
+    const std::string& id = call.param("scene_id");
+    if (http.body.empty()) throw Error(ErrorKind::InvalidRequest, "a PUT needs the scene document as its body");
+    const SceneRegistry::Written written = context.registry.put(id, http.body, is_archive(http), conditions_of(http));
     const bool created = !written.previous;
     std::fprintf(stderr, "graft-server: scene '%s' %s by PUT: version %s -> %s (%zu bytes%s)\n", id.c_str(),
                  created ? "created" : "replaced", log_version(written.previous).c_str(),
-                 written.scene->version.text().c_str(), req.http.body.size(), is_archive(req) ? ", tar" : "");
-    if (created) res.set_header("Location", "/v1/scenes/" + id);
-    send_scene_json(res, *written.scene, written_json(*written.scene, created), created ? 201 : 200);
-  });
+                 written.scene->version.text().c_str(), http.body.size(), is_archive(http) ? ", tar" : "");
+    OperationReply reply =
+        OperationReply::scene_json(*written.scene, written_json(*written.scene, created), created ? 201 : 200);
+    if (created) reply.headers.emplace_back("Location", "/v1/scenes/" + id);
+    return reply;
+  };
+}
 
-  router.admin("POST", "/v1/scenes/{scene_id}/frames", [&context](const RouteRequest& req, httplib::Response& res) {
-    const std::string& id = req.param("scene_id");
-    if (req.http.body.empty()) throw Error(ErrorKind::InvalidRequest, "a frames upload needs {\"frames\": [...]} as its body");
-    FramesUpload upload = read_frames_upload(req.http.body, is_archive(req), context.config.limits.scene_json);
+OperationHandler handlers::append_frames(const ServerContext& context) {
+  return [&context](const OperationCall& call) {
+    const httplib::Request& http = call.http();
+    const std::string& id = call.param("scene_id");
+    if (http.body.empty())
+      throw Error(ErrorKind::InvalidRequest, "a frames upload needs {\"frames\": [...]} as its body");
+    FramesUpload upload = read_frames_upload(http.body, is_archive(http), context.config.limits.scene_json);
     const size_t appended = upload.frames.size();
-    const SceneRegistry::Written written = context.registry.append_frames(id, std::move(upload), conditions_of(req));
+    const SceneRegistry::Written written = context.registry.append_frames(id, std::move(upload), conditions_of(http));
     std::fprintf(stderr, "graft-server: scene '%s' gained %zu frames: version %s -> %s (%zu bytes%s)\n", id.c_str(),
                  appended, log_version(written.previous).c_str(), written.scene->version.text().c_str(),
-                 req.http.body.size(), is_archive(req) ? ", tar" : "");
+                 http.body.size(), is_archive(http) ? ", tar" : "");
     nlohmann::json body = written_json(*written.scene, false);
     body["appended"] = appended;
-    send_scene_json(res, *written.scene, std::move(body));
-  });
+    return OperationReply::scene_json(*written.scene, std::move(body));
+  };
+}
 
-  router.admin("DELETE", "/v1/scenes/{scene_id}", [&context](const RouteRequest& req, httplib::Response& res) {
-    const std::string& id = req.param("scene_id");
-    const scene::SceneVersion removed = context.registry.remove(id, conditions_of(req));
+OperationHandler handlers::delete_scene(const ServerContext& context) {
+  return [&context](const OperationCall& call) {
+    const std::string& id = call.param("scene_id");
+    const scene::SceneVersion removed = context.registry.remove(id, conditions_of(call.http()));
     std::fprintf(stderr, "graft-server: scene '%s' deleted: version %s\n", id.c_str(), removed.text().c_str());
-    send_json(res, {{"id", id}, {"deleted", true}, {"scene_version", removed.text()}});
-  });
+    return OperationReply::json({{"id", id}, {"deleted", true}, {"scene_version", removed.text()}});
+  };
+}
 
-  router.admin("POST", "/v1/admin/reload", [&context](const RouteRequest&, httplib::Response& res) {
+OperationHandler handlers::reload_scenes(const ServerContext& context) {
+  return [&context](const OperationCall&) {
     const ReloadReport report = context.registry.reload();
     std::fprintf(stderr, "graft-server: reload by POST /v1/admin/reload: %s\n", report.summary().c_str());
-    send_json(res, report.to_json());
-  });
+    return OperationReply::json(report.to_json());
+  };
 }
 
 }  // namespace graft::server

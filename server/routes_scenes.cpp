@@ -41,8 +41,8 @@ json scene_detail(const scene::Scene& scene) {
 
 }  // namespace
 
-void register_scene_routes(Router& router, const ServerContext& context) {
-  router.get("/v1/scenes", [&context](const RouteRequest&, httplib::Response& res) {
+OperationHandler handlers::list_scenes(const ServerContext& context) {
+  return [&context](const OperationCall&) {
     const auto catalog = context.registry.require_catalog();
     json scenes = json::array();
     for (const auto& [id, entry] : catalog->scenes) {
@@ -52,22 +52,26 @@ void register_scene_routes(Router& router, const ServerContext& context) {
     }
     json failed = json::array();
     for (const auto& failure : catalog->failures) failed.push_back(failure.to_json());
-    send_json(res, {{"scenes", std::move(scenes)},
-                    {"failed", std::move(failed)},
-                    {"load_seconds", catalog->load_seconds}});
-  });
+    return OperationReply::json(
+        {{"scenes", std::move(scenes)}, {"failed", std::move(failed)}, {"load_seconds", catalog->load_seconds}});
+  };
+}
 
-  router.get("/v1/scenes/{scene_id}", [&context](const RouteRequest& req, httplib::Response& res) {
-    const scene::ScenePtr scene = context.scene(req.param("scene_id"));
-    send_scene_json(res, *scene, scene_detail(*scene));
-  });
+OperationHandler handlers::describe_scene(const ServerContext& context) {
+  return [&context](const OperationCall& call) {
+    const scene::ScenePtr scene = context.scene(call.param("scene_id"));
+    return OperationReply::scene_json(*scene, scene_detail(*scene));
+  };
+}
 
-  router.get("/v1/scenes/{scene_id}/graph",
-             [&context](const RouteRequest& req, httplib::Response& res) {
-               const scene::ScenePtr scene = context.scene(req.param("scene_id"));
-               set_scene_version(res, *scene);
-               send_json(res, scene::to_native_json(*scene));
-             });
+// The version in the header only: the document can be sent back to PUT as it is.
+OperationHandler handlers::scene_graph(const ServerContext& context) {
+  return [&context](const OperationCall& call) {
+    const scene::ScenePtr scene = context.scene(call.param("scene_id"));
+    OperationReply reply = OperationReply::json(scene::to_native_json(*scene));
+    reply.scene_version = scene->version.text();
+    return reply;
+  };
 }
 
 }  // namespace graft::server

@@ -12,9 +12,9 @@ bool is_letter(char c) { return std::isalpha(static_cast<unsigned char>(c)) != 0
 }  // namespace
 
 std::vector<Option> parse_options(const std::vector<std::string>& options) {
-  if (options.size() > 26) {
-    throw Error(ErrorKind::InvalidRequest,
-                "options: " + std::to_string(options.size()) + " given, at most 26 (A-Z) are supported");
+  if (options.size() > kMaxOptions) {
+    throw Error(ErrorKind::InvalidRequest, "options: " + std::to_string(options.size()) + " given, at most " +
+                                               std::to_string(kMaxOptions) + " (A-Z) are supported");
   }
   std::vector<Option> parsed;
   for (size_t i = 0; i < options.size(); ++i) {

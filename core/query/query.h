@@ -139,6 +139,9 @@ struct ParsedQuestion {
   nlohmann::json to_json() const;
 };
 
+// The most options a question may have: one per letter, A-Z.
+constexpr std::size_t kMaxOptions = 26;
+
 // Parses a question against a scene (which must have been indexed).
 // Throws Error(InvalidRequest) for an empty question or malformed options (the
 // message names "question" or "options[i]"), Error(Unprocessable) when the

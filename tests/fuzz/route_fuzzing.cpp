@@ -20,7 +20,8 @@ struct Server {
   std::unique_ptr<SceneRegistry> registry;
   ServerMetrics metrics;
   std::unique_ptr<ServerContext> context;
-  Router router;
+  std::unique_ptr<Catalog> catalog;
+  std::unique_ptr<Router> router;
 
   Server() {
     config = load_config(GRAFT_DEFAULT_CONFIG);
@@ -33,7 +34,8 @@ struct Server {
     uploads.store.complete_scene = [params = config.ego](scene::Scene& s) { ego::compute_visible_frames(s, params); };
     registry = std::make_unique<SceneRegistry>(uploads);
     context = std::make_unique<ServerContext>(ServerContext{config, *registry, metrics});
-    register_all_routes(router, *context);
+    catalog = std::make_unique<Catalog>(*context);
+    router = std::make_unique<Router>(*catalog, config.limits.request_json);
     registry->start_loading(config.scenes);
     for (int waited = 0; !registry->catalog(); ++waited) {
       if (waited > 6000) fail("the sample scene did not load within 60 s");
@@ -120,11 +122,11 @@ int fuzz_routes(const std::vector<RouteTemplate>& routes, const uint8_t* data, s
     request.set_header("Content-Type", "application/json");
   }
   httplib::Response res;
-  const Router::Match match = s.router.match(request.method, request.path);
-  s.router.dispatch(match, request, res);
+  const Router::Match match = s.router->match(request.method, request.path);
+  s.router->dispatch(match, request, res);
   if (res.status == -1) res.status = 200;  // what httplib sends for a handler that set no status
   static const std::string kNoPattern;
-  check_response(request, match.pattern >= 0 ? s.router.patterns()[static_cast<size_t>(match.pattern)] : kNoPattern,
+  check_response(request, match.pattern >= 0 ? s.router->patterns()[static_cast<size_t>(match.pattern)] : kNoPattern,
                  res);
   return 0;
 }

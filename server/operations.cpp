@@ -1,0 +1,354 @@
+// The catalog's table, and the calls and replies both surfaces share.
+#include "operations.h"
+
+#include <cctype>
+
+#include "query/query.h"
+#include "request_id.h"
+#include "routes.h"
+#include "tools/tools.h"
+
+namespace graft::server {
+namespace {
+
+using nlohmann::json;
+
+const std::string kSceneIdSlot = "{scene_id}";
+// The symbolic tools' shared route; each tool fixes its {tool}.
+const std::string kToolsPath = "/v1/scenes/{scene_id}/tools/{tool}";
+
+// ----------------------------------------------------------- the schemas --
+
+json strings(const std::string& description, bool at_least_one = false) {
+  json schema = {{"type", "array"}, {"items", {{"type", "string"}, {"minLength", 1}}}, {"description", description}};
+  if (at_least_one) schema["minItems"] = 1;
+  return schema;
+}
+
+json canvas_side(const std::string& which) {
+  return {{"type", "integer"}, {"minimum", 128}, {"description", "Canvas " + which + " in pixels (default 640 x 480)."}};
+}
+
+json ego_params() {
+  return {{"type", "object"},
+          {"additionalProperties", false},
+          {"description", "Overrides of the egocentric defaults (paper Table A1)."},
+          {"properties",
+           {{"d_min", {{"type", "number"}, {"minimum", 0}}},
+            {"d_max", {{"type", "number"}}},
+            {"cos_tau", {{"type", "number"}, {"minimum", -1}, {"maximum", 1}}},
+            {"min_corners", {{"type", "integer"}, {"minimum", 0}, {"maximum", 8}}},
+            {"dedup_window", {{"type", "integer"}, {"minimum", 0}}},
+            {"visibility_threshold", {{"type", "number"}, {"minimum", 0}}},
+            {"k", {{"type", "integer"}, {"minimum", 1}}}}}};
+}
+
+json no_arguments() { return tools::object_schema(json::object(), json::array()); }
+
+json scene_id_property() { return tools::string_property("The scene, as list_scenes names it."); }
+
+json relative_direction_schema() {
+  return tools::object_schema({{"standing", tools::string_property("Where the observer stands (class or object id).")},
+                               {"facing", tools::string_property("What the observer faces.")},
+                               {"target", tools::string_property("The object asked about.")},
+                               {"classes", strings("Further classes to draw.")},
+                               {"width", canvas_side("width")},
+                               {"height", canvas_side("height")}},
+                              {"standing", "facing", "target"});
+}
+
+json route_schema() {
+  return tools::object_schema({{"start", tools::string_property("Where the walk begins.")},
+                               {"facing", tools::string_property("What the walker faces (or has at its back).")},
+                               {"facing_mode", {{"type", "string"}, {"enum", {"toward", "back_to"}}}},
+                               {"waypoints", strings("Landmarks in walking order.")},
+                               {"target", tools::string_property("Where the walk ends.")},
+                               {"width", canvas_side("width")},
+                               {"height", canvas_side("height")}},
+                              {"start", "facing", "target"});
+}
+
+json rank_frames_schema() {
+  return tools::object_schema({{"classes", strings("Classes whose instances are the targets.")},
+                               {"object_ids", strings("Objects that are the targets.")},
+                               {"k", {{"type", "integer"}, {"minimum", 1}}},
+                               {"params", ego_params()}},
+                              json::array());
+}
+
+json appearance_order_schema() {
+  return tools::object_schema({{"classes", strings("The classes to order.", true)}, {"params", ego_params()}},
+                              {"classes"});
+}
+
+// The answer request's limits are the config's (answer.max_k) and the
+// question parser's (one option per letter).
+json answer_schema(const Config& config) {
+  return tools::object_schema(
+      {{"scene_id", scene_id_property()},
+       {"question", tools::string_property("The question.")},
+       {"options",
+        {{"type", "array"}, {"maxItems", query::kMaxOptions}, {"items", {{"type", "string"}, {"minLength", 1}}}}},
+       {"backbone", {{"type", "string"}, {"enum", {"rules", "mllm"}}}},
+       {"routing", {{"type", "string"}, {"enum", {"rules", "model"}}}},
+       {"method", {{"type", "string"}, {"enum", {"graft", "serialized_graph", "video", "tools", "bev", "ego"}}}},
+       {"k", {{"type", "integer"}, {"minimum", 1}, {"maximum", config.answer.max_k}}},
+       {"include_evidence", {{"type", "boolean"}}}},
+      {"scene_id", "question"});
+}
+
+// ------------------------------------------------------------ the table --
+
+Operation rest_only(std::string name, std::string operation_id, std::string method, std::string path,
+                    OperationHandler handler, Access access = Access::Api) {
+  Operation op;
+  op.name = std::move(name);
+  op.operation_id = std::move(operation_id);
+  op.method = std::move(method);
+  op.path = std::move(path);
+  op.handler = std::move(handler);
+  op.access = access;
+  return op;
+}
+
+Operation tool(std::string name, std::string operation_id, std::string method, std::string path,
+               OperationHandler handler, json request_schema, std::string description) {
+  Operation op = rest_only(std::move(name), std::move(operation_id), std::move(method), std::move(path),
+                           std::move(handler));
+  op.request_schema = std::move(request_schema);
+  op.mcp_tool = true;
+  op.description = std::move(description);
+  return op;
+}
+
+// "runCount" for "count": the tool operations' ids in openapi.yaml.
+std::string tool_operation_id(const std::string& name) {
+  std::string id = "run" + name;
+  id[3] = static_cast<char>(std::toupper(static_cast<unsigned char>(id[3])));
+  return id;
+}
+
+// The embedded files' ids in openapi.yaml: the page, its files, the API description.
+std::string file_operation_id(std::string_view url) {
+  if (url == "/") return "getInspector";
+  if (url == "/openapi.yaml") return "getOpenApi";
+  return "getInspectorFile";
+}
+
+}  // namespace
+
+// ----------------------------------------------------------------- calls --
+
+OperationCall::OperationCall(Params params, const httplib::Request& http, const json_input::Limits& json_limits)
+    : params_(std::move(params)),
+      http_(&http),
+      json_limits_(&json_limits),
+      request_id_(http.get_header_value(request_id::kHeader)) {}  // set by the front door
+
+OperationCall::OperationCall(Params params, json arguments, std::string request_id)
+    : params_(std::move(params)), arguments_(std::move(arguments)), request_id_(std::move(request_id)) {}
+
+const std::string& OperationCall::param(const std::string& name) const {
+  for (const auto& [key, value] : params_) {
+    if (key == name) return value;
+  }
+  throw Error(ErrorKind::Internal, "operation has no path parameter '" + name + "'");
+}
+
+const json& OperationCall::arguments() const {
+  if (!arguments_) {
+    if (http_->body.empty()) {
+      arguments_ = json::object();
+    } else {
+      json body = json_input::parse(http_->body, *json_limits_);
+      json_input::Reader(body).expect_object();
+      arguments_ = std::move(body);
+    }
+  }
+  return *arguments_;
+}
+
+bool OperationCall::accepts(const std::string& media_type) const {
+  return http_ && http_->get_header_value("Accept").find(media_type) != std::string::npos;
+}
+
+const httplib::Request& OperationCall::http() const {
+  if (!http_) throw Error(ErrorKind::Internal, "this operation is offered over HTTP only");
+  return *http_;
+}
+
+// --------------------------------------------------------------- replies --
+
+OperationReply OperationReply::json(nlohmann::json body, int status) {
+  OperationReply reply;
+  reply.status = status;
+  reply.body = std::move(body);
+  return reply;
+}
+
+OperationReply OperationReply::scene_json(const scene::Scene& scene, nlohmann::json body, int status) {
+  OperationReply reply = json(std::move(body), status);
+  reply.scene_version = scene.version.text();
+  reply.body["scene_version"] = reply.scene_version;
+  return reply;
+}
+
+OperationReply OperationReply::content(std::string bytes, std::string content_type, const scene::Scene* scene) {
+  OperationReply reply;
+  reply.kind = Kind::Bytes;
+  reply.bytes = std::move(bytes);
+  reply.content_type = std::move(content_type);
+  if (scene) reply.scene_version = scene->version.text();
+  return reply;
+}
+
+OperationReply OperationReply::empty(int status) {
+  OperationReply reply;
+  reply.kind = Kind::Empty;
+  reply.status = status;
+  return reply;
+}
+
+// ------------------------------------------------------------ operations --
+
+std::string Operation::documented_path() const {
+  std::string out = path;
+  for (const auto& [name, value] : fixed_params) {
+    const std::string slot = "{" + name + "}";
+    if (const auto at = out.find(slot); at != std::string::npos) out.replace(at, slot.size(), value);
+  }
+  return out;
+}
+
+json Operation::mcp_input_schema() const {
+  if (path.find(kSceneIdSlot) == std::string::npos) return request_schema;
+  json schema = request_schema;
+  json properties = {{"scene_id", scene_id_property()}};
+  for (auto& [key, value] : schema["properties"].items()) properties[key] = value;
+  json required = {"scene_id"};
+  for (const auto& r : schema["required"]) required.push_back(r);
+  schema["properties"] = std::move(properties);
+  schema["required"] = std::move(required);
+  return schema;
+}
+
+Catalog::Catalog(const ServerContext& context) {
+  namespace h = handlers;
+  auto& ops = operations_;
+  Operation health = rest_only("health", "getHealth", "GET", "/health", h::health(), Access::Open);
+  health.checks_host = false;
+  Operation ready = rest_only("ready", "getReady", "GET", "/ready", h::ready(context), Access::Open);
+  ready.checks_host = false;
+  ops.push_back(std::move(health));
+  ops.push_back(std::move(ready));
+
+  ops.push_back(tool("list_scenes", "listScenes", "GET", "/v1/scenes", h::list_scenes(context), no_arguments(),
+                     "The loaded scenes (id, format, dataset, object, room and frame counts) and files that failed."));
+  ops.push_back(tool("describe_scene", "getScene", "GET", "/v1/scenes/{scene_id}", h::describe_scene(context),
+                     no_arguments(), "One scene: its rooms, and its classes with counts and instance ids."));
+  ops.push_back(rest_only("scene_graph", "getSceneGraph", "GET", "/v1/scenes/{scene_id}/graph", h::scene_graph(context)));
+
+  // /v1/tools lists the symbolic tools below; its body is filled once they are.
+  auto definitions = std::make_shared<json>();
+  ops.push_back(rest_only("list_tools", "listTools", "GET", "/v1/tools", h::list_tools(definitions)));
+  const OperationHandler run_tool = h::run_tool(context);
+  for (const json& definition : tools::tool_definitions()) {
+    const json& function = definition["function"];
+    const std::string name = function["name"];
+    Operation op = tool(name, tool_operation_id(name), "POST", kToolsPath, run_tool, function["parameters"],
+                        function["description"]);
+    op.fixed_params = {{"tool", name}};
+    op.routing_function = name;
+    ops.push_back(std::move(op));
+  }
+
+  Operation relative_direction = tool(
+      "bev_relative_direction", "renderRelativeDirectionBev", "POST", "/v1/scenes/{scene_id}/bev/relative-direction",
+      h::bev_relative_direction(context), relative_direction_schema(),
+      "A heading-aligned bird's-eye view for 'standing by A, facing B, where is C?': the PNG (the observer at "
+      "the centre, facing up), its key, and the direction read from the geometry.");
+  relative_direction.image_reply = true;
+  relative_direction.routing_function = "bev_relative_direction";
+  ops.push_back(std::move(relative_direction));
+  Operation route = tool("bev_route", "renderRouteBev", "POST", "/v1/scenes/{scene_id}/bev/route",
+                         h::bev_route(context), route_schema(),
+                         "A route bird's-eye view: start, heading, numbered landmarks in walking order and the "
+                         "target, with the turn at each landmark read from the geometry.");
+  route.image_reply = true;
+  route.routing_function = "bev_route";
+  ops.push_back(std::move(route));
+
+  ops.push_back(rest_only("list_frames", "listFrames", "GET", "/v1/scenes/{scene_id}/frames", h::list_frames(context)));
+  ops.push_back(rest_only("frame_image", "getFrameImage", "GET", "/v1/scenes/{scene_id}/frames/{index}/image",
+                          h::frame_image(context)));
+  Operation rank = tool("rank_frames", "rankFrames", "POST", "/v1/scenes/{scene_id}/frames/rank",
+                        h::rank_frames(context), rank_frames_schema(),
+                        "The scene's posed frames that best show the objects (by the geometric visibility score), "
+                        "each with every score term; give exactly one of classes and object_ids.");
+  rank.routing_function = "ego_frames";
+  ops.push_back(std::move(rank));
+  Operation order = tool("appearance_order", "appearanceOrder", "POST", "/v1/scenes/{scene_id}/appearance-order",
+                         h::appearance_order(context), appearance_order_schema(),
+                         "The order in which the classes first appear along the camera's walk.");
+  order.routing_function = "appearance_order";
+  ops.push_back(std::move(order));
+
+  const auto orchestrator = h::make_orchestrator(context);
+  ops.push_back(tool("answer", "answerQuestion", "POST", "/v1/answer", h::answer(context, orchestrator),
+                     answer_schema(context.config),
+                     "A spatial question about the scene answered end to end: routed to one module (tools, BEV or "
+                     "frames), answered by the deterministic rules or the configured model, with the evidence."));
+  ops.push_back(rest_only("list_models", "listModels", "GET", "/v1/models", h::list_models(context)));
+  // The SDKs send the whole name ("graft/apartment") as the last segment,
+  // escaped or not: both arrive here with the slash decoded.
+  ops.push_back(rest_only("get_model", "getModel", "GET", "/v1/models/graft/{scene_id}", h::get_model(context)));
+  ops.push_back(rest_only("chat_completions", "createChatCompletion", "POST", "/v1/chat/completions",
+                          h::chat_completions(context, orchestrator)));
+
+  ops.push_back(rest_only("metrics", "getMetrics", "GET", "/metrics", h::metrics(context)));
+  for (const EmbeddedAsset& asset : embedded_assets()) {
+    ops.push_back(rest_only("file " + std::string(asset.url), file_operation_id(asset.url), "GET",
+                            std::string(asset.url), h::embedded_file(asset), Access::Open));
+  }
+  ops.push_back(rest_only("mcp", "mcp", "POST", "/mcp", h::mcp(context, *this)));
+
+  ops.push_back(rest_only("put_scene", "putScene", "PUT", "/v1/scenes/{scene_id}", h::put_scene(context), Access::Admin));
+  ops.push_back(rest_only("append_frames", "appendFrames", "POST", "/v1/scenes/{scene_id}/frames",
+                          h::append_frames(context), Access::Admin));
+  ops.push_back(rest_only("delete_scene", "deleteScene", "DELETE", "/v1/scenes/{scene_id}", h::delete_scene(context),
+                          Access::Admin));
+  ops.push_back(rest_only("reload_scenes", "reloadScenes", "POST", "/v1/admin/reload", h::reload_scenes(context),
+                          Access::Admin));
+
+  *definitions = tool_definitions();
+}
+
+const Operation* Catalog::mcp_tool(const std::string& name) const {
+  for (const Operation& op : operations_)
+    if (op.mcp_tool && op.name == name) return &op;
+  return nullptr;
+}
+
+json Catalog::tool_definitions() const {
+  json definitions = json::array();
+  for (const Operation& op : operations_) {
+    if (op.path != kToolsPath) continue;
+    definitions.push_back({{"type", "function"},
+                           {"function",
+                            {{"name", op.name}, {"description", op.description}, {"parameters", op.request_schema}}}});
+  }
+  return definitions;
+}
+
+OperationReply call_for_mcp(const Operation& operation, const OperationCall& call) {
+  try {
+    return operation.handler(call);
+  } catch (...) {
+    // The error as REST answers it: the one mapper writes the one shape.
+    httplib::Response res;
+    send_exception(res, std::current_exception());
+    return OperationReply::json(json::parse(res.body), res.status);
+  }
+}
+
+}  // namespace graft::server
