@@ -135,6 +135,17 @@ target_compile_definitions(mcp_test PRIVATE
   GRAFT_SHARED_DIR="${GRAFT_SHARED_DIR}")
 gtest_discover_tests(mcp_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 
+# The operation catalog is the only list of operations: the served OpenAPI
+# document (openapi/catalog_check.mjs), MCP's tools/list, /v1/tools and the
+# model's routing functions against the catalog the server library builds.
+add_executable(catalog_test catalog_test.cpp)
+target_link_libraries(catalog_test PRIVATE graft_server_test_support graft_server_lib)
+target_compile_definitions(catalog_test PRIVATE
+  GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}"
+  GRAFT_OPENAPI_DIR="${PROJECT_SOURCE_DIR}/openapi"
+  GRAFT_SHARED_DIR="${GRAFT_SHARED_DIR}")
+gtest_discover_tests(catalog_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+
 # GET / (the inspector) in headless Chromium via puppeteer-core (openapi/
 # inspector_check.mjs), and the embedded files byte for byte.
 add_executable(inspector_test inspector_test.cpp)

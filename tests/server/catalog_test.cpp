@@ -1,0 +1,187 @@
+// The operation catalog (server/operations.h) is the only list of operations:
+// the served OpenAPI document holds exactly its operations, with the same
+// method, path, security and request schemas (openapi/catalog_check.mjs);
+// the real binary's MCP tools/list and GET /v1/tools are the catalog's; the
+// functions the model may route a question to are each one operation's; and
+// a limit set in the config reaches the schemas.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <set>
+
+#include "answer/module_call.h"
+#include "config.h"
+#include "fixtures.h"
+#include "http_helpers.h"
+#include "node_tooling.h"
+#include "routes.h"
+#include "server_process.h"
+
+namespace graft::testing {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+namespace srv = graft::server;
+
+const fs::path kOpenApiDir = GRAFT_OPENAPI_DIR;
+const std::string kSampleScene = std::string(GRAFT_SAMPLE_DIR) + "/apartment/scene.json";
+
+// The catalog built from `config_file`, as the binary builds it at start.
+class InProcessCatalog {
+ public:
+  explicit InProcessCatalog(const fs::path& config_file)
+      : config_(srv::load_config(config_file)), context_{config_, registry_, metrics_}, catalog_(context_) {}
+  const srv::Catalog& catalog() const { return catalog_; }
+
+ private:
+  srv::Config config_;
+  srv::SceneRegistry registry_;
+  srv::ServerMetrics metrics_;
+  srv::ServerContext context_;
+  srv::Catalog catalog_;
+};
+
+std::string access_name(srv::Access access) {
+  switch (access) {
+    case srv::Access::Open: return "open";
+    case srv::Access::Api: return "api";
+    case srv::Access::Admin: return "admin";
+  }
+  return "";
+}
+
+json catalog_json(const srv::Catalog& catalog) {
+  json operations = json::array();
+  for (const srv::Operation& op : catalog.operations()) {
+    operations.push_back({{"name", op.name},
+                          {"operation_id", op.operation_id},
+                          {"method", op.method},
+                          {"path", op.documented_path()},
+                          {"access", access_name(op.access)},
+                          {"request_schema", op.request_schema}});
+  }
+  return {{"operations", std::move(operations)}};
+}
+
+json mcp_tools_of(const srv::Catalog& catalog) {
+  json tools = json::array();
+  for (const srv::Operation& op : catalog.operations()) {
+    if (op.mcp_tool) tools.push_back({{"name", op.name}, {"description", op.description}, {"inputSchema", op.mcp_input_schema()}});
+  }
+  return tools;
+}
+
+json list_mcp_tools(const ServerProcess& server) {
+  httplib::Client client("127.0.0.1", server.port());
+  const json message = {{"jsonrpc", "2.0"}, {"id", 1}, {"method", "tools/list"}, {"params", json::object()}};
+  const Reply reply = to_reply(client.Post("/mcp", message.dump(), "application/json"));
+  EXPECT_EQ(reply.status, 200) << reply.raw;
+  return reply.body["result"]["tools"];
+}
+
+class CatalogTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(make_temp_dir("catalog"));
+    server_ = start_ready_server(GRAFT_CONFIG_FILE, kSampleScene, *dir_).release();
+    catalog_ = new InProcessCatalog(GRAFT_CONFIG_FILE);
+  }
+  static void TearDownTestSuite() {
+    delete server_;
+    delete catalog_;
+    delete dir_;
+  }
+  static fs::path* dir_;
+  static ServerProcess* server_;
+  static InProcessCatalog* catalog_;
+};
+fs::path* CatalogTest::dir_ = nullptr;
+ServerProcess* CatalogTest::server_ = nullptr;
+InProcessCatalog* CatalogTest::catalog_ = nullptr;
+
+TEST_F(CatalogTest, TheServedOpenApiDocumentHoldsExactlyTheCatalogsOperations) {
+  GRAFT_REQUIRE_NODE_TOOLING(kOpenApiDir, "yaml");
+  httplib::Client client("127.0.0.1", server_->port());
+  const Reply served = to_reply(client.Get("/openapi.yaml"));
+  ASSERT_EQ(served.status, 200);
+  const fs::path spec = *dir_ / "served-openapi.yaml";
+  const fs::path catalog = *dir_ / "catalog.json";
+  {
+    std::ofstream(spec, std::ios::binary) << served.raw;
+    std::ofstream(catalog) << catalog_json(catalog_->catalog()).dump(2);
+  }
+  std::string output;
+  const int status =
+      run_node((kOpenApiDir / "catalog_check.mjs").string() + " " + catalog.string() + " " + spec.string(), output);
+  EXPECT_EQ(status, 0) << output;
+  EXPECT_NE(output.find("catalog check passed"), std::string::npos) << output;
+}
+
+TEST_F(CatalogTest, TheMcpToolsAreTheCatalogsMcpOperations) {
+  const json tools = list_mcp_tools(*server_);
+  EXPECT_EQ(tools, mcp_tools_of(catalog_->catalog()));
+  std::vector<std::string> names;
+  for (const json& tool : tools) names.push_back(tool["name"]);
+  EXPECT_EQ(names, (std::vector<std::string>{"list_scenes", "describe_scene", "count", "size", "distance", "proximity",
+                                             "room", "bev_relative_direction", "bev_route", "rank_frames",
+                                             "appearance_order", "answer"}));
+}
+
+TEST_F(CatalogTest, TheToolsRouteListsTheCatalogsSymbolicTools) {
+  httplib::Client client("127.0.0.1", server_->port());
+  const Reply reply = to_reply(client.Get("/v1/tools"));
+  ASSERT_EQ(reply.status, 200);
+  const json listed = reply.body["tools"];
+  EXPECT_EQ(listed, catalog_->catalog().tool_definitions());
+  ASSERT_EQ(listed.size(), 5u);
+  for (const json& definition : listed) {
+    const srv::Operation* op = catalog_->catalog().mcp_tool(definition["function"]["name"]);
+    ASSERT_NE(op, nullptr) << definition.dump();
+    EXPECT_EQ(op->documented_path(), "/v1/scenes/{scene_id}/tools/" + definition["function"]["name"].get<std::string>());
+  }
+}
+
+// The functions the model may route a question to (core's list, offered
+// with routing "model") are each one catalog operation, taking arguments
+// that operation's request takes.
+TEST_F(CatalogTest, EveryRoutingFunctionIsOneOperationsAndTakesItsArguments) {
+  std::set<std::string> routed;
+  for (const json& definition : answer::detail::module_call_definitions()) {
+    const json& function = definition["function"];
+    const std::string name = function["name"];
+    routed.insert(name);
+    const auto& ops = catalog_->catalog().operations();
+    const auto count = std::count_if(ops.begin(), ops.end(), [&](const srv::Operation& op) { return op.routing_function == name; });
+    ASSERT_EQ(count, 1) << "routing function " << name;
+    const srv::Operation& op = *std::find_if(ops.begin(), ops.end(), [&](const srv::Operation& o) { return o.routing_function == name; });
+    for (const auto& [argument, schema] : function["parameters"]["properties"].items()) {
+      EXPECT_TRUE(op.request_schema["properties"].contains(argument))
+          << name << "." << argument << " is not an argument of " << op.name;
+    }
+  }
+  for (const srv::Operation& op : catalog_->catalog().operations()) {
+    if (!op.routing_function.empty()) EXPECT_EQ(routed.count(op.routing_function), 1u) << op.name;
+  }
+}
+
+// answer.max_k may be raised to 1000: the answer tool's schema says what the
+// running server accepts, not the default.
+TEST(CatalogLimits, TheConfigsMaxKReachesTheAnswerToolsSchema) {
+  const fs::path dir = make_temp_dir("catalog-max-k");
+  const fs::path config = dir / "graft.json";
+  write_config(config, {{"answer", {{"max_k", 100}}}});
+  const auto server = start_ready_server(config, kSampleScene, dir);
+  const json tools = list_mcp_tools(*server);
+  const auto answer_tool = std::find_if(tools.begin(), tools.end(), [](const json& t) { return t["name"] == "answer"; });
+  ASSERT_NE(answer_tool, tools.end()) << tools.dump();
+  EXPECT_EQ((*answer_tool)["inputSchema"]["properties"]["k"]["maximum"], 100);
+  InProcessCatalog in_process(config);
+  const srv::Operation* answer = in_process.catalog().mcp_tool("answer");
+  ASSERT_NE(answer, nullptr);
+  EXPECT_EQ(answer->request_schema["properties"]["k"]["maximum"], 100);
+}
+
+}  // namespace
+}  // namespace graft::testing
