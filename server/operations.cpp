@@ -308,7 +308,7 @@ Catalog::Catalog(const ServerContext& context) {
   ops.push_back(rest_only("metrics", "getMetrics", "GET", "/metrics", h::metrics(context)));
   for (const EmbeddedAsset& asset : embedded_assets()) {
     ops.push_back(rest_only("file " + std::string(asset.url), file_operation_id(asset.url), "GET",
-                            std::string(asset.url), h::embedded_file(asset), Access::Open));
+                            std::string(asset.url), h::embedded_file(asset, context.config), Access::Open));
   }
   ops.push_back(rest_only("mcp", "mcp", "POST", "/mcp", h::mcp(context, *this)));
 

@@ -162,8 +162,9 @@ OperationHandler chat_completions(const ServerContext& context,
                                   std::shared_ptr<const answer::Orchestrator> orchestrator);
 // routes_metrics.cpp
 OperationHandler metrics(const ServerContext& context);
-// routes_inspector.cpp: one of the files built into the binary.
-OperationHandler embedded_file(const EmbeddedAsset& asset);
+// routes_inspector.cpp: one of the files built into the binary; the API
+// description with the config's limits filled in.
+OperationHandler embedded_file(const EmbeddedAsset& asset, const Config& config);
 // routes_mcp.cpp: POST /mcp, offering `catalog`'s MCP tools.
 OperationHandler mcp(const ServerContext& context, const Catalog& catalog);
 // routes_scene_writes.cpp: the admin operations.

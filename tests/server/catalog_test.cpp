@@ -81,6 +81,24 @@ json list_mcp_tools(const ServerProcess& server) {
   return reply.body["result"]["tools"];
 }
 
+// openapi/catalog_check.mjs on what `server` serves at /openapi.yaml.
+void expect_openapi_matches(const ServerProcess& server, const srv::Catalog& catalog, const fs::path& dir) {
+  httplib::Client client("127.0.0.1", server.port());
+  const Reply served = to_reply(client.Get("/openapi.yaml"));
+  ASSERT_EQ(served.status, 200);
+  const fs::path spec = dir / "served-openapi.yaml";
+  const fs::path listed = dir / "catalog.json";
+  {
+    std::ofstream(spec, std::ios::binary) << served.raw;
+    std::ofstream(listed) << catalog_json(catalog).dump(2);
+  }
+  std::string output;
+  const int status =
+      run_node((kOpenApiDir / "catalog_check.mjs").string() + " " + listed.string() + " " + spec.string(), output);
+  EXPECT_EQ(status, 0) << output;
+  EXPECT_NE(output.find("catalog check passed"), std::string::npos) << output;
+}
+
 class CatalogTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -103,20 +121,7 @@ InProcessCatalog* CatalogTest::catalog_ = nullptr;
 
 TEST_F(CatalogTest, TheServedOpenApiDocumentHoldsExactlyTheCatalogsOperations) {
   GRAFT_REQUIRE_NODE_TOOLING(kOpenApiDir, "yaml");
-  httplib::Client client("127.0.0.1", server_->port());
-  const Reply served = to_reply(client.Get("/openapi.yaml"));
-  ASSERT_EQ(served.status, 200);
-  const fs::path spec = *dir_ / "served-openapi.yaml";
-  const fs::path catalog = *dir_ / "catalog.json";
-  {
-    std::ofstream(spec, std::ios::binary) << served.raw;
-    std::ofstream(catalog) << catalog_json(catalog_->catalog()).dump(2);
-  }
-  std::string output;
-  const int status =
-      run_node((kOpenApiDir / "catalog_check.mjs").string() + " " + catalog.string() + " " + spec.string(), output);
-  EXPECT_EQ(status, 0) << output;
-  EXPECT_NE(output.find("catalog check passed"), std::string::npos) << output;
+  expect_openapi_matches(*server_, catalog_->catalog(), *dir_);
 }
 
 TEST_F(CatalogTest, TheMcpToolsAreTheCatalogsMcpOperations) {
@@ -166,9 +171,9 @@ TEST_F(CatalogTest, EveryRoutingFunctionIsOneOperationsAndTakesItsArguments) {
   }
 }
 
-// answer.max_k may be raised to 1000: the answer tool's schema says what the
-// running server accepts, not the default.
-TEST(CatalogLimits, TheConfigsMaxKReachesTheAnswerToolsSchema) {
+// answer.max_k may be raised to 1000: the answer tool's schema and the served
+// API description say what the running server accepts, not the default.
+TEST(CatalogLimits, TheConfigsMaxKReachesTheSchemas) {
   const fs::path dir = make_temp_dir("catalog-max-k");
   const fs::path config = dir / "graft.json";
   write_config(config, {{"answer", {{"max_k", 100}}}});
@@ -181,6 +186,8 @@ TEST(CatalogLimits, TheConfigsMaxKReachesTheAnswerToolsSchema) {
   const srv::Operation* answer = in_process.catalog().mcp_tool("answer");
   ASSERT_NE(answer, nullptr);
   EXPECT_EQ(answer->request_schema["properties"]["k"]["maximum"], 100);
+  GRAFT_REQUIRE_NODE_TOOLING(kOpenApiDir, "yaml");
+  expect_openapi_matches(*server, in_process.catalog(), dir);
 }
 
 }  // namespace
