@@ -9,6 +9,7 @@
 // Prints one line per check; exit status 1 on any failure, 2 on bad arguments.
 import { readFileSync } from 'node:fs';
 import YAML from 'yaml';
+import { checker, sameSchema } from './schema_compare.mjs';
 
 const [catalogFile, specFile] = process.argv.slice(2);
 if (!catalogFile || !specFile) {
@@ -17,16 +18,8 @@ if (!catalogFile || !specFile) {
 }
 const catalog = JSON.parse(readFileSync(catalogFile, 'utf8'));
 const spec = YAML.parse(readFileSync(specFile, 'utf8'));
-let failures = 0;
-const check = (ok, what) => {
-  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
-  if (!ok) failures += 1;
-};
-
-const resolveRef = (node) => {
-  while (node && node.$ref) node = node.$ref.replace('#/', '').split('/').reduce((n, k) => n[k], spec);
-  return node;
-};
+const result = checker();
+const { check } = result;
 
 // A documented path template matches a catalog path when each segment is
 // equal or a template parameter ("/inspector/{file}" documents every file).
@@ -72,38 +65,6 @@ for (const doc of documented) {
 }
 
 // ------------------------------------------------------- request schemas --
-// The keywords a caller's request is refused by: property names, required
-// lists, bounds, enums, types, nested alike.
-const LIMITS = ['type', 'enum', 'minimum', 'maximum', 'minLength', 'maxLength', 'minItems', 'maxItems',
-                'additionalProperties'];
-function sameSchema(ours, theirs, where) {
-  theirs = resolveRef(theirs) ?? {};
-  let ok = true;
-  for (const key of LIMITS) {
-    if (JSON.stringify(ours[key]) !== JSON.stringify(theirs[key])) {
-      console.log(`     ${where}.${key}: catalog ${JSON.stringify(ours[key])}, OpenAPI ${JSON.stringify(theirs[key])}`);
-      ok = false;
-    }
-  }
-  if (ours.items || theirs.items) ok = sameSchema(ours.items ?? {}, theirs.items ?? {}, `${where}.items`) && ok;
-  const names = [...new Set([...Object.keys(ours.properties ?? {}), ...Object.keys(theirs.properties ?? {})])];
-  for (const name of names) {
-    const a = (ours.properties ?? {})[name], b = (theirs.properties ?? {})[name];
-    if (!a || !b) {
-      console.log(`     ${where}.${name}: only in the ${a ? 'catalog' : 'OpenAPI document'}`);
-      ok = false;
-    } else {
-      ok = sameSchema(a, b, `${where}.${name}`) && ok;
-    }
-  }
-  const required = (s) => JSON.stringify([...(s.required ?? [])].sort());
-  if ((ours.properties || theirs.properties) && required(ours) !== required(theirs)) {
-    console.log(`     ${where}.required: catalog ${required(ours)}, OpenAPI ${required(theirs)}`);
-    ok = false;
-  }
-  return ok;
-}
-
 // An operation without a JSON body is documented without one (or with an
 // object that takes nothing), and its catalog schema takes nothing.
 const NOTHING = { type: 'object', properties: {}, required: [], additionalProperties: false };
@@ -112,9 +73,9 @@ for (const entry of catalog.operations) {
   const doc = documented.find((d) => d.op.operationId === entry.operation_id);
   if (!doc) continue;
   const body = doc.op.requestBody?.content?.['application/json']?.schema ?? NOTHING;
-  check(sameSchema(entry.request_schema, body, entry.name),
+  check(sameSchema(spec, entry.request_schema, body, entry.name, ['catalog', 'OpenAPI']),
         `${entry.name}: request schema matches ${entry.operation_id}'s in the OpenAPI document`);
 }
 
-console.log(failures === 0 ? 'catalog check passed' : `catalog check: ${failures} failure(s)`);
-process.exit(failures === 0 ? 0 : 1);
+console.log(result.failures === 0 ? 'catalog check passed' : `catalog check: ${result.failures} failure(s)`);
+process.exit(result.failures === 0 ? 0 : 1);

@@ -11,6 +11,7 @@ import { readFileSync } from 'node:fs';
 import { Client } from '@modelcontextprotocol/sdk/client/index.js';
 import { StreamableHTTPClientTransport } from '@modelcontextprotocol/sdk/client/streamableHttp.js';
 import YAML from 'yaml';
+import { checker, resolveRef as resolveIn, sameSchema } from './schema_compare.mjs';
 
 const [base, specFile] = process.argv.slice(2);
 if (!base || !specFile) {
@@ -18,53 +19,16 @@ if (!base || !specFile) {
   process.exit(2);
 }
 const spec = YAML.parse(readFileSync(specFile, 'utf8'));
-let failures = 0;
-const check = (ok, what) => {
-  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
-  if (!ok) failures += 1;
-};
+const result = checker();
+const { check } = result;
 
 // ------------------------------------------------ schemas against the spec --
-const resolveRef = (node) => {
-  while (node && node.$ref) node = node.$ref.replace('#/', '').split('/').reduce((n, k) => n[k], spec);
-  return node;
-};
+const resolveRef = (node) => resolveIn(spec, node);
 const operations = new Map();
 for (const [path, item] of Object.entries(spec.paths)) {
   for (const [method, op] of Object.entries(item)) {
     if (op && op.operationId) operations.set(op.operationId, { path, method, op });
   }
-}
-// The keywords a caller relies on: types, enums, bounds, item types, nesting.
-const CONSTRAINTS = ['type', 'enum', 'minimum', 'maximum', 'minLength', 'minItems', 'maxItems', 'additionalProperties'];
-function sameShape(mcp, rest, where) {
-  rest = resolveRef(rest);
-  let ok = true;
-  for (const key of CONSTRAINTS) {
-    if (JSON.stringify(mcp[key]) !== JSON.stringify(rest[key])) {
-      console.log(`     ${where}.${key}: MCP ${JSON.stringify(mcp[key])}, REST ${JSON.stringify(rest[key])}`);
-      ok = false;
-    }
-  }
-  if (mcp.items || rest.items) ok = sameShape(mcp.items ?? {}, rest.items ?? {}, `${where}.items`) && ok;
-  if (mcp.properties || rest.properties) {
-    const names = [...new Set([...Object.keys(mcp.properties ?? {}), ...Object.keys(resolveRef(rest).properties ?? {})])];
-    for (const name of names) {
-      const a = (mcp.properties ?? {})[name], b = (rest.properties ?? {})[name];
-      if (!a || !b) {
-        console.log(`     ${where}.${name}: only in ${a ? 'MCP' : 'REST'}`);
-        ok = false;
-      } else {
-        ok = sameShape(a, b, `${where}.${name}`) && ok;
-      }
-    }
-    const req = (s) => JSON.stringify([...(s.required ?? [])].sort());
-    if (req(mcp) !== req(rest)) {
-      console.log(`     ${where}.required: MCP ${req(mcp)}, REST ${req(rest)}`);
-      ok = false;
-    }
-  }
-  return ok;
 }
 // The REST operation's arguments as one object schema: its body, plus a
 // scene_id path parameter (which the MCP tool takes as an argument).
@@ -102,7 +66,7 @@ const toOperation = {
   rank_frames: 'rankFrames', appearance_order: 'appearanceOrder', answer: 'answerQuestion',
 };
 for (const tool of tools) {
-  check(sameShape(tool.inputSchema, restArguments(toOperation[tool.name]), tool.name),
+  check(sameSchema(spec, tool.inputSchema, restArguments(toOperation[tool.name]), tool.name, ['MCP', 'REST']),
         `${tool.name}: inputSchema matches ${toOperation[tool.name]} in openapi.yaml`);
 }
 
@@ -145,5 +109,5 @@ check(unknownTool?.code === -32602, `unknown tool is JSON-RPC error -32602: ${un
 check((await client.ping()) !== undefined, 'ping');
 
 await client.close();
-console.log(failures === 0 ? 'MCP check passed' : `MCP check: ${failures} failure(s)`);
-process.exit(failures === 0 ? 0 : 1);
+console.log(result.failures === 0 ? 'MCP check passed' : `MCP check: ${result.failures} failure(s)`);
+process.exit(result.failures === 0 ? 0 : 1);

@@ -1,0 +1,51 @@
+// What the checks that hold a served surface against openapi.yaml share:
+// the pass/fail printer and the comparison of two request schemas on the
+// keywords a caller's request is refused by.
+export function checker() {
+  const state = { failures: 0 };
+  state.check = (ok, what) => {
+    console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
+    if (!ok) state.failures += 1;
+  };
+  return state;
+}
+
+// `node` with its $refs into `spec` followed.
+export function resolveRef(spec, node) {
+  while (node && node.$ref) node = node.$ref.replace('#/', '').split('/').reduce((n, k) => n[k], spec);
+  return node;
+}
+
+// Types, enums, bounds, closedness; the items, properties and required
+// lists alike, nested. `ours` and `theirs` name the two sides in the messages.
+const LIMITS = ['type', 'enum', 'minimum', 'maximum', 'minLength', 'maxLength', 'minItems', 'maxItems',
+                'additionalProperties'];
+export function sameSchema(spec, a, b, where, [ours, theirs]) {
+  b = resolveRef(spec, b) ?? {};
+  let ok = true;
+  for (const key of LIMITS) {
+    if (JSON.stringify(a[key]) !== JSON.stringify(b[key])) {
+      console.log(`     ${where}.${key}: ${ours} ${JSON.stringify(a[key])}, ${theirs} ${JSON.stringify(b[key])}`);
+      ok = false;
+    }
+  }
+  if (a.items || b.items) ok = sameSchema(spec, a.items ?? {}, b.items ?? {}, `${where}.items`, [ours, theirs]) && ok;
+  if (a.properties || b.properties) {
+    const names = [...new Set([...Object.keys(a.properties ?? {}), ...Object.keys(b.properties ?? {})])];
+    for (const name of names) {
+      const x = (a.properties ?? {})[name], y = (b.properties ?? {})[name];
+      if (!x || !y) {
+        console.log(`     ${where}.${name}: only in ${x ? ours : theirs}`);
+        ok = false;
+      } else {
+        ok = sameSchema(spec, x, y, `${where}.${name}`, [ours, theirs]) && ok;
+      }
+    }
+    const required = (s) => JSON.stringify([...(s.required ?? [])].sort());
+    if (required(a) !== required(b)) {
+      console.log(`     ${where}.required: ${ours} ${required(a)}, ${theirs} ${required(b)}`);
+      ok = false;
+    }
+  }
+  return ok;
+}
