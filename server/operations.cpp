@@ -121,6 +121,15 @@ Operation tool(std::string name, std::string operation_id, std::string method, s
   return op;
 }
 
+enum class Reply { Json, Image };
+
+// `op`, which the model may route a question to as `function`.
+Operation routed(Operation op, std::string function, Reply reply = Reply::Json) {
+  op.routing_function = std::move(function);
+  op.image_reply = reply == Reply::Image;
+  return op;
+}
+
 // "runCount" for "count": the tool operations' ids in openapi.yaml.
 std::string tool_operation_id(const std::string& name) {
   std::string id = "run" + name;
@@ -255,43 +264,38 @@ Catalog::Catalog(const ServerContext& context) {
   for (const json& definition : tools::tool_definitions()) {
     const json& function = definition["function"];
     const std::string name = function["name"];
-    Operation op = tool(name, tool_operation_id(name), "POST", kToolsPath, run_tool, function["parameters"],
-                        function["description"]);
+    Operation op = routed(tool(name, tool_operation_id(name), "POST", kToolsPath, run_tool, function["parameters"],
+                               function["description"]),
+                          name);
     op.fixed_params = {{"tool", name}};
-    op.routing_function = name;
     ops.push_back(std::move(op));
   }
 
-  Operation relative_direction = tool(
-      "bev_relative_direction", "renderRelativeDirectionBev", "POST", "/v1/scenes/{scene_id}/bev/relative-direction",
-      h::bev_relative_direction(context), relative_direction_schema(),
-      "A heading-aligned bird's-eye view for 'standing by A, facing B, where is C?': the PNG (the observer at "
-      "the centre, facing up), its key, and the direction read from the geometry.");
-  relative_direction.image_reply = true;
-  relative_direction.routing_function = "bev_relative_direction";
-  ops.push_back(std::move(relative_direction));
-  Operation route = tool("bev_route", "renderRouteBev", "POST", "/v1/scenes/{scene_id}/bev/route",
-                         h::bev_route(context), route_schema(),
-                         "A route bird's-eye view: start, heading, numbered landmarks in walking order and the "
-                         "target, with the turn at each landmark read from the geometry.");
-  route.image_reply = true;
-  route.routing_function = "bev_route";
-  ops.push_back(std::move(route));
+  ops.push_back(routed(
+      tool("bev_relative_direction", "renderRelativeDirectionBev", "POST",
+           "/v1/scenes/{scene_id}/bev/relative-direction", h::bev_relative_direction(context),
+           relative_direction_schema(),
+           "A heading-aligned bird's-eye view for 'standing by A, facing B, where is C?': the PNG (the observer at "
+           "the centre, facing up), its key, and the direction read from the geometry."),
+      "bev_relative_direction", Reply::Image));
+  ops.push_back(routed(tool("bev_route", "renderRouteBev", "POST", "/v1/scenes/{scene_id}/bev/route",
+                            h::bev_route(context), route_schema(),
+                            "A route bird's-eye view: start, heading, numbered landmarks in walking order and the "
+                            "target, with the turn at each landmark read from the geometry."),
+                       "bev_route", Reply::Image));
 
   ops.push_back(rest_only("list_frames", "listFrames", "GET", "/v1/scenes/{scene_id}/frames", h::list_frames(context)));
   ops.push_back(rest_only("frame_image", "getFrameImage", "GET", "/v1/scenes/{scene_id}/frames/{index}/image",
                           h::frame_image(context)));
-  Operation rank = tool("rank_frames", "rankFrames", "POST", "/v1/scenes/{scene_id}/frames/rank",
-                        h::rank_frames(context), rank_frames_schema(),
-                        "The scene's posed frames that best show the objects (by the geometric visibility score), "
-                        "each with every score term; give exactly one of classes and object_ids.");
-  rank.routing_function = "ego_frames";
-  ops.push_back(std::move(rank));
-  Operation order = tool("appearance_order", "appearanceOrder", "POST", "/v1/scenes/{scene_id}/appearance-order",
-                         h::appearance_order(context), appearance_order_schema(),
-                         "The order in which the classes first appear along the camera's walk.");
-  order.routing_function = "appearance_order";
-  ops.push_back(std::move(order));
+  ops.push_back(routed(tool("rank_frames", "rankFrames", "POST", "/v1/scenes/{scene_id}/frames/rank",
+                            h::rank_frames(context), rank_frames_schema(),
+                            "The scene's posed frames that best show the objects (by the geometric visibility "
+                            "score), each with every score term; give exactly one of classes and object_ids."),
+                       "ego_frames"));
+  ops.push_back(routed(tool("appearance_order", "appearanceOrder", "POST", "/v1/scenes/{scene_id}/appearance-order",
+                            h::appearance_order(context), appearance_order_schema(),
+                            "The order in which the classes first appear along the camera's walk."),
+                       "appearance_order"));
 
   const auto orchestrator = h::make_orchestrator(context);
   ops.push_back(tool("answer", "answerQuestion", "POST", "/v1/answer", h::answer(context, orchestrator),

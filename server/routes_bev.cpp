@@ -22,24 +22,26 @@ OperationReply view_reply(const OperationCall& call, const scene::Scene& scene, 
   return OperationReply::scene_json(scene, std::move(body));
 }
 
-}  // namespace
-
-OperationHandler handlers::bev_relative_direction(const ServerContext& context) {
-  return [&context, limits = context.config.bev.limits, canvas = context.config.bev.canvas](const OperationCall& call) {
+// A view's handler: the arguments read as a `Request`, drawn by `render`.
+template <typename Request, typename Render>
+OperationHandler view_handler(const ServerContext& context, Render render) {
+  return [&context, render, limits = context.config.bev.limits, canvas = context.config.bev.canvas](
+             const OperationCall& call) {
     const scene::ScenePtr scene = context.scene(call.param("scene_id"));
-    const auto request = bev::RelativeDirectionRequest::from_json(Reader(call.arguments()), canvas);
-    const bev::RelativeDirectionResult result = bev::render_relative_direction(*scene, request, limits);
+    const auto request = Request::from_json(Reader(call.arguments()), canvas);
+    const auto result = render(*scene, request, limits);
     return view_reply(call, *scene, result.image, bev::to_json(result));
   };
 }
 
+}  // namespace
+
+OperationHandler handlers::bev_relative_direction(const ServerContext& context) {
+  return view_handler<bev::RelativeDirectionRequest>(context, &bev::render_relative_direction);
+}
+
 OperationHandler handlers::bev_route(const ServerContext& context) {
-  return [&context, limits = context.config.bev.limits, canvas = context.config.bev.canvas](const OperationCall& call) {
-    const scene::ScenePtr scene = context.scene(call.param("scene_id"));
-    const auto request = bev::RouteRequest::from_json(Reader(call.arguments()), canvas);
-    const bev::RouteResult result = bev::render_route(*scene, request, limits);
-    return view_reply(call, *scene, result.image, bev::to_json(result));
-  };
+  return view_handler<bev::RouteRequest>(context, &bev::render_route);
 }
 
 }  // namespace graft::server

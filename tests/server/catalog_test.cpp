@@ -17,6 +17,7 @@
 #include "node_tooling.h"
 #include "routes.h"
 #include "server_process.h"
+#include "tools/tools.h"
 
 namespace graft::testing {
 namespace {
@@ -140,6 +141,7 @@ TEST_F(CatalogTest, TheToolsRouteListsTheCatalogsSymbolicTools) {
   ASSERT_EQ(reply.status, 200);
   const json listed = reply.body["tools"];
   EXPECT_EQ(listed, catalog_->catalog().tool_definitions());
+  EXPECT_EQ(listed, tools::tool_definitions());  // the tools validate their arguments with these
   ASSERT_EQ(listed.size(), 5u);
   for (const json& definition : listed) {
     const srv::Operation* op = catalog_->catalog().mcp_tool(definition["function"]["name"]);
