@@ -14,5 +14,5 @@ target_link_libraries(load-floor-server PRIVATE PkgConfig::HTTPLIB Threads::Thre
 target_link_libraries(bench_live PRIVATE graft_server_lib)
 
 # bench_model_client calls the real mock model server through the model client.
-target_link_libraries(bench_model_client PRIVATE graft_mllm)
+target_link_libraries(bench_model_client PRIVATE graft_model)
 graft_use_mock_model(bench_model_client)

@@ -6,7 +6,7 @@
 //   bench_model_client --benchmark_min_time=2
 #include <benchmark/benchmark.h>
 
-#include "mllm/chat_client.h"
+#include "model/chat_client.h"
 #include "mock_process.h"
 
 namespace {

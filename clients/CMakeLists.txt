@@ -1,4 +1,4 @@
-foreach(part mllm cli scenegen bevsheet)
+foreach(part cli scenegen bevsheet)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt")
     add_subdirectory(${part})
   endif()

@@ -1,17 +1,18 @@
 # Everything but main() is a library, so tests can check config parsing and
 # routing in process as well as through the real binary. Every server/*.cpp is
 # part of it: a module adds its routes_<module>.cpp without editing this file.
+add_subdirectory(model)
 file(GLOB GRAFT_SERVER_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp"
      "${CMAKE_CURRENT_SOURCE_DIR}/http/*.cpp")
 list(REMOVE_ITEM GRAFT_SERVER_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/main.cpp")
 add_library(graft_server_lib STATIC ${GRAFT_SERVER_SOURCES})
 target_include_directories(graft_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# graft_mllm: the model client (clients/mllm), used by the answer route;
+# graft_model: the model client (server/model), used by the answer route;
 # zlib: gzip request bodies, inflated by the intake within the body limit;
 # OpenSSL's libcrypto: SHA-256 and the constant-time compare of inbound API keys;
 # hiredis: the client of the shared scene store (live.store redis).
 find_package(OpenSSL REQUIRED)
-target_link_libraries(graft_server_lib PUBLIC graft_core graft_mllm PkgConfig::HTTPLIB Threads::Threads
+target_link_libraries(graft_server_lib PUBLIC graft_core graft_model PkgConfig::HTTPLIB Threads::Threads
   PRIVATE ZLIB::ZLIB OpenSSL::Crypto PkgConfig::HIREDIS)
 
 # The inspector page and the API description, built into the binary.

@@ -12,7 +12,7 @@
 #include "config_overrides.h"
 #include "cors.h"
 #include "host_check.h"
-#include "mllm/dialect.h"
+#include "model/dialect.h"
 #include "scene_store_redis.h"
 
 namespace graft::server {

@@ -64,7 +64,7 @@ struct ModelSettings {
   double attempt_timeout_s = 0;  // one HTTP attempt (the call deadline still bounds it)
   int retries = 0;
   int max_images = 0;
-  std::string dialect;           // mllm/dialect.h: openai | openai-reasoning | vllm | llama.cpp | ollama
+  std::string dialect;           // model/dialect.h: openai | openai-reasoning | vllm | llama.cpp | ollama
   int max_tokens = 0;            // completion tokens asked for per call
   int context_tokens = 0;        // ollama: options.num_ctx per call; 0 = the server's own context
   bool tool_calls = true;        // tools offered as tools; false: routing by a JSON-in-text prompt

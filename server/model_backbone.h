@@ -11,7 +11,7 @@
 
 #include "answer/answer.h"
 #include "config.h"
-#include "mllm/chat_client.h"
+#include "model/chat_client.h"
 #include "metrics.h"
 #include "model_gate.h"
 

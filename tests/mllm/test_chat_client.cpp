@@ -9,7 +9,7 @@
 
 #include "closed_port.h"
 #include "common/error.h"
-#include "mllm/chat_client.h"
+#include "model/chat_client.h"
 #include "mock_suite.h"
 
 using graft::Error;

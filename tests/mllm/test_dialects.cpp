@@ -9,10 +9,10 @@
 #include <thread>
 
 #include "common/error.h"
-#include "mllm/chat_client.h"
+#include "model/chat_client.h"
 #include "mock_suite.h"
-#include "mllm/dialect_wire.h"
-#include "mllm/wire_format.h"
+#include "model/dialect_wire.h"
+#include "model/wire_format.h"
 
 using graft::Error;
 using graft::ErrorKind;

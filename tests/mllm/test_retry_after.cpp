@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
-#include "mllm/chat_client.h"
+#include "model/chat_client.h"
 #include "mock_suite.h"
 
 using graft::Error;

@@ -6,8 +6,8 @@
 #include <string>
 
 #include "common/json_input.h"
-#include "mllm/chat_client.h"
-#include "mllm/dialect.h"
+#include "model/chat_client.h"
+#include "model/dialect.h"
 
 namespace graft::mllm::detail {
 

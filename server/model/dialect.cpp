@@ -1,4 +1,4 @@
-#include "mllm/dialect.h"
+#include "model/dialect.h"
 
 #include "common/error.h"
 

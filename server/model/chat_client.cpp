@@ -1,4 +1,4 @@
-#include "mllm/chat_client.h"
+#include "model/chat_client.h"
 
 #include <algorithm>
 #include <chrono>

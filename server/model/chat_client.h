@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "common/json_input.h"
-#include "mllm/dialect.h"
+#include "model/dialect.h"
 
 namespace graft::mllm {
 

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "common/json_input.h"
-#include "mllm/chat_client.h"
+#include "model/chat_client.h"
 
 namespace graft::mllm::detail {
 
