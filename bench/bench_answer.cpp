@@ -80,7 +80,7 @@ BENCHMARK(BM_RulesBackboneWholeQuestionSet)->Unit(benchmark::kMillisecond);
 const graft::scene::Scene& apartment() {
   static const auto store = [] {
     graft::scene::StoreOptions options;
-    options.complete_scene = [](graft::scene::Scene& s) { graft::ego::compute_visible_frames(s, {}); };
+    options.complete_scene = [](const graft::scene::Scene& s) { return graft::ego::compute_visible_frames(s, {}); };
     return graft::scene::SceneStore::load({fs::path(GRAFT_SAMPLE_DIR) / "apartment" / "scene.json"}, options);
   }();
   return *store->get("apartment");

@@ -11,8 +11,8 @@ using namespace graft;
 
 // 30 boxes of furniture sizes, scattered over a 8 m x 6 m room, at assorted yaws.
 scene::Scene thirty_objects() {
-  scene::Scene s;
-  s.id = "bench";
+  scene::SceneBuilder s;
+  s.id() = "bench";
   for (int i = 0; i < 30; ++i) {
     scene::ObjectNode o;
     o.id = "object_" + std::to_string(i);
@@ -21,10 +21,10 @@ scene::Scene thirty_objects() {
     o.box.extents = geometry::Vec3(0.4 + std::fmod(i * 0.37, 1.6), 0.3 + std::fmod(i * 0.23, 0.9), 0.8);
     o.box.world_from_box = Eigen::Quaterniond(Eigen::AngleAxisd(i * 0.41, geometry::Vec3::UnitZ()));
     o.normal = geometry::Vec3(std::cos(i * 0.41), std::sin(i * 0.41), 0);
-    s.objects.push_back(o);
+    s.objects().push_back(o);
   }
-  s.index(std::make_shared<const scene::ClassVocabulary>(scene::ClassVocabulary::with_default_synonyms()));
-  return s;
+  s.vocabulary() = std::make_shared<const scene::ClassVocabulary>(scene::ClassVocabulary::with_default_synonyms());
+  return s.build();
 }
 
 void BM_RelativeDirection_30Objects_640x480(benchmark::State& state) {

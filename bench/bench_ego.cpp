@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "ego/ego.h"
 
@@ -17,9 +18,9 @@ using graft::geometry::Vec3;
 // Four pieces of furniture in a 6 m x 5 m room and a camera circling at 1.45 m
 // with a slow wobble of heading, so most frames see one or more targets and
 // the gate's every branch runs.
-std::shared_ptr<graft::scene::Scene> circling_scene(int frames) {
-  auto s = std::make_shared<graft::scene::Scene>();
-  s->id = "bench";
+graft::scene::ScenePtr circling_scene(int frames) {
+  auto s = std::make_unique<graft::scene::SceneBuilder>();
+  s->id() = "bench";
   const Vec3 centres[4] = {{1.0, 1.0, 0.4}, {4.5, 1.2, 0.45}, {4.0, 3.8, 0.9}, {1.5, 3.5, 0.75}};
   const Vec3 sizes[4] = {{2.1, 0.9, 0.85}, {0.6, 0.6, 0.9}, {0.7, 0.7, 1.8}, {1.4, 0.8, 0.75}};
   const char* labels[4] = {"sofa", "stove", "refrigerator", "table"};
@@ -30,7 +31,7 @@ std::shared_ptr<graft::scene::Scene> circling_scene(int frames) {
     o.box.center = centres[i];
     o.box.extents = sizes[i];
     o.box.world_from_box = Eigen::AngleAxisd(0.3 * i, Vec3::UnitZ());
-    s->objects.push_back(o);
+    s->objects().push_back(o);
   }
   for (int t = 0; t < frames; ++t) {
     const double a = 2 * M_PI * t / 500.0;
@@ -50,10 +51,10 @@ std::shared_ptr<graft::scene::Scene> circling_scene(int frames) {
     f.camera.cy = 240;
     f.camera.width = 640;
     f.camera.height = 480;
-    s->frames.push_back(f);
+    s->frames().push_back(f);
   }
-  s->index(std::make_shared<const graft::scene::ClassVocabulary>());
-  return s;
+  s->vocabulary() = std::make_shared<const graft::scene::ClassVocabulary>();
+  return s->build_shared();
 }
 
 void BM_Rank10000Frames4Targets(benchmark::State& state) {
@@ -76,17 +77,18 @@ BENCHMARK(BM_Rank10000Frames4Targets)->Unit(benchmark::kMicrosecond);
 // or behind the camera most of the time, as in a real multi-room video.
 void BM_Rank10000FramesSampleWalk4Targets(benchmark::State& state) {
   auto scenes = graft::scene::load_scene_file(std::string(GRAFT_SAMPLE_DIR) + "/apartment/scene.json");
-  graft::scene::Scene scene = std::move(scenes.front());
-  const std::vector<graft::scene::Frame> walk = scene.frames.to_vector();
-  scene.frames.clear();
+  graft::scene::SceneBuilder repeated(scenes.front());
+  const std::vector<graft::scene::Frame> walk = std::as_const(repeated).frames().to_vector();
+  repeated.frames().clear();
   for (int t = 0; t < 10000; ++t) {
     graft::scene::Frame f = walk[t % walk.size()];
     f.index = t;
     f.timestamp = 0.25 * t;
-    scene.frames.push_back(f);
+    repeated.frames().push_back(f);
   }
-  for (auto& o : scene.objects) o.visible_frames_given = false;  // the geometric gate alone
-  scene.index(std::make_shared<const graft::scene::ClassVocabulary>());
+  for (auto& o : repeated.objects()) o.visible_frames_given = false;  // the geometric gate alone
+  repeated.vocabulary() = std::make_shared<const graft::scene::ClassVocabulary>();
+  const graft::scene::Scene scene = std::move(repeated).build();
   const auto targets = graft::ego::resolve_targets(scene, {}, {"sofa", "tv", "bed", "fridge"});
   const graft::ego::Params params;
   size_t candidates = 0;
@@ -103,7 +105,7 @@ void BM_ScoreOneView(benchmark::State& state) {
   const auto scene = circling_scene(1);
   const graft::ego::Params params;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(graft::ego::score_view(scene->objects[0].box, scene->frames[0].camera, params));
+    benchmark::DoNotOptimize(graft::ego::score_view(scene->objects()[0].box, scene->frames()[0].camera, params));
   }
 }
 BENCHMARK(BM_ScoreOneView)->Unit(benchmark::kNanosecond);
@@ -122,8 +124,8 @@ void BM_VisibleFrameSets4Objects10000Frames(benchmark::State& state) {
   auto scene = circling_scene(10000);
   const graft::ego::Params params;
   for (auto _ : state) {
-    graft::ego::compute_visible_frames(*scene, params);
-    benchmark::DoNotOptimize(scene->visible_frames[0].size());
+    const auto sets = graft::ego::compute_visible_frames(*scene, params);
+    benchmark::DoNotOptimize(sets[0].size());
   }
 }
 BENCHMARK(BM_VisibleFrameSets4Objects10000Frames)->Unit(benchmark::kMicrosecond);

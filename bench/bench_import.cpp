@@ -24,7 +24,7 @@ size_t objects_loaded(benchmark::State& state, const fs::path& file) {
   size_t objects = 0;
   for (auto _ : state) {
     const auto parsed = graft::scene::read_scene_file(file);
-    objects = parsed.scenes.empty() ? 0 : parsed.scenes.front().objects.size();
+    objects = parsed.scenes.empty() ? 0 : parsed.scenes.front().objects().size();
     benchmark::DoNotOptimize(objects);
   }
   return objects;
@@ -91,9 +91,9 @@ void load_real_file(benchmark::State& state, const fs::path& file) {
   size_t objects = 0, rooms = 0, frames = 0;
   for (auto _ : state) {
     const auto parsed = graft::scene::read_scene_file(file);
-    objects = parsed.scenes.front().objects.size();
-    rooms = parsed.scenes.front().rooms.size();
-    frames = parsed.scenes.front().frames.size();
+    objects = parsed.scenes.front().objects().size();
+    rooms = parsed.scenes.front().rooms().size();
+    frames = parsed.scenes.front().frames().size();
     benchmark::DoNotOptimize(objects);
   }
   state.counters["objects"] = static_cast<double>(objects);
@@ -161,7 +161,7 @@ void load_manifest(benchmark::State& state, graft::scene::FramesLayout layout) {
   size_t frames = 0;
   for (auto _ : state) {
     const auto parsed = graft::scene::read_scene_file(manifest);
-    frames = parsed.scenes.empty() ? 0 : parsed.scenes.front().frames.size();
+    frames = parsed.scenes.empty() ? 0 : parsed.scenes.front().frames().size();
     benchmark::DoNotOptimize(frames);
   }
   state.counters["frames"] = static_cast<double>(frames);

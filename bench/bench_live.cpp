@@ -51,7 +51,7 @@ void put_scene(benchmark::State& state, bool with_frames) {
   graft::server::UploadSettings settings;
   settings.data_dir = fs::temp_directory_path() / "graft-bench-live";
   settings.max_scene_bytes = std::uintmax_t{1} << 30;
-  settings.store.complete_scene = [](graft::scene::Scene& s) { graft::ego::compute_visible_frames(s, {}); };
+  settings.store.complete_scene = [](const graft::scene::Scene& s) { return graft::ego::compute_visible_frames(s, {}); };
   graft::server::SceneRegistry registry(settings);
   registry.start_loading({});
   while (!registry.catalog()) {

@@ -36,7 +36,7 @@ const Workload& workload() {
         std::make_shared<const scene::ClassVocabulary>(scene::ClassVocabulary::with_default_synonyms());
     for (const auto& entry : fs::directory_iterator(kVsiDir / "meta")) {
       for (auto& parsed : scene::load_scene_file(entry.path())) {
-        parsed.index(vocabulary);
+        parsed = graft::scene::with_vocabulary(parsed, vocabulary);
         w.scenes.emplace(parsed.id, std::move(parsed));
       }
     }

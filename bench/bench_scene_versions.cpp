@@ -6,6 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include <string>
+#include <utility>
 
 #include "common/json_input.h"
 #include "ego/ego.h"
@@ -19,31 +20,31 @@ using graft::scene::Scene;
 // objects' sets computed by the gate.
 Scene apartment_walk(int frames) {
   auto scenes = graft::scene::load_scene_file(std::string(GRAFT_SAMPLE_DIR) + "/apartment/scene.json");
-  Scene scene = std::move(scenes.front());
-  const std::vector<Frame> walk = scene.frames.to_vector();
-  scene.frames.clear();
+  graft::scene::SceneBuilder scene(scenes.front());
+  const std::vector<Frame> walk = std::as_const(scene).frames().to_vector();
+  scene.frames().clear();
   for (int t = 0; t < frames; ++t) {
     Frame f = walk[t % walk.size()];
     f.index = t;
     f.timestamp = 0.25 * t;
-    scene.frames.push_back(f);
+    scene.frames().push_back(f);
   }
-  for (auto& o : scene.objects) o.visible_frames_given = false;
-  scene.index(std::make_shared<const graft::scene::ClassVocabulary>());
-  graft::ego::compute_visible_frames(scene, graft::ego::Params());
-  return scene;
+  for (auto& o : scene.objects()) o.visible_frames_given = false;
+  scene.vocabulary() = std::make_shared<const graft::scene::ClassVocabulary>();
+  const Scene built = std::move(scene).build();
+  return graft::scene::with_visible_frames(built, graft::ego::compute_visible_frames(built, graft::ego::Params()));
 }
 
 // Frames `first`.. `first + count` of the walk continued, as a POST body's "frames" array.
 nlohmann::json more_frames(const Scene& walk, int first, int count) {
-  Scene page;
+  graft::scene::SceneBuilder page;
   for (int t = first; t < first + count; ++t) {
-    Frame f = walk.frames[static_cast<size_t>(t) % 231];
+    Frame f = walk.frames()[static_cast<size_t>(t) % 231];
     f.index = t;
     f.timestamp = 0.25 * t;
-    page.frames.push_back(f);
+    page.frames().push_back(f);
   }
-  return graft::scene::to_native_json(page)["frames"];
+  return graft::scene::to_native_json(std::move(page).build())["frames"];
 }
 
 // The published 10,000-frame scene and a body of 100 more frames for it.
@@ -57,15 +58,14 @@ struct AppendWorkload {
 // (--toggle-collect='*append_version*' and so on).
 __attribute__((noinline)) Scene append_version(const AppendWorkload& work) {
   const graft::json_input::Reader frames = graft::json_input::Reader(work.body).field("frames");
-  Scene next = graft::scene::with_frames_appended(*work.base, graft::scene::parse_frames(frames));
-  graft::ego::extend_visible_frames(next, work.base->frames.size(), work.params);
-  return next;
+  const Scene next = graft::scene::with_frames_appended(*work.base, graft::scene::parse_frames(frames));
+  return graft::scene::with_visible_frames(next, graft::ego::extend_visible_frames(next, work.base->frames().size(), work.params));
 }
 
 void BM_Append100FramesTo10000FrameScene(benchmark::State& state) {
   const AppendWorkload work;
-  for (auto _ : state) benchmark::DoNotOptimize(append_version(work).frames.size());
-  state.counters["objects"] = static_cast<double>(work.base->objects.size());
+  for (auto _ : state) benchmark::DoNotOptimize(append_version(work).frames().size());
+  state.counters["objects"] = static_cast<double>(work.base->objects().size());
 }
 BENCHMARK(BM_Append100FramesTo10000FrameScene)->Unit(benchmark::kMicrosecond);
 
@@ -73,19 +73,19 @@ BENCHMARK(BM_Append100FramesTo10000FrameScene)->Unit(benchmark::kMicrosecond);
 // copied, every set computed again over the 10,100 frames.
 __attribute__((noinline)) Scene rebuild_version(const AppendWorkload& work) {
   const graft::json_input::Reader frames = graft::json_input::Reader(work.body).field("frames");
-  Scene next;
-  next.objects = std::vector<graft::scene::ObjectNode>(work.base->objects.get());
-  next.index(work.base->vocabulary);
-  std::vector<Frame> all = work.base->frames.to_vector();
+  graft::scene::SceneBuilder next;
+  next.objects() = std::vector<graft::scene::ObjectNode>(work.base->objects().get());
+  next.vocabulary() = work.base->vocabulary();
+  std::vector<Frame> all = work.base->frames().to_vector();
   for (Frame& f : graft::scene::parse_frames(frames)) all.push_back(std::move(f));
-  next.frames = std::move(all);
-  graft::ego::compute_visible_frames(next, work.params);
-  return next;
+  next.frames() = std::move(all);
+  const Scene built = std::move(next).build();
+  return graft::scene::with_visible_frames(built, graft::ego::compute_visible_frames(built, work.params));
 }
 
 void BM_Rebuild10100FrameSceneFromScratch(benchmark::State& state) {
   const AppendWorkload work;
-  for (auto _ : state) benchmark::DoNotOptimize(rebuild_version(work).frames.size());
+  for (auto _ : state) benchmark::DoNotOptimize(rebuild_version(work).frames().size());
 }
 BENCHMARK(BM_Rebuild10100FrameSceneFromScratch)->Unit(benchmark::kMicrosecond);
 
@@ -110,10 +110,8 @@ __attribute__((noinline)) Scene put_document(const std::string& text,
                                              const std::shared_ptr<const graft::scene::ClassVocabulary>& vocabulary) {
   const nlohmann::json document = graft::json_input::parse(text);
   graft::scene::ParsedFile parsed = graft::scene::parse_scenes(document, "put.json");
-  Scene& scene = parsed.scenes.front();
-  scene.index(vocabulary);
-  graft::ego::compute_visible_frames(scene, graft::ego::Params());
-  return std::move(scene);
+  const Scene scene = graft::scene::with_vocabulary(parsed.scenes.front(), vocabulary);
+  return graft::scene::with_visible_frames(scene, graft::ego::compute_visible_frames(scene, graft::ego::Params()));
 }
 
 void BM_PutScene200ObjectsParseValidateIndexVisibility(benchmark::State& state) {
@@ -123,8 +121,8 @@ void BM_PutScene200ObjectsParseValidateIndexVisibility(benchmark::State& state) 
   size_t frames = 0;
   for (auto _ : state) {
     const Scene scene = put_document(text, vocabulary);
-    frames = scene.frames.size();
-    benchmark::DoNotOptimize(scene.visible_frames.size());
+    frames = scene.frames().size();
+    benchmark::DoNotOptimize(scene.visible_frames().size());
   }
   state.counters["document_bytes"] = static_cast<double>(text.size());
   state.counters["frames"] = static_cast<double>(frames);

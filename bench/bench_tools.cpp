@@ -57,8 +57,8 @@ const std::vector<Call>& single_instances() {
   static const std::vector<Call> calls = [] {
     std::vector<Call> out;
     for (const auto& [id, scene] : store().scenes()) {
-      for (const auto& [key, positions] : scene->class_index) {
-        if (positions.size() == 1) out.push_back({scene.get(), scene->objects[positions[0]].label, "", {}});
+      for (const auto& [key, positions] : scene->class_index()) {
+        if (positions.size() == 1) out.push_back({scene.get(), scene->objects()[positions[0]].label, "", {}});
       }
     }
     return out;
@@ -92,8 +92,8 @@ void BM_BoxDistance(benchmark::State& state) {
   // Consecutive objects of every scene: near and far, rotated boxes.
   std::vector<std::pair<const graft::geometry::OrientedBox*, const graft::geometry::OrientedBox*>> pairs;
   for (const auto& [id, scene] : store().scenes()) {
-    for (size_t i = 0; i + 1 < scene->objects.size(); ++i) {
-      pairs.push_back({&scene->objects[i].box, &scene->objects[i + 1].box});
+    for (size_t i = 0; i + 1 < scene->objects().size(); ++i) {
+      pairs.push_back({&scene->objects()[i].box, &scene->objects()[i + 1].box});
     }
   }
   size_t i = 0;
@@ -145,8 +145,8 @@ Scene two_big_classes(int per_class) {
   const double side = 2.0 * std::sqrt(2.0 * per_class);
   std::uniform_real_distribution<double> place(0.0, side), size(0.3, 2.0), height(0.0, 2.5),
       yaw(-M_PI, M_PI), tilt(-0.1, 0.1);
-  Scene scene;
-  scene.id = "warehouse";
+  SceneBuilder scene;
+  scene.id() = "warehouse";
   for (const char* label : {"chair", "table"}) {
     for (int i = 0; i < per_class; ++i) {
       graft::scene::ObjectNode object;
@@ -156,11 +156,10 @@ Scene two_big_classes(int per_class) {
       object.box.extents = {size(rng), size(rng), size(rng)};
       object.box.world_from_box = Eigen::AngleAxisd(yaw(rng), graft::geometry::Vec3::UnitZ()) *
                                   Eigen::AngleAxisd(tilt(rng), graft::geometry::Vec3::UnitX());
-      scene.objects.push_back(std::move(object));
+      scene.objects().push_back(std::move(object));
     }
   }
-  scene.index(nullptr);
-  return scene;
+  return scene.build();
 }
 
 void BM_DistanceTool_Synthetic5000x5000(benchmark::State& state) {
@@ -168,7 +167,7 @@ void BM_DistanceTool_Synthetic5000x5000(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(graft::tools::distance(scene, "chair", "table"));
   const auto result = graft::tools::distance(scene, "chair", "table");
   state.counters["distance_mm"] = 1000 * result.distance;
-  state.counters["instances"] = static_cast<double>(scene.objects.size());
+  state.counters["instances"] = static_cast<double>(scene.objects().size());
 }
 BENCHMARK(BM_DistanceTool_Synthetic5000x5000)->Unit(benchmark::kMillisecond);
 

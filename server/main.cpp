@@ -69,11 +69,11 @@ int main(int argc, char** argv) {
   uploads.store.json_limits = config.limits.scene_json;
   uploads.store.scenes_root = config.scenes_root;  // configured manifests; every upload gets its own
   // Objects without visible-frame sets get them from the ego module's gate.
-  uploads.store.complete_scene = [params = config.ego](scene::Scene& scene) {
-    ego::compute_visible_frames(scene, params);
+  uploads.store.complete_scene = [params = config.ego](const scene::Scene& scene) {
+    return ego::compute_visible_frames(scene, params);
   };
-  uploads.extend_scene = [params = config.ego](scene::Scene& scene, std::size_t first_new) {
-    ego::extend_visible_frames(scene, first_new, params);
+  uploads.extend_scene = [params = config.ego](const scene::Scene& scene, std::size_t first_new) {
+    return ego::extend_visible_frames(scene, first_new, params);
   };
   SceneRegistry registry(uploads);
   if (config.live.store == "redis") {

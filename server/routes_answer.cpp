@@ -45,7 +45,7 @@ void register_answer_routes(Router& router, const ServerContext& context) {
     const scene::ScenePtr scene = context.scene(body.field("scene_id").nonempty_string());
     const answer::AnswerResult result = orchestrator->answer(*scene, request);
     nlohmann::json out = result.to_json(request.include_evidence);
-    out["scene_id"] = scene->id;
+    out["scene_id"] = scene->id();
     send_scene_json(res, *scene, std::move(out));
   });
   register_chat_routes(router, context, orchestrator);

@@ -27,7 +27,7 @@ void send_view(const RouteRequest& req, httplib::Response& res, const scene::Sce
   }
   body["image"]["media_type"] = "image/png";
   body["image"]["base64"] = base64_encode(png);
-  body["scene_id"] = scene.id;
+  body["scene_id"] = scene.id();
   send_scene_json(res, scene, std::move(body));
 }
 

@@ -44,11 +44,11 @@ const std::vector<std::string_view>& chat_field_names() {
 std::string model_name(const std::string& scene_id) { return std::string(kModelPrefix) + scene_id; }
 
 json model_object(const scene::Scene& scene, std::time_t created) {
-  return {{"id", model_name(scene.id)},
+  return {{"id", model_name(scene.id())},
           {"object", "model"},
           {"created", created},
           {"owned_by", "graft"},
-          {"graft", {{"scene_id", scene.id}, {"scene_version", scene.version.text()}}}};
+          {"graft", {{"scene_id", scene.id()}, {"scene_version", scene.version().text()}}}};
 }
 
 // The scene a model name names.
@@ -222,10 +222,10 @@ void register_chat_routes(Router& router, const ServerContext& context,
     }
 
     json graft = result.to_json(chat.answer.include_evidence);
-    graft["scene_id"] = scene->id;
-    graft["scene_version"] = scene->version.text();
+    graft["scene_id"] = scene->id();
+    graft["scene_version"] = scene->version().text();
     const std::string content = content_of(result);
-    const std::string model = model_name(scene->id);
+    const std::string model = model_name(scene->id());
     set_scene_version(res, *scene);
     if (chat.stream) {
       res.set_header("Cache-Control", "no-cache");

@@ -57,7 +57,7 @@ void register_ego_routes(Router& router, const ServerContext& context) {
                  // A path that escapes the scene folder is an attack or a broken scene file: log it.
                  if (e.details().is_object() && e.details().value("reason", "") == "outside_scene_folder") {
                    std::fprintf(stderr, "refused frame image outside scene folder: scene %s frame %d\n",
-                                scene->id.c_str(), index);
+                                scene->id().c_str(), index);
                  }
                  throw;
                }

@@ -40,13 +40,13 @@ std::string log_version(const std::optional<scene::SceneVersion>& version) {
 
 // What a write answers: the new version's summary.
 nlohmann::json written_json(const scene::Scene& scene, bool created) {
-  return {{"id", scene.id},
+  return {{"id", scene.id()},
           {"created", created},
           {"owner", "api"},
-          {"format", scene.source_format},
-          {"objects", scene.objects.size()},
-          {"rooms", scene.rooms.size()},
-          {"frames", scene.frames.size()}};
+          {"format", scene.source_format()},
+          {"objects", scene.objects().size()},
+          {"rooms", scene.rooms().size()},
+          {"frames", scene.frames().size()}};
 }
 
 }  // namespace
@@ -59,7 +59,7 @@ void register_scene_write_routes(Router& router, const ServerContext& context) {
     const bool created = !written.previous;
     std::fprintf(stderr, "graft-server: scene '%s' %s by PUT: version %s -> %s (%zu bytes%s)\n", id.c_str(),
                  created ? "created" : "replaced", log_version(written.previous).c_str(),
-                 written.scene->version.text().c_str(), req.http.body.size(), is_archive(req) ? ", tar" : "");
+                 written.scene->version().text().c_str(), req.http.body.size(), is_archive(req) ? ", tar" : "");
     if (created) res.set_header("Location", "/v1/scenes/" + id);
     send_scene_json(res, *written.scene, written_json(*written.scene, created), created ? 201 : 200);
   });
@@ -71,7 +71,7 @@ void register_scene_write_routes(Router& router, const ServerContext& context) {
     const size_t appended = upload.frames.size();
     const SceneRegistry::Written written = context.registry.append_frames(id, std::move(upload), conditions_of(req));
     std::fprintf(stderr, "graft-server: scene '%s' gained %zu frames: version %s -> %s (%zu bytes%s)\n", id.c_str(),
-                 appended, log_version(written.previous).c_str(), written.scene->version.text().c_str(),
+                 appended, log_version(written.previous).c_str(), written.scene->version().text().c_str(),
                  req.http.body.size(), is_archive(req) ? ", tar" : "");
     nlohmann::json body = written_json(*written.scene, false);
     body["appended"] = appended;

@@ -11,20 +11,20 @@ using nlohmann::json;
 namespace {
 
 json scene_summary(const scene::Scene& scene) {
-  return {{"id", scene.id},
-          {"version", scene.version.text()},
-          {"format", scene.source_format},
-          {"dataset", scene.dataset},
-          {"objects", scene.objects.size()},
-          {"rooms", scene.rooms.size()},
-          {"frames", scene.frames.size()},
-          {"perception", scene.perception.to_json()}};
+  return {{"id", scene.id()},
+          {"version", scene.version().text()},
+          {"format", scene.source_format()},
+          {"dataset", scene.dataset()},
+          {"objects", scene.objects().size()},
+          {"rooms", scene.rooms().size()},
+          {"frames", scene.frames().size()},
+          {"perception", scene.perception().to_json()}};
 }
 
 json scene_detail(const scene::Scene& scene) {
   json detail = scene_summary(scene);
   json rooms = json::array();
-  for (const auto& room : scene.rooms) {
+  for (const auto& room : scene.rooms()) {
     json entry = {{"id", room.id}, {"label", room.label}, {"floor_id", room.floor_id}};
     if (room.floor_area) entry["floor_area"] = *room.floor_area;
     rooms.push_back(std::move(entry));

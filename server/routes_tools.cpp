@@ -19,7 +19,7 @@ void register_tool_routes(Router& router, const ServerContext& context) {
                 const std::string& tool = req.param("tool");
                 // Assigned key by key: a braced initializer list would deep-copy the result.
                 nlohmann::json body = nlohmann::json::object();
-                body["scene_id"] = scene->id;
+                body["scene_id"] = scene->id();
                 body["tool"] = tool;
                 body["result"] = tools::run_tool(*scene, tool, req.json_object());
                 send_scene_json(res, *scene, std::move(body));

@@ -23,11 +23,11 @@ scene::SceneVersion parse_version(const std::string& text) {
 // What the store holds for an entry: the version of a scene it owns, none
 // ("") for a file's scene.
 std::string stored_state(const RegisteredScene* entry) {
-  return entry && entry->owner == SceneOwner::Api ? entry->scene->version.text() : "";
+  return entry && entry->owner == SceneOwner::Api ? entry->scene->version().text() : "";
 }
 
 // What the store's counter must exceed: the version replaced, maybe a file's.
-std::uint64_t counter_floor(const RegisteredScene* entry) { return entry ? entry->scene->version.counter : 0; }
+std::uint64_t counter_floor(const RegisteredScene* entry) { return entry ? entry->scene->version().counter : 0; }
 
 struct RemoveOnFailure {
   const std::filesystem::path& path;
@@ -140,12 +140,16 @@ scene::ScenePtr SceneRegistry::scene(const std::string& scene_id) const {
   return it->second.scene;
 }
 
-scene::ScenePtr SceneRegistry::publish(scene::Scene scene, std::shared_ptr<SceneFolder> folder) {
+scene::ScenePtr SceneRegistry::publish(const scene::Scene& scene, const scene::SceneVersion& version,
+                                       std::shared_ptr<SceneFolder> folder) {
+  scene::SceneBuilder versioned(scene);
+  versioned.version() = version;
+  auto published = std::make_unique<scene::Scene>(std::move(versioned).build());
   shared_->live.fetch_add(1);
   // The deleter holds the folder, so its files last as long as a version that reads them.
-  return scene::ScenePtr(new scene::Scene(std::move(scene)),
+  return scene::ScenePtr(published.release(),
                          [shared = shared_, folder = std::move(folder)](const scene::Scene* done) {
-                           const std::size_t nodes = done->objects.size() + done->frames.size();
+                           const std::size_t nodes = done->objects().size() + done->frames().size();
                            delete done;
                            shared->live.fetch_sub(1);
                            return_freed_memory(nodes);
@@ -164,7 +168,7 @@ const RegisteredScene* SceneRegistry::writable(const SceneCatalog& catalog, cons
     if (!found) {
       throw Error(ErrorKind::PreconditionFailed, "If-Match: scene '" + scene_id + "' does not exist");
     }
-    const std::string now = found->scene->version.text();
+    const std::string now = found->scene->version().text();
     if (wanted != "*" && wanted != now) {
       throw Error(ErrorKind::PreconditionFailed,
                   "If-Match: scene '" + scene_id + "' is at version " + now + ", not " + wanted,
@@ -199,6 +203,7 @@ SceneRegistry::Written SceneRegistry::put(const std::string& scene_id, std::stri
   }
   StagedScene staged = stage_scene(scene_id, body, tar, counter, settings_);
   const std::string hash = content_hash(staged.scene);
+  scene::SceneVersion version;
 
   std::lock_guard<std::mutex> lock(write_mutex_);
   std::shared_ptr<const SceneCatalog> now;
@@ -207,21 +212,21 @@ SceneRegistry::Written SceneRegistry::put(const std::string& scene_id, std::stri
     now = require_catalog();
     previous = writable(*now, scene_id, conditions);  // another writer may have come first
     if (!store_) {
-      staged.scene.version = {counter, hash};
+      version = {counter, hash};
       break;
     }
     const RedisSceneStore::Commit committed = store_->commit(RedisSceneStore::Op::Put, scene_id, stored_state(previous),
                                                              counter_floor(previous), hash, body, tar);
     if (committed.done) {
-      staged.scene.version = adopt(scene_id, committed.state);
+      version = adopt(scene_id, committed.state);
       break;
     }
     lost_race(scene_id, committed.state, attempt);
   }
   auto next = std::make_shared<SceneCatalog>(*now);
   std::shared_ptr<SceneFolder> folder = staged.folder;
-  Written written{publish(std::move(staged.scene), std::move(staged.folder)), std::nullopt};
-  if (previous) written.previous = previous->scene->version;
+  Written written{publish(staged.scene, version, std::move(staged.folder)), std::nullopt};
+  if (previous) written.previous = previous->scene->version();
   if (previous && previous->owner == SceneOwner::File) taken_over_.insert(scene_id);
   next->scenes[scene_id] = RegisteredScene{written.scene, SceneOwner::Api, {}, std::move(folder)};
   store_catalog(std::move(next));
@@ -237,12 +242,11 @@ scene::Scene SceneRegistry::appended(const RegisteredScene& current, FramesUploa
                                                 std::to_string(settings_.max_scene_bytes) +
                                                 " bytes (live.max_scene_bytes; it holds " + std::to_string(used) + ")");
   }
-  store_frame_images(upload, images, base.base_dir, settings_.max_scene_bytes - used);
-  const size_t first_new = base.frames.size();
+  store_frame_images(upload, images, base.base_dir(), settings_.max_scene_bytes - used);
+  const size_t first_new = base.frames().size();
   scene::Scene next_scene = scene::with_frames_appended(base, std::move(upload.frames));
-  if (settings_.extend_scene) settings_.extend_scene(next_scene, first_new);
-  next_scene.version.hash = chained_hash(base.version.hash, upload.frames_json);
-  return next_scene;
+  if (!settings_.extend_scene) return next_scene;
+  return scene::with_visible_frames(next_scene, settings_.extend_scene(next_scene, first_new));
 }
 
 SceneRegistry::Written SceneRegistry::append_frames(const std::string& scene_id, FramesUpload upload,
@@ -263,28 +267,27 @@ SceneRegistry::Written SceneRegistry::append_frames(const std::string& scene_id,
     const std::uint64_t counter = next_counter(scene_id);
     // The images go into a folder of this version's own inside the scene's
     // folder, so no file an older version serves is ever replaced.
-    const std::filesystem::path images = current->scene->base_dir / ("appended-v" + std::to_string(counter));
+    const std::filesystem::path images = current->scene->base_dir() / ("appended-v" + std::to_string(counter));
     RemoveOnFailure guard{images};
     FramesUpload attempt_upload = upload;  // a lost race builds again from the winner's version
-    scene::Scene next_scene = appended(*current, attempt_upload, images);
-    if (!store_) {
-      next_scene.version.counter = counter;
-    } else {
+    const scene::Scene next_scene = appended(*current, attempt_upload, images);
+    scene::SceneVersion version{counter, chained_hash(current->scene->version().hash, attempt_upload.frames_json)};
+    if (store_) {
       // The store keeps the frames as a body read_frames_upload reads back.
       const std::string body = upload.archive.empty() ? "{\"frames\":" + upload.frames_json + "}" : std::string();
       const RedisSceneStore::Commit committed =
-          store_->commit(RedisSceneStore::Op::Append, scene_id, current->scene->version.text(), counter_floor(current),
-                         next_scene.version.hash, upload.archive.empty() ? std::string_view(body) : upload.archive,
+          store_->commit(RedisSceneStore::Op::Append, scene_id, current->scene->version().text(), counter_floor(current),
+                         version.hash, upload.archive.empty() ? std::string_view(body) : upload.archive,
                          !upload.archive.empty());
       if (!committed.done) {
         lost_race(scene_id, committed.state, attempt);
         continue;
       }
-      next_scene.version = adopt(scene_id, committed.state);
+      version = adopt(scene_id, committed.state);
     }
     guard.keep = true;
     auto next = std::make_shared<SceneCatalog>(*now);
-    Written written{publish(std::move(next_scene), current->folder), current->scene->version};
+    Written written{publish(next_scene, version, current->folder), current->scene->version()};
     next->scenes[scene_id] = RegisteredScene{written.scene, SceneOwner::Api, {}, current->folder};
     store_catalog(std::move(next));
     return written;
@@ -310,7 +313,7 @@ scene::SceneVersion SceneRegistry::remove(const std::string& scene_id, const Wri
     }
     lost_race(scene_id, committed.state, attempt);
   }
-  const scene::SceneVersion removed = found->scene->version;
+  const scene::SceneVersion removed = found->scene->version();
   // The store's tombstone hides a file's scene on every replica; here too.
   if (found->owner == SceneOwner::File || store_) taken_over_.insert(scene_id);
   auto next = std::make_shared<SceneCatalog>(*now);
@@ -353,7 +356,7 @@ ReloadReport SceneRegistry::load_paths(bool first) {
     if (!parsed.failures.empty()) failed_files.insert(file);
     report.failed.insert(report.failed.end(), parsed.failures.begin(), parsed.failures.end());
     for (auto& loaded : parsed.scenes) {
-      const std::string id = loaded.id;
+      const std::string id = loaded.id();
       const auto existing = next->scenes.find(id);
       if (taken_over_.count(id) || (existing != next->scenes.end() && existing->second.owner == SceneOwner::Api)) {
         report.skipped.push_back(id);
@@ -364,14 +367,13 @@ ReloadReport SceneRegistry::load_paths(bool first) {
         continue;
       }
       std::string hash = content_hash(loaded);
-      if (existing != next->scenes.end() && existing->second.scene->version.hash == hash) {
+      if (existing != next->scenes.end() && existing->second.scene->version().hash == hash) {
         existing->second.file = file;
         report.unchanged.push_back(id);
         continue;
       }
       (existing != next->scenes.end() ? report.replaced : report.added).push_back(id);
-      loaded.version = {next_counter(id), std::move(hash)};
-      next->scenes[id] = RegisteredScene{publish(std::move(loaded), nullptr), SceneOwner::File, file, nullptr};
+      next->scenes[id] = RegisteredScene{publish(loaded, {next_counter(id), std::move(hash)}, nullptr), SceneOwner::File, file, nullptr};
     }
   }
   for (auto it = next->scenes.begin(); it != next->scenes.end();) {
@@ -417,7 +419,7 @@ void SceneRegistry::follow_record(const std::string& scene_id, RedisSceneStore::
       next->scenes.erase(scene_id);
       store_catalog(std::move(next));
       std::fprintf(stderr, "graft-server: scene '%s' deleted by another replica: version %s\n", scene_id.c_str(),
-                   local->scene->version.text().c_str());
+                   local->scene->version().text().c_str());
     }
     followed_[scene_id] = record.state;
     return;
@@ -428,7 +430,7 @@ void SceneRegistry::follow_record(const std::string& scene_id, RedisSceneStore::
     std::size_t first = 0;
     std::optional<RegisteredScene> built;
     for (std::size_t i = record.parts.size(); i-- > 0;) {
-      if (local && local->owner == SceneOwner::Api && local->folder && record.parts[i].version == local->scene->version.text()) {
+      if (local && local->owner == SceneOwner::Api && local->folder && record.parts[i].version == local->scene->version().text()) {
         built = *local;
         first = i + 1;
         break;
@@ -446,15 +448,15 @@ void SceneRegistry::follow_record(const std::string& scene_id, RedisSceneStore::
         if (!built) throw Error(ErrorKind::Internal, "frames stored without their scene");
         FramesUpload upload = read_frames_upload(part.body, part.tar, settings_.store.json_limits);
         const std::filesystem::path images =
-            built->scene->base_dir / ("appended-v" + std::to_string(next_counter(scene_id)));
+            built->scene->base_dir() / ("appended-v" + std::to_string(next_counter(scene_id)));
         RemoveOnFailure guard{images};
         next_scene = appended(*built, upload, images);
         guard.keep = true;
         folder = built->folder;
       }
-      next_scene.version = parse_version(part.version);
-      last_counter_[scene_id] = std::max(last_counter_[scene_id], next_scene.version.counter);
-      built = RegisteredScene{publish(std::move(next_scene), folder), SceneOwner::Api, {}, folder};
+      const scene::SceneVersion version = parse_version(part.version);
+      last_counter_[scene_id] = std::max(last_counter_[scene_id], version.counter);
+      built = RegisteredScene{publish(next_scene, version, folder), SceneOwner::Api, {}, folder};
     }
     if (first < record.parts.size()) {
       if (local && local->owner == SceneOwner::File) taken_over_.insert(scene_id);
@@ -462,7 +464,7 @@ void SceneRegistry::follow_record(const std::string& scene_id, RedisSceneStore::
       next->scenes[scene_id] = std::move(*built);
       store_catalog(std::move(next));
       std::fprintf(stderr, "graft-server: scene '%s' followed from the store: version %s -> %s\n", scene_id.c_str(),
-                   local ? local->scene->version.text().c_str() : "none", record.parts.back().version.c_str());
+                   local ? local->scene->version().text().c_str() : "none", record.parts.back().version.c_str());
     }
     followed_[scene_id] = record.parts.back().version;
   } catch (const Error& e) {

@@ -146,7 +146,9 @@ class SceneRegistry {
   };
 
   ReloadReport load_paths(bool first);  // with write_mutex_ held
-  scene::ScenePtr publish(scene::Scene scene, std::shared_ptr<SceneFolder> folder);
+  // `scene` as version `version` of its id, built to be shared.
+  scene::ScenePtr publish(const scene::Scene& scene, const scene::SceneVersion& version,
+                          std::shared_ptr<SceneFolder> folder);
   std::uint64_t next_counter(const std::string& scene_id);  // with write_mutex_ held
   // The id's current entry (null when absent) after checking If-Match and
   // ownership; throws PreconditionFailed or Conflict.
@@ -154,7 +156,7 @@ class SceneRegistry {
                                          const WriteConditions& conditions);
   void store_catalog(std::shared_ptr<const SceneCatalog> next);
   // The scene `current` becomes with `upload`'s frames appended, their
-  // images written to `images`; its version's hash set, not its counter.
+  // images written to `images` (its version is publish's to set).
   scene::Scene appended(const RegisteredScene& current, FramesUpload& upload, const std::filesystem::path& images) const;
 
   // The shared store's side, with write_mutex_ held. catch_up: the id as

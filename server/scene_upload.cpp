@@ -85,7 +85,7 @@ std::shared_ptr<SceneFolder> new_folder(const UploadSettings& settings, const st
 // Frame images are served from the upload's folder only: one named outside
 // it is refused now, naming the frame, rather than at its first GET.
 void check_image_paths(const scene::Scene& scene, const std::string& pointer) {
-  for (size_t i = 0; i < scene.frames.size(); ++i) check_image_path(scene.frames[i], pointer + "/" + std::to_string(i));
+  for (size_t i = 0; i < scene.frames().size(); ++i) check_image_path(scene.frames()[i], pointer + "/" + std::to_string(i));
 }
 
 // The archive's one scene file at its top level (what a folder walk would load).
@@ -142,15 +142,15 @@ StagedScene stage_scene(const std::string& scene_id, std::string_view body, bool
   if (!parsed.failures.empty()) throw load_refusal(parsed.failures.front(), folder->path() / "scene");
   if (parsed.scenes.size() != 1) {
     std::string ids;
-    for (size_t i = 0; i < parsed.scenes.size() && i < 5; ++i) ids += (i ? ", " : "") + parsed.scenes[i].id;
+    for (size_t i = 0; i < parsed.scenes.size() && i < 5; ++i) ids += (i ? ", " : "") + parsed.scenes[i].id();
     throw Error(ErrorKind::InvalidRequest, "the document holds " + std::to_string(parsed.scenes.size()) +
                                                " scenes" + (ids.empty() ? "" : " (" + ids + (parsed.scenes.size() > 5 ? ", ..." : "") + ")") +
                                                "; a PUT carries exactly one");
   }
   check_image_paths(parsed.scenes.front(), "/frames");
-  StagedScene staged{std::move(parsed.scenes.front()), std::move(folder)};
-  staged.scene.id = scene_id;  // the path names the scene, whatever the document calls it
-  return staged;
+  scene::SceneBuilder named(parsed.scenes.front());
+  named.id() = scene_id;  // the path names the scene, whatever the document calls it
+  return StagedScene{std::move(named).build(), std::move(folder)};
 }
 
 FramesUpload read_frames_upload(std::string_view body, bool tar, const json_input::Limits& limits) {

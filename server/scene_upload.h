@@ -40,9 +40,9 @@ struct UploadSettings {
   std::filesystem::path data_dir;
   std::uintmax_t max_scene_bytes = 0;  // a scene's files together (live.max_scene_bytes)
   scene::StoreOptions store;           // the loader's options: vocabulary, limits, completion
-  // Extends a scene's visible-frame sets to the frames appended from
+  // A scene's visible-frame sets extended to the frames appended from
   // `first_new` on (the ego module's extend_visible_frames); may be empty.
-  std::function<void(scene::Scene&, std::size_t first_new)> extend_scene;
+  std::function<SharedVector<scene::VisibleFrames>(const scene::Scene&, std::size_t first_new)> extend_scene;
 };
 
 struct StagedScene {

@@ -59,10 +59,9 @@ int main(int argc, char** argv) {
     std::vector<graft::scene::Scene> scenes;
     for (const std::string& file : files) {
       if (limit && scenes.size() == limit) break;
-      for (graft::scene::Scene& s : graft::scene::load_scene_file(file)) {
+      for (const graft::scene::Scene& s : graft::scene::load_scene_file(file)) {
         if (limit && scenes.size() == limit) break;
-        s.index(vocabulary);
-        scenes.push_back(std::move(s));
+        scenes.push_back(graft::scene::with_vocabulary(s, vocabulary));
       }
     }
     const graft::bevsheet::Sheet sheet = graft::bevsheet::make_sheet(scenes, options);

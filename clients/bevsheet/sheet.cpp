@@ -19,7 +19,7 @@ geometry::Vec2 spot(const scene::ObjectNode& o) { return o.box.center.head<2>();
 // Objects at distinct floor spots, in scene order, as many as asked.
 std::vector<const scene::ObjectNode*> distinct_spots(const scene::Scene& scene, size_t wanted) {
   std::vector<const scene::ObjectNode*> out;
-  for (const scene::ObjectNode& o : scene.objects) {
+  for (const scene::ObjectNode& o : scene.objects()) {
     if (out.size() == wanted) break;
     if (std::none_of(out.begin(), out.end(), [&](auto* p) { return (spot(*p) - spot(o)).norm() < kSameSpotM; }))
       out.push_back(&o);
@@ -44,17 +44,17 @@ void caption(cv::Mat& sheet, const std::string& text, int x, int y) {
 }  // namespace
 
 nlohmann::json route_request(const scene::Scene& scene, const SheetOptions& options) {
-  if (scene.objects.empty()) return nullptr;
+  if (scene.objects().empty()) return nullptr;
   const auto spots = distinct_spots(scene, 2);
   const scene::ObjectNode& start = *spots.front();
   const scene::ObjectNode& facing = *spots.back();
-  auto farthest = std::max_element(scene.objects.begin(), scene.objects.end(), [&](const auto& a, const auto& b) {
+  auto farthest = std::max_element(scene.objects().begin(), scene.objects().end(), [&](const auto& a, const auto& b) {
     return (spot(a) - spot(start)).norm() < (spot(b) - spot(start)).norm();
   });
   const geometry::Vec2 middle = 0.5 * (spot(start) + spot(*farthest));
   nlohmann::json waypoints = nlohmann::json::array();
   const scene::ObjectNode* via = nullptr;
-  for (const scene::ObjectNode& o : scene.objects)
+  for (const scene::ObjectNode& o : scene.objects())
     if (&o != &start && &o != &*farthest && (!via || (spot(o) - middle).norm() < (spot(*via) - middle).norm()))
       via = &o;
   if (via) waypoints.push_back(via->id);
@@ -79,7 +79,7 @@ Sheet make_sheet(const std::vector<scene::Scene>& scenes, const SheetOptions& op
     const int row = static_cast<int>(i) / per_row, column = 2 * (static_cast<int>(i) % per_row);
     for (int k = 0; k < 2; ++k) {
       Cell cell;
-      cell.scene_id = scenes[i].id;
+      cell.scene_id = scenes[i].id();
       cell.view = k == 0 ? "route" : "relative_direction";
       cell.request = k == 0 ? route_request(scenes[i], options) : direction_request(scenes[i], options);
       cell.x = (column + k) * options.cell_width;

@@ -139,12 +139,12 @@ void add_wall(std::vector<Surface>& out, bool along_x, double at, double a, doub
 
 Apartment build_apartment() {
   Apartment apt;
-  scene::Scene& s = apt.scene;
-  s.id = "apartment";
-  s.dataset = "graft-scenegen";
+  scene::SceneBuilder s;
+  s.id() = "apartment";
+  s.dataset() = "graft-scenegen";
   const OrientedBox whole = axis_box(0, 0, 0, 10, 5.5, kCeiling);
-  s.building = scene::BuildingNode{"building_0", "building", whole};
-  s.floors.push_back(scene::FloorNode{"floor_0", "floor", "building_0", whole});
+  s.building() = scene::BuildingNode{"building_0", "building", whole};
+  s.floors().push_back(scene::FloorNode{"floor_0", "floor", "building_0", whole});
   for (const RoomSpec& r : kRooms) {
     scene::RoomNode room;
     room.id = r.id;
@@ -152,7 +152,7 @@ Apartment build_apartment() {
     room.floor_id = "floor_0";
     room.box = axis_box(r.x0, r.y0, 0, r.x1, r.y1, kCeiling);
     room.polygon = {Vec2(r.x0, r.y0), Vec2(r.x1, r.y0), Vec2(r.x1, r.y1), Vec2(r.x0, r.y1)};
-    s.rooms.push_back(room);
+    s.rooms().push_back(room);
   }
   for (const Furniture& f : furniture()) {
     scene::ObjectNode o;
@@ -166,7 +166,7 @@ Apartment build_apartment() {
     o.normal = f.front_up ? Vec3::UnitZ() : Vec3(front.x(), front.y(), 0.0).normalized();
     o.normal_given = true;  // authored with the furniture, not estimated
     o.attributes = {{"color", f.colour}, {"material", f.material}};
-    s.objects.push_back(o);
+    s.objects().push_back(o);
     apt.surfaces.push_back(Surface{o.id, o.box, palette().at(f.colour), true});
   }
   // Floor slab and ceiling slab span the whole plan, walls included.
@@ -183,7 +183,7 @@ Apartment build_apartment() {
   add_wall(apt.surfaces, false, 6, 0, 5.5, {{4.0, 5.0}});        // living room | hallway door
   add_wall(apt.surfaces, true, 3.6, 6 + kWall / 2, 10, {{6.5, 7.4}});  // hallway | bedroom door
   add_wall(apt.surfaces, false, 8, 3.6 + kWall / 2, 5.5, {{4.45, 5.2}});  // hallway | bathroom door
-  s.index_ids();
+  apt.scene = std::move(s).build();
   return apt;
 }
 

@@ -59,38 +59,38 @@ std::string region_code(const std::string& label) {
 std::string house_text(const Scene& scene) {
   std::ostringstream h;
   std::map<std::string, size_t> categories;
-  for (const auto& object : scene.objects) categories.emplace(object.label, categories.size());
+  for (const auto& object : scene.objects()) categories.emplace(object.label, categories.size());
   size_t vertices = 0;
-  for (const auto& room : scene.rooms) vertices += room.polygon.size();
-  const auto [lo, hi] = aabb(scene.building->box);
+  for (const auto& room : scene.rooms()) vertices += room.polygon.size();
+  const auto [lo, hi] = aabb(scene.building()->box);
   h << "ASCII 1.1\n";
-  h << "H " << scene.id << "_mp3d - " << scene.frames.size() << " 0 " << vertices << " " << scene.rooms.size()
-    << " 0 " << scene.objects.size() << " " << categories.size() << " " << scene.rooms.size() << " 0 1  0 0 0 0 0  "
+  h << "H " << scene.id() << "_mp3d - " << scene.frames().size() << " 0 " << vertices << " " << scene.rooms().size()
+    << " 0 " << scene.objects().size() << " " << categories.size() << " " << scene.rooms().size() << " 0 1  0 0 0 0 0  "
     << nums(lo) << " " << nums(hi) << "  0 0 0 0 0\n";
-  h << "L 0 " << scene.rooms.size() << " - " << nums(scene.building->box.center) << " " << nums(lo) << " "
+  h << "L 0 " << scene.rooms().size() << " - " << nums(scene.building()->box.center) << " " << nums(lo) << " "
     << nums(hi) << "  0 0 0 0 0\n";
   std::map<std::string, size_t> region_of;
-  for (size_t r = 0; r < scene.rooms.size(); ++r) {
-    const auto& room = scene.rooms[r];
+  for (size_t r = 0; r < scene.rooms().size(); ++r) {
+    const auto& room = scene.rooms()[r];
     region_of[room.id] = r;
     const auto [rlo, rhi] = aabb(room.box);
     h << "R " << r << " 0 0 0 " << region_code(room.label) << " " << nums(room.box.center) << " " << nums(rlo)
       << " " << nums(rhi) << " " << num(rhi.z() - rlo.z()) << " 0 0 0 0\n";
   }
-  for (size_t r = 0; r < scene.rooms.size(); ++r) {
-    const auto [rlo, rhi] = aabb(scene.rooms[r].box);
-    h << "S " << r << " " << r << " 0 F " << nums(scene.rooms[r].box.center) << " 0 0 1 " << nums(rlo) << " "
+  for (size_t r = 0; r < scene.rooms().size(); ++r) {
+    const auto [rlo, rhi] = aabb(scene.rooms()[r].box);
+    h << "S " << r << " " << r << " 0 F " << nums(scene.rooms()[r].box.center) << " 0 0 1 " << nums(rlo) << " "
       << nums(Vec3(rhi.x(), rhi.y(), rlo.z())) << " 0 0 0 0 0\n";
   }
   size_t v = 0;
-  for (size_t r = 0; r < scene.rooms.size(); ++r) {
-    const double z = aabb(scene.rooms[r].box).first.z();
-    for (const Vec2& p : scene.rooms[r].polygon) {
+  for (size_t r = 0; r < scene.rooms().size(); ++r) {
+    const double z = aabb(scene.rooms()[r].box).first.z();
+    for (const Vec2& p : scene.rooms()[r].polygon) {
       h << "V " << v++ << " " << r << " F " << nums(Vec3(p.x(), p.y(), z)) << " 0 0 1 0 0 0\n";
     }
   }
   const Mat3 gl_from_cv = Eigen::Vector3d(1, -1, -1).asDiagonal();
-  for (const auto& frame : scene.frames) {
+  for (const auto& frame : scene.frames()) {
     const auto& cam = frame.camera;
     const Mat3 cam_gl_from_world = (cam.world_from_cam_rotation * gl_from_cv).transpose();
     const Vec3 t = -cam_gl_from_world * cam.center;
@@ -107,8 +107,8 @@ std::string house_text(const Scene& scene) {
     h << "C " << index << " " << index << " " << no_spaces(label) << " " << index << " " << no_spaces(label)
       << " 0 0 0 0 0\n";
   }
-  for (size_t i = 0; i < scene.objects.size(); ++i) {
-    const auto& object = scene.objects[i];
+  for (size_t i = 0; i < scene.objects().size(); ++i) {
+    const auto& object = scene.objects()[i];
     const Mat3 axes = object.box.axes();
     auto region = region_of.find(object.room_id);
     h << "O " << i << " " << (region == region_of.end() ? -1L : static_cast<long>(region->second)) << " "
@@ -130,14 +130,14 @@ nlohmann::json dsg_json(const Scene& scene) {
   nlohmann::json nodes = nlohmann::json::array(), edges = nlohmann::json::array();
   std::map<std::string, int> labels;
   nlohmann::json object_names = nlohmann::json::array(), room_names = nlohmann::json::array();
-  for (const auto& object : scene.objects) {
+  for (const auto& object : scene.objects()) {
     if (labels.emplace(object.label, static_cast<int>(labels.size())).second) {
       object_names.push_back({labels[object.label], object.label});
     }
   }
   std::map<std::string, uint64_t> room_node;
-  for (size_t r = 0; r < scene.rooms.size(); ++r) {
-    const auto& room = scene.rooms[r];
+  for (size_t r = 0; r < scene.rooms().size(); ++r) {
+    const auto& room = scene.rooms()[r];
     room_node[room.id] = symbol('R', r);
     room_names.push_back({static_cast<int>(r), room.label});
     nodes.push_back({{"id", symbol('R', r)}, {"layer", 4}, {"partition", 0},
@@ -155,8 +155,8 @@ nlohmann::json dsg_json(const Scene& scene) {
   }
   nodes.push_back({{"id", symbol('B', 0)}, {"layer", 5}, {"partition", 0},
                    {"attributes", {{"type", "SemanticNodeAttributes"}, {"semantic_label", 0}}}});
-  for (size_t i = 0; i < scene.objects.size(); ++i) {
-    const auto& object = scene.objects[i];
+  for (size_t i = 0; i < scene.objects().size(); ++i) {
+    const auto& object = scene.objects()[i];
     const auto& b = object.box;
     nodes.push_back(
         {{"id", symbol('O', i)}, {"layer", 2}, {"partition", 0},
@@ -173,7 +173,7 @@ nlohmann::json dsg_json(const Scene& scene) {
     }
   }
   const Mat3 cam_from_body = (Mat3() << 0, -1, 0, 0, 0, -1, 1, 0, 0).finished();
-  for (const auto& frame : scene.frames) {
+  for (const auto& frame : scene.frames()) {
     const Eigen::Quaterniond world_from_body(frame.camera.world_from_cam_rotation * cam_from_body);
     const Vec3& p = frame.camera.center;
     nodes.push_back({{"id", symbol('a', frame.index)}, {"layer", 2}, {"partition", 97},
@@ -194,9 +194,9 @@ nlohmann::json dsg_json(const Scene& scene) {
 // SensReader export of the frames, whose poses are camera-to-world in a scan
 // world that axisAlignment (a yaw and a shift) takes to the scene's.
 void write_scannet(const Scene& scene, const fs::path& dir) {
-  const std::string id = scene.id + "_scannet";
+  const std::string id = scene.id() + "_scannet";
   nlohmann::json boxes = nlohmann::json::object();
-  for (const auto& object : scene.objects) {
+  for (const auto& object : scene.objects()) {
     const Mat3 axes = object.box.axes();
     nlohmann::json rows = nlohmann::json::array();
     for (int k = 0; k < 3; ++k) for (int c = 0; c < 3; ++c) rows.push_back(axes(c, k));  // one axis per row
@@ -205,11 +205,11 @@ void write_scannet(const Scene& scene, const fs::path& dir) {
                                    {"normalizedAxes", rows}});
   }
   double area = 0;
-  for (const auto& room : scene.rooms) area += geometry::polygon_area(room.polygon);
-  const Vec3& c = scene.building->box.center;
+  for (const auto& room : scene.rooms()) area += geometry::polygon_area(room.polygon);
+  const Vec3& c = scene.building()->box.center;
   const nlohmann::json meta = {{id, {{"dataset", "scannet"}, {"room_size", area}, {"room_center", {c.x(), c.y(), c.z()}},
                                      {"object_bbox", boxes}}}};
-  write_file(dir / "scannet_meta" / (scene.id + "_meta_info.json"), meta.dump(1));
+  write_file(dir / "scannet_meta" / (scene.id() + "_meta_info.json"), meta.dump(1));
 
   Eigen::Matrix4d alignment = Eigen::Matrix4d::Identity();
   alignment.topLeftCorner<3, 3>() = Eigen::AngleAxisd(0.5, Vec3::UnitZ()).toRotationMatrix();
@@ -222,7 +222,7 @@ void write_scannet(const Scene& scene, const fs::path& dir) {
   };
   std::string flat;
   for (int k = 0; k < 16; ++k) flat += " " + num(alignment(k / 4, k % 4));
-  const auto& cam0 = scene.frames.front().camera;
+  const auto& cam0 = scene.frames().front().camera;
   write_file(frames / (id + ".txt"), "colorHeight = " + std::to_string(cam0.height) + "\ncolorWidth = " +
                                          std::to_string(cam0.width) + "\naxisAlignment =" + flat + "\n");
   Eigen::Matrix4d k = Eigen::Matrix4d::Identity();
@@ -231,26 +231,26 @@ void write_scannet(const Scene& scene, const fs::path& dir) {
   k(0, 2) = cam0.cx;
   k(1, 2) = cam0.cy;
   write_file(frames / "intrinsic" / "intrinsic_color.txt", matrix_text(k));
-  for (const auto& frame : scene.frames) {
+  for (const auto& frame : scene.frames()) {
     Eigen::Matrix4d world_from_cam = Eigen::Matrix4d::Identity();
     world_from_cam.topLeftCorner<3, 3>() = frame.camera.world_from_cam_rotation;
     world_from_cam.topRightCorner<3, 1>() = frame.camera.center;
     write_file(frames / "pose" / (std::to_string(frame.index) + ".txt"), matrix_text(alignment.inverse() * world_from_cam));
   }
   const nlohmann::json manifest = {{"format", "graft.manifest/1"},
-                                   {"scenes", {"scannet_meta/" + scene.id + "_meta_info.json"}},
+                                   {"scenes", {"scannet_meta/" + scene.id() + "_meta_info.json"}},
                                    {"frames", {{id, "scannet/" + id}}}};
-  write_file(dir / (scene.id + "_manifest.json"), manifest.dump(1));
+  write_file(dir / (scene.id() + "_manifest.json"), manifest.dump(1));
 }
 
 }  // namespace
 
 void write_exports(const Scene& scene, const fs::path& dir) {
-  if (!scene.building || scene.frames.empty()) {
+  if (!scene.building() || scene.frames().empty()) {
     throw Error(ErrorKind::InvalidRequest, "exports need a scene with a building and frames");
   }
-  write_file(dir / (scene.id + "_mp3d.house"), house_text(scene));
-  write_file(dir / (scene.id + "_dsg.json"), dsg_json(scene).dump());
+  write_file(dir / (scene.id() + "_mp3d.house"), house_text(scene));
+  write_file(dir / (scene.id() + "_dsg.json"), dsg_json(scene).dump());
   write_scannet(scene, dir);
 }
 

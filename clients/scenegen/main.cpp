@@ -40,8 +40,8 @@ int main(int argc, char** argv) {
   if (out.empty()) return usage("--out is required");
   try {
     const auto scene = graft::scenegen::generate(out, options);
-    std::cout << "wrote " << out << "/scene.json: " << scene.objects.size() << " objects, "
-              << scene.rooms.size() << " rooms, " << scene.frames.size() << " frames\n";
+    std::cout << "wrote " << out << "/scene.json: " << scene.objects().size() << " objects, "
+              << scene.rooms().size() << " rooms, " << scene.frames().size() << " frames\n";
     if (!export_dir.empty()) {
       graft::scenegen::write_exports(scene, export_dir);
       std::cout << "wrote the exports to " << export_dir << "\n";

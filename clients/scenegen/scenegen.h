@@ -104,8 +104,8 @@ struct GenerateOptions {
 // reconstruction would say); the box gate alone cannot see walls.
 constexpr int kMinVisiblePixels = 100;
 
-// Fills every object's visible-frame set (given) from the id renders of scene.frames.
-void set_visible_frames(scene::Scene& scene, const std::vector<Surface>& surfaces);
+// `scene` with every object's visible-frame set given, from the id renders of scene.frames().
+scene::Scene with_rendered_visible_frames(const scene::Scene& scene, const std::vector<Surface>& surfaces);
 
 // Builds the apartment, walks the tour, renders every frame and writes
 // out_dir/scene.json (graft.scene/1, with each object's visible_frames) and

@@ -135,7 +135,7 @@ struct AnswerResult {
   nlohmann::json to_json(bool include_evidence) const;
 };
 
-// Loads the scene's frame images (paths relative to scene.base_dir); a missing
+// Loads the scene's frame images (paths relative to scene.base_dir()); a missing
 // image is skipped, never served from outside the scene folder.
 using ImageReader = std::function<std::optional<ModelImage>(const scene::Scene&, const scene::Frame&)>;
 ImageReader file_image_reader();

@@ -41,7 +41,7 @@ Evidence ego_frames(const scene::Scene& scene, const ModuleCall& call, const Set
   EgoFrames frames{ego::rank_frames(scene, targets, ego::Params::from_request(args, s.ego), s.budgets.max_frame_scores), {}};
   std::vector<ModelImage> read;
   for (const auto& ranked : frames.ranking.frames) {
-    if (auto image = images(scene, scene.frames[ranked.position])) {
+    if (auto image = images(scene, scene.frames()[ranked.position])) {
       read.push_back(std::move(*image));
       frames.shown.push_back(ranked.position);
     }
@@ -61,7 +61,7 @@ std::string ego_text(const scene::Scene& scene, const EgoFrames& frames) {
   text += frames.ranking.fallback ? " (none passed the visibility gate: evenly spaced frames instead).\n"
                                   : ", ranked by geometric visibility.\n";
   for (size_t i = 0; i < frames.shown.size(); ++i) {
-    const auto& frame = scene.frames[frames.shown[i]];
+    const auto& frame = scene.frames()[frames.shown[i]];
     text += "Image " + std::to_string(i + 1) + ": frame " + std::to_string(frame.index) + " at t=" +
             std::to_string(frame.timestamp) + " s\n";
   }
@@ -152,20 +152,20 @@ Evidence execute(const scene::Scene& scene, const ModuleCall& call, const Settin
 }
 
 Evidence serialized_graph_evidence(const scene::Scene& scene) {
-  return {Module::SerializedGraph, {"serialized_graph", json::object()}, SerializedGraph{scene.objects.size()}, {}};
+  return {Module::SerializedGraph, {"serialized_graph", json::object()}, SerializedGraph{scene.objects().size()}, {}};
 }
 
 Evidence video_evidence(const scene::Scene& scene, int frames, const ImageReader& images) {
-  if (scene.frames.empty()) {
-    throw Error(ErrorKind::InvalidRequest, "scene '" + scene.id + "' has no frames: the video baseline needs them");
+  if (scene.frames().empty()) {
+    throw Error(ErrorKind::InvalidRequest, "scene '" + scene.id() + "' has no frames: the video baseline needs them");
   }
   Evidence e{Module::Video, {"video", {{"k", frames}}}, VideoFrames{}, {}};
   auto& used = std::get<VideoFrames>(e.result).frames;
-  const size_t n = scene.frames.size();
+  const size_t n = scene.frames().size();
   const size_t k = std::min<size_t>(n, static_cast<size_t>(std::max(1, frames)));
   for (size_t i = 0; i < k; ++i) {
     // Evenly spaced, centred in each of k equal spans of the video.
-    const auto& frame = scene.frames[(2 * i + 1) * n / (2 * k)];
+    const auto& frame = scene.frames()[(2 * i + 1) * n / (2 * k)];
     if (auto image = images(scene, frame)) {
       e.images.push_back(std::move(*image));
       used.push_back(frame.index);

@@ -36,7 +36,7 @@ struct VideoFrames {
 };
 struct EgoFrames {
   ego::Ranking ranking;
-  std::vector<size_t> shown;  // positions in scene.frames, in image order
+  std::vector<size_t> shown;  // positions in scene.frames(), in image order
 };
 
 // What the module returned, as it returned it; JSON is made only for the

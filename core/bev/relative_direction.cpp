@@ -40,7 +40,7 @@ std::vector<const scene::ObjectNode*> drawn_objects(const scene::Scene& scene,
   std::set<const scene::ObjectNode*> wanted(roles.begin(), roles.end());
   for (const std::string& name : request.classes) {
     if (name == kEveryClass) {
-      for (const scene::ObjectNode& o : scene.objects) wanted.insert(&o);
+      for (const scene::ObjectNode& o : scene.objects()) wanted.insert(&o);
     } else {  // looked up even beside kEveryClass, so an unknown class is still a 404
       for (const scene::ObjectNode* o : scene.instances_of(name)) wanted.insert(o);
     }
@@ -48,7 +48,7 @@ std::vector<const scene::ObjectNode*> drawn_objects(const scene::Scene& scene,
   std::vector<const scene::ObjectNode*> drawn;
   for (const scene::ObjectNode* o : roles)
     if (std::find(drawn.begin(), drawn.end(), o) == drawn.end()) drawn.push_back(o);
-  for (const scene::ObjectNode& o : scene.objects)
+  for (const scene::ObjectNode& o : scene.objects())
     if (wanted.count(&o) && std::find(drawn.begin(), drawn.end(), &o) == drawn.end())
       drawn.push_back(&o);
   return drawn;

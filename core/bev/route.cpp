@@ -36,8 +36,8 @@ struct RoutePoint {
 
 Vec2 centroid_of_objects(const scene::Scene& scene) {
   Vec2 sum = Vec2::Zero();
-  for (const scene::ObjectNode& o : scene.objects) sum += o.box.center.head<2>();
-  return sum / static_cast<double>(scene.objects.size());
+  for (const scene::ObjectNode& o : scene.objects()) sum += o.box.center.head<2>();
+  return sum / static_cast<double>(scene.objects().size());
 }
 
 void require_name(const std::string& name, const std::string& field) {
@@ -158,8 +158,8 @@ RouteResult render_route(const scene::Scene& scene, const RouteRequest& request,
   require_name(request.target, "target");
   for (size_t i = 0; i < request.waypoints.size(); ++i)
     require_name(request.waypoints[i], "waypoints[" + std::to_string(i) + "]");
-  if (scene.objects.empty())
-    throw Error(ErrorKind::InvalidRequest, "scene '" + scene.id + "' has no objects to route between");
+  if (scene.objects().empty())
+    throw Error(ErrorKind::InvalidRequest, "scene '" + scene.id() + "' has no objects to route between");
 
   std::vector<std::string> names{request.start};
   names.insert(names.end(), request.waypoints.begin(), request.waypoints.end());
@@ -195,7 +195,7 @@ RouteResult render_route(const scene::Scene& scene, const RouteRequest& request,
   };
   for (const RoutePoint& p : route) route_marks.push_back(add_mark(p));
   if (facing_distinct) add_mark(facing);
-  for (const scene::ObjectNode& o : scene.objects) add_mark({"", &o, o.box.center.head<2>(), ""});
+  for (const scene::ObjectNode& o : scene.objects()) add_mark({"", &o, o.box.center.head<2>(), ""});
 
   // Legs in the initial observer frame; the turn before each leg.
   Vec2 direction(0, 1);  // the initial heading

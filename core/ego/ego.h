@@ -124,17 +124,19 @@ struct AppearanceOrder {
 AppearanceOrder appearance_order(const scene::Scene& scene, const std::vector<std::string>& classes,
                                  const Params& params, std::size_t max_scores = 0);
 
-// Fills V_i (frames passing the gate) for every object whose set was not given
-// in the scene file. Meant for scene::StoreOptions::complete_scene.
-void compute_visible_frames(scene::Scene& scene, const Params& params);
-// Appends to those V_i the frames from position `first_new_position` on that
-// pass the gate, scoring only those frames: after scene::with_frames_appended
+// The scene's visible-frame sets with V_i (frames passing the gate) computed
+// for every object whose set was not given in the scene file, given ones kept:
+// the overlay a SceneBuilder installs (scene::StoreOptions::complete_scene).
+SharedVector<scene::VisibleFrames> compute_visible_frames(const scene::Scene& scene, const Params& params);
+// The scene's sets with the frames from position `first_new_position` on that
+// pass the gate appended to the computed ones, scoring only those frames: after scene::with_frames_appended
 // (first_new_position = the base's frame count) the sets equal what
 // compute_visible_frames gives on the whole scene, provided the base's sets
 // were computed with the same params. Given sets are left as the source gave
 // them: a frame appended later is not in them, so it never counts as showing
-// such an object. Touches no node: the graph stays shared with older versions.
-void extend_visible_frames(scene::Scene& scene, size_t first_new_position, const Params& params);
+// such an object. Sets without new frames stay shared with older versions.
+SharedVector<scene::VisibleFrames> extend_visible_frames(const scene::Scene& scene, size_t first_new_position,
+                                                         const Params& params);
 
 // Frame metadata (index, timestamp, pose, intrinsics, image) for frames
 // [offset, offset + limit). Throws InvalidRequest for a scene without frames,

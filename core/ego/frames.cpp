@@ -13,10 +13,10 @@ namespace fs = std::filesystem;
 namespace detail {
 
 void require_frames(const scene::Scene& scene) {
-  if (scene.frames.empty()) {
+  if (scene.frames().empty()) {
     throw Error(ErrorKind::InvalidRequest,
-                "scene '" + scene.id + "' has no posed frames; frame retrieval and appearance order need them",
-                {{"scene_id", scene.id}});
+                "scene '" + scene.id() + "' has no posed frames; frame retrieval and appearance order need them",
+                {{"scene_id", scene.id()}});
   }
 }
 
@@ -29,29 +29,29 @@ nlohmann::json frames_page(const scene::Scene& scene, long offset, long limit) {
     throw Error(ErrorKind::InvalidRequest, "query parameter 'limit' must be in [1, " + std::to_string(kMaxFramesPage) + "]",
                 {{"parameter", "limit"}});
   }
-  const size_t total = scene.frames.size();
+  const size_t total = scene.frames().size();
   const size_t begin = std::min(total, static_cast<size_t>(offset));
   const size_t end = begin + std::min(total - begin, static_cast<size_t>(limit));
   // The frames' JSON is the native format's, so a client reads one encoding.
-  scene::Scene page;
-  page.id = scene.id;
-  page.frames = std::vector<scene::Frame>(scene.frames.begin() + static_cast<std::ptrdiff_t>(begin),
-                                         scene.frames.begin() + static_cast<std::ptrdiff_t>(end));
-  nlohmann::json frames = page.frames.empty() ? nlohmann::json::array() : scene::to_native_json(page)["frames"];
+  scene::SceneBuilder page;
+  page.id() = scene.id();
+  page.frames() = std::vector<scene::Frame>(scene.frames().begin() + static_cast<std::ptrdiff_t>(begin),
+                                         scene.frames().begin() + static_cast<std::ptrdiff_t>(end));
+  nlohmann::json frames = page.frames().empty() ? nlohmann::json::array() : scene::to_native_json(page.build())["frames"];
   for (size_t i = 0; i < frames.size(); ++i) frames[i]["position"] = begin + i;
-  return {{"scene_id", scene.id}, {"total", total}, {"offset", offset}, {"limit", limit}, {"frames", frames}};
+  return {{"scene_id", scene.id()}, {"total", total}, {"offset", offset}, {"limit", limit}, {"frames", frames}};
 }
 
 fs::path frame_image_file(const scene::Scene& scene, int frame_index) {
   detail::require_frames(scene);
   const scene::Frame* frame = scene.find_frame(frame_index);
   if (!frame) {
-    throw Error(ErrorKind::NotFound, "scene '" + scene.id + "' has no frame " + std::to_string(frame_index),
-                {{"scene_id", scene.id}, {"frame", frame_index}});
+    throw Error(ErrorKind::NotFound, "scene '" + scene.id() + "' has no frame " + std::to_string(frame_index),
+                {{"scene_id", scene.id()}, {"frame", frame_index}});
   }
   if (frame->image_path.empty()) {
     throw Error(ErrorKind::NotFound, "frame " + std::to_string(frame_index) + " has no image",
-                {{"scene_id", scene.id}, {"frame", frame_index}});
+                {{"scene_id", scene.id()}, {"frame", frame_index}});
   }
   if (auto file = scene.resolve_inside(frame->image_path)) return *file;
   // Refused: say whether the path tried to leave the folder (lexically, or
@@ -59,11 +59,11 @@ fs::path frame_image_file(const scene::Scene& scene, int frame_index) {
   const fs::path relative = fs::path(frame->image_path).lexically_normal();
   std::error_code ec;
   const bool escapes = relative.is_absolute() || (!relative.empty() && *relative.begin() == "..") ||
-                       fs::is_regular_file(scene.base_dir / relative, ec);
+                       fs::is_regular_file(scene.base_dir() / relative, ec);
   throw Error(ErrorKind::NotFound,
               "frame " + std::to_string(frame_index) +
                   (escapes ? " image is not available" : " image file is missing"),
-              {{"scene_id", scene.id},
+              {{"scene_id", scene.id()},
                {"frame", frame_index},
                {"reason", escapes ? "outside_scene_folder" : "missing_file"},
                {"path", frame->image_path}});
@@ -93,7 +93,7 @@ FrameImage read_frame_image(const scene::Scene& scene, int frame_index) {
   image.bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   if (!in && !in.eof()) {
     throw Error(ErrorKind::NotFound, "frame " + std::to_string(frame_index) + " image cannot be read",
-                {{"scene_id", scene.id}, {"frame", frame_index}, {"reason", "unreadable"}});
+                {{"scene_id", scene.id()}, {"frame", frame_index}, {"reason", "unreadable"}});
   }
   return image;
 }

@@ -9,7 +9,7 @@ nlohmann::json target_json(const scene::Scene& scene, const scene::ObjectNode& o
 }
 
 nlohmann::json frame_ref(const scene::Scene& scene, size_t position) {
-  const scene::Frame& frame = scene.frames[position];
+  const scene::Frame& frame = scene.frames()[position];
   return {{"index", frame.index}, {"position", position}, {"timestamp", frame.timestamp}, {"image", frame.image_path}};
 }
 
@@ -35,8 +35,8 @@ nlohmann::json to_json(const scene::Scene& scene, const Ranking& ranking) {
     }
     frames.push_back(frame);
   }
-  return {{"scene_id", scene.id},       {"targets", targets},
-          {"params", ranking.params.to_json()}, {"total_frames", scene.frames.size()},
+  return {{"scene_id", scene.id()},       {"targets", targets},
+          {"params", ranking.params.to_json()}, {"total_frames", scene.frames().size()},
           {"candidate_frames", ranking.candidate_frames}, {"fallback", ranking.fallback},
           {"frames", frames}};
 }
@@ -58,7 +58,7 @@ nlohmann::json to_json(const scene::Scene& scene, const AppearanceOrder& order) 
     }
     classes.push_back(item);
   }
-  return {{"scene_id", scene.id}, {"order", ordered},     {"classes", classes},
+  return {{"scene_id", scene.id()}, {"order", ordered},     {"classes", classes},
           {"has_ties", order.has_ties}, {"never_seen", order.never_seen}};
 }
 

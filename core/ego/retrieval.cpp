@@ -47,7 +47,7 @@ Ranking rank_frames(const scene::Scene& scene, const std::vector<const scene::Ob
   params.validate();
   detail::require_frames(scene);
   if (targets.empty()) throw Error(ErrorKind::InvalidRequest, "no target objects to rank frames for");
-  const size_t n_frames = scene.frames.size();
+  const size_t n_frames = scene.frames().size();
   check_score_budget(n_frames, targets.size(), max_scores);
   if (static_cast<size_t>(params.k) > n_frames) {
     throw Error(ErrorKind::InvalidRequest,
@@ -96,7 +96,7 @@ Ranking rank_frames(const scene::Scene& scene, const std::vector<const scene::Ob
   }
   for (size_t t : chosen) {
     RankedFrame frame{t, count[t], sum[t], {}};
-    const detail::PreparedCamera camera = detail::prepare_camera(scene.frames[t].camera);
+    const detail::PreparedCamera camera = detail::prepare_camera(scene.frames()[t].camera);
     for (const auto& target : prepared) frame.targets.push_back(detail::score_target(target, camera, t, params, detail::Detail::Full));
     ranking.frames.push_back(std::move(frame));
   }
@@ -112,7 +112,7 @@ AppearanceOrder appearance_order(const scene::Scene& scene, const std::vector<st
   detail::require_frames(scene);
   size_t instances = 0;
   for (const auto& name : classes) instances += scene.instances_of(name).size();  // NotFound for an unknown class
-  check_score_budget(scene.frames.size(), instances, max_scores);
+  check_score_budget(scene.frames().size(), instances, max_scores);
   AppearanceOrder order;
   std::map<std::vector<std::string>, std::string> seen_keys;  // resolved class keys -> the query naming them
   for (const auto& name : classes) {
@@ -127,8 +127,8 @@ AppearanceOrder appearance_order(const scene::Scene& scene, const std::vector<st
     for (const auto* object : instances) prepared.push_back(detail::prepare(scene, *object));
     ClassAppearance entry;
     entry.query = name;
-    for (size_t t = 0; t < scene.frames.size() && !entry.first_position; ++t) {
-      const detail::PreparedCamera camera = detail::prepare_camera(scene.frames[t].camera);
+    for (size_t t = 0; t < scene.frames().size() && !entry.first_position; ++t) {
+      const detail::PreparedCamera camera = detail::prepare_camera(scene.frames()[t].camera);
       for (size_t i = 0; i < prepared.size(); ++i) {
         const ViewScore view = detail::score_target(prepared[i], camera, t, params);
         if (view.score > params.visibility_threshold && view.score > entry.first_score) {
@@ -160,34 +160,47 @@ AppearanceOrder appearance_order(const scene::Scene& scene, const std::vector<st
   return order;
 }
 
-void compute_visible_frames(scene::Scene& scene, const Params& params) {
-  const scene::Scene& graph = scene;
-  for (size_t i = 0; i < std::min(graph.visible_frames.size(), graph.objects.size()); ++i) {
-    if (!graph.objects[i].visible_frames_given) scene.visible_frames[i].clear();
-  }
-  extend_visible_frames(scene, 0, params);
-}
+namespace {
 
-void extend_visible_frames(scene::Scene& scene, size_t first_new_position, const Params& params) {
+// `sets` with the frames from position `first` on that pass the gate appended
+// to the set of every object whose set the source does not give.
+SharedVector<scene::VisibleFrames> extended_sets(const scene::Scene& scene, SharedVector<scene::VisibleFrames> sets,
+                                                 size_t first, const Params& params) {
   params.validate();
-  const scene::Scene& graph = scene;  // read the nodes through const: writing them would detach them
-  if (scene.visible_frames.size() < graph.objects.size()) scene.visible_frames.resize(graph.objects.size());
+  if (sets.size() < scene.objects().size()) sets.resize(scene.objects().size());
   std::vector<size_t> computed;  // object positions
   std::vector<detail::PreparedTarget> prepared;
-  for (size_t i = 0; i < graph.objects.size(); ++i) {
-    if (graph.objects[i].visible_frames_given) continue;
+  for (size_t i = 0; i < scene.objects().size(); ++i) {
+    if (scene.objects()[i].visible_frames_given) continue;
     computed.push_back(i);
-    prepared.push_back(detail::prepare(graph, graph.objects[i]));
+    prepared.push_back(detail::prepare(scene, scene.objects()[i]));
   }
   std::vector<std::vector<size_t>> positions;
-  detail::visible_positions(graph, first_new_position, prepared, params, positions);
+  detail::visible_positions(scene, first, prepared, params, positions);
   for (size_t k = 0; k < computed.size(); ++k) {
     if (positions[k].empty()) continue;  // its set stays shared with the base
     std::vector<int> indices;
     indices.reserve(positions[k].size());
-    for (size_t t : positions[k]) indices.push_back(graph.frames[t].index);
-    scene.visible_frames[computed[k]].append(std::move(indices));
+    for (size_t t : positions[k]) indices.push_back(scene.frames()[t].index);
+    sets[computed[k]].append(std::move(indices));
   }
+  return sets;
+}
+
+}  // namespace
+
+SharedVector<scene::VisibleFrames> compute_visible_frames(const scene::Scene& scene, const Params& params) {
+  SharedVector<scene::VisibleFrames> sets = scene.visible_frames();
+  const SharedVector<scene::VisibleFrames>& read = sets;  // read through const: writing detaches
+  for (size_t i = 0; i < std::min(read.size(), scene.objects().size()); ++i) {
+    if (!scene.objects()[i].visible_frames_given && !read[i].empty()) sets[i].clear();
+  }
+  return extended_sets(scene, std::move(sets), 0, params);
+}
+
+SharedVector<scene::VisibleFrames> extend_visible_frames(const scene::Scene& scene, size_t first_new_position,
+                                                         const Params& params) {
+  return extended_sets(scene, scene.visible_frames(), first_new_position, params);
 }
 
 }  // namespace graft::ego

@@ -264,8 +264,8 @@ PreparedTarget prepare(const scene::Scene& scene, const scene::ObjectNode& objec
   if (object.visible_frames_given) {
     const scene::VisibleFrames& listed = scene.visible_frames_of(object);
     const std::set<int> given(listed.begin(), listed.end());
-    t.listed.reserve(scene.frames.size());
-    for (const scene::Frame& frame : scene.frames) t.listed.push_back(given.count(frame.index) > 0);
+    t.listed.reserve(scene.frames().size());
+    for (const scene::Frame& frame : scene.frames()) t.listed.push_back(given.count(frame.index) > 0);
   }
   return t;
 }
@@ -288,7 +288,7 @@ GRAFT_ALWAYS_INLINE void for_each_view(const scene::Scene& scene, size_t first,
                                        const std::vector<PreparedTarget>& targets, const Params& params,
                                        Visit&& visit) {
   PreparedCamera camera;
-  const auto& frames = scene.frames;
+  const auto& frames = scene.frames();
   for (size_t c = first < frames.size() ? frames.chunk_of(first) : frames.chunk_count(); c < frames.chunk_count(); ++c) {
     const std::vector<scene::Frame>& chunk = frames.chunk(c);
     size_t t = std::max(first, frames.chunk_start(c));
@@ -305,8 +305,8 @@ GRAFT_ALWAYS_INLINE void for_each_view(const scene::Scene& scene, size_t first,
 template <int kWidth>
 GRAFT_ALWAYS_INLINE void count_views(const scene::Scene& scene, const std::vector<PreparedTarget>& targets,
                                      const Params& params, std::vector<int>& count, std::vector<double>& sum) {
-  count.assign(scene.frames.size(), 0);
-  sum.assign(scene.frames.size(), 0.0);
+  count.assign(scene.frames().size(), 0);
+  sum.assign(scene.frames().size(), 0.0);
   for_each_view<kWidth>(scene, 0, targets, params, [&](size_t t, size_t, double score) GRAFT_LAMBDA_INLINE {
     ++count[t];
     sum[t] += score;

@@ -129,9 +129,9 @@ ClassResolver::ClassResolver(const scene::Scene& scene, const std::string& text,
   const auto words_in = [](const std::string& folded) {
     return static_cast<size_t>(std::count(folded.begin(), folded.end(), ' ')) + 1;
   };
-  for (const auto& entry : scene_.class_index) longest_name_words_ = std::max(longest_name_words_, words_in(entry.first));
-  if (scene_.vocabulary) {
-    for (const auto& [alias, canonical] : scene_.vocabulary->synonyms()) {
+  for (const auto& entry : scene_.class_index()) longest_name_words_ = std::max(longest_name_words_, words_in(entry.first));
+  if (scene_.vocabulary()) {
+    for (const auto& [alias, canonical] : scene_.vocabulary()->synonyms()) {
       longest_name_words_ = std::max({longest_name_words_, words_in(alias), words_in(canonical)});
     }
   }
@@ -222,10 +222,10 @@ Mention ClassResolver::build(const std::vector<Token>& tokens, const std::string
 void ClassResolver::list_instances(Mention& mention) const {
   std::vector<const scene::ObjectNode*> distinct;
   for (const auto& key : mention.class_keys) {
-    const auto found = scene_.class_index.find(key);
-    if (found == scene_.class_index.end()) continue;
+    const auto found = scene_.class_index().find(key);
+    if (found == scene_.class_index().end()) continue;
     for (const size_t position : found->second) {
-      const scene::ObjectNode& object = scene_.objects[position];
+      const scene::ObjectNode& object = scene_.objects()[position];
       const bool repeated = std::any_of(distinct.begin(), distinct.end(), [&](const scene::ObjectNode* o) {
         return (o->box.center - object.box.center).norm() < kSameInstanceM;
       });
@@ -272,7 +272,7 @@ void ClassResolver::list_instances(Mention& mention) const {
 }
 
 bool ClassResolver::names_room(Mention& mention, const std::string& folded) const {
-  for (const auto& room : scene_.rooms) {
+  for (const auto& room : scene_.rooms()) {
     if (ClassVocabulary::fold_spelling(room.label) == folded || ClassVocabulary::fold_spelling(room.id) == folded) {
       mention.room_id = room.id;
       mention.match = MatchRule::Room;
@@ -312,11 +312,11 @@ void ClassResolver::resolve_words(Mention& mention, const std::vector<std::strin
   // Rule 5: the head noun shared with exactly one class ("disposal bin" -> "trash bin").
   const std::string head_noun = folded_words.back();
   std::set<std::string> sharing;
-  for (const auto& entry : scene_.class_index) {
+  for (const auto& entry : scene_.class_index()) {
     if (last_word(entry.first) == head_noun) sharing.insert(entry.first);
   }
-  if (scene_.vocabulary) {
-    for (const auto& [alias, canonical] : scene_.vocabulary->synonyms()) {
+  if (scene_.vocabulary()) {
+    for (const auto& [alias, canonical] : scene_.vocabulary()->synonyms()) {
       if (last_word(alias) != head_noun) continue;
       for (auto& key : scene_.resolve_class_keys(alias)) sharing.insert(key);
     }
@@ -324,7 +324,7 @@ void ClassResolver::resolve_words(Mention& mention, const std::vector<std::strin
   if (sharing.empty()) return;
   std::set<std::string> canonical_names;
   for (const auto& key : sharing) {
-    canonical_names.insert(scene_.vocabulary ? scene_.vocabulary->fold(key) : key);
+    canonical_names.insert(scene_.vocabulary() ? scene_.vocabulary()->fold(key) : key);
   }
   if (canonical_names.size() == 1) {
     accept(*sharing.begin(), {sharing.begin(), sharing.end()}, MatchRule::HeadNoun);

@@ -154,7 +154,7 @@ Scene read_detected_scene(const Reader& entry, const std::string& scene_id, cons
   detections = suppress_duplicates(detections, settings.nms_iou);
   tally.duplicates = before_nms - detections.size();
 
-  Scene scene = detail::imported_scene(scene_id, "detections." + kind, entry.has("dataset") ? entry.field("dataset").string() : "", manifest);
+  SceneBuilder scene = detail::imported_scene(scene_id, "detections." + kind, entry.has("dataset") ? entry.field("dataset").string() : "", manifest);
   RoomNode room;
   if (!vertices.empty()) {
     room = room_from_footprint(vertices, settings.room_cell_size);
@@ -177,12 +177,12 @@ Scene read_detected_scene(const Reader& entry, const std::string& scene_id, cons
     object.normal = detail::estimated_normal(d.box, room.box.center);
     object.normal_given = false;
     object.attributes = {{"score", d.score}};
-    scene.objects.push_back(std::move(object));
+    scene.objects().push_back(std::move(object));
   }
-  scene.rooms.push_back(room);
-  scene.perception.setting = "detected";
-  scene.perception.detector = kind;
-  scene.perception.parameters = {
+  scene.rooms().push_back(room);
+  scene.perception().setting = "detected";
+  scene.perception().detector = kind;
+  scene.perception().parameters = {
       {"label_space", entry.has("label_space") ? entry.field("label_space").string() : "custom"},
       {"score_threshold", settings.score_threshold},
       {"nms_iou", settings.nms_iou},
@@ -191,12 +191,12 @@ Scene read_detected_scene(const Reader& entry, const std::string& scene_id, cons
       {"below_threshold", tally.below_threshold},
       {"structure", tally.structure},
       {"duplicates", tally.duplicates},
-      {"objects", scene.objects.size()}};
+      {"objects", scene.objects().size()}};
   if (kind == "mask3d") {
-    scene.perception.parameters["trim_gap"] = settings.trim_gap;
-    scene.perception.parameters["empty_masks"] = tally.empty;
+    scene.perception().parameters["trim_gap"] = settings.trim_gap;
+    scene.perception().parameters["empty_masks"] = tally.empty;
   }
-  return scene;
+  return std::move(scene).build();
 }
 
 }  // namespace graft::scene

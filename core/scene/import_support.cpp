@@ -7,14 +7,14 @@
 
 namespace graft::scene::detail {
 
-Scene imported_scene(const std::string& id, const std::string& format, const std::string& dataset,
+SceneBuilder imported_scene(const std::string& id, const std::string& format, const std::string& dataset,
                      const std::filesystem::path& file) {
-  Scene scene;
-  scene.id = id;
-  scene.source_format = format;
-  scene.source_file = file;
-  scene.base_dir = file.parent_path();
-  scene.dataset = dataset;
+  SceneBuilder scene;
+  scene.id() = id;
+  scene.source_format() = format;
+  scene.source_file() = file;
+  scene.base_dir() = file.parent_path();
+  scene.dataset() = dataset;
   return scene;
 }
 

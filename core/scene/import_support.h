@@ -17,7 +17,7 @@ namespace graft::scene::detail {
 
 // An empty scene read from `file` of `format`: its id, provenance, dataset,
 // and the file's folder as the one its frame images resolve in.
-Scene imported_scene(const std::string& id, const std::string& format, const std::string& dataset,
+SceneBuilder imported_scene(const std::string& id, const std::string& format, const std::string& dataset,
                      const std::filesystem::path& file);
 
 // A facing for a box whose source gives no surface normal. Objects mostly face

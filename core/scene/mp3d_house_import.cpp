@@ -112,7 +112,7 @@ bool looks_like_mp3d_house(std::string_view text) { return text.substr(0, 6) == 
 
 Scene parse_mp3d_house(std::string_view text, const std::filesystem::path& file,
                        size_t max_lines) {
-  Scene scene = detail::imported_scene(file.stem().string(), "mp3d.house", "matterport3d", file);
+  SceneBuilder scene = detail::imported_scene(file.stem().string(), "mp3d.house", "matterport3d", file);
 
   IndexMap levels, regions, surfaces, categories, objects, images;
   std::vector<Surface> surface_list;
@@ -134,8 +134,8 @@ Scene parse_mp3d_house(std::string_view text, const std::filesystem::path& file,
       if (kind != "ASCII" || r.text(1) != "1.1") r.fail("not an ASCII 1.1 house file");
     } else if (kind == "H") {
       r.require(24);
-      if (r.text(1) != "-") scene.id = r.text(1);
-      scene.building = BuildingNode{"house", "house", aabb(r, 18)};
+      if (r.text(1) != "-") scene.id() = r.text(1);
+      scene.building() = BuildingNode{"house", "house", aabb(r, 18)};
     } else if (kind == "L") {
       r.require(13);
       FloorNode floor;
@@ -143,8 +143,8 @@ Scene parse_mp3d_house(std::string_view text, const std::filesystem::path& file,
       floor.label = "level";
       floor.building_id = "house";
       floor.box = aabb(r, 7);
-      levels.add(r, r.index(1), scene.floors.size(), "level");
-      scene.floors.push_back(floor);
+      levels.add(r, r.index(1), scene.floors().size(), "level");
+      scene.floors().push_back(floor);
     } else if (kind == "R") {
       r.require(15);
       RoomNode room;
@@ -152,10 +152,10 @@ Scene parse_mp3d_house(std::string_view text, const std::filesystem::path& file,
       room.label = mp3d_region_label(r.text(5));
       const long level = levels.find(r.index(2));
       if (r.index(2) >= 0 && level < 0) r.fail("unknown level " + r.text(2) + " (levels come first)");
-      if (level >= 0) room.floor_id = scene.floors[level].id;
+      if (level >= 0) room.floor_id = scene.floors()[level].id;
       room.box = aabb(r, 9);
-      regions.add(r, r.index(1), scene.rooms.size(), "region");
-      scene.rooms.push_back(room);
+      regions.add(r, r.index(1), scene.rooms().size(), "region");
+      scene.rooms().push_back(room);
     } else if (kind == "S") {
       r.require(17);
       Surface surface;
@@ -179,7 +179,7 @@ Scene parse_mp3d_house(std::string_view text, const std::filesystem::path& file,
       r.require(16);
       ObjectNode object;
       object.id = "object_" + std::to_string(r.index(1));
-      objects.add(r, r.index(1), scene.objects.size(), "object");  // ids must be unique
+      objects.add(r, r.index(1), scene.objects().size(), "object");  // ids must be unique
       object.box.center = r.vec3(4);
       const Vec3 a0 = r.vec3(7).normalized(), a1 = r.vec3(10).normalized();
       Mat3 axes;
@@ -190,7 +190,7 @@ Scene parse_mp3d_house(std::string_view text, const std::filesystem::path& file,
       if ((radii.array() < 0).any()) r.fail("object radius is negative");
       object.box.extents = (2.0 * radii).cwiseMax(kMinExtent);  // radii are half-extents
       pending.push_back({r.line(), r.index(2), r.index(3)});
-      scene.objects.push_back(std::move(object));
+      scene.objects().push_back(std::move(object));
     } else if (kind == "I") {
       r.require(36);
       Frame frame;
@@ -201,14 +201,14 @@ Scene parse_mp3d_house(std::string_view text, const std::filesystem::path& file,
       r.fail("unknown record '" + std::string(kind) + "'");
     }
   });
-  if (scene.objects.empty()) TextRecord(file, last_line, "").fail("house has no objects");
+  if (scene.objects().empty()) TextRecord(file, last_line, "").fail("house has no objects");
 
-  for (size_t i = 0; i < scene.objects.size(); ++i) {
-    ObjectNode& object = scene.objects[i];
+  for (size_t i = 0; i < scene.objects().size(); ++i) {
+    ObjectNode& object = scene.objects()[i];
     const TextRecord where(file, pending[i].line, "");
     const long room = regions.find(pending[i].region);
     if (pending[i].region >= 0 && room < 0) where.fail("unknown region " + std::to_string(pending[i].region));
-    if (room >= 0) object.room_id = scene.rooms[room].id;
+    if (room >= 0) object.room_id = scene.rooms()[room].id;
     const long category = categories.find(pending[i].category);
     if (pending[i].category >= 0 && category < 0) {
       where.fail("unknown category " + std::to_string(pending[i].category));
@@ -217,14 +217,14 @@ Scene parse_mp3d_house(std::string_view text, const std::filesystem::path& file,
     object.label = !named.raw.empty() ? named.raw : !named.mpcat40.empty() ? named.mpcat40 : "unlabeled";
     object.attributes = {{"raw_category", named.raw}, {"mpcat40", named.mpcat40},
                          {"mpcat40_id", named.mpcat40_id}};
-    object.normal = detail::estimated_normal(object.box, room >= 0 ? scene.rooms[room].box.center
+    object.normal = detail::estimated_normal(object.box, room >= 0 ? scene.rooms()[room].box.center
                                                                    : object.box.center);
     object.normal_given = false;  // a house file gives boxes, not facings
   }
   // A room's floor is its floor surfaces' polygons; the largest is its outline.
   for (const Surface& surface : surface_list) {
     if (!surface.floor || surface.region < 0 || surface.polygon.size() < 3) continue;
-    RoomNode& room = scene.rooms[surface.region];
+    RoomNode& room = scene.rooms()[surface.region];
     const double area = geometry::polygon_area(surface.polygon);
     if (area <= 0) continue;
     if (room.polygon.empty() || area > geometry::polygon_area(room.polygon)) room.polygon = surface.polygon;
@@ -235,9 +235,9 @@ Scene parse_mp3d_house(std::string_view text, const std::filesystem::path& file,
     // No capture times are written: images are numbered in capture order.
     frame.index = static_cast<int>(index);
     frame.timestamp = static_cast<double>(index);
-    scene.frames.push_back(frame);
+    scene.frames().push_back(frame);
   }
-  return scene;
+  return std::move(scene).build();
 }
 
 }  // namespace graft::scene

@@ -139,35 +139,35 @@ Scene parse_native(const nlohmann::json& document, const std::filesystem::path& 
   if (format != "graft.scene/1") {
     root.field("format").fail("unsupported format '" + format + "' (expected graft.scene/1)");
   }
-  Scene scene;
-  scene.source_format = format;
-  scene.source_file = file;
-  scene.base_dir = file.parent_path();
-  scene.id = root.field("scene_id").nonempty_string();
-  if (root.has("dataset")) scene.dataset = root.field("dataset").string();
+  SceneBuilder scene;
+  scene.source_format() = format;
+  scene.source_file() = file;
+  scene.base_dir() = file.parent_path();
+  scene.id() = root.field("scene_id").nonempty_string();
+  if (root.has("dataset")) scene.dataset() = root.field("dataset").string();
   if (root.has("perception")) {
     const Reader perception = root.field("perception");
     perception.allow_only({"setting", "detector", "parameters"});
-    scene.perception.setting = perception.field("setting").string();
-    if (scene.perception.setting != "ground_truth" && scene.perception.setting != "detected") {
+    scene.perception().setting = perception.field("setting").string();
+    if (scene.perception().setting != "ground_truth" && scene.perception().setting != "detected") {
       perception.field("setting").fail("must be \"ground_truth\" or \"detected\"");
     }
-    if (perception.has("detector")) scene.perception.detector = perception.field("detector").string();
+    if (perception.has("detector")) scene.perception().detector = perception.field("detector").string();
     if (perception.has("parameters")) {
       perception.field("parameters").expect_object();
-      scene.perception.parameters = perception.field("parameters").value();
+      scene.perception().parameters = perception.field("parameters").value();
     }
   }
 
   LayerOfId layer_of;
   if (root.has("building")) {
     const NodeHead head = read_node(root.field("building"), kBuildingLayer, layer_of);
-    scene.building = BuildingNode{head.id, head.label, head.box};
+    scene.building() = BuildingNode{head.id, head.label, head.box};
   }
   if (root.has("floors")) {
     for (const Reader& node : root.field("floors").items()) {
       const NodeHead head = read_node(node, kFloorLayer, layer_of);
-      scene.floors.push_back(FloorNode{head.id, head.label, head.parent, head.box});
+      scene.floors().push_back(FloorNode{head.id, head.label, head.parent, head.box});
     }
   }
   if (root.has("rooms")) {
@@ -176,7 +176,7 @@ Scene parse_native(const nlohmann::json& document, const std::filesystem::path& 
       RoomNode room{head.id, head.label, head.parent, head.box, {}, std::nullopt};
       if (node.has("polygon")) room.polygon = read_polygon(node.field("polygon"));
       if (node.has("floor_area")) room.floor_area = node.field("floor_area").positive_number();
-      scene.rooms.push_back(std::move(room));
+      scene.rooms().push_back(std::move(room));
     }
   }
   const Reader objects = root.field("objects");
@@ -201,9 +201,9 @@ Scene parse_native(const nlohmann::json& document, const std::filesystem::path& 
       node.field("attributes").expect_object();
       object.attributes = node.field("attributes").value();
     }
-    scene.objects.push_back(std::move(object));
+    scene.objects().push_back(std::move(object));
   }
-  if (root.has("frames")) scene.frames = parse_frames(root.field("frames"));
+  if (root.has("frames")) scene.frames() = parse_frames(root.field("frames"));
   for (size_t i = 0; i < visible_frames.size(); ++i) {
     for (size_t k = 0; k < visible_frames[i].size(); ++k) {
       const int index = visible_frames[i][k];
@@ -212,14 +212,14 @@ Scene parse_native(const nlohmann::json& document, const std::filesystem::path& 
       }
     }
   }
-  scene.visible_frames = std::move(visible_frames);
+  scene.visible_frames() = std::move(visible_frames);
   if (root.has("object_counts")) {
     const Reader counts = root.field("object_counts");
     for (const auto& [label, count] : counts.members()) {
-      scene.declared_counts[label] = static_cast<int>(count.integer(0, kMaxInt));
+      scene.declared_counts()[label] = static_cast<int>(count.integer(0, kMaxInt));
     }
   }
-  return scene;
+  return std::move(scene).build();
 }
 
 }  // namespace detail
@@ -250,22 +250,22 @@ nlohmann::json vec_json(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 }  // namespace
 
 nlohmann::json to_native_json(const Scene& scene) {
-  nlohmann::json out = {{"format", "graft.scene/1"}, {"scene_id", scene.id}};
-  if (!scene.dataset.empty()) out["dataset"] = scene.dataset;
-  if (scene.perception.setting != "ground_truth") out["perception"] = scene.perception.to_json();
-  if (scene.building) {
-    out["building"] = {{"id", scene.building->id},
-                       {"class", scene.building->label},
-                       {"box", box_json(scene.building->box)}};
+  nlohmann::json out = {{"format", "graft.scene/1"}, {"scene_id", scene.id()}};
+  if (!scene.dataset().empty()) out["dataset"] = scene.dataset();
+  if (scene.perception().setting != "ground_truth") out["perception"] = scene.perception().to_json();
+  if (scene.building()) {
+    out["building"] = {{"id", scene.building()->id},
+                       {"class", scene.building()->label},
+                       {"box", box_json(scene.building()->box)}};
   }
   out["floors"] = nlohmann::json::array();
-  for (const auto& floor : scene.floors) {
+  for (const auto& floor : scene.floors()) {
     nlohmann::json node = {{"id", floor.id}, {"class", floor.label}, {"box", box_json(floor.box)}};
     if (!floor.building_id.empty()) node["building"] = floor.building_id;
     out["floors"].push_back(node);
   }
   out["rooms"] = nlohmann::json::array();
-  for (const auto& room : scene.rooms) {
+  for (const auto& room : scene.rooms()) {
     nlohmann::json node = {{"id", room.id}, {"class", room.label}, {"box", box_json(room.box)}};
     if (!room.floor_id.empty()) node["floor"] = room.floor_id;
     if (!room.polygon.empty()) {
@@ -276,7 +276,7 @@ nlohmann::json to_native_json(const Scene& scene) {
     out["rooms"].push_back(node);
   }
   out["objects"] = nlohmann::json::array();
-  for (const auto& object : scene.objects) {
+  for (const auto& object : scene.objects()) {
     nlohmann::json node = {{"id", object.id},
                            {"class", object.label},
                            {"box", box_json(object.box)},
@@ -287,9 +287,9 @@ nlohmann::json to_native_json(const Scene& scene) {
     if (!object.attributes.empty()) node["attributes"] = object.attributes;
     out["objects"].push_back(node);
   }
-  if (!scene.frames.empty()) {
+  if (!scene.frames().empty()) {
     out["frames"] = nlohmann::json::array();
-    for (const auto& frame : scene.frames) {
+    for (const auto& frame : scene.frames()) {
       const auto& cam = frame.camera;
       nlohmann::json rotation = nlohmann::json::array();
       for (int row = 0; row < 3; ++row) {
@@ -307,7 +307,7 @@ nlohmann::json to_native_json(const Scene& scene) {
       out["frames"].push_back(node);
     }
   }
-  if (!scene.declared_counts.empty()) out["object_counts"] = scene.declared_counts.get();
+  if (!scene.declared_counts().empty()) out["object_counts"] = scene.declared_counts().get();
   return out;
 }
 

@@ -52,7 +52,7 @@ struct RoomNode {
 struct ObjectNode {
   std::string id;
   std::string label;        // class label as written in the scene
-  std::string class_key;    // ClassVocabulary::fold_spelling(label), filled by Scene::index
+  std::string class_key;    // ClassVocabulary::fold_spelling(label), filled by SceneBuilder::build
   std::string room_id;      // may be empty when the scene has no rooms
   OrientedBox box;
   Vec3 normal = Vec3::UnitZ();  // unit surface normal
@@ -61,7 +61,7 @@ struct ObjectNode {
   // decide an answer on its own (the rules backbone).
   bool normal_given = false;
   // Whether the source lists the frames that show the object (its V_i, kept
-  // in Scene::visible_frames); when it does, no frame outside that list
+  // in Scene::visible_frames()); when it does, no frame outside that list
   // counts as showing it, whatever the geometry says.
   bool visible_frames_given = false;
   nlohmann::json attributes = nlohmann::json::object();
@@ -117,38 +117,46 @@ struct Perception {
   nlohmann::json to_json() const;
 };
 
+// A scene graph, immutable once built (SceneBuilder::build): its layers are
+// private and read through the accessors below, so no reader can break the
+// indexes or invariants build() established.
+//
 // Copying a Scene copies no node, frame or index: the layers, frames,
 // visible-frame sets and indexes are implicitly shared (common/implicit_sharing.h),
 // so a new version that only appends frames shares everything else with the
-// old one. A published scene (ScenePtr) is never written; writes happen while
-// one thread builds a scene, and detach what they touch from older versions.
-struct Scene {
-  std::string id;
-  SceneVersion version;
-  std::string source_format;    // "graft.scene/1", "vsibench.meta", "spark_dsg.json", "mp3d.house"
-  std::filesystem::path source_file;
-  std::filesystem::path base_dir;  // folder that image paths are relative to
-  std::string dataset;          // free text, e.g. "scannet"
-  Perception perception;
-  std::optional<BuildingNode> building;
-  SharedVector<FloorNode> floors;
-  SharedVector<RoomNode> rooms;
-  SharedVector<ObjectNode> objects;
-  ChunkedSequence<Frame> frames;  // chronological: indices increase, timestamps never go back
+// old one.
+class Scene {
+ public:
+  Scene() = default;  // the empty scene: no id, no nodes
+
+  const std::string& id() const { return id_; }
+  const SceneVersion& version() const { return version_; }
+  // "graft.scene/1", "vsibench.meta", "spark_dsg.json", "mp3d.house"
+  const std::string& source_format() const { return source_format_; }
+  const std::filesystem::path& source_file() const { return source_file_; }
+  const std::filesystem::path& base_dir() const { return base_dir_; }  // folder that image paths are relative to
+  const std::string& dataset() const { return dataset_; }  // free text, e.g. "scannet"
+  const Perception& perception() const { return perception_; }
+  const std::optional<BuildingNode>& building() const { return building_; }
+  const SharedVector<FloorNode>& floors() const { return floors_; }
+  const SharedVector<RoomNode>& rooms() const { return rooms_; }
+  const SharedVector<ObjectNode>& objects() const { return objects_; }
+  // Chronological: indices increase, timestamps never go back.
+  const ChunkedSequence<Frame>& frames() const { return frames_; }
   // V_i per object, parallel to `objects` (given by the source, or computed
-  // by the ego module); may be shorter than `objects` before that: read it
-  // through visible_frames_of. Beside the graph rather than in its nodes, so
+  // by the ego module); may be shorter than `objects`: read it through
+  // visible_frames_of. Beside the graph rather than in its nodes, so
   // appending frames extends the sets without copying a node.
-  SharedVector<VisibleFrames> visible_frames;
-  SharedMap<std::map<std::string, int>> declared_counts;  // class key -> count given by the source
-
-  // Filled by index(): class key (folded spelling) -> object positions in `objects`.
-  SharedMap<std::map<std::string, std::vector<size_t>>> class_index;
-  std::shared_ptr<const ClassVocabulary> vocabulary;
-
-  // Filled by index_ids() (every loader calls it, and index()): node id ->
-  // position in its layer's vector.
-  SharedMap<std::unordered_map<std::string, size_t>> floor_positions, room_positions, object_positions;
+  const SharedVector<VisibleFrames>& visible_frames() const { return visible_frames_; }
+  // Class key -> count given by the source.
+  const SharedMap<std::map<std::string, int>>& declared_counts() const { return declared_counts_; }
+  // Class key (folded spelling) -> object positions in `objects`.
+  const SharedMap<std::map<std::string, std::vector<size_t>>>& class_index() const { return class_index_; }
+  const std::shared_ptr<const ClassVocabulary>& vocabulary() const { return vocabulary_; }
+  // Node id -> position in its layer's vector.
+  const SharedMap<std::unordered_map<std::string, size_t>>& floor_positions() const { return floor_positions_; }
+  const SharedMap<std::unordered_map<std::string, size_t>>& room_positions() const { return room_positions_; }
+  const SharedMap<std::unordered_map<std::string, size_t>>& object_positions() const { return object_positions_; }
 
   // The object's V_i (empty when neither given nor computed). `object` is one
   // of this scene's objects, or one with the id of one of them.
@@ -156,11 +164,6 @@ struct Scene {
   // The position of `object` in `objects` (as for visible_frames_of); throws
   // NotFound when the scene has no object with its id.
   size_t position_of(const ObjectNode& object) const;
-
-  // Builds class_index with the vocabulary, and the id index (call once, before sharing).
-  void index(std::shared_ptr<const ClassVocabulary> vocab);
-  // Builds the id index alone (a loader, once the layers are filled).
-  void index_ids();
 
   // Lookups by id for every layer, through the id index (Spark-DSG's
   // hasNode / findNode / getNode): has_ -> whether it is there, find_ -> the
@@ -199,9 +202,96 @@ struct Scene {
   // Instance label as in the paper's prompts: "chair#2" (1-based within class),
   // plain "stove" when the class has one instance.
   std::string instance_label(const ObjectNode& object) const;
+
+ private:
+  friend class SceneBuilder;
+
+  std::string id_;
+  SceneVersion version_;
+  std::string source_format_;
+  std::filesystem::path source_file_;
+  std::filesystem::path base_dir_;
+  std::string dataset_;
+  Perception perception_;
+  std::optional<BuildingNode> building_;
+  SharedVector<FloorNode> floors_;
+  SharedVector<RoomNode> rooms_;
+  SharedVector<ObjectNode> objects_;
+  ChunkedSequence<Frame> frames_;
+  SharedVector<VisibleFrames> visible_frames_;
+  SharedMap<std::map<std::string, int>> given_counts_;     // as the source spelled the labels
+  SharedMap<std::map<std::string, int>> declared_counts_;  // given_counts_ by class key
+  SharedMap<std::map<std::string, std::vector<size_t>>> class_index_;
+  std::shared_ptr<const ClassVocabulary> vocabulary_;
+  SharedMap<std::unordered_map<std::string, size_t>> floor_positions_, room_positions_, object_positions_;
 };
 
 using ScenePtr = std::shared_ptr<const Scene>;
+
+// The one writer of scenes: a loader (or a new version's maker) fills the
+// layers through the mutable accessors, named as Scene's, then build()
+// indexes them, checks the invariants and yields the immutable Scene.
+// Started from a built scene, the builder shares all of it, and build()
+// re-indexes only the layers written since (appending frames copies no node).
+class SceneBuilder {
+ public:
+  SceneBuilder() = default;
+  // A new version of `base`: its layers, shared; the version cleared (the
+  // registry that publishes the result sets it).
+  explicit SceneBuilder(const Scene& base);
+
+  std::string& id() { return scene_.id_; }
+  SceneVersion& version() { return scene_.version_; }
+  std::string& source_format() { return scene_.source_format_; }
+  std::filesystem::path& source_file() { return scene_.source_file_; }
+  std::filesystem::path& base_dir() { return scene_.base_dir_; }
+  std::string& dataset() { return scene_.dataset_; }
+  Perception& perception() { return scene_.perception_; }
+  std::optional<BuildingNode>& building() { return scene_.building_; }
+  SharedVector<FloorNode>& floors() { return scene_.floors_; }
+  SharedVector<RoomNode>& rooms() { return scene_.rooms_; }
+  SharedVector<ObjectNode>& objects() { return scene_.objects_; }
+  ChunkedSequence<Frame>& frames() { return scene_.frames_; }
+  SharedVector<VisibleFrames>& visible_frames() { return scene_.visible_frames_; }
+  // Label as the source spells it -> count; build() folds the labels to class keys.
+  SharedMap<std::map<std::string, int>>& declared_counts() { return scene_.given_counts_; }
+  // Matches class names (resolve_class_keys); none: an empty vocabulary.
+  std::shared_ptr<const ClassVocabulary>& vocabulary() { return scene_.vocabulary_; }
+
+  // The same, for reading a builder without detaching what it shares.
+  const std::string& id() const { return scene_.id_; }
+  const SharedVector<FloorNode>& floors() const { return scene_.floors_; }
+  const SharedVector<RoomNode>& rooms() const { return scene_.rooms_; }
+  const SharedVector<ObjectNode>& objects() const { return scene_.objects_; }
+  const ChunkedSequence<Frame>& frames() const { return scene_.frames_; }
+  const SharedVector<VisibleFrames>& visible_frames() const { return scene_.visible_frames_; }
+  const Frame* find_frame(int index) const { return scene_.find_frame(index); }
+
+  // Appends frames after the last: the first index must exceed it and
+  // timestamps must not go back; an empty list is refused. Errors are
+  // json_input::InputError naming `pointer`/<i>/index or /timestamp.
+  void append_frames(std::vector<Frame> frames, const std::string& pointer = "/frames");
+
+  // Indexes (class keys, class index, id index, declared counts by class key)
+  // and checks the invariants every reader relies on: ids unique within each
+  // layer, parents present, frames chronological, no more visible-frame sets
+  // than objects (a set's position is its object's). A broken one
+  // is a loader's bug: Error(Internal) naming it. Built from an rvalue, the
+  // builder hands its layers over; otherwise it keeps them for more writes.
+  Scene build() &&;
+  Scene build() const&;
+  ScenePtr build_shared() const;
+
+ private:
+  Scene scene_;
+  Scene base_;  // the scene this one started from (empty for a new one): what it shares needs no re-check
+};
+
+// A new version of `scene`, sharing all of it, with class names matched by
+// `vocabulary`, or with other visible-frame sets (e.g. the ego module's
+// compute_visible_frames). Both built by SceneBuilder; the version is cleared.
+Scene with_vocabulary(const Scene& scene, std::shared_ptr<const ClassVocabulary> vocabulary);
+Scene with_visible_frames(const Scene& scene, SharedVector<VisibleFrames> sets);
 
 // A scene file that could not be loaded: which file, where in it, and why.
 struct LoadFailure {
@@ -265,9 +355,10 @@ Scene with_frames_appended(const Scene& base, std::vector<Frame> frames, const s
 
 struct StoreOptions {
   std::shared_ptr<const ClassVocabulary> vocabulary;
-  // Called for scenes whose objects lack visible-frame sets (the ego module
-  // computes them); may be empty.
-  std::function<void(Scene&)> complete_scene;
+  // Called for every scene once indexed: its visible-frame sets, those the
+  // source gives kept and the others computed (the ego module's
+  // compute_visible_frames); may be empty.
+  std::function<SharedVector<VisibleFrames>(const Scene&)> complete_scene;
   json_input::Limits json_limits;  // for every scene file (config limits.scene_json)
   // A manifest in this folder may name paths anywhere in it; empty: only in
   // the manifest's own folder (scene_manifest.h).

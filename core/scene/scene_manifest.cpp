@@ -84,7 +84,7 @@ ParsedFile read_scene_manifest(const nlohmann::json& document, const fs::path& f
   for (const auto& [scene_id, folder_reader] : root.field("frames").members()) {
     const std::string& id = scene_id;  // C++17 lambdas cannot capture a structured binding
     auto scene = std::find_if(parsed.scenes.begin(), parsed.scenes.end(),
-                              [&](const Scene& s) { return s.id == id; });
+                              [&](const Scene& s) { return s.id() == id; });
     if (scene == parsed.scenes.end()) {
       parsed.failures.push_back(LoadFailure{file.string(), folder_reader.pointer(),
                                             "no scene '" + scene_id + "' in the listed scene files"});
@@ -96,8 +96,10 @@ ParsedFile read_scene_manifest(const nlohmann::json& document, const fs::path& f
       continue;
     }
     try {
-      scene->frames = read_posed_frames(*folder, max_lines);
-      scene->base_dir = *folder;
+      SceneBuilder with_frames(*scene);
+      with_frames.frames() = read_posed_frames(*folder, max_lines);
+      with_frames.base_dir() = *folder;
+      *scene = std::move(with_frames).build();
     } catch (const SceneFormatError& e) {
       // Without its frames the scene would answer differently: it does not load.
       LoadFailure failure = e.failure();

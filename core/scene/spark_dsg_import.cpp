@@ -200,7 +200,7 @@ bool looks_like_spark_dsg(const nlohmann::json& document) {
 
 Scene parse_spark_dsg(const nlohmann::json& document, const std::filesystem::path& file) {
   const Reader root(document);
-  Scene scene = detail::imported_scene(file.stem().string(), "spark_dsg.json", "hydra", file);
+  SceneBuilder scene = detail::imported_scene(file.stem().string(), "spark_dsg.json", "hydra", file);
   const LabelSpaces labels = label_spaces(root, file);
 
   std::unordered_map<uint64_t, std::pair<Kind, size_t>> nodes;  // id -> kind, position
@@ -225,8 +225,8 @@ Scene parse_spark_dsg(const nlohmann::json& document, const std::filesystem::pat
         object.box = read_bounding_box(attributes.field("bounding_box"));
         object.attributes = {{"semantic_label", attributes.field("semantic_label").value()}};
         if (attributes.has("name")) object.attributes["name"] = attributes.field("name").string();
-        position = scene.objects.size();
-        scene.objects.push_back(std::move(object));
+        position = scene.objects().size();
+        scene.objects().push_back(std::move(object));
         break;
       }
       case Kind::Room: {
@@ -235,14 +235,14 @@ Scene parse_spark_dsg(const nlohmann::json& document, const std::filesystem::pat
         room.label = labels.rooms.empty() ? "room"
                                           : label_name(labels.rooms,
                                                        attributes.field("semantic_label").integer(0));
-        position = scene.rooms.size();
-        scene.rooms.push_back(room);
+        position = scene.rooms().size();
+        scene.rooms().push_back(room);
         room_positions.push_back(read_vec3(attributes.field("position")));
         break;
       }
       case Kind::Building:
-        if (scene.building) node.fail("a second building (one building per scene)");
-        scene.building = BuildingNode{symbol_name(id), "building", {}};
+        if (scene.building()) node.fail("a second building (one building per scene)");
+        scene.building() = BuildingNode{symbol_name(id), "building", {}};
         break;
       case Kind::Place:
         position = place_positions.size();
@@ -264,13 +264,13 @@ Scene parse_spark_dsg(const nlohmann::json& document, const std::filesystem::pat
       node.field("id").fail("duplicate node id " + std::to_string(id));
     }
   }
-  if (scene.objects.empty()) node_list.fail("graph has no object nodes");
+  if (scene.objects().empty()) node_list.fail("graph has no object nodes");
 
   // Containment from the edges (undirected): room-place, place-object,
   // room-object; building-room needs nothing (one building holds every room).
   std::vector<long> place_room(place_positions.size(), -1);
-  std::vector<long> object_room(scene.objects.size(), -1);
-  std::vector<long> object_place(scene.objects.size(), -1);
+  std::vector<long> object_room(scene.objects().size(), -1);
+  std::vector<long> object_place(scene.objects().size(), -1);
   const Reader edges = root.field("edges");
   for (size_t i = 0; i < edges.size(); ++i) {
     const Reader edge = edges.at(i);
@@ -286,42 +286,42 @@ Scene parse_spark_dsg(const nlohmann::json& document, const std::filesystem::pat
     if (kind_a == Kind::Room && kind_b == Kind::Place) place_room[at_b] = static_cast<long>(at_a);
   }
 
-  std::vector<Bounds> room_bounds(scene.rooms.size());
+  std::vector<Bounds> room_bounds(scene.rooms().size());
   for (size_t p = 0; p < place_positions.size(); ++p) {
     if (place_room[p] >= 0) room_bounds[place_room[p]].add(place_positions[p]);
   }
-  for (size_t i = 0; i < scene.objects.size(); ++i) {
+  for (size_t i = 0; i < scene.objects().size(); ++i) {
     long room = object_room[i];
     if (room < 0 && object_place[i] >= 0) room = place_room[object_place[i]];
     // Hydra leaves places near walls and doors out of every room: such an
     // object goes to the room of the nearest place that has one.
-    if (room < 0) room = room_of_nearest_place(scene.objects[i].box.center, place_positions, place_room);
+    if (room < 0) room = room_of_nearest_place(scene.objects()[i].box.center, place_positions, place_room);
     object_room[i] = room;
     if (room >= 0) {
-      scene.objects[i].room_id = scene.rooms[room].id;
-      room_bounds[room].add(scene.objects[i].box);
+      scene.objects()[i].room_id = scene.rooms()[room].id;
+      room_bounds[room].add(scene.objects()[i].box);
     }
   }
   Bounds building_bounds;
-  for (size_t r = 0; r < scene.rooms.size(); ++r) {
+  for (size_t r = 0; r < scene.rooms().size(); ++r) {
     if (room_bounds[r].empty()) room_bounds[r].add(room_positions[r]);
-    scene.rooms[r].box = room_bounds[r].box(1.0);
-    building_bounds.add(scene.rooms[r].box);
+    scene.rooms()[r].box = room_bounds[r].box(1.0);
+    building_bounds.add(scene.rooms()[r].box);
   }
-  for (size_t i = 0; i < scene.objects.size(); ++i) {
-    ObjectNode& object = scene.objects[i];
-    const Vec3 room_center = object_room[i] >= 0 ? scene.rooms[object_room[i]].box.center : object.box.center;
+  for (size_t i = 0; i < scene.objects().size(); ++i) {
+    ObjectNode& object = scene.objects()[i];
+    const Vec3 room_center = object_room[i] >= 0 ? scene.rooms()[object_room[i]].box.center : object.box.center;
     object.normal = detail::estimated_normal(object.box, room_center);
     object.normal_given = false;  // Spark-DSG objects carry no normal
     building_bounds.add(object.box);
   }
-  if (scene.building) scene.building->box = building_bounds.box();
+  if (scene.building()) scene.building()->box = building_bounds.box();
 
   std::stable_sort(agents.begin(), agents.end(),
                    [](const AgentPose& a, const AgentPose& b) { return a.timestamp < b.timestamp; });
   for (const AgentPose& agent : agents) {
     Frame frame;
-    frame.index = static_cast<int>(scene.frames.size());
+    frame.index = static_cast<int>(scene.frames().size());
     frame.timestamp = agent.timestamp;
     frame.camera.world_from_cam_rotation = agent.world_from_body.toRotationMatrix() * body_from_cam();
     frame.camera.center = agent.position;
@@ -330,9 +330,9 @@ Scene parse_spark_dsg(const nlohmann::json& document, const std::filesystem::pat
     frame.camera.cy = kNominalHeight / 2.0;
     frame.camera.width = kNominalWidth;
     frame.camera.height = kNominalHeight;
-    scene.frames.push_back(frame);
+    scene.frames().push_back(frame);
   }
-  return scene;
+  return std::move(scene).build();
 }
 
 }  // namespace graft::scene

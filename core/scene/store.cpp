@@ -45,16 +45,10 @@ ParsedFile parse_any_scenes(const nlohmann::json& document, const std::filesyste
             "Spark-DSG graph");
 }
 
-// Every loaded scene is looked up by id from the start.
-ParsedFile with_id_index(ParsedFile parsed) {
-  for (Scene& scene : parsed.scenes) scene.index_ids();
-  return parsed;
-}
-
 }  // namespace
 
 ParsedFile parse_scenes(const nlohmann::json& document, const std::filesystem::path& file) {
-  return with_id_index(parse_any_scenes(document, file));
+  return parse_any_scenes(document, file);
 }
 
 namespace {
@@ -65,7 +59,7 @@ ParsedFile read_any_scene_file(const std::filesystem::path& file, const json_inp
                                const std::filesystem::path& scenes_root, bool manifest_allowed) {
   const std::string contents = detail::read_text_file(file);
   if (looks_like_mp3d_house(contents)) {
-    return with_id_index(ParsedFile{{parse_mp3d_house(contents, file, limits.max_array_items)}, {}});
+    return ParsedFile{{parse_mp3d_house(contents, file, limits.max_array_items)}, {}};
   }
   try {
     const nlohmann::json document = json_input::parse(contents, limits);
@@ -146,8 +140,8 @@ ParsedFile load_ready_scenes(const std::filesystem::path& file, const StoreOptio
   ParsedFile ready{{}, std::move(parsed.failures)};
   for (auto& scene : parsed.scenes) {
     try {
-      scene.index(vocabulary);
-      if (options.complete_scene) options.complete_scene(scene);
+      scene = with_vocabulary(scene, vocabulary);
+      if (options.complete_scene) scene = with_visible_frames(scene, options.complete_scene(scene));
     } catch (const std::exception& e) {
       ready.failures.push_back(LoadFailure{file.string(), "", e.what()});
       continue;
@@ -167,12 +161,12 @@ std::shared_ptr<const SceneStore> SceneStore::load(const std::vector<std::filesy
     ParsedFile parsed = load_ready_scenes(file, shared);
     store->failures_.insert(store->failures_.end(), parsed.failures.begin(), parsed.failures.end());
     for (auto& scene : parsed.scenes) {
-      if (store->scenes_.count(scene.id)) {
+      if (store->scenes_.count(scene.id())) {
         store->failures_.push_back(
-            LoadFailure{file.string(), "", "duplicate scene id '" + scene.id + "' (already loaded)"});
+            LoadFailure{file.string(), "", "duplicate scene id '" + scene.id() + "' (already loaded)"});
         continue;
       }
-      std::string id = scene.id;
+      std::string id = scene.id();
       store->scenes_.emplace(std::move(id), std::make_shared<const Scene>(std::move(scene)));
     }
   }

@@ -73,7 +73,7 @@ ClassVocabulary::ClassVocabulary(const std::map<std::string, std::string>& synon
 ClassVocabulary ClassVocabulary::with_default_synonyms() {
   // Aliases from auditing every label of the VSI-Bench meta (ScanNet, ScanNet++,
   // ARKitScenes) against how people name those objects. Only true synonyms: a
-  // scene holding both spellings keeps them apart (Scene::index matches the
+  // scene holding both spellings keeps them apart (Scene::resolve_class_keys matches the
   // exact spelling first), and near-kin labels stay apart (heater/radiator,
   // stove/oven, cushion/pillow, desk/table). config/graft.json holds the same table.
   return ClassVocabulary({

@@ -76,12 +76,12 @@ std::string dataset_from_file(const std::filesystem::path& file) {
 Scene parse_one(const Reader& node, const std::string& scene_id,
                 const std::filesystem::path& file) {
   node.expect_object();
-  Scene scene;
-  scene.id = scene_id;
-  scene.source_format = "vsibench.meta";
-  scene.source_file = file;
-  scene.base_dir = file.parent_path();
-  scene.dataset = node.has("dataset") ? node.field("dataset").string() : dataset_from_file(file);
+  SceneBuilder scene;
+  scene.id() = scene_id;
+  scene.source_format() = "vsibench.meta";
+  scene.source_file() = file;
+  scene.base_dir() = file.parent_path();
+  scene.dataset() = node.has("dataset") ? node.field("dataset").string() : dataset_from_file(file);
 
   RoomNode room;
   room.id = "room_0";
@@ -132,22 +132,22 @@ Scene parse_one(const Reader& node, const std::string& scene_id,
       object.normal = estimated_normal(object.box, room_center);
       object.normal_given = false;
       bounds.add(object.box);
-      scene.objects.push_back(std::move(object));
+      scene.objects().push_back(std::move(object));
     }
     seen.numbered += count;
   }
-  if (scene.objects.empty()) boxes.fail("scene has no objects");
+  if (scene.objects().empty()) boxes.fail("scene has no objects");
   // The room box is the objects' bounding box: VSI-Bench gives no walls.
   room.box = bounds.box();
-  scene.rooms.push_back(room);
+  scene.rooms().push_back(room);
 
   if (node.has("object_counts")) {
     for (const auto& [label, count] : node.field("object_counts").members()) {
-      scene.declared_counts[label] =
+      scene.declared_counts()[label] =
           static_cast<int>(count.integer(0, std::numeric_limits<int>::max()));
     }
   }
-  return scene;
+  return std::move(scene).build();
 }
 
 }  // namespace

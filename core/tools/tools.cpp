@@ -42,9 +42,9 @@ CountResult count(const Scene& scene, const std::optional<std::string>& class_na
     result.classes.push_back(class_count(scene, scene.instances_of(*class_name)));
     return result;
   }
-  for (const auto& [key, positions] : scene.class_index) {
+  for (const auto& [key, positions] : scene.class_index()) {
     std::vector<const ObjectNode*> instances;
-    for (size_t i : positions) instances.push_back(&scene.objects[i]);
+    for (size_t i : positions) instances.push_back(&scene.objects()[i]);
     result.classes.push_back(class_count(scene, instances));
   }
   std::sort(result.classes.begin(), result.classes.end(),
@@ -146,7 +146,7 @@ RoomMeasure measure(const scene::RoomNode& room) {
 RoomResult room(const Scene& scene, const std::optional<std::string>& room_id) {
   auto room_ids = [&scene] {
     nlohmann::json ids = nlohmann::json::array();
-    for (const auto& r : scene.rooms) ids.push_back(r.id);
+    for (const auto& r : scene.rooms()) ids.push_back(r.id);
     return ids;
   };
   RoomResult result;
@@ -154,16 +154,16 @@ RoomResult room(const Scene& scene, const std::optional<std::string>& room_id) {
     const scene::RoomNode* found = scene.find_room(*room_id);
     if (!found) {
       throw Error(ErrorKind::NotFound,
-                  "room '" + *room_id + "' is not in scene '" + scene.id +
+                  "room '" + *room_id + "' is not in scene '" + scene.id() +
                       "'; its rooms are listed in details",
                   {{"room_id", *room_id}, {"rooms", room_ids()}});
     }
     result.rooms.push_back(measure(*found));
   } else {
-    if (scene.rooms.empty()) {
-      throw Error(ErrorKind::NotFound, "scene '" + scene.id + "' has no rooms", {{"rooms", room_ids()}});
+    if (scene.rooms().empty()) {
+      throw Error(ErrorKind::NotFound, "scene '" + scene.id() + "' has no rooms", {{"rooms", room_ids()}});
     }
-    for (const auto& r : scene.rooms) result.rooms.push_back(measure(r));
+    for (const auto& r : scene.rooms()) result.rooms.push_back(measure(r));
   }
   for (const RoomMeasure& m : result.rooms) result.total_floor_area += m.floor_area;
   return result;

@@ -22,7 +22,7 @@ const std::string kSample = std::string(GRAFT_SAMPLE_DIR) + "/apartment/scene.js
 const graft::scene::Scene& sample() {
   static const auto store = [] {
     graft::scene::StoreOptions options;
-    options.complete_scene = [](graft::scene::Scene& s) { graft::ego::compute_visible_frames(s, {}); };
+    options.complete_scene = [](const graft::scene::Scene& s) { return graft::ego::compute_visible_frames(s, {}); };
     return graft::scene::SceneStore::load({kSample}, options);
   }();
   return *store->get("apartment");

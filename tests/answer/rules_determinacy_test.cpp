@@ -29,21 +29,21 @@ ObjectNode object(const std::string& id, const std::string& label, double x, dou
 // the sofa from it looks +y), the tv ahead at (0, 5), the bed up-left at (-4, 4), two tables either
 // side of the sofa, and a lamp touching the right-hand table only.
 Scene room(bool sofa_normal_given) {
-  Scene s;
-  s.id = "determinacy";
-  s.rooms.push_back({"room_0", "living room", "", {}, {}, std::nullopt});
+  SceneBuilder s;
+  s.id() = "determinacy";
+  s.rooms().push_back({"room_0", "living room", "", {}, {}, std::nullopt});
   ObjectNode sofa = object("sofa_0", "sofa", 0, 0, {2.0, 1.0, 0.8});
   sofa.normal = {0, -1, 0};
   sofa.normal_given = sofa_normal_given;
-  s.objects = {sofa,
+  s.objects() = {sofa,
                object("tv_0", "tv", 0, 5, {1.0, 0.1, 0.6}),
                object("bed_0", "bed", -4, 4, {2.0, 1.6, 0.5}),
                object("table_right", "table", 3, 0, {1.2, 0.8, 0.7}),
                object("table_left", "table", -3, 0, {0.6, 0.6, 0.5}),
                object("lamp_0", "lamp", 3.8, 0, {0.3, 0.3, 1.5})};
-  s.index(std::make_shared<const graft::scene::ClassVocabulary>(
-      graft::scene::ClassVocabulary::with_default_synonyms()));
-  return s;
+  s.vocabulary() = std::make_shared<const graft::scene::ClassVocabulary>(
+      graft::scene::ClassVocabulary::with_default_synonyms());
+  return s.build();
 }
 
 const std::vector<std::string> kTwoTurns = {"A. Turn Left, Turn Right", "B. Turn Right, Turn Left",

@@ -33,11 +33,11 @@ inline scene::ObjectNode floor_object(const std::string& id, const std::string& 
 }
 
 inline scene::Scene make_scene(std::vector<scene::ObjectNode> objects) {
-  scene::Scene s;
-  s.id = "hand_built";
-  s.objects = std::move(objects);
-  s.index(std::make_shared<const scene::ClassVocabulary>(scene::ClassVocabulary::with_default_synonyms()));
-  return s;
+  scene::SceneBuilder s;
+  s.id() = "hand_built";
+  s.objects() = std::move(objects);
+  s.vocabulary() = std::make_shared<const scene::ClassVocabulary>(scene::ClassVocabulary::with_default_synonyms());
+  return s.build();
 }
 
 inline RelativeDirectionRequest direction_request(const std::string& standing, const std::string& facing,
@@ -69,8 +69,8 @@ inline std::map<std::string, scene::Scene> load_vsibench_scenes() {
   for (const auto& entry : std::filesystem::directory_iterator(graft::testing::vsibench_dir() / "meta")) {
     if (entry.path().extension() != ".json") continue;
     for (scene::Scene& s : scene::load_scene_file(entry.path())) {
-      s.index(vocabulary);
-      const std::string id = s.id;
+      s = graft::scene::with_vocabulary(s, vocabulary);
+      const std::string id = s.id();
       scenes.emplace(id, std::move(s));
     }
   }

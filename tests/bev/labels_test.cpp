@@ -21,8 +21,8 @@ constexpr int kInkRowsPx = 10;
 // A route through the whole scene, by object id: from the first object,
 // facing the second, to the last; every object is drawn and numbered.
 RouteResult whole_scene_route(const scene::Scene& s) {
-  const std::string facing = s.objects.size() > 1 ? s.objects[1].id : s.objects[0].id;
-  return render_route(s, route_request(s.objects.front().id, facing, {}, s.objects.back().id), CanvasLimits{});
+  const std::string facing = s.objects().size() > 1 ? s.objects()[1].id : s.objects()[0].id;
+  return render_route(s, route_request(s.objects().front().id, facing, {}, s.objects().back().id), CanvasLimits{});
 }
 
 struct LayoutCount {
@@ -216,9 +216,9 @@ TEST(Labels, AnObjectOnAnotherGetsALeaderAcrossItNotALabelOnIt) {
 TEST(Labels, SampleApartmentRouteLabelsAllFindFreeSpace) {
   auto scenes = scene::load_scene_file(std::filesystem::path(GRAFT_SAMPLE_DIR) / "apartment" / "scene.json");
   ASSERT_EQ(scenes.size(), 1u);
-  scenes[0].index(std::make_shared<const scene::ClassVocabulary>(scene::ClassVocabulary::with_default_synonyms()));
+  scenes[0] = graft::scene::with_vocabulary(scenes[0], std::make_shared<const scene::ClassVocabulary>(scene::ClassVocabulary::with_default_synonyms()));
   const RouteResult r = whole_scene_route(scenes[0]);
-  ASSERT_EQ(r.marks.size(), scenes[0].objects.size());
+  ASSERT_EQ(r.marks.size(), scenes[0].objects().size());
   const LayoutCount count = count_layout(r.marks, r.transform, r.image);
   EXPECT_EQ(count.overlaps, 0);
   EXPECT_EQ(count.covering, 0) << "every label of the sample finds free space";
@@ -236,12 +236,12 @@ TEST(Labels, EveryVsiBenchRouteViewKeepsItsLabelsApart) {
   std::vector<std::pair<size_t, std::string>> densest;
   for (const auto& [id, s] : scenes) {
     const RouteResult r = whole_scene_route(s);
-    ASSERT_EQ(r.marks.size(), s.objects.size()) << id;
+    ASSERT_EQ(r.marks.size(), s.objects().size()) << id;
     const LayoutCount c = count_layout(r.marks, r.transform, r.image);
     EXPECT_EQ(c.overlaps, 0) << id;
     total.overlaps += c.overlaps, total.covering += c.covering, total.names_dropped += c.names_dropped,
         total.leaders += c.leaders, labels += static_cast<int>(r.marks.size());
-    densest.push_back({s.objects.size(), id});
+    densest.push_back({s.objects().size(), id});
     if (c.covering) std::cout << "  " << id << ": " << r.marks.size() << " marks, " << c.covering << " over a footprint\n";
   }
   // Pixel spot check on the three densest scenes.

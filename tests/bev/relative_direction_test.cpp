@@ -33,7 +33,7 @@ TEST(RelativeDirection, KeyCoordinatesLandOnEachObjectsFill) {
   const cv::Mat img = decode(r.image);
   ASSERT_EQ(img.cols, 640);
   ASSERT_EQ(img.rows, 480);
-  ASSERT_EQ(r.key.size(), scene.objects.size());
+  ASSERT_EQ(r.key.size(), scene.objects().size());
   for (const Mark& m : r.key) {
     const scene::ObjectNode& o = scene.get_object(m.object_id);
     EXPECT_TRUE(m.position.isApprox(r.transform.to_observer(o.box.center.head<2>())));
@@ -159,13 +159,13 @@ TEST(RelativeDirection, OnlyTheThreeRolesUnlessAsked) {
   const RelativeDirectionResult roles = render_relative_direction(scene, stove_sofa_tv(), kLimits);
   ASSERT_EQ(roles.key.size(), 3u) << "the paper's selective view: standing, facing, target";
   const RelativeDirectionResult all = render_relative_direction(scene, whole_scene(stove_sofa_tv()), kLimits);
-  ASSERT_EQ(all.key.size(), scene.objects.size());
+  ASSERT_EQ(all.key.size(), scene.objects().size());
   const cv::Mat img = decode(roles.image);
   for (size_t i = 0; i < all.key.size(); ++i)
     EXPECT_EQ(pixels_of(img, bgr(all.key[i].fill_rgb)).empty(), i >= 3) << all.key[i].name;
   RelativeDirectionRequest with_chairs = whole_scene(stove_sofa_tv());
   with_chairs.classes.push_back("chair");
-  EXPECT_EQ(render_relative_direction(scene, with_chairs, kLimits).key.size(), scene.objects.size())
+  EXPECT_EQ(render_relative_direction(scene, with_chairs, kLimits).key.size(), scene.objects().size())
       << "'*' beside a class still draws everything, once";
 }
 

@@ -57,7 +57,7 @@ TEST(Route, StepListIsInTheInitialObserverFrame) {
 }
 
 TEST(Route, EveryObjectIsDrawnAsAMarkWhereTheMarksSay) {
-  std::vector<scene::ObjectNode> objects = square(0, true).objects;
+  std::vector<scene::ObjectNode> objects = square(0, true).objects();
   objects.push_back(at("plant_1", "plant", Vec2(-1.5, 1.5)));
   const scene::Scene scene = make_scene(objects);
   const RouteResult r = render_route(scene, square_route(), kLimits);

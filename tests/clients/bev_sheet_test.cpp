@@ -40,8 +40,8 @@ std::map<std::string, scene::Scene> scenes_of(const std::vector<fs::path>& files
   std::map<std::string, scene::Scene> scenes;
   for (const fs::path& file : files) {
     for (scene::Scene& s : scene::load_scene_file(file)) {
-      s.index(vocabulary);
-      const std::string id = s.id;
+      s = graft::scene::with_vocabulary(s, vocabulary);
+      const std::string id = s.id();
       scenes.emplace(id, std::move(s));
     }
   }

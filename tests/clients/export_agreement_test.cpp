@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <map>
+#include <utility>
 
 #include "bev/bev.h"
 #include "ego/ego.h"
@@ -28,7 +29,7 @@ const fs::path kSceneFile = fs::path(GRAFT_SAMPLE_DIR) / "apartment" / "scene.js
 
 graft::scene::StoreOptions store_options() {
   graft::scene::StoreOptions options;
-  options.complete_scene = [](Scene& scene) { graft::ego::compute_visible_frames(scene, {}); };
+  options.complete_scene = [](const Scene& scene) { return graft::ego::compute_visible_frames(scene, {}); };
   return options;
 }
 
@@ -37,10 +38,10 @@ class ExportAgreement : public ::testing::Test {
   static void SetUpTestSuite() {
     temp_ = new graft::testing::TempDir("exports");
     native_store_ = SceneStore::load({kSceneFile}, store_options());
-    Scene recomputed = *native_store_->get("apartment");
-    for (auto& object : recomputed.objects) object.visible_frames_given = false;
-    graft::ego::compute_visible_frames(recomputed, {});
-    recomputed_ = new Scene(recomputed);
+    graft::scene::SceneBuilder ungiven(*native_store_->get("apartment"));
+    for (auto& object : ungiven.objects()) object.visible_frames_given = false;
+    const Scene recomputed = std::move(ungiven).build();
+    recomputed_ = new Scene(graft::scene::with_visible_frames(recomputed, graft::ego::compute_visible_frames(recomputed, {})));
     graft::scenegen::write_exports(*native_store_->get("apartment"), temp_->path());
     exports_ = SceneStore::load({*temp_ / "apartment_mp3d.house", *temp_ / "apartment_dsg.json",
                                  *temp_ / "apartment_manifest.json"},
@@ -57,10 +58,10 @@ class ExportAgreement : public ::testing::Test {
 
   // The imported object at the native object's place (same class, same centre).
   static const ObjectNode& counterpart(const Scene& imported, const ObjectNode& object) {
-    for (const auto& candidate : imported.objects) {
+    for (const auto& candidate : imported.objects()) {
       if (candidate.label == object.label && (candidate.box.center - object.box.center).norm() < 1e-9) return candidate;
     }
-    throw std::runtime_error("no counterpart of " + object.id + " in " + imported.id);
+    throw std::runtime_error("no counterpart of " + object.id + " in " + imported.id());
   }
 
   // Classes with one instance, usable by name in every format.
@@ -85,7 +86,7 @@ class ExportAgreement : public ::testing::Test {
   }
 
   void expect_same_geometry_answers(const Scene& imported) const {
-    SCOPED_TRACE(imported.id);
+    SCOPED_TRACE(imported.id());
     const auto native_counts = graft::tools::count(native(), std::nullopt).classes;
     const auto imported_counts = graft::tools::count(imported, std::nullopt).classes;
     ASSERT_EQ(native_counts.size(), imported_counts.size());
@@ -93,7 +94,7 @@ class ExportAgreement : public ::testing::Test {
       EXPECT_EQ(native_counts[i].label, imported_counts[i].label);
       EXPECT_EQ(native_counts[i].count, imported_counts[i].count);
     }
-    for (const auto& object : native().objects) {
+    for (const auto& object : native().objects()) {
       const auto a = graft::tools::size(native(), object.id);
       const auto b = graft::tools::size(imported, counterpart(imported, object).id);
       EXPECT_NEAR(a.width, b.width, 1e-9) << object.id;
@@ -139,8 +140,8 @@ class ExportAgreement : public ::testing::Test {
   }
 
   void expect_same_ranking_and_order(const Scene& imported) const {
-    SCOPED_TRACE(imported.id);
-    ASSERT_EQ(imported.frames.size(), recomputed_->frames.size());
+    SCOPED_TRACE(imported.id());
+    ASSERT_EQ(imported.frames().size(), recomputed_->frames().size());
     for (const auto& name : single_classes()) {
       const auto a = graft::ego::rank_frames(*recomputed_, graft::ego::resolve_targets(*recomputed_, {name}, {}), {});
       const auto b = graft::ego::rank_frames(imported, graft::ego::resolve_targets(imported, {name}, {}), {});
@@ -171,9 +172,9 @@ Scene* ExportAgreement::recomputed_ = nullptr;
 
 TEST_F(ExportAgreement, EveryExportLoads) {
   EXPECT_TRUE(exports_->failures().empty()) << exports_->failures().front().message();
-  EXPECT_EQ(exports_->get("apartment_mp3d")->source_format, "mp3d.house");
-  EXPECT_EQ(exports_->get("apartment_dsg")->source_format, "spark_dsg.json");
-  EXPECT_EQ(exports_->get("apartment_scannet")->source_format, "vsibench.meta");
+  EXPECT_EQ(exports_->get("apartment_mp3d")->source_format(), "mp3d.house");
+  EXPECT_EQ(exports_->get("apartment_dsg")->source_format(), "spark_dsg.json");
+  EXPECT_EQ(exports_->get("apartment_scannet")->source_format(), "vsibench.meta");
 }
 
 TEST_F(ExportAgreement, Matterport3D) {
@@ -204,11 +205,11 @@ TEST_F(ExportAgreement, SparkDsg) {
   ASSERT_EQ(a.rooms.size(), b.rooms.size());
   for (size_t i = 0; i < a.rooms.size(); ++i) EXPECT_EQ(a.rooms[i].label, b.rooms[i].label);
   // The agents are the frames' poses (the camera model is the importer's nominal one).
-  ASSERT_EQ(dsg.frames.size(), native().frames.size());
-  for (size_t i = 0; i < dsg.frames.size(); ++i) {
-    EXPECT_TRUE(dsg.frames[i].camera.center.isApprox(native().frames[i].camera.center, 1e-9));
-    EXPECT_TRUE(dsg.frames[i].camera.world_from_cam_rotation.isApprox(
-        native().frames[i].camera.world_from_cam_rotation, 1e-9));
+  ASSERT_EQ(dsg.frames().size(), native().frames().size());
+  for (size_t i = 0; i < dsg.frames().size(); ++i) {
+    EXPECT_TRUE(dsg.frames()[i].camera.center.isApprox(native().frames()[i].camera.center, 1e-9));
+    EXPECT_TRUE(dsg.frames()[i].camera.world_from_cam_rotation.isApprox(
+        native().frames()[i].camera.world_from_cam_rotation, 1e-9));
   }
 }
 

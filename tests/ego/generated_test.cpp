@@ -30,9 +30,9 @@ class SampleApartment : public ::testing::Test {
     apartment_ = new sg::Apartment(sg::build_apartment());
     auto scenes = graft::scene::load_scene_file(kSceneFile);
     ASSERT_EQ(scenes.size(), 1u);
-    scene_ = new graft::scene::Scene(std::move(scenes.front()));
-    scene_->index(std::make_shared<const graft::scene::ClassVocabulary>(
-        graft::scene::ClassVocabulary::with_default_synonyms()));
+    scene_ = new graft::scene::Scene(graft::scene::with_vocabulary(
+        scenes.front(),
+        std::make_shared<const graft::scene::ClassVocabulary>(graft::scene::ClassVocabulary::with_default_synonyms())));
   }
   static void TearDownTestSuite() {
     delete apartment_;
@@ -69,7 +69,7 @@ class SampleApartment : public ::testing::Test {
     static std::map<size_t, cv::Mat> cache;
     auto it = cache.find(frame_position);
     if (it == cache.end())
-      it = cache.emplace(frame_position, sg::render_surface_ids(apartment_->surfaces, scene_->frames[frame_position].camera)).first;
+      it = cache.emplace(frame_position, sg::render_surface_ids(apartment_->surfaces, scene_->frames()[frame_position].camera)).first;
     return cv::countNonZero(it->second == static_cast<int>(surface)) / static_cast<double>(it->second.total());
   }
   // Whether some ray through a 3-pixel grid over the box's projected corners
@@ -96,21 +96,21 @@ sg::Apartment* SampleApartment::apartment_ = nullptr;
 graft::scene::Scene* SampleApartment::scene_ = nullptr;
 
 TEST_F(SampleApartment, IsAFurnishedMultiRoomApartmentWithAWalk) {
-  EXPECT_GE(scene_->rooms.size(), 2u);
-  EXPECT_GE(scene_->objects.size(), 24u);
-  EXPECT_GE(scene_->frames.size(), 200u);
-  EXPECT_LE(scene_->frames.size(), 300u);
+  EXPECT_GE(scene_->rooms().size(), 2u);
+  EXPECT_GE(scene_->objects().size(), 24u);
+  EXPECT_GE(scene_->frames().size(), 200u);
+  EXPECT_LE(scene_->frames().size(), 300u);
   EXPECT_EQ(scene_->instances_of("chair").size(), 5u);
-  for (const auto& room : scene_->rooms) EXPECT_EQ(room.polygon.size(), 4u) << room.id;
-  for (const auto& object : scene_->objects) {
+  for (const auto& room : scene_->rooms()) EXPECT_EQ(room.polygon.size(), 4u) << room.id;
+  for (const auto& object : scene_->objects()) {
     EXPECT_TRUE(object.attributes.contains("color")) << object.id;
     EXPECT_FALSE(object.room_id.empty()) << object.id;
   }
   // A hand-held walk: the camera moves less than 0.2 m and turns less than
   // 20 degrees between consecutive frames, and time advances evenly.
-  for (size_t i = 1; i < scene_->frames.size(); ++i) {
-    const auto& a = scene_->frames[i - 1];
-    const auto& b = scene_->frames[i];
+  for (size_t i = 1; i < scene_->frames().size(); ++i) {
+    const auto& a = scene_->frames()[i - 1];
+    const auto& b = scene_->frames()[i];
     EXPECT_LT((b.camera.center - a.camera.center).norm(), 0.2) << i;
     EXPECT_GT(a.camera.optical_axis().dot(b.camera.optical_axis()), std::cos(20 * M_PI / 180)) << i;
     EXPECT_NEAR(b.timestamp - a.timestamp, 0.25, 1e-9);
@@ -120,14 +120,15 @@ TEST_F(SampleApartment, IsAFurnishedMultiRoomApartmentWithAWalk) {
 TEST_F(SampleApartment, IsExactlyWhatTheGeneratorWrites) {
   // The committed scene.json equals a fresh in-memory generation with the default seed.
   sg::Apartment fresh = sg::build_apartment();
-  fresh.scene.frames = sg::plan_walk(sg::apartment_tour(fresh), sg::WalkOptions());
-  sg::set_visible_frames(fresh.scene, fresh.surfaces);
+  graft::scene::SceneBuilder walked(fresh.scene);
+  walked.frames() = sg::plan_walk(sg::apartment_tour(fresh), sg::WalkOptions());
+  const graft::scene::Scene generated = sg::with_rendered_visible_frames(walked.build(), fresh.surfaces);
   std::ifstream in(kSceneFile);
-  EXPECT_EQ(graft::scene::to_native_json(fresh.scene), nlohmann::json::parse(in));
+  EXPECT_EQ(graft::scene::to_native_json(generated), nlohmann::json::parse(in));
   // And the committed images are the renders of those poses, pixel for pixel.
-  for (size_t i : {size_t{0}, scene_->frames.size() / 2, scene_->frames.size() - 1}) {
-    const cv::Mat rendered = sg::render_frame(apartment_->surfaces, scene_->frames[i].camera);
-    const cv::Mat stored = image(scene_->frames[i]);
+  for (size_t i : {size_t{0}, scene_->frames().size() / 2, scene_->frames().size() - 1}) {
+    const cv::Mat rendered = sg::render_frame(apartment_->surfaces, scene_->frames()[i].camera);
+    const cv::Mat stored = image(scene_->frames()[i]);
     ASSERT_EQ(stored.size(), rendered.size());
     EXPECT_EQ(cv::norm(rendered, stored, cv::NORM_INF), 0.0) << "frame " << i;
   }
@@ -135,9 +136,9 @@ TEST_F(SampleApartment, IsExactlyWhatTheGeneratorWrites) {
 
 TEST_F(SampleApartment, ObjectColourAtItsProjectedCentreWhereItIsTheNearestSurface) {
   int checked = 0, occluded = 0;
-  for (const auto& frame : scene_->frames) {
+  for (const auto& frame : scene_->frames()) {
     const cv::Mat img = image(frame);
-    for (const auto& object : scene_->objects) {
+    for (const auto& object : scene_->objects()) {
       const auto centre = frame.camera.project(object.box.center);
       if (!centre || !frame.camera.in_image(*centre)) continue;
       const int u = static_cast<int>(std::lround(centre->x())), v = static_cast<int>(std::lround(centre->y()));
@@ -158,8 +159,8 @@ TEST_F(SampleApartment, ObjectColourAtItsProjectedCentreWhereItIsTheNearestSurfa
 
 TEST_F(SampleApartment, EveryInteriorPixelShowsItsNearestSurface) {
   int checked = 0;
-  for (size_t i = 0; i < scene_->frames.size(); i += 12) {
-    const auto& frame = scene_->frames[i];
+  for (size_t i = 0; i < scene_->frames().size(); i += 12) {
+    const auto& frame = scene_->frames()[i];
     const cv::Mat img = image(frame);
     for (int v = 3; v < frame.camera.height; v += 9)
       for (int u = 3; u < frame.camera.width; u += 9) {
@@ -180,7 +181,7 @@ TEST_F(SampleApartment, TopRankedFrameShowsTheObjectLargeAndCentral) {
     p.k = 1;
     const auto ranking = graft::ego::rank_frames(*scene_, targets, p);
     ASSERT_FALSE(ranking.fallback) << id;
-    const auto& best = scene_->frames[ranking.frames[0].position];
+    const auto& best = scene_->frames()[ranking.frames[0].position];
     const auto& view = ranking.frames[0].targets[0];
     ASSERT_TRUE(view.anchor_pixel) << id;
     // Central (the anchor within a third of the half-diagonal of the image
@@ -192,8 +193,8 @@ TEST_F(SampleApartment, TopRankedFrameShowsTheObjectLargeAndCentral) {
     // for centrality within a stop, never much).
     const size_t surface = surface_of(id);
     std::vector<double> shares;
-    for (size_t t = 0; t < scene_->frames.size(); ++t) {
-      const auto v = graft::ego::score_object(*scene_, *targets[0], scene_->frames[t], Params());
+    for (size_t t = 0; t < scene_->frames().size(); ++t) {
+      const auto v = graft::ego::score_object(*scene_, *targets[0], scene_->frames()[t], Params());
       if (v.visible && v.corners_in_image >= 6) shares.push_back(pixel_share(t, surface));
     }
     std::nth_element(shares.begin(), shares.begin() + shares.size() / 2, shares.end());
@@ -222,10 +223,10 @@ TEST_F(SampleApartment, GivenVisibleFramesAreWhereTheObjectShows) {
   // ray hits the object; and some frames pass the box gate while a wall hides
   // the object (the wardrobe behind the living-room wall), which V_i excludes.
   int occluded_gate_passes = 0;
-  for (const auto& object : scene_->objects) {
+  for (const auto& object : scene_->objects()) {
     ASSERT_TRUE(object.visible_frames_given) << object.id;
     const size_t surface = surface_of(object.id);
-    for (const auto& frame : scene_->frames) {
+    for (const auto& frame : scene_->frames()) {
       const auto& given = scene_->visible_frames_of(object);
       const bool listed = std::count(given.begin(), given.end(), frame.index) > 0;
       if (listed) {
@@ -251,15 +252,15 @@ TEST_F(SampleApartment, StoreComputesVisibleFrameSetsWhenTheFileHasNone) {
   for (auto& object : doc["objects"]) object.erase("visible_frames");
   std::ofstream(dir / "scene.json") << doc.dump();
   graft::scene::StoreOptions options;
-  options.complete_scene = [](graft::scene::Scene& s) { graft::ego::compute_visible_frames(s, Params()); };
+  options.complete_scene = [](const graft::scene::Scene& s) { return graft::ego::compute_visible_frames(s, Params()); };
   const auto store = graft::scene::SceneStore::load({dir / "scene.json"}, options);
   ASSERT_TRUE(store->failures().empty());
   const auto computed = store->get("apartment");
   int with_views = 0;
-  for (const auto& object : computed->objects) {
+  for (const auto& object : computed->objects()) {
     EXPECT_FALSE(object.visible_frames_given);
     std::vector<int> expected;
-    for (const auto& frame : computed->frames)
+    for (const auto& frame : computed->frames())
       if (graft::ego::score_object(*computed, object, frame, Params()).visible) expected.push_back(frame.index);
     EXPECT_EQ(computed->visible_frames_of(object).to_vector(), expected) << object.id;
     with_views += !expected.empty();
@@ -271,46 +272,48 @@ TEST_F(SampleApartment, StoreComputesVisibleFrameSetsWhenTheFileHasNone) {
 // after each append the incrementally extended V_i equal the full
 // computation on the frames so far, exactly, and the objects are never copied.
 TEST_F(SampleApartment, VisibleFramesExtendedBatchByBatchEqualTheFullComputation) {
-  graft::scene::Scene whole = *scene_;
-  for (auto& object : whole.objects) object.visible_frames_given = false;
-  whole.objects[3].visible_frames_given = true;  // one keeps its given set
-  graft::ego::compute_visible_frames(whole, Params());
-  const std::vector<graft::scene::Frame> walk = whole.frames.to_vector();
+  graft::scene::SceneBuilder ungiven(*scene_);
+  for (auto& object : ungiven.objects()) object.visible_frames_given = false;
+  ungiven.objects()[3].visible_frames_given = true;  // one keeps its given set
+  graft::scene::Scene whole = ungiven.build();
+  whole = graft::scene::with_visible_frames(whole, graft::ego::compute_visible_frames(whole, Params()));
+  const std::vector<graft::scene::Frame> walk = whole.frames().to_vector();
 
-  graft::scene::Scene current = whole;
-  current.frames = std::vector<graft::scene::Frame>(walk.begin(), walk.begin() + 1);
-  graft::ego::compute_visible_frames(current, Params());
-  const graft::scene::ObjectNode* nodes = current.objects.data();
+  graft::scene::SceneBuilder first_frame(whole);
+  first_frame.frames() = std::vector<graft::scene::Frame>(walk.begin(), walk.begin() + 1);
+  graft::scene::Scene current = first_frame.build();
+  current = graft::scene::with_visible_frames(current, graft::ego::compute_visible_frames(current, Params()));
+  const graft::scene::ObjectNode* nodes = current.objects().data();
   for (size_t end : {2, 3, 17, 18, 80, 81, 82, 150}) {
     end = std::min(end, walk.size());
-    const size_t first = current.frames.size();
+    const size_t first = current.frames().size();
     current = graft::scene::with_frames_appended(current, std::vector<graft::scene::Frame>(
                                                               walk.begin() + static_cast<std::ptrdiff_t>(first),
                                                               walk.begin() + static_cast<std::ptrdiff_t>(end)));
-    graft::ego::extend_visible_frames(current, first, Params());
+    current = graft::scene::with_visible_frames(current, graft::ego::extend_visible_frames(current, first, Params()));
   }
   current = graft::scene::with_frames_appended(
-      current, std::vector<graft::scene::Frame>(walk.begin() + static_cast<std::ptrdiff_t>(current.frames.size()), walk.end()));
-  graft::ego::extend_visible_frames(current, 150, Params());
+      current, std::vector<graft::scene::Frame>(walk.begin() + static_cast<std::ptrdiff_t>(current.frames().size()), walk.end()));
+  current = graft::scene::with_visible_frames(current, graft::ego::extend_visible_frames(current, 150, Params()));
 
-  ASSERT_EQ(current.frames.size(), walk.size());
-  EXPECT_EQ(current.objects.data(), nodes);
+  ASSERT_EQ(current.frames().size(), walk.size());
+  EXPECT_EQ(current.objects().data(), nodes);
   int with_views = 0;
-  for (const auto& object : current.objects) {
+  for (const auto& object : current.objects()) {
     EXPECT_EQ(current.visible_frames_of(object), whole.visible_frames_of(object)) << object.id;
     with_views += !current.visible_frames_of(object).empty();
   }
   EXPECT_GE(with_views, 25);
-  EXPECT_EQ(current.visible_frames_of(current.objects[3]).to_vector(),
-            scene_->visible_frames_of(scene_->objects[3]).to_vector());
+  EXPECT_EQ(current.visible_frames_of(current.objects()[3]).to_vector(),
+            scene_->visible_frames_of(scene_->objects()[3]).to_vector());
 }
 
 // A generated walk whose visiting order is known by construction: a person
 // stands still and turns to face a mug, then a vase 120 degrees to the left,
 // then a clock another 120 degrees on; a box across the room is never faced.
 TEST(GeneratedWalk, AppearanceOrderIsTheOrderTheCameraTurnsTo) {
-  graft::scene::Scene s;
-  s.id = "turns";
+  graft::scene::SceneBuilder s;
+  s.id() = "turns";
   auto place = [&](const std::string& id, const std::string& label, double azimuth_deg, double radius) {
     graft::scene::ObjectNode o;
     o.id = id;
@@ -318,7 +321,7 @@ TEST(GeneratedWalk, AppearanceOrderIsTheOrderTheCameraTurnsTo) {
     const double a = azimuth_deg * M_PI / 180;
     o.box.center = Vec3(radius * std::cos(a), radius * std::sin(a), 1.0);
     o.box.extents = Vec3(0.3, 0.3, 0.3);
-    s.objects.push_back(o);
+    s.objects().push_back(o);
     return o.box.center;
   };
   const Vec3 mug = place("mug_1", "mug", 0, 2.5), vase = place("vase_1", "vase", 120, 2.5),
@@ -327,9 +330,9 @@ TEST(GeneratedWalk, AppearanceOrderIsTheOrderTheCameraTurnsTo) {
   const Vec3 eye(0, 0, 1.45);
   sg::WalkOptions options;
   options.seed = 11;
-  s.frames = sg::plan_walk({{eye, mug, 1.0}, {eye, vase, 1.0}, {eye, clock, 1.0}}, options);
-  s.index(std::make_shared<const graft::scene::ClassVocabulary>());
-  const auto order = graft::ego::appearance_order(s, {"clock", "crate", "mug", "vase"}, Params());
+  s.frames() = sg::plan_walk({{eye, mug, 1.0}, {eye, vase, 1.0}, {eye, clock, 1.0}}, options);
+  s.vocabulary() = std::make_shared<const graft::scene::ClassVocabulary>();
+  const auto order = graft::ego::appearance_order(s.build(), {"clock", "crate", "mug", "vase"}, Params());
   std::vector<std::string> seen;
   for (const auto& c : order.classes)
     if (c.first_position) seen.push_back(c.query);

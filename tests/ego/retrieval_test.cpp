@@ -18,6 +18,7 @@ using graft::geometry::Vec3;
 using graft::scene::Frame;
 using graft::scene::ObjectNode;
 using graft::scene::Scene;
+using graft::scene::SceneBuilder;
 
 // A 320x240 camera at `eye` looking at `target` (world z up).
 Frame frame_looking(int index, const Vec3& eye, const Vec3& target) {
@@ -48,9 +49,10 @@ ObjectNode object(const std::string& id, const std::string& label, const Vec3& c
   return o;
 }
 
-void index_scene(Scene& s) {
-  s.index(std::make_shared<const graft::scene::ClassVocabulary>(
-      graft::scene::ClassVocabulary::with_default_synonyms()));
+Scene index_scene(SceneBuilder& s) {
+  s.vocabulary() = std::make_shared<const graft::scene::ClassVocabulary>(
+      graft::scene::ClassVocabulary::with_default_synonyms());
+  return s.build();
 }
 
 // A mug at (0, 0, 1) seen head-on from distance d(t): score = 1 / max(d, 1)
@@ -58,16 +60,15 @@ void index_scene(Scene& s) {
 Scene walk_scene() {
   std::map<int, double> special = {{10, 1.0}, {12, 1.01}, {30, 1.5}, {40, 1.2}, {50, 2.0},
                                    {57, 5.0}, {58, 5.0},  {59, 5.0}};
-  Scene s;
-  s.id = "walk";
-  s.objects.push_back(object("mug_1", "mug", {0, 0, 1}));
-  s.objects.push_back(object("ghost_1", "ghost", {0, 0, 30}));  // never within 4 m
+  SceneBuilder s;
+  s.id() = "walk";
+  s.objects().push_back(object("mug_1", "mug", {0, 0, 1}));
+  s.objects().push_back(object("ghost_1", "ghost", {0, 0, 30}));  // never within 4 m
   for (int t = 0; t < 60; ++t) {
     const double d = special.count(t) ? special[t] : 3.5;
-    s.frames.push_back(frame_looking(100 + 2 * t, {0, -d, 1}, {0, 0, 1}));
+    s.frames().push_back(frame_looking(100 + 2 * t, {0, -d, 1}, {0, 0, 1}));
   }
-  index_scene(s);
-  return s;
+  return index_scene(s);
 }
 
 std::vector<size_t> positions(const graft::ego::Ranking& r) {
@@ -154,13 +155,13 @@ TEST(EgoRanking, FallbackSpreadsKFramesWhenNothingIsVisible) {
 }
 
 TEST(EgoRanking, MoreVisibleTargetsBeatAHigherScore) {
-  Scene s;
-  s.id = "pair";
-  s.objects.push_back(object("a", "cup", {0, 0, 1}));
-  s.objects.push_back(object("b", "cup", {1.5, 0, 1}));
-  s.frames.push_back(frame_looking(0, {0, -1, 1}, {0, 0, 1}));        // a close and centred, b outside
-  s.frames.push_back(frame_looking(1, {0.75, -3, 1}, {0.75, 0, 1}));  // both, farther
-  index_scene(s);
+  SceneBuilder draft;
+  draft.id() = "pair";
+  draft.objects().push_back(object("a", "cup", {0, 0, 1}));
+  draft.objects().push_back(object("b", "cup", {1.5, 0, 1}));
+  draft.frames().push_back(frame_looking(0, {0, -1, 1}, {0, 0, 1}));        // a close and centred, b outside
+  draft.frames().push_back(frame_looking(1, {0.75, -3, 1}, {0.75, 0, 1}));  // both, farther
+  const Scene s = index_scene(draft);
   const auto r = rank(s, "cup", 2, 0);
   ASSERT_EQ(r.frames.size(), 2u);
   EXPECT_EQ(r.frames[0].position, 1u);
@@ -189,59 +190,62 @@ TEST(EgoRanking, ObjectIdsSelectSingleInstances) {
 }
 
 TEST(EgoRanking, AGivenVisibleFrameSetGatesOtherFramesOut) {
-  Scene s = walk_scene();
-  s.visible_frames = {{100 + 2 * 40, 100 + 2 * 50}, {}};
-  s.objects[0].visible_frames_given = true;
+  SceneBuilder given(walk_scene());
+  given.visible_frames() = {{100 + 2 * 40, 100 + 2 * 50}, {}};
+  given.objects()[0].visible_frames_given = true;
+  const Scene s = given.build();
   const auto r = rank(s, "mug", 4, 0);
   EXPECT_EQ(positions(r), (std::vector<size_t>{40, 50}));
   EXPECT_EQ(r.candidate_frames, 2u);
-  const auto view = graft::ego::score_object(s, s.objects[0], s.frames[10], Params());
+  const auto view = graft::ego::score_object(s, s.objects()[0], s.frames()[10], Params());
   EXPECT_FALSE(view.listed);
   EXPECT_FALSE(view.visible);
   EXPECT_TRUE(view.corners_pass && view.depth_pass && view.angle_pass);
 }
 
 TEST(EgoVisibleFrames, ComputedForObjectsWithoutAGivenSet) {
-  Scene s = walk_scene();
-  s.visible_frames = {{}, {100}};
-  s.objects[1].visible_frames_given = true;
-  graft::ego::compute_visible_frames(s, Params());
+  SceneBuilder given(walk_scene());
+  given.visible_frames() = {{}, {100}};
+  given.objects()[1].visible_frames_given = true;
+  Scene s = given.build();
+  s = graft::scene::with_visible_frames(s, graft::ego::compute_visible_frames(s, Params()));
   std::vector<int> expected;
   for (int t = 0; t <= 56; ++t) expected.push_back(100 + 2 * t);
-  EXPECT_EQ(s.visible_frames_of(s.objects[0]).to_vector(), expected);
-  EXPECT_FALSE(s.objects[0].visible_frames_given);
-  EXPECT_EQ(s.visible_frames_of(s.objects[1]).to_vector(), std::vector<int>{100});  // given sets are kept
+  EXPECT_EQ(s.visible_frames_of(s.objects()[0]).to_vector(), expected);
+  EXPECT_FALSE(s.objects()[0].visible_frames_given);
+  EXPECT_EQ(s.visible_frames_of(s.objects()[1]).to_vector(), std::vector<int>{100});  // given sets are kept
 }
 
 // Appending frames extends V_i by scoring the new frames alone, and the sets
 // equal a full recomputation; the objects are not copied for it.
 TEST(EgoVisibleFrames, ExtendingAfterAnAppendEqualsComputingFromScratch) {
   const Scene whole = [] {
-    Scene s = walk_scene();
-    s.visible_frames = {{}, {100, 150}};
-    s.objects[1].visible_frames_given = true;
-    graft::ego::compute_visible_frames(s, Params());
-    return s;
+    SceneBuilder given(walk_scene());
+    given.visible_frames() = {{}, {100, 150}};
+    given.objects()[1].visible_frames_given = true;
+    const Scene s = given.build();
+    return graft::scene::with_visible_frames(s, graft::ego::compute_visible_frames(s, Params()));
   }();
-  Scene grown = whole;
-  grown.frames = std::vector<Frame>(whole.frames.begin(), whole.frames.begin() + 7);
-  graft::ego::compute_visible_frames(grown, Params());
+  SceneBuilder first_seven(whole);
+  first_seven.frames() = std::vector<Frame>(whole.frames().begin(), whole.frames().begin() + 7);
+  Scene grown = first_seven.build();
+  grown = graft::scene::with_visible_frames(grown, graft::ego::compute_visible_frames(grown, Params()));
   for (size_t end : {8, 20, 33, 59, 60}) {
-    const size_t first = grown.frames.size();
+    const size_t first = grown.frames().size();
     const Scene before = grown;
     grown = graft::scene::with_frames_appended(
-        grown, std::vector<Frame>(whole.frames.begin() + static_cast<std::ptrdiff_t>(first),
-                                  whole.frames.begin() + static_cast<std::ptrdiff_t>(end)));
-    graft::ego::extend_visible_frames(grown, first, Params());
-    EXPECT_EQ(grown.objects.data(), before.objects.data()) << end;  // the graph stays shared
+        grown, std::vector<Frame>(whole.frames().begin() + static_cast<std::ptrdiff_t>(first),
+                                  whole.frames().begin() + static_cast<std::ptrdiff_t>(end)));
+    grown = graft::scene::with_visible_frames(grown, graft::ego::extend_visible_frames(grown, first, Params()));
+    EXPECT_EQ(grown.objects().data(), before.objects().data()) << end;  // the graph stays shared
     // The mug's computed set is the full computation's up to the last frame so far.
-    const auto expected = whole.visible_frames_of(whole.objects[0]).to_vector();
-    const auto prefix_end = std::upper_bound(expected.begin(), expected.end(), grown.frames.back().index);
-    EXPECT_EQ(grown.visible_frames_of(grown.objects[0]).to_vector(), std::vector<int>(expected.begin(), prefix_end))
+    const auto expected = whole.visible_frames_of(whole.objects()[0]).to_vector();
+    const auto prefix_end = std::upper_bound(expected.begin(), expected.end(), grown.frames().back().index);
+    EXPECT_EQ(grown.visible_frames_of(grown.objects()[0]).to_vector(), std::vector<int>(expected.begin(), prefix_end))
         << "after " << end;
-    EXPECT_EQ(grown.visible_frames_of(grown.objects[1]).to_vector(), (std::vector<int>{100, 150}));  // given: kept
+    EXPECT_EQ(grown.visible_frames_of(grown.objects()[1]).to_vector(), (std::vector<int>{100, 150}));  // given: kept
   }
-  EXPECT_EQ(grown.visible_frames_of(grown.objects[0]).size(), 57u);
+  EXPECT_EQ(grown.visible_frames_of(grown.objects()[0]).size(), 57u);
 }
 
 int status_of(const std::function<void()>& call) {
@@ -257,9 +261,10 @@ int status_of(const std::function<void()>& call) {
 
 TEST(EgoErrors, BadInputGetsTheRightStatus) {
   const Scene s = walk_scene();
-  Scene empty = s;
-  empty.frames.clear();
-  empty.visible_frames.clear();
+  SceneBuilder emptied(s);
+  emptied.frames().clear();
+  emptied.visible_frames().clear();
+  const Scene empty = emptied.build();
   Params p;
   const auto mug = graft::ego::resolve_targets(s, {"mug"}, {});
   EXPECT_EQ(status_of([&] { graft::ego::resolve_targets(s, {"piano"}, {}); }), 404);
@@ -293,23 +298,23 @@ TEST(EgoErrors, BadInputGetsTheRightStatus) {
 // content type, by extension in any case; other types and missing files refused.
 TEST(EgoFrameImages, OneReaderDecidesBytesAndContentType) {
   const graft::testing::TempDir dir("frame-images");
-  Scene s = walk_scene();
-  s.base_dir = dir.path();
+  SceneBuilder s(walk_scene());
+  s.base_dir() = dir.path();
   const std::vector<std::pair<std::string, std::string>> files = {
       {"a.png", "image/png"}, {"b.JPG", "image/jpeg"}, {"c.jpeg", "image/jpeg"}, {"d.WebP", "image/webp"}};
   for (size_t i = 0; i < files.size(); ++i) {
     std::ofstream(dir / files[i].first, std::ios::binary) << "bytes of " << files[i].first << '\0' << "tail";
-    s.frames[i].image_path = files[i].first;
-    const graft::ego::FrameImage image = graft::ego::read_frame_image(s, s.frames[i].index);
+    s.frames()[i].image_path = files[i].first;
+    const graft::ego::FrameImage image = graft::ego::read_frame_image(s.build(), s.frames()[i].index);
     EXPECT_EQ(image.content_type, files[i].second) << files[i].first;
     EXPECT_EQ(image.bytes, "bytes of " + files[i].first + std::string(1, '\0') + "tail");
   }
   std::ofstream(dir / "e.bmp") << "BM";
-  s.frames[4].image_path = "e.bmp";
-  s.frames[5].image_path = "missing.png";
-  s.frames[6].image_path = "../outside.png";
+  s.frames()[4].image_path = "e.bmp";
+  s.frames()[5].image_path = "missing.png";
+  s.frames()[6].image_path = "../outside.png";
   for (int i : {4, 5, 6}) {
-    EXPECT_EQ(status_of([&] { graft::ego::read_frame_image(s, s.frames[i].index); }), 404) << s.frames[i].image_path;
+    EXPECT_EQ(status_of([&] { graft::ego::read_frame_image(s.build(), s.frames()[i].index); }), 404) << s.frames()[i].image_path;
   }
 }
 
@@ -328,14 +333,14 @@ TEST(EgoFramesPage, PagesInChronologicalOrder) {
 TEST(EgoAppearanceOrder, OrdersByFirstVisibleFrameAndReportsTiesAndUnseen) {
   // Frames 0-9 look at the mug from 3 m; frames 10-19 turn to a vase and a bowl
   // standing side by side; the ghost is never within 4 m.
-  Scene s;
-  s.id = "order";
-  s.objects.push_back(object("mug_1", "mug", {0, 3, 1}));
-  s.objects.push_back(object("vase_1", "vase", {2.8, -0.2, 1}));
-  s.objects.push_back(object("bowl_1", "bowl", {2.8, 0.2, 1}));
-  s.objects.push_back(object("ghost_1", "ghost", {0, 0, 30}));
-  for (int t = 0; t < 20; ++t) s.frames.push_back(frame_looking(t, {0, 0, 1}, t < 10 ? Vec3(0, 3, 1) : Vec3(3, 0, 1)));
-  index_scene(s);
+  SceneBuilder draft;
+  draft.id() = "order";
+  draft.objects().push_back(object("mug_1", "mug", {0, 3, 1}));
+  draft.objects().push_back(object("vase_1", "vase", {2.8, -0.2, 1}));
+  draft.objects().push_back(object("bowl_1", "bowl", {2.8, 0.2, 1}));
+  draft.objects().push_back(object("ghost_1", "ghost", {0, 0, 30}));
+  for (int t = 0; t < 20; ++t) draft.frames().push_back(frame_looking(t, {0, 0, 1}, t < 10 ? Vec3(0, 3, 1) : Vec3(3, 0, 1)));
+  const Scene s = index_scene(draft);
   const auto order = graft::ego::appearance_order(s, {"vase", "ghost", "bowl", "mug"}, Params());
   ASSERT_EQ(order.classes.size(), 4u);
   EXPECT_EQ(order.classes[0].query, "mug");
@@ -370,32 +375,32 @@ namespace {
 // each frame on its own gives, on a walk that circles furniture so that boxes
 // are often partly in view.
 TEST(EgoRanking, BatchedCountsEqualScoringEachFrameOnItsOwn) {
-  Scene s;
-  s.id = "circle";
-  s.objects.push_back(object("sofa_1", "sofa", {1.0, 0.5, 0.4}));
-  s.objects.push_back(object("tv_1", "tv", {-1.5, 1.0, 1.0}));
-  s.objects.push_back(object("bed_1", "bed", {0.5, -1.5, 0.3}));
-  s.objects[2].box.extents = Vec3(2.0, 1.6, 0.6);
-  s.objects[2].box.world_from_box = Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Vec3::UnitZ()));
+  SceneBuilder draft;
+  draft.id() = "circle";
+  draft.objects().push_back(object("sofa_1", "sofa", {1.0, 0.5, 0.4}));
+  draft.objects().push_back(object("tv_1", "tv", {-1.5, 1.0, 1.0}));
+  draft.objects().push_back(object("bed_1", "bed", {0.5, -1.5, 0.3}));
+  draft.objects()[2].box.extents = Vec3(2.0, 1.6, 0.6);
+  draft.objects()[2].box.world_from_box = Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Vec3::UnitZ()));
   const int n = 720;
   for (int t = 0; t < n; ++t) {
     const double a = 2 * M_PI * t / n;
     const Vec3 eye(2.5 * std::cos(a), 2.0 * std::sin(a), 1.45);
     const Vec3 look(0.8 * std::cos(5 * a), 0.8 * std::sin(3 * a), 0.7);
-    s.frames.push_back(frame_looking(t, eye, look));
+    draft.frames().push_back(frame_looking(t, eye, look));
   }
-  index_scene(s);
+  const Scene s = index_scene(draft);
   Params p;
   p.k = n;
   p.dedup_window = 0;
   const auto targets = graft::ego::resolve_targets(s, {}, {"sofa_1", "tv_1", "bed_1"});
   const auto ranking = graft::ego::rank_frames(s, targets, p);
   size_t candidates = 0;
-  for (size_t t = 0; t < s.frames.size(); ++t) {
+  for (size_t t = 0; t < s.frames().size(); ++t) {
     int count = 0;
     double sum = 0;
     for (const auto* target : targets) {
-      const auto view = graft::ego::score_object(s, *target, s.frames[t], p);
+      const auto view = graft::ego::score_object(s, *target, s.frames()[t], p);
       count += view.visible;
       sum += view.visible ? view.score : 0.0;
     }

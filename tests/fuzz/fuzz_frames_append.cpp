@@ -15,7 +15,7 @@ using graft::fuzz::fail;
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const scene::Scene& base = fuzz::sample_scene();
-  const size_t base_frames = base.frames.size();
+  const size_t base_frames = base.frames().size();
   json_input::Limits limits;
   limits.max_array_items = 64;  // enough to append many frames, few enough to stay fast
   scene::Scene appended;
@@ -33,16 +33,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (e.status() != 400) fail(std::string("a refusal that is not a 400: ") + e.what());
     return 0;
   }
-  if (base.frames.size() != base_frames) fail("the append changed the base scene's frames");
-  if (appended.frames.size() != base_frames + added) fail("the appended scene lost or gained frames");
+  if (base.frames().size() != base_frames) fail("the append changed the base scene's frames");
+  if (appended.frames().size() != base_frames + added) fail("the appended scene lost or gained frames");
   for (size_t i = 0; i < base_frames; ++i) {
-    if (appended.frames[i].index != base.frames[i].index) fail("an old frame moved");
+    if (appended.frames()[i].index != base.frames()[i].index) fail("an old frame moved");
   }
   const ego::Params params;
   scene::Scene from_scratch = appended;
-  ego::extend_visible_frames(appended, base_frames, params);
-  ego::compute_visible_frames(from_scratch, params);
-  for (const auto& object : appended.objects) {
+  appended = graft::scene::with_visible_frames(appended, ego::extend_visible_frames(appended, base_frames, params));
+  from_scratch = graft::scene::with_visible_frames(from_scratch, ego::compute_visible_frames(from_scratch, params));
+  for (const auto& object : appended.objects()) {
     if (appended.visible_frames_of(object).to_vector() != from_scratch.visible_frames_of(object).to_vector())
       fail("the extended visible-frame set of " + object.id + " differs from the set computed from scratch");
   }

@@ -14,7 +14,7 @@ namespace {
 
 void check_mention(const query::Mention& mention, const scene::Scene& scene) {
   for (const std::string& key : mention.class_keys) {
-    if (!scene.class_index.count(key)) fail("mention resolved to class '" + key + "' the scene lacks");
+    if (!scene.class_index().count(key)) fail("mention resolved to class '" + key + "' the scene lacks");
   }
 }
 

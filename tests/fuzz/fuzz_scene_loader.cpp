@@ -39,11 +39,11 @@ void check_round_trip(const scene::Scene& scene) {
   try {
     again = scene::parse_scenes(nlohmann::json::parse(native), scene_file());
   } catch (const std::exception& e) {
-    fail("scene '" + scene.id + "' does not load back from its native JSON: " + e.what());
+    fail("scene '" + scene.id() + "' does not load back from its native JSON: " + e.what());
   }
-  if (!again.failures.empty()) fail("native JSON of '" + scene.id + "' fails: " + again.failures[0].message());
-  if (again.scenes.size() != 1 || again.scenes[0].objects.size() != scene.objects.size())
-    fail("native JSON of '" + scene.id + "' loads back different objects");
+  if (!again.failures.empty()) fail("native JSON of '" + scene.id() + "' fails: " + again.failures[0].message());
+  if (again.scenes.size() != 1 || again.scenes[0].objects().size() != scene.objects().size())
+    fail("native JSON of '" + scene.id() + "' loads back different objects");
 }
 
 }  // namespace
@@ -55,7 +55,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (!out) fail("cannot write the temp scene file");
   }
   scene::StoreOptions options;
-  options.complete_scene = [](scene::Scene& s) { ego::compute_visible_frames(s, ego::Params{}); };
+  options.complete_scene = [](const scene::Scene& s) { return ego::compute_visible_frames(s, ego::Params{}); };
   const auto store = scene::SceneStore::load({scene_file()}, options);
   if (store->scenes().empty() && store->failures().empty()) fail("the file yielded neither scenes nor failures");
   for (const scene::LoadFailure& failure : store->failures()) {

@@ -7,7 +7,7 @@ namespace graft::fuzz {
 const scene::Scene& sample_scene() {
   static const scene::ScenePtr scene = [] {
     scene::StoreOptions options;
-    options.complete_scene = [](scene::Scene& s) { ego::compute_visible_frames(s, ego::Params{}); };
+    options.complete_scene = [](const scene::Scene& s) { return ego::compute_visible_frames(s, ego::Params{}); };
     const auto store = scene::SceneStore::load({GRAFT_SAMPLE_DIR}, options);
     if (store->scenes().size() != 1) fail("the sample folder must hold exactly one scene");
     return store->scenes().begin()->second;

@@ -196,7 +196,7 @@ const server::UploadSettings& settings() {
     auto* u = new server::UploadSettings;
     u->data_dir = sandbox().inside / "data";
     u->max_scene_bytes = 1 << 20;
-    u->store.complete_scene = [](scene::Scene& scene) { ego::compute_visible_frames(scene, ego::Params{}); };
+    u->store.complete_scene = [](const scene::Scene& scene) { return ego::compute_visible_frames(scene, ego::Params{}); };
     return u;
   }();
   return *s;
@@ -219,7 +219,7 @@ void check_refusal(int status, const std::string& text, const std::string& body)
 
 // What GET .../frames/{i}/image reads (the route's own reader).
 void serve_images(const scene::Scene& scene, const std::string& body) {
-  for (const auto& frame : scene.frames) {
+  for (const auto& frame : scene.frames()) {
     if (frame.image_path.empty()) continue;
     try {
       const std::string bytes = ego::read_frame_image(scene, frame.index).bytes;

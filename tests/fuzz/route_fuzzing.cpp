@@ -30,7 +30,7 @@ struct Server {
     uploads.data_dir = std::filesystem::temp_directory_path() / "graft-fuzz-scenes";
     uploads.max_scene_bytes = config.live.max_scene_bytes;
     uploads.store.vocabulary = std::make_shared<scene::ClassVocabulary>(config.synonyms);
-    uploads.store.complete_scene = [params = config.ego](scene::Scene& s) { ego::compute_visible_frames(s, params); };
+    uploads.store.complete_scene = [params = config.ego](const scene::Scene& s) { return ego::compute_visible_frames(s, params); };
     registry = std::make_unique<SceneRegistry>(uploads);
     context = std::make_unique<ServerContext>(ServerContext{config, *registry, metrics});
     register_all_routes(router, *context);

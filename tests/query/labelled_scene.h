@@ -11,17 +11,17 @@
 namespace graft::testing {
 
 inline scene::Scene labelled_scene(const std::string& id, std::initializer_list<const char*> labels) {
-  scene::Scene built;
-  built.id = id;
-  built.rooms.push_back({"room_0", "room", "", {}, {}, std::nullopt});
+  scene::SceneBuilder built;
+  built.id() = id;
+  built.rooms().push_back({"room_0", "room", "", {}, {}, std::nullopt});
   for (const char* label : labels) {
     scene::ObjectNode object;
     object.id = label;
     object.label = label;
-    built.objects.push_back(object);
+    built.objects().push_back(object);
   }
-  built.index(std::make_shared<const scene::ClassVocabulary>(scene::ClassVocabulary::with_default_synonyms()));
-  return built;
+  built.vocabulary() = std::make_shared<const scene::ClassVocabulary>(scene::ClassVocabulary::with_default_synonyms());
+  return built.build();
 }
 
 }  // namespace graft::testing

@@ -11,10 +11,10 @@ using namespace graft::query;
 namespace {
 
 scene::Scene make_scene() {
-  scene::Scene scene;
-  scene.id = "flat";
-  scene.rooms.push_back({"kitchen_1", "kitchen", "", {}, {}, std::nullopt});
-  scene.rooms.push_back({"living_1", "living room", "", {}, {}, std::nullopt});
+  scene::SceneBuilder scene;
+  scene.id() = "flat";
+  scene.rooms().push_back({"kitchen_1", "kitchen", "", {}, {}, std::nullopt});
+  scene.rooms().push_back({"living_1", "living room", "", {}, {}, std::nullopt});
   int next = 0;
   for (const char* label : {"chair", "chair", "sofa", "tv", "trash can", "coffee table", "side table",
                             "refrigerator", "lamp", "counter", "sink", "bed", "Kitchen_Cabinets"}) {
@@ -22,10 +22,10 @@ scene::Scene make_scene() {
     object.id = "o" + std::to_string(next++);
     object.label = label;
     object.room_id = next < 3 ? "kitchen_1" : "living_1";
-    scene.objects.push_back(object);
+    scene.objects().push_back(object);
   }
-  scene.index(std::make_shared<const scene::ClassVocabulary>(scene::ClassVocabulary::with_default_synonyms()));
-  return scene;
+  scene.vocabulary() = std::make_shared<const scene::ClassVocabulary>(scene::ClassVocabulary::with_default_synonyms());
+  return scene.build();
 }
 
 const scene::Scene& flat() {

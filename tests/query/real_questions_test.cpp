@@ -45,7 +45,7 @@ const RealData& real_data() {
         scene::ClassVocabulary::with_default_synonyms());
     for (const auto& entry : fs::directory_iterator(kVsiDir / "meta")) {
       for (auto& parsed : scene::load_scene_file(entry.path())) {
-        parsed.index(vocabulary);
+        parsed = graft::scene::with_vocabulary(parsed, vocabulary);
         loaded.scenes.emplace(parsed.id, std::move(parsed));
       }
     }
@@ -292,7 +292,7 @@ TEST(RealQuestions, TemplatesResolveEveryClassOfEveryScene) {
   size_t checked = 0;
   for (const auto& [id, scene] : real_data().scenes) {
     std::vector<std::string> labels;
-    for (const auto& [key, positions] : scene.class_index) labels.push_back(scene.objects[positions[0]].label);
+    for (const auto& [key, positions] : scene.class_index()) labels.push_back(scene.objects()[positions[0]].label);
     std::vector<std::string> questions;
     for (const auto& label : labels) {
       questions.push_back("How many " + label + "(s) are in this room?");
@@ -328,7 +328,7 @@ namespace {
 std::vector<std::string> counted_keys(const std::string& name, const std::string& label) {
   const std::string key = scene::ClassVocabulary::fold_spelling(label);
   for (const auto& [id, s] : real_data().scenes) {
-    if (!s.class_index.count(key)) continue;
+    if (!s.class_index().count(key)) continue;
     const auto parsed = parse_question("How many " + name + "(s) are in this room?", {}, s);
     return parsed.target ? parsed.target->class_keys : std::vector<std::string>{};
   }
@@ -344,7 +344,7 @@ TEST(VocabularyAudit, EveryMetaLabelNamesItself) {
   SKIP_WITHOUT_SHARED_DATA();
   int labels = 0;
   for (const auto& [id, s] : real_data().scenes) {
-    for (const auto& [key, positions] : s.class_index) {
+    for (const auto& [key, positions] : s.class_index()) {
       const auto parsed = parse_question("How many " + key + "(s) are in this room?", {}, s);
       ASSERT_TRUE(parsed.target.has_value()) << id << " " << key;
       EXPECT_EQ(parsed.target->class_keys, std::vector<std::string>{key}) << id << ": " << key;

@@ -167,7 +167,7 @@ void write_mask3d(const fs::path& dir, const Room& room, const std::string& ply)
 }
 
 void expect_room_objects(const graft::scene::Scene& scene) {
-  ASSERT_EQ(scene.objects.size(), 3u);
+  ASSERT_EQ(scene.objects().size(), 3u);
   const auto& seat = scene.get_object("chair_1");
   expect_box(seat.box, {1.5, -1, 0.45}, {0.5, 0.5, 0.9}, 0);  // the stray vertices trimmed
   expect_box(scene.get_object("cabinet_1").box, {1, 1, 0.5}, {1, 1, 1}, 0);
@@ -187,11 +187,11 @@ TEST(Detections, Mask3dThroughTheManifestFromAnAsciiPly) {
   ASSERT_TRUE(store->failures().empty()) << store->failures().front().message();
   const auto scene = store->get("scene0001_00");
   expect_room_objects(*scene);
-  EXPECT_EQ(scene->source_format, "detections.mask3d");
-  EXPECT_EQ(scene->dataset, "scannet");
-  EXPECT_EQ(scene->perception.setting, "detected");
-  EXPECT_EQ(scene->perception.detector, "mask3d");
-  const auto& p = scene->perception.parameters;
+  EXPECT_EQ(scene->source_format(), "detections.mask3d");
+  EXPECT_EQ(scene->dataset(), "scannet");
+  EXPECT_EQ(scene->perception().setting, "detected");
+  EXPECT_EQ(scene->perception().detector, "mask3d");
+  const auto& p = scene->perception().parameters;
   EXPECT_EQ(p["label_space"], "scannet20");
   EXPECT_EQ(p["score_threshold"], 0.5);
   EXPECT_EQ(p["detections"], 6);
@@ -201,15 +201,15 @@ TEST(Detections, Mask3dThroughTheManifestFromAnAsciiPly) {
   EXPECT_EQ(p["objects"], 3);
   // The room: the floor's 6 x 4 m footprint on 10 cm cells (61 x 41 cells
   // reach its edges), boxed with the whole reconstruction.
-  ASSERT_EQ(scene->rooms.size(), 1u);
-  ASSERT_TRUE(scene->rooms[0].floor_area.has_value());
-  EXPECT_NEAR(*scene->rooms[0].floor_area, 61 * 41 * 0.01, 1e-9);
-  EXPECT_EQ(scene->get_object("chair_1").room_id, scene->rooms[0].id);
+  ASSERT_EQ(scene->rooms().size(), 1u);
+  ASSERT_TRUE(scene->rooms()[0].floor_area.has_value());
+  EXPECT_NEAR(*scene->rooms()[0].floor_area, 61 * 41 * 0.01, 1e-9);
+  EXPECT_EQ(scene->get_object("chair_1").room_id, scene->rooms()[0].id);
 
   // The native document keeps the provenance.
   const auto again = graft::scene::parse_scenes(graft::scene::to_native_json(*scene), dir / "again.json");
   ASSERT_EQ(again.scenes.size(), 1u);
-  EXPECT_EQ(again.scenes[0].perception.to_json(), scene->perception.to_json());
+  EXPECT_EQ(again.scenes[0].perception().to_json(), scene->perception().to_json());
 }
 
 TEST(Detections, Mask3dFromABinaryPlyGivesTheSameBoxes) {
@@ -233,7 +233,7 @@ TEST(Detections, SettingsOfTheEntryApply) {
   const auto store = SceneStore::load({dir / "scenes.json"}, {});
   ASSERT_TRUE(store->failures().empty()) << store->failures().front().message();
   const auto scene = store->get("scene0001_00");
-  EXPECT_EQ(scene->objects.size(), 5u);
+  EXPECT_EQ(scene->objects().size(), 5u);
   EXPECT_TRUE(scene->find_object("table_1"));
   EXPECT_TRUE(scene->find_object("cabinet_3"));
   EXPECT_GT(scene->get_object("chair_1").box.extents.z(), 1.9);
@@ -273,15 +273,15 @@ TEST(Detections, Mmdet3dBoxesAsTheInferencerWritesThem) {
   const auto store = SceneStore::load({dir / "scenes.json"}, {});
   ASSERT_TRUE(store->failures().empty()) << store->failures().front().message();
   const auto scene = store->get("scene0002_00");
-  ASSERT_EQ(scene->objects.size(), 3u);  // the second chair is a duplicate, the table scores 0.3
+  ASSERT_EQ(scene->objects().size(), 3u);  // the second chair is a duplicate, the table scores 0.3
   // Bottom centre z = 0 with height 0.8: the gravity centre is at z = 0.4.
   expect_box(scene->get_object("chair_1").box, {1, 2, 0.4}, {0.6, 0.4, 0.8}, M_PI / 6);
   expect_box(scene->get_object("cabinet_1").box, {-1, 0, 1.1}, {1.0, 0.5, 2.0}, -M_PI / 2);
   // Label 13 of UniDet3D's ScanNet list is its "showercurtrain", read as "shower curtain".
   EXPECT_TRUE(scene->find_object("shower_curtain_1"));
-  EXPECT_EQ(scene->perception.detector, "mmdet3d");
-  EXPECT_EQ(scene->perception.parameters["duplicates"], 1);
-  EXPECT_FALSE(scene->rooms[0].floor_area.has_value());  // no reconstruction given
+  EXPECT_EQ(scene->perception().detector, "mmdet3d");
+  EXPECT_EQ(scene->perception().parameters["duplicates"], 1);
+  EXPECT_FALSE(scene->rooms()[0].floor_area.has_value());  // no reconstruction given
 }
 
 TEST(Detections, CustomLabelsAndTheSynonymTable) {
@@ -292,7 +292,7 @@ TEST(Detections, CustomLabelsAndTheSynonymTable) {
   const auto store = SceneStore::load({dir / "scenes.json"}, {});
   ASSERT_TRUE(store->failures().empty()) << store->failures().front().message();
   EXPECT_TRUE(store->get("s")->has_class("sofa"));  // the vocabulary's synonyms apply as to any scene
-  EXPECT_EQ(store->get("s")->perception.parameters["label_space"], "custom");
+  EXPECT_EQ(store->get("s")->perception().parameters["label_space"], "custom");
 }
 
 TEST(Detections, LabelSpacesMapTheDetectorsIds) {

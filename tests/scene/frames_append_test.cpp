@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <string>
+#include <utility>
 
 #include "scene/scene.h"
 
@@ -50,10 +51,10 @@ Scene base_scene(int frames) {
       {"frames", frames_json(0, frames)}};
   auto parsed = graft::scene::parse_scenes(doc, "flat.json");
   EXPECT_TRUE(parsed.failures.empty());
-  Scene scene = std::move(parsed.scenes.at(0));
-  scene.index(std::make_shared<const graft::scene::ClassVocabulary>());
-  scene.version = {3, "0123456789abcdef"};
-  return scene;
+  graft::scene::SceneBuilder scene(parsed.scenes.at(0));
+  scene.vocabulary() = std::make_shared<const graft::scene::ClassVocabulary>();
+  scene.version() = {3, "0123456789abcdef"};
+  return std::move(scene).build();
 }
 
 std::vector<Frame> parse(const json& frames) { return graft::scene::parse_frames(Reader(frames, "/frames")); }
@@ -99,25 +100,25 @@ TEST(ParseFrames, RefusalsNameTheValueAtFault) {
 
 TEST(WithFramesAppended, SharesTheGraphAndTheOldFramesByAddress) {
   const auto base = std::make_shared<const Scene>(base_scene(100));
-  const Frame* first_old_frame = &base->frames[0];
+  const Frame* first_old_frame = &base->frames()[0];
   const Scene next = graft::scene::with_frames_appended(*base, parse(frames_json(100, 5)));
 
-  EXPECT_EQ(next.objects.data(), base->objects.data());
-  EXPECT_EQ(next.rooms.data(), base->rooms.data());
-  EXPECT_TRUE(next.class_index.shares_storage_with(base->class_index));
-  EXPECT_TRUE(next.object_positions.shares_storage_with(base->object_positions));
-  EXPECT_TRUE(next.visible_frames.shares_storage_with(base->visible_frames));
-  ASSERT_EQ(base->frames.chunk_count(), 1u);
-  EXPECT_EQ(&next.frames.chunk(0), &base->frames.chunk(0));
-  EXPECT_EQ(&next.frames[0], first_old_frame);
+  EXPECT_EQ(next.objects().data(), base->objects().data());
+  EXPECT_EQ(next.rooms().data(), base->rooms().data());
+  EXPECT_TRUE(next.class_index().shares_storage_with(base->class_index()));
+  EXPECT_TRUE(next.object_positions().shares_storage_with(base->object_positions()));
+  EXPECT_TRUE(next.visible_frames().shares_storage_with(base->visible_frames()));
+  ASSERT_EQ(base->frames().chunk_count(), 1u);
+  EXPECT_EQ(&next.frames().chunk(0), &base->frames().chunk(0));
+  EXPECT_EQ(&next.frames()[0], first_old_frame);
 
-  ASSERT_EQ(next.frames.size(), 105u);
-  EXPECT_EQ(base->frames.size(), 100u);
-  EXPECT_EQ(next.frames[104].index, 104);
+  ASSERT_EQ(next.frames().size(), 105u);
+  EXPECT_EQ(base->frames().size(), 100u);
+  EXPECT_EQ(next.frames()[104].index, 104);
   EXPECT_EQ(next.find_frame(102)->image_path, "frames/102.jpg");
   EXPECT_EQ(base->find_frame(102), nullptr);
-  EXPECT_EQ(next.version, graft::scene::SceneVersion{});  // the registry that publishes it sets it
-  EXPECT_EQ(base->version.counter, 3u);
+  EXPECT_EQ(next.version(), graft::scene::SceneVersion{});  // the registry that publishes it sets it
+  EXPECT_EQ(base->version().counter, 3u);
   // A given visible set stays as the source gave it.
   EXPECT_EQ(next.visible_frames_of(next.get_object("bed_1")).to_vector(), std::vector<int>{0});
 }
@@ -147,25 +148,26 @@ TEST(WithFramesAppended, RefusesFramesThatDoNotFollowTheScenes) {
   built[1].index = 10;
   EXPECT_EQ(refusal([&] { graft::scene::with_frames_appended(base, built, "/body/frames"); }).first,
             "/body/frames/1/index");
-  EXPECT_EQ(base.frames.size(), 10u);  // nothing changed
+  EXPECT_EQ(base.frames().size(), 10u);  // nothing changed
 }
 
 TEST(WithFramesAppended, ACopyThatIsWrittenDetachesAndLeavesTheOriginal) {
   const Scene original = base_scene(4);
-  Scene copy = original;
-  ASSERT_EQ(copy.objects.data(), original.objects.data());
-  copy.objects[0].label = "stool";
-  copy.frames[1].image_path = "elsewhere.jpg";
-  copy.declared_counts["chair"] = 9;
-  EXPECT_NE(copy.objects.data(), original.objects.data());
-  EXPECT_EQ(original.objects[0].label, "chair");
-  EXPECT_EQ(original.frames[1].image_path, "frames/1.jpg");
+  graft::scene::SceneBuilder written(original);
+  ASSERT_EQ(std::as_const(written).objects().data(), original.objects().data());
+  written.objects()[0].label = "stool";
+  written.frames()[1].image_path = "elsewhere.jpg";
+  written.declared_counts()["chair"] = 9;
+  const Scene copy = std::move(written).build();
+  EXPECT_NE(copy.objects().data(), original.objects().data());
+  EXPECT_EQ(original.objects()[0].label, "chair");
+  EXPECT_EQ(original.frames()[1].image_path, "frames/1.jpg");
   EXPECT_EQ(original.count_of("chair"), 2);
   EXPECT_EQ(copy.count_of("chair"), 9);
-  EXPECT_EQ(copy.rooms.data(), original.rooms.data());  // the layers not written stay shared
+  EXPECT_EQ(copy.rooms().data(), original.rooms().data());  // the layers not written stay shared
   // A node of the other version is found by its id; a stranger is NotFound.
-  EXPECT_EQ(copy.position_of(original.objects[2]), 2u);
-  EXPECT_EQ(copy.visible_frames_of(original.objects[2]).to_vector(), std::vector<int>{0});
+  EXPECT_EQ(copy.position_of(original.objects()[2]), 2u);
+  EXPECT_EQ(copy.visible_frames_of(original.objects()[2]).to_vector(), std::vector<int>{0});
   graft::scene::ObjectNode stranger;
   stranger.id = "piano_1";
   EXPECT_THROW(copy.visible_frames_of(stranger), graft::Error);
@@ -180,12 +182,12 @@ TEST(WithFramesAppended, StreamingOneFrameAtATimeKeepsFewBlocks) {
     if (in_flight.size() > 4) in_flight.erase(in_flight.begin());
     json one = json::array({frame_json(i, i / 30.0)});
     current = std::make_shared<const Scene>(graft::scene::with_frames_appended(*current, parse(one)));
-    ASSERT_LE(current->frames.chunk_count(), static_cast<size_t>(std::log2(i + 1.0)) + 1) << i;
-    ASSERT_EQ(current->objects.data(), in_flight.front()->objects.data());
+    ASSERT_LE(current->frames().chunk_count(), static_cast<size_t>(std::log2(i + 1.0)) + 1) << i;
+    ASSERT_EQ(current->objects().data(), in_flight.front()->objects().data());
   }
-  ASSERT_EQ(current->frames.size(), 1801u);
-  for (size_t t = 0; t < current->frames.size(); ++t) ASSERT_EQ(current->frames[t].index, static_cast<int>(t));
-  for (const auto& old : in_flight) EXPECT_EQ(old->frames.back().index + 0u, old->frames.size() - 1);
+  ASSERT_EQ(current->frames().size(), 1801u);
+  for (size_t t = 0; t < current->frames().size(); ++t) ASSERT_EQ(current->frames()[t].index, static_cast<int>(t));
+  for (const auto& old : in_flight) EXPECT_EQ(old->frames().back().index + 0u, old->frames().size() - 1);
 }
 
 }  // namespace

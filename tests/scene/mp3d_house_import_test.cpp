@@ -33,21 +33,21 @@ TEST(Mp3dHouseImport, RealHouseFile) {
   const auto store = SceneStore::load({graft::testing::scenegraphs_dir()}, {});
   EXPECT_TRUE(store->failures().empty()) << store->failures().front().message();
   const auto scene = store->get("example_mp3d_scene");
-  EXPECT_EQ(scene->source_format, "mp3d.house");
-  EXPECT_EQ(scene->objects.size(), 187u);
-  ASSERT_EQ(scene->rooms.size(), 10u);
-  ASSERT_EQ(scene->floors.size(), 1u);
-  ASSERT_TRUE(scene->building.has_value());
-  EXPECT_TRUE(scene->frames.empty());  // this house file lists no I records
+  EXPECT_EQ(scene->source_format(), "mp3d.house");
+  EXPECT_EQ(scene->objects().size(), 187u);
+  ASSERT_EQ(scene->rooms().size(), 10u);
+  ASSERT_EQ(scene->floors().size(), 1u);
+  ASSERT_TRUE(scene->building().has_value());
+  EXPECT_TRUE(scene->frames().empty());  // this house file lists no I records
 
   // Region codes: R 0 is 'b', R 1 'a', R 9 'k'.
-  EXPECT_EQ(scene->rooms[0].label, "bedroom");
-  EXPECT_EQ(scene->rooms[1].label, "bathroom");
-  EXPECT_EQ(scene->rooms[9].label, "kitchen");
-  for (const auto& room : scene->rooms) EXPECT_EQ(room.floor_id, "level_0");
+  EXPECT_EQ(scene->rooms()[0].label, "bedroom");
+  EXPECT_EQ(scene->rooms()[1].label, "bathroom");
+  EXPECT_EQ(scene->rooms()[9].label, "kitchen");
+  for (const auto& room : scene->rooms()) EXPECT_EQ(room.floor_id, "level_0");
 
   // The bathroom's floor is an 8-vertex polygon of 8.50 m^2 inside a 12.32 m^2 box.
-  const auto& bathroom = scene->rooms[1];
+  const auto& bathroom = scene->rooms()[1];
   EXPECT_EQ(bathroom.polygon.size(), 8u);
   ASSERT_TRUE(bathroom.floor_area.has_value());
   EXPECT_NEAR(*bathroom.floor_area, 8.5027, 1e-3);
@@ -68,7 +68,7 @@ TEST(Mp3dHouseImport, RealHouseFile) {
   EXPECT_EQ(object(*scene, "object_2").label, "room divider");
   EXPECT_EQ(object(*scene, "object_2").attributes["mpcat40"], "misc");
   const auto mpcat40_cushions =
-      std::count_if(scene->objects.begin(), scene->objects.end(),
+      std::count_if(scene->objects().begin(), scene->objects().end(),
                     [](const auto& o) { return o.attributes["mpcat40"] == "cushion"; });
   EXPECT_EQ(mpcat40_cushions, 16);
 }
@@ -102,11 +102,11 @@ fs::path write_house(const graft::testing::TempDir& dir, const std::string& text
 TEST(Mp3dHouseImport, HandMadeHouseConventions) {
   graft::testing::TempDir dir;
   const Scene scene = graft::scene::load_scene_file(write_house(dir, kHandMadeHouse)).front();
-  EXPECT_EQ(scene.id, "test_house");
-  ASSERT_EQ(scene.rooms.size(), 1u);
-  EXPECT_EQ(scene.rooms[0].label, "kitchen");
+  EXPECT_EQ(scene.id(), "test_house");
+  ASSERT_EQ(scene.rooms().size(), 1u);
+  EXPECT_EQ(scene.rooms()[0].label, "kitchen");
   // The floor polygon is 2 m x 2 m although the region's box is 4 m x 4 m.
-  EXPECT_NEAR(*scene.rooms[0].floor_area, 4.0, 1e-12);
+  EXPECT_NEAR(*scene.rooms()[0].floor_area, 4.0, 1e-12);
 
   // Radii are half-extents; the axes are the box's first two columns.
   const auto& table = scene.get_object("object_0");
@@ -116,8 +116,8 @@ TEST(Mp3dHouseImport, HandMadeHouseConventions) {
   EXPECT_TRUE(table.box.axes().col(0).isApprox(Vec3(0.6, 0.8, 0), 1e-12));
   EXPECT_TRUE(table.box.axes().col(2).isApprox(Vec3(0, 0, 1), 1e-12));
 
-  ASSERT_EQ(scene.frames.size(), 1u);
-  const auto& camera = scene.frames[0].camera;
+  ASSERT_EQ(scene.frames().size(), 1u);
+  const auto& camera = scene.frames()[0].camera;
   EXPECT_TRUE(camera.center.isApprox(Vec3(1, 2, 1.5), 1e-12));
   EXPECT_TRUE(camera.optical_axis().isApprox(Vec3(1, 0, 0), 1e-12));
   EXPECT_EQ(camera.width, 640);

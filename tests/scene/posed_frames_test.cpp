@@ -163,12 +163,12 @@ TEST(SceneManifest, AttachesFramesAndSandboxesImagesInTheFramesFolder) {
   const auto store = SceneStore::load({dir / "scenes.json"}, {});
   EXPECT_TRUE(store->failures().empty());
   const auto with_frames = store->get("scene0011_00");
-  EXPECT_EQ(with_frames->source_format, "vsibench.meta");
-  ASSERT_EQ(with_frames->frames.size(), 2u);
-  expect_level_camera_along_x(with_frames->frames[0], Vec3(1, 2, 1.5));
+  EXPECT_EQ(with_frames->source_format(), "vsibench.meta");
+  ASSERT_EQ(with_frames->frames().size(), 2u);
+  expect_level_camera_along_x(with_frames->frames()[0], Vec3(1, 2, 1.5));
   EXPECT_TRUE(with_frames->resolve_inside("color/0.jpg").has_value());
   EXPECT_FALSE(with_frames->resolve_inside("../../meta/scannet_meta_info_val.json").has_value());
-  EXPECT_TRUE(store->get("scene0012_00")->frames.empty());  // listed, no frames: loads as before
+  EXPECT_TRUE(store->get("scene0012_00")->frames().empty());  // listed, no frames: loads as before
 }
 
 TEST(SceneManifest, BadEntriesAreListedAndTheRestLoads) {
@@ -235,7 +235,7 @@ TEST(SceneManifest, PathsStayInsideTheManifestsFolder) {
   const auto widened = SceneStore::load({dir / "root" / "wide.json"}, wide);
   EXPECT_TRUE(widened->failures().empty()) << widened->failures().front().message();
   ASSERT_TRUE(widened->find("scene0011_00"));
-  EXPECT_EQ(widened->get("scene0011_00")->frames.size(), 2u);
+  EXPECT_EQ(widened->get("scene0011_00")->frames().size(), 2u);
   // Still nothing outside scenes_root itself.
   write(dir / "root" / "wider.json", R"({"format": "graft.manifest/1", "scenes": ["../../meta.json"]})");
   const auto wider = SceneStore::load({dir / "root" / "wider.json"}, wide);

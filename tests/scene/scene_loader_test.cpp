@@ -81,20 +81,20 @@ TEST_F(LoaderTest, LoadsEveryLayerOfAValidScene) {
   const auto scenes = load_scene_file(write("flat.json", valid_scene()));
   ASSERT_EQ(scenes.size(), 1u);
   const auto& s = scenes[0];
-  EXPECT_EQ(s.id, "flat");
-  ASSERT_TRUE(s.building.has_value());
-  EXPECT_EQ(s.floors.size(), 1u);
-  ASSERT_EQ(s.rooms.size(), 2u);
-  EXPECT_EQ(s.rooms[0].polygon.size(), 4u);
-  ASSERT_EQ(s.objects.size(), 3u);
-  EXPECT_EQ(s.objects[0].attributes["color"], "red");
-  EXPECT_TRUE(s.objects[2].visible_frames_given);
-  EXPECT_FALSE(s.objects[0].visible_frames_given);
-  ASSERT_EQ(s.frames.size(), 2u);
-  EXPECT_EQ(s.frames[0].image_path, "frames/0.jpg");
-  EXPECT_DOUBLE_EQ(s.frames[1].camera.center.y(), -2.5);
+  EXPECT_EQ(s.id(), "flat");
+  ASSERT_TRUE(s.building().has_value());
+  EXPECT_EQ(s.floors().size(), 1u);
+  ASSERT_EQ(s.rooms().size(), 2u);
+  EXPECT_EQ(s.rooms()[0].polygon.size(), 4u);
+  ASSERT_EQ(s.objects().size(), 3u);
+  EXPECT_EQ(s.objects()[0].attributes["color"], "red");
+  EXPECT_TRUE(s.objects()[2].visible_frames_given);
+  EXPECT_FALSE(s.objects()[0].visible_frames_given);
+  ASSERT_EQ(s.frames().size(), 2u);
+  EXPECT_EQ(s.frames()[0].image_path, "frames/0.jpg");
+  EXPECT_DOUBLE_EQ(s.frames()[1].camera.center.y(), -2.5);
   // Optical axis is the rotation's third column: here world +y.
-  EXPECT_NEAR(s.frames[0].camera.optical_axis().y(), 1.0, 1e-12);
+  EXPECT_NEAR(s.frames()[0].camera.optical_axis().y(), 1.0, 1e-12);
 }
 
 // The export against the input document, value by value (every leaf, by JSON
@@ -134,11 +134,11 @@ TEST_F(LoaderTest, NativeJsonRoundTrips) {
 TEST_F(LoaderTest, IndexesClassesAndLabelsInstances) {
   auto scenes = load_scene_file(write("flat.json", valid_scene()));
   auto& s = scenes[0];
-  s.index(std::make_shared<graft::scene::ClassVocabulary>(
+  s = graft::scene::with_vocabulary(s, std::make_shared<graft::scene::ClassVocabulary>(
       graft::scene::ClassVocabulary::with_default_synonyms()));
   EXPECT_EQ(s.instances_of("CHAIRS").size(), 2u);  // "chair" and "Chairs" fold together
-  EXPECT_EQ(s.instance_label(s.objects[1]), "Chairs#2");
-  EXPECT_EQ(s.instance_label(s.objects[2]), "bed");
+  EXPECT_EQ(s.instance_label(s.objects()[1]), "Chairs#2");
+  EXPECT_EQ(s.instance_label(s.objects()[2]), "bed");
   EXPECT_EQ(s.single_instance("bed").id, "bed_1");
   EXPECT_EQ(s.single_instance("chair_2").id, "chair_2");
   try {
@@ -166,8 +166,8 @@ TEST_F(LoaderTest, LooksUpEveryLayerById) {
   EXPECT_TRUE(s.has_floor("f0"));
   EXPECT_EQ(s.find_floor("f0")->building_id, "b0");
   EXPECT_EQ(s.get_room("bedroom").label, "bedroom");
-  EXPECT_EQ(s.find_room("kitchen"), &s.rooms[0]);
-  EXPECT_EQ(s.find_object("bed_1"), &s.objects[2]);
+  EXPECT_EQ(s.find_room("kitchen"), &s.rooms()[0]);
+  EXPECT_EQ(s.find_object("bed_1"), &s.objects()[2]);
   EXPECT_EQ(s.get_object("chair_2").label, "Chairs");
   // An id of one layer is not a node of another.
   EXPECT_FALSE(s.has_room("chair_1"));
@@ -192,7 +192,7 @@ TEST_F(LoaderTest, NormalisesSmallQuaternionDrift) {
   json doc = valid_scene();
   doc["objects"][0]["box"]["rotation"] = {1.0004, 0, 0, 0};
   const auto scenes = load_scene_file(write("drift.json", doc));
-  EXPECT_NEAR(scenes[0].objects[0].box.world_from_box.norm(), 1.0, 1e-12);
+  EXPECT_NEAR(scenes[0].objects()[0].box.world_from_box.norm(), 1.0, 1e-12);
 }
 
 struct BadCase {
@@ -390,15 +390,17 @@ TEST_F(LoaderTest, CompletionHookRunsAndItsFailureIsListed) {
   other["scene_id"] = "third";
   write("third.json", other);
   graft::scene::StoreOptions options;
-  options.complete_scene = [](graft::scene::Scene& scene) {
-    if (scene.id == "second") throw std::runtime_error("cannot complete");
-    if (scene.id == "third") throw std::bad_alloc();
-    scene.visible_frames[0] = {1};
+  options.complete_scene = [](const graft::scene::Scene& scene) {
+    if (scene.id() == "second") throw std::runtime_error("cannot complete");
+    if (scene.id() == "third") throw std::bad_alloc();
+    graft::SharedVector<graft::scene::VisibleFrames> sets = scene.visible_frames();
+    sets[0] = {1};
+    return sets;
   };
   const auto store = SceneStore::load({temp_.path()}, options);
   ASSERT_EQ(store->scenes().size(), 1u);
   const auto flat = store->get("flat");
-  EXPECT_EQ(flat->visible_frames_of(flat->objects[0]).to_vector(), std::vector<int>({1}));
+  EXPECT_EQ(flat->visible_frames_of(flat->objects()[0]).to_vector(), std::vector<int>({1}));
   ASSERT_EQ(store->failures().size(), 2u);
   EXPECT_EQ(store->failures()[0].problem, "cannot complete");
   EXPECT_NE(store->failures()[1].file.find("third.json"), std::string::npos);
@@ -415,8 +417,9 @@ TEST(SceneFiles, ResolveInsideRefusesPathsOutsideTheSceneFolder) {
   std::ofstream(root / "scene" / "frames" / "0.jpg") << "x";
   std::ofstream(root / "secret.txt") << "y";
   fs::create_symlink(root / "secret.txt", root / "scene" / "frames" / "link.jpg");
-  graft::scene::Scene scene;
-  scene.base_dir = root / "scene";
+  graft::scene::SceneBuilder draft;
+  draft.base_dir() = root / "scene";
+  const graft::scene::Scene scene = std::move(draft).build();
   EXPECT_TRUE(scene.resolve_inside("frames/0.jpg").has_value());
   EXPECT_TRUE(scene.resolve_inside("./frames/../frames/0.jpg").has_value());
   EXPECT_FALSE(scene.resolve_inside("../secret.txt").has_value());

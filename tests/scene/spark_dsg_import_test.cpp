@@ -33,14 +33,14 @@ TEST(SparkDsgImport, RealHydraApartmentGraph) {
   const auto scenes = graft::scene::load_scene_file(kGraph);
   ASSERT_EQ(scenes.size(), 1u);
   const Scene& scene = scenes[0];
-  EXPECT_EQ(scene.id, "apartment_dsg");
-  EXPECT_EQ(scene.source_format, "spark_dsg.json");
-  EXPECT_EQ(scene.objects.size(), 7u);
-  ASSERT_EQ(scene.rooms.size(), 1u);
-  EXPECT_EQ(scene.rooms[0].id, "R0");
-  ASSERT_TRUE(scene.building.has_value());
-  EXPECT_EQ(scene.building->id, "B0");
-  EXPECT_EQ(scene.frames.size(), 102u);  // the agent poses; the 185 places are not objects
+  EXPECT_EQ(scene.id(), "apartment_dsg");
+  EXPECT_EQ(scene.source_format(), "spark_dsg.json");
+  EXPECT_EQ(scene.objects().size(), 7u);
+  ASSERT_EQ(scene.rooms().size(), 1u);
+  EXPECT_EQ(scene.rooms()[0].id, "R0");
+  ASSERT_TRUE(scene.building().has_value());
+  EXPECT_EQ(scene.building()->id, "B0");
+  EXPECT_EQ(scene.frames().size(), 102u);  // the agent poses; the 185 places are not objects
 
   // Every object box is the file's min/max, named by its unnamed label, held
   // by the room through its place, with an estimated (not given) normal.
@@ -50,7 +50,7 @@ TEST(SparkDsgImport, RealHydraApartmentGraph) {
     const auto& box = node["attributes"]["bounding_box"];
     const auto label = node["attributes"]["semantic_label"].get<int>();
     const graft::scene::ObjectNode* object = nullptr;
-    for (const auto& o : scene.objects) {
+    for (const auto& o : scene.objects()) {
       if (o.attributes["name"] == node["attributes"]["name"]) object = &o;
     }
     ASSERT_NE(object, nullptr) << node["attributes"]["name"];
@@ -65,15 +65,15 @@ TEST(SparkDsgImport, RealHydraApartmentGraph) {
   }
   EXPECT_EQ(checked, 7u);
 
-  for (size_t i = 1; i < scene.frames.size(); ++i) {
-    EXPECT_LT(scene.frames[i - 1].timestamp, scene.frames[i].timestamp);
-    EXPECT_EQ(scene.frames[i].index, static_cast<int>(i));
-    EXPECT_TRUE(scene.frames[i].image_path.empty());
+  for (size_t i = 1; i < scene.frames().size(); ++i) {
+    EXPECT_LT(scene.frames()[i - 1].timestamp, scene.frames()[i].timestamp);
+    EXPECT_EQ(scene.frames()[i].index, static_cast<int>(i));
+    EXPECT_TRUE(scene.frames()[i].image_path.empty());
   }
   // The earliest agent (timestamp 3.64791 s): its position is the camera centre.
-  EXPECT_NEAR(scene.frames[0].timestamp, 3.64791, 1e-9);
-  EXPECT_NEAR(scene.frames[0].camera.center.x(), -16.04391, 1e-9);
-  EXPECT_NEAR(scene.frames[0].camera.center.z(), 2.461393, 1e-9);
+  EXPECT_NEAR(scene.frames()[0].timestamp, 3.64791, 1e-9);
+  EXPECT_NEAR(scene.frames()[0].camera.center.x(), -16.04391, 1e-9);
+  EXPECT_NEAR(scene.frames()[0].camera.center.z(), 2.461393, 1e-9);
 }
 
 TEST(SparkDsgImport, LabelSpaceFileBesideTheGraphNamesLabels) {
@@ -85,9 +85,9 @@ TEST(SparkDsgImport, LabelSpaceFileBesideTheGraphNamesLabels) {
   const auto store = SceneStore::load({dir.path()}, {});
   EXPECT_TRUE(store->failures().empty());  // the label-space file is not a scene
   const auto scene = store->get("apartment");
-  EXPECT_EQ(scene->rooms[0].label, "living room");
+  EXPECT_EQ(scene->rooms()[0].label, "living room");
   size_t chairs = 0, unnamed = 0;
-  for (const auto& object : scene->objects) {
+  for (const auto& object : scene->objects()) {
     if (object.attributes["semantic_label"] == 5) {
       EXPECT_EQ(object.label, "chair");
       ++chairs;
@@ -133,12 +133,12 @@ TEST(SparkDsgImport, NewerFormatOrientedBoxesMetadataLabelsAndBodyFrame) {
   graft::testing::TempDir dir;
   write(dir / "flat.json", newer_graph());
   const Scene scene = graft::scene::load_scene_file(dir / "flat.json").front();
-  ASSERT_EQ(scene.objects.size(), 1u);
-  const auto& sofa = scene.objects[0];
+  ASSERT_EQ(scene.objects().size(), 1u);
+  const auto& sofa = scene.objects()[0];
   EXPECT_EQ(sofa.id, "O0");
   EXPECT_EQ(sofa.label, "sofa");
   EXPECT_EQ(sofa.room_id, "R1");  // a direct room-object edge
-  EXPECT_EQ(scene.rooms[0].label, "kitchen");
+  EXPECT_EQ(scene.rooms()[0].label, "kitchen");
   // OBB yawed 90 degrees: its 2 m side runs along world y.
   EXPECT_NEAR(std::abs(sofa.box.axes().col(0).y()), 1.0, 1e-6);
   EXPECT_NEAR(sofa.box.extents.x(), 2.0, 1e-12);
@@ -147,17 +147,17 @@ TEST(SparkDsgImport, NewerFormatOrientedBoxesMetadataLabelsAndBodyFrame) {
   // Frames in timestamp order; the body looks along its x axis (ROS body
   // frame), so identity looks along world +x and the yawed one along +y, with
   // the image's "down" (OpenCV y) along world -z.
-  ASSERT_EQ(scene.frames.size(), 2u);
-  EXPECT_DOUBLE_EQ(scene.frames[0].timestamp, 1.0);
-  EXPECT_TRUE(scene.frames[0].camera.optical_axis().isApprox(graft::scene::Vec3::UnitX(), 1e-9));
-  EXPECT_TRUE(scene.frames[1].camera.optical_axis().isApprox(graft::scene::Vec3::UnitY(), 1e-6));
-  EXPECT_TRUE(scene.frames[0].camera.world_from_cam_rotation.col(1).isApprox(-graft::scene::Vec3::UnitZ(), 1e-9));
-  EXPECT_TRUE(scene.frames[0].camera.world_from_cam_rotation.col(0).isApprox(-graft::scene::Vec3::UnitY(), 1e-9));
+  ASSERT_EQ(scene.frames().size(), 2u);
+  EXPECT_DOUBLE_EQ(scene.frames()[0].timestamp, 1.0);
+  EXPECT_TRUE(scene.frames()[0].camera.optical_axis().isApprox(graft::scene::Vec3::UnitX(), 1e-9));
+  EXPECT_TRUE(scene.frames()[1].camera.optical_axis().isApprox(graft::scene::Vec3::UnitY(), 1e-6));
+  EXPECT_TRUE(scene.frames()[0].camera.world_from_cam_rotation.col(1).isApprox(-graft::scene::Vec3::UnitZ(), 1e-9));
+  EXPECT_TRUE(scene.frames()[0].camera.world_from_cam_rotation.col(0).isApprox(-graft::scene::Vec3::UnitY(), 1e-9));
   // A point 2 m ahead of the first camera lands at the image centre.
-  const auto pixel = scene.frames[0].camera.project({2, 0, 1.5});
+  const auto pixel = scene.frames()[0].camera.project({2, 0, 1.5});
   ASSERT_TRUE(pixel.has_value());
-  EXPECT_NEAR(pixel->x(), scene.frames[0].camera.cx, 1e-9);
-  EXPECT_NEAR(pixel->y(), scene.frames[0].camera.cy, 1e-9);
+  EXPECT_NEAR(pixel->x(), scene.frames()[0].camera.cx, 1e-9);
+  EXPECT_NEAR(pixel->y(), scene.frames()[0].camera.cy, 1e-9);
 }
 
 TEST(SparkDsgImport, BadGraphIsListedWithItsJsonPointer) {

@@ -24,13 +24,13 @@ graft::scene::Scene import_one(const json& object_bbox) {
   EXPECT_TRUE(parsed.failures.empty()) << (parsed.failures.empty() ? "" : parsed.failures[0].message());
   EXPECT_EQ(parsed.scenes.size(), 1u);
   graft::scene::Scene scene = parsed.scenes.at(0);
-  scene.index(nullptr);
+  scene = graft::scene::with_vocabulary(scene, nullptr);
   return scene;
 }
 
 std::vector<std::string> ids_of(const graft::scene::Scene& scene) {
   std::vector<std::string> ids;
-  for (const auto& object : scene.objects) ids.push_back(object.id);
+  for (const auto& object : scene.objects()) ids.push_back(object.id);
   return ids;
 }
 
@@ -45,7 +45,7 @@ TEST(VsiBenchClasses, SpellingsDifferingInCaseAreOneClassWithUniqueIds) {
   ASSERT_EQ(ids.size(), 6u);
   EXPECT_EQ(std::set<std::string>(ids.begin(), ids.end()).size(), ids.size()) << "ids repeat";
   std::set<std::string> chair_ids;
-  for (const auto& object : scene.objects) {
+  for (const auto& object : scene.objects()) {
     if (object.class_key == "chair") chair_ids.insert(object.id);
   }
   EXPECT_EQ(chair_ids, (std::set<std::string>{"chair_1", "chair_2", "chair_3", "chair_4", "chair_5"}));
@@ -76,6 +76,6 @@ TEST(VsiBenchClasses, ManyRepeatsOfManyBoxes) {
   for (int i = 0; i < 4000; ++i) boxes.push_back(box(0.01 * i, 0.02 * i, 0.001 * i));
   for (int i = 0; i < 4000; ++i) boxes.push_back(box(0.01 * i, 0.02 * i, 0.001 * i));
   const graft::scene::Scene scene = import_one({{"chair", boxes}});
-  ASSERT_EQ(scene.objects.size(), 4000u);
-  EXPECT_EQ(scene.objects.back().id, "chair_4000");
+  ASSERT_EQ(scene.objects().size(), 4000u);
+  EXPECT_EQ(scene.objects().back().id, "chair_4000");
 }

@@ -23,12 +23,12 @@ TEST(VsiBenchImport, LoadsAll288Scenes) {
   EXPECT_TRUE(store->failures().empty());
   EXPECT_EQ(store->scenes().size(), 288u);
   const auto arkit = store->get("41069025");
-  EXPECT_EQ(arkit->source_format, "vsibench.meta");
-  EXPECT_EQ(arkit->dataset, "arkitscenes");
+  EXPECT_EQ(arkit->source_format(), "vsibench.meta");
+  EXPECT_EQ(arkit->dataset(), "arkitscenes");
   const auto scannet = store->get("scene0207_02");
-  ASSERT_EQ(scannet->rooms.size(), 1u);
-  ASSERT_TRUE(scannet->rooms[0].floor_area.has_value());
-  for (const auto& object : scannet->objects) EXPECT_EQ(object.room_id, "room_0");
+  ASSERT_EQ(scannet->rooms().size(), 1u);
+  ASSERT_TRUE(scannet->rooms()[0].floor_area.has_value());
+  for (const auto& object : scannet->objects()) EXPECT_EQ(object.room_id, "room_0");
 }
 
 // The meta file lists each box's axis-aligned min/max: our rotation (the
@@ -42,16 +42,16 @@ TEST(VsiBenchImport, BoxAxesFollowTheRowsAreAxesConvention) {
   size_t checked = 0;
   for (const auto& scene : scenes) {
     std::map<std::string, int> seen;
-    for (const auto& object : scene.objects) {
-      const auto& box_json = raw[scene.id]["object_bbox"][object.label][seen[object.label]++];
+    for (const auto& object : scene.objects()) {
+      const auto& box_json = raw[scene.id()]["object_bbox"][object.label][seen[object.label]++];
       Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
       for (const auto& c : object.box.corners()) {
         lo = lo.cwiseMin(c);
         hi = hi.cwiseMax(c);
       }
       for (int k = 0; k < 3; ++k) {
-        ASSERT_NEAR(lo[k], box_json["min"][k].get<double>(), 1e-6) << scene.id << " " << object.id;
-        ASSERT_NEAR(hi[k], box_json["max"][k].get<double>(), 1e-6) << scene.id << " " << object.id;
+        ASSERT_NEAR(lo[k], box_json["min"][k].get<double>(), 1e-6) << scene.id() << " " << object.id;
+        ASSERT_NEAR(hi[k], box_json["max"][k].get<double>(), 1e-6) << scene.id() << " " << object.id;
       }
       ++checked;
     }
@@ -66,7 +66,7 @@ TEST(VsiBenchImport, UsesDeclaredCountsAndFloorArea) {
   const auto raw = nlohmann::json::parse(in);
   const auto store = graft::scene::SceneStore::load({file}, {});
   for (const auto& [id, scene] : store->scenes()) {
-    EXPECT_DOUBLE_EQ(*scene->rooms[0].floor_area, raw[id]["room_size"].get<double>());
+    EXPECT_DOUBLE_EQ(*scene->rooms()[0].floor_area, raw[id]["room_size"].get<double>());
     for (const auto& [label, count] : raw[id]["object_counts"].items()) {
       EXPECT_EQ(scene->count_of(graft::scene::ClassVocabulary::fold_spelling(label)),
                 count.get<int>())

@@ -53,26 +53,25 @@ struct Layout {
 Scene random_scene(std::mt19937& rng, int chairs, int tables, const Layout& layout) {
   std::uniform_real_distribution<double> place(0, layout.floor_side), size(0.05, 1.5), angle(-M_PI, M_PI),
       unit(-1, 1);
-  Scene scene;
-  scene.id = "random";
+  SceneBuilder scene;
+  scene.id() = "random";
   const auto add = [&](const std::string& label, int i) {
     ObjectNode object;
     object.label = label;
     object.id = label + "_" + std::to_string(i + 1);
     if (layout.stacked_copies && i > 0 && i % 3 == 0) {
-      object.box = scene.objects.back().box;  // the same box as the one before
+      object.box = scene.objects().back().box;  // the same box as the one before
     } else {
       object.box.center = {place(rng), place(rng), place(rng) * 0.2};
       object.box.extents = {size(rng), size(rng), size(rng)};
       const Vec3 axis = layout.tilted ? Vec3(unit(rng), unit(rng), unit(rng)).normalized() : Vec3::UnitZ();
       object.box.world_from_box = Eigen::Quaterniond(Eigen::AngleAxisd(angle(rng), axis));
     }
-    scene.objects.push_back(std::move(object));
+    scene.objects().push_back(std::move(object));
   };
   for (int i = 0; i < chairs; ++i) add("chair", i);
   for (int i = 0; i < tables; ++i) add("table", i);
-  scene.index(nullptr);
-  return scene;
+  return scene.build();
 }
 
 void expect_same(const graft::tools::DistanceResult& got, const graft::tools::DistanceResult& want,

@@ -31,9 +31,9 @@ inline scene::ObjectNode make_object(const std::string& id, const std::string& l
 //   chair_1 beside the table (x gap 0.3), chair_2 far away, chair_3 rotated 45 deg
 //   tv (label "TV"), trash can (label "Trash_Can"), a cup on the table (touching).
 inline scene::Scene kitchen_scene() {
-  scene::Scene s;
-  s.id = "test_kitchen";
-  s.source_format = "graft.scene/1";
+  scene::SceneBuilder s;
+  s.id() = "test_kitchen";
+  s.source_format() = "graft.scene/1";
 
   scene::RoomNode kitchen;
   kitchen.id = "kitchen";
@@ -41,35 +41,35 @@ inline scene::Scene kitchen_scene() {
   kitchen.box.center = {2, 2.5, 1.3};
   kitchen.box.extents = {4, 5, 2.6};
   kitchen.polygon = {{0, 0}, {4, 0}, {4, 5}, {1, 5}, {1, 4}, {0, 4}};  // 4 x 5 less a 1 x 1 corner
-  s.rooms.push_back(kitchen);
+  s.rooms().push_back(kitchen);
   scene::RoomNode hall;
   hall.id = "hall";
   hall.label = "hall";
   hall.box.center = {5.5, 1.5, 1.25};
   hall.box.extents = {3, 3, 2.5};
-  s.rooms.push_back(hall);
+  s.rooms().push_back(hall);
   scene::RoomNode attic;
   attic.id = "attic";
   attic.label = "attic";
   attic.box.center = {2, 2, 4};
   attic.box.extents = {4, 4, 1.5};
   attic.floor_area = 12.5;
-  s.rooms.push_back(attic);
+  s.rooms().push_back(attic);
 
-  s.objects.push_back(make_object("table_1", "table", {2, 2, 0.375}, {1.6, 0.9, 0.75}));
-  s.objects.push_back(make_object("sofa_1", "sofa", {2, 4.45, 0.4}, {2.0, 0.9, 0.8}));
+  s.objects().push_back(make_object("table_1", "table", {2, 2, 0.375}, {1.6, 0.9, 0.75}));
+  s.objects().push_back(make_object("sofa_1", "sofa", {2, 4.45, 0.4}, {2.0, 0.9, 0.8}));
   // Table spans x in [1.2, 2.8]; chair_1 spans x in [3.1, 3.6]: 0.3 m apart.
-  s.objects.push_back(make_object("chair_1", "chair", {3.35, 2, 0.45}, {0.5, 0.5, 0.9}));
-  s.objects.push_back(make_object("chair_2", "chair", {0.5, 0.5, 0.45}, {0.5, 0.5, 0.9}));
-  s.objects.push_back(make_object("chair_3", "chair", {5.5, 1.5, 0.45}, {0.5, 0.5, 0.9}, 45.0, "hall"));
-  s.objects.push_back(make_object("tv_1", "TV", {3.9, 4.0, 1.2}, {0.1, 1.2, 0.7}));
-  s.objects.push_back(make_object("bin_1", "Trash_Can", {0.3, 3.5, 0.3}, {0.3, 0.3, 0.6}));
+  s.objects().push_back(make_object("chair_1", "chair", {3.35, 2, 0.45}, {0.5, 0.5, 0.9}));
+  s.objects().push_back(make_object("chair_2", "chair", {0.5, 0.5, 0.45}, {0.5, 0.5, 0.9}));
+  s.objects().push_back(make_object("chair_3", "chair", {5.5, 1.5, 0.45}, {0.5, 0.5, 0.9}, 45.0, "hall"));
+  s.objects().push_back(make_object("tv_1", "TV", {3.9, 4.0, 1.2}, {0.1, 1.2, 0.7}));
+  s.objects().push_back(make_object("bin_1", "Trash_Can", {0.3, 3.5, 0.3}, {0.3, 0.3, 0.6}));
   // The cup stands on the table top (z = 0.75): touching, distance 0.
-  s.objects.push_back(make_object("cup_1", "cup", {2.2, 2.1, 0.8}, {0.08, 0.08, 0.1}));
-  s.declared_counts["cup"] = 4;  // a source may declare more than it has boxes for
-  s.index(std::make_shared<const scene::ClassVocabulary>(
-      scene::ClassVocabulary::with_default_synonyms()));
-  return s;
+  s.objects().push_back(make_object("cup_1", "cup", {2.2, 2.1, 0.8}, {0.08, 0.08, 0.1}));
+  s.declared_counts()["cup"] = 4;  // a source may declare more than it has boxes for
+  s.vocabulary() = std::make_shared<const scene::ClassVocabulary>(
+      scene::ClassVocabulary::with_default_synonyms());
+  return s.build();
 }
 
 // Runs f and returns the graft::Error it throws; fails the test otherwise.

@@ -1,6 +1,8 @@
 // The five tools on a hand-built scene with known answers, and every error.
 #include <gtest/gtest.h>
 
+#include <utility>
+
 #include "test_scene.h"
 #include "tools/tools.h"
 
@@ -164,8 +166,11 @@ TEST_F(ToolsTest, RoomErrors) {
   const Error unknown = error_of([&] { room(scene, std::string("garage")); });
   EXPECT_EQ(unknown.kind(), ErrorKind::NotFound);
   EXPECT_EQ(unknown.details()["rooms"], nlohmann::json({"kitchen", "hall", "attic"}));
-  scene.rooms.clear();
-  EXPECT_EQ(error_of([&] { room(scene, std::nullopt); }).kind(), ErrorKind::NotFound);
+  scene::SceneBuilder roomless(scene);
+  roomless.rooms().clear();
+  for (auto& object : roomless.objects()) object.room_id.clear();
+  const scene::Scene without_rooms = std::move(roomless).build();
+  EXPECT_EQ(error_of([&] { room(without_rooms, std::nullopt); }).kind(), ErrorKind::NotFound);
 }
 
 }  // namespace

@@ -60,8 +60,8 @@ TEST(VsiBenchTools, MetricQuestionsScoreAsRequired) {
   std::map<std::string, scene::Scene> scenes;
   for (const auto& entry : fs::directory_iterator(kVsiBench / "meta")) {
     for (scene::Scene& s : scene::load_scene_file(entry.path())) {
-      s.index(vocabulary);
-      scenes.emplace(s.id, std::move(s));
+      s = graft::scene::with_vocabulary(s, vocabulary);
+      scenes.emplace(s.id(), std::move(s));
     }
   }
   ASSERT_EQ(scenes.size(), 288u);
