@@ -15,6 +15,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using graft::scene::Scene;
+using graft::scene::SceneBuilder;
 using graft::scene::SceneStore;
 
 const fs::path kMetaDir = fs::path(GRAFT_SHARED_DIR) / "data" / "vsibench" / "meta";

@@ -13,6 +13,7 @@ using graft::answer::AnswerResult;
 using graft::answer::Orchestrator;
 using graft::scene::ObjectNode;
 using graft::scene::Scene;
+using graft::scene::SceneBuilder;
 
 ObjectNode object(const std::string& id, const std::string& label, double x, double y,
                   const graft::geometry::Vec3& extents = {1.0, 1.0, 1.0}) {

@@ -46,7 +46,7 @@ const RealData& real_data() {
     for (const auto& entry : fs::directory_iterator(kVsiDir / "meta")) {
       for (auto& parsed : scene::load_scene_file(entry.path())) {
         parsed = graft::scene::with_vocabulary(parsed, vocabulary);
-        loaded.scenes.emplace(parsed.id, std::move(parsed));
+        loaded.scenes.emplace(parsed.id(), std::move(parsed));
       }
     }
     return loaded;

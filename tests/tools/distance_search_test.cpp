@@ -12,6 +12,7 @@ namespace {
 using graft::geometry::Vec3;
 using graft::scene::ObjectNode;
 using graft::scene::Scene;
+using graft::scene::SceneBuilder;
 
 // The exhaustive search (the tool before branch and bound): every pair, sorted
 // by centre gap minus bounding-sphere radii, the first strictly best kept.
