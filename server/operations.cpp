@@ -197,7 +197,7 @@ OperationReply OperationReply::json(nlohmann::json body, int status) {
 
 OperationReply OperationReply::scene_json(const scene::Scene& scene, nlohmann::json body, int status) {
   OperationReply reply = json(std::move(body), status);
-  reply.scene_version = scene.version.text();
+  reply.scene_version = scene.version().text();
   reply.body["scene_version"] = reply.scene_version;
   return reply;
 }
@@ -207,7 +207,7 @@ OperationReply OperationReply::content(std::string bytes, std::string content_ty
   reply.kind = Kind::Bytes;
   reply.bytes = std::move(bytes);
   reply.content_type = std::move(content_type);
-  if (scene) reply.scene_version = scene->version.text();
+  if (scene) reply.scene_version = scene->version().text();
   return reply;
 }
 

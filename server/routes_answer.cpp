@@ -48,7 +48,7 @@ OperationHandler handlers::answer(const ServerContext& context,
     const scene::ScenePtr scene = context.scene(body.field("scene_id").nonempty_string());
     const answer::AnswerResult result = orchestrator->answer(*scene, request);
     nlohmann::json out = result.to_json(request.include_evidence);
-    out["scene_id"] = scene->id;
+    out["scene_id"] = scene->id();
     return OperationReply::scene_json(*scene, std::move(out));
   };
 }

@@ -18,7 +18,7 @@ OperationReply view_reply(const OperationCall& call, const scene::Scene& scene, 
   if (call.accepts("image/png")) return OperationReply::content(std::move(png), "image/png", &scene);
   body["image"]["media_type"] = "image/png";
   body["image"]["base64"] = base64_encode(png);
-  body["scene_id"] = scene.id;
+  body["scene_id"] = scene.id();
   return OperationReply::scene_json(scene, std::move(body));
 }
 

@@ -43,11 +43,11 @@ const std::vector<std::string_view>& chat_field_names() {
 std::string model_name(const std::string& scene_id) { return std::string(kModelPrefix) + scene_id; }
 
 json model_object(const scene::Scene& scene, std::time_t created) {
-  return {{"id", model_name(scene.id)},
+  return {{"id", model_name(scene.id())},
           {"object", "model"},
           {"created", created},
           {"owned_by", "graft"},
-          {"graft", {{"scene_id", scene.id}, {"scene_version", scene.version.text()}}}};
+          {"graft", {{"scene_id", scene.id()}, {"scene_version", scene.version().text()}}}};
 }
 
 // The scene a model name names.
@@ -203,7 +203,7 @@ OperationHandler handlers::get_model(const ServerContext& context) {
   return [&context](const OperationCall& call) {
     const scene::ScenePtr scene = context.scene(call.param("scene_id"));
     OperationReply reply = OperationReply::json(model_object(*scene, kStarted));
-    reply.scene_version = scene->version.text();
+    reply.scene_version = scene->version().text();
     return reply;
   };
 }
@@ -225,10 +225,10 @@ OperationHandler handlers::chat_completions(const ServerContext& context,
     }
 
     json graft = result.to_json(chat.answer.include_evidence);
-    graft["scene_id"] = scene->id;
-    graft["scene_version"] = scene->version.text();
+    graft["scene_id"] = scene->id();
+    graft["scene_version"] = scene->version().text();
     const std::string content = content_of(result);
-    const std::string model = model_name(scene->id);
+    const std::string model = model_name(scene->id());
     if (chat.stream) {
       OperationReply reply = OperationReply::content(
           chunk_stream(completion_head(request_id, "chat.completion.chunk", model), content, std::move(graft),
@@ -245,7 +245,7 @@ OperationHandler handlers::chat_completions(const ServerContext& context,
     completion["usage"] = usage_of(result);
     completion["graft"] = std::move(graft);
     OperationReply reply = OperationReply::json(std::move(completion));
-    reply.scene_version = scene->version.text();
+    reply.scene_version = scene->version().text();
     return reply;
   };
 }

@@ -17,7 +17,7 @@ OperationHandler handlers::run_tool(const ServerContext& context) {
     const std::string& tool = call.param("tool");
     // Assigned key by key: a braced initializer list would deep-copy the result.
     nlohmann::json body = nlohmann::json::object();
-    body["scene_id"] = scene->id;
+    body["scene_id"] = scene->id();
     body["tool"] = tool;
     body["result"] = tools::run_tool(*scene, tool, call.arguments());
     return OperationReply::scene_json(*scene, std::move(body));
