@@ -10,6 +10,7 @@
 #include <random>
 
 #include "query/query.h"
+#include "wire/wire.h"
 
 namespace {
 
@@ -81,7 +82,7 @@ BENCHMARK(BM_ParseAppearanceOrder);
 void BM_ParseAllRealQuestionsToJson(benchmark::State& state) {
   for (auto _ : state) {
     for (const auto& q : workload().questions) {
-      benchmark::DoNotOptimize(query::parse_question(q.text, q.options, *q.scene).to_json());
+      benchmark::DoNotOptimize(wire::to_json(query::parse_question(q.text, q.options, *q.scene)));
     }
   }
   state.counters["questions"] = static_cast<double>(workload().questions.size());

@@ -10,6 +10,7 @@
 
 #include "scene/scene.h"
 #include "tools/tools.h"
+#include "wire/wire.h"
 
 namespace {
 
@@ -132,7 +133,7 @@ void BM_RoomTool(benchmark::State& state) {
 // The path the server takes: JSON arguments validated, the tool run, JSON built.
 void BM_RunToolDistanceJson(benchmark::State& state) {
   over(state, class_pairs(), [](const Call& c) {
-    return graft::tools::run_tool(*c.scene, "distance", {{"class_a", c.a}, {"class_b", c.b}});
+    return graft::wire::run_tool(*c.scene, "distance", {{"class_a", c.a}, {"class_b", c.b}});
   });
 }
 

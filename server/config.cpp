@@ -14,6 +14,7 @@
 #include "host_check.h"
 #include "mllm/dialect.h"
 #include "scene_store_redis.h"
+#include "wire/wire.h"
 
 namespace graft::server {
 namespace fs = std::filesystem;
@@ -124,9 +125,9 @@ HttpSettings read_http(Section s) {
 // The ego module owns these parameters' names, types and ranges.
 ego::Params read_ego(Section s) {
   const ego::Params defaults;
-  const json_input::Reader& values = s.require_all(defaults.to_json());
+  const json_input::Reader& values = s.require_all(wire::to_json(defaults));
   s.finish();
-  return ego::Params::from_json(values, defaults);
+  return wire::read_ego_params(values, defaults);
 }
 
 // One origin's limits for json_input::parse.
@@ -255,7 +256,7 @@ Config parse_config(const json& document, const fs::path& file) {
       config.scenes_root = file.parent_path() / config.scenes_root;
     config.synonyms = root.string_map("synonyms");
     config.ego = read_ego(root.object("ego"));
-    config.bev = bev::Settings::from_json(root.module_section("bev"));
+    config.bev = wire::read_bev_settings(root.module_section("bev"));
     config.answer = answer::Budgets::from_json(root.module_section("answer"));
     config.live = read_live(root.object("live"));
     if (!config.live.data_dir.empty() && config.live.data_dir.is_relative())

@@ -116,7 +116,7 @@ struct Config {
   std::filesystem::path scenes_root;
   std::map<std::string, std::string> synonyms;  // alias -> canonical class name
   // "ego": frame-retrieval defaults (paper Table A1), checked by the ego module
-  // itself; requests override them with ego::Params::from_json(body, ego).
+  // itself; requests override them with wire::read_ego_params(body, ego).
   ego::Params ego;
   bev::Settings bev;        // "bev": checked by the BEV module
   answer::Budgets answer;   // "answer": checked by the orchestrator

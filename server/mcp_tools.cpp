@@ -1,6 +1,7 @@
 #include "mcp_tools.h"
 
 #include "tools/tools.h"
+#include "wire/wire.h"
 
 namespace graft::server {
 namespace {
@@ -33,7 +34,7 @@ json ego_params() {
 
 // `schema` with the scene_id the REST route takes in its path, required and first.
 json with_scene_id(json schema) {
-  json properties = {{"scene_id", tools::string_property("The scene, as list_scenes names it.")}};
+  json properties = {{"scene_id", wire::string_property("The scene, as list_scenes names it.")}};
   for (auto& [key, value] : schema["properties"].items()) properties[key] = value;
   json required = {"scene_id"};
   for (const auto& r : schema["required"]) required.push_back(r);
@@ -45,11 +46,11 @@ json with_scene_id(json schema) {
 std::vector<McpTool> build() {
   std::vector<McpTool> out;
   out.push_back({"list_scenes", "The loaded scenes (id, format, dataset, object, room and frame counts) and files that failed.",
-                 tools::object_schema(json::object(), json::array()), "GET", "/v1/scenes", "listScenes"});
+                 wire::object_schema(json::object(), json::array()), "GET", "/v1/scenes", "listScenes"});
   out.push_back({"describe_scene", "One scene: its rooms, and its classes with counts and instance ids.",
-                 with_scene_id(tools::object_schema(json::object(), json::array())), "GET", "/v1/scenes/{scene_id}",
+                 with_scene_id(wire::object_schema(json::object(), json::array())), "GET", "/v1/scenes/{scene_id}",
                  "getScene"});
-  for (const json& definition : tools::tool_definitions()) {
+  for (const json& definition : wire::tool_definitions()) {
     const json& function = definition["function"];
     const std::string name = function["name"];
     std::string operation = "run" + name;
@@ -61,9 +62,9 @@ std::vector<McpTool> build() {
       {"bev_relative_direction",
        "A heading-aligned bird's-eye view for 'standing by A, facing B, where is C?': the PNG (the observer at "
        "the centre, facing up), its key, and the direction read from the geometry.",
-       with_scene_id(tools::object_schema({{"standing", tools::string_property("Where the observer stands (class or object id).")},
-                                    {"facing", tools::string_property("What the observer faces.")},
-                                    {"target", tools::string_property("The object asked about.")},
+       with_scene_id(wire::object_schema({{"standing", wire::string_property("Where the observer stands (class or object id).")},
+                                    {"facing", wire::string_property("What the observer faces.")},
+                                    {"target", wire::string_property("The object asked about.")},
                                     {"classes", strings("Further classes to draw.")},
                                     {"width", canvas_side("width")},
                                     {"height", canvas_side("height")}},
@@ -73,11 +74,11 @@ std::vector<McpTool> build() {
       {"bev_route",
        "A route bird's-eye view: start, heading, numbered landmarks in walking order and the target, with the "
        "turn at each landmark read from the geometry.",
-       with_scene_id(tools::object_schema({{"start", tools::string_property("Where the walk begins.")},
-                                    {"facing", tools::string_property("What the walker faces (or has at its back).")},
+       with_scene_id(wire::object_schema({{"start", wire::string_property("Where the walk begins.")},
+                                    {"facing", wire::string_property("What the walker faces (or has at its back).")},
                                     {"facing_mode", {{"type", "string"}, {"enum", {"toward", "back_to"}}}},
                                     {"waypoints", strings("Landmarks in walking order.")},
-                                    {"target", tools::string_property("Where the walk ends.")},
+                                    {"target", wire::string_property("Where the walk ends.")},
                                     {"width", canvas_side("width")},
                                     {"height", canvas_side("height")}},
                                    {"start", "facing", "target"})),
@@ -85,14 +86,14 @@ std::vector<McpTool> build() {
   out.push_back({"rank_frames",
                  "The scene's posed frames that best show the objects (by the geometric visibility score), each "
                  "with every score term; give exactly one of classes and object_ids.",
-                 with_scene_id(tools::object_schema({{"classes", strings("Classes whose instances are the targets.")},
+                 with_scene_id(wire::object_schema({{"classes", strings("Classes whose instances are the targets.")},
                                               {"object_ids", strings("Objects that are the targets.")},
                                               {"k", {{"type", "integer"}, {"minimum", 1}}},
                                               {"params", ego_params()}},
                                              json::array())),
                  "POST", "/v1/scenes/{scene_id}/frames/rank", "rankFrames"});
   out.push_back({"appearance_order", "The order in which the classes first appear along the camera's walk.",
-                 with_scene_id(tools::object_schema({{"classes", strings("The classes to order.", true)},
+                 with_scene_id(wire::object_schema({{"classes", strings("The classes to order.", true)},
                                               {"params", ego_params()}},
                                              {"classes"})),
                  "POST", "/v1/scenes/{scene_id}/appearance-order", "appearanceOrder"});
@@ -100,8 +101,8 @@ std::vector<McpTool> build() {
       {"answer",
        "A spatial question about the scene answered end to end: routed to one module (tools, BEV or frames), "
        "answered by the deterministic rules or the configured model, with the evidence.",
-       tools::object_schema({{"scene_id", tools::string_property("The scene, as list_scenes names it.")},
-                      {"question", tools::string_property("The question.")},
+       wire::object_schema({{"scene_id", wire::string_property("The scene, as list_scenes names it.")},
+                      {"question", wire::string_property("The question.")},
                       {"options", {{"type", "array"}, {"maxItems", 26}, {"items", {{"type", "string"}, {"minLength", 1}}}}},
                       {"backbone", {{"type", "string"}, {"enum", {"rules", "mllm"}}}},
                       {"routing", {{"type", "string"}, {"enum", {"rules", "model"}}}},

@@ -5,6 +5,7 @@
 #include "common/base64.h"
 #include "common/json_input.h"
 #include "routes.h"
+#include "wire/wire.h"
 
 namespace graft::server {
 using nlohmann::json;
@@ -41,18 +42,18 @@ void register_bev_routes(Router& router, const ServerContext& context) {
               [&context, limits, canvas](const RouteRequest& req, httplib::Response& res) {
                 const scene::ScenePtr scene = context.scene(req.param("scene_id"));
                 const json json_body = req.json_object();
-                const auto request = bev::RelativeDirectionRequest::from_json(Reader(json_body), canvas);
+                const auto request = wire::read_relative_direction_request(Reader(json_body), canvas);
                 const bev::RelativeDirectionResult result = bev::render_relative_direction(*scene, request, limits);
-                send_view(req, res, *scene, result.image, bev::to_json(result));
+                send_view(req, res, *scene, result.image, wire::to_json(result));
               });
 
   router.post("/v1/scenes/{scene_id}/bev/route",
               [&context, limits, canvas](const RouteRequest& req, httplib::Response& res) {
                 const scene::ScenePtr scene = context.scene(req.param("scene_id"));
                 const json json_body = req.json_object();
-                const auto request = bev::RouteRequest::from_json(Reader(json_body), canvas);
+                const auto request = wire::read_route_request(Reader(json_body), canvas);
                 const bev::RouteResult result = bev::render_route(*scene, request, limits);
-                send_view(req, res, *scene, result.image, bev::to_json(result));
+                send_view(req, res, *scene, result.image, wire::to_json(result));
               });
 }
 

@@ -6,6 +6,7 @@
 #include "common/json_input.h"
 #include "ego/ego.h"
 #include "routes.h"
+#include "wire/wire.h"
 
 namespace graft::server {
 namespace {
@@ -42,7 +43,7 @@ int frame_index(const std::string& text) {
 void register_ego_routes(Router& router, const ServerContext& context) {
   router.get("/v1/scenes/{scene_id}/frames", [&context](const RouteRequest& req, httplib::Response& res) {
     const scene::ScenePtr scene = context.scene(req.param("scene_id"));
-    send_scene_json(res, *scene, ego::frames_page(*scene, query_long(req, "offset", 0), query_long(req, "limit", 100)));
+    send_scene_json(res, *scene, wire::frames_page(*scene, query_long(req, "offset", 0), query_long(req, "limit", 100)));
   });
 
   router.get("/v1/scenes/{scene_id}/frames/{index}/image",
@@ -70,9 +71,9 @@ void register_ego_routes(Router& router, const ServerContext& context) {
     body.allow_only({"classes", "object_ids", "k", "params"});
     const auto targets = ego::resolve_targets(*scene, body.optional_nonempty_strings("classes"),
                                               body.optional_nonempty_strings("object_ids"));
-    const auto ranking = ego::rank_frames(*scene, targets, ego::Params::from_request(body, context.config.ego),
+    const auto ranking = ego::rank_frames(*scene, targets, wire::read_ego_request_params(body, context.config.ego),
                                           context.config.answer.max_frame_scores);
-    send_scene_json(res, *scene, ego::to_json(*scene, ranking));
+    send_scene_json(res, *scene, wire::to_json(*scene, ranking));
   });
 
   router.post("/v1/scenes/{scene_id}/appearance-order",
@@ -82,9 +83,9 @@ void register_ego_routes(Router& router, const ServerContext& context) {
                 const Reader body(json_body);
                 body.allow_only({"classes", "params"});
                 const auto order = ego::appearance_order(*scene, body.optional_nonempty_strings("classes"),
-                                                         ego::Params::from_request(body, context.config.ego),
+                                                         wire::read_ego_request_params(body, context.config.ego),
                                                          context.config.answer.max_frame_scores);
-                send_scene_json(res, *scene, ego::to_json(*scene, order));
+                send_scene_json(res, *scene, wire::to_json(*scene, order));
               });
 }
 

@@ -1,12 +1,13 @@
 // GET /v1/tools and POST /v1/scenes/{scene_id}/tools/{tool}: the five symbolic tools.
 #include "routes.h"
 #include "tools/tools.h"
+#include "wire/wire.h"
 
 namespace graft::server {
 
 void register_tool_routes(Router& router, const ServerContext& context) {
   // The definitions never change while the server runs: build the body once.
-  router.get("/v1/tools", [body = nlohmann::json{{"tools", tools::tool_definitions()}}](
+  router.get("/v1/tools", [body = nlohmann::json{{"tools", wire::tool_definitions()}}](
                               const RouteRequest&, httplib::Response& res) {
     send_json(res, body);
   });
@@ -21,7 +22,7 @@ void register_tool_routes(Router& router, const ServerContext& context) {
                 nlohmann::json body = nlohmann::json::object();
                 body["scene_id"] = scene->id;
                 body["tool"] = tool;
-                body["result"] = tools::run_tool(*scene, tool, req.json_object());
+                body["result"] = wire::run_tool(*scene, tool, req.json_object());
                 send_scene_json(res, *scene, std::move(body));
               });
 }

@@ -6,6 +6,7 @@
 
 #include "bev/bev.h"
 #include "common/error.h"
+#include "wire/wire.h"
 
 namespace graft::bevsheet {
 namespace {
@@ -33,8 +34,8 @@ cv::Mat decode(const bev::Image& image) { return cv::imdecode(image.png, cv::IMR
 cv::Mat render(const scene::Scene& scene, const Cell& cell) {
   const json_input::Reader body(cell.request);
   const bev::CanvasLimits limits;
-  if (cell.view == "route") return decode(bev::render_route(scene, bev::RouteRequest::from_json(body, {}), limits).image);
-  return decode(bev::render_relative_direction(scene, bev::RelativeDirectionRequest::from_json(body, {}), limits).image);
+  if (cell.view == "route") return decode(bev::render_route(scene, wire::read_route_request(body, {}), limits).image);
+  return decode(bev::render_relative_direction(scene, wire::read_relative_direction_request(body, {}), limits).image);
 }
 
 void caption(cv::Mat& sheet, const std::string& text, int x, int y) {

@@ -20,6 +20,7 @@
 #include "common/json_input.h"
 #include "metrics/metrics.h"
 #include "metrics/scanqa_metrics.h"
+#include "wire/wire.h"
 #include "server_client.h"
 
 namespace graft::cli {
@@ -241,16 +242,16 @@ json score(const Options& o, const std::vector<json>& lines, json& legacy_report
     }
     const metrics::ScanqaReport report = metrics::score_scanqa(items);
     std::cout << report.table();
-    json fraction = report.to_json(), percent = fraction;
+    json fraction = wire::to_json(report), percent = fraction;
     for (auto& [key, value] : fraction.items()) {
       if (value.is_number_float()) value = value.get<double>() / 100;
     }
     fraction.erase("classes");
     percent.erase("classes");
-    legacy_report = report.to_json();
+    legacy_report = wire::to_json(report);
     return {{"results", {{"scanqa", prefixed_metrics(fraction)}}},
             {"results_percent", {{"scanqa", prefixed_metrics(percent)}}},
-            {"classes", report.to_json()["classes"]}};
+            {"classes", wire::to_json(report)["classes"]}};
   }
   metrics::Scoreboard board;
   // Coverage and precision count as answered what the server answered itself.
@@ -259,10 +260,10 @@ json score(const Options& o, const std::vector<json>& lines, json& legacy_report
     board.add(line["question_type"], line["score"], answered);
   }
   std::cout << board.table();
-  legacy_report = board.to_json();
-  return {{"results", {{"vsibench", prefixed_metrics(board.lmms_eval_metrics(1))}}},
-          {"results_percent", {{"vsibench", prefixed_metrics(board.lmms_eval_metrics(100))}}},
-          {"tasks", board.to_json()["tasks"]}};
+  legacy_report = wire::to_json(board);
+  return {{"results", {{"vsibench", prefixed_metrics(wire::lmms_eval_metrics(board, 1))}}},
+          {"results_percent", {{"vsibench", prefixed_metrics(wire::lmms_eval_metrics(board, 100))}}},
+          {"tasks", wire::to_json(board)["tasks"]}};
 }
 
 // The run as lmms-eval writes one: each question's document as VSI-Bench's
@@ -392,7 +393,7 @@ int run_eval(const Options& given) {
   if (!o.output.empty()) {
     results["n-samples"] = {{o.benchmark, {{"original", questions.size()}, {"effective", questions.size()}}}};
     results["config"] = config;
-    results["scoring"] = rule.to_json();
+    results["scoring"] = wire::to_json(rule);
     results["graft"] = {{"errors", errors}, {"needs_model", needs_model}, {"seconds", seconds},
                         {"asked", progress.asked()}, {"questions_per_second", rate},
                         {"unresolved_phrases", unresolved}, {"perception", perception["scenes"]}};
@@ -405,7 +406,7 @@ int run_eval(const Options& given) {
     std::cerr << "lmms-eval files: " << files.results.string() << " and " << files.samples.string() << "\n";
   }
   if (!o.report.empty()) {
-    legacy["scoring"] = rule.to_json();
+    legacy["scoring"] = wire::to_json(rule);
     legacy["backbone"] = o.backbone;
     legacy["routing"] = o.routing;
     legacy["method"] = o.method;

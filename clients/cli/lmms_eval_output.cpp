@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "metrics/metrics.h"
+#include "wire/wire.h"
 
 namespace graft::cli {
 namespace {
@@ -127,7 +128,7 @@ LmmsEvalFiles write_lmms_eval(const fs::path& dir, const LmmsEvalRun& run) {
 
   // Each aggregate rounded to 6 digits as vsibench's aggregators return it;
   // its custom aggregations have no bootstrap, so lmms-eval writes "N/A".
-  const json values = board.lmms_eval_metrics(1);
+  const json values = wire::lmms_eval_metrics(board, 1);
   ordered_json task = {{"alias", "vsibench"}};
   json higher = json::object();
   ordered_json metric_list = ordered_json::array();
@@ -142,7 +143,7 @@ LmmsEvalFiles write_lmms_eval(const fs::path& dir, const LmmsEvalRun& run) {
         {{"metric", name}, {"aggregation", "vsibench_aggregate_" + name}, {"higher_is_better", true}});
   }
   task["samples"] = run.samples.size();
-  const json scoring = run.rule->to_json();
+  const json scoring = wire::to_json(*run.rule);
   ordered_json results = {
       {"results", {{"vsibench", task}}},
       {"groups", json::object()},

@@ -9,6 +9,7 @@
 #include "lmms_eval_output.h"
 #include "metrics/metrics.h"
 #include "metrics/scanqa_metrics.h"
+#include "wire/wire.h"
 
 namespace graft::cli {
 namespace {
@@ -61,7 +62,7 @@ json score_scanqa_files(const std::vector<std::string>& gold, const Predictions&
   }
   const metrics::ScanqaReport report = metrics::score_scanqa(items);
   std::cout << report.table();
-  return {{"scores", report.to_json()},
+  return {{"scores", wire::to_json(report)},
           {"notes", {{"METEOR", kMeteorNote}, {"F-value", kFValueNote}, {"EM-R", kEmRNote}}},
           {"questions", report.all.questions},
           {"missing", missing},
@@ -87,9 +88,9 @@ json score_vsibench_files(const std::vector<std::string>& gold, const Prediction
     }
   }
   std::cout << board.table();
-  return {{"scores", board.to_json()},
-          {"results", {{"vsibench", board.lmms_eval_metrics(1)}}},
-          {"results_percent", {{"vsibench", board.lmms_eval_metrics(100)}}},
+  return {{"scores", wire::to_json(board)},
+          {"results", {{"vsibench", wire::lmms_eval_metrics(board, 1)}}},
+          {"results_percent", {{"vsibench", wire::lmms_eval_metrics(board, 100)}}},
           {"questions", board.questions()},
           {"missing", missing},
           {"unmatched", unmatched(predictions, asked)}};
@@ -115,7 +116,7 @@ int run_score(const Options& o) {
   json out = o.benchmark == "scanqa" ? score_scanqa_files(gold, predictions)
                                      : score_vsibench_files(gold, predictions, rule, run);
   out["benchmark"] = o.benchmark;
-  out["scoring"] = rule.to_json();
+  out["scoring"] = wire::to_json(rule);
   out["predictions"] = o.positional[0];
   out["gold"] = gold;
   if (out["missing"].get<int>() > 0) {

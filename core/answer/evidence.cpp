@@ -7,6 +7,7 @@
 #include "common/json_input.h"
 #include "ego/ego.h"
 #include "tools/tools.h"
+#include "wire/wire.h"
 
 namespace graft::answer::detail {
 namespace {
@@ -20,14 +21,14 @@ ModelImage png_image(const bev::Image& image) {
 }
 
 Evidence bev_relative_direction(const scene::Scene& scene, const ModuleCall& call, const Settings& s) {
-  const auto request = bev::RelativeDirectionRequest::from_json(Reader(call.arguments), s.bev.canvas);
+  const auto request = wire::read_relative_direction_request(Reader(call.arguments), s.bev.canvas);
   auto result = bev::render_relative_direction(scene, request, s.bev.limits);
   std::vector<ModelImage> images{png_image(result.image)};
   return {Module::Bev, call, std::move(result), std::move(images)};
 }
 
 Evidence bev_route(const scene::Scene& scene, const ModuleCall& call, const Settings& s) {
-  const auto request = bev::RouteRequest::from_json(Reader(call.arguments), s.bev.canvas);
+  const auto request = wire::read_route_request(Reader(call.arguments), s.bev.canvas);
   auto result = bev::render_route(scene, request, s.bev.limits);
   std::vector<ModelImage> images{png_image(result.image)};
   return {Module::Bev, call, std::move(result), std::move(images)};
@@ -38,7 +39,7 @@ Evidence ego_frames(const scene::Scene& scene, const ModuleCall& call, const Set
   const Reader args(call.arguments);
   const auto targets = ego::resolve_targets(scene, args.optional_nonempty_strings("classes"),
                                             args.optional_nonempty_strings("object_ids"));
-  EgoFrames frames{ego::rank_frames(scene, targets, ego::Params::from_request(args, s.ego), s.budgets.max_frame_scores), {}};
+  EgoFrames frames{ego::rank_frames(scene, targets, wire::read_ego_request_params(args, s.ego), s.budgets.max_frame_scores), {}};
   std::vector<ModelImage> read;
   for (const auto& ranked : frames.ranking.frames) {
     if (auto image = images(scene, scene.frames[ranked.position])) {
@@ -52,7 +53,7 @@ Evidence ego_frames(const scene::Scene& scene, const ModuleCall& call, const Set
 Evidence appearance(const scene::Scene& scene, const ModuleCall& call, const Settings& s) {
   const Reader args(call.arguments);
   return {Module::Ego, call,
-          ego::appearance_order(scene, args.optional_nonempty_strings("classes"), ego::Params::from_request(args, s.ego)),
+          ego::appearance_order(scene, args.optional_nonempty_strings("classes"), wire::read_ego_request_params(args, s.ego)),
           {}};
 }
 
@@ -88,11 +89,11 @@ std::string serialized_graph_text(const scene::Scene& scene) {
 struct ResultJson {
   const scene::Scene& scene;
   json operator()(const Refusal& r) const { return {{"error", r.error}}; }
-  json operator()(const tools::ToolResult& r) const { return tools::to_json(r); }
-  json operator()(const bev::RelativeDirectionResult& r) const { return bev::to_json(r); }
-  json operator()(const bev::RouteResult& r) const { return bev::to_json(r); }
-  json operator()(const EgoFrames& r) const { return ego::to_json(scene, r.ranking); }
-  json operator()(const ego::AppearanceOrder& r) const { return ego::to_json(scene, r); }
+  json operator()(const tools::ToolResult& r) const { return wire::to_json(r); }
+  json operator()(const bev::RelativeDirectionResult& r) const { return wire::to_json(r); }
+  json operator()(const bev::RouteResult& r) const { return wire::to_json(r); }
+  json operator()(const EgoFrames& r) const { return wire::to_json(scene, r.ranking); }
+  json operator()(const ego::AppearanceOrder& r) const { return wire::to_json(scene, r); }
   json operator()(const SerializedGraph& r) const { return {{"objects", r.objects}}; }
   json operator()(const VideoFrames& r) const { return {{"frames", r.frames}}; }
 };
@@ -100,7 +101,7 @@ struct ResultJson {
 }  // namespace
 
 json module_call_definitions() {
-  json defs = tools::tool_definitions();
+  json defs = wire::tool_definitions();
   auto function = [](const char* name, const char* description, json properties,
                      std::vector<std::string> required) {
     return json{{"type", "function"},
@@ -148,7 +149,7 @@ Evidence execute(const scene::Scene& scene, const ModuleCall& call, const Settin
   if (call.name == "bev_route") return bev_route(scene, call, settings);
   if (call.name == "ego_frames") return ego_frames(scene, call, settings, images);
   if (call.name == "appearance_order") return appearance(scene, call, settings);
-  return {Module::Tools, call, tools::call_tool(scene, call.name, call.arguments), {}};  // NotFound for unknown names
+  return {Module::Tools, call, wire::call_tool(scene, call.name, call.arguments), {}};  // NotFound for unknown names
 }
 
 Evidence serialized_graph_evidence(const scene::Scene& scene) {
@@ -180,7 +181,7 @@ json result_json(const scene::Scene& scene, const Evidence& evidence) {
 
 std::string evidence_text(const scene::Scene& scene, const Evidence& evidence) {
   if (const auto* tool = evidence.as<tools::ToolResult>()) {
-    return "Result of the geometric tool '" + evidence.call.name + "': " + tools::to_json(*tool).dump();
+    return "Result of the geometric tool '" + evidence.call.name + "': " + wire::to_json(*tool).dump();
   }
   if (const auto* direction = evidence.as<bev::RelativeDirectionResult>()) return direction->prompt;
   if (const auto* route = evidence.as<bev::RouteResult>()) return route->prompt;

@@ -5,6 +5,7 @@
 #include "answer/module_call.h"
 #include "common/json_input.h"
 #include "ego/ego.h"
+#include "wire/wire.h"
 
 namespace graft::answer {
 namespace {
@@ -303,7 +304,7 @@ AnswerResult Orchestrator::answer(const scene::Scene& scene, const AnswerRequest
   result.evidence = {{"call", {{"name", evidence.call.name}, {"arguments", evidence.call.arguments}}},
                      {"result", detail::result_json(scene, evidence)},
                      {"images", evidence.images.size()},
-                     {"question", parsed.to_json()}};
+                     {"question", wire::to_json(parsed)}};
 
   double model_ms = gathered.model_ms;
   if (modes.backbone == BackboneKind::Rules) {

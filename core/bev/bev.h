@@ -8,11 +8,9 @@
 
 #include <array>
 #include <cstdint>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include "common/json_input.h"
 #include "common/route_vocabulary.h"
 #include "geometry/geometry.h"
 #include "scene/scene.h"
@@ -85,10 +83,6 @@ struct CanvasSize {
 struct Settings {
   CanvasSize canvas;    // "width", "height": at most the limits
   CanvasLimits limits;  // "max_width", "max_height": in [1, 16384]
-  // Every key required, no others; a wrong type or range throws
-  // json_input::InputError with its pointer.
-  static Settings from_json(const json_input::Reader& section);
-  nlohmann::json to_json() const;
 };
 
 // ---------------------------------------------------------------- A1 -----
@@ -102,12 +96,6 @@ struct RelativeDirectionRequest {
   // kEveryClass every object.
   std::vector<std::string> classes;
   int width = 640, height = 480;
-
-  // The one reading of a JSON request, for the HTTP route and the
-  // orchestrator's module call alike: unknown fields, wrong types and empty
-  // names throw json_input::InputError with their pointer (the caller makes it
-  // a 400 for a client, a 502 for a model).
-  static RelativeDirectionRequest from_json(const json_input::Reader& body, const CanvasSize& canvas);
 };
 
 // VSI-Bench answers for one angle: hard splits the circle into quadrants,
@@ -151,10 +139,6 @@ struct RouteRequest {
   std::vector<std::string> waypoints;  // in walking order
   std::string target;
   int width = 640, height = 480;
-
-  // As RelativeDirectionRequest::from_json; "facing_mode" is "toward"
-  // (default) or "back_to".
-  static RouteRequest from_json(const json_input::Reader& body, const CanvasSize& canvas);
 };
 
 // Signed angle in degrees, CCW positive: |angle| >= 135 back, > 0 left, else right.
@@ -209,10 +193,5 @@ struct RouteResult {
 // a scene without objects 400.
 RouteResult render_route(const scene::Scene& scene, const RouteRequest& request,
                          const CanvasLimits& limits);
-
-// JSON views of the results without the image bytes (the caller adds them
-// as base64 or serves them bare).
-nlohmann::json to_json(const RelativeDirectionResult& result);
-nlohmann::json to_json(const RouteResult& result);
 
 }  // namespace graft::bev

@@ -1,4 +1,4 @@
-add_library(graft_ego score.cpp retrieval.cpp frames.cpp json.cpp)
+add_library(graft_ego score.cpp retrieval.cpp frames.cpp)
 target_link_libraries(graft_ego PUBLIC graft_scene)
 # The score is compiled for several instruction sets (score.cpp); none may
 # fuse a multiply and an add, so every machine ranks with the same rounding.

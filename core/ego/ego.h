@@ -6,7 +6,6 @@
 
 #include <cstddef>
 #include <filesystem>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,15 +33,6 @@ struct Params {
   // Throws json_input::InputError at `pointer`/<name> (where these parameters
   // came from) when a value is out of range.
   void validate(const std::string& pointer = "/params") const;
-  // `base` with the keys of `overrides` replaced (the JSON object a request
-  // sends as "params"; null means none); unknown keys, wrong types and
-  // out-of-range values throw json_input::InputError with their pointer.
-  static Params from_json(const json_input::Reader& overrides, const Params& base);
-  // A request body's "params" over `base`, then its top-level "k" (in
-  // [1, 1000000]; checked against the frame count where frames are ranked):
-  // the one reading of the HTTP routes and of the orchestrator's module calls.
-  static Params from_request(const json_input::Reader& body, const Params& base);
-  nlohmann::json to_json() const;
 };
 
 // One object in one frame: every quantity of Eq. (1)-(5).
@@ -136,11 +126,9 @@ void compute_visible_frames(scene::Scene& scene, const Params& params);
 // such an object. Touches no node: the graph stays shared with older versions.
 void extend_visible_frames(scene::Scene& scene, size_t first_new_position, const Params& params);
 
-// Frame metadata (index, timestamp, pose, intrinsics, image) for frames
-// [offset, offset + limit). Throws InvalidRequest for a scene without frames,
-// a negative offset or a limit outside [1, kMaxFramesPage] (bounded replies).
-constexpr long kMaxFramesPage = 1000;
-nlohmann::json frames_page(const scene::Scene& scene, long offset, long limit);
+// InvalidRequest naming the scene when it has no posed frames (what frame
+// retrieval, appearance order and frame pages need).
+void require_frames(const scene::Scene& scene);
 
 // The image file of a frame, through Scene::resolve_inside (symlinks resolved,
 // never outside the scene file's folder). Throws NotFound for an unknown frame,
@@ -159,9 +147,5 @@ struct FrameImage {
   std::string content_type;
 };
 FrameImage read_frame_image(const scene::Scene& scene, int frame_index);
-
-nlohmann::json to_json(const ViewScore& view);
-nlohmann::json to_json(const scene::Scene& scene, const Ranking& ranking);
-nlohmann::json to_json(const scene::Scene& scene, const AppearanceOrder& order);
 
 }  // namespace graft::ego

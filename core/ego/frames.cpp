@@ -1,16 +1,13 @@
-// Frame metadata pages and safe resolution of frame image files.
+// Safe resolution and reading of frame image files.
 #include <algorithm>
 #include <fstream>
 #include <iterator>
 
 #include "ego/ego.h"
-#include "ego/score_internal.h"
 
 namespace graft::ego {
 
 namespace fs = std::filesystem;
-
-namespace detail {
 
 void require_frames(const scene::Scene& scene) {
   if (scene.frames.empty()) {
@@ -20,30 +17,8 @@ void require_frames(const scene::Scene& scene) {
   }
 }
 
-}  // namespace detail
-
-nlohmann::json frames_page(const scene::Scene& scene, long offset, long limit) {
-  detail::require_frames(scene);
-  if (offset < 0) throw Error(ErrorKind::InvalidRequest, "query parameter 'offset' must be >= 0", {{"parameter", "offset"}});
-  if (limit < 1 || limit > kMaxFramesPage) {
-    throw Error(ErrorKind::InvalidRequest, "query parameter 'limit' must be in [1, " + std::to_string(kMaxFramesPage) + "]",
-                {{"parameter", "limit"}});
-  }
-  const size_t total = scene.frames.size();
-  const size_t begin = std::min(total, static_cast<size_t>(offset));
-  const size_t end = begin + std::min(total - begin, static_cast<size_t>(limit));
-  // The frames' JSON is the native format's, so a client reads one encoding.
-  scene::Scene page;
-  page.id = scene.id;
-  page.frames = std::vector<scene::Frame>(scene.frames.begin() + static_cast<std::ptrdiff_t>(begin),
-                                         scene.frames.begin() + static_cast<std::ptrdiff_t>(end));
-  nlohmann::json frames = page.frames.empty() ? nlohmann::json::array() : scene::to_native_json(page)["frames"];
-  for (size_t i = 0; i < frames.size(); ++i) frames[i]["position"] = begin + i;
-  return {{"scene_id", scene.id}, {"total", total}, {"offset", offset}, {"limit", limit}, {"frames", frames}};
-}
-
 fs::path frame_image_file(const scene::Scene& scene, int frame_index) {
-  detail::require_frames(scene);
+  require_frames(scene);
   const scene::Frame* frame = scene.find_frame(frame_index);
   if (!frame) {
     throw Error(ErrorKind::NotFound, "scene '" + scene.id + "' has no frame " + std::to_string(frame_index),

@@ -45,7 +45,7 @@ void check_score_budget(size_t frames, size_t targets, size_t max_scores) {
 Ranking rank_frames(const scene::Scene& scene, const std::vector<const scene::ObjectNode*>& targets,
                     const Params& params, std::size_t max_scores) {
   params.validate();
-  detail::require_frames(scene);
+  require_frames(scene);
   if (targets.empty()) throw Error(ErrorKind::InvalidRequest, "no target objects to rank frames for");
   const size_t n_frames = scene.frames.size();
   check_score_budget(n_frames, targets.size(), max_scores);
@@ -109,7 +109,7 @@ AppearanceOrder appearance_order(const scene::Scene& scene, const std::vector<st
   if (classes.empty()) {
     throw Error(ErrorKind::InvalidRequest, "classes: give at least one class", {{"field", "/classes"}});
   }
-  detail::require_frames(scene);
+  require_frames(scene);
   size_t instances = 0;
   for (const auto& name : classes) instances += scene.instances_of(name).size();  // NotFound for an unknown class
   check_score_budget(scene.frames.size(), instances, max_scores);

@@ -24,41 +24,6 @@ void Params::validate(const std::string& pointer) const {
   if (k < 1) bad("k", "must be >= 1");
 }
 
-Params Params::from_json(const json_input::Reader& overrides, const Params& base) {
-  if (overrides.value().is_null()) return base;
-  overrides.allow_only({"d_min", "d_max", "cos_tau", "min_corners", "dedup_window",
-                        "visibility_threshold", "k"});
-  constexpr long long kMaxInt = std::numeric_limits<int>::max();
-  Params p = base;
-  if (auto v = overrides.optional("d_min")) p.d_min = v->number();
-  if (auto v = overrides.optional("d_max")) p.d_max = v->number();
-  if (auto v = overrides.optional("cos_tau")) p.cos_tau = v->number();
-  if (auto v = overrides.optional("min_corners")) p.min_corners = static_cast<int>(v->integer(0, 8));
-  if (auto v = overrides.optional("dedup_window")) p.dedup_window = static_cast<int>(v->integer(0, kMaxInt));
-  if (auto v = overrides.optional("visibility_threshold")) p.visibility_threshold = v->number();
-  if (auto v = overrides.optional("k")) p.k = static_cast<int>(v->integer(1, kMaxInt));
-  p.validate(overrides.pointer());
-  return p;
-}
-
-Params Params::from_request(const json_input::Reader& body, const Params& base) {
-  Params params = base;
-  if (const auto overrides = body.optional("params")) params = from_json(*overrides, base);
-  if (const auto k = body.optional("k")) params.k = static_cast<int>(k->integer(1, 1000000));
-  params.validate();
-  return params;
-}
-
-nlohmann::json Params::to_json() const {
-  return {{"d_min", d_min},
-          {"d_max", d_max},
-          {"cos_tau", cos_tau},
-          {"min_corners", min_corners},
-          {"dedup_window", dedup_window},
-          {"visibility_threshold", visibility_threshold},
-          {"k", k}};
-}
-
 namespace detail {
 namespace {
 
@@ -387,29 +352,6 @@ ViewScore score_object(const scene::Scene& scene, const scene::ObjectNode& objec
     detail::apply_listing(view, std::find(v.begin(), v.end(), frame.index) != v.end());
   }
   return view;
-}
-
-nlohmann::json to_json(const ViewScore& view) {
-  nlohmann::json out = {
-      {"visible", view.visible},
-      {"n", view.corners_in_image},
-      {"d", view.distance},
-      {"cos_angle", view.cos_angle},
-      {"gate", {{"corners", view.corners_pass}, {"depth", view.depth_pass}, {"angle", view.angle_pass},
-                {"listed", view.listed}}},
-      {"prox", view.proximity},
-      {"ctr", view.centrality},
-      {"cov", view.coverage},
-      {"score", view.score},
-  };
-  if (view.anchor_pixel) {
-    out["pixel"] = {view.anchor_pixel->x(), view.anchor_pixel->y()};
-    out["pixel_source"] = view.anchor_is_center ? "center" : "corner_centroid";
-  } else {
-    out["pixel"] = nullptr;
-    out["pixel_source"] = nullptr;
-  }
-  return out;
 }
 
 }  // namespace graft::ego

@@ -64,7 +64,4 @@ void visible_counts(const scene::Scene& scene, const std::vector<PreparedTarget>
 void visible_positions(const scene::Scene& scene, size_t first, const std::vector<PreparedTarget>& targets,
                        const Params& params, std::vector<std::vector<size_t>>& positions);
 
-// InvalidRequest naming the scene when it has no posed frames.
-void require_frames(const scene::Scene& scene);
-
 }  // namespace graft::ego::detail

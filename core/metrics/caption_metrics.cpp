@@ -311,12 +311,6 @@ MeteorScores meteor_exact_stem(const std::vector<CaptionExample>& corpus) {
   return out;
 }
 
-nlohmann::json CaptionScores::to_json() const {
-  return {{"BLEU-1", bleu[0]}, {"BLEU-2", bleu[1]}, {"BLEU-3", bleu[2]}, {"BLEU-4", bleu[3]},
-          {"METEOR", meteor},  {"ROUGE-L", rouge_l}, {"CIDEr", cider},
-          {"METEOR_stages", MeteorScores::kStages}};
-}
-
 CaptionScores caption_scores(const std::vector<RawCaption>& raw) {
   std::vector<CaptionExample> corpus;
   corpus.reserve(raw.size());

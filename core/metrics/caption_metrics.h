@@ -17,7 +17,6 @@
 #pragma once
 
 #include <array>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -78,7 +77,6 @@ std::string porter_stem(const std::string& word);
 struct CaptionScores {
   std::array<double, 4> bleu{};
   double meteor = 0, rouge_l = 0, cider = 0;
-  nlohmann::json to_json() const;  // {"BLEU-1".."BLEU-4", "METEOR", "ROUGE-L", "CIDEr", "METEOR_stages"}
 };
 struct RawCaption {
   std::string candidate;

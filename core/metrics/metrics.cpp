@@ -27,15 +27,14 @@ const std::vector<QuestionType>& question_types() {
   return types;
 }
 
-// Every question type of a task is scored alike.
+}  // namespace
+
 AnswerKind task_kind(const std::string& task) {
   for (const QuestionType& type : question_types()) {
     if (type.task == task) return type.kind;
   }
   return AnswerKind::MultipleChoice;
 }
-
-}  // namespace
 
 const QuestionType& question_type(const std::string& name) {
   for (const QuestionType& type : question_types()) {
@@ -377,34 +376,6 @@ int Scoreboard::answered() const {
   int n = 0;
   for (const auto& [type, scores] : by_type_) n += scores.answered;
   return n;
-}
-
-nlohmann::json Scoreboard::to_json() const {
-  nlohmann::json tasks_json = nlohmann::json::array();
-  for (const TaskScore& t : tasks()) {
-    nlohmann::json item = {{"task", t.task},
-                           {"score", t.score},
-                           {"questions", t.questions},
-                           {"answered", t.answered},
-                           {"coverage", t.coverage()},
-                           {"precision", t.precision ? nlohmann::json(*t.precision) : nlohmann::json(nullptr)}};
-    if (!t.variants.empty()) item["variants"] = t.variants;
-    tasks_json.push_back(item);
-  }
-  const auto all = overall();
-  return {{"tasks", tasks_json},
-          {"overall", all ? nlohmann::json(*all) : nlohmann::json(nullptr)},
-          {"questions", questions()},
-          {"answered", answered()}};
-}
-
-nlohmann::json Scoreboard::lmms_eval_metrics(double scale) const {
-  nlohmann::json out = nlohmann::json::object();
-  for (const TaskScore& t : tasks()) {
-    out[t.task + (task_kind(t.task) == AnswerKind::Numeric ? "_mra" : "_accuracy")] = t.fraction * scale;
-  }
-  if (const auto all = overall_fraction()) out["vsibench_overall"] = *all * scale;
-  return out;
 }
 
 std::string Scoreboard::table() const {

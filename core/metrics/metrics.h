@@ -9,7 +9,6 @@
 #pragma once
 
 #include <map>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -29,6 +28,9 @@ struct QuestionType {
 
 // The question types VSI-Bench uses; InvalidRequest naming the type otherwise.
 const QuestionType& question_type(const std::string& name);
+// How a task's answers are scored (every question type of a task alike);
+// multiple choice for a task the benchmark does not have.
+AnswerKind task_kind(const std::string& task);
 // The eight tasks, in the benchmark's table order.
 const std::vector<std::string>& benchmark_tasks();
 
@@ -111,14 +113,6 @@ class Scoreboard {
   int questions() const;
   int answered() const;
 
-  // {"tasks": [{"task", "score", "questions", "answered", "coverage", "precision", "variants"?}],
-  //  "overall", "questions", "answered"}
-  nlohmann::json to_json() const;
-  // The metric keys lmms-eval's vsibench task writes, each task's score as
-  // `scale` * its 0..1 value (scale 1: lmms-eval's 0-1; 100: percent):
-  // "<task>_accuracy" for multiple choice, "<task>_mra" for numeric answers,
-  // "vsibench_overall" the mean of the tasks present.
-  nlohmann::json lmms_eval_metrics(double scale) const;
   // A fixed-width text table, one row per task plus the overall row.
   std::string table() const;
 

@@ -125,27 +125,6 @@ ScanqaReport score_scanqa(const std::vector<ScanqaItem>& items) {
   return report;
 }
 
-namespace {
-
-nlohmann::json exact_scores(const ScanqaScores& s) {
-  return {{"questions", s.questions},
-          {"Top1 (EM)", s.top1_em},
-          {"Top10 (EM)", s.top10_em},
-          {"Top1 (F-value)", s.f_value},
-          {"EM-R", s.em_r}};
-}
-
-}  // namespace
-
-nlohmann::json ScanqaReport::to_json() const {
-  nlohmann::json out = captions.to_json();
-  out.update(exact_scores(all));
-  nlohmann::json classes = nlohmann::json::object();
-  for (const auto& [name, cls] : by_class) classes[name] = exact_scores(cls);
-  out["classes"] = classes;
-  return out;
-}
-
 std::string ScanqaReport::table() const {
   std::string out;
   char line[160];

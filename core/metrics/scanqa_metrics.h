@@ -11,7 +11,6 @@
 #pragma once
 
 #include <map>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -68,9 +67,6 @@ struct ScanqaReport {
   CaptionScores captions;
   std::map<std::string, ScanqaScores> by_class;  // score.py's question classes
 
-  // {"questions", "Top1 (EM)", "Top10 (EM)", "Top1 (F-value)", "EM-R",
-  //  "BLEU-1".."CIDEr", "METEOR_stages", "classes": {...}}
-  nlohmann::json to_json() const;
   std::string table() const;
 };
 

@@ -4,10 +4,6 @@
 
 namespace graft::metrics {
 
-nlohmann::json ScoringRule::to_json() const {
-  return {{"name", name}, {"version", version}, {"reference", reference}};
-}
-
 std::string ScoringRule::label() const { return name + " v" + std::to_string(version); }
 
 const std::vector<ScoringRule>& scoring_rules() {

@@ -4,7 +4,6 @@
 // its numbers would. docs/SCORING.md says what each reads and where they part.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -19,8 +18,6 @@ struct ScoringRule {
   std::string reference;  // the upstream code it reproduces: repository@commit path:function
   VsibenchRule vsibench = VsibenchRule::Reference;  // VSI-Bench rules only
 
-  // {"name", "version", "reference"}
-  nlohmann::json to_json() const;
   // "vsibench v1": how tables and messages name it.
   std::string label() const;
 };

@@ -30,7 +30,6 @@
 #pragma once
 
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -77,7 +76,6 @@ struct Mention {
   std::string picked_by;                     // the qualifier that narrowed several to one, if any
 
   bool resolved() const { return !class_keys.empty(); }
-  nlohmann::json to_json() const;
 };
 
 using route::FacingMode;
@@ -136,7 +134,6 @@ struct ParsedQuestion {
 
   // Every role mention (top level, not qualifier references), in question order.
   std::vector<const Mention*> mentions() const;
-  nlohmann::json to_json() const;
 };
 
 // Parses a question against a scene (which must have been indexed).

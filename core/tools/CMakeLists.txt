@@ -1,2 +1,2 @@
-add_library(graft_tools tools.cpp closest_pair.cpp tool_definitions.cpp)
+add_library(graft_tools tools.cpp closest_pair.cpp)
 target_link_libraries(graft_tools PUBLIC graft_scene)

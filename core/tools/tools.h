@@ -3,7 +3,6 @@
 // instances it used. Bad arguments throw graft::Error (400/404).
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <variant>
@@ -66,27 +65,8 @@ struct RoomResult {
 };
 RoomResult room(const scene::Scene& scene, const std::optional<std::string>& room_id);
 
-// The tool names, and their definitions in the OpenAI function-calling format
-// ([{"type":"function","function":{"name","description","parameters"}}]).
-const std::vector<std::string>& tool_names();
-nlohmann::json tool_definitions();
-
-// The JSON Schema pieces those definitions are built from, for other tool
-// surfaces (the MCP endpoint) to describe their arguments the same way:
-// a non-empty string, and a closed object with the given required keys.
-nlohmann::json string_property(const std::string& description);
-nlohmann::json object_schema(nlohmann::json properties, nlohmann::json required);
-
-// One tool's result, as the tool returned it.
+// One tool's result, as the tool returned it (wire::call_tool runs a tool
+// from JSON arguments; wire::to_json is its view).
 using ToolResult = std::variant<CountResult, SizeResult, DistanceResult, ProximityResult, RoomResult>;
-
-// Validates JSON arguments against the tool and runs it.
-// Unknown tool -> NotFound; wrong or missing arguments -> InvalidRequest naming the field.
-ToolResult call_tool(const scene::Scene& scene, const std::string& tool, const nlohmann::json& arguments);
-// The JSON view of a result (the tool routes' "result", a model's evidence).
-nlohmann::json to_json(const ToolResult& result);
-// to_json(call_tool(...)).
-nlohmann::json run_tool(const scene::Scene& scene, const std::string& tool,
-                        const nlohmann::json& arguments);
 
 }  // namespace graft::tools

@@ -38,7 +38,7 @@ gtest_discover_tests(eval_scanqa_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 30
 
 # graft-bev-sheet run as the real binary on the sample and VSI-Bench scenes; its cells re-rendered by the library.
 add_executable(bev_sheet_test bev_sheet_test.cpp)
-target_link_libraries(bev_sheet_test PRIVATE graft_server_test_support graft_bev opencv_core opencv_imgcodecs)
+target_link_libraries(bev_sheet_test PRIVATE graft_server_test_support graft_wire opencv_core opencv_imgcodecs)
 target_include_directories(bev_sheet_test PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(bev_sheet_test PRIVATE
   GRAFT_BEV_SHEET_BINARY="$<TARGET_FILE:graft-bev-sheet>"

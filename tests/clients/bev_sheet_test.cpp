@@ -13,6 +13,7 @@
 #include "server_process.h"
 #include "shared_data.h"
 #include "temp_dir.h"
+#include "wire/wire.h"
 
 namespace graft::testing {
 namespace {
@@ -52,8 +53,8 @@ cv::Mat render(const scene::Scene& scene, const json& cell) {
   const json_input::Reader body(cell["request"]);
   const bev::Image image =
       cell["view"] == "route"
-          ? bev::render_route(scene, bev::RouteRequest::from_json(body, {}), {}).image
-          : bev::render_relative_direction(scene, bev::RelativeDirectionRequest::from_json(body, {}), {}).image;
+          ? bev::render_route(scene, wire::read_route_request(body, {}), {}).image
+          : bev::render_relative_direction(scene, wire::read_relative_direction_request(body, {}), {}).image;
   return cv::imdecode(image.png, cv::IMREAD_COLOR);
 }
 

@@ -10,6 +10,7 @@
 
 #include "ego/ego.h"
 #include "temp_dir.h"
+#include "wire/wire.h"
 
 namespace {
 
@@ -148,7 +149,7 @@ TEST(EgoRanking, FallbackSpreadsKFramesWhenNothingIsVisible) {
     EXPECT_EQ(f.score, 0.0);
     EXPECT_FALSE(f.targets[0].depth_pass);
   }
-  const auto json = graft::ego::to_json(s, r);
+  const auto json = graft::wire::to_json(s, r);
   EXPECT_TRUE(json["fallback"].get<bool>());
   EXPECT_EQ(json["frames"][0]["index"], 120);
 }
@@ -171,7 +172,7 @@ TEST(EgoRanking, MoreVisibleTargetsBeatAHigherScore) {
   EXPECT_GT(r.frames[1].score, r.frames[0].score);  // c_t decides before s_t
   EXPECT_FALSE(r.frames[1].targets[1].visible);
   // Every score component is in the JSON, with the visible targets named.
-  const auto json = graft::ego::to_json(s, r);
+  const auto json = graft::wire::to_json(s, r);
   const auto& first = json["frames"][0];
   EXPECT_EQ(first["visible_targets"], nlohmann::json::array({"a", "b"}));
   for (const char* key : {"n", "d", "cos_angle", "prox", "ctr", "cov", "score", "pixel", "gate"})
@@ -277,9 +278,9 @@ TEST(EgoErrors, BadInputGetsTheRightStatus) {
   EXPECT_EQ(status_of([&] { graft::ego::appearance_order(s, {"piano"}, p); }), 404);
   EXPECT_EQ(status_of([&] { graft::ego::appearance_order(s, {"mug", "Mugs"}, p); }), 400);
   EXPECT_EQ(status_of([&] { graft::ego::appearance_order(empty, {"mug"}, p); }), 400);
-  EXPECT_EQ(status_of([&] { graft::ego::frames_page(empty, 0, 10); }), 400);
-  EXPECT_EQ(status_of([&] { graft::ego::frames_page(s, -1, 10); }), 400);
-  EXPECT_EQ(status_of([&] { graft::ego::frames_page(s, 0, 0); }), 400);
+  EXPECT_EQ(status_of([&] { graft::wire::frames_page(empty, 0, 10); }), 400);
+  EXPECT_EQ(status_of([&] { graft::wire::frames_page(s, -1, 10); }), 400);
+  EXPECT_EQ(status_of([&] { graft::wire::frames_page(s, 0, 0); }), 400);
   EXPECT_EQ(status_of([&] { graft::ego::frame_image_file(s, 101); }), 404);  // no such index
   try {
     graft::ego::rank_frames(empty, mug, p);
@@ -315,14 +316,14 @@ TEST(EgoFrameImages, OneReaderDecidesBytesAndContentType) {
 
 TEST(EgoFramesPage, PagesInChronologicalOrder) {
   const Scene s = walk_scene();
-  const auto page = graft::ego::frames_page(s, 58, 10);
+  const auto page = graft::wire::frames_page(s, 58, 10);
   EXPECT_EQ(page["total"], 60);
   ASSERT_EQ(page["frames"].size(), 2u);
   EXPECT_EQ(page["frames"][0]["index"], 216);
   EXPECT_EQ(page["frames"][0]["position"], 58);
   EXPECT_EQ(page["frames"][1]["intrinsics"]["fx"], 265.0);
   EXPECT_TRUE(page["frames"][1].contains("world_from_cam"));
-  EXPECT_EQ(graft::ego::frames_page(s, 60, 10)["frames"].size(), 0u);  // past the end: an empty page
+  EXPECT_EQ(graft::wire::frames_page(s, 60, 10)["frames"].size(), 0u);  // past the end: an empty page
 }
 
 TEST(EgoAppearanceOrder, OrdersByFirstVisibleFrameAndReportsTiesAndUnseen) {
@@ -352,7 +353,7 @@ TEST(EgoAppearanceOrder, OrdersByFirstVisibleFrameAndReportsTiesAndUnseen) {
   EXPECT_EQ(order.classes[3].query, "ghost");
   EXPECT_EQ(order.classes[3].rank, 0);
   EXPECT_EQ(order.never_seen, std::vector<std::string>{"ghost"});
-  const auto json = graft::ego::to_json(s, order);
+  const auto json = graft::wire::to_json(s, order);
   EXPECT_EQ(json["order"], nlohmann::json::array({"mug", "vase", "bowl"}));
   EXPECT_EQ(json["classes"][3]["seen"], false);
   // A threshold above a frame's score moves the first sighting later or removes it.

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "ego/ego.h"
+#include "wire/wire.h"
 
 namespace {
 
@@ -215,21 +216,21 @@ TEST(EgoParams, DefaultsAreTableA1) {
 
 TEST(EgoParams, OverridesReplaceOnlyTheGivenKeys) {
   const nlohmann::json overrides = {{"d_max", 6.0}, {"k", 5}};
-  const Params p = Params::from_json(graft::json_input::Reader(overrides, "/params"), Params());
+  const Params p = graft::wire::read_ego_params(graft::json_input::Reader(overrides, "/params"), Params());
   EXPECT_EQ(p.d_max, 6.0);
   EXPECT_EQ(p.k, 5);
   EXPECT_EQ(p.d_min, 0.5);
   const nlohmann::json none = nullptr;  // null means absent
-  EXPECT_EQ(Params::from_json(graft::json_input::Reader(none), p).d_max, 6.0);
+  EXPECT_EQ(graft::wire::read_ego_params(graft::json_input::Reader(none), p).d_max, 6.0);
   const nlohmann::json null_member = {{"d_max", nullptr}};
-  EXPECT_EQ(Params::from_json(graft::json_input::Reader(null_member), p).d_max, 6.0);
+  EXPECT_EQ(graft::wire::read_ego_params(graft::json_input::Reader(null_member), p).d_max, 6.0);
 }
 
 TEST(EgoParams, BadOverridesNameTheField) {
   // "<pointer>: <problem>" of the refusal, with the pointer checked to be `pointer`.
   auto message = [](const nlohmann::json& j, const std::string& pointer) {
     try {
-      Params::from_json(graft::json_input::Reader(j, "/params"), Params());
+      graft::wire::read_ego_params(graft::json_input::Reader(j, "/params"), Params());
     } catch (const graft::json_input::InputError& e) {
       EXPECT_EQ(e.pointer(), pointer) << e.what();
       return std::string(e.what());

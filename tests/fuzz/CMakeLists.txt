@@ -21,7 +21,7 @@ function(graft_fuzzer name)
 endfunction()
 
 graft_fuzzer(json_input graft_common)
-graft_fuzzer(question graft_fuzz_support graft_query)
+graft_fuzzer(question graft_fuzz_support graft_wire)
 graft_fuzzer(reply_normalizer graft_fuzz_support graft_answer)
 graft_fuzzer(scene_loader graft_fuzz_support)
 graft_fuzzer(tar_archive graft_fuzz_support)

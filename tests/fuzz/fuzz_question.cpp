@@ -6,6 +6,7 @@
 // resolves mentions only to classes the scene has; its JSON dumps.
 #include "fuzz_support.h"
 #include "query/query.h"
+#include "wire/wire.h"
 
 using namespace graft;
 using graft::fuzz::fail;
@@ -29,7 +30,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const query::ParsedQuestion parsed = query::parse_question(question, lines, scene);
     if (parsed.options.size() != lines.size()) fail("options were lost or invented");
     for (const query::Mention* mention : parsed.mentions()) check_mention(*mention, scene);
-    parsed.to_json().dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    wire::to_json(parsed).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   } catch (const Error& e) {
     if (e.kind() != ErrorKind::InvalidRequest && e.kind() != ErrorKind::Unprocessable)
       fail(std::string("unexpected error kind: ") + e.what());

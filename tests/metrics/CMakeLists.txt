@@ -1,12 +1,12 @@
 add_executable(metrics_test metrics_test.cpp)
-target_link_libraries(metrics_test PRIVATE graft_metrics GTest::gtest_main)
+target_link_libraries(metrics_test PRIVATE graft_wire GTest::gtest_main)
 gtest_discover_tests(metrics_test)
 
 add_executable(caption_metrics_test caption_metrics_test.cpp ptb_tokenizer_test.cpp scanqa_metrics_test.cpp)
-target_link_libraries(caption_metrics_test PRIVATE graft_metrics GTest::gtest_main)
+target_link_libraries(caption_metrics_test PRIVATE graft_wire GTest::gtest_main)
 gtest_discover_tests(caption_metrics_test)
 
 add_executable(scoring_golden_test golden_test.cpp)
-target_link_libraries(scoring_golden_test PRIVATE graft_metrics GTest::gtest_main)
+target_link_libraries(scoring_golden_test PRIVATE graft_wire GTest::gtest_main)
 target_compile_definitions(scoring_golden_test PRIVATE GRAFT_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
 gtest_discover_tests(scoring_golden_test)

@@ -1,6 +1,7 @@
 // BLEU, ROUGE-L, CIDEr-D and METEOR (exact + stem) against examples worked by
 // hand from the metric definitions; the arithmetic is in each comment.
 #include "metrics/caption_metrics.h"
+#include "wire/wire.h"
 
 #include <gtest/gtest.h>
 
@@ -199,7 +200,7 @@ TEST(CaptionScores, TokenisesRawTextAndReportsPercent) {
   EXPECT_NEAR(s.rouge_l, 100.0, 1e-9);
   EXPECT_NEAR(s.meteor, 100.0, 1e-9);
   EXPECT_EQ(s.cider, 0.0);
-  EXPECT_EQ(s.to_json()["METEOR_stages"], "exact+stem");
+  EXPECT_EQ(wire::to_json(s)["METEOR_stages"], "exact+stem");
 }
 
 }  // namespace

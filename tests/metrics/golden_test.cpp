@@ -11,6 +11,7 @@
 #include "metrics/metrics.h"
 #include "metrics/scanqa_metrics.h"
 #include "metrics/scoring_rules.h"
+#include "wire/wire.h"
 
 namespace graft::metrics {
 namespace {
@@ -79,7 +80,7 @@ TEST(VsibenchGolden, AggregatesMatchToTheLastBit) {
       board.add_answer(row["question_type"], row["prediction"], row["ground_truth"], rule.vsibench);
     }
     const json& expected = doc["aggregate"][name];
-    const json metrics = board.lmms_eval_metrics(1);
+    const json metrics = wire::lmms_eval_metrics(board, 1);
     if (rule.vsibench == VsibenchRule::Reference) {
       EXPECT_EQ(*board.overall(), expected["overall"].get<double>());
       for (const TaskScore& t : board.tasks()) {

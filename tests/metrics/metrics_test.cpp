@@ -5,6 +5,7 @@
 
 #include "common/error.h"
 #include "metrics/metrics.h"
+#include "wire/wire.h"
 
 namespace graft::metrics {
 namespace {
@@ -95,7 +96,7 @@ TEST(Scoreboard, OverallIsTheUnweightedMeanOfTasks) {
   EXPECT_EQ(tasks[2].task, "route_planning");
   EXPECT_FALSE(board.task("room_size_estimation").has_value());
 
-  const nlohmann::json report = board.to_json();
+  const nlohmann::json report = wire::to_json(board);
   EXPECT_EQ(report["questions"], 11);
   EXPECT_EQ(report["tasks"].size(), 3u);
   EXPECT_DOUBLE_EQ(report["tasks"][1]["score"].get<double>(), 10.0);
@@ -123,7 +124,7 @@ TEST(Scoreboard, CoverageAndPrecisionCountOnlyTheAnswered) {
   EXPECT_EQ(counting->answered, 0);
   EXPECT_FALSE(counting->precision.has_value());
 
-  const nlohmann::json report = board.to_json();
+  const nlohmann::json report = wire::to_json(board);
   EXPECT_EQ(report["answered"], 2);
   EXPECT_DOUBLE_EQ(report["tasks"][0]["coverage"].get<double>(), 0.0);
   EXPECT_TRUE(report["tasks"][0]["precision"].is_null());
@@ -135,7 +136,7 @@ TEST(Scoreboard, EightTasksAndBadInput) {
   EXPECT_EQ(benchmark_tasks().size(), 8u);
   Scoreboard board;
   EXPECT_FALSE(board.overall().has_value());
-  EXPECT_TRUE(board.to_json()["overall"].is_null());
+  EXPECT_TRUE(wire::to_json(board)["overall"].is_null());
   EXPECT_THROW(board.add("object_counting", 1.5), Error);
   EXPECT_THROW(board.add("object_counting", NAN), Error);
   EXPECT_THROW(board.add("counting", 1.0), Error);

@@ -1,5 +1,6 @@
 // ScanQA's Top1/Top10 EM, EM-R, its lemma-free F-value, question classes and answer normalisation.
 #include "metrics/scanqa_metrics.h"
+#include "wire/wire.h"
 
 #include <gtest/gtest.h>
 
@@ -73,7 +74,7 @@ TEST(ScanqaScore, WorkedTwoQuestionRun) {
   EXPECT_DOUBLE_EQ(r.by_class.at("Color").top1_em, 100.0);
   EXPECT_DOUBLE_EQ(r.by_class.at("Place").top1_em, 0.0);
   EXPECT_NEAR(r.by_class.at("Place").f_value, 80.0, 1e-9);
-  const auto json = r.to_json();
+  const auto json = wire::to_json(r);
   EXPECT_EQ(json["Top1 (EM)"], 50.0);
   EXPECT_EQ(json["classes"]["Place"]["questions"], 1);
   EXPECT_NE(r.table().find("METEOR (exact+stem)"), std::string::npos);

@@ -6,6 +6,7 @@
 
 #include "labelled_scene.h"
 #include "query/query.h"
+#include "wire/wire.h"
 
 using namespace graft;
 
@@ -21,7 +22,7 @@ const scene::Scene& fuzz_scene() {
 bool parses(const std::string& question, const std::vector<std::string>& options) {
   try {
     const auto parsed = query::parse_question(question, options, fuzz_scene());
-    parsed.to_json().dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    wire::to_json(parsed).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     return true;
   } catch (const Error& error) {
     EXPECT_TRUE(error.kind() == ErrorKind::Unprocessable || error.kind() == ErrorKind::InvalidRequest)

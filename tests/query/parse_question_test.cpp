@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "query/query.h"
+#include "wire/wire.h"
 
 using namespace graft;
 using namespace graft::query;
@@ -243,7 +244,7 @@ TEST(ClassResolution, SuffixHeadNounAmbiguityAndNoMatch) {
 
 TEST(ClassResolution, ToJsonCarriesRolesOptionsAndMatches) {
   const auto parsed = parse("What color is the chair in the kitchen?", {"A. red", "B. blue"});
-  const auto json = parsed.to_json();
+  const auto json = wire::to_json(parsed);
   EXPECT_EQ(json["family"], "visual_attribute");
   EXPECT_EQ(json["roles"]["attribute"], "color");
   EXPECT_EQ(json["roles"]["target"]["class"], "chair");
@@ -251,7 +252,7 @@ TEST(ClassResolution, ToJsonCarriesRolesOptionsAndMatches) {
   EXPECT_EQ(json["roles"]["target"]["reference"]["room_id"], "kitchen_1");
   EXPECT_EQ(json["options"][1]["letter"], "B");
   EXPECT_EQ(json["options"][1]["text"], "blue");
-  const auto unresolved = parse("Where is the unicorn?").to_json();
+  const auto unresolved = wire::to_json(parse("Where is the unicorn?"));
   EXPECT_TRUE(unresolved["roles"]["target"]["class"].is_null());
   EXPECT_FALSE(unresolved["roles"]["target"]["resolved"].get<bool>());
 }

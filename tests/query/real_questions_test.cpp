@@ -12,6 +12,7 @@
 
 #include "query/query.h"
 #include "shared_data.h"
+#include "wire/wire.h"
 
 namespace fs = std::filesystem;
 using namespace graft;
@@ -314,7 +315,7 @@ TEST(RealQuestions, TemplatesResolveEveryClassOfEveryScene) {
       const ParsedQuestion parsed = parse_question(question, {}, scene);
       ASSERT_FALSE(parsed.mentions().empty()) << question;
       for (const Mention* mention : parsed.mentions()) {
-        EXPECT_EQ(mention->match, MatchRule::Exact) << id << ": " << question << " -> " << mention->to_json().dump();
+        EXPECT_EQ(mention->match, MatchRule::Exact) << id << ": " << question << " -> " << wire::to_json(*mention).dump();
       }
       ++checked;
     }

@@ -4,6 +4,7 @@
 
 #include "test_scene.h"
 #include "tools/tools.h"
+#include "wire/wire.h"
 
 namespace graft::tools {
 namespace {
@@ -21,7 +22,7 @@ class RunToolTest : public ::testing::Test {
   void expect_bad_argument(const std::string& tool, const json& args, const std::string& pointer,
                            const std::string& problem = "") {
     SCOPED_TRACE(tool + " " + args.dump());
-    const Error e = error_of([&] { run_tool(scene, tool, args); });
+    const Error e = error_of([&] { wire::run_tool(scene, tool, args); });
     EXPECT_EQ(e.kind(), ErrorKind::InvalidRequest) << e.what();
     EXPECT_EQ(std::string(e.what()).rfind("tool '" + tool + "': ", 0), 0u) << e.what();
     EXPECT_NE(std::string(e.what()).find(problem), std::string::npos) << e.what();
@@ -31,13 +32,13 @@ class RunToolTest : public ::testing::Test {
 };
 
 TEST_F(RunToolTest, DefinitionsAreOpenAiFunctions) {
-  const json definitions = tool_definitions();
+  const json definitions = wire::tool_definitions();
   ASSERT_EQ(definitions.size(), 5u);
-  EXPECT_EQ(tool_names(), (std::vector<std::string>{"count", "size", "distance", "proximity", "room"}));
+  EXPECT_EQ(wire::tool_names(), (std::vector<std::string>{"count", "size", "distance", "proximity", "room"}));
   for (size_t i = 0; i < definitions.size(); ++i) {
     const json& d = definitions[i];
     EXPECT_EQ(d["type"], "function");
-    EXPECT_EQ(d["function"]["name"], tool_names()[i]);
+    EXPECT_EQ(d["function"]["name"], wire::tool_names()[i]);
     EXPECT_FALSE(d["function"]["description"].get<std::string>().empty());
     const json& parameters = d["function"]["parameters"];
     EXPECT_EQ(parameters["type"], "object");
@@ -51,25 +52,25 @@ TEST_F(RunToolTest, DefinitionsAreOpenAiFunctions) {
 }
 
 TEST_F(RunToolTest, CountResult) {
-  const json all = run_tool(scene, "count", json::object());
+  const json all = wire::run_tool(scene, "count", json::object());
   EXPECT_EQ(all["classes"].size(), 6u);
-  const json chairs = run_tool(scene, "count", {{"class", "chair"}});
+  const json chairs = wire::run_tool(scene, "count", {{"class", "chair"}});
   EXPECT_EQ(chairs, json::parse(R"({"classes":[{"label":"chair","count":3,
                                     "instance_ids":["chair_1","chair_2","chair_3"]}]})"));
   // A null optional argument is the same as leaving it out.
-  EXPECT_EQ(run_tool(scene, "count", {{"class", nullptr}}), all);
+  EXPECT_EQ(wire::run_tool(scene, "count", {{"class", nullptr}}), all);
 }
 
 TEST_F(RunToolTest, SizeResult) {
-  const json table = run_tool(scene, "size", {{"class", "table"}});
+  const json table = wire::run_tool(scene, "size", {{"class", "table"}});
   EXPECT_EQ(table["object_id"], "table_1");
   EXPECT_DOUBLE_EQ(table["longest"].get<double>(), 1.6);
   EXPECT_DOUBLE_EQ(table["height"].get<double>(), 0.75);
-  EXPECT_EQ(run_tool(scene, "size", {{"object_id", "chair_2"}})["label"], "chair");
+  EXPECT_EQ(wire::run_tool(scene, "size", {{"object_id", "chair_2"}})["label"], "chair");
 }
 
 TEST_F(RunToolTest, DistanceResultHasPointsAsTriples) {
-  const json d = run_tool(scene, "distance", {{"class_a", "table"}, {"class_b", "chair"}});
+  const json d = wire::run_tool(scene, "distance", {{"class_a", "table"}, {"class_b", "chair"}});
   EXPECT_NEAR(d["distance"].get<double>(), 0.3, 1e-12);
   EXPECT_EQ(d["object_a"], "table_1");
   EXPECT_EQ(d["object_b"], "chair_1");
@@ -80,7 +81,7 @@ TEST_F(RunToolTest, DistanceResultHasPointsAsTriples) {
 }
 
 TEST_F(RunToolTest, ProximityResult) {
-  const json p = run_tool(scene, "proximity", {{"anchor", "table"}, {"candidates", {"sofa", "cup", "chair"}}});
+  const json p = wire::run_tool(scene, "proximity", {{"anchor", "table"}, {"candidates", {"sofa", "cup", "chair"}}});
   EXPECT_EQ(p["nearest"], "cup");
   EXPECT_EQ(p["farthest"], "sofa");
   ASSERT_EQ(p["ranking"].size(), 3u);
@@ -90,16 +91,16 @@ TEST_F(RunToolTest, ProximityResult) {
 }
 
 TEST_F(RunToolTest, RoomResult) {
-  const json all = run_tool(scene, "room", json::object());
+  const json all = wire::run_tool(scene, "room", json::object());
   EXPECT_EQ(all["rooms"].size(), 3u);
   EXPECT_DOUBLE_EQ(all["total_floor_area"].get<double>(), 40.5);
-  const json kitchen = run_tool(scene, "room", {{"room_id", "kitchen"}});
+  const json kitchen = wire::run_tool(scene, "room", {{"room_id", "kitchen"}});
   EXPECT_EQ(kitchen["rooms"][0]["area_source"], "polygon");
   EXPECT_DOUBLE_EQ(kitchen["rooms"][0]["floor_area"].get<double>(), 19.0);
 }
 
 TEST_F(RunToolTest, UnknownToolIsNotFoundListingTools) {
-  const Error e = error_of([&] { run_tool(scene, "volume", json::object()); });
+  const Error e = error_of([&] { wire::run_tool(scene, "volume", json::object()); });
   EXPECT_EQ(e.kind(), ErrorKind::NotFound);
   EXPECT_NE(std::string(e.what()).find("count, size, distance, proximity, room"), std::string::npos);
   EXPECT_EQ(e.details()["tools"].size(), 5u);
@@ -107,7 +108,7 @@ TEST_F(RunToolTest, UnknownToolIsNotFoundListingTools) {
 
 TEST_F(RunToolTest, ArgumentsMustBeAnObject) {
   for (const json& args : {json::array({"table"}), json("table"), json(nullptr), json(3)}) {
-    const Error e = error_of([&] { run_tool(scene, "count", args); });
+    const Error e = error_of([&] { wire::run_tool(scene, "count", args); });
     EXPECT_EQ(e.kind(), ErrorKind::InvalidRequest);
     EXPECT_NE(std::string(e.what()).find("tool 'count': /: must be an object, got "), std::string::npos)
         << e.what();
@@ -149,16 +150,16 @@ TEST_F(RunToolTest, SizeNeedsExactlyOneOfClassAndObjectId) {
   expect_bad_argument("size", json::object(), "/class", "exactly one of");
   expect_bad_argument("size", {{"class", "table"}, {"object_id", "table_1"}}, "/class");
   // An object_id has to be an object id, not a class name.
-  EXPECT_EQ(error_of([&] { run_tool(scene, "size", {{"object_id", "table"}}); }).kind(),
+  EXPECT_EQ(error_of([&] { wire::run_tool(scene, "size", {{"object_id", "table"}}); }).kind(),
             ErrorKind::NotFound);
 }
 
 TEST_F(RunToolTest, ToolErrorsPassThrough) {
-  EXPECT_EQ(error_of([&] { run_tool(scene, "size", {{"class", "chair"}}); }).kind(),
+  EXPECT_EQ(error_of([&] { wire::run_tool(scene, "size", {{"class", "chair"}}); }).kind(),
             ErrorKind::InvalidRequest);
-  EXPECT_EQ(error_of([&] { run_tool(scene, "distance", {{"class_a", "piano"}, {"class_b", "sofa"}}); }).kind(),
+  EXPECT_EQ(error_of([&] { wire::run_tool(scene, "distance", {{"class_a", "piano"}, {"class_b", "sofa"}}); }).kind(),
             ErrorKind::NotFound);
-  EXPECT_EQ(error_of([&] { run_tool(scene, "room", {{"room_id", "garage"}}); }).kind(), ErrorKind::NotFound);
+  EXPECT_EQ(error_of([&] { wire::run_tool(scene, "room", {{"room_id", "garage"}}); }).kind(), ErrorKind::NotFound);
 }
 
 }  // namespace

@@ -1,9 +1,9 @@
 // Reading BEV requests from JSON: one place for the HTTP routes and the
 // orchestrator, so both accept and refuse the same bodies; and the module's
 // settings from the server config.
-#include "bev/bev.h"
+#include "wire/wire.h"
 
-namespace graft::bev {
+namespace graft::wire {
 namespace {
 
 using json_input::Reader;
@@ -14,20 +14,20 @@ int canvas_side(const Reader& body, const char* field, int fallback) {
   return side ? static_cast<int>(side->integer(1, 1 << 30)) : fallback;
 }
 
-FacingMode read_facing_mode(const Reader& body) {
+bev::FacingMode read_facing_mode(const Reader& body) {
   const auto mode = body.optional("facing_mode");
-  if (!mode) return FacingMode::Toward;
+  if (!mode) return bev::FacingMode::Toward;
   const std::string name = mode->string();
-  if (name == "toward") return FacingMode::Toward;
-  if (name == "back_to") return FacingMode::BackTo;
+  if (name == "toward") return bev::FacingMode::Toward;
+  if (name == "back_to") return bev::FacingMode::BackTo;
   mode->fail("must be \"toward\" or \"back_to\"");
 }
 
 }  // namespace
 
-RelativeDirectionRequest RelativeDirectionRequest::from_json(const Reader& body, const CanvasSize& canvas) {
+bev::RelativeDirectionRequest read_relative_direction_request(const Reader& body, const bev::CanvasSize& canvas) {
   body.allow_only({"standing", "facing", "target", "classes", "width", "height"});
-  RelativeDirectionRequest request;
+  bev::RelativeDirectionRequest request;
   request.standing = body.field("standing").nonempty_string();
   request.facing = body.field("facing").nonempty_string();
   request.target = body.field("target").nonempty_string();
@@ -37,9 +37,9 @@ RelativeDirectionRequest RelativeDirectionRequest::from_json(const Reader& body,
   return request;
 }
 
-RouteRequest RouteRequest::from_json(const Reader& body, const CanvasSize& canvas) {
+bev::RouteRequest read_route_request(const Reader& body, const bev::CanvasSize& canvas) {
   body.allow_only({"start", "facing", "facing_mode", "waypoints", "target", "width", "height"});
-  RouteRequest request;
+  bev::RouteRequest request;
   request.start = body.field("start").nonempty_string();
   request.facing = body.field("facing").nonempty_string();
   request.facing_mode = read_facing_mode(body);
@@ -50,9 +50,9 @@ RouteRequest RouteRequest::from_json(const Reader& body, const CanvasSize& canva
   return request;
 }
 
-Settings Settings::from_json(const Reader& section) {
+bev::Settings read_bev_settings(const Reader& section) {
   section.allow_only({"width", "height", "max_width", "max_height"});
-  Settings settings;
+  bev::Settings settings;
   settings.limits.max_width = static_cast<int>(section.field("max_width").integer(1, 16384));
   settings.limits.max_height = static_cast<int>(section.field("max_height").integer(1, 16384));
   settings.canvas.width = static_cast<int>(section.field("width").integer(1, settings.limits.max_width));
@@ -60,9 +60,9 @@ Settings Settings::from_json(const Reader& section) {
   return settings;
 }
 
-nlohmann::json Settings::to_json() const {
-  return {{"width", canvas.width}, {"height", canvas.height}, {"max_width", limits.max_width},
-          {"max_height", limits.max_height}};
+nlohmann::json to_json(const bev::Settings& settings) {
+  return {{"width", settings.canvas.width}, {"height", settings.canvas.height},
+          {"max_width", settings.limits.max_width}, {"max_height", settings.limits.max_height}};
 }
 
-}  // namespace graft::bev
+}  // namespace graft::wire

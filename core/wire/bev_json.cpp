@@ -2,10 +2,17 @@
 #include <cmath>
 #include <cstdio>
 
-#include "bev/bev.h"
+#include "wire/wire.h"
 
-namespace graft::bev {
+namespace graft::wire {
 namespace {
+
+using bev::Image;
+using bev::Mark;
+using bev::ObserverTransform;
+using bev::PixelBox;
+using bev::RouteLeg;
+using bev::RouteTurn;
 
 std::string hex_colour(const std::array<std::uint8_t, 3>& rgb) {
   char text[8];
@@ -49,7 +56,7 @@ nlohmann::json image_json(const Image& image) {
 
 }  // namespace
 
-nlohmann::json to_json(const RelativeDirectionResult& r) {
+nlohmann::json to_json(const bev::RelativeDirectionResult& r) {
   nlohmann::json key = nlohmann::json::array();
   for (const Mark& m : r.key) key.push_back(to_json(m));
   return {{"image", image_json(r.image)},
@@ -64,7 +71,7 @@ nlohmann::json to_json(const RelativeDirectionResult& r) {
           {"prompt", r.prompt}};
 }
 
-nlohmann::json to_json(const RouteResult& r) {
+nlohmann::json to_json(const bev::RouteResult& r) {
   nlohmann::json marks = nlohmann::json::array(), steps = nlohmann::json::array(),
                  turns = nlohmann::json::array();
   for (const Mark& m : r.marks) marks.push_back(to_json(m));
@@ -81,11 +88,11 @@ nlohmann::json to_json(const RouteResult& r) {
   return {{"image", image_json(r.image)},
           {"marks", marks},
           {"steps", steps},
-          {"heading_source", heading_source_name(r.heading_source, r.heading_reversed)},
+          {"heading_source", bev::heading_source_name(r.heading_source, r.heading_reversed)},
           {"route_cost_m", r.route_cost},
           {"transform", to_json(r.transform)},
           {"reading", {{"turns", turns}}},
           {"prompt", r.prompt}};
 }
 
-}  // namespace graft::bev
+}  // namespace graft::wire

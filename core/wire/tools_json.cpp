@@ -3,12 +3,20 @@
 // a model is shown is the one its arguments are held to), and the results' JSON.
 #include <functional>
 
-#include "common/json_input.h"
+#include "wire/wire.h"
 
-#include "tools/tools.h"
-
-namespace graft::tools {
+namespace graft::wire {
 namespace {
+
+using tools::ClassCount;
+using tools::CountResult;
+using tools::DistanceResult;
+using tools::ProximityEntry;
+using tools::ProximityResult;
+using tools::RoomMeasure;
+using tools::RoomResult;
+using tools::SizeResult;
+using tools::ToolResult;
 
 using nlohmann::json;
 
@@ -29,7 +37,7 @@ std::optional<std::string> optional_string(const json& args, const char* field) 
 }
 
 ToolResult run_count(const scene::Scene& scene, const json& args) {
-  return count(scene, optional_string(args, "class"));
+  return tools::count(scene, optional_string(args, "class"));
 }
 
 ToolResult run_size(const scene::Scene& scene, const json& args) {
@@ -41,19 +49,19 @@ ToolResult run_size(const scene::Scene& scene, const json& args) {
                 {{"tool", "size"}, {"field", "/class"}});
   }
   // An object id must name an object, not fall back to a class of that name.
-  return object_id ? size(scene, scene.get_object(*object_id).id) : size(scene, *class_name);
+  return object_id ? tools::size(scene, scene.get_object(*object_id).id) : tools::size(scene, *class_name);
 }
 
 ToolResult run_distance(const scene::Scene& scene, const json& args) {
-  return distance(scene, args["class_a"].get<std::string>(), args["class_b"].get<std::string>());
+  return tools::distance(scene, args["class_a"].get<std::string>(), args["class_b"].get<std::string>());
 }
 
 ToolResult run_proximity(const scene::Scene& scene, const json& args) {
-  return proximity(scene, args["anchor"].get<std::string>(), args["candidates"].get<std::vector<std::string>>());
+  return tools::proximity(scene, args["anchor"].get<std::string>(), args["candidates"].get<std::vector<std::string>>());
 }
 
 ToolResult run_room(const scene::Scene& scene, const json& args) {
-  return room(scene, optional_string(args, "room_id"));
+  return tools::room(scene, optional_string(args, "room_id"));
 }
 
 json result_json(const CountResult& result) {
@@ -212,7 +220,7 @@ json tool_definitions() {
   return definitions;
 }
 
-ToolResult call_tool(const scene::Scene& scene, const std::string& tool, const json& arguments) {
+tools::ToolResult call_tool(const scene::Scene& scene, const std::string& tool, const json& arguments) {
   for (const ToolSpec& spec : specs()) {
     if (spec.name != tool) continue;
     validate_arguments(spec, arguments);
@@ -224,7 +232,7 @@ ToolResult call_tool(const scene::Scene& scene, const std::string& tool, const j
               {{"tool", tool}, {"tools", tool_names()}});
 }
 
-json to_json(const ToolResult& result) {
+json to_json(const tools::ToolResult& result) {
   return std::visit([](const auto& typed) { return result_json(typed); }, result);
 }
 
@@ -232,4 +240,4 @@ json run_tool(const scene::Scene& scene, const std::string& tool, const json& ar
   return to_json(call_tool(scene, tool, arguments));
 }
 
-}  // namespace graft::tools
+}  // namespace graft::wire

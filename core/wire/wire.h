@@ -1,0 +1,108 @@
+// The wire layer: every JSON reader and writer of the core's types, so the
+// modules compute on typed values and JSON exists only at the edge. Included
+// by the server, the clients and the tests; core modules never include it.
+// Writers are to_json overloads (with the scene where a view names its
+// frames or instances); readers are read_<what> over the one bounded reader,
+// throwing json_input::InputError with the pointer of the value at fault.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "bev/bev.h"
+#include "common/json_input.h"
+#include "ego/ego.h"
+#include "metrics/metrics.h"
+#include "metrics/scanqa_metrics.h"
+#include "metrics/scoring_rules.h"
+#include "query/query.h"
+#include "scene/scene.h"
+#include "tools/tools.h"
+
+namespace graft::wire {
+
+// ---------------------------------------------------------------- tools --
+
+// The tool names, and their definitions in the OpenAI function-calling format
+// ([{"type":"function","function":{"name","description","parameters"}}]).
+const std::vector<std::string>& tool_names();
+nlohmann::json tool_definitions();
+
+// The JSON Schema pieces those definitions are built from, for other tool
+// surfaces (the MCP endpoint) to describe their arguments the same way:
+// a non-empty string, and a closed object with the given required keys.
+nlohmann::json string_property(const std::string& description);
+nlohmann::json object_schema(nlohmann::json properties, nlohmann::json required);
+
+// Checks JSON arguments against the tool's definition and runs it.
+// Unknown tool -> NotFound; wrong or missing arguments -> InvalidRequest naming the field.
+tools::ToolResult call_tool(const scene::Scene& scene, const std::string& tool, const nlohmann::json& arguments);
+// The JSON view of a result (the tool routes' "result", a model's evidence).
+nlohmann::json to_json(const tools::ToolResult& result);
+// to_json(call_tool(...)).
+nlohmann::json run_tool(const scene::Scene& scene, const std::string& tool, const nlohmann::json& arguments);
+
+// ------------------------------------------------------------------ bev --
+
+// The server config's "bev" section: every key required, no others.
+bev::Settings read_bev_settings(const json_input::Reader& section);
+nlohmann::json to_json(const bev::Settings& settings);
+
+// The one reading of a BEV request, for the HTTP routes and the orchestrator's
+// module calls alike (the caller makes a refusal a 400 for a client, a 502 for
+// a model). "facing_mode" is "toward" (the default) or "back_to".
+bev::RelativeDirectionRequest read_relative_direction_request(const json_input::Reader& body,
+                                                              const bev::CanvasSize& canvas);
+bev::RouteRequest read_route_request(const json_input::Reader& body, const bev::CanvasSize& canvas);
+
+// The views of the results (the image bytes are added by the caller).
+nlohmann::json to_json(const bev::RelativeDirectionResult& result);
+nlohmann::json to_json(const bev::RouteResult& result);
+
+// ------------------------------------------------------------------ ego --
+
+// `base` with the keys of `overrides` replaced (the JSON object a request
+// sends as "params", or the config's "ego" section; null means none).
+ego::Params read_ego_params(const json_input::Reader& overrides, const ego::Params& base);
+// A request body's "params" over `base`, then its top-level "k" (in
+// [1, 1000000]; checked against the frame count where frames are ranked).
+ego::Params read_ego_request_params(const json_input::Reader& body, const ego::Params& base);
+nlohmann::json to_json(const ego::Params& params);
+
+nlohmann::json to_json(const ego::ViewScore& view);
+nlohmann::json to_json(const scene::Scene& scene, const ego::Ranking& ranking);
+nlohmann::json to_json(const scene::Scene& scene, const ego::AppearanceOrder& order);
+
+// Frame metadata (index, timestamp, pose, intrinsics, image, position) for
+// frames [offset, offset + limit), in the native scene format's encoding.
+// Throws InvalidRequest for a scene without frames, a negative offset or a
+// limit outside [1, kMaxFramesPage] (bounded replies).
+constexpr long kMaxFramesPage = 1000;
+nlohmann::json frames_page(const scene::Scene& scene, long offset, long limit);
+
+// ---------------------------------------------------------------- query --
+
+// A parsed question as API evidence shows it: family, roles, options, notes.
+nlohmann::json to_json(const query::Mention& mention);
+nlohmann::json to_json(const query::ParsedQuestion& question);
+
+// -------------------------------------------------------------- metrics --
+
+// {"tasks": [{"task", "score", "questions", "answered", "coverage", "precision", "variants"?}],
+//  "overall", "questions", "answered"}
+nlohmann::json to_json(const metrics::Scoreboard& board);
+// The metric keys lmms-eval's vsibench task writes, each task's score as
+// `scale` * its 0..1 value (scale 1: lmms-eval's 0-1; 100: percent):
+// "<task>_accuracy" for multiple choice, "<task>_mra" for numeric answers,
+// "vsibench_overall" the mean of the tasks present.
+nlohmann::json lmms_eval_metrics(const metrics::Scoreboard& board, double scale);
+// {"BLEU-1".."BLEU-4", "METEOR", "ROUGE-L", "CIDEr", "METEOR_stages"}
+nlohmann::json to_json(const metrics::CaptionScores& scores);
+// {"questions", "Top1 (EM)", "Top10 (EM)", "Top1 (F-value)", "EM-R",
+//  "BLEU-1".."CIDEr", "METEOR_stages", "classes": {...}}
+nlohmann::json to_json(const metrics::ScanqaReport& report);
+// {"name", "version", "reference"}
+nlohmann::json to_json(const metrics::ScoringRule& rule);
+
+}  // namespace graft::wire
