@@ -10,6 +10,7 @@
 
 #include "answer/answer.h"
 #include "ego/ego.h"
+#include "wire/wire.h"
 
 namespace {
 
@@ -59,7 +60,7 @@ class InstantBackbone : public graft::answer::Backbone {
 };
 
 void BM_RulesBackboneWholeQuestionSet(benchmark::State& state) {
-  const Orchestrator orchestrator({}, nullptr);
+  const Orchestrator orchestrator({}, nullptr, nullptr);
   size_t answered = 0;
   for (auto _ : state) {
     for (const auto& q : questions()) {
@@ -87,7 +88,7 @@ const graft::scene::Scene& apartment() {
 }
 
 void BM_MllmOverhead(benchmark::State& state, const char* question, std::vector<std::string> options) {
-  const Orchestrator orchestrator({}, std::make_shared<InstantBackbone>());
+  const Orchestrator orchestrator({}, std::make_shared<InstantBackbone>(), graft::wire::model_formats());
   AnswerRequest request;
   request.question = question;
   request.options = std::move(options);

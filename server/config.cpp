@@ -257,7 +257,7 @@ Config parse_config(const json& document, const fs::path& file) {
     config.synonyms = root.string_map("synonyms");
     config.ego = read_ego(root.object("ego"));
     config.bev = wire::read_bev_settings(root.module_section("bev"));
-    config.answer = answer::Budgets::from_json(root.module_section("answer"));
+    config.answer = wire::read_budgets(root.module_section("answer"));
     config.live = read_live(root.object("live"));
     if (!config.live.data_dir.empty() && config.live.data_dir.is_relative())
       config.live.data_dir = file.parent_path() / config.live.data_dir;

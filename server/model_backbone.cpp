@@ -18,7 +18,8 @@ std::vector<mllm::ContentPart> parts_of(const answer::ModelMessage& message) {
 
 std::vector<mllm::ToolCall> calls_of(const answer::ModelMessage& message) {
   std::vector<mllm::ToolCall> calls;
-  for (const auto& c : message.tool_calls) calls.push_back({c.id, c.name, c.arguments});
+  // The arguments were serialized from what the model sent (below), so they parse.
+  for (const auto& c : message.tool_calls) calls.push_back({c.id, c.name, nlohmann::json::parse(c.arguments)});
   return calls;
 }
 
@@ -139,11 +140,11 @@ answer::ModelReply ChatBackbone::call(const answer::ModelRequest& request) const
   chat.deadline_ms = std::chrono::ceil<std::chrono::milliseconds>(deadline - ModelGate::Clock::now()).count();
   chat.temperature = 0.0;  // answers should be reproducible (dialects whose models refuse it send none)
   chat.max_tokens = max_tokens_;  // servers default to unbounded: a rambling reply would burn the deadline
-  chat.tools = request.tools;
+  if (!request.tools.empty()) chat.tools = nlohmann::json::parse(request.tools);  // the wire layer's definitions
   chat.request_id = request.request_id;
   // Only a routing call carries tools; tool_choice goes with them and never alone
   // (vLLM needs --enable-auto-tool-choice for it, llama.cpp --jinja).
-  if (!request.tools.is_null()) chat.tool_choice = "auto";
+  if (!request.tools.empty()) chat.tool_choice = "auto";
   // A final user turn goes out as the client's `user` part (sent last, and
   // where the image cap applies); anything earlier is history, in order.
   const size_t last_user = !request.messages.empty() && request.messages.back().role == "user"
@@ -166,11 +167,9 @@ answer::ModelReply ChatBackbone::call(const answer::ModelRequest& request) const
   const mllm::ChatReply reply = client_.complete(chat);
   answer::ModelReply out;
   out.text = reply.text;
-  for (const auto& c : reply.tool_calls) out.tool_calls.push_back({c.id, c.name, c.arguments});
+  for (const auto& c : reply.tool_calls) out.tool_calls.push_back({c.id, c.name, c.arguments.dump()});
   out.model = reply.model;
-  if (reply.prompt_tokens) out.usage["prompt_tokens"] = *reply.prompt_tokens;
-  if (reply.completion_tokens) out.usage["completion_tokens"] = *reply.completion_tokens;
-  out.usage["attempts"] = reply.attempts;
+  out.usage = {reply.prompt_tokens, reply.completion_tokens, reply.attempts};
   out.raw = reply.raw_body;
   out.latency_ms = reply.latency_ms;
   return out;

@@ -6,6 +6,7 @@
 #include "model_backbone.h"
 #include "request_id.h"
 #include "routes.h"
+#include "wire/wire.h"
 
 namespace graft::server {
 namespace {
@@ -36,7 +37,7 @@ answer::AnswerRequest parse_answer_request(const json_input::Reader& body) {
 
 void register_answer_routes(Router& router, const ServerContext& context) {
   auto orchestrator = std::make_shared<const answer::Orchestrator>(
-      answer_settings(context.config), make_chat_backbone(context.config.model, context.config.limits.model_json, context.metrics));
+      answer_settings(context.config), make_chat_backbone(context.config.model, context.config.limits.model_json, context.metrics), wire::model_formats());
   router.post("/v1/answer", [&context, orchestrator](const RouteRequest& req, httplib::Response& res) {
     const nlohmann::json json_body = req.json_object();
     const json_input::Reader body(json_body);
@@ -44,7 +45,7 @@ void register_answer_routes(Router& router, const ServerContext& context) {
     request.request_id = req.http.get_header_value(request_id::kHeader);  // set by the front door
     const scene::ScenePtr scene = context.scene(body.field("scene_id").nonempty_string());
     const answer::AnswerResult result = orchestrator->answer(*scene, request);
-    nlohmann::json out = result.to_json(request.include_evidence);
+    nlohmann::json out = wire::to_json(*scene, result, request.include_evidence);
     out["scene_id"] = scene->id;
     send_scene_json(res, *scene, std::move(out));
   });

@@ -21,6 +21,7 @@
 #include "common/json_input.h"
 #include "request_id.h"
 #include "routes.h"
+#include "wire/wire.h"
 
 namespace graft::server {
 namespace {
@@ -144,13 +145,13 @@ std::string content_of(const answer::AnswerResult& result) {
 
 // The answering model call's token counts; zeros for a rules answer.
 json usage_of(const answer::AnswerResult& result) {
-  const json none = json::object();
-  const json& given = result.model.is_object() ? result.model.value("usage", none) : none;
-  const auto count = [&](const char* key) -> std::int64_t {
-    const json value = given.is_object() ? given.value(key, json()) : json();
-    return value.is_number_integer() && value.get<std::int64_t>() > 0 ? value.get<std::int64_t>() : 0;
+  const auto count = [&](std::optional<long> answer::ModelUsage::*field) -> std::int64_t {
+    if (!result.model || !result.model->usage) return 0;
+    const std::optional<long>& value = (*result.model->usage).*field;
+    return value && *value > 0 ? *value : 0;
   };
-  const std::int64_t prompt = count("prompt_tokens"), completion = count("completion_tokens");
+  const std::int64_t prompt = count(&answer::ModelUsage::prompt_tokens);
+  const std::int64_t completion = count(&answer::ModelUsage::completion_tokens);
   return {{"prompt_tokens", prompt}, {"completion_tokens", completion}, {"total_tokens", prompt + completion}};
 }
 
@@ -221,7 +222,7 @@ void register_chat_routes(Router& router, const ServerContext& context,
       throw placed_in_chat(error);
     }
 
-    json graft = result.to_json(chat.answer.include_evidence);
+    json graft = wire::to_json(*scene, result, chat.answer.include_evidence);
     graft["scene_id"] = scene->id;
     graft["scene_version"] = scene->version.text();
     const std::string content = content_of(result);

@@ -9,16 +9,16 @@
 #include <chrono>
 #include <functional>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "bev/bev.h"
-#include "common/json_input.h"
 #include "ego/ego.h"
 #include "query/query.h"
 #include "scene/scene.h"
+#include "tools/tools.h"
 
 namespace graft::answer {
 
@@ -34,7 +34,9 @@ struct ModelImage {
 struct ModelToolCall {
   std::string id;
   std::string name;
-  nlohmann::json arguments = nlohmann::json::object();
+  // The model's JSON arguments, serialized: opaque to the core, which echoes
+  // them in the trace and has the edge read them once (ModelFormats::read_call).
+  std::string arguments = "{}";
 };
 
 struct ModelMessage {
@@ -47,15 +49,23 @@ struct ModelMessage {
 
 struct ModelRequest {
   std::vector<ModelMessage> messages;
-  nlohmann::json tools;  // null, or OpenAI function definitions offered to the model
+  // Empty, or the OpenAI function definitions offered to the model
+  // (serialized JSON, passed through to the model server as they are).
+  std::string tools;
   std::string request_id;  // AnswerRequest::request_id, for the model server's log
+};
+
+// What the model server reports it spent; absent counts were not reported.
+struct ModelUsage {
+  std::optional<long> prompt_tokens, completion_tokens;
+  std::optional<int> attempts;  // requests the model client made for this reply
 };
 
 struct ModelReply {
   std::string text;
   std::vector<ModelToolCall> tool_calls;
   std::string model;
-  nlohmann::json usage = nlohmann::json::object();
+  ModelUsage usage;
   std::string raw;
   double latency_ms = 0;
 };
@@ -83,6 +93,83 @@ class Backbone {
 enum class Module { Tools, Bev, Ego, SerializedGraph, Video };
 const char* module_name(Module module);
 
+// ---------------------------------------------------------- module calls --
+
+// One call into one module: the rules router builds it from the parsed
+// question; a model's function call is read into it once, at the edge
+// (ModelFormats::read_call). The tool calls are tools::CountCall ... RoomCall.
+struct RelativeDirectionCall {  // bev_relative_direction
+  bev::RelativeDirectionRequest request;
+};
+struct RouteCall {  // bev_route
+  bev::RouteRequest request;
+};
+struct EgoFramesCall {  // ego_frames
+  std::vector<std::string> classes, object_ids;
+  ego::Params params;  // the settings' with the call's k
+};
+struct AppearanceOrderCall {  // appearance_order
+  std::vector<std::string> classes;
+  ego::Params params;
+};
+// The baselines' inputs: the scene itself, and k evenly spaced frames.
+struct SerializedGraphCall {};
+struct VideoCall {
+  int k = 0;
+};
+using ModuleCall = std::variant<tools::CountCall, tools::SizeCall, tools::DistanceCall, tools::ProximityCall,
+                                tools::RoomCall, RelativeDirectionCall, RouteCall, EgoFramesCall,
+                                AppearanceOrderCall, SerializedGraphCall, VideoCall>;
+// The function name a model calls it by: a tool name, bev_relative_direction,
+// bev_route, ego_frames, appearance_order; serialized_graph, video.
+const char* call_name(const ModuleCall& call);
+
+// ------------------------------------------------------------- evidence --
+
+// A call the module refused for a role the question leaves undetermined
+// (why a model is needed, not a fault of the request): the module's message.
+struct Refusal {
+  std::string error;
+};
+// The serialized-graph baseline's input: the scene itself.
+struct SerializedGraph {
+  size_t objects = 0;
+};
+// Frames sent as images: the video baseline's even samples (frame indices),
+// or the ego ranking with the positions of the frames whose image was read.
+struct VideoFrames {
+  std::vector<int> frames;
+};
+struct EgoFrames {
+  ego::Ranking ranking;
+  std::vector<size_t> shown;  // positions in scene.frames, in image order
+};
+
+// What the module returned, as it returned it.
+using Result = std::variant<Refusal, tools::ToolResult, bev::RelativeDirectionResult, bev::RouteResult, EgoFrames,
+                            ego::AppearanceOrder, SerializedGraph, VideoFrames>;
+
+struct Evidence {
+  Module module = Module::Tools;
+  ModuleCall call;
+  // The call as a model made it, when it chose the module: the reply echoes
+  // the arguments it sent, not their reading.
+  std::optional<ModelToolCall> model_call;
+  Result result;
+  std::vector<ModelImage> images;  // BEV render or frames, in order
+
+  // The result when it is a T, else null; tool<T> for one tool's result.
+  template <typename T>
+  const T* as() const {
+    return std::get_if<T>(&result);
+  }
+  template <typename T>
+  const T* tool() const {
+    const auto* tool_result = as<tools::ToolResult>();
+    return tool_result ? std::get_if<T>(tool_result) : nullptr;
+  }
+};
+
 // The server config's "answer" section, read and checked here (as
 // ego::Params is): the frame budgets a request gets and may ask for.
 struct Budgets {
@@ -91,10 +178,6 @@ struct Budgets {
   // Frame scores (frames x targets) one request may cost, for the ranking
   // routes and the ego evidence alike (ego::rank_frames), in [1000, 1e12].
   std::size_t max_frame_scores = 2000000;
-  // Every key required, no others; a wrong type or range throws
-  // json_input::InputError with its pointer.
-  static Budgets from_json(const json_input::Reader& section);
-  nlohmann::json to_json() const;
 };
 
 struct Settings {
@@ -120,19 +203,51 @@ struct Timings {
   double parse_ms = 0, evidence_ms = 0, model_ms = 0, total_ms = 0;
 };
 
+// The benchmark's answer: none (needs_model, or a reply that names nothing),
+// an option letter, a count, a number (metres, centimetres, square metres as
+// the family asks), or a model's free text where the family has no format.
+struct OptionLetter {
+  std::string letter;
+};
+using Answer = std::variant<std::monostate, OptionLetter, int, double, std::string>;
+
+// Which model took part, and how.
+struct ModelTrace {
+  std::string name;
+  // When the model answered: its reply as sent, and what it cost.
+  std::optional<std::string> raw_reply;
+  std::optional<ModelUsage> usage;
+  std::optional<ModelToolCall> routing_call;  // when the model chose the module
+};
+
 struct AnswerResult {
-  nlohmann::json answer;    // option letter, number, or null when needs_model
+  Answer answer;
   std::string answer_text;  // the option text, the number with its unit, or the model's reply
-  std::string family;
-  std::string module;
-  std::string backbone;
+  query::Family family = query::Family::ObjectCounting;
+  std::string backbone;     // as the request named it
   bool needs_model = false;
   std::string needs_model_reason;  // when needs_model: the role and the cause
-  nlohmann::json evidence = nlohmann::json::object();
-  nlohmann::json model;     // null, or {name, raw_reply, usage, routing_call?}
+  Evidence evidence;               // evidence.module is the module that answered
+  query::ParsedQuestion question;  // as the evidence shows it
+  bool unparsed_reply = false;     // a model replied, and the reply named no answer
+  std::optional<ModelTrace> model;
   Timings timings;
+};
 
-  nlohmann::json to_json(bool include_evidence) const;
+// The JSON a model reads and writes, which the core never writes or reads
+// itself: the edge supplies it (the server, the wire layer's).
+class ModelFormats {
+ public:
+  virtual ~ModelFormats() = default;
+  // The module calls offered to a routing model (serialized OpenAI function
+  // definitions).
+  virtual std::string definitions() const = 0;
+  // A model's function call as the typed call it names. Unknown name ->
+  // NotFound; bad arguments -> json_input::InputError or InvalidRequest.
+  virtual ModuleCall read_call(const ModelToolCall& call, const Settings& settings) const = 0;
+  // A result as the reply's evidence shows it (serialized JSON): what a model
+  // reads of a tool's result, and of the call it routed to.
+  virtual std::string result_text(const scene::Scene& scene, const Evidence& evidence) const = 0;
 };
 
 // Loads the scene's frame images (paths relative to scene.base_dir); a missing
@@ -142,20 +257,19 @@ ImageReader file_image_reader();
 
 class Orchestrator {
  public:
-  // `model` may be null: then backbone "mllm" and routing "model" are 400s.
+  // `model` may be null: then backbone "mllm" and routing "model" are 400s,
+  // and `formats` may be null too (it is needed only to talk to a model).
   Orchestrator(Settings settings, std::shared_ptr<const Backbone> model,
-               ImageReader images = file_image_reader());
+               std::shared_ptr<const ModelFormats> formats, ImageReader images = file_image_reader());
 
   // Bad request fields -> InvalidRequest naming the field; unparseable
   // question -> Unprocessable; model failures propagate (502/504).
   AnswerResult answer(const scene::Scene& scene, const AnswerRequest& request) const;
 
-  // The module and tool definitions offered to the model for routing "model".
-  nlohmann::json routing_tools() const;
-
  private:
   Settings settings_;
   std::shared_ptr<const Backbone> model_;
+  std::shared_ptr<const ModelFormats> formats_;
   ImageReader images_;
 };
 

@@ -1,61 +1,90 @@
 // Runs one module call and keeps its typed result as evidence, with the
-// images for a model; the JSON and text views of each kind of result.
+// images for a model; the text a model reads of each kind of result.
 #include <algorithm>
 
 #include "answer/module_call.h"
-#include "bev/bev.h"
 #include "common/json_input.h"
-#include "ego/ego.h"
-#include "tools/tools.h"
-#include "wire/wire.h"
 
 namespace graft::answer::detail {
 namespace {
-
-using nlohmann::json;
-
-using json_input::Reader;
 
 ModelImage png_image(const bev::Image& image) {
   return {std::string(image.png.begin(), image.png.end()), "image/png"};
 }
 
-Evidence bev_relative_direction(const scene::Scene& scene, const ModuleCall& call, const Settings& s) {
-  const auto request = wire::read_relative_direction_request(Reader(call.arguments), s.bev.canvas);
-  auto result = bev::render_relative_direction(scene, request, s.bev.limits);
-  std::vector<ModelImage> images{png_image(result.image)};
-  return {Module::Bev, call, std::move(result), std::move(images)};
+// The refusals a model's arguments get at the edge, held to the rules
+// router's own calls too, so an empty phrase reads alike either way.
+void require_name(const std::string& value, const char* field) {
+  if (value.empty()) throw json_input::InputError(std::string("/") + field, "must be a non-empty string");
 }
 
-Evidence bev_route(const scene::Scene& scene, const ModuleCall& call, const Settings& s) {
-  const auto request = wire::read_route_request(Reader(call.arguments), s.bev.canvas);
-  auto result = bev::render_route(scene, request, s.bev.limits);
-  std::vector<ModelImage> images{png_image(result.image)};
-  return {Module::Bev, call, std::move(result), std::move(images)};
-}
-
-Evidence ego_frames(const scene::Scene& scene, const ModuleCall& call, const Settings& s,
-                    const ImageReader& images) {
-  const Reader args(call.arguments);
-  const auto targets = ego::resolve_targets(scene, args.optional_nonempty_strings("classes"),
-                                            args.optional_nonempty_strings("object_ids"));
-  EgoFrames frames{ego::rank_frames(scene, targets, wire::read_ego_request_params(args, s.ego), s.budgets.max_frame_scores), {}};
-  std::vector<ModelImage> read;
-  for (const auto& ranked : frames.ranking.frames) {
-    if (auto image = images(scene, scene.frames[ranked.position])) {
-      read.push_back(std::move(*image));
-      frames.shown.push_back(ranked.position);
+void require_names(const std::vector<std::string>& values, const char* field) {
+  for (size_t i = 0; i < values.size(); ++i) {
+    if (values[i].empty()) {
+      throw json_input::InputError(std::string("/") + field + "/" + std::to_string(i), "must be a non-empty string");
     }
   }
-  return {Module::Ego, call, std::move(frames), std::move(read)};
 }
 
-Evidence appearance(const scene::Scene& scene, const ModuleCall& call, const Settings& s) {
-  const Reader args(call.arguments);
-  return {Module::Ego, call,
-          ego::appearance_order(scene, args.optional_nonempty_strings("classes"), wire::read_ego_request_params(args, s.ego)),
-          {}};
-}
+// Each call runs in its module; `call` is the whole call, kept as evidence.
+struct Runner {
+  const scene::Scene& scene;
+  const ModuleCall& call;
+  const Settings& settings;
+  const ImageReader& images;
+
+  Evidence tool(const tools::ToolCall& tool_call) const {
+    return {Module::Tools, call, std::nullopt, tools::run(scene, tool_call), {}};
+  }
+  Evidence operator()(const tools::CountCall& c) const { return tool(c); }
+  Evidence operator()(const tools::SizeCall& c) const { return tool(c); }
+  Evidence operator()(const tools::DistanceCall& c) const { return tool(c); }
+  Evidence operator()(const tools::ProximityCall& c) const { return tool(c); }
+  Evidence operator()(const tools::RoomCall& c) const { return tool(c); }
+
+  Evidence operator()(const RelativeDirectionCall& c) const {
+    require_name(c.request.standing, "standing");
+    require_name(c.request.facing, "facing");
+    require_name(c.request.target, "target");
+    require_names(c.request.classes, "classes");
+    auto result = bev::render_relative_direction(scene, c.request, settings.bev.limits);
+    std::vector<ModelImage> read{png_image(result.image)};
+    return {Module::Bev, call, std::nullopt, std::move(result), std::move(read)};
+  }
+
+  Evidence operator()(const RouteCall& c) const {
+    require_name(c.request.start, "start");
+    require_name(c.request.facing, "facing");
+    require_names(c.request.waypoints, "waypoints");
+    require_name(c.request.target, "target");
+    auto result = bev::render_route(scene, c.request, settings.bev.limits);
+    std::vector<ModelImage> read{png_image(result.image)};
+    return {Module::Bev, call, std::nullopt, std::move(result), std::move(read)};
+  }
+
+  Evidence operator()(const EgoFramesCall& c) const {
+    require_names(c.classes, "classes");
+    require_names(c.object_ids, "object_ids");
+    const auto targets = ego::resolve_targets(scene, c.classes, c.object_ids);
+    EgoFrames frames{ego::rank_frames(scene, targets, c.params, settings.budgets.max_frame_scores), {}};
+    std::vector<ModelImage> read;
+    for (const auto& ranked : frames.ranking.frames) {
+      if (auto image = images(scene, scene.frames[ranked.position])) {
+        read.push_back(std::move(*image));
+        frames.shown.push_back(ranked.position);
+      }
+    }
+    return {Module::Ego, call, std::nullopt, std::move(frames), std::move(read)};
+  }
+
+  Evidence operator()(const AppearanceOrderCall& c) const {
+    require_names(c.classes, "classes");
+    return {Module::Ego, call, std::nullopt, ego::appearance_order(scene, c.classes, c.params), {}};
+  }
+
+  Evidence operator()(const SerializedGraphCall&) const { return serialized_graph_evidence(scene); }
+  Evidence operator()(const VideoCall& c) const { return video_evidence(scene, c.k, images); }
+};
 
 std::string ego_text(const scene::Scene& scene, const EgoFrames& frames) {
   std::string text = "The images are the egocentric video frames that show the queried objects best";
@@ -79,88 +108,42 @@ std::string appearance_text(const ego::AppearanceOrder& order) {
 }
 
 std::string serialized_graph_text(const scene::Scene& scene) {
-  json graph = scene::to_native_json(scene);
+  auto graph = scene::to_native_json(scene);
   graph.erase("frames");  // the baseline reasons over the graph as text alone
   return "The 3D scene graph of the room as JSON (metres, z up; boxes: center, full extents, "
          "rotation quaternion w,x,y,z):\n" + graph.dump();
 }
 
-// The JSON view of each kind of result; `scene` for those that name its frames.
-struct ResultJson {
-  const scene::Scene& scene;
-  json operator()(const Refusal& r) const { return {{"error", r.error}}; }
-  json operator()(const tools::ToolResult& r) const { return wire::to_json(r); }
-  json operator()(const bev::RelativeDirectionResult& r) const { return wire::to_json(r); }
-  json operator()(const bev::RouteResult& r) const { return wire::to_json(r); }
-  json operator()(const EgoFrames& r) const { return wire::to_json(scene, r.ranking); }
-  json operator()(const ego::AppearanceOrder& r) const { return wire::to_json(scene, r); }
-  json operator()(const SerializedGraph& r) const { return {{"objects", r.objects}}; }
-  json operator()(const VideoFrames& r) const { return {{"frames", r.frames}}; }
+struct Name {
+  const char* operator()(const tools::CountCall& c) const { return tools::tool_name(c); }
+  const char* operator()(const tools::SizeCall& c) const { return tools::tool_name(c); }
+  const char* operator()(const tools::DistanceCall& c) const { return tools::tool_name(c); }
+  const char* operator()(const tools::ProximityCall& c) const { return tools::tool_name(c); }
+  const char* operator()(const tools::RoomCall& c) const { return tools::tool_name(c); }
+  const char* operator()(const RelativeDirectionCall&) const { return "bev_relative_direction"; }
+  const char* operator()(const RouteCall&) const { return "bev_route"; }
+  const char* operator()(const EgoFramesCall&) const { return "ego_frames"; }
+  const char* operator()(const AppearanceOrderCall&) const { return "appearance_order"; }
+  const char* operator()(const SerializedGraphCall&) const { return "serialized_graph"; }
+  const char* operator()(const VideoCall&) const { return "video"; }
 };
 
 }  // namespace
 
-json module_call_definitions() {
-  json defs = wire::tool_definitions();
-  auto function = [](const char* name, const char* description, json properties,
-                     std::vector<std::string> required) {
-    return json{{"type", "function"},
-                {"function",
-                 {{"name", name},
-                  {"description", description},
-                  {"parameters",
-                   {{"type", "object"}, {"properties", properties}, {"required", required},
-                    {"additionalProperties", false}}}}}};
-  };
-  const json name = {{"type", "string"}, {"description", "an object class in the scene, or an object id"}};
-  const json names = {{"type", "array"}, {"items", {{"type", "string"}}}};
-  defs.push_back(function("bev_relative_direction",
-                          "Render a heading-aligned bird's-eye view: standing at one object, facing "
-                          "another, with an arrow to the target. For relative-direction questions.",
-                          {{"standing", name}, {"facing", name}, {"target", name}, {"classes", names}},
-                          {"standing", "facing", "target"}));
-  defs.push_back(function("bev_route",
-                          "Render a bird's-eye view of a route from a start object through waypoints "
-                          "to a target, aligned to the initial heading. For route-planning questions.",
-                          {{"start", name},
-                           {"facing", name},
-                           {"facing_mode",
-                            {{"type", "string"},
-                             {"enum", {"toward", "back_to"}},
-                             {"description", "'back_to' when the question says 'with your back to' the facing object"}}},
-                           {"waypoints", names},
-                           {"target", name}},
-                          {"start", "facing", "target"}));
-  defs.push_back(function("ego_frames",
-                          "Retrieve the egocentric video frames that show the given objects best. "
-                          "For questions about what objects look like or where they are.",
-                          {{"classes", names}, {"k", {{"type", "integer"}, {"minimum", 1}}}},
-                          {"classes"}));
-  defs.push_back(function("appearance_order",
-                          "The order in which object categories first appear in the video.",
-                          {{"classes", names}}, {"classes"}));
-  return defs;
-}
-
 Evidence execute(const scene::Scene& scene, const ModuleCall& call, const Settings& settings,
                  const ImageReader& images) {
-  json_input::Reader(call.arguments).expect_object();
-  if (call.name == "bev_relative_direction") return bev_relative_direction(scene, call, settings);
-  if (call.name == "bev_route") return bev_route(scene, call, settings);
-  if (call.name == "ego_frames") return ego_frames(scene, call, settings, images);
-  if (call.name == "appearance_order") return appearance(scene, call, settings);
-  return {Module::Tools, call, wire::call_tool(scene, call.name, call.arguments), {}};  // NotFound for unknown names
+  return std::visit(Runner{scene, call, settings, images}, call);
 }
 
 Evidence serialized_graph_evidence(const scene::Scene& scene) {
-  return {Module::SerializedGraph, {"serialized_graph", json::object()}, SerializedGraph{scene.objects.size()}, {}};
+  return {Module::SerializedGraph, SerializedGraphCall{}, std::nullopt, SerializedGraph{scene.objects.size()}, {}};
 }
 
 Evidence video_evidence(const scene::Scene& scene, int frames, const ImageReader& images) {
   if (scene.frames.empty()) {
     throw Error(ErrorKind::InvalidRequest, "scene '" + scene.id + "' has no frames: the video baseline needs them");
   }
-  Evidence e{Module::Video, {"video", {{"k", frames}}}, VideoFrames{}, {}};
+  Evidence e{Module::Video, VideoCall{frames}, std::nullopt, VideoFrames{}, {}};
   auto& used = std::get<VideoFrames>(e.result).frames;
   const size_t n = scene.frames.size();
   const size_t k = std::min<size_t>(n, static_cast<size_t>(std::max(1, frames)));
@@ -175,13 +158,10 @@ Evidence video_evidence(const scene::Scene& scene, int frames, const ImageReader
   return e;
 }
 
-json result_json(const scene::Scene& scene, const Evidence& evidence) {
-  return std::visit(ResultJson{scene}, evidence.result);
-}
-
-std::string evidence_text(const scene::Scene& scene, const Evidence& evidence) {
-  if (const auto* tool = evidence.as<tools::ToolResult>()) {
-    return "Result of the geometric tool '" + evidence.call.name + "': " + wire::to_json(*tool).dump();
+std::string evidence_text(const scene::Scene& scene, const Evidence& evidence, const ModelFormats& formats) {
+  if (evidence.as<tools::ToolResult>()) {
+    return std::string("Result of the geometric tool '") + call_name(evidence.call) +
+           "': " + formats.result_text(scene, evidence);
   }
   if (const auto* direction = evidence.as<bev::RelativeDirectionResult>()) return direction->prompt;
   if (const auto* route = evidence.as<bev::RouteResult>()) return route->prompt;
@@ -196,3 +176,9 @@ std::string evidence_text(const scene::Scene& scene, const Evidence& evidence) {
 }
 
 }  // namespace graft::answer::detail
+
+namespace graft::answer {
+
+const char* call_name(const ModuleCall& call) { return std::visit(detail::Name{}, call); }
+
+}  // namespace graft::answer

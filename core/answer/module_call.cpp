@@ -2,14 +2,9 @@
 
 #include <algorithm>
 
-#include "bev/bev.h"
-#include "ego/ego.h"
-#include "tools/tools.h"
-
 namespace graft::answer::detail {
 namespace {
 
-using nlohmann::json;
 using query::Family;
 using query::Mention;
 
@@ -46,32 +41,30 @@ ModuleCall tools_call(const query::ParsedQuestion& q) {
   switch (q.family) {
     case Family::ObjectCounting:
       if (!q.target) lacks("a class to count", Module::Tools);
-      return {"count", {{"class", name_of(*q.target)}}};
+      return tools::CountCall{name_of(*q.target)};
     case Family::ObjectSizeEstimation:
       if (!q.target) lacks("an object to measure", Module::Tools);
-      return {"size", {{"class", instance_name_of(*q.target)}}};
+      return tools::SizeCall{instance_name_of(*q.target), std::nullopt};
     case Family::ObjectAbsDistance:
       if (q.pair.size() != 2) lacks("two objects", Module::Tools);
-      return {"distance", {{"class_a", instance_name_of(q.pair[0])}, {"class_b", instance_name_of(q.pair[1])}}};
+      return tools::DistanceCall{instance_name_of(q.pair[0]), instance_name_of(q.pair[1])};
     case Family::RoomSizeEstimation: {
-      json args = json::object();
-      if (q.room && !q.room->room_id.empty()) args["room_id"] = q.room->room_id;
-      return {"room", args};
+      tools::RoomCall call;
+      if (q.room && !q.room->room_id.empty()) call.room_id = q.room->room_id;
+      return call;
     }
     case Family::ObjectRelDistance: {
       if (!q.anchor || q.candidates.empty()) lacks("an anchor and candidates", Module::Tools);
       std::vector<std::string> candidates;
       for (const Mention& m : q.candidates) candidates.push_back(name_of(m));
-      return {"proximity", {{"anchor", instance_name_of(*q.anchor)}, {"candidates", candidates}}};
+      return tools::ProximityCall{instance_name_of(*q.anchor), candidates};
     }
     default: {
       // Ablation (a tools-only run of a non-metric question): the sizes and
       // pairwise distances of what the question names, via proximity.
       const auto names = mentioned_classes(q);
       if (names.size() < 2) lacks("two objects", Module::Tools);
-      return {"proximity",
-              {{"anchor", names.front()},
-               {"candidates", std::vector<std::string>(names.begin() + 1, names.end())}}};
+      return tools::ProximityCall{names.front(), std::vector<std::string>(names.begin() + 1, names.end())};
     }
   }
 }
@@ -86,37 +79,36 @@ ModuleCall bev_call(const query::ParsedQuestion& q, const Settings& s) {
     }
     // The last forward step is the goal itself.
     if (!waypoints.empty()) waypoints.pop_back();
-    return {"bev_route",
-            {{"start", instance_name_of(r.start)},
-             // The start object as its own facing landmark: the BEV takes its normal.
-             {"facing", instance_name_of(r.facing_is_start ? r.start : r.facing)},
-             {"facing_mode", route::facing_mode_name(r.facing_mode)},
-             {"waypoints", waypoints},
-             {"target", instance_name_of(r.goal)},
-             {"width", s.bev.canvas.width},
-             {"height", s.bev.canvas.height}}};
+    RouteCall call;
+    call.request.start = instance_name_of(r.start);
+    // The start object as its own facing landmark: the BEV takes its normal.
+    call.request.facing = instance_name_of(r.facing_is_start ? r.start : r.facing);
+    call.request.facing_mode = r.facing_mode;
+    call.request.waypoints = waypoints;
+    call.request.target = instance_name_of(r.goal);
+    call.request.width = s.bev.canvas.width;
+    call.request.height = s.bev.canvas.height;
+    return call;
   }
+  RelativeDirectionCall call;
+  call.request.width = s.bev.canvas.width;
+  call.request.height = s.bev.canvas.height;
   if (q.standing && q.facing && q.target) {
-    const std::vector<std::string> classes = {name_of(*q.standing), name_of(*q.facing), name_of(*q.target)};
-    return {"bev_relative_direction",
-            {{"standing", instance_name_of(*q.standing)},
-             {"facing", instance_name_of(*q.facing)},
-             {"target", instance_name_of(*q.target)},
-             {"classes", classes},
-             {"width", s.bev.canvas.width},
-             {"height", s.bev.canvas.height}}};
+    call.request.standing = instance_name_of(*q.standing);
+    call.request.facing = instance_name_of(*q.facing);
+    call.request.target = instance_name_of(*q.target);
+    call.request.classes = {name_of(*q.standing), name_of(*q.facing), name_of(*q.target)};
+    return call;
   }
   // Ablation: a heading-aligned view of what the question names, standing at
   // the first object and facing the second.
   const auto names = mentioned_classes(q);
   if (names.size() < 2) lacks("two objects", Module::Bev);
-  return {"bev_relative_direction",
-          {{"standing", names[0]},
-           {"facing", names[1]},
-           {"target", names.back()},
-           {"classes", names},
-           {"width", s.bev.canvas.width},
-           {"height", s.bev.canvas.height}}};
+  call.request.standing = names[0];
+  call.request.facing = names[1];
+  call.request.target = names.back();
+  call.request.classes = names;
+  return call;
 }
 
 ModuleCall ego_call(const query::ParsedQuestion& q, const std::optional<int>& k,
@@ -125,11 +117,13 @@ ModuleCall ego_call(const query::ParsedQuestion& q, const std::optional<int>& k,
     std::vector<std::string> classes;
     for (const Mention& m : q.categories) classes.push_back(name_of(m));
     if (classes.empty()) lacks("categories to order", Module::Ego);
-    return {"appearance_order", {{"classes", classes}}};
+    return AppearanceOrderCall{classes, s.ego};
   }
   std::vector<std::string> classes = mentioned_classes(q);
   if (classes.empty()) lacks("an object to look at", Module::Ego);
-  return {"ego_frames", {{"classes", classes}, {"k", k.value_or(s.ego.k)}}};
+  EgoFramesCall call{classes, {}, s.ego};
+  call.params.k = k.value_or(s.ego.k);
+  return call;
 }
 
 }  // namespace

@@ -5,12 +5,10 @@
 #include "answer/module_call.h"
 #include "common/json_input.h"
 #include "ego/ego.h"
-#include "wire/wire.h"
 
 namespace graft::answer {
 namespace {
 
-using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
 double ms_since(Clock::time_point start) {
@@ -102,19 +100,6 @@ std::string question_block(const query::ParsedQuestion& q) {
 
 }  // namespace
 
-Budgets Budgets::from_json(const json_input::Reader& section) {
-  section.allow_only({"max_k", "video_frames", "max_frame_scores"});
-  Budgets budgets;
-  budgets.max_k = static_cast<int>(section.field("max_k").integer(1, 1000));
-  budgets.video_frames = static_cast<int>(section.field("video_frames").integer(1, budgets.max_k));
-  budgets.max_frame_scores = static_cast<std::size_t>(section.field("max_frame_scores").integer(1000, 1000000000000LL));
-  return budgets;
-}
-
-json Budgets::to_json() const {
-  return {{"max_k", max_k}, {"video_frames", video_frames}, {"max_frame_scores", max_frame_scores}};
-}
-
 const char* module_name(Module module) {
   switch (module) {
     case Module::Tools: return "tools";
@@ -146,56 +131,43 @@ Module route_family(query::Family family) {
   return Module::Tools;
 }
 
-json AnswerResult::to_json(bool include_evidence) const {
-  json out = {{"answer", answer},         {"answer_text", answer_text}, {"family", family},
-              {"module", module},         {"backbone", backbone},       {"needs_model", needs_model},
-              {"timings_ms",
-               {{"parse", timings.parse_ms},
-                {"evidence", timings.evidence_ms},
-                {"model", timings.model_ms},
-                {"total", timings.total_ms}}}};
-  if (needs_model) out["needs_model_reason"] = needs_model_reason;
-  if (include_evidence) out["evidence"] = evidence;
-  if (!model.is_null()) out["model"] = model;
-  return out;
-}
-
 Orchestrator::Orchestrator(Settings settings, std::shared_ptr<const Backbone> model,
-                           ImageReader images)
-    : settings_(std::move(settings)), model_(std::move(model)), images_(std::move(images)) {}
-
-json Orchestrator::routing_tools() const { return detail::module_call_definitions(); }
+                           std::shared_ptr<const ModelFormats> formats, ImageReader images)
+    : settings_(std::move(settings)), model_(std::move(model)), formats_(std::move(formats)), images_(std::move(images)) {
+  if (model_ && !formats_) throw Error(ErrorKind::Internal, "a model backbone needs the formats of its messages");
+}
 
 namespace {
 
 struct Gathered {
-  detail::Evidence evidence;
-  json routing_call;    // null unless the model chose the call
-  double model_ms = 0;  // spent choosing it
+  Evidence evidence;
+  double model_ms = 0;  // spent choosing the call, when the model chose it
 };
 
 // The model chooses ONE module call (paper: never chained; extra calls are
 // ignored). A call that fails on its arguments is the model's fault: a 502.
 Gathered route_by_model(const scene::Scene& scene, const query::ParsedQuestion& parsed, const Backbone& model,
-                        const Settings& settings, const ImageReader& images, const std::string& request_id) {
+                        const ModelFormats& formats, const Settings& settings, const ImageReader& images,
+                        const std::string& request_id) {
   ModelRequest routing;
   routing.request_id = request_id;
   routing.messages = {user_turn(std::string(kRoutingInstruction) + "\n\n" + question_block(parsed))};
-  routing.tools = detail::module_call_definitions();
+  routing.tools = formats.definitions();
   const ModelReply reply = model.complete(routing);
   if (reply.tool_calls.empty()) {
     throw Error(ErrorKind::Upstream, "the model chose no module for routing (it replied: '" +
                                          reply.text.substr(0, 200) + "')");
   }
   const ModelToolCall& chosen = reply.tool_calls.front();
-  auto model_fault = [&chosen](const std::string& why, json details) {
-    details["call"] = {{"name", chosen.name}, {"arguments", chosen.arguments}};
+  auto model_fault = [&chosen](const std::string& why, nlohmann::json details) {
+    // The arguments as the model sent them (serialized at the edge, so they parse).
+    details["call"] = {{"name", chosen.name}, {"arguments", nlohmann::json::parse(chosen.arguments)}};
     return Error(ErrorKind::Upstream, "the model's call '" + chosen.name + "' failed: " + why, std::move(details));
   };
   Gathered gathered;
   gathered.model_ms = reply.latency_ms;
   try {
-    gathered.evidence = detail::execute(scene, {chosen.name, chosen.arguments}, settings, images);
+    gathered.evidence = detail::execute(scene, formats.read_call(chosen, settings), settings, images);
   } catch (const json_input::InputError& e) {
     throw model_fault(e.what(), {{"field", e.where()}});
   } catch (const Error& e) {
@@ -203,21 +175,21 @@ Gathered route_by_model(const scene::Scene& scene, const query::ParsedQuestion& 
         e.kind() != ErrorKind::Unprocessable) {
       throw;
     }
-    throw model_fault(e.what(), e.details().is_object() ? e.details() : json::object());
+    throw model_fault(e.what(), e.details().is_object() ? e.details() : nlohmann::json::object());
   }
-  gathered.routing_call = {{"id", chosen.id}, {"name", chosen.name}, {"arguments", chosen.arguments}};
+  gathered.evidence.model_call = chosen;
   return gathered;
 }
 
 // The rules router's call for the question. The module may refuse a role the
 // question leaves undetermined (a class of several instances, an empty
 // phrase): that is why a model is needed, not a fault of the request.
-detail::Evidence rules_routed(const scene::Scene& scene, const query::ParsedQuestion& parsed, Module module,
-                              const std::optional<int>& k, const std::string& undetermined,
-                              const Settings& settings, const ImageReader& images) {
-  const detail::ModuleCall call = detail::call_for(parsed, module, settings, k);
+Evidence rules_routed(const scene::Scene& scene, const query::ParsedQuestion& parsed, Module module,
+                      const std::optional<int>& k, const std::string& undetermined, const Settings& settings,
+                      const ImageReader& images) {
+  const ModuleCall call = detail::call_for(parsed, module, settings, k);
   auto refused = [&](const std::exception& e) {
-    return detail::Evidence{module, call, detail::Refusal{e.what()}, {}};
+    return Evidence{module, call, std::nullopt, Refusal{e.what()}, {}};
   };
   try {
     return detail::execute(scene, call, settings, images);
@@ -232,25 +204,23 @@ detail::Evidence rules_routed(const scene::Scene& scene, const query::ParsedQues
 
 // The final model turn: the evidence as text and images, after the routing
 // call and its result when the model chose the module. Returns the model's ms.
-double answer_by_model(const scene::Scene& scene, const query::ParsedQuestion& parsed, const Gathered& gathered,
-                       const Backbone& model, const Settings& settings, const std::string& request_id,
-                       AnswerResult& result) {
-  const detail::Evidence& evidence = gathered.evidence;
-  const std::string instruction = detail::model_instruction(parsed, scene, evidence);
+double answer_by_model(const scene::Scene& scene, const query::ParsedQuestion& parsed, const Evidence& evidence,
+                       const Backbone& model, const ModelFormats& formats, const Settings& settings,
+                       const std::string& request_id, AnswerResult& result) {
+  const std::string instruction = detail::model_instruction(parsed, scene, evidence, formats);
   const std::vector<ModelImage> images(
       evidence.images.begin(),
       evidence.images.begin() + std::min<size_t>(evidence.images.size(), settings.max_images));
   ModelRequest final_turn;
   final_turn.request_id = request_id;
-  if (!gathered.routing_call.is_null()) {
-    const json& call = gathered.routing_call;
+  if (evidence.model_call) {
     ModelMessage called;
     called.role = "assistant";
-    called.tool_calls = {{call["id"], call["name"], call["arguments"]}};
+    called.tool_calls = {*evidence.model_call};
     ModelMessage tool_result;
     tool_result.role = "tool";
-    tool_result.tool_call_id = call["id"];
-    tool_result.text = result.evidence.at("result").dump();  // the result as the reply shows it
+    tool_result.tool_call_id = evidence.model_call->id;
+    tool_result.text = formats.result_text(scene, evidence);  // the result as the reply shows it
     final_turn.messages = {user_turn(question_block(parsed)), called, tool_result, user_turn(instruction, images)};
   } else {
     final_turn.messages = {user_turn(instruction, images)};
@@ -258,10 +228,8 @@ double answer_by_model(const scene::Scene& scene, const query::ParsedQuestion& p
   const ModelReply reply = model.complete(final_turn);
   result.answer = detail::normalise_reply(parsed, reply.text);
   result.answer_text = reply.text;
-  result.model = {{"name", reply.model.empty() ? model.name() : reply.model},
-                  {"raw_reply", reply.text},
-                  {"usage", reply.usage}};
-  if (result.answer.is_null()) result.evidence["unparsed_reply"] = true;
+  result.model = ModelTrace{reply.model.empty() ? model.name() : reply.model, reply.text, reply.usage, std::nullopt};
+  result.unparsed_reply = std::holds_alternative<std::monostate>(result.answer);
   return reply.latency_ms;
 }
 
@@ -273,8 +241,9 @@ AnswerResult Orchestrator::answer(const scene::Scene& scene, const AnswerRequest
 
   AnswerResult result;
   result.backbone = request.backbone;
-  const query::ParsedQuestion parsed = query::parse_question(request.question, request.options, scene);
-  result.family = query::family_name(parsed.family);
+  result.question = query::parse_question(request.question, request.options, scene);
+  const query::ParsedQuestion& parsed = result.question;
+  result.family = parsed.family;
   // Only the rules backbone holds back; a model reads the evidence either way.
   const std::string undetermined =
       modes.backbone == BackboneKind::Rules ? detail::undetermined(parsed, scene) : "";
@@ -293,31 +262,27 @@ AnswerResult Orchestrator::answer(const scene::Scene& scene, const AnswerRequest
   } else if (modes.method == Method::Video) {
     gathered.evidence = detail::video_evidence(scene, request.k.value_or(settings_.budgets.video_frames), images_);
   } else if (modes.routing == Routing::Model) {
-    gathered = route_by_model(scene, parsed, *model_, settings_, images_, request.request_id);
+    gathered = route_by_model(scene, parsed, *model_, *formats_, settings_, images_, request.request_id);
   } else {
     const Module module = forced_module(modes.method).value_or(route_family(parsed.family));
     gathered.evidence = rules_routed(scene, parsed, module, request.k, undetermined, settings_, images_);
   }
-  const detail::Evidence& evidence = gathered.evidence;
-  result.module = module_name(evidence.module);
+  result.evidence = std::move(gathered.evidence);
+  const Evidence& evidence = result.evidence;
   result.timings.evidence_ms = ms_since(evidence_start) - gathered.model_ms;
-  result.evidence = {{"call", {{"name", evidence.call.name}, {"arguments", evidence.call.arguments}}},
-                     {"result", detail::result_json(scene, evidence)},
-                     {"images", evidence.images.size()},
-                     {"question", wire::to_json(parsed)}};
 
   double model_ms = gathered.model_ms;
   if (modes.backbone == BackboneKind::Rules) {
     std::string why_not = undetermined;
     if (why_not.empty()) result.answer = detail::rules_answer(parsed, evidence, result.answer_text, why_not);
-    result.needs_model = result.answer.is_null();
+    result.needs_model = std::holds_alternative<std::monostate>(result.answer);
     if (result.needs_model) result.needs_model_reason = why_not;
   } else {
-    model_ms += answer_by_model(scene, parsed, gathered, *model_, settings_, request.request_id, result);
+    model_ms += answer_by_model(scene, parsed, evidence, *model_, *formats_, settings_, request.request_id, result);
   }
-  if (!gathered.routing_call.is_null()) {
-    if (result.model.is_null()) result.model = {{"name", model_->name()}};
-    result.model["routing_call"] = gathered.routing_call;
+  if (evidence.model_call) {
+    if (!result.model) result.model = ModelTrace{model_->name(), std::nullopt, std::nullopt, std::nullopt};
+    result.model->routing_call = evidence.model_call;
   }
   result.timings.model_ms = model_ms;
   result.timings.total_ms = ms_since(start);

@@ -6,12 +6,12 @@
 
 #include "answer/module_call.h"
 
-
 namespace graft::answer::detail {
 namespace {
 
-using nlohmann::json;
 using query::Family;
+
+const Answer kNoAnswer;  // std::monostate
 
 std::string format_number(double value, const char* unit) {
   char text[64];
@@ -26,9 +26,9 @@ std::string option_text(const query::ParsedQuestion& q, char letter) {
   return std::string(1, letter);
 }
 
-json letter(const query::ParsedQuestion& q, char chosen, std::string& text) {
+Answer letter(const query::ParsedQuestion& q, char chosen, std::string& text) {
   text = option_text(q, chosen);
-  return std::string(1, chosen);
+  return OptionLetter{std::string(1, chosen)};
 }
 
 bool same_class(const query::Mention& a, const query::Mention& b) {
@@ -36,8 +36,8 @@ bool same_class(const query::Mention& a, const query::Mention& b) {
 }
 
 // The option naming the candidate the proximity tool chose.
-json rel_distance_answer(const query::ParsedQuestion& q, const tools::ProximityResult& proximity,
-                         std::string& text, std::string& why_not) {
+Answer rel_distance_answer(const query::ParsedQuestion& q, const tools::ProximityResult& proximity,
+                           std::string& text, std::string& why_not) {
   const std::string& chosen = q.extremum == query::Extremum::Closest ? proximity.nearest : proximity.farthest;
   const query::Mention* candidate = nullptr;
   for (const auto& m : q.candidates) {
@@ -46,17 +46,17 @@ json rel_distance_answer(const query::ParsedQuestion& q, const tools::ProximityR
   }
   if (!candidate) {
     why_not = "the tool's choice '" + chosen + "' is none of the question's candidates";
-    return nullptr;
+    return kNoAnswer;
   }
   for (const auto& o : q.options) {
     if (!o.objects.empty() && same_class(o.objects.front(), *candidate)) return letter(q, o.letter, text);
   }
   why_not = "no option names '" + chosen + "'";
-  return nullptr;
+  return kNoAnswer;
 }
 
-json direction_answer(const query::ParsedQuestion& q, const bev::RelativeDirectionResult& bev, std::string& text,
-                      std::string& why_not) {
+Answer direction_answer(const query::ParsedQuestion& q, const bev::RelativeDirectionResult& bev, std::string& text,
+                        std::string& why_not) {
   const std::string& direction = q.family == Family::ObjectRelDirectionHard     ? bev.reading.hard
                                  : q.family == Family::ObjectRelDirectionMedium ? bev.reading.medium
                                                                                 : bev.reading.easy;
@@ -64,25 +64,25 @@ json direction_answer(const query::ParsedQuestion& q, const bev::RelativeDirecti
     if (o.direction == direction) return letter(q, o.letter, text);
   }
   why_not = "no option says '" + direction + "'";
-  return nullptr;
+  return kNoAnswer;
 }
 
 // Maps the question's [please fill in] slots onto the BEV's turns: a slot
 // before the j-th "go forward" is the turn made before leg j, which is the
 // BEV's turns[j] (turns[0] at the start, turns[i] at waypoint i).
-json route_answer(const query::ParsedQuestion& q, const bev::RouteResult& bev, std::string& text,
-                  std::string& why_not) {
+Answer route_answer(const query::ParsedQuestion& q, const bev::RouteResult& bev, std::string& text,
+                    std::string& why_not) {
   // Two distinct objects or the start object's normal set the heading; the
   // fallbacks (away from the scene's centroid, the world's y axis) are guesses.
   if (bev.heading_source != bev::HeadingSource::StartToFacing && bev.heading_source != bev::HeadingSource::StartNormal) {
     why_not = "heading: the initial heading is a fallback (" +
               bev::heading_source_name(bev.heading_source, bev.heading_reversed) + "), not set by the scene";
-    return nullptr;
+    return kNoAnswer;
   }
   for (const auto& step : bev.steps) {
     if (step.estimated) {
       why_not = "landmark '" + step.name + "' is not in the scene graph; its position is estimated";
-      return nullptr;
+      return kNoAnswer;
     }
   }
   std::vector<route::Turn> filled;
@@ -92,7 +92,7 @@ json route_answer(const query::ParsedQuestion& q, const bev::RouteResult& bev, s
     if (step.kind != query::RouteStep::Kind::FillTurn) continue;
     if (legs >= bev.turns.size()) {
       why_not = "a turn to fill comes after the last leg of the route";
-      return nullptr;
+      return kNoAnswer;
     }
     filled.push_back(bev.turns[legs].turn);
   }
@@ -102,14 +102,14 @@ json route_answer(const query::ParsedQuestion& q, const bev::RouteResult& bev, s
   std::string sequence;
   for (const auto turn : filled) sequence += (sequence.empty() ? "" : ", ") + std::string(route::turn_name(turn));
   why_not = "no option lists the turns " + sequence;
-  return nullptr;
+  return kNoAnswer;
 }
 
-json appearance_answer(const query::ParsedQuestion& q, const ego::AppearanceOrder& appearance, std::string& text,
-                       std::string& why_not) {
+Answer appearance_answer(const query::ParsedQuestion& q, const ego::AppearanceOrder& appearance, std::string& text,
+                         std::string& why_not) {
   if (appearance.has_ties || !appearance.never_seen.empty()) {
     why_not = "some categories are never seen or first seen in the same frame";
-    return nullptr;
+    return kNoAnswer;
   }
   std::vector<std::string> order;  // the classes as asked, by first appearance
   for (const auto& c : appearance.classes) order.push_back(c.query);
@@ -133,23 +133,23 @@ json appearance_answer(const query::ParsedQuestion& q, const ego::AppearanceOrde
     if (same) return letter(q, o.letter, text);
   }
   why_not = "no option lists the observed order";
-  return nullptr;
+  return kNoAnswer;
 }
 
 }  // namespace
 
-json rules_answer(const query::ParsedQuestion& q, const Evidence& evidence, std::string& text,
-                  std::string& why_not) {
+Answer rules_answer(const query::ParsedQuestion& q, const Evidence& evidence, std::string& text,
+                    std::string& why_not) {
   if (evidence.module != route_family(q.family)) {
     why_not = std::string("the ") + module_name(evidence.module) + " evidence does not determine a " +
               query::family_name(q.family) + " answer";
-    return nullptr;
+    return kNoAnswer;
   }
   // The result of the call made (a model's routing call may not be the one the family needs).
-  auto wrong_call = [&]() -> json {
-    why_not = "the '" + evidence.call.name + "' evidence does not determine a " +
+  auto wrong_call = [&]() -> Answer {
+    why_not = std::string("the '") + call_name(evidence.call) + "' evidence does not determine a " +
               query::family_name(q.family) + " answer";
-    return nullptr;
+    return kNoAnswer;
   };
   switch (q.family) {
     case Family::ObjectCounting: {
@@ -200,9 +200,9 @@ json rules_answer(const query::ParsedQuestion& q, const Evidence& evidence, std:
     case Family::ObjectLocation:
     case Family::ObjectQuery:
       why_not = "what an object looks like or where it is must be read from the frames by a model";
-      return nullptr;
+      return kNoAnswer;
   }
-  return nullptr;
+  return kNoAnswer;
 }
 
 namespace {
@@ -220,8 +220,9 @@ const char* answer_format(const query::ParsedQuestion& q) {
 
 }  // namespace
 
-std::string model_instruction(const query::ParsedQuestion& q, const scene::Scene& scene, const Evidence& evidence) {
-  std::string text = evidence_text(scene, evidence);
+std::string model_instruction(const query::ParsedQuestion& q, const scene::Scene& scene, const Evidence& evidence,
+                              const ModelFormats& formats) {
+  std::string text = evidence_text(scene, evidence, formats);
   if (!text.empty() && text.back() != '\n') text += "\n";
   text += "\nQuestion: " + q.question + "\n";
   if (!q.options.empty()) {
@@ -231,12 +232,12 @@ std::string model_instruction(const query::ParsedQuestion& q, const scene::Scene
   return text + answer_format(q);
 }
 
-json normalise_reply(const query::ParsedQuestion& q, const std::string& reply) {
+Answer normalise_reply(const query::ParsedQuestion& q, const std::string& reply) {
   if (!q.options.empty()) {
     std::vector<std::string> options;
     for (const auto& o : q.options) options.push_back(std::string(1, o.letter) + ". " + o.text);
     const auto choice = normalize_choice(reply, options);
-    return choice ? json(*choice) : json(nullptr);
+    return choice ? Answer(OptionLetter{*choice}) : kNoAnswer;
   }
   switch (q.family) {
     case Family::ObjectCounting:
@@ -244,9 +245,9 @@ json normalise_reply(const query::ParsedQuestion& q, const std::string& reply) {
     case Family::ObjectAbsDistance:
     case Family::RoomSizeEstimation: {
       const auto number = normalize_number(reply);
-      return number ? json(*number) : json(nullptr);
+      return number ? Answer(*number) : kNoAnswer;
     }
-    default: return reply.empty() ? json(nullptr) : json(reply);
+    default: return reply.empty() ? kNoAnswer : Answer(reply);
   }
 }
 

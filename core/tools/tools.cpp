@@ -169,4 +169,73 @@ RoomResult room(const Scene& scene, const std::optional<std::string>& room_id) {
   return result;
 }
 
+namespace {
+
+// The refusals a model's arguments get at the edge (wire::read_tool_call),
+// held to the rules router's own calls too, so both read alike.
+[[noreturn]] void refuse(const char* tool, const std::string& pointer, const std::string& problem) {
+  throw Error(ErrorKind::InvalidRequest, std::string("tool '") + tool + "': " + pointer + ": " + problem,
+              {{"tool", tool}, {"field", pointer}});
+}
+
+void require_name(const char* tool, const char* field, const std::string& value) {
+  if (value.empty()) refuse(tool, std::string("/") + field, "must be a non-empty string");
+}
+
+void require_name(const char* tool, const char* field, const std::optional<std::string>& value) {
+  if (value) require_name(tool, field, *value);
+}
+
+struct Runner {
+  const Scene& scene;
+
+  ToolResult operator()(const CountCall& call) const {
+    require_name("count", "class", call.class_name);
+    return count(scene, call.class_name);
+  }
+  ToolResult operator()(const SizeCall& call) const {
+    require_name("size", "class", call.class_name);
+    require_name("size", "object_id", call.object_id);
+    if (call.class_name.has_value() == call.object_id.has_value()) {
+      throw Error(ErrorKind::InvalidRequest, "tool 'size': give exactly one of the arguments 'class' and 'object_id'",
+                  {{"tool", "size"}, {"field", "/class"}});
+    }
+    // An object id must name an object, not fall back to a class of that name.
+    return call.object_id ? size(scene, scene.get_object(*call.object_id).id) : size(scene, *call.class_name);
+  }
+  ToolResult operator()(const DistanceCall& call) const {
+    require_name("distance", "class_a", call.class_a);
+    require_name("distance", "class_b", call.class_b);
+    return distance(scene, call.class_a, call.class_b);
+  }
+  ToolResult operator()(const ProximityCall& call) const {
+    require_name("proximity", "anchor", call.anchor);
+    if (call.candidates.empty()) refuse("proximity", "/candidates", "must be a non-empty array of strings");
+    for (size_t i = 0; i < call.candidates.size(); ++i) {
+      if (call.candidates[i].empty()) {
+        refuse("proximity", "/candidates/" + std::to_string(i), "must be a non-empty string");
+      }
+    }
+    return proximity(scene, call.anchor, call.candidates);
+  }
+  ToolResult operator()(const RoomCall& call) const {
+    require_name("room", "room_id", call.room_id);
+    return room(scene, call.room_id);
+  }
+};
+
+struct Name {
+  const char* operator()(const CountCall&) const { return "count"; }
+  const char* operator()(const SizeCall&) const { return "size"; }
+  const char* operator()(const DistanceCall&) const { return "distance"; }
+  const char* operator()(const ProximityCall&) const { return "proximity"; }
+  const char* operator()(const RoomCall&) const { return "room"; }
+};
+
+}  // namespace
+
+const char* tool_name(const ToolCall& call) { return std::visit(Name{}, call); }
+
+ToolResult run(const Scene& scene, const ToolCall& call) { return std::visit(Runner{scene}, call); }
+
 }  // namespace graft::tools

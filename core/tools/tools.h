@@ -65,8 +65,35 @@ struct RoomResult {
 };
 RoomResult room(const scene::Scene& scene, const std::optional<std::string>& room_id);
 
-// One tool's result, as the tool returned it (wire::call_tool runs a tool
-// from JSON arguments; wire::to_json is its view).
+// One call of a tool with its arguments, as the rules router builds it or a
+// model's function call is read into it (wire::read_tool_call).
+struct CountCall {
+  std::optional<std::string> class_name;  // every class when absent
+};
+struct SizeCall {
+  std::optional<std::string> class_name, object_id;  // exactly one of the two
+};
+struct DistanceCall {
+  std::string class_a, class_b;
+};
+struct ProximityCall {
+  std::string anchor;
+  std::vector<std::string> candidates;
+};
+struct RoomCall {
+  std::optional<std::string> room_id;  // every room when absent
+};
+using ToolCall = std::variant<CountCall, SizeCall, DistanceCall, ProximityCall, RoomCall>;
+
+// "count", "size", "distance", "proximity", "room".
+const char* tool_name(const ToolCall& call);
+
+// One tool's result, as the tool returned it (wire::to_json is its view).
 using ToolResult = std::variant<CountResult, SizeResult, DistanceResult, ProximityResult, RoomResult>;
+
+// Runs a call. An empty name, or a size call naming both or neither of a
+// class and an object id, is InvalidRequest naming the tool and the argument
+// (details "tool", "field"); an unknown object id is NotFound.
+ToolResult run(const scene::Scene& scene, const ToolCall& call);
 
 }  // namespace graft::tools

@@ -36,33 +36,21 @@ std::optional<std::string> optional_string(const json& args, const char* field) 
   return args[field].get<std::string>();
 }
 
-ToolResult run_count(const scene::Scene& scene, const json& args) {
-  return tools::count(scene, optional_string(args, "class"));
+tools::ToolCall read_count(const json& args) { return tools::CountCall{optional_string(args, "class")}; }
+
+tools::ToolCall read_size(const json& args) {
+  return tools::SizeCall{optional_string(args, "class"), optional_string(args, "object_id")};
 }
 
-ToolResult run_size(const scene::Scene& scene, const json& args) {
-  const auto class_name = optional_string(args, "class");
-  const auto object_id = optional_string(args, "object_id");
-  if (class_name.has_value() == object_id.has_value()) {
-    throw Error(ErrorKind::InvalidRequest,
-                "tool 'size': give exactly one of the arguments 'class' and 'object_id'",
-                {{"tool", "size"}, {"field", "/class"}});
-  }
-  // An object id must name an object, not fall back to a class of that name.
-  return object_id ? tools::size(scene, scene.get_object(*object_id).id) : tools::size(scene, *class_name);
+tools::ToolCall read_distance(const json& args) {
+  return tools::DistanceCall{args["class_a"].get<std::string>(), args["class_b"].get<std::string>()};
 }
 
-ToolResult run_distance(const scene::Scene& scene, const json& args) {
-  return tools::distance(scene, args["class_a"].get<std::string>(), args["class_b"].get<std::string>());
+tools::ToolCall read_proximity(const json& args) {
+  return tools::ProximityCall{args["anchor"].get<std::string>(), args["candidates"].get<std::vector<std::string>>()};
 }
 
-ToolResult run_proximity(const scene::Scene& scene, const json& args) {
-  return tools::proximity(scene, args["anchor"].get<std::string>(), args["candidates"].get<std::vector<std::string>>());
-}
-
-ToolResult run_room(const scene::Scene& scene, const json& args) {
-  return tools::room(scene, optional_string(args, "room_id"));
-}
+tools::ToolCall read_room(const json& args) { return tools::RoomCall{optional_string(args, "room_id")}; }
 
 json result_json(const CountResult& result) {
   json classes = json::array();
@@ -108,7 +96,7 @@ struct ToolSpec {
   std::string name;
   std::string description;
   json parameters;
-  std::function<ToolResult(const scene::Scene&, const json&)> run;
+  std::function<tools::ToolCall(const json&)> read;
 };
 
 const std::vector<ToolSpec>& specs() {
@@ -119,14 +107,14 @@ const std::vector<ToolSpec>& specs() {
        object_schema({{"class", string_property("Object class, e.g. \"chair\" (case, plurals and "
                                                 "common synonyms are folded).")}},
                      json::array()),
-       run_count},
+       read_count},
       {"size",
        "Size of one object from its 3D box: width, depth and height (box extents, metres) and "
        "the longest of them. Name a class that has a single instance, or an object id.",
        object_schema({{"class", string_property("Object class with exactly one instance.")},
                       {"object_id", string_property("Object id, e.g. from the count tool.")}},
                      json::array()),
-       run_size},
+       read_size},
       {"distance",
        "Surface-to-surface distance in metres between the 3D boxes of two objects: the exact "
        "minimum over all instance pairs of the two classes (0 when they touch or overlap), with "
@@ -134,7 +122,7 @@ const std::vector<ToolSpec>& specs() {
        object_schema({{"class_a", string_property("First object class (or object id).")},
                       {"class_b", string_property("Second object class (or object id).")}},
                      {"class_a", "class_b"}),
-       run_distance},
+       read_distance},
       {"proximity",
        "Rank candidate classes by their closest surface-to-surface distance (metres) to an "
        "anchor object; returns the ranking with the nearest and the farthest candidate.",
@@ -145,12 +133,12 @@ const std::vector<ToolSpec>& specs() {
                         {"minItems", 1},
                         {"description", "Candidate object classes to rank."}}}},
                      {"anchor", "candidates"}),
-       run_proximity},
+       read_proximity},
       {"room",
        "Room measurements: width, depth, height (metres) and floor area (square metres). "
        "Without 'room_id': every room and their combined floor area.",
        object_schema({{"room_id", string_property("Room id; omit for all rooms.")}}, json::array()),
-       run_room},
+       read_room},
   };
   return table;
 }
@@ -159,10 +147,9 @@ const std::vector<ToolSpec>& specs() {
 // an object of non-empty strings and arrays of them, required fields, no
 // others. A null optional field counts as absent (some models send nulls).
 // A refusal names the tool and carries the argument's JSON pointer.
-void validate_arguments(const ToolSpec& spec, const json& arguments) {
+void validate_arguments(const ToolSpec& spec, const json_input::Reader& args) {
   const json& properties = spec.parameters["properties"];
   try {
-    const json_input::Reader args(arguments);
     for (const auto& [key, value] : args.members()) {
       if (properties.contains(key)) continue;
       std::string known;
@@ -220,16 +207,20 @@ json tool_definitions() {
   return definitions;
 }
 
-tools::ToolResult call_tool(const scene::Scene& scene, const std::string& tool, const json& arguments) {
+tools::ToolCall read_tool_call(const std::string& tool, const json_input::Reader& arguments) {
   for (const ToolSpec& spec : specs()) {
     if (spec.name != tool) continue;
     validate_arguments(spec, arguments);
-    return spec.run(scene, arguments);
+    return spec.read(arguments.value());
   }
   std::string names;
   for (const std::string& name : tool_names()) names += (names.empty() ? "" : ", ") + name;
   throw Error(ErrorKind::NotFound, "unknown tool '" + tool + "'; tools are " + names,
               {{"tool", tool}, {"tools", tool_names()}});
+}
+
+tools::ToolResult call_tool(const scene::Scene& scene, const std::string& tool, const json& arguments) {
+  return tools::run(scene, read_tool_call(tool, json_input::Reader(arguments)));
 }
 
 json to_json(const tools::ToolResult& result) {

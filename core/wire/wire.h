@@ -6,10 +6,12 @@
 // throwing json_input::InputError with the pointer of the value at fault.
 #pragma once
 
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "answer/answer.h"
 #include "bev/bev.h"
 #include "common/json_input.h"
 #include "ego/ego.h"
@@ -35,7 +37,11 @@ nlohmann::json tool_definitions();
 nlohmann::json string_property(const std::string& description);
 nlohmann::json object_schema(nlohmann::json properties, nlohmann::json required);
 
-// Checks JSON arguments against the tool's definition and runs it.
+// A tool's JSON arguments, checked against its definition, as its typed call.
+// Unknown tool -> NotFound; wrong or missing arguments -> InvalidRequest naming
+// the tool and the field (details "tool", "field").
+tools::ToolCall read_tool_call(const std::string& tool, const json_input::Reader& arguments);
+// read_tool_call, then the tool.
 // Unknown tool -> NotFound; wrong or missing arguments -> InvalidRequest naming the field.
 tools::ToolResult call_tool(const scene::Scene& scene, const std::string& tool, const nlohmann::json& arguments);
 // The JSON view of a result (the tool routes' "result", a model's evidence).
@@ -86,6 +92,32 @@ nlohmann::json frames_page(const scene::Scene& scene, long offset, long limit);
 // A parsed question as API evidence shows it: family, roles, options, notes.
 nlohmann::json to_json(const query::Mention& mention);
 nlohmann::json to_json(const query::ParsedQuestion& question);
+
+// --------------------------------------------------------------- answer --
+
+// The definitions of every module call (the tools, the two BEV renders, the
+// ego frames, the appearance order), in the OpenAI function-calling format.
+nlohmann::json module_call_definitions();
+// A model's function call as the typed call it names, the one reading of
+// model routing. Unknown name -> NotFound; arguments not an object, unknown
+// fields, wrong types -> json_input::InputError or InvalidRequest naming them.
+answer::ModuleCall read_module_call(const std::string& name, const json_input::Reader& arguments,
+                                    const answer::Settings& settings);
+// The arguments of a call (as the rules router built it).
+nlohmann::json to_json(const answer::ModuleCall& call);
+// The result of a call, as the reply's evidence.result carries it.
+nlohmann::json to_json(const scene::Scene& scene, const answer::Evidence& evidence);
+// The /v1/answer reply (without the scene id); `include_evidence` adds the
+// call, its result, the image count and the parsed question.
+nlohmann::json to_json(const scene::Scene& scene, const answer::AnswerResult& result, bool include_evidence);
+
+// The server config's "answer" section: every key required, no others.
+answer::Budgets read_budgets(const json_input::Reader& section);
+nlohmann::json to_json(const answer::Budgets& budgets);
+
+// The formats the orchestrator speaks to a model in: these definitions,
+// read_module_call and the result views, serialized.
+std::shared_ptr<const answer::ModelFormats> model_formats();
 
 // -------------------------------------------------------------- metrics --
 

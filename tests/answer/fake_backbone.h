@@ -5,6 +5,7 @@
 
 #include <deque>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <variant>
 
@@ -23,9 +24,9 @@ class FakeBackbone : public Backbone {
     r.latency_ms = 1.5;
     script(r);
   }
-  void script_call(const std::string& name, nlohmann::json arguments) {
+  void script_call(const std::string& name, const nlohmann::json& arguments) {
     ModelReply r;
-    r.tool_calls.push_back({"call_1", name, std::move(arguments)});
+    r.tool_calls.push_back({"call_1", name, arguments.dump()});
     script(r);
   }
   void script_error(Error error) { replies_.push_back(std::move(error)); }

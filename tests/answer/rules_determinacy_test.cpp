@@ -5,11 +5,11 @@
 #include <gtest/gtest.h>
 
 #include "answer/answer.h"
+#include "wire/wire.h"
 
 namespace {
 
 using graft::answer::AnswerRequest;
-using graft::answer::AnswerResult;
 using graft::answer::Orchestrator;
 using graft::scene::ObjectNode;
 using graft::scene::Scene;
@@ -58,23 +58,24 @@ std::string route(const std::string& header, const std::string& first, const std
 
 class RulesDeterminacy : public ::testing::Test {
  protected:
-  AnswerResult ask(const Scene& scene, const std::string& question, std::vector<std::string> options = {}) {
+  // The reply, as /v1/answer sends it (without the scene id).
+  nlohmann::json ask(const Scene& scene, const std::string& question, std::vector<std::string> options = {}) {
     AnswerRequest request;
     request.question = question;
     request.options = std::move(options);
-    return rules_.answer(scene, request);
+    return graft::wire::to_json(scene, rules_.answer(scene, request), true);
   }
   // needs_model, no answer, and a reason naming each of `words`.
-  static void expect_needs_model(const AnswerResult& r, std::initializer_list<const char*> words) {
-    EXPECT_TRUE(r.needs_model) << r.answer.dump() << " " << r.answer_text;
-    EXPECT_TRUE(r.answer.is_null());
+  static void expect_needs_model(const nlohmann::json& r, std::initializer_list<const char*> words) {
+    EXPECT_TRUE(r["needs_model"].get<bool>()) << r["answer"].dump() << " " << r["answer_text"];
+    EXPECT_TRUE(r["answer"].is_null());
+    const std::string reason = r.at("needs_model_reason");
     for (const char* word : words) {
-      EXPECT_NE(r.needs_model_reason.find(word), std::string::npos) << r.needs_model_reason << " lacks " << word;
+      EXPECT_NE(reason.find(word), std::string::npos) << reason << " lacks " << word;
     }
-    EXPECT_EQ(r.to_json(false).at("needs_model_reason"), r.needs_model_reason);
   }
 
-  Orchestrator rules_{{}, nullptr};
+  Orchestrator rules_{{}, nullptr, nullptr};
   Scene estimated_ = room(false), given_ = room(true);
 };
 
@@ -82,8 +83,8 @@ TEST_F(RulesDeterminacy, AnAbsentStartNeedsAModel) {
   const auto r = ask(given_, route("beginning at the door and facing the tv", "bed", "tv"), kTwoTurns);
   expect_needs_model(r, {"start", "'the door'", "not in the scene graph"});
   // The model still gets the BEV, the absent start drawn and flagged as estimated.
-  EXPECT_EQ(r.module, "bev");
-  EXPECT_TRUE(r.evidence["result"]["marks"][0]["estimated"].get<bool>());
+  EXPECT_EQ(r["module"], "bev");
+  EXPECT_TRUE(r["evidence"]["result"]["marks"][0]["estimated"].get<bool>());
 }
 
 TEST_F(RulesDeterminacy, AnAbsentFacingObjectNeedsAModel) {
@@ -98,9 +99,9 @@ TEST_F(RulesDeterminacy, FacingTheStartObjectNeedsAGivenNormal) {
   // Given: facing the sofa looks +y; the bed is ahead-left (+45 deg), then the
   // tv lies to the right of the bed-ward leg.
   const auto r = ask(given_, question, kTwoTurns);
-  EXPECT_FALSE(r.needs_model) << r.needs_model_reason;
-  EXPECT_EQ(r.answer, "A");
-  EXPECT_EQ(r.evidence["result"]["heading_source"], "start_normal");
+  EXPECT_FALSE(r["needs_model"].get<bool>()) << r["needs_model_reason"];
+  EXPECT_EQ(r["answer"], "A");
+  EXPECT_EQ(r["evidence"]["result"]["heading_source"], "start_normal");
 }
 
 TEST_F(RulesDeterminacy, TwoInstancesOfAClassNeedAQualifier) {
@@ -110,33 +111,33 @@ TEST_F(RulesDeterminacy, TwoInstancesOfAClassNeedAQualifier) {
 
   // The lamp touches only the right-hand table: turn right to it, then left to the tv.
   const auto picked = ask(given_, route(header, "table next to the lamp", "tv"), kTwoTurns);
-  EXPECT_FALSE(picked.needs_model) << picked.needs_model_reason;
-  EXPECT_EQ(picked.answer, "B");
-  EXPECT_EQ(picked.evidence["call"]["arguments"]["waypoints"][0], "table_right");
+  EXPECT_FALSE(picked["needs_model"].get<bool>()) << picked["needs_model_reason"];
+  EXPECT_EQ(picked["answer"], "B");
+  EXPECT_EQ(picked["evidence"]["call"]["arguments"]["waypoints"][0], "table_right");
 
   const auto farthest = ask(given_, route(header, "table farthest from the lamp", "tv"), kTwoTurns);
-  EXPECT_FALSE(farthest.needs_model) << farthest.needs_model_reason;
-  EXPECT_EQ(farthest.evidence["call"]["arguments"]["waypoints"][0], "table_left");
+  EXPECT_FALSE(farthest["needs_model"].get<bool>()) << farthest["needs_model_reason"];
+  EXPECT_EQ(farthest["evidence"]["call"]["arguments"]["waypoints"][0], "table_left");
   // The left-hand table: turn left to it, then right to the tv.
-  EXPECT_EQ(farthest.answer, "A");
+  EXPECT_EQ(farthest["answer"], "A");
 }
 
 TEST_F(RulesDeterminacy, AFullyDeterminedRouteIsAnswered) {
   // Estimated normals do not matter when the heading runs from the sofa to the tv.
   const auto r = ask(estimated_, route("beginning at the sofa and facing the tv", "bed", "lamp"),
                      {"A. Turn Left, Turn Back", "B. Turn Left, Turn Right", "C. Turn Right, Turn Right"});
-  EXPECT_FALSE(r.needs_model) << r.needs_model_reason;
-  EXPECT_EQ(r.evidence["result"]["heading_source"], "start_to_facing");
+  EXPECT_FALSE(r["needs_model"].get<bool>()) << r["needs_model_reason"];
+  EXPECT_EQ(r["evidence"]["result"]["heading_source"], "start_to_facing");
   // To the bed (-4, 4): left of +y; from there the lamp (3.8, 0) is behind-right (-150 deg): back.
-  EXPECT_EQ(r.answer, "A");
+  EXPECT_EQ(r["answer"], "A");
 }
 
 TEST_F(RulesDeterminacy, EveryFamilyHoldsBackOnAnAmbiguousInstance) {
   const std::string size = "What is the length of the longest dimension (length, width, or height) of the ";
   expect_needs_model(ask(given_, size + "table, measured in centimeters?"), {"target", "2 instances"});
   const auto picked = ask(given_, size + "table next to the lamp, measured in centimeters?");
-  EXPECT_FALSE(picked.needs_model) << picked.needs_model_reason;
-  EXPECT_NEAR(picked.answer.get<double>(), 120.0, 1e-9);
+  EXPECT_FALSE(picked["needs_model"].get<bool>()) << picked["needs_model_reason"];
+  EXPECT_NEAR(picked["answer"].get<double>(), 120.0, 1e-9);
 
   // The BEV cannot stand at one of two tables: a reason, not a 400.
   expect_needs_model(ask(given_, "If I am standing by the sofa and facing the table, is the bed to my left or right?",
@@ -149,8 +150,8 @@ TEST_F(RulesDeterminacy, EveryFamilyHoldsBackOnAnAmbiguousInstance) {
   expect_needs_model(ask(given_, size + "white table, measured in centimeters?"), {"2 instances"});
   // Counting is over the class, so two tables are simply counted.
   const auto count = ask(given_, "How many table(s) are in this room?");
-  EXPECT_FALSE(count.needs_model);
-  EXPECT_EQ(count.answer, 2);
+  EXPECT_FALSE(count["needs_model"].get<bool>());
+  EXPECT_EQ(count["answer"], 2);
   expect_needs_model(ask(given_, "How many piano(s) are in this room?"), {"target", "'piano(s)'", "not in the scene graph"});
 }
 

@@ -9,6 +9,7 @@
 #include "answer/answer.h"
 #include "metrics/metrics.h"
 #include "shared_data.h"
+#include "wire/wire.h"
 
 namespace fs = std::filesystem;
 
@@ -19,7 +20,7 @@ const fs::path kData = graft::testing::vsibench_dir();
 TEST(VsiBenchRules, ReachesTheBenchmarkTargets) {
   GRAFT_REQUIRE_VSIBENCH();
   const auto store = graft::scene::SceneStore::load({kData / "meta"}, {});
-  const graft::answer::Orchestrator orchestrator({}, nullptr);
+  const graft::answer::Orchestrator orchestrator({}, nullptr, nullptr);
   graft::metrics::Scoreboard board;
   std::map<std::string, int> needs_model, errors;
   for (const auto& entry : fs::directory_iterator(kData / "questions")) {
@@ -32,10 +33,11 @@ TEST(VsiBenchRules, ReachesTheBenchmarkTargets) {
       if (q.contains("options")) request.options = q["options"].get<std::vector<std::string>>();
       std::string prediction;
       try {
-        const auto result = orchestrator.answer(*store->get(q["scene_name"]), request);
-        if (result.needs_model) ++needs_model[type];
-        if (!result.answer.is_null()) {
-          prediction = result.answer.is_string() ? result.answer.get<std::string>() : result.answer.dump();
+        const auto& scene = *store->get(q["scene_name"]);
+        const auto result = graft::wire::to_json(scene, orchestrator.answer(scene, request), false);
+        if (result["needs_model"].get<bool>()) ++needs_model[type];
+        if (!result["answer"].is_null()) {
+          prediction = result["answer"].is_string() ? result["answer"].get<std::string>() : result["answer"].dump();
         }
       } catch (const graft::Error& e) {
         ++errors[type];

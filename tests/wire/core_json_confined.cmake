@@ -10,8 +10,6 @@ endif()
 # Files that still hold JSON, each until its own change moves it to the wire
 # layer; the list only shrinks.
 set(not_yet_moved
-  answer/answer.h           # AnswerResult, ModelToolCall, ModelReply: the typed answer pipeline
-  answer/module_call.h      # ModuleCall{name, json}: the typed module calls
   common/error.h            # Error::details and Error::to_json
   scene/scene.h             # attributes, Perception::parameters, the scene file readers
   scene/scene_manifest.h
