@@ -1,5 +1,6 @@
 // The catalog's table, and the calls and replies both surfaces share.
 #include "operations.h"
+#include "wire/wire.h"
 
 #include <cctype>
 
@@ -43,14 +44,14 @@ json ego_params() {
             {"k", {{"type", "integer"}, {"minimum", 1}}}}}};
 }
 
-json no_arguments() { return tools::object_schema(json::object(), json::array()); }
+json no_arguments() { return wire::object_schema(json::object(), json::array()); }
 
-json scene_id_property() { return tools::string_property("The scene, as list_scenes names it."); }
+json scene_id_property() { return wire::string_property("The scene, as list_scenes names it."); }
 
 json relative_direction_schema() {
-  return tools::object_schema({{"standing", tools::string_property("Where the observer stands (class or object id).")},
-                               {"facing", tools::string_property("What the observer faces.")},
-                               {"target", tools::string_property("The object asked about.")},
+  return wire::object_schema({{"standing", wire::string_property("Where the observer stands (class or object id).")},
+                               {"facing", wire::string_property("What the observer faces.")},
+                               {"target", wire::string_property("The object asked about.")},
                                {"classes", strings("Further classes to draw.")},
                                {"width", canvas_side("width")},
                                {"height", canvas_side("height")}},
@@ -58,18 +59,18 @@ json relative_direction_schema() {
 }
 
 json route_schema() {
-  return tools::object_schema({{"start", tools::string_property("Where the walk begins.")},
-                               {"facing", tools::string_property("What the walker faces (or has at its back).")},
+  return wire::object_schema({{"start", wire::string_property("Where the walk begins.")},
+                               {"facing", wire::string_property("What the walker faces (or has at its back).")},
                                {"facing_mode", {{"type", "string"}, {"enum", {"toward", "back_to"}}}},
                                {"waypoints", strings("Landmarks in walking order.")},
-                               {"target", tools::string_property("Where the walk ends.")},
+                               {"target", wire::string_property("Where the walk ends.")},
                                {"width", canvas_side("width")},
                                {"height", canvas_side("height")}},
                               {"start", "facing", "target"});
 }
 
 json rank_frames_schema() {
-  return tools::object_schema({{"classes", strings("Classes whose instances are the targets.")},
+  return wire::object_schema({{"classes", strings("Classes whose instances are the targets.")},
                                {"object_ids", strings("Objects that are the targets.")},
                                {"k", {{"type", "integer"}, {"minimum", 1}}},
                                {"params", ego_params()}},
@@ -77,16 +78,16 @@ json rank_frames_schema() {
 }
 
 json appearance_order_schema() {
-  return tools::object_schema({{"classes", strings("The classes to order.", true)}, {"params", ego_params()}},
+  return wire::object_schema({{"classes", strings("The classes to order.", true)}, {"params", ego_params()}},
                               {"classes"});
 }
 
 // The answer request's limits are the config's (answer.max_k) and the
 // question parser's (one option per letter).
 json answer_schema(const Config& config) {
-  return tools::object_schema(
+  return wire::object_schema(
       {{"scene_id", scene_id_property()},
-       {"question", tools::string_property("The question.")},
+       {"question", wire::string_property("The question.")},
        {"options",
         {{"type", "array"}, {"maxItems", query::kMaxOptions}, {"items", {{"type", "string"}, {"minLength", 1}}}}},
        {"backbone", {{"type", "string"}, {"enum", {"rules", "mllm"}}}},
@@ -261,7 +262,7 @@ Catalog::Catalog(const ServerContext& context) {
   auto definitions = std::make_shared<json>();
   ops.push_back(rest_only("list_tools", "listTools", "GET", "/v1/tools", h::list_tools(definitions)));
   const OperationHandler run_tool = h::run_tool(context);
-  for (const json& definition : tools::tool_definitions()) {
+  for (const json& definition : wire::tool_definitions()) {
     const json& function = definition["function"];
     const std::string name = function["name"];
     Operation op = routed(tool(name, tool_operation_id(name), "POST", kToolsPath, run_tool, function["parameters"],

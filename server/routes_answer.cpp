@@ -5,6 +5,7 @@
 #include "common/json_input.h"
 #include "model_backbone.h"
 #include "routes.h"
+#include "wire/wire.h"
 
 namespace graft::server {
 namespace {
@@ -36,7 +37,8 @@ answer::AnswerRequest parse_answer_request(const json_input::Reader& body) {
 std::shared_ptr<const answer::Orchestrator> handlers::make_orchestrator(const ServerContext& context) {
   return std::make_shared<const answer::Orchestrator>(
       answer_settings(context.config),
-      make_chat_backbone(context.config.model, context.config.limits.model_json, context.metrics));
+      make_chat_backbone(context.config.model, context.config.limits.model_json, context.metrics),
+      wire::model_formats());
 }
 
 OperationHandler handlers::answer(const ServerContext& context,
@@ -47,7 +49,7 @@ OperationHandler handlers::answer(const ServerContext& context,
     request.request_id = call.request_id();
     const scene::ScenePtr scene = context.scene(body.field("scene_id").nonempty_string());
     const answer::AnswerResult result = orchestrator->answer(*scene, request);
-    nlohmann::json out = result.to_json(request.include_evidence);
+    nlohmann::json out = wire::to_json(*scene, result, request.include_evidence);
     out["scene_id"] = scene->id();
     return OperationReply::scene_json(*scene, std::move(out));
   };

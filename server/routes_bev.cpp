@@ -2,6 +2,7 @@
 // heading-aligned bird's-eye views (core/bev). JSON with the PNG as base64,
 // or the bare PNG when the client accepts image/png.
 #include "bev/bev.h"
+#include "wire/wire.h"
 #include "common/base64.h"
 #include "common/json_input.h"
 #include "routes.h"
@@ -22,26 +23,26 @@ OperationReply view_reply(const OperationCall& call, const scene::Scene& scene, 
   return OperationReply::scene_json(scene, std::move(body));
 }
 
-// A view's handler: the arguments read as a `Request`, drawn by `render`.
-template <typename Request, typename Render>
-OperationHandler view_handler(const ServerContext& context, Render render) {
-  return [&context, render, limits = context.config.bev.limits, canvas = context.config.bev.canvas](
+// A view's handler: the arguments read by `read`, drawn by `render`.
+template <typename Read, typename Render>
+OperationHandler view_handler(const ServerContext& context, Read read, Render render) {
+  return [&context, read, render, limits = context.config.bev.limits, canvas = context.config.bev.canvas](
              const OperationCall& call) {
     const scene::ScenePtr scene = context.scene(call.param("scene_id"));
-    const auto request = Request::from_json(Reader(call.arguments()), canvas);
+    const auto request = read(Reader(call.arguments()), canvas);
     const auto result = render(*scene, request, limits);
-    return view_reply(call, *scene, result.image, bev::to_json(result));
+    return view_reply(call, *scene, result.image, wire::to_json(result));
   };
 }
 
 }  // namespace
 
 OperationHandler handlers::bev_relative_direction(const ServerContext& context) {
-  return view_handler<bev::RelativeDirectionRequest>(context, &bev::render_relative_direction);
+  return view_handler(context, &wire::read_relative_direction_request, &bev::render_relative_direction);
 }
 
 OperationHandler handlers::bev_route(const ServerContext& context) {
-  return view_handler<bev::RouteRequest>(context, &bev::render_route);
+  return view_handler(context, &wire::read_route_request, &bev::render_route);
 }
 
 }  // namespace graft::server

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "common/json_input.h"
+#include "wire/wire.h"
 #include "ego/ego.h"
 #include "routes.h"
 
@@ -43,7 +44,7 @@ OperationHandler handlers::list_frames(const ServerContext& context) {
   return [&context](const OperationCall& call) {
     const scene::ScenePtr scene = context.scene(call.param("scene_id"));
     return OperationReply::scene_json(
-        *scene, ego::frames_page(*scene, query_long(call.http(), "offset", 0), query_long(call.http(), "limit", 100)));
+        *scene, wire::frames_page(*scene, query_long(call.http(), "offset", 0), query_long(call.http(), "limit", 100)));
   };
 }
 
@@ -72,9 +73,9 @@ OperationHandler handlers::rank_frames(const ServerContext& context) {
     body.allow_only({"classes", "object_ids", "k", "params"});
     const auto targets = ego::resolve_targets(*scene, body.optional_nonempty_strings("classes"),
                                               body.optional_nonempty_strings("object_ids"));
-    const auto ranking = ego::rank_frames(*scene, targets, ego::Params::from_request(body, context.config.ego),
+    const auto ranking = ego::rank_frames(*scene, targets, wire::read_ego_request_params(body, context.config.ego),
                                           context.config.answer.max_frame_scores);
-    return OperationReply::scene_json(*scene, ego::to_json(*scene, ranking));
+    return OperationReply::scene_json(*scene, wire::to_json(*scene, ranking));
   };
 }
 
@@ -84,9 +85,9 @@ OperationHandler handlers::appearance_order(const ServerContext& context) {
     const Reader body(call.arguments());
     body.allow_only({"classes", "params"});
     const auto order = ego::appearance_order(*scene, body.optional_nonempty_strings("classes"),
-                                             ego::Params::from_request(body, context.config.ego),
+                                             wire::read_ego_request_params(body, context.config.ego),
                                              context.config.answer.max_frame_scores);
-    return OperationReply::scene_json(*scene, ego::to_json(*scene, order));
+    return OperationReply::scene_json(*scene, wire::to_json(*scene, order));
   };
 }
 

@@ -1,5 +1,6 @@
 // GET /v1/tools and POST /v1/scenes/{scene_id}/tools/{tool}: the five symbolic tools.
 #include "routes.h"
+#include "wire/wire.h"
 #include "tools/tools.h"
 
 namespace graft::server {
@@ -19,7 +20,7 @@ OperationHandler handlers::run_tool(const ServerContext& context) {
     nlohmann::json body = nlohmann::json::object();
     body["scene_id"] = scene->id();
     body["tool"] = tool;
-    body["result"] = tools::run_tool(*scene, tool, call.arguments());
+    body["result"] = wire::run_tool(*scene, tool, call.arguments());
     return OperationReply::scene_json(*scene, std::move(body));
   };
 }

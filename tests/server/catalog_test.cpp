@@ -11,6 +11,7 @@
 #include <set>
 
 #include "answer/module_call.h"
+#include "wire/wire.h"
 #include "config.h"
 #include "fixtures.h"
 #include "http_helpers.h"
@@ -141,7 +142,7 @@ TEST_F(CatalogTest, TheToolsRouteListsTheCatalogsSymbolicTools) {
   ASSERT_EQ(reply.status, 200);
   const json listed = reply.body["tools"];
   EXPECT_EQ(listed, catalog_->catalog().tool_definitions());
-  EXPECT_EQ(listed, tools::tool_definitions());  // the tools validate their arguments with these
+  EXPECT_EQ(listed, wire::tool_definitions());  // the tools validate their arguments with these
   ASSERT_EQ(listed.size(), 5u);
   for (const json& definition : listed) {
     const srv::Operation* op = catalog_->catalog().mcp_tool(definition["function"]["name"]);
@@ -155,7 +156,7 @@ TEST_F(CatalogTest, TheToolsRouteListsTheCatalogsSymbolicTools) {
 // that operation's request takes.
 TEST_F(CatalogTest, EveryRoutingFunctionIsOneOperationsAndTakesItsArguments) {
   std::set<std::string> routed;
-  for (const json& definition : answer::detail::module_call_definitions()) {
+  for (const json& definition : wire::module_call_definitions()) {
     const json& function = definition["function"];
     const std::string name = function["name"];
     routed.insert(name);
