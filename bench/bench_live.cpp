@@ -60,7 +60,7 @@ void put_scene(benchmark::State& state, bool with_frames) {
   for (auto _ : state) {
     benchmark::DoNotOptimize(registry.put("bench", document, false, {}));
   }
-  state.counters["frames"] = static_cast<double>(registry.scene("bench")->frames.size());
+  state.counters["frames"] = static_cast<double>(registry.scene("bench")->frames().size());
   state.counters["live_versions"] = static_cast<double>(registry.live_versions());
 }
 

@@ -37,7 +37,7 @@ const Workload& workload() {
     for (const auto& entry : fs::directory_iterator(kVsiDir / "meta")) {
       for (auto& parsed : scene::load_scene_file(entry.path())) {
         parsed = graft::scene::with_vocabulary(parsed, vocabulary);
-        w.scenes.emplace(parsed.id, std::move(parsed));
+        w.scenes.emplace(parsed.id(), std::move(parsed));
       }
     }
     for (const auto& entry : fs::directory_iterator(kVsiDir / "questions")) {
