@@ -42,24 +42,25 @@ struct Runner {
   Evidence operator()(const tools::ProximityCall& c) const { return tool(c); }
   Evidence operator()(const tools::RoomCall& c) const { return tool(c); }
 
+  // A BEV render, with its image for a model.
+  template <typename BevResult>
+  Evidence rendered(BevResult result) const {
+    std::vector<ModelImage> read{png_image(result.image)};
+    return {Module::Bev, call, std::nullopt, std::move(result), std::move(read)};
+  }
   Evidence operator()(const RelativeDirectionCall& c) const {
     require_name(c.request.standing, "standing");
     require_name(c.request.facing, "facing");
     require_name(c.request.target, "target");
     require_names(c.request.classes, "classes");
-    auto result = bev::render_relative_direction(scene, c.request, settings.bev.limits);
-    std::vector<ModelImage> read{png_image(result.image)};
-    return {Module::Bev, call, std::nullopt, std::move(result), std::move(read)};
+    return rendered(bev::render_relative_direction(scene, c.request, settings.bev.limits));
   }
-
   Evidence operator()(const RouteCall& c) const {
     require_name(c.request.start, "start");
     require_name(c.request.facing, "facing");
     require_names(c.request.waypoints, "waypoints");
     require_name(c.request.target, "target");
-    auto result = bev::render_route(scene, c.request, settings.bev.limits);
-    std::vector<ModelImage> read{png_image(result.image)};
-    return {Module::Bev, call, std::nullopt, std::move(result), std::move(read)};
+    return rendered(bev::render_route(scene, c.request, settings.bev.limits));
   }
 
   Evidence operator()(const EgoFramesCall& c) const {
@@ -141,7 +142,7 @@ Evidence serialized_graph_evidence(const scene::Scene& scene) {
 
 Evidence video_evidence(const scene::Scene& scene, int frames, const ImageReader& images) {
   if (scene.frames.empty()) {
-    throw Error(ErrorKind::InvalidRequest, "scene '" + scene.id + "' has no frames: the video baseline needs them");
+    throw Error(ErrorKind::BadArgument, "scene '" + scene.id + "' has no frames: the video baseline needs them");
   }
   Evidence e{Module::Video, VideoCall{frames}, std::nullopt, VideoFrames{}, {}};
   auto& used = std::get<VideoFrames>(e.result).frames;
