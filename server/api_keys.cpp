@@ -15,7 +15,7 @@ namespace graft::server {
 namespace {
 
 [[noreturn]] void key_error(const std::string& where, const std::string& problem) {
-  throw Error(ErrorKind::InvalidRequest, "inbound API keys: " + where + ": " + problem);
+  throw Error(ErrorKind::BadArgument, "inbound API keys: " + where + ": " + problem);
 }
 
 bool is_key_byte(unsigned char c) { return c > 0x20 && c < 0x7f && c != ','; }

@@ -19,7 +19,7 @@ class ApiKeys {
  public:
   ApiKeys() = default;
 
-  // Throws graft::Error (InvalidRequest) naming the variable or the file (and
+  // Throws graft::Error (BadArgument) naming the variable or the file (and
   // the line), never the key: an unreadable file, or a key that holds a byte
   // other than visible ASCII or a comma (a Bearer token could not carry it).
   // `env_name` or `file` empty: that source is not used; a variable that is

@@ -24,7 +24,7 @@ namespace {
 
 [[noreturn]] void config_error(const fs::path& file, const std::string& path,
                                const std::string& problem) {
-  throw Error(ErrorKind::InvalidRequest,
+  throw Error(ErrorKind::BadArgument,
               "config " + file.string() + ": " + (path.empty() ? "/" : path) + ": " + problem);
 }
 
@@ -233,7 +233,7 @@ std::optional<std::string> data_dir_problem(const fs::path& dir) {
 std::string flag_value(int argc, const char* const* argv, int& i) {
   const std::string flag = argv[i];
   if (i + 1 >= argc || std::string(argv[i + 1]).rfind("--", 0) == 0)
-    throw Error(ErrorKind::InvalidRequest, "command line: " + flag + " needs a value");
+    throw Error(ErrorKind::BadArgument, "command line: " + flag + " needs a value");
   return argv[++i];
 }
 
@@ -312,7 +312,7 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
       } catch (const std::exception&) {
       }
       if (used != value.size() || port < 0 || port > 65535)
-        throw Error(ErrorKind::InvalidRequest,
+        throw Error(ErrorKind::BadArgument,
                     "command line: --port must be an integer in [0, 65535], got '" + value + "'");
       cl.port = port;
     } else if (arg == "--set") {
@@ -326,9 +326,9 @@ CommandLine parse_command_line(int argc, const char* const* argv) {
         cl.scenes.emplace_back(argv[++i]);
       }
       if (cl.scenes.size() == before)
-        throw Error(ErrorKind::InvalidRequest, "command line: --scenes needs at least one path");
+        throw Error(ErrorKind::BadArgument, "command line: --scenes needs at least one path");
     } else {
-      throw Error(ErrorKind::InvalidRequest, "command line: unknown argument '" + arg + "'");
+      throw Error(ErrorKind::BadArgument, "command line: unknown argument '" + arg + "'");
     }
   }
   return cl;

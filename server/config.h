@@ -132,7 +132,7 @@ struct Config {
 // the workers that cheap routes need.
 std::size_t worker_pool_size(const Config& config);
 
-// Parses and validates; throws graft::Error (InvalidRequest) naming the file,
+// Parses and validates; throws graft::Error (BadArgument) naming the file,
 // the JSON pointer and the problem: "config FILE: /server/port: <problem>".
 Config parse_config(const nlohmann::json& document, const std::filesystem::path& file);
 Config load_config(const std::filesystem::path& file);
@@ -152,7 +152,7 @@ struct CommandLine {
 
 // `graft-server --config FILE --scenes PATH... --host H --port P
 //  --set section.key=VALUE... --print-config`.
-// Throws graft::Error (InvalidRequest) naming the bad argument.
+// Throws graft::Error (BadArgument) naming the bad argument.
 CommandLine parse_command_line(int argc, const char* const* argv);
 const char* usage();
 

@@ -13,7 +13,7 @@ namespace {
 constexpr std::string_view kEnvironmentPrefix = "GRAFT__";
 
 [[noreturn]] void override_error(const std::string& origin, const std::string& problem) {
-  throw Error(ErrorKind::InvalidRequest, "config override " + origin + ": " + problem);
+  throw Error(ErrorKind::BadArgument, "config override " + origin + ": " + problem);
 }
 
 std::string dotted(const std::vector<std::string>& path) {

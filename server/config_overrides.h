@@ -18,7 +18,7 @@ struct ConfigOverride {
   std::string origin;             // "--set model.base_url" or "GRAFT__MODEL__BASE_URL"
 };
 
-// `section.key=VALUE`; throws graft::Error (InvalidRequest) when malformed.
+// `section.key=VALUE`; throws graft::Error (BadArgument) when malformed.
 ConfigOverride parse_set_flag(const std::string& assignment);
 
 // Every GRAFT__SECTION__KEY variable of `environment` (a null-terminated

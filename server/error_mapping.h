@@ -26,10 +26,18 @@ class MethodNotAllowed : public std::runtime_error {
   std::string allow_;
 };
 
-// graft::Error -> its status and body; MethodNotAllowed -> 405 with Allow;
-// nlohmann parse/type/range errors -> 400 naming the problem; anything else
-// -> 500 server_error (the detail goes to the log, not to the client).
-void send_exception(httplib::Response& res, std::exception_ptr error);
+// What each kind of error is in HTTP: its status, and the body's "type".
+int http_status(ErrorKind kind);
+const char* error_type(ErrorKind kind);
+// {"error": {"code", "type", "message", "details"?}}
+nlohmann::json error_body(const Error& error);
+
+// graft::Error -> its status and body; a refused request byte (the bounded
+// reader's InputError) -> 400 naming the field; MethodNotAllowed -> 405 with
+// Allow; anything else, a stray nlohmann::json exception included -> 500
+// server_error carrying `request_id` (the detail goes to the log, with the
+// id, not to the client).
+void send_exception(httplib::Response& res, std::exception_ptr error, const std::string& request_id);
 void send_error(httplib::Response& res, const Error& error);
 
 void send_json(httplib::Response& res, const nlohmann::json& body, int status = 200);

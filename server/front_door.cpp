@@ -17,11 +17,11 @@ const std::string kNoHost;
 std::string_view presented_key(const httplib::Request& request, const std::string& what) {
   const std::size_t headers = request.get_header_value_count("Authorization");
   if (headers == 0)
-    throw Error(ErrorKind::Authentication, what + " is required: send Authorization: Bearer <key>");
+    throw Error(ErrorKind::Unauthenticated, what + " is required: send Authorization: Bearer <key>");
   const auto found = request.headers.find("Authorization");
   const auto token = headers == 1 ? bearer_token(found->second) : std::nullopt;
   if (!token)
-    throw Error(ErrorKind::Authentication, "the Authorization header is not one 'Bearer <key>'");
+    throw Error(ErrorKind::Unauthenticated, "the Authorization header is not one 'Bearer <key>'");
   return *token;
 }
 
@@ -53,7 +53,7 @@ void FrontDoor::admit(const httplib::Request& request, const Router::Match& matc
     const auto found = request.headers.find("Host");
     const std::string& host = found == request.headers.end() ? kNoHost : found->second;
     if (!hosts_.allows(host))
-      throw Error(ErrorKind::InvalidRequest,
+      throw Error(ErrorKind::BadArgument,
                   "Host '" + host + "' is not one this server answers to (server.allowed_hosts: " +
                       hosts_.describe() + ")",
                   {{"host", host}});
@@ -62,18 +62,18 @@ void FrontDoor::admit(const httplib::Request& request, const Router::Match& matc
   if (keys_.empty() || request.method == "OPTIONS") return;
   if (std::find(keyless_patterns_.begin(), keyless_patterns_.end(), match.pattern) != keyless_patterns_.end()) return;
   if (!keys_.accepts(presented_key(request, "an API key")))
-    throw Error(ErrorKind::Authentication, "the API key is not valid");
+    throw Error(ErrorKind::Unauthenticated, "the API key is not valid");
 }
 
 void FrontDoor::admit_admin(const httplib::Request& request) const {
   if (admin_keys_.empty()) {
-    throw Error(ErrorKind::Forbidden,
+    throw Error(ErrorKind::NotPermitted,
                 "scene writes are disabled: no admin keys are configured (server.admin_keys_env" +
                     (settings_.admin_keys_env.empty() ? std::string() : ", " + settings_.admin_keys_env) +
                     ", or server.admin_keys_file)");
   }
   if (!admin_keys_.accepts(presented_key(request, "an admin key")))
-    throw Error(ErrorKind::Authentication, "the admin key is not valid");
+    throw Error(ErrorKind::Unauthenticated, "the admin key is not valid");
 }
 
 namespace {
@@ -122,7 +122,7 @@ void FrontDoor::serve(httplib::Request& request, httplib::Response& response, st
       router_.dispatch(match, request, response);
     }
   } catch (...) {
-    send_exception(response, std::current_exception());
+    send_exception(response, std::current_exception(), id);
   }
   if (response.status == -1) response.status = 200;  // a handler that set content only
   // Visible ASCII by construction: no need for set_header's line-break scan.
@@ -144,7 +144,7 @@ std::string check_exposure(const HttpSettings& settings, const ApiKeys& keys) {
   if (settings.allow_unauthenticated)
     return "WARNING: no inbound API keys and server.allow_unauthenticated is true: anyone who reaches " +
            settings.host + " can spend model time";
-  throw Error(ErrorKind::InvalidRequest,
+  throw Error(ErrorKind::BadArgument,
               "refusing to serve on " + settings.host + ", which is not a loopback address, without inbound API keys (" +
                   sources + "); give keys (server.api_keys_env or server.api_keys_file), or set "
                   "server.allow_unauthenticated: true when something in front authenticates");

@@ -77,7 +77,7 @@ class FrontDoor {
 
 // The start-up rule for keys: on an address other than loopback, no keys is
 // refused unless server.allow_unauthenticated says so. Throws graft::Error
-// (InvalidRequest) saying what to set; returns the line to log at start-up.
+// (BadArgument) saying what to set; returns the line to log at start-up.
 std::string check_exposure(const HttpSettings& settings, const ApiKeys& keys);
 
 }  // namespace graft::server

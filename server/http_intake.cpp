@@ -22,20 +22,20 @@ constexpr std::size_t kReadChunk = 16 * 1024;
 // A chunk-size line is hex digits and an extension nobody here reads.
 constexpr std::size_t kChunkLineBytes = 1024;
 
-Error bad_request(const std::string& message) { return Error(ErrorKind::InvalidRequest, message); }
+Error bad_request(const std::string& message) { return Error(ErrorKind::BadArgument, message); }
 
 Error body_too_large(std::size_t limit, const char* setting) {
-  return Error(ErrorKind::PayloadTooLarge, "request body is larger than the limit of " +
+  return Error(ErrorKind::TooLarge, "request body is larger than the limit of " +
                                                std::to_string(limit) + " bytes (" + std::string(setting) + ")");
 }
 
 Error head_too_large(const std::string& what, std::size_t limit, const char* setting) {
-  return Error(ErrorKind::HeaderFieldsTooLarge,
+  return Error(ErrorKind::HeadersTooLarge,
                what + " over the limit of " + std::to_string(limit) + " (server." + setting + ")");
 }
 
 Error unsupported(const std::string& message) {
-  return Error(ErrorKind::UnsupportedMediaType, message);
+  return Error(ErrorKind::UnsupportedEncoding, message);
 }
 
 std::string late_request_message(const IntakeLimits& limits) {

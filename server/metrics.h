@@ -72,7 +72,7 @@ struct ConnectionStats {
 
 class ServerMetrics {
  public:
-  enum class ModelOutcome { Ok, Timeout, UpstreamError, RateLimited, InvalidRequest, Error };
+  enum class ModelOutcome { Ok, Timeout, UpstreamError, RateLimited, BadArgument, Error };
   static constexpr int kUnmatched = -1;
 
   ServerMetrics();

@@ -52,7 +52,7 @@ ServerMetrics::ModelOutcome outcome_of(const Error& e) {
     case ErrorKind::UpstreamTimeout: return Outcome::Timeout;
     case ErrorKind::Upstream: return Outcome::UpstreamError;
     case ErrorKind::RateLimited: return Outcome::RateLimited;
-    case ErrorKind::InvalidRequest: return Outcome::InvalidRequest;
+    case ErrorKind::BadArgument: return Outcome::BadArgument;
     default: return Outcome::Error;
   }
 }

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <string_view>
 
+#include "request_id.h"
 #include "routes.h"
 
 namespace graft::server {
@@ -117,7 +118,7 @@ void Router::dispatch(const Match& match, const httplib::Request& http, httplib:
   try {
     run(match, http, res);
   } catch (...) {
-    send_exception(res, std::current_exception());
+    send_exception(res, std::current_exception(), http.get_header_value(request_id::kHeader));
   }
 }
 

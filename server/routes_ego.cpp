@@ -24,7 +24,7 @@ long query_long(const RouteRequest& req, const char* name, long fallback) {
     if (used == text.size()) return value;
   } catch (const std::exception&) {
   }
-  throw Error(ErrorKind::InvalidRequest, std::string("query parameter '") + name + "' must be an integer",
+  throw Error(ErrorKind::BadArgument, std::string("query parameter '") + name + "' must be an integer",
               {{"parameter", name}});
 }
 
@@ -35,7 +35,7 @@ int frame_index(const std::string& text) {
     if (used == text.size()) return value;
   } catch (const std::exception&) {
   }
-  throw Error(ErrorKind::InvalidRequest, "frame index '" + text + "' must be an integer", {{"parameter", "index"}});
+  throw Error(ErrorKind::BadArgument, "frame index '" + text + "' must be an integer", {{"parameter", "index"}});
 }
 
 }  // namespace

@@ -20,7 +20,7 @@ bool query_flag(const RouteRequest& req, const std::string& name) {
   const std::string value = req.http.get_param_value(name);
   if (value == "true" || value == "1") return true;
   if (value == "false" || value == "0") return false;
-  throw Error(ErrorKind::InvalidRequest, "query parameter " + name + " must be true or false, got '" + value + "'",
+  throw Error(ErrorKind::BadArgument, "query parameter " + name + " must be true or false, got '" + value + "'",
               {{"parameter", name}});
 }
 
@@ -54,7 +54,7 @@ nlohmann::json written_json(const scene::Scene& scene, bool created) {
 void register_scene_write_routes(Router& router, const ServerContext& context) {
   router.admin("PUT", "/v1/scenes/{scene_id}", [&context](const RouteRequest& req, httplib::Response& res) {
     const std::string& id = req.param("scene_id");
-    if (req.http.body.empty()) throw Error(ErrorKind::InvalidRequest, "a PUT needs the scene document as its body");
+    if (req.http.body.empty()) throw Error(ErrorKind::BadArgument, "a PUT needs the scene document as its body");
     const SceneRegistry::Written written = context.registry.put(id, req.http.body, is_archive(req), conditions_of(req));
     const bool created = !written.previous;
     std::fprintf(stderr, "graft-server: scene '%s' %s by PUT: version %s -> %s (%zu bytes%s)\n", id.c_str(),
@@ -66,7 +66,7 @@ void register_scene_write_routes(Router& router, const ServerContext& context) {
 
   router.admin("POST", "/v1/scenes/{scene_id}/frames", [&context](const RouteRequest& req, httplib::Response& res) {
     const std::string& id = req.param("scene_id");
-    if (req.http.body.empty()) throw Error(ErrorKind::InvalidRequest, "a frames upload needs {\"frames\": [...]} as its body");
+    if (req.http.body.empty()) throw Error(ErrorKind::BadArgument, "a frames upload needs {\"frames\": [...]} as its body");
     FramesUpload upload = read_frames_upload(req.http.body, is_archive(req), context.config.limits.scene_json);
     const size_t appended = upload.frames.size();
     const SceneRegistry::Written written = context.registry.append_frames(id, std::move(upload), conditions_of(req));

@@ -162,11 +162,11 @@ const RegisteredScene* SceneRegistry::writable(const SceneCatalog& catalog, cons
     std::string wanted = *conditions.if_match;
     if (wanted.size() >= 2 && wanted.front() == '"' && wanted.back() == '"') wanted = wanted.substr(1, wanted.size() - 2);
     if (!found) {
-      throw Error(ErrorKind::PreconditionFailed, "If-Match: scene '" + scene_id + "' does not exist");
+      throw Error(ErrorKind::VersionMismatch, "If-Match: scene '" + scene_id + "' does not exist");
     }
     const std::string now = found->scene->version.text();
     if (wanted != "*" && wanted != now) {
-      throw Error(ErrorKind::PreconditionFailed,
+      throw Error(ErrorKind::VersionMismatch,
                   "If-Match: scene '" + scene_id + "' is at version " + now + ", not " + wanted,
                   nlohmann::json{{"scene_version", now}});
     }
@@ -233,7 +233,7 @@ scene::Scene SceneRegistry::appended(const RegisteredScene& current, FramesUploa
   const scene::Scene& base = *current.scene;
   const std::uintmax_t used = current.folder->bytes();
   if (used + upload.archive.size() > settings_.max_scene_bytes) {
-    throw Error(ErrorKind::PayloadTooLarge, "the scene would hold more than " +
+    throw Error(ErrorKind::TooLarge, "the scene would hold more than " +
                                                 std::to_string(settings_.max_scene_bytes) +
                                                 " bytes (live.max_scene_bytes; it holds " + std::to_string(used) + ")");
   }

@@ -109,17 +109,17 @@ class SceneRegistry {
   };
   // Stages, checks and publishes an uploaded scene (scene_upload.h) as the
   // API's. Throws what stage_scene throws, Conflict (409) for a file's scene
-  // without take_over, PreconditionFailed (412), Unavailable while loading.
+  // without take_over, VersionMismatch (412), Unavailable while loading.
   Written put(const std::string& scene_id, std::string_view body, bool tar, const WriteConditions& conditions);
   // A new version of an API scene with `upload`'s frames appended: it shares
   // the old version's graph and frames, its visible-frame sets extended to
   // the new frames only, its images stored in the scene's folder, its hash
   // chained from the old one's. Throws NotFound, Conflict (a file's scene),
-  // PreconditionFailed, PayloadTooLarge (live.max_scene_bytes), and
-  // InvalidRequest / InputError for frames that do not follow the scene's.
+  // VersionMismatch, TooLarge (live.max_scene_bytes), and
+  // BadArgument / InputError for frames that do not follow the scene's.
   Written append_frames(const std::string& scene_id, FramesUpload upload, const WriteConditions& conditions);
   // Stops serving the id; returns the version that was removed. Throws
-  // NotFound, Conflict, PreconditionFailed, Unavailable as put does.
+  // NotFound, Conflict, VersionMismatch, Unavailable as put does.
   scene::SceneVersion remove(const std::string& scene_id, const WriteConditions& conditions);
   // Re-reads the configured paths: changed scenes (by content hash) are
   // replaced, new ones added, ones no longer listed removed; a file that
@@ -149,7 +149,7 @@ class SceneRegistry {
   scene::ScenePtr publish(scene::Scene scene, std::shared_ptr<SceneFolder> folder);
   std::uint64_t next_counter(const std::string& scene_id);  // with write_mutex_ held
   // The id's current entry (null when absent) after checking If-Match and
-  // ownership; throws PreconditionFailed or Conflict.
+  // ownership; throws VersionMismatch or Conflict.
   static const RegisteredScene* writable(const SceneCatalog& catalog, const std::string& scene_id,
                                          const WriteConditions& conditions);
   void store_catalog(std::shared_ptr<const SceneCatalog> next);

@@ -98,7 +98,7 @@ Reply run_command(redisContext& context, const std::vector<std::string_view>& ar
 
 RedisStoreSettings RedisStoreSettings::from_url(const std::string& url) {
   const auto refuse = [&url](const std::string& why) {
-    return Error(ErrorKind::InvalidRequest, "live.redis_url '" + url + "': " + why);
+    return Error(ErrorKind::BadArgument, "live.redis_url '" + url + "': " + why);
   };
   const std::string scheme = "redis://";
   if (url.rfind("rediss://", 0) == 0) {

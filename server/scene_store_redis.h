@@ -41,7 +41,7 @@ struct RedisStoreSettings {
   double reconnect_max_s = 1;  // the reconnect backoff's cap (live.reconnect_max_s)
 
   // Reads "redis://[user@]host[:port][/db]". Throws graft::Error
-  // (InvalidRequest) for another scheme, a password in the URL or a bad part.
+  // (BadArgument) for another scheme, a password in the URL or a bad part.
   static RedisStoreSettings from_url(const std::string& url);
 };
 

@@ -35,7 +35,7 @@ void check_scene_id(const std::string& scene_id) {
   bool ok = !scene_id.empty() && scene_id.size() <= 128 && scene_id.front() != '.';
   for (char c : scene_id) ok = ok && allowed(c);
   if (!ok) {
-    throw Error(ErrorKind::InvalidRequest,
+    throw Error(ErrorKind::BadArgument,
                 "a scene id is 1-128 characters of A-Z a-z 0-9 . _ - and does not start with '.'");
   }
 }
@@ -76,7 +76,7 @@ std::shared_ptr<SceneFolder> new_folder(const UploadSettings& settings, const st
     if (fs::create_directory(path, ec)) return std::make_shared<SceneFolder>(path);
   }
   if (ec.value() == ENOSPC || ec.value() == EDQUOT) {
-    throw Error(ErrorKind::InsufficientStorage, "no room for the upload in the data directory (live.data_dir)");
+    throw Error(ErrorKind::DiskFull, "no room for the upload in the data directory (live.data_dir)");
   }
   throw Error(ErrorKind::Internal, "cannot create a folder for the scene under the data directory (live.data_dir): " +
                                        (ec ? ec.message() : std::string("name taken")));
@@ -99,7 +99,7 @@ fs::path entry_point(const std::vector<scene::TarFile>& files, const fs::path& f
   if (candidates.size() == 1) return folder / candidates.front();
   std::string listed;
   for (const auto& name : (candidates.empty() ? top : candidates)) listed += (listed.empty() ? "" : ", ") + name;
-  throw Error(ErrorKind::InvalidRequest,
+  throw Error(ErrorKind::BadArgument,
               "the archive must hold exactly one scene file (*.json or *.house) at its top level; it holds " +
                   (listed.empty() ? std::string("none") : (candidates.empty() ? "only " : "") + listed),
               nlohmann::json{{"top_level_files", candidates.empty() ? top : candidates}});
@@ -114,14 +114,14 @@ Error load_refusal(const scene::LoadFailure& failure, const fs::path& folder) {
   scene::LoadFailure shown = failure;
   shown.file = relative_text(failure.file, folder);
   shown.problem = without_folder(failure.problem, folder);
-  return Error(ErrorKind::InvalidRequest, shown.message(), std::move(details));
+  return Error(ErrorKind::BadArgument, shown.message(), std::move(details));
 }
 
 StagedScene stage_scene(const std::string& scene_id, std::string_view body, bool tar, std::uint64_t counter,
                         const UploadSettings& settings) {
   check_scene_id(scene_id);
   if (body.size() > settings.max_scene_bytes) {
-    throw Error(ErrorKind::PayloadTooLarge, "the scene is larger than the limit of " +
+    throw Error(ErrorKind::TooLarge, "the scene is larger than the limit of " +
                                                 std::to_string(settings.max_scene_bytes) +
                                                 " bytes (live.max_scene_bytes)");
   }
@@ -143,7 +143,7 @@ StagedScene stage_scene(const std::string& scene_id, std::string_view body, bool
   if (parsed.scenes.size() != 1) {
     std::string ids;
     for (size_t i = 0; i < parsed.scenes.size() && i < 5; ++i) ids += (i ? ", " : "") + parsed.scenes[i].id;
-    throw Error(ErrorKind::InvalidRequest, "the document holds " + std::to_string(parsed.scenes.size()) +
+    throw Error(ErrorKind::BadArgument, "the document holds " + std::to_string(parsed.scenes.size()) +
                                                " scenes" + (ids.empty() ? "" : " (" + ids + (parsed.scenes.size() > 5 ? ", ..." : "") + ")") +
                                                "; a PUT carries exactly one");
   }
@@ -165,7 +165,7 @@ FramesUpload read_frames_upload(std::string_view body, bool tar, const json_inpu
         found = true;
       }
     }
-    if (!found) throw Error(ErrorKind::InvalidRequest, "the archive has no frames.json at its top level");
+    if (!found) throw Error(ErrorKind::BadArgument, "the archive has no frames.json at its top level");
   }
   const nlohmann::json parsed = json_input::parse(document, limits);
   const json_input::Reader root(parsed);

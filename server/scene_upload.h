@@ -51,14 +51,14 @@ struct StagedScene {
 };
 
 // Scene ids a path may name: 1-128 of [A-Za-z0-9._-], not starting with '.'
-// (an id is also a folder name). Throws InvalidRequest otherwise.
+// (an id is also a folder name). Throws BadArgument otherwise.
 void check_scene_id(const std::string& scene_id);
 
-// Stages, reads and checks one scene. Throws graft::Error: InvalidRequest for
+// Stages, reads and checks one scene. Throws graft::Error: BadArgument for
 // a document the loader refuses (the loader's message; details name the file
 // inside the upload, and the JSON pointer as `field` or the `line`), an
 // archive without exactly one scene file at its top, or a document holding
-// other than one scene; PayloadTooLarge beyond max_scene_bytes. The folder is
+// other than one scene; TooLarge beyond max_scene_bytes. The folder is
 // removed again when it throws.
 StagedScene stage_scene(const std::string& scene_id, std::string_view body, bool tar,
                         std::uint64_t counter, const UploadSettings& settings);
@@ -77,7 +77,7 @@ struct FramesUpload {
 FramesUpload read_frames_upload(std::string_view body, bool tar, const json_input::Limits& limits);
 // Writes the archive's images into `folder` (created; inside the scene's
 // folder) and makes each frame's image path name its copy there. Throws
-// InvalidRequest for a frame whose image is not in the archive.
+// BadArgument for a frame whose image is not in the archive.
 void store_frame_images(FramesUpload& upload, const std::filesystem::path& folder,
                         const std::filesystem::path& base_dir, std::uintmax_t max_bytes);
 

@@ -22,7 +22,7 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 void require(bool ok, const std::string& field, const std::string& problem) {
-  if (!ok) throw Error(ErrorKind::InvalidRequest, "mllm." + field + " " + problem);
+  if (!ok) throw Error(ErrorKind::BadArgument, "mllm." + field + " " + problem);
 }
 
 long ms_until(Clock::time_point t) {
@@ -139,22 +139,22 @@ json ChatClient::body_for(const ChatRequest& request, bool by_prompt) const {
   json messages = json::array();
   if (!request.system.empty()) messages.push_back({{"role", "system"}, {"content", request.system}});
   if (!request.history.is_array()) {
-    throw Error(ErrorKind::InvalidRequest, "chat request history must be an array of messages");
+    throw Error(ErrorKind::BadArgument, "chat request history must be an array of messages");
   }
   for (const json& message : request.history) messages.push_back(message);
   if (!request.user.empty()) messages.push_back(user_message(request.user));
-  if (messages.empty()) throw Error(ErrorKind::InvalidRequest, "chat request has no messages");
+  if (messages.empty()) throw Error(ErrorKind::BadArgument, "chat request has no messages");
 
   const int images = detail::count_images(messages);
   if (images > config_.max_images) {
-    throw Error(ErrorKind::InvalidRequest,
+    throw Error(ErrorKind::BadArgument,
                 "chat request carries " + std::to_string(images) + " images, more than mllm.max_images = " +
                     std::to_string(config_.max_images),
                 {{"images", images}, {"max_images", config_.max_images}});
   }
 
   if (!request.tools.is_null() && !request.tools.is_array()) {
-    throw Error(ErrorKind::InvalidRequest, "chat request tools must be an array");
+    throw Error(ErrorKind::BadArgument, "chat request tools must be an array");
   }
   if (by_prompt) messages = detail::prompt_routing_messages(messages, request.tools);
   json body = {{"model", config_.model}, {"messages", std::move(messages)}, {"stream", false}};

@@ -7,7 +7,7 @@
 // an upstream error status or a reply that is not a chat completion ->
 // Upstream with the upstream's own message, a reply cut off at the token
 // limit with nothing to read -> Upstream naming model.max_tokens, a request
-// that breaks our limits -> InvalidRequest (400) before anything is sent. A
+// that breaks our limits -> BadArgument (400) before anything is sent. A
 // refused connection (a server restarting) is retried until the deadline. A
 // call never takes longer than ClientConfig::deadline_ms, retries included.
 #pragma once
@@ -110,7 +110,7 @@ nlohmann::json tool_result_message(const std::string& tool_call_id, const std::s
 
 class ChatClient {
  public:
-  // Throws InvalidRequest naming the field for a bad config, or when
+  // Throws BadArgument naming the field for a bad config, or when
   // api_key_env names a variable that is not set.
   explicit ChatClient(ClientConfig config);
   ~ChatClient();

@@ -45,7 +45,7 @@ const Dialect* find_dialect(const std::string& name) {
 
 const Dialect& dialect_named(const std::string& name) {
   if (const Dialect* d = find_dialect(name)) return *d;
-  throw Error(ErrorKind::InvalidRequest, "model.dialect '" + name + "' is not one of " + dialect_list(),
+  throw Error(ErrorKind::BadArgument, "model.dialect '" + name + "' is not one of " + dialect_list(),
               {{"field", "model.dialect"}});
 }
 

@@ -49,7 +49,7 @@ struct Dialect {
 // The dialect named `name` (openai, openai-reasoning, vllm, llama.cpp,
 // ollama), or null.
 const Dialect* find_dialect(const std::string& name);
-// The same; an unknown name throws graft::Error(InvalidRequest) naming
+// The same; an unknown name throws graft::Error(BadArgument) naming
 // model.dialect and the known names.
 const Dialect& dialect_named(const std::string& name);
 

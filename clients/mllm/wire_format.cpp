@@ -31,12 +31,12 @@ json user_message(const std::vector<ContentPart>& parts) {
     }
     const std::string field = "user part " + std::to_string(i);
     if (part.mime != "image/png" && part.mime != "image/jpeg" && part.mime != "image/webp") {
-      throw Error(ErrorKind::InvalidRequest,
+      throw Error(ErrorKind::BadArgument,
                   field + ": image mime type must be image/png, image/jpeg or image/webp, got '" +
                       part.mime + "'");
     }
     if (part.text_or_bytes.empty()) {
-      throw Error(ErrorKind::InvalidRequest, field + ": image is empty");
+      throw Error(ErrorKind::BadArgument, field + ": image is empty");
     }
     const std::string url =
         "data:" + part.mime + ";base64," + base64_encode(part.text_or_bytes);

@@ -247,7 +247,7 @@ void write_scannet(const Scene& scene, const fs::path& dir) {
 
 void write_exports(const Scene& scene, const fs::path& dir) {
   if (!scene.building || scene.frames.empty()) {
-    throw Error(ErrorKind::InvalidRequest, "exports need a scene with a building and frames");
+    throw Error(ErrorKind::BadArgument, "exports need a scene with a building and frames");
   }
   write_file(dir / (scene.id + "_mp3d.house"), house_text(scene));
   write_file(dir / (scene.id + "_dsg.json"), dsg_json(scene).dump());

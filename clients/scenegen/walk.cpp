@@ -81,9 +81,9 @@ geometry::Mat3 camera_rotation(double yaw, double pitch, double roll) {
 }  // namespace
 
 std::vector<scene::Frame> plan_walk(const std::vector<Viewpoint>& stops, const WalkOptions& options) {
-  if (stops.empty()) throw Error(ErrorKind::InvalidRequest, "walk: at least one stop is needed");
+  if (stops.empty()) throw Error(ErrorKind::BadArgument, "walk: at least one stop is needed");
   if (options.frame_interval_s <= 0 || options.walk_speed <= 0 || options.turn_rate <= 0)
-    throw Error(ErrorKind::InvalidRequest, "walk: frame interval, speed and turn rate must be positive");
+    throw Error(ErrorKind::BadArgument, "walk: frame interval, speed and turn rate must be positive");
   std::vector<Heading> headings;
   for (const Viewpoint& s : stops) headings.push_back(heading_towards(s.position, s.look_at));
 

@@ -243,7 +243,7 @@ class ModelFormats {
   // definitions).
   virtual std::string definitions() const = 0;
   // A model's function call as the typed call it names. Unknown name ->
-  // NotFound; bad arguments -> json_input::InputError or InvalidRequest.
+  // NotFound; bad arguments -> json_input::InputError or BadArgument.
   virtual ModuleCall read_call(const ModelToolCall& call, const Settings& settings) const = 0;
   // A result as the reply's evidence shows it (serialized JSON): what a model
   // reads of a tool's result, and of the call it routed to.
@@ -262,8 +262,8 @@ class Orchestrator {
   Orchestrator(Settings settings, std::shared_ptr<const Backbone> model,
                std::shared_ptr<const ModelFormats> formats, ImageReader images = file_image_reader());
 
-  // Bad request fields -> InvalidRequest naming the field; unparseable
-  // question -> Unprocessable; model failures propagate (502/504).
+  // Bad request fields -> BadArgument naming the field; unparseable
+  // question -> Unparseable; model failures propagate (502/504).
   AnswerResult answer(const scene::Scene& scene, const AnswerRequest& request) const;
 
  private:

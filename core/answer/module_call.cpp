@@ -22,7 +22,7 @@ std::string instance_name_of(const Mention& mention) {
 }
 
 [[noreturn]] void lacks(const std::string& what, Module module) {
-  throw Error(ErrorKind::Unprocessable,
+  throw Error(ErrorKind::Unparseable,
               std::string("the question does not name ") + what + " for the " + module_name(module) +
                   " module");
 }

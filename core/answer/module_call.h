@@ -15,12 +15,12 @@ namespace graft::answer::detail {
 std::string evidence_text(const scene::Scene& scene, const Evidence& evidence, const ModelFormats& formats);
 
 // The call the rules router makes for a parsed question under a module.
-// Throws Unprocessable when the question lacks what the module needs.
+// Throws Unparseable when the question lacks what the module needs.
 ModuleCall call_for(const query::ParsedQuestion& question, Module module, const Settings& settings,
                     const std::optional<int>& k);
 
 // Runs a call. Unknown object or class -> NotFound; an empty name ->
-// json_input::InputError (a tool's: InvalidRequest) naming the argument.
+// json_input::InputError (a tool's: BadArgument) naming the argument.
 Evidence execute(const scene::Scene& scene, const ModuleCall& call, const Settings& settings,
                  const ImageReader& images);
 

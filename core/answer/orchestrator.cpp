@@ -34,7 +34,7 @@ Enum one_of(const std::string& field, const std::string& value,
     if (value == name) return mode;
     list += std::string(list.empty() ? "" : ", ") + name;
   }
-  throw Error(ErrorKind::InvalidRequest,
+  throw Error(ErrorKind::BadArgument,
               "'" + field + "' must be one of " + list + " (got '" + value + "')",
               {{"field", "/" + field}});
 }
@@ -52,16 +52,16 @@ Modes read_modes(const AnswerRequest& request, const Settings& settings, bool ha
                                  {"bev", Method::Bev},
                                  {"ego", Method::Ego}});
   if (request.k && (*request.k < 1 || *request.k > settings.budgets.max_k)) {
-    throw Error(ErrorKind::InvalidRequest,
+    throw Error(ErrorKind::BadArgument,
                 "'k' must be between 1 and " + std::to_string(settings.budgets.max_k), {{"field", "/k"}});
   }
   if ((modes.backbone == BackboneKind::Mllm || modes.routing == Routing::Model) && !has_model) {
-    throw Error(ErrorKind::InvalidRequest,
+    throw Error(ErrorKind::BadArgument,
                 "no model is configured: set model.base_url in the server config to use "
                 "backbone 'mllm' or routing 'model'");
   }
   if (modes.routing == Routing::Model && modes.method != Method::Graft) {
-    throw Error(ErrorKind::InvalidRequest, "'routing' 'model' applies to method 'graft' only");
+    throw Error(ErrorKind::BadArgument, "'routing' 'model' applies to method 'graft' only");
   }
   return modes;
 }
@@ -171,8 +171,8 @@ Gathered route_by_model(const scene::Scene& scene, const query::ParsedQuestion& 
   } catch (const json_input::InputError& e) {
     throw model_fault(e.what(), {{"field", e.where()}});
   } catch (const Error& e) {
-    if (e.kind() != ErrorKind::InvalidRequest && e.kind() != ErrorKind::NotFound &&
-        e.kind() != ErrorKind::Unprocessable) {
+    if (e.kind() != ErrorKind::BadArgument && e.kind() != ErrorKind::NotFound &&
+        e.kind() != ErrorKind::Unparseable) {
       throw;
     }
     throw model_fault(e.what(), e.details().is_object() ? e.details() : nlohmann::json::object());
@@ -197,7 +197,7 @@ Evidence rules_routed(const scene::Scene& scene, const query::ParsedQuestion& pa
     if (undetermined.empty()) throw;
     return refused(e);
   } catch (const Error& e) {
-    if (undetermined.empty() || (e.kind() != ErrorKind::InvalidRequest && e.kind() != ErrorKind::NotFound)) throw;
+    if (undetermined.empty() || (e.kind() != ErrorKind::BadArgument && e.kind() != ErrorKind::NotFound)) throw;
     return refused(e);
   }
 }

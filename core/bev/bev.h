@@ -117,7 +117,7 @@ struct RelativeDirectionResult {
 };
 
 // Angle CCW from (facing - standing) to (target - standing), degrees in [0, 360).
-// Throws InvalidRequest when either direction has zero length.
+// Throws BadArgument when either direction has zero length.
 double relative_direction_angle(const Vec2& standing, const Vec2& facing, const Vec2& target);
 RelativeDirectionReading read_relative_direction(double angle_deg);
 

@@ -206,7 +206,7 @@ std::vector<Vec2> estimate_marker(const Vec2& center) {
 void check_canvas(int width, int height, const CanvasLimits& limits) {
   auto check = [](const char* field, int value, int max, const char* setting) {
     if (value < kMinCanvasSide || value > max)
-      throw Error(ErrorKind::InvalidRequest, std::string("'") + field + "' must be between " +
+      throw Error(ErrorKind::BadArgument, std::string("'") + field + "' must be between " +
                                                  std::to_string(kMinCanvasSide) + " and " +
                                                  std::to_string(max) + " pixels (the limit " + setting +
                                                  "), got " + std::to_string(value),

@@ -17,7 +17,7 @@ geometry::Vec2 floor_position(const scene::ObjectNode* o) { return o->box.center
 
 const scene::ObjectNode& resolve_single(const scene::Scene& scene, const std::string& field,
                                         const std::string& name) {
-  if (name.empty()) throw Error(ErrorKind::InvalidRequest, "'" + field + "' is required");
+  if (name.empty()) throw Error(ErrorKind::BadArgument, "'" + field + "' is required");
   if (const scene::ObjectNode* o = scene.find_object(name)) return *o;
   const std::vector<const scene::ObjectNode*> instances = scene.instances_of(name);
   bool distinct = false;
@@ -30,7 +30,7 @@ const scene::ObjectNode& resolve_single(const scene::Scene& scene, const std::st
       ids.push_back(o->id);
       list += (list.empty() ? "" : ", ") + o->id;
     }
-    throw Error(ErrorKind::InvalidRequest,
+    throw Error(ErrorKind::BadArgument,
                 "'" + field + "': class '" + name + "' has " + std::to_string(instances.size()) +
                     " instances (" + list + "); name one by its object id",
                 {{"field", field}, {"instance_ids", ids}});

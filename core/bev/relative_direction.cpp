@@ -59,10 +59,10 @@ std::vector<const scene::ObjectNode*> drawn_objects(const scene::Scene& scene,
 double relative_direction_angle(const Vec2& standing, const Vec2& facing, const Vec2& target) {
   const Vec2 forward = facing - standing, to_target = target - standing;
   if (forward.norm() < kCoincidentM)
-    throw Error(ErrorKind::InvalidRequest,
+    throw Error(ErrorKind::BadArgument,
                 "'facing' lies at the standing position on the floor plane: there is no facing direction");
   if (to_target.norm() < kCoincidentM)
-    throw Error(ErrorKind::InvalidRequest,
+    throw Error(ErrorKind::BadArgument,
                 "'target' lies at the standing position on the floor plane: it has no direction");
   const double radians = std::atan2(to_target.y(), to_target.x()) - std::atan2(forward.y(), forward.x());
   double degrees = std::fmod(radians * 180.0 / M_PI + 720.0, 360.0);
@@ -90,7 +90,7 @@ RelativeDirectionResult render_relative_direction(const scene::Scene& scene,
   const scene::ObjectNode& facing = detail::resolve_single(scene, "facing", request.facing);
   const scene::ObjectNode& target = detail::resolve_single(scene, "target", request.target);
   if (&standing == &facing)
-    throw Error(ErrorKind::InvalidRequest, "'standing' and 'facing' are the same object ('" +
+    throw Error(ErrorKind::BadArgument, "'standing' and 'facing' are the same object ('" +
                                                standing.id + "'): there is no facing direction");
 
   const Vec2 a = standing.box.center.head<2>(), f = facing.box.center.head<2>();

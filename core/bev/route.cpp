@@ -41,7 +41,7 @@ Vec2 centroid_of_objects(const scene::Scene& scene) {
 }
 
 void require_name(const std::string& name, const std::string& field) {
-  if (name.empty()) throw Error(ErrorKind::InvalidRequest, "'" + field + "' is required: a route needs it");
+  if (name.empty()) throw Error(ErrorKind::BadArgument, "'" + field + "' is required: a route needs it");
 }
 
 // Landmarks present in the graph get the instance combination that makes the
@@ -159,7 +159,7 @@ RouteResult render_route(const scene::Scene& scene, const RouteRequest& request,
   for (size_t i = 0; i < request.waypoints.size(); ++i)
     require_name(request.waypoints[i], "waypoints[" + std::to_string(i) + "]");
   if (scene.objects.empty())
-    throw Error(ErrorKind::InvalidRequest, "scene '" + scene.id + "' has no objects to route between");
+    throw Error(ErrorKind::BadArgument, "scene '" + scene.id + "' has no objects to route between");
 
   std::vector<std::string> names{request.start};
   names.insert(names.end(), request.waypoints.begin(), request.waypoints.end());

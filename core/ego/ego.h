@@ -84,10 +84,10 @@ struct Ranking {
 
 // Ranks the frames by (c_t, s_t) descending (earlier frame first on ties),
 // keeps the top k, skipping a frame within dedup_window positions of one
-// already kept. Throws InvalidRequest for a scene without frames, no targets,
+// already kept. Throws BadArgument for a scene without frames, no targets,
 // or k outside [1, frame count].
 // `max_scores` is what one request may spend (answer.max_frame_scores): when
-// frames x targets exceeds it, InvalidRequest naming it before any frame is
+// frames x targets exceeds it, BadArgument naming it before any frame is
 // scored; 0 = no limit (offline tools).
 Ranking rank_frames(const scene::Scene& scene, const std::vector<const scene::ObjectNode*>& targets,
                     const Params& params, std::size_t max_scores = 0);
@@ -108,7 +108,7 @@ struct AppearanceOrder {
 
 // For each class, the first frame (chronologically) in which any instance's
 // score exceeds params.visibility_threshold; classes ordered by those frames.
-// Throws InvalidRequest for an empty or repeated class list or a scene without
+// Throws BadArgument for an empty or repeated class list or a scene without
 // frames, NotFound for an unknown class; `max_scores` bounds frames x the
 // classes' instances as for rank_frames.
 AppearanceOrder appearance_order(const scene::Scene& scene, const std::vector<std::string>& classes,
@@ -126,7 +126,7 @@ void compute_visible_frames(scene::Scene& scene, const Params& params);
 // such an object. Touches no node: the graph stays shared with older versions.
 void extend_visible_frames(scene::Scene& scene, size_t first_new_position, const Params& params);
 
-// InvalidRequest naming the scene when it has no posed frames (what frame
+// BadArgument naming the scene when it has no posed frames (what frame
 // retrieval, appearance order and frame pages need).
 void require_frames(const scene::Scene& scene);
 
@@ -134,7 +134,7 @@ void require_frames(const scene::Scene& scene);
 // never outside the scene file's folder). Throws NotFound for an unknown frame,
 // a missing file (details.reason "missing_file") or a path that leaves the
 // folder (details.reason "outside_scene_folder", so the caller can log it);
-// InvalidRequest for a scene without frames.
+// BadArgument for a scene without frames.
 std::filesystem::path frame_image_file(const scene::Scene& scene, int frame_index);
 
 // A frame's image, read through frame_image_file: the one reader of frame

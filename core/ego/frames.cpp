@@ -11,7 +11,7 @@ namespace fs = std::filesystem;
 
 void require_frames(const scene::Scene& scene) {
   if (scene.frames.empty()) {
-    throw Error(ErrorKind::InvalidRequest,
+    throw Error(ErrorKind::BadArgument,
                 "scene '" + scene.id + "' has no posed frames; frame retrieval and appearance order need them",
                 {{"scene_id", scene.id}});
   }

@@ -14,7 +14,7 @@ std::vector<const scene::ObjectNode*> resolve_targets(const scene::Scene& scene,
                                                       const std::vector<std::string>& classes,
                                                       const std::vector<std::string>& object_ids) {
   if (classes.empty() == object_ids.empty()) {
-    throw Error(ErrorKind::InvalidRequest, "give exactly one of 'classes' and 'object_ids', as a non-empty list",
+    throw Error(ErrorKind::BadArgument, "give exactly one of 'classes' and 'object_ids', as a non-empty list",
                 {{"field", classes.empty() ? "/classes" : "/object_ids"}});
   }
   std::vector<const scene::ObjectNode*> targets;
@@ -33,7 +33,7 @@ namespace {
 // before any of it is done.
 void check_score_budget(size_t frames, size_t targets, size_t max_scores) {
   if (max_scores == 0 || targets == 0 || frames <= max_scores / targets) return;
-  throw Error(ErrorKind::InvalidRequest,
+  throw Error(ErrorKind::BadArgument,
               "scoring " + std::to_string(frames) + " frames for " + std::to_string(targets) + " objects is over the " +
                   std::to_string(max_scores) + " frame scores one request may cost (answer.max_frame_scores); "
                   "ask for fewer classes or objects",
@@ -46,11 +46,11 @@ Ranking rank_frames(const scene::Scene& scene, const std::vector<const scene::Ob
                     const Params& params, std::size_t max_scores) {
   params.validate();
   require_frames(scene);
-  if (targets.empty()) throw Error(ErrorKind::InvalidRequest, "no target objects to rank frames for");
+  if (targets.empty()) throw Error(ErrorKind::BadArgument, "no target objects to rank frames for");
   const size_t n_frames = scene.frames.size();
   check_score_budget(n_frames, targets.size(), max_scores);
   if (static_cast<size_t>(params.k) > n_frames) {
-    throw Error(ErrorKind::InvalidRequest,
+    throw Error(ErrorKind::BadArgument,
                 "k: " + std::to_string(params.k) + " exceeds the scene's " + std::to_string(n_frames) + " frames",
                 {{"field", "/k"}, {"max", n_frames}});
   }
@@ -107,7 +107,7 @@ AppearanceOrder appearance_order(const scene::Scene& scene, const std::vector<st
                                  const Params& params, std::size_t max_scores) {
   params.validate();
   if (classes.empty()) {
-    throw Error(ErrorKind::InvalidRequest, "classes: give at least one class", {{"field", "/classes"}});
+    throw Error(ErrorKind::BadArgument, "classes: give at least one class", {{"field", "/classes"}});
   }
   require_frames(scene);
   size_t instances = 0;
@@ -120,7 +120,7 @@ AppearanceOrder appearance_order(const scene::Scene& scene, const std::vector<st
     const auto keys = scene.resolve_class_keys(name);
     const auto [it, fresh] = seen_keys.emplace(keys, name);
     if (!fresh) {
-      throw Error(ErrorKind::InvalidRequest, "classes: '" + name + "' names the same class as '" + it->second + "'",
+      throw Error(ErrorKind::BadArgument, "classes: '" + name + "' names the same class as '" + it->second + "'",
                   {{"field", "/classes"}});
     }
     std::vector<detail::PreparedTarget> prepared;

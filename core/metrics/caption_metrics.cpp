@@ -35,10 +35,10 @@ NgramCounts count_ngrams(const Tokens& tokens) {
 }
 
 void check_corpus(const std::vector<CaptionExample>& corpus) {
-  if (corpus.empty()) throw Error(ErrorKind::InvalidRequest, "caption metrics need at least one example");
+  if (corpus.empty()) throw Error(ErrorKind::BadArgument, "caption metrics need at least one example");
   for (size_t i = 0; i < corpus.size(); ++i) {
     if (corpus[i].references.empty()) {
-      throw Error(ErrorKind::InvalidRequest,
+      throw Error(ErrorKind::BadArgument,
                   "caption example " + std::to_string(i) + " has no reference", {{"field", "references"}});
     }
   }
@@ -114,7 +114,7 @@ Tokens as_split_on_space(const Tokens& tokens) { return tokens.empty() ? Tokens{
 
 double rouge_l(const CaptionExample& example) {
   if (example.references.empty()) {
-    throw Error(ErrorKind::InvalidRequest, "ROUGE-L needs a reference", {{"field", "references"}});
+    throw Error(ErrorKind::BadArgument, "ROUGE-L needs a reference", {{"field", "references"}});
   }
   constexpr double kBeta = 1.2;
   const Tokens candidate = as_split_on_space(example.candidate);

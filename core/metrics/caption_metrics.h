@@ -36,7 +36,7 @@ struct BleuScores {
   long reference_length = 0;     // r, summed over the corpus
 };
 
-// Every function below refuses (InvalidRequest) an empty corpus or an
+// Every function below refuses (BadArgument) an empty corpus or an
 // example without references, as the toolkit asserts both.
 BleuScores corpus_bleu(const std::vector<CaptionExample>& corpus);
 

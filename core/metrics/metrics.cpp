@@ -42,7 +42,7 @@ const QuestionType& question_type(const std::string& name) {
   }
   std::string known;
   for (const QuestionType& type : question_types()) known += (known.empty() ? "" : ", ") + type.name;
-  throw Error(ErrorKind::InvalidRequest, "unknown question_type '" + name + "'; known: " + known,
+  throw Error(ErrorKind::BadArgument, "unknown question_type '" + name + "'; known: " + known,
               {{"field", "question_type"}, {"question_type", name}});
 }
 
@@ -266,7 +266,7 @@ double score_answer(const std::string& type_name, const std::string& prediction,
   if (type.kind == AnswerKind::Numeric) {
     const auto truth = python_float(ground_truth);
     if (!truth || !std::isfinite(*truth)) {
-      throw Error(ErrorKind::InvalidRequest,
+      throw Error(ErrorKind::BadArgument,
                   "ground_truth '" + ground_truth + "' of a " + type_name + " question is not a number",
                   {{"field", "ground_truth"}});
     }
@@ -274,14 +274,14 @@ double score_answer(const std::string& type_name, const std::string& prediction,
     if (!predicted) return 0.0;
     // The reference divides by the truth and fails on zero once it has a number.
     if (*truth == 0) {
-      throw Error(ErrorKind::InvalidRequest,
+      throw Error(ErrorKind::BadArgument,
                   "ground_truth of a " + type_name + " question is 0, which MRA cannot score (it divides by it)",
                   {{"field", "ground_truth"}});
     }
     return mean_relative_accuracy(*predicted, *truth);
   }
   if (strip_python_space(ground_truth).empty()) {
-    throw Error(ErrorKind::InvalidRequest,
+    throw Error(ErrorKind::BadArgument,
                 "ground_truth of a " + type_name + " question is empty", {{"field", "ground_truth"}});
   }
   return ascii_lowered(first_word(prediction)) == ascii_lowered(ground_truth) ? 1.0 : 0.0;
@@ -290,7 +290,7 @@ double score_answer(const std::string& type_name, const std::string& prediction,
 void Scoreboard::add(const std::string& type_name, double score, bool answered) {
   question_type(type_name);  // rejects unknown types
   if (!(score >= 0.0 && score <= 1.0)) {
-    throw Error(ErrorKind::InvalidRequest, "a question score must be in [0, 1], got " + std::to_string(score),
+    throw Error(ErrorKind::BadArgument, "a question score must be in [0, 1], got " + std::to_string(score),
                 {{"field", "score"}});
   }
   Scores& scores = by_type_[type_name];

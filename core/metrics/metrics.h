@@ -26,7 +26,7 @@ struct QuestionType {
   AnswerKind kind;
 };
 
-// The question types VSI-Bench uses; InvalidRequest naming the type otherwise.
+// The question types VSI-Bench uses; BadArgument naming the type otherwise.
 const QuestionType& question_type(const std::string& name);
 // How a task's answers are scored (every question type of a task alike);
 // multiple choice for a task the benchmark does not have.
@@ -70,7 +70,7 @@ double lmms_eval_rounded(double x);
 
 // The score of one answer in [0, 1]. An unreadable prediction scores 0; an
 // unreadable ground truth, or a zero one against a readable prediction (the
-// reference divides by it and fails), is InvalidRequest: the question file is
+// reference divides by it and fails), is BadArgument: the question file is
 // at fault.
 double score_answer(const std::string& question_type, const std::string& prediction,
                     const std::string& ground_truth, VsibenchRule rule = VsibenchRule::Reference);

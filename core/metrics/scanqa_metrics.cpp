@@ -107,12 +107,12 @@ void ScanqaScores::finish() {
 }
 
 ScanqaReport score_scanqa(const std::vector<ScanqaItem>& items) {
-  if (items.empty()) throw Error(ErrorKind::InvalidRequest, "no ScanQA questions to score");
+  if (items.empty()) throw Error(ErrorKind::BadArgument, "no ScanQA questions to score");
   ScanqaReport report;
   std::vector<RawCaption> corpus;
   for (const ScanqaItem& item : items) {
     if (item.answers.empty()) {
-      throw Error(ErrorKind::InvalidRequest, "question " + item.question_id + " has no answers",
+      throw Error(ErrorKind::BadArgument, "question " + item.question_id + " has no answers",
                   {{"field", "answers"}, {"question_id", item.question_id}});
     }
     report.all.add(item);

@@ -70,7 +70,7 @@ struct ScanqaReport {
   std::string table() const;
 };
 
-// InvalidRequest for an empty list or an item without answers.
+// BadArgument for an empty list or an item without answers.
 ScanqaReport score_scanqa(const std::vector<ScanqaItem>& items);
 
 }  // namespace graft::metrics

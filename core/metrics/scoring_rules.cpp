@@ -31,7 +31,7 @@ const ScoringRule& scoring_rule(const std::string& name, const std::string& benc
     if (rule.name == name) return rule;
     known += (known.empty() ? "" : ", ") + rule.name;
   }
-  throw Error(ErrorKind::InvalidRequest, "unknown scoring rule '" + name + "' for " + benchmark + "; known: " + known,
+  throw Error(ErrorKind::BadArgument, "unknown scoring rule '" + name + "' for " + benchmark + "; known: " + known,
               {{"field", "scoring"}, {"scoring", name}});
 }
 

@@ -23,7 +23,7 @@ struct ScoringRule {
 };
 
 const std::vector<ScoringRule>& scoring_rules();
-// InvalidRequest naming the known rules; also when the rule scores another benchmark.
+// BadArgument naming the known rules; also when the rule scores another benchmark.
 const ScoringRule& scoring_rule(const std::string& name, const std::string& benchmark);
 // The benchmark authors' rule: "vsibench" or "scanqa".
 const ScoringRule& default_scoring_rule(const std::string& benchmark);

@@ -13,14 +13,14 @@ bool is_letter(char c) { return std::isalpha(static_cast<unsigned char>(c)) != 0
 
 std::vector<Option> parse_options(const std::vector<std::string>& options) {
   if (options.size() > 26) {
-    throw Error(ErrorKind::InvalidRequest,
+    throw Error(ErrorKind::BadArgument,
                 "options: " + std::to_string(options.size()) + " given, at most 26 (A-Z) are supported");
   }
   std::vector<Option> parsed;
   for (size_t i = 0; i < options.size(); ++i) {
     const std::string field = "options[" + std::to_string(i) + "]";
     const std::string text(text::trim(options[i]));
-    if (text.empty()) throw Error(ErrorKind::InvalidRequest, field + " is empty");
+    if (text.empty()) throw Error(ErrorKind::BadArgument, field + " is empty");
     Option option;
     option.letter = static_cast<char>('A' + i);
     option.text = text;
@@ -31,12 +31,12 @@ std::vector<Option> parse_options(const std::vector<std::string>& options) {
       option.letter = static_cast<char>(std::toupper(static_cast<unsigned char>(text[dotted ? 0 : 1])));
       option.text = std::string(text::trim(std::string_view(text).substr(dotted ? 2 : 3)));
       if (option.text.empty()) {
-        throw Error(ErrorKind::InvalidRequest, field + " '" + text + "' has a letter but no text");
+        throw Error(ErrorKind::BadArgument, field + " '" + text + "' has a letter but no text");
       }
     }
     for (size_t k = 0; k < parsed.size(); ++k) {
       if (parsed[k].letter == option.letter) {
-        throw Error(ErrorKind::InvalidRequest, field + " repeats the letter '" + std::string(1, option.letter) +
+        throw Error(ErrorKind::BadArgument, field + " repeats the letter '" + std::string(1, option.letter) +
                                                    "' of options[" + std::to_string(k) + "]");
       }
     }

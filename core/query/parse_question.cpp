@@ -10,7 +10,7 @@
 
 namespace graft::query::detail {
 
-void not_understood(const std::string& what) { throw Error(ErrorKind::Unprocessable, what); }
+void not_understood(const std::string& what) { throw Error(ErrorKind::Unparseable, what); }
 
 namespace {
 
@@ -372,7 +372,7 @@ ParsedQuestion parse_question(const std::string& question, const std::vector<std
                               const scene::Scene& scene) {
   using namespace detail;
   const std::vector<Token> tokens = tokenize(question);
-  if (tokens.empty()) throw Error(ErrorKind::InvalidRequest, "question is empty");
+  if (tokens.empty()) throw Error(ErrorKind::BadArgument, "question is empty");
   ParsedQuestion parsed;
   parsed.question = question;
   parsed.options = parse_options(options);

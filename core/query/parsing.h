@@ -11,11 +11,11 @@
 
 namespace graft::query::detail {
 
-// Throws Error(Unprocessable) saying what was not understood.
+// Throws Error(Unparseable) saying what was not understood.
 [[noreturn]] void not_understood(const std::string& what);
 
 // Letters and texts ("A. left", "B) right", "(C) back", or bare texts lettered
-// in order). Throws Error(InvalidRequest) naming options[i] when one is empty or
+// in order). Throws Error(BadArgument) naming options[i] when one is empty or
 // repeats a letter.
 std::vector<Option> parse_options(const std::vector<std::string>& options);
 // The turns listed in an option's text ("Turn Left, Turn Back"); nullopt when a
@@ -27,7 +27,7 @@ std::string direction_of(const std::string& text);
 // True when the text reads as a route-planning question (turn slots to fill,
 // or navigation with "go forward" steps).
 bool is_route_question(const std::vector<Token>& tokens);
-// The route's roles. Throws Error(Unprocessable) naming the missing part.
+// The route's roles. Throws Error(Unparseable) naming the missing part.
 RouteRoles parse_route(const scene::Scene& scene, const std::string& text, const std::vector<Token>& tokens,
                        std::vector<std::string>& notes);
 

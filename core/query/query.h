@@ -137,8 +137,8 @@ struct ParsedQuestion {
 };
 
 // Parses a question against a scene (which must have been indexed).
-// Throws Error(InvalidRequest) for an empty question or malformed options (the
-// message names "question" or "options[i]"), Error(Unprocessable) when the
+// Throws Error(BadArgument) for an empty question or malformed options (the
+// message names "question" or "options[i]"), Error(Unparseable) when the
 // text matches no question form or a form lacks a part (the message says which).
 ParsedQuestion parse_question(const std::string& question, const std::vector<std::string>& options,
                               const scene::Scene& scene);

@@ -145,7 +145,7 @@ const ObjectNode& Scene::single_instance(const std::string& name_or_id) const {
   if (instances.size() > 1) {
     nlohmann::json ids = nlohmann::json::array();
     for (const auto* object : instances) ids.push_back(object->id);
-    throw Error(ErrorKind::InvalidRequest,
+    throw Error(ErrorKind::BadArgument,
                 "class '" + name_or_id + "' has " + std::to_string(instances.size()) +
                     " instances in scene '" + id + "'; name one by object_id",
                 {{"class", name_or_id}, {"instance_ids", ids}});

@@ -189,7 +189,7 @@ struct Scene {
   bool has_class(const std::string& name) const;
   // Every instance of a class; throws NotFound listing the scene's classes.
   std::vector<const ObjectNode*> instances_of(const std::string& name) const;
-  // The single instance of a class, or of an object id; throws InvalidRequest
+  // The single instance of a class, or of an object id; throws BadArgument
   // listing the ids when the class has several instances.
   const ObjectNode& single_instance(const std::string& name_or_id) const;
   // Class labels (first spelling seen) with instance counts, sorted by label.
@@ -217,7 +217,7 @@ struct LoadFailure {
 class SceneFormatError : public Error {
  public:
   explicit SceneFormatError(LoadFailure failure)
-      : Error(ErrorKind::InvalidRequest, failure.message()), failure_(std::move(failure)) {}
+      : Error(ErrorKind::BadArgument, failure.message()), failure_(std::move(failure)) {}
   const LoadFailure& failure() const { return failure_; }
 
  private:

@@ -25,7 +25,7 @@ struct Field {
 constexpr Field kName{0, 100}, kSize{124, 12}, kChecksum{148, 8}, kType{156, 1}, kMagic{257, 6}, kPrefix{345, 155};
 
 [[noreturn]] void refuse(size_t offset, const std::string& problem) {
-  throw Error(ErrorKind::InvalidRequest, "tar archive, entry at byte " + std::to_string(offset) + ": " + problem,
+  throw Error(ErrorKind::BadArgument, "tar archive, entry at byte " + std::to_string(offset) + ": " + problem,
               {{"archive_offset", offset}});
 }
 
@@ -115,10 +115,10 @@ std::string normalised(std::string_view path, size_t offset) {
 
 [[noreturn]] void refuse_write(int error, const std::string& relative) {
   if (error == ENOSPC || error == EDQUOT) {
-    throw Error(ErrorKind::InsufficientStorage,
+    throw Error(ErrorKind::DiskFull,
                 "no room to write '" + relative + "' in the data directory (live.data_dir)");
   }
-  if (error == ENAMETOOLONG) throw Error(ErrorKind::InvalidRequest, "the file system refuses the name '" + relative + "' as too long");
+  if (error == ENAMETOOLONG) throw Error(ErrorKind::BadArgument, "the file system refuses the name '" + relative + "' as too long");
   throw Error(ErrorKind::Internal, "could not write '" + relative + "': " + std::strerror(error));
 }
 
@@ -247,7 +247,7 @@ std::vector<TarFile> extract_tar(std::string_view archive, const std::filesystem
     // "a" as a file and "a/b" as another would need "a" to be both.
     for (size_t slash = f.path.find('/'); slash != std::string::npos; slash = f.path.find('/', slash + 1)) {
       if (file_paths.count(f.path.substr(0, slash))) {
-        throw Error(ErrorKind::InvalidRequest, "tar archive: '" + f.path.substr(0, slash) + "' is a file and a folder");
+        throw Error(ErrorKind::BadArgument, "tar archive: '" + f.path.substr(0, slash) + "' is a file and a folder");
       }
     }
     write_new_file(folder, f.path, f.bytes);

@@ -25,13 +25,13 @@ struct TarFile {
   std::string_view bytes;  // a view into the archive
 };
 
-// The archive's regular files in archive order. Throws Error(InvalidRequest)
+// The archive's regular files in archive order. Throws Error(BadArgument)
 // naming the entry and its byte offset for anything refused.
 std::vector<TarFile> read_tar(std::string_view archive, const TarLimits& limits = {});
 
 // Writes `bytes` to folder/relative, creating the folders on the way. Errors
-// name `relative`, never `folder`: InsufficientStorage (507) when the disk or
-// quota is full, InvalidRequest when the file system refuses the name as too
+// name `relative`, never `folder`: DiskFull (507) when the disk or
+// quota is full, BadArgument when the file system refuses the name as too
 // long, Internal otherwise.
 void write_new_file(const std::filesystem::path& folder, const std::string& relative, std::string_view bytes);
 

@@ -75,7 +75,7 @@ DistanceResult distance(const Scene& scene, const std::string& class_a, const st
   for (const ObjectNode* b : instances_b) boxes_b.push_back(&b->box);
   const auto closest = detail::closest_pair(boxes_a, boxes_b);
   if (!closest) {
-    throw Error(ErrorKind::InvalidRequest,
+    throw Error(ErrorKind::BadArgument,
                 "'" + class_a + "' and '" + class_b + "' are the same single object '" +
                     instances_a.front()->id + "'; a distance needs two objects",
                 {{"class_a", class_a}, {"class_b", class_b}, {"object_id", instances_a.front()->id}});
@@ -94,7 +94,7 @@ DistanceResult distance(const Scene& scene, const std::string& class_a, const st
 ProximityResult proximity(const Scene& scene, const std::string& anchor,
                           const std::vector<std::string>& candidates) {
   if (candidates.empty()) {
-    throw Error(ErrorKind::InvalidRequest, "proximity needs at least one candidate",
+    throw Error(ErrorKind::BadArgument, "proximity needs at least one candidate",
                 {{"field", "candidates"}});
   }
   ProximityResult result;
@@ -174,7 +174,7 @@ namespace {
 // The refusals a model's arguments get at the edge (wire::read_tool_call),
 // held to the rules router's own calls too, so both read alike.
 [[noreturn]] void refuse(const char* tool, const std::string& pointer, const std::string& problem) {
-  throw Error(ErrorKind::InvalidRequest, std::string("tool '") + tool + "': " + pointer + ": " + problem,
+  throw Error(ErrorKind::BadArgument, std::string("tool '") + tool + "': " + pointer + ": " + problem,
               {{"tool", tool}, {"field", pointer}});
 }
 
@@ -197,7 +197,7 @@ struct Runner {
     require_name("size", "class", call.class_name);
     require_name("size", "object_id", call.object_id);
     if (call.class_name.has_value() == call.object_id.has_value()) {
-      throw Error(ErrorKind::InvalidRequest, "tool 'size': give exactly one of the arguments 'class' and 'object_id'",
+      throw Error(ErrorKind::BadArgument, "tool 'size': give exactly one of the arguments 'class' and 'object_id'",
                   {{"tool", "size"}, {"field", "/class"}});
     }
     // An object id must name an object, not fall back to a class of that name.

@@ -92,7 +92,7 @@ const char* tool_name(const ToolCall& call);
 using ToolResult = std::variant<CountResult, SizeResult, DistanceResult, ProximityResult, RoomResult>;
 
 // Runs a call. An empty name, or a size call naming both or neither of a
-// class and an object id, is InvalidRequest naming the tool and the argument
+// class and an object id, is BadArgument naming the tool and the argument
 // (details "tool", "field"); an unknown object id is NotFound.
 ToolResult run(const scene::Scene& scene, const ToolCall& call);
 

@@ -84,9 +84,9 @@ nlohmann::json to_json(const ego::ViewScore& view) {
 
 nlohmann::json frames_page(const scene::Scene& scene, long offset, long limit) {
   ego::require_frames(scene);
-  if (offset < 0) throw Error(ErrorKind::InvalidRequest, "query parameter 'offset' must be >= 0", {{"parameter", "offset"}});
+  if (offset < 0) throw Error(ErrorKind::BadArgument, "query parameter 'offset' must be >= 0", {{"parameter", "offset"}});
   if (limit < 1 || limit > kMaxFramesPage) {
-    throw Error(ErrorKind::InvalidRequest, "query parameter 'limit' must be in [1, " + std::to_string(kMaxFramesPage) + "]",
+    throw Error(ErrorKind::BadArgument, "query parameter 'limit' must be in [1, " + std::to_string(kMaxFramesPage) + "]",
                 {{"parameter", "limit"}});
   }
   const size_t total = scene.frames.size();

@@ -168,7 +168,7 @@ void validate_arguments(const ToolSpec& spec, const json_input::Reader& args) {
       }
     }
   } catch (const json_input::InputError& e) {
-    throw Error(ErrorKind::InvalidRequest, "tool '" + spec.name + "': " + e.what(),
+    throw Error(ErrorKind::BadArgument, "tool '" + spec.name + "': " + e.what(),
                 {{"tool", spec.name}, {"field", e.where()}});
   }
 }

@@ -38,11 +38,11 @@ nlohmann::json string_property(const std::string& description);
 nlohmann::json object_schema(nlohmann::json properties, nlohmann::json required);
 
 // A tool's JSON arguments, checked against its definition, as its typed call.
-// Unknown tool -> NotFound; wrong or missing arguments -> InvalidRequest naming
+// Unknown tool -> NotFound; wrong or missing arguments -> BadArgument naming
 // the tool and the field (details "tool", "field").
 tools::ToolCall read_tool_call(const std::string& tool, const json_input::Reader& arguments);
 // read_tool_call, then the tool.
-// Unknown tool -> NotFound; wrong or missing arguments -> InvalidRequest naming the field.
+// Unknown tool -> NotFound; wrong or missing arguments -> BadArgument naming the field.
 tools::ToolResult call_tool(const scene::Scene& scene, const std::string& tool, const nlohmann::json& arguments);
 // The JSON view of a result (the tool routes' "result", a model's evidence).
 nlohmann::json to_json(const tools::ToolResult& result);
@@ -82,7 +82,7 @@ nlohmann::json to_json(const scene::Scene& scene, const ego::AppearanceOrder& or
 
 // Frame metadata (index, timestamp, pose, intrinsics, image, position) for
 // frames [offset, offset + limit), in the native scene format's encoding.
-// Throws InvalidRequest for a scene without frames, a negative offset or a
+// Throws BadArgument for a scene without frames, a negative offset or a
 // limit outside [1, kMaxFramesPage] (bounded replies).
 constexpr long kMaxFramesPage = 1000;
 nlohmann::json frames_page(const scene::Scene& scene, long offset, long limit);
@@ -100,7 +100,7 @@ nlohmann::json to_json(const query::ParsedQuestion& question);
 nlohmann::json module_call_definitions();
 // A model's function call as the typed call it names, the one reading of
 // model routing. Unknown name -> NotFound; arguments not an object, unknown
-// fields, wrong types -> json_input::InputError or InvalidRequest naming them.
+// fields, wrong types -> json_input::InputError or BadArgument naming them.
 answer::ModuleCall read_module_call(const std::string& name, const json_input::Reader& arguments,
                                     const answer::Settings& settings);
 // The arguments of a call (as the rules router built it).

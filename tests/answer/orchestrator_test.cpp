@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <opencv2/imgcodecs.hpp>
+#include <optional>
 
 #include "answer/answer.h"
 #include "ego/ego.h"
@@ -42,15 +43,15 @@ json reply_of(const Orchestrator& orchestrator, const graft::scene::Scene& scene
   return graft::wire::to_json(scene, orchestrator.answer(scene, request), true);
 }
 
-int status_of(const std::function<void()>& f) {
+std::optional<graft::ErrorKind> kind_of(const std::function<void()>& f) {
   try {
     f();
   } catch (const Error& e) {
-    return e.status();
+    return e.kind();
   } catch (const graft::json_input::InputError&) {
-    return 400;  // the server's mapper makes a reader's refusal a 400
+    return graft::ErrorKind::BadArgument;  // a reader's refusal, as the server reads it
   }
-  return 200;
+  return std::nullopt;
 }
 
 const std::string kRoute =
@@ -306,7 +307,7 @@ TEST_F(OrchestratorTest, BaselinesAndAblationsUseTheirOwnEvidence) {
 
   auto forced = ask("How many chair(s) are in this room?");
   forced.method = "bev";
-  EXPECT_EQ(status_of([&] { reply_of(rules_only_, sample(), forced); }), 422);  // one object: no view
+  EXPECT_EQ(kind_of([&] { reply_of(rules_only_, sample(), forced); }), graft::ErrorKind::Unparseable);  // one object: no view
   forced.question = "Measuring from the closest point of each object, what is the distance between "
                     "the sofa and the tv (in meters)?";
   result = reply_of(rules_only_, sample(), forced);
@@ -317,32 +318,32 @@ TEST_F(OrchestratorTest, BaselinesAndAblationsUseTheirOwnEvidence) {
 TEST_F(OrchestratorTest, BadRequestsGetClearErrors) {
   auto r = ask("How many chair(s) are in this room?");
   r.backbone = "gpt";
-  EXPECT_EQ(status_of([&] { reply_of(rules_only_, sample(), r); }), 400);
+  EXPECT_EQ(kind_of([&] { reply_of(rules_only_, sample(), r); }), graft::ErrorKind::BadArgument);
   r = ask("How many chair(s) are in this room?");
   r.backbone = "mllm";
-  EXPECT_EQ(status_of([&] { reply_of(rules_only_, sample(), r); }), 400);  // no model configured
+  EXPECT_EQ(kind_of([&] { reply_of(rules_only_, sample(), r); }), graft::ErrorKind::BadArgument);  // no model configured
   r = ask("How many chair(s) are in this room?");
   r.method = "telepathy";
-  EXPECT_EQ(status_of([&] { reply_of(rules_only_, sample(), r); }), 400);
+  EXPECT_EQ(kind_of([&] { reply_of(rules_only_, sample(), r); }), graft::ErrorKind::BadArgument);
   r = ask("What color is the sofa?");
   r.k = 0;
-  EXPECT_EQ(status_of([&] { reply_of(rules_only_, sample(), r); }), 400);
-  EXPECT_EQ(status_of([&] { reply_of(rules_only_, sample(), ask("")); }), 400);
-  EXPECT_EQ(status_of([&] { reply_of(rules_only_, sample(), ask("purple monkey dishwasher")); }), 422);
+  EXPECT_EQ(kind_of([&] { reply_of(rules_only_, sample(), r); }), graft::ErrorKind::BadArgument);
+  EXPECT_EQ(kind_of([&] { reply_of(rules_only_, sample(), ask("")); }), graft::ErrorKind::BadArgument);
+  EXPECT_EQ(kind_of([&] { reply_of(rules_only_, sample(), ask("purple monkey dishwasher")); }), graft::ErrorKind::Unparseable);
 }
 
 TEST_F(OrchestratorTest, ModelFailuresPropagateWithTheirStatus) {
   model_->script_error(Error(graft::ErrorKind::UpstreamTimeout, "model at http://x timed out"));
   auto r = ask("What color is the sofa?");
   r.backbone = "mllm";
-  EXPECT_EQ(status_of([&] { reply_of(with_model_, sample(), r); }), 504);
+  EXPECT_EQ(kind_of([&] { reply_of(with_model_, sample(), r); }), graft::ErrorKind::UpstreamTimeout);
   model_->script_text("I would rather not say");
   r.routing = "model";
-  EXPECT_EQ(status_of([&] { reply_of(with_model_, sample(), r); }), 502);  // chose no module
+  EXPECT_EQ(kind_of([&] { reply_of(with_model_, sample(), r); }), graft::ErrorKind::Upstream);  // chose no module
   model_->script_call("teleport", json::object());
-  EXPECT_EQ(status_of([&] { reply_of(with_model_, sample(), r); }), 502);  // unusable call
+  EXPECT_EQ(kind_of([&] { reply_of(with_model_, sample(), r); }), graft::ErrorKind::Upstream);  // unusable call
   model_->script_call("count", {{"class", "unicorn"}});
-  EXPECT_EQ(status_of([&] { reply_of(with_model_, sample(), r); }), 502);
+  EXPECT_EQ(kind_of([&] { reply_of(with_model_, sample(), r); }), graft::ErrorKind::Upstream);
 }
 
 }  // namespace
@@ -370,7 +371,7 @@ TEST_F(OrchestratorTest, AModelThatCannotTakeTheAnswerRefusesItBeforeAnyEvidence
 
   model_->script_text("red");  // would be the reply, were the answer admitted
   model_->refuse_admission(Error(graft::ErrorKind::RateLimited, "every model place is taken"));
-  EXPECT_EQ(status_of([&] { reply_of(orchestrator, sample(), visual); }), 429);
+  EXPECT_EQ(kind_of([&] { reply_of(orchestrator, sample(), visual); }), graft::ErrorKind::RateLimited);
   EXPECT_EQ(images_read, read_before) << "no frame was read for a refused answer";
   EXPECT_EQ(model_->requests().size(), calls_before) << "a refused answer never reaches the model";
 }

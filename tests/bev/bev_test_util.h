@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -110,10 +111,10 @@ inline const Mark& mark_named(const std::vector<Mark>& marks, const std::string&
   throw std::runtime_error("no mark named " + name);
 }
 
-// What a call did: status 0 when it returned, else the graft::Error's status
+// What a call did: no kind when it returned, else the graft::Error's kind
 // and message.
 struct Outcome {
-  int status = 0;
+  std::optional<ErrorKind> kind;
   std::string message;
 };
 template <typename F>
@@ -121,7 +122,7 @@ Outcome outcome(F call) {
   try {
     call();
   } catch (const Error& e) {
-    return {e.status(), e.what()};
+    return {e.kind(), e.what()};
   }
   return {};
 }
@@ -131,19 +132,19 @@ template <typename Request>
 struct BadInput {
   const char* what;
   std::function<void(Request&)> change;
-  int status;
+  ErrorKind kind;
   const char* message_part;  // the field or name the message must mention
 };
 
-// Applies each case to a fresh good request and checks status and message.
+// Applies each case to a fresh good request and checks kind and message.
 template <typename Request, typename Render>
 void expect_errors(const Request& good, Render render, const std::vector<BadInput<Request>>& cases) {
-  EXPECT_EQ(outcome([&] { render(good); }).status, 0) << "the good request must succeed";
+  EXPECT_EQ(outcome([&] { render(good); }).kind, std::nullopt) << "the good request must succeed";
   for (const auto& c : cases) {
     Request request = good;
     c.change(request);
     const Outcome o = outcome([&] { render(request); });
-    EXPECT_EQ(o.status, c.status) << c.what;
+    EXPECT_EQ(o.kind, c.kind) << c.what;
     EXPECT_NE(o.message.find(c.message_part), std::string::npos) << c.what << ": " << o.message;
   }
 }

@@ -209,24 +209,24 @@ TEST(RelativeDirection, BadInputGetsTheRightError) {
   using R = RelativeDirectionRequest;
   auto render = [&](const R& r) { render_relative_direction(scene, r, kLimits); };
   expect_errors<R>(stove_sofa_tv(), render,
-                   {Case{"unknown target class", [](R& r) { r.target = "piano"; }, 404, "piano"},
-                    Case{"unknown standing class", [](R& r) { r.standing = "piano"; }, 404, "piano"},
-                    Case{"unknown class to draw", [](R& r) { r.classes = {"chair", "harp"}; }, 404, "harp"},
-                    Case{"unknown class beside '*'", [](R& r) { r.classes = {"*", "harp"}; }, 404, "harp"},
-                    Case{"standing equal to facing", [](R& r) { r.facing = "stove"; }, 400, "same object"},
-                    Case{"standing equal to facing, by id", [](R& r) { r.facing = "stove_1"; }, 400, "same object"},
-                    Case{"target at the standing position", [](R& r) { r.target = "stove"; }, 400, "'target'"},
-                    Case{"missing facing", [](R& r) { r.facing = ""; }, 400, "'facing'"},
-                    Case{"a class with two distinct instances", [](R& r) { r.target = "chair"; }, 400,
+                   {Case{"unknown target class", [](R& r) { r.target = "piano"; }, ErrorKind::NotFound, "piano"},
+                    Case{"unknown standing class", [](R& r) { r.standing = "piano"; }, ErrorKind::NotFound, "piano"},
+                    Case{"unknown class to draw", [](R& r) { r.classes = {"chair", "harp"}; }, ErrorKind::NotFound, "harp"},
+                    Case{"unknown class beside '*'", [](R& r) { r.classes = {"*", "harp"}; }, ErrorKind::NotFound, "harp"},
+                    Case{"standing equal to facing", [](R& r) { r.facing = "stove"; }, ErrorKind::BadArgument, "same object"},
+                    Case{"standing equal to facing, by id", [](R& r) { r.facing = "stove_1"; }, ErrorKind::BadArgument, "same object"},
+                    Case{"target at the standing position", [](R& r) { r.target = "stove"; }, ErrorKind::BadArgument, "'target'"},
+                    Case{"missing facing", [](R& r) { r.facing = ""; }, ErrorKind::BadArgument, "'facing'"},
+                    Case{"a class with two distinct instances", [](R& r) { r.target = "chair"; }, ErrorKind::BadArgument,
                          "chair_1, chair_2"},
-                    Case{"zero width", [](R& r) { r.width = 0; }, 400, "'width'"},
-                    Case{"zero height", [](R& r) { r.height = 0; }, 400, "'height'"},
-                    Case{"width over the configured maximum", [](R& r) { r.width = 2001; }, 400, "2000"},
-                    Case{"negative height", [](R& r) { r.height = -480; }, 400, "'height'"}});
+                    Case{"zero width", [](R& r) { r.width = 0; }, ErrorKind::BadArgument, "'width'"},
+                    Case{"zero height", [](R& r) { r.height = 0; }, ErrorKind::BadArgument, "'height'"},
+                    Case{"width over the configured maximum", [](R& r) { r.width = 2001; }, ErrorKind::BadArgument, "2000"},
+                    Case{"negative height", [](R& r) { r.height = -480; }, ErrorKind::BadArgument, "'height'"}});
 
   RelativeDirectionRequest by_id = stove_sofa_tv();
   by_id.target = "chair_2";
-  EXPECT_EQ(outcome([&] { render(by_id); }).status, 0) << "an object id picks one instance";
+  EXPECT_EQ(outcome([&] { render(by_id); }).kind, std::nullopt) << "an object id picks one instance";
   try {
     RelativeDirectionRequest r = stove_sofa_tv();
     r.target = "chair";

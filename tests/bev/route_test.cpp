@@ -187,14 +187,14 @@ TEST(Route, BadInputGetsTheRightError) {
   using Case = BadInput<RouteRequest>;
   using R = RouteRequest;
   expect_errors<R>(square_route(), [&](const R& r) { render_route(scene, r, kLimits); },
-                   {Case{"no start", [](R& r) { r.start = ""; }, 400, "'start'"},
-                    Case{"no facing", [](R& r) { r.facing = ""; }, 400, "'facing'"},
-                    Case{"no target", [](R& r) { r.target = ""; }, 400, "'target'"},
-                    Case{"an empty waypoint", [](R& r) { r.waypoints = {"lamp", ""}; }, 400, "'waypoints[1]'"},
-                    Case{"zero canvas", [](R& r) { r.width = 0; }, 400, "'width'"},
-                    Case{"canvas over the maximum", [](R& r) { r.height = 5000; }, 400, "'height'"}});
+                   {Case{"no start", [](R& r) { r.start = ""; }, ErrorKind::BadArgument, "'start'"},
+                    Case{"no facing", [](R& r) { r.facing = ""; }, ErrorKind::BadArgument, "'facing'"},
+                    Case{"no target", [](R& r) { r.target = ""; }, ErrorKind::BadArgument, "'target'"},
+                    Case{"an empty waypoint", [](R& r) { r.waypoints = {"lamp", ""}; }, ErrorKind::BadArgument, "'waypoints[1]'"},
+                    Case{"zero canvas", [](R& r) { r.width = 0; }, ErrorKind::BadArgument, "'width'"},
+                    Case{"canvas over the maximum", [](R& r) { r.height = 5000; }, ErrorKind::BadArgument, "'height'"}});
   const Outcome empty = outcome([&] { render_route(make_scene({}), square_route(), kLimits); });
-  EXPECT_EQ(empty.status, 400) << "a scene with no objects";
+  EXPECT_EQ(empty.kind, ErrorKind::BadArgument) << "a scene with no objects";
   EXPECT_NE(empty.message.find("no objects"), std::string::npos) << empty.message;
 }
 

@@ -3,6 +3,7 @@
 // sets, and every bad input.
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -107,7 +108,7 @@ TEST(EgoRanking, TheFrameScoreBudgetIsCheckedBeforeScoring) {
     graft::ego::rank_frames(s, both, p, 119);
     FAIL() << "ranked over the budget";
   } catch (const graft::Error& e) {
-    EXPECT_EQ(e.kind(), graft::ErrorKind::InvalidRequest);
+    EXPECT_EQ(e.kind(), graft::ErrorKind::BadArgument);
     EXPECT_NE(e.message().find("scoring 60 frames for 2 objects is over the 119 frame scores"), std::string::npos)
         << e.message();
     EXPECT_NE(e.message().find("answer.max_frame_scores"), std::string::npos);
@@ -245,15 +246,15 @@ TEST(EgoVisibleFrames, ExtendingAfterAnAppendEqualsComputingFromScratch) {
   EXPECT_EQ(grown.visible_frames_of(grown.objects[0]).size(), 57u);
 }
 
-int status_of(const std::function<void()>& call) {
+std::optional<graft::ErrorKind> kind_of(const std::function<void()>& call) {
   try {
     call();
   } catch (const graft::Error& e) {
-    return e.status();
+    return e.kind();
   } catch (const graft::json_input::InputError&) {
-    return 400;  // a parameter refused with its pointer; the server's mapper makes it a 400
+    return graft::ErrorKind::BadArgument;  // a parameter refused with its pointer, as the server reads it
   }
-  return 0;
+  return std::nullopt;
 }
 
 TEST(EgoErrors, BadInputGetsTheRightStatus) {
@@ -263,25 +264,25 @@ TEST(EgoErrors, BadInputGetsTheRightStatus) {
   empty.visible_frames.clear();
   Params p;
   const auto mug = graft::ego::resolve_targets(s, {"mug"}, {});
-  EXPECT_EQ(status_of([&] { graft::ego::resolve_targets(s, {"piano"}, {}); }), 404);
-  EXPECT_EQ(status_of([&] { graft::ego::resolve_targets(s, {}, {"mug_9"}); }), 404);
-  EXPECT_EQ(status_of([&] { graft::ego::resolve_targets(s, {}, {}); }), 400);
-  EXPECT_EQ(status_of([&] { graft::ego::resolve_targets(s, {"mug"}, {"mug_1"}); }), 400);
+  EXPECT_EQ(kind_of([&] { graft::ego::resolve_targets(s, {"piano"}, {}); }), graft::ErrorKind::NotFound);
+  EXPECT_EQ(kind_of([&] { graft::ego::resolve_targets(s, {}, {"mug_9"}); }), graft::ErrorKind::NotFound);
+  EXPECT_EQ(kind_of([&] { graft::ego::resolve_targets(s, {}, {}); }), graft::ErrorKind::BadArgument);
+  EXPECT_EQ(kind_of([&] { graft::ego::resolve_targets(s, {"mug"}, {"mug_1"}); }), graft::ErrorKind::BadArgument);
   p.k = 61;
-  EXPECT_EQ(status_of([&] { graft::ego::rank_frames(s, mug, p); }), 400);  // more than the 60 frames
+  EXPECT_EQ(kind_of([&] { graft::ego::rank_frames(s, mug, p); }), graft::ErrorKind::BadArgument);  // more than the 60 frames
   p.k = 0;
-  EXPECT_EQ(status_of([&] { graft::ego::rank_frames(s, mug, p); }), 400);
+  EXPECT_EQ(kind_of([&] { graft::ego::rank_frames(s, mug, p); }), graft::ErrorKind::BadArgument);
   p.k = 2;
-  EXPECT_EQ(status_of([&] { graft::ego::rank_frames(empty, mug, p); }), 400);
-  EXPECT_EQ(status_of([&] { graft::ego::rank_frames(s, {}, p); }), 400);
-  EXPECT_EQ(status_of([&] { graft::ego::appearance_order(s, {}, p); }), 400);
-  EXPECT_EQ(status_of([&] { graft::ego::appearance_order(s, {"piano"}, p); }), 404);
-  EXPECT_EQ(status_of([&] { graft::ego::appearance_order(s, {"mug", "Mugs"}, p); }), 400);
-  EXPECT_EQ(status_of([&] { graft::ego::appearance_order(empty, {"mug"}, p); }), 400);
-  EXPECT_EQ(status_of([&] { graft::wire::frames_page(empty, 0, 10); }), 400);
-  EXPECT_EQ(status_of([&] { graft::wire::frames_page(s, -1, 10); }), 400);
-  EXPECT_EQ(status_of([&] { graft::wire::frames_page(s, 0, 0); }), 400);
-  EXPECT_EQ(status_of([&] { graft::ego::frame_image_file(s, 101); }), 404);  // no such index
+  EXPECT_EQ(kind_of([&] { graft::ego::rank_frames(empty, mug, p); }), graft::ErrorKind::BadArgument);
+  EXPECT_EQ(kind_of([&] { graft::ego::rank_frames(s, {}, p); }), graft::ErrorKind::BadArgument);
+  EXPECT_EQ(kind_of([&] { graft::ego::appearance_order(s, {}, p); }), graft::ErrorKind::BadArgument);
+  EXPECT_EQ(kind_of([&] { graft::ego::appearance_order(s, {"piano"}, p); }), graft::ErrorKind::NotFound);
+  EXPECT_EQ(kind_of([&] { graft::ego::appearance_order(s, {"mug", "Mugs"}, p); }), graft::ErrorKind::BadArgument);
+  EXPECT_EQ(kind_of([&] { graft::ego::appearance_order(empty, {"mug"}, p); }), graft::ErrorKind::BadArgument);
+  EXPECT_EQ(kind_of([&] { graft::wire::frames_page(empty, 0, 10); }), graft::ErrorKind::BadArgument);
+  EXPECT_EQ(kind_of([&] { graft::wire::frames_page(s, -1, 10); }), graft::ErrorKind::BadArgument);
+  EXPECT_EQ(kind_of([&] { graft::wire::frames_page(s, 0, 0); }), graft::ErrorKind::BadArgument);
+  EXPECT_EQ(kind_of([&] { graft::ego::frame_image_file(s, 101); }), graft::ErrorKind::NotFound);  // no such index
   try {
     graft::ego::rank_frames(empty, mug, p);
     FAIL() << "a scene without frames must be refused";
@@ -310,7 +311,7 @@ TEST(EgoFrameImages, OneReaderDecidesBytesAndContentType) {
   s.frames[5].image_path = "missing.png";
   s.frames[6].image_path = "../outside.png";
   for (int i : {4, 5, 6}) {
-    EXPECT_EQ(status_of([&] { graft::ego::read_frame_image(s, s.frames[i].index); }), 404) << s.frames[i].image_path;
+    EXPECT_EQ(kind_of([&] { graft::ego::read_frame_image(s, s.frames[i].index); }), graft::ErrorKind::NotFound) << s.frames[i].image_path;
   }
 }
 

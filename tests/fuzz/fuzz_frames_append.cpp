@@ -30,7 +30,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   } catch (const json_input::InputError&) {
     return 0;
   } catch (const Error& e) {
-    if (e.status() != 400) fail(std::string("a refusal that is not a 400: ") + e.what());
+    if (e.kind() != graft::ErrorKind::BadArgument) fail(std::string("a refusal that is not a 400: ") + e.what());
     return 0;
   }
   if (base.frames.size() != base_frames) fail("the append changed the base scene's frames");

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/error.h"
+#include "error_mapping.h"
 #include "fuzz_support.h"
 #include "http_intake.h"
 
@@ -39,7 +40,7 @@ std::string outcome(PendingRequest& request) {
     try {
       std::rethrow_exception(refusal);
     } catch (const graft::Error& e) {
-      const int status = e.status();
+      const int status = graft::server::http_status(e.kind());
       if (status != 400 && status != 413 && status != 415 && status != 431)
         fail("a refusal with status " + std::to_string(status) + ": " + e.what());
       return "refused " + std::to_string(status);

@@ -32,7 +32,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     for (const query::Mention* mention : parsed.mentions()) check_mention(*mention, scene);
     wire::to_json(parsed).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   } catch (const Error& e) {
-    if (e.kind() != ErrorKind::InvalidRequest && e.kind() != ErrorKind::Unprocessable)
+    if (e.kind() != ErrorKind::BadArgument && e.kind() != ErrorKind::Unparseable)
       fail(std::string("unexpected error kind: ") + e.what());
   }
   return 0;

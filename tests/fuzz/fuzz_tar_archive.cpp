@@ -1,5 +1,5 @@
 // read_tar on any bytes. Checked: it returns or throws graft::Error
-// InvalidRequest (400), nothing else; every file it returns is a view inside
+// BadArgument (400), nothing else; every file it returns is a view inside
 // the input, under a relative path with no empty, '.' or '..' part, and no
 // path comes twice.
 #include <set>
@@ -21,7 +21,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     files = graft::scene::read_tar(archive, limits);
   } catch (const graft::Error& e) {
-    if (e.status() != 400) fail(std::string("a refusal that is not a 400: ") + e.what());
+    if (e.kind() != graft::ErrorKind::BadArgument) fail(std::string("a refusal that is not a 400: ") + e.what());
     return 0;
   }
   std::set<std::string> seen;

@@ -24,6 +24,7 @@
 #include <fstream>
 
 #include "common/error.h"
+#include "error_mapping.h"
 #include "common/json_input.h"
 #include "ego/ego.h"
 #include "fuzz_support.h"
@@ -203,7 +204,7 @@ const server::UploadSettings& settings() {
 }
 
 // The error body as server/error_mapping sends it (bad UTF-8 replaced).
-std::string as_sent(const Error& e) { return e.to_json().dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
+std::string as_sent(const Error& e) { return graft::server::error_body(e).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
 
 // `body` is what the client sent: echoing it back (a parse error's context)
 // tells the client nothing new, so only text it did not send counts.
@@ -225,7 +226,7 @@ void serve_images(const scene::Scene& scene, const std::string& body) {
       const std::string bytes = ego::read_frame_image(scene, frame.index).bytes;
       if (bytes.find(kSentinel) != std::string::npos) fail("frame " + std::to_string(frame.index) + " serves a host file");
     } catch (const Error& e) {
-      check_refusal(e.status(), as_sent(e), body);
+      check_refusal(graft::server::http_status(e.kind()), as_sent(e), body);
     }
   }
 }
@@ -280,7 +281,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const server::StagedScene staged = server::stage_scene("fuzz", body, tar, ++counter, upload);
     serve_images(staged.scene, body);
   } catch (const Error& e) {
-    check_refusal(e.status(), as_sent(e), body);
+    check_refusal(graft::server::http_status(e.kind()), as_sent(e), body);
   } catch (const json_input::InputError& e) {
     check_refusal(400, e.what(), body);
   } catch (const std::exception& e) {

@@ -51,14 +51,14 @@ TEST(ScoreAnswer, BadQuestionDataIsInvalidRequest) {
     score_answer("object_volume", "1", "1");
     FAIL() << "unknown question type accepted";
   } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::InvalidRequest);
+    EXPECT_EQ(e.kind(), ErrorKind::BadArgument);
     EXPECT_NE(std::string(e.what()).find("'object_volume'"), std::string::npos);
   }
   try {
     score_answer("object_counting", "2", "two");
     FAIL() << "non-numeric ground truth accepted";
   } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::InvalidRequest);
+    EXPECT_EQ(e.kind(), ErrorKind::BadArgument);
     EXPECT_EQ(e.details()["field"], "ground_truth");
   }
   EXPECT_THROW(score_answer("object_rel_distance", "A", " "), Error);

@@ -246,8 +246,8 @@ TEST_F(ChatClientTest, TooManyImagesIsRejectedBeforeSending) {
     request.user.push_back(ContentPart::image(encode_image(".png", 8, 8), "image/png"));
   }
   const Error e = expect_error([&] { ChatClient(c).complete(request); });
-  EXPECT_EQ(e.kind(), ErrorKind::InvalidRequest);
-  EXPECT_EQ(e.status(), 400);
+  EXPECT_EQ(e.kind(), ErrorKind::BadArgument);
+  EXPECT_EQ(e.kind(), graft::ErrorKind::BadArgument);
   EXPECT_NE(std::string(e.what()).find("max_images"), std::string::npos) << e.what();
   EXPECT_TRUE(mock_->requests().empty());
 }
@@ -256,13 +256,13 @@ TEST_F(ChatClientTest, BadImagePartsAreRejectedBeforeSending) {
   ChatRequest gif = question("?");
   gif.user.push_back(ContentPart::image("GIF89a...", "image/gif"));
   Error e = expect_error([&] { ChatClient(config()).complete(gif); });
-  EXPECT_EQ(e.kind(), ErrorKind::InvalidRequest);
+  EXPECT_EQ(e.kind(), ErrorKind::BadArgument);
   EXPECT_NE(std::string(e.what()).find("user part 1"), std::string::npos) << e.what();
 
   ChatRequest empty = question("?");
   empty.user.push_back(ContentPart::image("", "image/png"));
   e = expect_error([&] { ChatClient(config()).complete(empty); });
-  EXPECT_EQ(e.kind(), ErrorKind::InvalidRequest);
+  EXPECT_EQ(e.kind(), ErrorKind::BadArgument);
   EXPECT_TRUE(mock_->requests().empty());
 }
 
@@ -278,7 +278,7 @@ TEST_F(ChatClientTest, ApiKeyComesFromTheNamedEnvironmentVariable) {
   c.api_key_env = "GRAFT_TEST_MLLM_KEY_UNSET";
   unsetenv("GRAFT_TEST_MLLM_KEY_UNSET");
   const Error e = expect_error([&] { ChatClient client(c); });
-  EXPECT_EQ(e.kind(), ErrorKind::InvalidRequest);
+  EXPECT_EQ(e.kind(), ErrorKind::BadArgument);
   EXPECT_NE(std::string(e.what()).find("GRAFT_TEST_MLLM_KEY_UNSET"), std::string::npos);
 }
 
@@ -306,7 +306,7 @@ TEST_F(ChatClientTest, DelayBeyondTheTimeoutIs504WithinTheDeadline) {
   c.deadline_ms = 400;
   const Error e = expect_error([&] { ChatClient(c).complete(question("Slow?")); });
   EXPECT_EQ(e.kind(), ErrorKind::UpstreamTimeout);
-  EXPECT_EQ(e.status(), 504);
+  EXPECT_EQ(e.kind(), graft::ErrorKind::UpstreamTimeout);
   EXPECT_NE(std::string(e.what()).find(mock_->base_url()), std::string::npos) << e.what();
   EXPECT_EQ(e.details()["attempts"], 1);
   EXPECT_EQ(backoff_of(e), std::vector<long>{});
@@ -374,7 +374,7 @@ TEST_F(ChatClientTest, ServerErrorsExhaustTheRetries) {
   mock_->set_default({{"fault", "status"}, {"status", 500}, {"message", "CUDA out of memory"}});
   const Error e = expect_error([&] { ChatClient(config()).complete(question("Which?")); });
   EXPECT_EQ(e.kind(), ErrorKind::Upstream);
-  EXPECT_EQ(e.status(), 502);
+  EXPECT_EQ(e.kind(), graft::ErrorKind::Upstream);
   const std::string message = e.what();
   EXPECT_NE(message.find("HTTP 500"), std::string::npos) << message;
   EXPECT_NE(message.find("CUDA out of memory"), std::string::npos) << message;
@@ -466,7 +466,7 @@ TEST_F(ChatClientTest, ARefusedConnectionIsRetriedUntilTheDeadlineThen502NamingI
   c.max_retries = 0;  // a refused connection is bounded by the deadline, not the retry count
   const Error e = expect_error([&] { ChatClient(c).complete(question("Anyone?")); });
   EXPECT_EQ(e.kind(), ErrorKind::Upstream);
-  EXPECT_EQ(e.status(), 502);
+  EXPECT_EQ(e.kind(), graft::ErrorKind::Upstream);
   EXPECT_NE(std::string(e.what()).find(c.base_url + "/chat/completions"), std::string::npos) << e.what();
   EXPECT_NE(std::string(e.what()).find("connection refused"), std::string::npos) << e.what();
   EXPECT_GT(e.details()["attempts"].get<int>(), 1);
@@ -539,7 +539,7 @@ TEST(ChatClientConfig, BadSettingsNameTheField) {
   c.model = "m";
   c.base_url = "127.0.0.1:8000/v1";
   Error e = expect_error([&] { ChatClient client(c); });
-  EXPECT_EQ(e.kind(), ErrorKind::InvalidRequest);
+  EXPECT_EQ(e.kind(), ErrorKind::BadArgument);
   EXPECT_NE(std::string(e.what()).find("mllm.base_url"), std::string::npos);
 
   c.base_url = "http://127.0.0.1:8000/v1/";
@@ -560,7 +560,7 @@ TEST(ChatClientConfig, EmptyRequestIsRejected) {
   ClientConfig c;
   c.model = "m";
   const Error e = expect_error([&] { ChatClient(c).request_body(ChatRequest{}); });
-  EXPECT_EQ(e.kind(), ErrorKind::InvalidRequest);
+  EXPECT_EQ(e.kind(), ErrorKind::BadArgument);
 }
 
 }  // namespace

@@ -82,7 +82,7 @@ TEST_F(DialectTest, RetryAfterMsIsReadAndWinsOverRetryAfter) {
 TEST_F(DialectTest, ARetryAfterBeyondTheDeadlineEndsTheCallAtOnceAndIsReported) {
   mock_->set_default({{"fault", "status"}, {"status", 429}, {"retry_after", 3600}, {"message", "quota"}});
   const Error e = error_of(config());
-  EXPECT_EQ(e.status(), 502);
+  EXPECT_EQ(e.kind(), graft::ErrorKind::Upstream);
   EXPECT_EQ(e.details()["attempts"], 1);
   EXPECT_EQ(e.details()["retry_after_ms"], 3600000);
   EXPECT_EQ(e.details()["upstream_type"], "rate_limit_error");
@@ -101,7 +101,7 @@ TEST_F(DialectTest, AnAttemptThatTimesOutLeavesRoomForTheRetry) {
 TEST_F(DialectTest, UpstreamClientErrorsKeepTheirMessageAndTypeAndAreNotRetried) {
   mock_->set_default({{"fault", "status"}, {"status", 400}, {"message", "At most 8 image(s) may be provided in one request."}});
   const Error e = error_of(config());
-  EXPECT_EQ(e.status(), 502);
+  EXPECT_EQ(e.kind(), graft::ErrorKind::Upstream);
   EXPECT_EQ(e.details()["upstream_status"], 400);
   EXPECT_EQ(e.details()["upstream_message"], "At most 8 image(s) may be provided in one request.");
   EXPECT_EQ(e.details()["upstream_type"], "invalid_request_error");
@@ -165,7 +165,7 @@ TEST(ModelList, WhatIsNotAModelListIsAnUpstreamErrorNamingTheUrl) {
       ChatClient(c).list_models(2000);
       ADD_FAILURE() << "accepted " << body;
     } catch (const Error& e) {
-      EXPECT_EQ(e.status(), 502) << body;
+      EXPECT_EQ(e.kind(), graft::ErrorKind::Upstream) << body;
       EXPECT_NE(std::string(e.what()).find("malformed model list from " + url), std::string::npos) << e.what();
     }
   }
@@ -175,7 +175,7 @@ TEST(ModelList, WhatIsNotAModelListIsAnUpstreamErrorNamingTheUrl) {
     ChatClient(c).list_models(2000);
     ADD_FAILURE() << "accepted a 404";
   } catch (const Error& e) {
-    EXPECT_EQ(e.status(), 502);
+    EXPECT_EQ(e.kind(), graft::ErrorKind::Upstream);
     EXPECT_EQ(e.details()["upstream_status"], 404);
     EXPECT_NE(std::string(e.what()).find("no such route"), std::string::npos) << e.what();
   }
@@ -232,7 +232,7 @@ TEST_F(DialectTest, ACutOffReplyWithNothingLeftIsA502NamingMaxTokens) {
       {{{"raw", completion({{"role", "assistant"}, {"content", nullptr}, {"reasoning_content", "First, the stove"}},
                            "length")}}}));
   const Error e = error_of_request(in_dialect(config(), "vllm"), bounded_question());
-  EXPECT_EQ(e.status(), 502);
+  EXPECT_EQ(e.kind(), graft::ErrorKind::Upstream);
   EXPECT_NE(std::string(e.what()).find("model.max_tokens (now 64)"), std::string::npos) << e.what();
   EXPECT_NE(std::string(e.what()).find("still thinking"), std::string::npos) << e.what();
   EXPECT_EQ(e.details()["finish_reason"], "length");
@@ -402,7 +402,7 @@ TEST(Dialects, UnknownNamesAreRefusedNamingTheKnownOnes) {
     ChatClient client(c);
     ADD_FAILURE() << "accepted dialect tgi";
   } catch (const Error& e) {
-    EXPECT_EQ(e.status(), 400);
+    EXPECT_EQ(e.kind(), graft::ErrorKind::BadArgument);
     EXPECT_NE(std::string(e.what()).find("openai, openai-reasoning, vllm, llama.cpp, ollama"), std::string::npos)
         << e.what();
   }

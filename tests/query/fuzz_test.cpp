@@ -25,7 +25,7 @@ bool parses(const std::string& question, const std::vector<std::string>& options
     wire::to_json(parsed).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     return true;
   } catch (const Error& error) {
-    EXPECT_TRUE(error.kind() == ErrorKind::Unprocessable || error.kind() == ErrorKind::InvalidRequest)
+    EXPECT_TRUE(error.kind() == ErrorKind::Unparseable || error.kind() == ErrorKind::BadArgument)
         << error.what();
     return false;
   }

@@ -57,7 +57,7 @@ TEST(ObjectQuery, NoObjectOfTheSceneOrNoWhWordIsNotUnderstood) {
       parse(question);
       ADD_FAILURE() << question << " was understood";
     } catch (const Error& e) {
-      EXPECT_EQ(e.kind(), ErrorKind::Unprocessable) << question;
+      EXPECT_EQ(e.kind(), ErrorKind::Unparseable) << question;
     }
   }
 }

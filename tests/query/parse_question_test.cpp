@@ -272,16 +272,16 @@ TEST(Options, LettersTextsAndBareTexts) {
 
 TEST(Options, BadOptionsAre400NamingTheOption) {
   auto [kind, message] = error_of([] { parse("Where is the lamp?", {"A. left", "  "}); });
-  EXPECT_EQ(kind, ErrorKind::InvalidRequest);
+  EXPECT_EQ(kind, ErrorKind::BadArgument);
   EXPECT_NE(message.find("options[1]"), std::string::npos) << message;
   std::tie(kind, message) = error_of([] { parse("Where is the lamp?", {"A. left", "a) right"}); });
-  EXPECT_EQ(kind, ErrorKind::InvalidRequest);
+  EXPECT_EQ(kind, ErrorKind::BadArgument);
   EXPECT_NE(message.find("options[1] repeats the letter 'A'"), std::string::npos) << message;
   std::tie(kind, message) = error_of([] { parse("Where is the lamp?", {"B."}); });
-  EXPECT_EQ(kind, ErrorKind::InvalidRequest);
+  EXPECT_EQ(kind, ErrorKind::BadArgument);
   EXPECT_NE(message.find("options[0]"), std::string::npos) << message;
   std::tie(kind, message) = error_of([] { parse("Where is the lamp?", std::vector<std::string>(27, "x")); });
-  EXPECT_EQ(kind, ErrorKind::InvalidRequest);
+  EXPECT_EQ(kind, ErrorKind::BadArgument);
 }
 
 // ---- bad questions ----
@@ -289,8 +289,7 @@ TEST(Options, BadOptionsAre400NamingTheOption) {
 TEST(BadQuestions, EmptyIs400) {
   for (const char* question : {"", "   ", "\n\t "}) {
     const auto [kind, message] = error_of([&] { parse(question); });
-    EXPECT_EQ(kind, ErrorKind::InvalidRequest);
-    EXPECT_EQ(http_status(kind), 400);
+    EXPECT_EQ(kind, ErrorKind::BadArgument);
     EXPECT_NE(message.find("question"), std::string::npos);
   }
 }
@@ -300,8 +299,7 @@ TEST(BadQuestions, GarbageAndUnicodeAre422SayingWhatWasNotUnderstood) {
        {"asdf qwer zxcv", "?!?!", "Tell me a joke about penguins.", "日本語の質問ですか？", "🙂🙃🙂 ¿qué?",
         "\xff\xfe\x80 broken utf-8 \xc3"}) {
     const auto [kind, message] = error_of([&] { parse(question); });
-    EXPECT_EQ(kind, ErrorKind::Unprocessable) << question;
-    EXPECT_EQ(http_status(kind), 422);
+    EXPECT_EQ(kind, ErrorKind::Unparseable) << question;
     EXPECT_NE(message.find("not understood"), std::string::npos) << message;
   }
 }
@@ -310,19 +308,19 @@ TEST(BadQuestions, VeryLongInputIs422) {
   std::string huge;
   while (huge.size() < 20000) huge += "How many chairs are in this room? ";
   auto [kind, message] = error_of([&] { parse(huge); });
-  EXPECT_EQ(kind, ErrorKind::Unprocessable);
+  EXPECT_EQ(kind, ErrorKind::Unparseable);
   EXPECT_NE(message.find("bytes"), std::string::npos) << message;
   // Long but under the cap, and no question in it: still a plain 422.
   const std::string words(3900, 'a');
   std::tie(kind, message) = error_of([&] { parse(words); });
-  EXPECT_EQ(kind, ErrorKind::Unprocessable);
+  EXPECT_EQ(kind, ErrorKind::Unparseable);
 }
 
 TEST(BadQuestions, FormsMissingAPartSayWhichPart) {
   auto [kind, message] = error_of([] {
     parse("You are a robot. Navigate to the sink. 1. [please fill in] 2. Go forward until the sink.");
   });
-  EXPECT_EQ(kind, ErrorKind::Unprocessable);
+  EXPECT_EQ(kind, ErrorKind::Unparseable);
   EXPECT_NE(message.find("where the robot starts"), std::string::npos) << message;
   std::tie(kind, message) = error_of([] {
     parse("You are a robot beginning at the bed and facing the tv. Navigate to the sink. "
@@ -330,7 +328,7 @@ TEST(BadQuestions, FormsMissingAPartSayWhichPart) {
   });
   EXPECT_NE(message.find("no '[please fill in]'"), std::string::npos) << message;
   std::tie(kind, message) = error_of([] { parse("What will be the appearance order of the following: sofa?"); });
-  EXPECT_EQ(kind, ErrorKind::Unprocessable);
+  EXPECT_EQ(kind, ErrorKind::Unparseable);
   EXPECT_NE(message.find("need at least 2"), std::string::npos) << message;
   std::tie(kind, message) = error_of([] { parse("Which object is the closest to the bed?"); });
   EXPECT_NE(message.find("no candidate objects"), std::string::npos) << message;

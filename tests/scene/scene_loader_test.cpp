@@ -145,14 +145,14 @@ TEST_F(LoaderTest, IndexesClassesAndLabelsInstances) {
     s.single_instance("chair");
     FAIL() << "expected 400";
   } catch (const graft::Error& e) {
-    EXPECT_EQ(e.status(), 400);
+    EXPECT_EQ(e.kind(), graft::ErrorKind::BadArgument);
     EXPECT_EQ(e.details()["instance_ids"], json({"chair_1", "chair_2"}));
   }
   try {
     s.instances_of("piano");
     FAIL() << "expected 404";
   } catch (const graft::Error& e) {
-    EXPECT_EQ(e.status(), 404);
+    EXPECT_EQ(e.kind(), graft::ErrorKind::NotFound);
     EXPECT_EQ(e.details()["classes"], json({"bed", "chair"}));
   }
 }
@@ -182,7 +182,7 @@ TEST_F(LoaderTest, LooksUpEveryLayerById) {
       lookup();
       FAIL() << "expected 404";
     } catch (const graft::Error& e) {
-      EXPECT_EQ(e.status(), 404);
+      EXPECT_EQ(e.kind(), graft::ErrorKind::NotFound);
       EXPECT_NE(std::string(e.what()).find("is not in scene 'flat'"), std::string::npos) << e.what();
     }
   }
@@ -347,7 +347,7 @@ TEST_F(LoaderTest, RejectsBrokenFilesWithTheirName) {
       FAIL() << path;
     } catch (const SceneFormatError& e) {
       EXPECT_EQ(e.failure().file, path.string());
-      EXPECT_EQ(e.status(), 400);
+      EXPECT_EQ(e.kind(), graft::ErrorKind::BadArgument);
     }
   }
 }

@@ -94,7 +94,7 @@ std::string refusal(const std::string& archive, const TarLimits& limits = {}) {
   try {
     read_tar(archive, limits);
   } catch (const graft::Error& e) {
-    EXPECT_EQ(e.status(), 400);
+    EXPECT_EQ(e.kind(), graft::ErrorKind::BadArgument);
     return e.what();
   }
   return "(accepted)";

@@ -44,6 +44,12 @@ target_link_libraries(bev_routes_test PRIVATE graft_server_test_support graft_co
 target_include_directories(bev_routes_test PRIVATE ${OpenCV_INCLUDE_DIRS})
 gtest_discover_tests(bev_routes_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 
+# The failure -> HTTP mapping, unit by unit (a stray JSON exception cannot be
+# provoked through the real routes, whose bodies go through the bounded reader).
+add_executable(error_mapping_test error_mapping_test.cpp)
+target_link_libraries(error_mapping_test PRIVATE graft_server_lib GTest::gtest_main)
+gtest_discover_tests(error_mapping_test)
+
 add_executable(server_config_test config_test.cpp)
 target_link_libraries(server_config_test PRIVATE graft_server_test_support graft_server_lib)
 gtest_discover_tests(server_config_test DISCOVERY_TIMEOUT 30)

@@ -27,7 +27,7 @@ std::string problem_with(const json& patch) {
   try {
     parse_config(config, "/etc/graft/test.json");
   } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::InvalidRequest);
+    EXPECT_EQ(e.kind(), ErrorKind::BadArgument);
     return e.what();
   }
   return "";

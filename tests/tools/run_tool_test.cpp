@@ -23,7 +23,7 @@ class RunToolTest : public ::testing::Test {
                            const std::string& problem = "") {
     SCOPED_TRACE(tool + " " + args.dump());
     const Error e = error_of([&] { wire::run_tool(scene, tool, args); });
-    EXPECT_EQ(e.kind(), ErrorKind::InvalidRequest) << e.what();
+    EXPECT_EQ(e.kind(), ErrorKind::BadArgument) << e.what();
     EXPECT_EQ(std::string(e.what()).rfind("tool '" + tool + "': ", 0), 0u) << e.what();
     EXPECT_NE(std::string(e.what()).find(problem), std::string::npos) << e.what();
     EXPECT_EQ(e.details()["field"], pointer);
@@ -109,7 +109,7 @@ TEST_F(RunToolTest, UnknownToolIsNotFoundListingTools) {
 TEST_F(RunToolTest, ArgumentsMustBeAnObject) {
   for (const json& args : {json::array({"table"}), json("table"), json(nullptr), json(3)}) {
     const Error e = error_of([&] { wire::run_tool(scene, "count", args); });
-    EXPECT_EQ(e.kind(), ErrorKind::InvalidRequest);
+    EXPECT_EQ(e.kind(), ErrorKind::BadArgument);
     EXPECT_NE(std::string(e.what()).find("tool 'count': /: must be an object, got "), std::string::npos)
         << e.what();
     EXPECT_EQ(e.details()["field"], "/");
@@ -156,7 +156,7 @@ TEST_F(RunToolTest, SizeNeedsExactlyOneOfClassAndObjectId) {
 
 TEST_F(RunToolTest, ToolErrorsPassThrough) {
   EXPECT_EQ(error_of([&] { wire::run_tool(scene, "size", {{"class", "chair"}}); }).kind(),
-            ErrorKind::InvalidRequest);
+            ErrorKind::BadArgument);
   EXPECT_EQ(error_of([&] { wire::run_tool(scene, "distance", {{"class_a", "piano"}, {"class_b", "sofa"}}); }).kind(),
             ErrorKind::NotFound);
   EXPECT_EQ(error_of([&] { wire::run_tool(scene, "room", {{"room_id", "garage"}}); }).kind(), ErrorKind::NotFound);

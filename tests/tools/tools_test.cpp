@@ -61,7 +61,7 @@ TEST_F(ToolsTest, SizeOfASingleInstanceClassOrAnObjectId) {
 
 TEST_F(ToolsTest, SizeOfAClassWithSeveralInstancesListsTheIds) {
   const Error e = error_of([&] { size(scene, "chair"); });
-  EXPECT_EQ(e.kind(), ErrorKind::InvalidRequest);
+  EXPECT_EQ(e.kind(), ErrorKind::BadArgument);
   EXPECT_EQ(e.details()["instance_ids"], nlohmann::json({"chair_1", "chair_2", "chair_3"}));
   EXPECT_EQ(error_of([&] { size(scene, "piano"); }).kind(), ErrorKind::NotFound);
 }
@@ -116,7 +116,7 @@ TEST_F(ToolsTest, DistanceErrors) {
   EXPECT_EQ(unknown.kind(), ErrorKind::NotFound);
   EXPECT_TRUE(unknown.details()["classes"].is_array());
   const Error same = error_of([&] { distance(scene, "table", "tables"); });
-  EXPECT_EQ(same.kind(), ErrorKind::InvalidRequest);
+  EXPECT_EQ(same.kind(), ErrorKind::BadArgument);
   EXPECT_EQ(same.details()["object_id"], "table_1");
 }
 
@@ -135,7 +135,7 @@ TEST_F(ToolsTest, ProximityRanksByClosestDistance) {
 }
 
 TEST_F(ToolsTest, ProximityErrors) {
-  EXPECT_EQ(error_of([&] { proximity(scene, "table", {}); }).kind(), ErrorKind::InvalidRequest);
+  EXPECT_EQ(error_of([&] { proximity(scene, "table", {}); }).kind(), ErrorKind::BadArgument);
   EXPECT_EQ(error_of([&] { proximity(scene, "table", {"sofa", "piano"}); }).kind(), ErrorKind::NotFound);
   EXPECT_EQ(error_of([&] { proximity(scene, "piano", {"sofa"}); }).kind(), ErrorKind::NotFound);
 }

@@ -32,7 +32,7 @@ struct View {
   std::string legend;                          // what "up" means
 };
 
-// Throws InvalidRequest naming `width`/`height` when outside the limits.
+// Throws BadArgument naming `width`/`height` when outside the limits.
 void check_canvas(int width, int height, const CanvasLimits& limits);
 
 // The rotation taking world xy `heading` to +y about `origin_world` (scale unset).
