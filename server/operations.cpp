@@ -351,7 +351,7 @@ OperationReply call_for_mcp(const Operation& operation, const OperationCall& cal
   } catch (...) {
     // The error as REST answers it: the one mapper writes the one shape.
     httplib::Response res;
-    send_exception(res, std::current_exception());
+    send_exception(res, std::current_exception(), call.request_id());
     return OperationReply::json(json::parse(res.body), res.status);
   }
 }

@@ -20,7 +20,7 @@ bool query_flag(const httplib::Request& http, const std::string& name) {
   const std::string value = http.get_param_value(name);
   if (value == "true" || value == "1") return true;
   if (value == "false" || value == "0") return false;
-  throw Error(ErrorKind::InvalidRequest, "query parameter " + name + " must be true or false, got '" + value + "'",
+  throw Error(ErrorKind::BadArgument, "query parameter " + name + " must be true or false, got '" + value + "'",
               {{"parameter", name}});
 }
 
@@ -55,7 +55,7 @@ OperationHandler handlers::put_scene(const ServerContext& context) {
   return [&context](const OperationCall& call) {
     const httplib::Request& http = call.http();
     const std::string& id = call.param("scene_id");
-    if (http.body.empty()) throw Error(ErrorKind::InvalidRequest, "a PUT needs the scene document as its body");
+    if (http.body.empty()) throw Error(ErrorKind::BadArgument, "a PUT needs the scene document as its body");
     const SceneRegistry::Written written = context.registry.put(id, http.body, is_archive(http), conditions_of(http));
     const bool created = !written.previous;
     std::fprintf(stderr, "graft-server: scene '%s' %s by PUT: version %s -> %s (%zu bytes%s)\n", id.c_str(),
@@ -73,7 +73,7 @@ OperationHandler handlers::append_frames(const ServerContext& context) {
     const httplib::Request& http = call.http();
     const std::string& id = call.param("scene_id");
     if (http.body.empty())
-      throw Error(ErrorKind::InvalidRequest, "a frames upload needs {\"frames\": [...]} as its body");
+      throw Error(ErrorKind::BadArgument, "a frames upload needs {\"frames\": [...]} as its body");
     FramesUpload upload = read_frames_upload(http.body, is_archive(http), context.config.limits.scene_json);
     const size_t appended = upload.frames.size();
     const SceneRegistry::Written written = context.registry.append_frames(id, std::move(upload), conditions_of(http));
