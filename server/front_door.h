@@ -39,7 +39,7 @@
 #include "host_check.h"
 #include "http_intake.h"
 #include "metrics.h"
-#include "routes.h"
+#include "router.h"
 
 namespace graft::server {
 

@@ -16,6 +16,7 @@
 #include "config_overrides.h"
 #include "front_door.h"
 #include "http_server.h"
+#include "router.h"
 #include "routes.h"
 #include "scene_registry.h"
 

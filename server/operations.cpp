@@ -1,11 +1,10 @@
-// The catalog's table, and the calls and replies both surfaces share.
+// The catalog's table.
 #include "operations.h"
 #include "wire/wire.h"
 
 #include <cctype>
 
 #include "query/query.h"
-#include "request_id.h"
 #include "routes.h"
 #include "tools/tools.h"
 
@@ -147,78 +146,6 @@ std::string file_operation_id(std::string_view url) {
 
 }  // namespace
 
-// ----------------------------------------------------------------- calls --
-
-OperationCall::OperationCall(Params params, const httplib::Request& http, const json_input::Limits& json_limits)
-    : params_(std::move(params)),
-      http_(&http),
-      json_limits_(&json_limits),
-      request_id_(http.get_header_value(request_id::kHeader)) {}  // set by the front door
-
-OperationCall::OperationCall(Params params, json arguments, std::string request_id)
-    : params_(std::move(params)), arguments_(std::move(arguments)), request_id_(std::move(request_id)) {}
-
-const std::string& OperationCall::param(const std::string& name) const {
-  for (const auto& [key, value] : params_) {
-    if (key == name) return value;
-  }
-  throw Error(ErrorKind::Internal, "operation has no path parameter '" + name + "'");
-}
-
-const json& OperationCall::arguments() const {
-  if (!arguments_) {
-    if (http_->body.empty()) {
-      arguments_ = json::object();
-    } else {
-      json body = json_input::parse(http_->body, *json_limits_);
-      json_input::Reader(body).expect_object();
-      arguments_ = std::move(body);
-    }
-  }
-  return *arguments_;
-}
-
-bool OperationCall::accepts(const std::string& media_type) const {
-  return http_ && http_->get_header_value("Accept").find(media_type) != std::string::npos;
-}
-
-const httplib::Request& OperationCall::http() const {
-  if (!http_) throw Error(ErrorKind::Internal, "this operation is offered over HTTP only");
-  return *http_;
-}
-
-// --------------------------------------------------------------- replies --
-
-OperationReply OperationReply::json(nlohmann::json body, int status) {
-  OperationReply reply;
-  reply.status = status;
-  reply.body = std::move(body);
-  return reply;
-}
-
-OperationReply OperationReply::scene_json(const scene::Scene& scene, nlohmann::json body, int status) {
-  OperationReply reply = json(std::move(body), status);
-  reply.scene_version = scene.version().text();
-  reply.body["scene_version"] = reply.scene_version;
-  return reply;
-}
-
-OperationReply OperationReply::content(std::string bytes, std::string content_type, const scene::Scene* scene) {
-  OperationReply reply;
-  reply.kind = Kind::Bytes;
-  reply.bytes = std::move(bytes);
-  reply.content_type = std::move(content_type);
-  if (scene) reply.scene_version = scene->version().text();
-  return reply;
-}
-
-OperationReply OperationReply::empty(int status) {
-  OperationReply reply;
-  reply.kind = Kind::Empty;
-  reply.status = status;
-  return reply;
-}
-
 // ------------------------------------------------------------ operations --
 
 std::string Operation::documented_path() const {
@@ -315,7 +242,9 @@ Catalog::Catalog(const ServerContext& context) {
     ops.push_back(rest_only("file " + std::string(asset.url), file_operation_id(asset.url), "GET",
                             std::string(asset.url), h::embedded_file(asset, context.config), Access::Open));
   }
-  ops.push_back(rest_only("mcp", "mcp", "POST", "/mcp", h::mcp(context, *this)));
+  // POST /mcp offers the MCP tools: handed over once they are all listed.
+  auto mcp_tools = std::make_shared<std::vector<McpTool>>();
+  ops.push_back(rest_only("mcp", "mcp", "POST", "/mcp", h::mcp(context, mcp_tools)));
 
   ops.push_back(rest_only("put_scene", "putScene", "PUT", "/v1/scenes/{scene_id}", h::put_scene(context), Access::Admin));
   ops.push_back(rest_only("append_frames", "appendFrames", "POST", "/v1/scenes/{scene_id}/frames",
@@ -326,6 +255,12 @@ Catalog::Catalog(const ServerContext& context) {
                           Access::Admin));
 
   *definitions = tool_definitions();
+  for (const Operation& op : ops) {
+    if (!op.mcp_tool) continue;
+    mcp_tools->push_back({op.name, op.description, op.mcp_input_schema(), op.fixed_params,
+                          op.path.find(kSceneIdSlot) != std::string::npos, op.method == "POST", op.image_reply,
+                          op.handler});
+  }
 }
 
 const Operation* Catalog::mcp_tool(const std::string& name) const {
@@ -343,17 +278,6 @@ json Catalog::tool_definitions() const {
                             {{"name", op.name}, {"description", op.description}, {"parameters", op.request_schema}}}});
   }
   return definitions;
-}
-
-OperationReply call_for_mcp(const Operation& operation, const OperationCall& call) {
-  try {
-    return operation.handler(call);
-  } catch (...) {
-    // The error as REST answers it: the one mapper writes the one shape.
-    httplib::Response res;
-    send_exception(res, std::current_exception(), call.request_id());
-    return OperationReply::json(json::parse(res.body), res.status);
-  }
 }
 
 }  // namespace graft::server

@@ -1,8 +1,9 @@
 #include <algorithm>
 #include <string_view>
 
+#include "error_mapping.h"
 #include "request_id.h"
-#include "routes.h"
+#include "router.h"
 
 namespace graft::server {
 using nlohmann::json;

@@ -1,5 +1,6 @@
-// The router that serves the catalog's operations (operations.h) over HTTP,
-// and the handlers of those operations, each in its module's routes_<module>.cpp.
+// The handlers of the catalog's operations (operations.h), each in its
+// module's routes_<module>.cpp, and the context they share; the router that
+// serves them over HTTP is router.h.
 //
 // Adding an operation to a module (e.g. BEV):
 //   1. Write its handler in server/routes_bev.cpp (server/CMakeLists.txt
@@ -52,7 +53,7 @@
 #include "embedded_assets.h"
 #include "error_mapping.h"
 #include "metrics.h"
-#include "operations.h"
+#include "operation_call.h"
 #include "scene/scene.h"
 #include "scene_registry.h"
 
@@ -72,62 +73,17 @@ struct ServerContext {
   scene::ScenePtr scene(const std::string& scene_id) const { return registry.scene(scene_id); }
 };
 
-// Patterns are literal segments and {name} segments: "/v1/scenes/{scene_id}".
-// A path that matches no pattern is a 404; one that matches under other
-// methods only is a 405 with an Allow header. HEAD is served by GET routes;
-// OPTIONS is answered for every known path by the front door (front_door.h).
-// The routes are the catalog's operations (operations.h), in its order.
-class Router {
- public:
-  // `catalog` must outlive the router; bodies are parsed within `json_limits`.
-  Router(const Catalog& catalog, const json_input::Limits& json_limits);
-
-  // What a request's method and path match.
-  struct Match {
-    int route = -1;    // the route to run; -1 when none serves this method
-    int pattern = -1;  // index into patterns() of the path's pattern; -1 for an unknown path
-    std::vector<std::string_view> parts;  // the path's segments (views into the request's path)
-  };
-  Match match(const std::string& method, const std::string& path) const;
-  // The Allow header for a known path: its methods and OPTIONS, "GET, OPTIONS".
-  // Only 405s and OPTIONS need it, so match() does not build it.
-  std::string allow(const std::string& path) const;
-  // The matched route is an admin operation.
-  bool is_admin(const Match& match) const;
-  // Every operation of the matched path is open (any method on it needs no key).
-  bool is_open(const Match& match) const;
-  // The Host allow-list applies to the matched path (not to the probes').
-  bool checks_host(const Match& match) const;
-  // Every registered pattern once, in registration order (metrics labels).
-  const std::vector<std::string>& patterns() const { return patterns_; }
-
-  // Runs the matched route (404 or 405 when there is none); every exception
-  // goes through the one mapper.
-  void dispatch(const Match& match, const httplib::Request& http, httplib::Response& res) const;
-
- private:
-  struct Route {
-    std::string method;
-    int pattern;  // index into patterns_
-    std::vector<std::string> segments;  // "{name}" marks a parameter
-    int literal_count = 0;
-    const Operation* operation;
-  };
-  struct Pattern {
-    bool open = true;         // every operation on it is Access::Open
-    bool checks_host = false;  // one of them checks the Host
-  };
-  void add(const Operation& operation);
-  static bool matches(const Route& route, const std::vector<std::string_view>& parts);
-  void run(const Match& match, const httplib::Request& http, httplib::Response& res) const;
-  std::vector<Route> routes_;
-  std::vector<std::string> patterns_;
-  std::vector<Pattern> pattern_rules_;  // by pattern index
-  json_input::Limits json_limits_;
+// One tool POST /mcp offers: a catalog operation, as MCP calls it.
+struct McpTool {
+  std::string name;
+  std::string description;
+  nlohmann::json input_schema;  // the arguments; scene_id first when the path has one
+  OperationCall::Params fixed_params;  // the path's parameters the operation fixes
+  bool scene_in_path = false;  // the arguments' scene_id is the path's {scene_id}
+  bool takes_body = false;     // a POST: the other arguments are its body; else there are none
+  bool image_reply = false;    // the reply's image.base64 goes as MCP image content
+  OperationHandler handler;
 };
-
-// Writes an operation's reply as the HTTP response.
-void send_reply(httplib::Response& res, const OperationReply& reply);
 
 // The handlers of the catalog's operations, one group per routes_<module>.cpp.
 // Each captures what it needs from `context`, which outlives it.
@@ -165,8 +121,9 @@ OperationHandler metrics(const ServerContext& context);
 // routes_inspector.cpp: one of the files built into the binary; the API
 // description with the config's limits filled in.
 OperationHandler embedded_file(const EmbeddedAsset& asset, const Config& config);
-// routes_mcp.cpp: POST /mcp, offering `catalog`'s MCP tools.
-OperationHandler mcp(const ServerContext& context, const Catalog& catalog);
+// routes_mcp.cpp: POST /mcp, offering `tools` (the catalog fills them once
+// it holds every operation).
+OperationHandler mcp(const ServerContext& context, std::shared_ptr<const std::vector<McpTool>> tools);
 // routes_scene_writes.cpp: the admin operations.
 OperationHandler put_scene(const ServerContext& context);
 OperationHandler append_frames(const ServerContext& context);

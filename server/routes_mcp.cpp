@@ -1,8 +1,9 @@
 // POST /mcp: the Model Context Protocol over its Streamable HTTP transport
 // (JSON-RPC 2.0; protocol 2025-06-18, 2025-03-26 accepted in negotiation;
 // batches, which 2025-06-18 removed, are refused for both).
-// Each tool is one of the catalog's operations (operations.h), whose handler
-// is called directly with the tool's arguments: validation, limits and errors
+// Each tool is one of the catalog's operations (operations.h), handed over by
+// the catalog as an McpTool (routes.h), whose handler is called directly with
+// the tool's arguments: validation, limits and errors
 // are exactly the REST route's. The front door has already
 // checked /mcp's Host and key (front_door.h), as it does for every route; the
 // request id goes along, for the model call of the answer tool.
@@ -47,13 +48,25 @@ json rpc_error(const json& id, int code, const std::string& message) {
   return {{"jsonrpc", "2.0"}, {"id", id}, {"error", {{"code", code}, {"message", message}}}};
 }
 
-json tool_listing(const Catalog& catalog) {
-  json tools = json::array();
-  for (const Operation& op : catalog.operations()) {
-    if (!op.mcp_tool) continue;
-    tools.push_back({{"name", op.name}, {"description", op.description}, {"inputSchema", op.mcp_input_schema()}});
+json tool_listing(const std::vector<McpTool>& tools) {
+  json listed = json::array();
+  for (const McpTool& tool : tools) {
+    listed.push_back({{"name", tool.name}, {"description", tool.description}, {"inputSchema", tool.input_schema}});
   }
-  return {{"tools", std::move(tools)}};
+  return {{"tools", std::move(listed)}};
+}
+
+// Runs `tool`: its reply, or the reply the REST route would have sent for the
+// error it threw (the one error shape, with its status).
+OperationReply run(const McpTool& tool, const OperationCall& call) {
+  try {
+    return tool.handler(call);
+  } catch (...) {
+    // The error as REST answers it: the one mapper writes the one shape.
+    httplib::Response res;
+    send_exception(res, std::current_exception(), call.request_id());
+    return OperationReply::json(json::parse(res.body), res.status);
+  }
 }
 
 json initialize_result(const json& params) {
@@ -69,7 +82,8 @@ json initialize_result(const json& params) {
 
 class McpEndpoint {
  public:
-  McpEndpoint(const ServerContext& context, const Catalog& catalog) : context_(context), catalog_(catalog) {}
+  McpEndpoint(const ServerContext& context, std::shared_ptr<const std::vector<McpTool>> tools)
+      : context_(context), tools_(std::move(tools)) {}
 
   OperationReply handle(const httplib::Request& http) const {
     const std::string version = http.get_header_value("MCP-Protocol-Version");
@@ -122,7 +136,7 @@ class McpEndpoint {
   json result_of(const std::string& method, const json& params, const httplib::Request& http) const {
     if (method == "initialize") return initialize_result(params);
     if (method == "ping") return json::object();
-    if (method == "tools/list") return tool_listing(catalog_);
+    if (method == "tools/list") return tool_listing(*tools_);
     if (method == "tools/call") return call_tool(params, http);
     throw RpcError{kMethodNotFound, "method '" + method + "' is not offered (tools only)"};
   }
@@ -131,14 +145,16 @@ class McpEndpoint {
     if (!params.is_object() || !params.contains("name") || !params["name"].is_string()) {
       throw RpcError{kInvalidParams, "tools/call needs params.name, a string"};
     }
-    const Operation* tool = catalog_.mcp_tool(params["name"]);
-    if (!tool) throw RpcError{kInvalidParams, "unknown tool '" + params["name"].get<std::string>() + "'"};
+    const std::string name = params["name"];
+    const auto tool =
+        std::find_if(tools_->begin(), tools_->end(), [&name](const McpTool& t) { return t.name == name; });
+    if (tool == tools_->end()) throw RpcError{kInvalidParams, "unknown tool '" + name + "'"};
     json arguments = params.value("arguments", json::object());
     if (!arguments.is_object()) throw RpcError{kInvalidParams, "params.arguments must be an object"};
 
     // The path's scene_id comes from the arguments; the rest of the path is the tool's own.
     OperationCall::Params path_params = tool->fixed_params;
-    if (tool->path.find("{scene_id}") != std::string::npos) {
+    if (tool->scene_in_path) {
       const json scene_id = arguments.value("scene_id", json(nullptr));
       if (!scene_id.is_string() || scene_id.get<std::string>().empty() ||
           scene_id.get<std::string>().find('/') != std::string::npos) {
@@ -147,9 +163,9 @@ class McpEndpoint {
       path_params.emplace_back("scene_id", scene_id.get<std::string>());
       arguments.erase("scene_id");
     }
-    if (tool->method != "POST" && !arguments.empty()) return tool_error("unexpected arguments: " + arguments.dump());
+    if (!tool->takes_body && !arguments.empty()) return tool_error("unexpected arguments: " + arguments.dump());
     const OperationCall call(std::move(path_params), std::move(arguments), http.get_header_value(request_id::kHeader));
-    return tool_result(*tool, call_for_mcp(*tool, call));
+    return tool_result(*tool, run(*tool, call));
   }
 
   // A tool's failure is its result, for the model to read (not a protocol error).
@@ -157,7 +173,7 @@ class McpEndpoint {
     return {{"content", json::array({{{"type", "text"}, {"text", message}}})}, {"isError", true}};
   }
 
-  static json tool_result(const Operation& tool, OperationReply reply) {
+  static json tool_result(const McpTool& tool, OperationReply reply) {
     json& body = reply.body;
     if (reply.status >= 400) {
       const bool shaped = body.is_object() && body.contains("error") && body["error"].is_object();
@@ -181,12 +197,12 @@ class McpEndpoint {
   }
 
   const ServerContext& context_;
-  const Catalog& catalog_;
+  const std::shared_ptr<const std::vector<McpTool>> tools_;  // filled by the catalog before the server starts
 };
 }  // namespace
 
-OperationHandler handlers::mcp(const ServerContext& context, const Catalog& catalog) {
-  auto endpoint = std::make_shared<const McpEndpoint>(context, catalog);
+OperationHandler handlers::mcp(const ServerContext& context, std::shared_ptr<const std::vector<McpTool>> tools) {
+  auto endpoint = std::make_shared<const McpEndpoint>(context, std::move(tools));
   return [endpoint](const OperationCall& call) { return endpoint->handle(call.http()); };
 }
 

@@ -6,6 +6,7 @@
 
 #include "ego/ego.h"
 #include "fuzz_support.h"
+#include "router.h"
 #include "routes.h"
 
 namespace graft::fuzz {

@@ -16,6 +16,7 @@
 #include "fixtures.h"
 #include "http_helpers.h"
 #include "node_tooling.h"
+#include "operations.h"
 #include "routes.h"
 #include "server_process.h"
 #include "tools/tools.h"
