@@ -18,10 +18,6 @@
 
 namespace graft::server {
 
-// Who may call an operation: anyone (no key; probes and the built-in files),
-// anyone the API keys admit, or only an admin key (front_door.h).
-enum class Access { Open, Api, Admin };
-
 // One call of an operation, from REST or from MCP.
 class OperationCall {
  public:

@@ -26,6 +26,10 @@ namespace graft::server {
 
 struct ServerContext;
 
+// Who may call an operation: anyone (no key; probes and the built-in files),
+// anyone the API keys admit, or only an admin key (front_door.h).
+enum class Access { Open, Api, Admin };
+
 struct Operation {
   std::string name;          // its MCP tool name (snake_case); for the others, its own name
   std::string operation_id;  // in openapi/openapi.yaml
