@@ -24,8 +24,8 @@
 
 #include <filesystem>
 #include <functional>
-#include <nlohmann/json.hpp>
 
+#include "common/json_input.h"  // the parsed document these read
 #include "scene/scene.h"
 
 namespace graft::scene {

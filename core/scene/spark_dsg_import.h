@@ -17,8 +17,8 @@
 #pragma once
 
 #include <filesystem>
-#include <nlohmann/json.hpp>
 
+#include "common/json_input.h"  // the parsed document these read
 #include "scene/scene.h"
 
 namespace graft::scene {

@@ -11,9 +11,7 @@ endif()
 # layer; the list only shrinks.
 set(not_yet_moved
   common/error.h            # Error::details and Error::to_json
-  scene/scene.h             # attributes, Perception::parameters, the scene file readers
-  scene/scene_manifest.h
-  scene/spark_dsg_import.h)
+  scene/scene.h)            # attributes, Perception::parameters, the scene file readers
 
 file(GLOB_RECURSE sources RELATIVE "${CORE_DIR}" "${CORE_DIR}/*.h" "${CORE_DIR}/*.hpp" "${CORE_DIR}/*.cpp")
 set(checked 0)
