@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "scene/scene.h"
+#include "scene/scene_documents.h"
 #include "scene/posed_frames.h"
 
 namespace {

@@ -10,6 +10,8 @@
 
 #include "common/json_input.h"
 #include "ego/ego.h"
+#include "scene/scene_documents.h"
+#include "wire/wire.h"
 
 namespace {
 
@@ -44,7 +46,7 @@ nlohmann::json more_frames(const Scene& walk, int first, int count) {
     f.timestamp = 0.25 * t;
     page.frames().push_back(f);
   }
-  return graft::scene::to_native_json(std::move(page).build())["frames"];
+  return graft::wire::to_json(std::move(page).build())["frames"];
 }
 
 // The published 10,000-frame scene and a body of 100 more frames for it.
@@ -93,7 +95,7 @@ BENCHMARK(BM_Rebuild10100FrameSceneFromScratch)->Unit(benchmark::kMicrosecond);
 // new ids) to 200 objects, without given visible-frame sets, as text.
 std::string scene_document_200_objects() {
   auto scenes = graft::scene::load_scene_file(std::string(GRAFT_SAMPLE_DIR) + "/apartment/scene.json");
-  nlohmann::json doc = graft::scene::to_native_json(scenes.front());
+  nlohmann::json doc = graft::wire::to_json(scenes.front());
   const nlohmann::json originals = doc["objects"];
   doc["objects"] = nlohmann::json::array();
   for (size_t i = 0; doc["objects"].size() < 200; ++i) {

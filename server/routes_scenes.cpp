@@ -4,6 +4,7 @@
 // document can be sent back to PUT as it is).
 #include "routes.h"
 #include "tools/tools.h"
+#include "wire/wire.h"
 
 namespace graft::server {
 using nlohmann::json;
@@ -18,7 +19,7 @@ json scene_summary(const scene::Scene& scene) {
           {"objects", scene.objects().size()},
           {"rooms", scene.rooms().size()},
           {"frames", scene.frames().size()},
-          {"perception", scene.perception().to_json()}};
+          {"perception", wire::to_json(scene.perception())}};
 }
 
 json scene_detail(const scene::Scene& scene) {
@@ -51,7 +52,7 @@ OperationHandler handlers::list_scenes(const ServerContext& context) {
       scenes.push_back(std::move(summary));
     }
     json failed = json::array();
-    for (const auto& failure : catalog->failures) failed.push_back(failure.to_json());
+    for (const auto& failure : catalog->failures) failed.push_back(wire::to_json(failure));
     return OperationReply::json(
         {{"scenes", std::move(scenes)}, {"failed", std::move(failed)}, {"load_seconds", catalog->load_seconds}});
   };
@@ -68,7 +69,7 @@ OperationHandler handlers::describe_scene(const ServerContext& context) {
 OperationHandler handlers::scene_graph(const ServerContext& context) {
   return [&context](const OperationCall& call) {
     const scene::ScenePtr scene = context.scene(call.param("scene_id"));
-    OperationReply reply = OperationReply::json(scene::to_native_json(*scene));
+    OperationReply reply = OperationReply::json(wire::to_json(*scene));
     reply.scene_version = scene->version().text();
     return reply;
   };

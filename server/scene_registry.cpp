@@ -7,6 +7,7 @@
 #include "allocator.h"
 #include "common/error.h"
 #include "scene_version.h"
+#include "wire/wire.h"
 
 namespace graft::server {
 
@@ -44,7 +45,7 @@ const char* owner_name(SceneOwner owner) { return owner == SceneOwner::File ? "f
 
 nlohmann::json ReloadReport::to_json() const {
   nlohmann::json failed_json = nlohmann::json::array();
-  for (const auto& failure : failed) failed_json.push_back(failure.to_json());
+  for (const auto& failure : failed) failed_json.push_back(wire::to_json(failure));
   return {{"added", added},     {"replaced", replaced}, {"removed", removed}, {"unchanged", unchanged},
           {"kept", kept},       {"skipped", skipped},   {"failed", std::move(failed_json)},
           {"seconds", seconds}};

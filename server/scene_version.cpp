@@ -4,6 +4,8 @@
 
 #include <array>
 
+#include "wire/wire.h"
+
 namespace graft::server {
 
 namespace {
@@ -22,7 +24,7 @@ std::string short_sha256(std::string_view bytes) {
 
 }  // namespace
 
-std::string content_hash(const scene::Scene& scene) { return short_sha256(scene::to_native_json(scene).dump()); }
+std::string content_hash(const scene::Scene& scene) { return short_sha256(wire::to_json(scene).dump()); }
 
 std::string chained_hash(const std::string& previous, std::string_view appended) {
   std::string bytes = previous;

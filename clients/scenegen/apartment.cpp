@@ -165,7 +165,7 @@ Apartment build_apartment() {
     const Vec3 front = o.box.world_from_box * Vec3::UnitY();
     o.normal = f.front_up ? Vec3::UnitZ() : Vec3(front.x(), front.y(), 0.0).normalized();
     o.normal_given = true;  // authored with the furniture, not estimated
-    o.attributes = {{"color", f.colour}, {"material", f.material}};
+    o.attributes = nlohmann::json{{"color", f.colour}, {"material", f.material}}.dump();
     s.objects().push_back(o);
     apt.surfaces.push_back(Surface{o.id, o.box, palette().at(f.colour), true});
   }

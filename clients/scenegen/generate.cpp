@@ -7,6 +7,7 @@
 
 #include "common/error.h"
 #include "scenegen.h"
+#include "wire/wire.h"
 
 namespace graft::scenegen {
 
@@ -53,7 +54,7 @@ scene::Scene generate(const fs::path& out_dir, const GenerateOptions& options) {
   }
   const fs::path scene_file = out_dir / "scene.json";
   std::ofstream out(scene_file);
-  out << scene::to_native_json(scene).dump(1) << "\n";
+  out << wire::to_json(scene).dump(1) << "\n";
   if (!out) throw Error(ErrorKind::Internal, "could not write " + scene_file.string());
   return scene;
 }

@@ -109,10 +109,9 @@ std::string appearance_text(const ego::AppearanceOrder& order) {
 }
 
 std::string serialized_graph_text(const scene::Scene& scene) {
-  auto graph = scene::to_native_json(scene);
-  graph.erase("frames");  // the baseline reasons over the graph as text alone
+  // The graph without its frames: the baseline reasons over the graph as text alone.
   return "The 3D scene graph of the room as JSON (metres, z up; boxes: center, full extents, "
-         "rotation quaternion w,x,y,z):\n" + graph.dump();
+         "rotation quaternion w,x,y,z):\n" + scene::native_graph_text(scene);
 }
 
 struct Name {

@@ -176,13 +176,13 @@ Scene read_detected_scene(const Reader& entry, const std::string& scene_id, cons
     object.box = d.box;
     object.normal = detail::estimated_normal(d.box, room.box.center);
     object.normal_given = false;
-    object.attributes = {{"score", d.score}};
+    object.attributes = nlohmann::json{{"score", d.score}}.dump();
     scene.objects().push_back(std::move(object));
   }
   scene.rooms().push_back(room);
   scene.perception().setting = "detected";
   scene.perception().detector = kind;
-  scene.perception().parameters = {
+  nlohmann::json parameters = {
       {"label_space", entry.has("label_space") ? entry.field("label_space").string() : "custom"},
       {"score_threshold", settings.score_threshold},
       {"nms_iou", settings.nms_iou},
@@ -193,9 +193,10 @@ Scene read_detected_scene(const Reader& entry, const std::string& scene_id, cons
       {"duplicates", tally.duplicates},
       {"objects", scene.objects().size()}};
   if (kind == "mask3d") {
-    scene.perception().parameters["trim_gap"] = settings.trim_gap;
-    scene.perception().parameters["empty_masks"] = tally.empty;
+    parameters["trim_gap"] = settings.trim_gap;
+    parameters["empty_masks"] = tally.empty;
   }
+  scene.perception().parameters = parameters.dump();
   return std::move(scene).build();
 }
 

@@ -215,8 +215,8 @@ Scene parse_mp3d_house(std::string_view text, const std::filesystem::path& file,
     }
     const Category named = category >= 0 ? category_list[category] : Category{};
     object.label = !named.raw.empty() ? named.raw : !named.mpcat40.empty() ? named.mpcat40 : "unlabeled";
-    object.attributes = {{"raw_category", named.raw}, {"mpcat40", named.mpcat40},
-                         {"mpcat40_id", named.mpcat40_id}};
+    object.attributes = nlohmann::json{{"raw_category", named.raw}, {"mpcat40", named.mpcat40},
+                                       {"mpcat40_id", named.mpcat40_id}}.dump();
     object.normal = detail::estimated_normal(object.box, room >= 0 ? scene.rooms()[room].box.center
                                                                    : object.box.center);
     object.normal_given = false;  // a house file gives boxes, not facings

@@ -7,6 +7,7 @@
 #include "scene/import_support.h"
 #include "scene/json_geometry.h"
 #include "scene/scene.h"
+#include "scene/scene_documents.h"
 
 namespace graft::scene {
 namespace detail {
@@ -155,7 +156,8 @@ Scene parse_native(const nlohmann::json& document, const std::filesystem::path& 
     if (perception.has("detector")) scene.perception().detector = perception.field("detector").string();
     if (perception.has("parameters")) {
       perception.field("parameters").expect_object();
-      scene.perception().parameters = perception.field("parameters").value();
+      const nlohmann::json& parameters = perception.field("parameters").value();
+      if (!parameters.empty()) scene.perception().parameters = parameters.dump();
     }
   }
 
@@ -199,7 +201,8 @@ Scene parse_native(const nlohmann::json& document, const std::filesystem::path& 
     }
     if (node.has("attributes")) {
       node.field("attributes").expect_object();
-      object.attributes = node.field("attributes").value();
+      const nlohmann::json& attributes = node.field("attributes").value();
+      if (!attributes.empty()) object.attributes = attributes.dump();
     }
     scene.objects().push_back(std::move(object));
   }
@@ -249,10 +252,17 @@ nlohmann::json vec_json(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
 }  // namespace
 
+nlohmann::json to_native_json(const Perception& perception) {
+  nlohmann::json out = {{"setting", perception.setting}};
+  if (!perception.detector.empty()) out["detector"] = perception.detector;
+  if (!perception.parameters.empty()) out["parameters"] = nlohmann::json::parse(perception.parameters);
+  return out;
+}
+
 nlohmann::json to_native_json(const Scene& scene) {
   nlohmann::json out = {{"format", "graft.scene/1"}, {"scene_id", scene.id()}};
   if (!scene.dataset().empty()) out["dataset"] = scene.dataset();
-  if (scene.perception().setting != "ground_truth") out["perception"] = scene.perception().to_json();
+  if (scene.perception().setting != "ground_truth") out["perception"] = to_native_json(scene.perception());
   if (scene.building()) {
     out["building"] = {{"id", scene.building()->id},
                        {"class", scene.building()->label},
@@ -284,7 +294,7 @@ nlohmann::json to_native_json(const Scene& scene) {
     if (!object.room_id.empty()) node["room"] = object.room_id;
     if (!object.normal_given) node["normal_estimated"] = true;
     if (object.visible_frames_given) node["visible_frames"] = scene.visible_frames_of(object).to_vector();
-    if (!object.attributes.empty()) node["attributes"] = object.attributes;
+    if (!object.attributes.empty()) node["attributes"] = nlohmann::json::parse(object.attributes);
     out["objects"].push_back(node);
   }
   if (!scene.frames().empty()) {
@@ -309,6 +319,12 @@ nlohmann::json to_native_json(const Scene& scene) {
   }
   if (!scene.declared_counts().empty()) out["object_counts"] = scene.declared_counts().get();
   return out;
+}
+
+std::string native_graph_text(const Scene& scene) {
+  nlohmann::json graph = to_native_json(scene);
+  graph.erase("frames");
+  return graph.dump();
 }
 
 }  // namespace graft::scene

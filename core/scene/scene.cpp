@@ -172,13 +172,6 @@ std::optional<std::filesystem::path> Scene::resolve_inside(const std::string& re
   return detail::resolve_inside(base_dir_.empty() ? "." : base_dir_, relative_path);
 }
 
-nlohmann::json Perception::to_json() const {
-  nlohmann::json out = {{"setting", setting}};
-  if (!detector.empty()) out["detector"] = detector;
-  if (!parameters.empty()) out["parameters"] = parameters;
-  return out;
-}
-
 std::vector<std::string> Scene::resolve_class_keys(const std::string& name) const {
   const std::string spelled = ClassVocabulary::fold_spelling(name);
   if (class_index_.count(spelled)) return {spelled};
@@ -287,12 +280,6 @@ std::string LoadFailure::message() const {
   if (line > 0) where += " line " + std::to_string(line);
   if (!json_path.empty()) where += " at " + json_path;
   return where + ": " + problem;
-}
-
-nlohmann::json LoadFailure::to_json() const {
-  nlohmann::json out = {{"file", file}, {"json_path", json_path}, {"problem", problem}};
-  if (line > 0) out["line"] = line;
-  return out;
 }
 
 }  // namespace graft::scene

@@ -9,7 +9,6 @@
 #include <functional>
 #include <map>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -64,7 +63,9 @@ struct ObjectNode {
   // in Scene::visible_frames()); when it does, no frame outside that list
   // counts as showing it, whatever the geometry says.
   bool visible_frames_given = false;
-  nlohmann::json attributes = nlohmann::json::object();
+  // The source's own extras (a colour, a detector's score, a category code), kept
+  // as the JSON text the native format writes back; empty when there are none.
+  std::string attributes;
 };
 
 struct Frame {
@@ -113,8 +114,9 @@ using VisibleFrames = ChunkedSequence<int>;
 struct Perception {
   std::string setting = "ground_truth";
   std::string detector;                                   // e.g. "mask3d"; empty for ground truth
-  nlohmann::json parameters = nlohmann::json::object();  // thresholds, label space, counts
-  nlohmann::json to_json() const;
+  // Thresholds, label space and counts, as the JSON object text the native
+  // format writes back (opaque to the modules); empty when there are none.
+  std::string parameters;
 };
 
 // A scene graph, immutable once built (SceneBuilder::build): its layers are
@@ -300,7 +302,6 @@ struct LoadFailure {
   std::string problem;
   size_t line = 0;        // 1-based line of a text (non-JSON) file; 0 when not known
   std::string message() const;
-  nlohmann::json to_json() const;
 };
 
 // Thrown by the parsers; carries the LoadFailure.
@@ -320,11 +321,6 @@ struct ParsedFile {
   std::vector<Scene> scenes;
   std::vector<LoadFailure> failures;
 };
-// Parses one JSON document; detects the format by content (native "format":
-// "graft.scene/1", VSI-Bench meta: scene id -> {object_bbox, ...}, or a
-// Spark-DSG scene graph: nodes, edges and layer list).
-// Throws SceneFormatError only when the document as a whole is unusable.
-ParsedFile parse_scenes(const nlohmann::json& document, const std::filesystem::path& file);
 // Reads and parses a file within `limits` (json_input::parse; a Matterport3D
 // .house file, detected by its first line, within max_array_items lines), collecting
 // per-scene failures. Throws SceneFormatError for I/O errors, JSON the reader
@@ -335,8 +331,10 @@ ParsedFile read_scene_file(const std::filesystem::path& file, const json_input::
 // Strict: every scene in the file, or SceneFormatError for the first bad one.
 std::vector<Scene> load_scene_file(const std::filesystem::path& file,
                                    const json_input::Limits& limits = {});
-// The native format, for writers such as the sample-scene generator.
-nlohmann::json to_native_json(const Scene& scene);
+// The native document without its frames, as compact JSON text: the scene
+// graph the serialized-graph baseline gives a model. The whole document is
+// written by the wire layer (wire::to_json).
+std::string native_graph_text(const Scene& scene);
 
 // Posed frames in the native format's frame shape, from the array `frames`
 // (e.g. the "frames" of a request body): each frame's index must exceed the

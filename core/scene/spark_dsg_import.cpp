@@ -223,8 +223,9 @@ Scene parse_spark_dsg(const nlohmann::json& document, const std::filesystem::pat
         object.id = symbol_name(id);
         object.label = label_name(labels.objects, attributes.field("semantic_label").integer(0));
         object.box = read_bounding_box(attributes.field("bounding_box"));
-        object.attributes = {{"semantic_label", attributes.field("semantic_label").value()}};
-        if (attributes.has("name")) object.attributes["name"] = attributes.field("name").string();
+        nlohmann::json extras = {{"semantic_label", attributes.field("semantic_label").value()}};
+        if (attributes.has("name")) extras["name"] = attributes.field("name").string();
+        object.attributes = extras.dump();
         position = scene.objects().size();
         scene.objects().push_back(std::move(object));
         break;

@@ -4,6 +4,7 @@
 #include "scene/import_support.h"
 #include "scene/mp3d_house_import.h"
 #include "scene/scene.h"
+#include "scene/scene_documents.h"
 #include "scene/scene_manifest.h"
 #include "scene/spark_dsg_import.h"
 

@@ -97,7 +97,7 @@ nlohmann::json frames_page(const scene::Scene& scene, long offset, long limit) {
   page.id() = scene.id();
   page.frames() = std::vector<scene::Frame>(scene.frames().begin() + static_cast<std::ptrdiff_t>(begin),
                                            scene.frames().begin() + static_cast<std::ptrdiff_t>(end));
-  nlohmann::json frames = page.frames().empty() ? nlohmann::json::array() : scene::to_native_json(page.build())["frames"];
+  nlohmann::json frames = page.frames().empty() ? nlohmann::json::array() : to_json(page.build())["frames"];
   for (size_t i = 0; i < frames.size(); ++i) frames[i]["position"] = begin + i;
   return {{"scene_id", scene.id()}, {"total", total}, {"offset", offset}, {"limit", limit}, {"frames", frames}};
 }

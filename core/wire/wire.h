@@ -24,6 +24,16 @@
 
 namespace graft::wire {
 
+// ---------------------------------------------------------------- scene --
+
+// The native format's document (graft.scene/1) of a scene: its reply, the
+// text its version hash is taken of, the files the sample generator writes.
+nlohmann::json to_json(const scene::Scene& scene);
+// How the scene's objects were obtained ({"setting", "detector", "parameters"}).
+nlohmann::json to_json(const scene::Perception& perception);
+// A file that did not load ({"file", "json_path", "problem"[, "line"]}).
+nlohmann::json to_json(const scene::LoadFailure& failure);
+
 // ---------------------------------------------------------------- tools --
 
 // The tool names, and their definitions in the OpenAI function-calling format

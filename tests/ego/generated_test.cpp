@@ -12,6 +12,7 @@
 
 #include "ego/ego.h"
 #include "scenegen.h"
+#include "wire/wire.h"
 #include "temp_dir.h"
 
 namespace {
@@ -103,7 +104,7 @@ TEST_F(SampleApartment, IsAFurnishedMultiRoomApartmentWithAWalk) {
   EXPECT_EQ(scene_->instances_of("chair").size(), 5u);
   for (const auto& room : scene_->rooms()) EXPECT_EQ(room.polygon.size(), 4u) << room.id;
   for (const auto& object : scene_->objects()) {
-    EXPECT_TRUE(object.attributes.contains("color")) << object.id;
+    EXPECT_TRUE(nlohmann::json::parse(object.attributes).contains("color")) << object.id;
     EXPECT_FALSE(object.room_id.empty()) << object.id;
   }
   // A hand-held walk: the camera moves less than 0.2 m and turns less than
@@ -124,7 +125,7 @@ TEST_F(SampleApartment, IsExactlyWhatTheGeneratorWrites) {
   walked.frames() = sg::plan_walk(sg::apartment_tour(fresh), sg::WalkOptions());
   const graft::scene::Scene generated = sg::with_rendered_visible_frames(walked.build(), fresh.surfaces);
   std::ifstream in(kSceneFile);
-  EXPECT_EQ(graft::scene::to_native_json(generated), nlohmann::json::parse(in));
+  EXPECT_EQ(graft::wire::to_json(generated), nlohmann::json::parse(in));
   // And the committed images are the renders of those poses, pixel for pixel.
   for (size_t i : {size_t{0}, scene_->frames().size() / 2, scene_->frames().size() - 1}) {
     const cv::Mat rendered = sg::render_frame(apartment_->surfaces, scene_->frames()[i].camera);

@@ -13,6 +13,8 @@
 
 #include "ego/ego.h"
 #include "fuzz_support.h"
+#include "scene/scene_documents.h"
+#include "wire/wire.h"
 
 using namespace graft;
 using graft::fuzz::fail;
@@ -34,7 +36,7 @@ const std::filesystem::path& scene_file() {
 }
 
 void check_round_trip(const scene::Scene& scene) {
-  const std::string native = scene::to_native_json(scene).dump();
+  const std::string native = wire::to_json(scene).dump();
   scene::ParsedFile again;
   try {
     again = scene::parse_scenes(nlohmann::json::parse(native), scene_file());

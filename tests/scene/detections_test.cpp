@@ -13,6 +13,8 @@
 #include "scene/detections.h"
 #include "scene/ply_reader.h"
 #include "scene/scene.h"
+#include "scene/scene_documents.h"
+#include "wire/wire.h"
 #include "temp_dir.h"
 
 namespace fs = std::filesystem;
@@ -175,7 +177,7 @@ void expect_room_objects(const graft::scene::Scene& scene) {
   EXPECT_FALSE(scene.find_object("cabinet_3"));  // the duplicate, removed by NMS
   EXPECT_FALSE(scene.find_object("table_1"));    // scored 0.2, under the 0.5 threshold
   EXPECT_FALSE(scene.find_object("wall_1"));     // structure, not an object
-  EXPECT_EQ(seat.attributes["score"], 0.9);
+  EXPECT_EQ(nlohmann::json::parse(seat.attributes)["score"], 0.9);
   EXPECT_FALSE(seat.normal_given);
 }
 
@@ -191,7 +193,7 @@ TEST(Detections, Mask3dThroughTheManifestFromAnAsciiPly) {
   EXPECT_EQ(scene->dataset(), "scannet");
   EXPECT_EQ(scene->perception().setting, "detected");
   EXPECT_EQ(scene->perception().detector, "mask3d");
-  const auto& p = scene->perception().parameters;
+  const auto p = nlohmann::json::parse(scene->perception().parameters);
   EXPECT_EQ(p["label_space"], "scannet20");
   EXPECT_EQ(p["score_threshold"], 0.5);
   EXPECT_EQ(p["detections"], 6);
@@ -209,7 +211,7 @@ TEST(Detections, Mask3dThroughTheManifestFromAnAsciiPly) {
   // The native document keeps the provenance.
   const auto again = graft::scene::parse_scenes(graft::scene::to_native_json(*scene), dir / "again.json");
   ASSERT_EQ(again.scenes.size(), 1u);
-  EXPECT_EQ(again.scenes[0].perception().to_json(), scene->perception().to_json());
+  EXPECT_EQ(graft::wire::to_json(again.scenes[0].perception()), graft::wire::to_json(scene->perception()));
 }
 
 TEST(Detections, Mask3dFromABinaryPlyGivesTheSameBoxes) {
@@ -280,7 +282,7 @@ TEST(Detections, Mmdet3dBoxesAsTheInferencerWritesThem) {
   // Label 13 of UniDet3D's ScanNet list is its "showercurtrain", read as "shower curtain".
   EXPECT_TRUE(scene->find_object("shower_curtain_1"));
   EXPECT_EQ(scene->perception().detector, "mmdet3d");
-  EXPECT_EQ(scene->perception().parameters["duplicates"], 1);
+  EXPECT_EQ(nlohmann::json::parse(scene->perception().parameters)["duplicates"], 1);
   EXPECT_FALSE(scene->rooms()[0].floor_area.has_value());  // no reconstruction given
 }
 
@@ -292,7 +294,7 @@ TEST(Detections, CustomLabelsAndTheSynonymTable) {
   const auto store = SceneStore::load({dir / "scenes.json"}, {});
   ASSERT_TRUE(store->failures().empty()) << store->failures().front().message();
   EXPECT_TRUE(store->get("s")->has_class("sofa"));  // the vocabulary's synonyms apply as to any scene
-  EXPECT_EQ(store->get("s")->perception().parameters["label_space"], "custom");
+  EXPECT_EQ(nlohmann::json::parse(store->get("s")->perception().parameters)["label_space"], "custom");
 }
 
 TEST(Detections, LabelSpacesMapTheDetectorsIds) {

@@ -10,6 +10,8 @@
 #include <utility>
 
 #include "scene/scene.h"
+#include "scene/scene_documents.h"
+#include "wire/wire.h"
 
 namespace {
 
@@ -125,7 +127,7 @@ TEST(WithFramesAppended, SharesTheGraphAndTheOldFramesByAddress) {
 
 TEST(WithFramesAppended, TheNewVersionWritesAsTheWholeSceneWould) {
   const Scene next = graft::scene::with_frames_appended(base_scene(10), parse(frames_json(10, 5)));
-  EXPECT_EQ(graft::scene::to_native_json(next), graft::scene::to_native_json(base_scene(15)));
+  EXPECT_EQ(graft::wire::to_json(next), graft::wire::to_json(base_scene(15)));
 }
 
 TEST(WithFramesAppended, RefusesFramesThatDoNotFollowTheScenes) {

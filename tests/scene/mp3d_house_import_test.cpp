@@ -11,6 +11,7 @@
 
 #include "scene/mp3d_house_import.h"
 #include "scene/scene.h"
+#include "wire/wire.h"
 #include "shared_data.h"
 #include "temp_dir.h"
 
@@ -57,7 +58,7 @@ TEST(Mp3dHouseImport, RealHouseFile) {
   // radii 2.29591 2.29455 1.29074, category 0 = "wall" / mpcat40 "wall".
   const auto& wall = object(*scene, "object_0");
   EXPECT_EQ(wall.label, "wall");
-  EXPECT_EQ(wall.attributes["mpcat40"], "wall");
+  EXPECT_EQ(nlohmann::json::parse(wall.attributes)["mpcat40"], "wall");
   EXPECT_EQ(wall.room_id, "region_0");
   EXPECT_FALSE(wall.normal_given);
   EXPECT_NEAR(wall.box.extents.x(), 2 * 2.29591, 1e-9);
@@ -66,10 +67,10 @@ TEST(Mp3dHouseImport, RealHouseFile) {
   EXPECT_TRUE(wall.box.axes().col(1).isApprox(Vec3(1, 0, 0), 1e-9));
   // O 2's category 1613 is raw "room#divider" ('#' for space), mpcat40 "misc".
   EXPECT_EQ(object(*scene, "object_2").label, "room divider");
-  EXPECT_EQ(object(*scene, "object_2").attributes["mpcat40"], "misc");
+  EXPECT_EQ(nlohmann::json::parse(object(*scene, "object_2").attributes)["mpcat40"], "misc");
   const auto mpcat40_cushions =
       std::count_if(scene->objects().begin(), scene->objects().end(),
-                    [](const auto& o) { return o.attributes["mpcat40"] == "cushion"; });
+                    [](const auto& o) { return nlohmann::json::parse(o.attributes)["mpcat40"] == "cushion"; });
   EXPECT_EQ(mpcat40_cushions, 16);
 }
 
@@ -111,7 +112,7 @@ TEST(Mp3dHouseImport, HandMadeHouseConventions) {
   // Radii are half-extents; the axes are the box's first two columns.
   const auto& table = scene.get_object("object_0");
   EXPECT_EQ(table.label, "kitchen table");
-  EXPECT_EQ(table.attributes["mpcat40"], "table");
+  EXPECT_EQ(nlohmann::json::parse(table.attributes)["mpcat40"], "table");
   EXPECT_TRUE(table.box.extents.isApprox(Vec3(1.0, 0.5, 0.8), 1e-12));
   EXPECT_TRUE(table.box.axes().col(0).isApprox(Vec3(0.6, 0.8, 0), 1e-12));
   EXPECT_TRUE(table.box.axes().col(2).isApprox(Vec3(0, 0, 1), 1e-12));
@@ -157,7 +158,7 @@ TEST(Mp3dHouseImport, BadRecordsAreRefusedWithTheirLine) {
   EXPECT_NE(failures[2].problem.find("not orthonormal"), std::string::npos);
   EXPECT_EQ(failures[3].line, 2u);
   EXPECT_NE(failures[3].message().find("line 2"), std::string::npos);
-  EXPECT_EQ(failures[3].to_json()["line"], 2);
+  EXPECT_EQ(graft::wire::to_json(failures[3])["line"], 2);
 }
 
 TEST(Mp3dHouseImport, RecordCountIsBounded) {

@@ -7,6 +7,7 @@
 #include <functional>
 
 #include "scene/scene.h"
+#include "wire/wire.h"
 #include "temp_dir.h"
 
 namespace fs = std::filesystem;
@@ -87,7 +88,7 @@ TEST_F(LoaderTest, LoadsEveryLayerOfAValidScene) {
   ASSERT_EQ(s.rooms().size(), 2u);
   EXPECT_EQ(s.rooms()[0].polygon.size(), 4u);
   ASSERT_EQ(s.objects().size(), 3u);
-  EXPECT_EQ(s.objects()[0].attributes["color"], "red");
+  EXPECT_EQ(json::parse(s.objects()[0].attributes)["color"], "red");
   EXPECT_TRUE(s.objects()[2].visible_frames_given);
   EXPECT_FALSE(s.objects()[0].visible_frames_given);
   ASSERT_EQ(s.frames().size(), 2u);
@@ -102,7 +103,7 @@ TEST_F(LoaderTest, LoadsEveryLayerOfAValidScene) {
 TEST_F(LoaderTest, NativeJsonRoundTrips) {
   const json input = valid_scene();
   auto scenes = load_scene_file(write("flat.json", input));
-  const json exported = graft::scene::to_native_json(scenes[0]);
+  const json exported = graft::wire::to_json(scenes[0]);
   const json given = input.flatten(), out = exported.flatten();
   for (const auto& [pointer, value] : given.items()) {
     ASSERT_TRUE(out.contains(pointer)) << "the export lost " << pointer;
@@ -128,7 +129,7 @@ TEST_F(LoaderTest, NativeJsonRoundTrips) {
 
   // And the export loads back to the same export.
   auto reloaded = load_scene_file(write("again.json", exported));
-  EXPECT_EQ(graft::scene::to_native_json(reloaded[0]), exported);
+  EXPECT_EQ(graft::wire::to_json(reloaded[0]), exported);
 }
 
 TEST_F(LoaderTest, IndexesClassesAndLabelsInstances) {

@@ -51,7 +51,7 @@ TEST(SparkDsgImport, RealHydraApartmentGraph) {
     const auto label = node["attributes"]["semantic_label"].get<int>();
     const graft::scene::ObjectNode* object = nullptr;
     for (const auto& o : scene.objects()) {
-      if (o.attributes["name"] == node["attributes"]["name"]) object = &o;
+      if (json::parse(o.attributes)["name"] == node["attributes"]["name"]) object = &o;
     }
     ASSERT_NE(object, nullptr) << node["attributes"]["name"];
     EXPECT_EQ(object->label, "label_" + std::to_string(label));
@@ -88,7 +88,7 @@ TEST(SparkDsgImport, LabelSpaceFileBesideTheGraphNamesLabels) {
   EXPECT_EQ(scene->rooms()[0].label, "living room");
   size_t chairs = 0, unnamed = 0;
   for (const auto& object : scene->objects()) {
-    if (object.attributes["semantic_label"] == 5) {
+    if (json::parse(object.attributes)["semantic_label"] == 5) {
       EXPECT_EQ(object.label, "chair");
       ++chairs;
     } else {

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "scene/scene.h"
+#include "scene/scene_documents.h"
 
 namespace {
 

@@ -10,8 +10,7 @@ endif()
 # Files that still hold JSON, each until its own change moves it to the wire
 # layer; the list only shrinks.
 set(not_yet_moved
-  common/error.h            # Error::details and Error::to_json
-  scene/scene.h)            # attributes, Perception::parameters, the scene file readers
+  common/error.h)           # Error::details
 
 file(GLOB_RECURSE sources RELATIVE "${CORE_DIR}" "${CORE_DIR}/*.h" "${CORE_DIR}/*.hpp" "${CORE_DIR}/*.cpp")
 set(checked 0)
