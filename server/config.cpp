@@ -4,14 +4,10 @@
 
 #include <fstream>
 #include <optional>
-#include <set>
 #include <sstream>
-#include <string_view>
 
 #include "common/error.h"
 #include "config_overrides.h"
-#include "cors.h"
-#include "host_check.h"
 #include "model/dialect.h"
 #include "scene_store_redis.h"
 #include "wire/wire.h"
@@ -28,102 +24,8 @@ namespace {
               "config " + file.string() + ": " + (path.empty() ? "/" : path) + ": " + problem);
 }
 
-// One JSON object of the config, read through the one reader (its messages and
-// pointers): every key read is required, and finish() refuses the keys nobody
-// asked for. Refusals are json_input::InputError; parse_config names the file.
-class Section {
- public:
-  explicit Section(json_input::Reader reader) : reader_(std::move(reader)) { reader_.expect_object(); }
-
-  Section object(const std::string& key) { return Section(get(key)); }
-
-  std::string text(const std::string& key) { return get(key).nonempty_string(); }
-  std::string text_or_empty(const std::string& key) { return get(key).string(); }
-  // Non-empty strings, each of which `valid` accepts (else `expected` names what it must be).
-  std::vector<std::string> texts(const std::string& key, bool (*valid)(const std::string&), const char* expected) {
-    std::vector<std::string> out;
-    for (const json_input::Reader& item : get(key).items()) {
-      out.push_back(item.nonempty_string());
-      if (!valid(out.back())) item.fail(std::string("must be ") + expected + ", got '" + out.back() + "'");
-    }
-    return out;
-  }
-  bool flag(const std::string& key) { return get(key).boolean(); }
-  long long integer(const std::string& key, long long min, long long max) {
-    return get(key).integer(min, max);
-  }
-  double number(const std::string& key, double min, double max) { return get(key).number_in(min, max); }
-  std::vector<fs::path> paths(const std::string& key) {
-    std::vector<fs::path> out;
-    for (const json_input::Reader& item : get(key).items()) out.emplace_back(item.nonempty_string());
-    return out;
-  }
-  std::map<std::string, std::string> string_map(const std::string& key) {
-    std::map<std::string, std::string> out;
-    for (const auto& [alias, canonical] : get(key).members()) out[alias] = canonical.nonempty_string();
-    return out;
-  }
-
-  // A section that its module reads and checks itself (every key, no others).
-  json_input::Reader module_section(const std::string& key) { return get(key); }
-
-  // For sections that a module reads itself: the keys must all be there.
-  const json_input::Reader& require_all(const json& keys) {
-    for (const auto& [key, unused] : keys.items()) get(key);
-    return reader_;
-  }
-
-  [[noreturn]] void fail(const std::string& key, const std::string& problem) const {
-    throw json_input::InputError(json_input::pointer_append(reader_.pointer(), key), problem);
-  }
-
-  void finish() const { reader_.allow_only(std::vector<std::string_view>(read_.begin(), read_.end())); }
-
- private:
-  json_input::Reader get(const std::string& key) {
-    read_.insert(key);
-    return reader_.field(key);
-  }
-
-  json_input::Reader reader_;
-  std::set<std::string> read_;
-};
-
-HttpSettings read_http(Section s) {
-  HttpSettings h;
-  h.host = s.text("host");
-  h.port = static_cast<int>(s.integer("port", 0, 65535));
-  h.threads = static_cast<int>(s.integer("threads", 1, 4096));
-  h.body_limit_bytes = static_cast<std::size_t>(s.integer("body_limit_bytes", 1024, 1LL << 30));
-  h.max_header_count = static_cast<std::size_t>(s.integer("max_header_count", 1, 10000));
-  h.max_header_bytes = static_cast<std::size_t>(s.integer("max_header_bytes", 256, 1 << 20));
-  h.read_timeout_s = static_cast<int>(s.integer("read_timeout_s", 1, 3600));
-  h.write_timeout_s = static_cast<int>(s.integer("write_timeout_s", 1, 3600));
-  h.keep_alive_max_count = static_cast<int>(s.integer("keep_alive_max_count", 1, 1000000));
-  h.keep_alive_timeout_s = static_cast<int>(s.integer("keep_alive_timeout_s", 1, 3600));
-  h.header_timeout_s = static_cast<int>(s.integer("header_timeout_s", 1, 3600));
-  h.max_connections = static_cast<std::size_t>(s.integer("max_connections", 1, 1000000));
-  h.max_connections_per_address = static_cast<std::size_t>(s.integer("max_connections_per_address", 1, 1000000));
-  h.drain_grace_s = static_cast<int>(s.integer("drain_grace_s", 0, 3600));
-  h.drain_timeout_s = static_cast<int>(s.integer("drain_timeout_s", 0, 86400));
-  h.access_log = s.flag("access_log");
-  h.api_keys_env = s.text_or_empty("api_keys_env");
-  h.api_keys_file = s.text_or_empty("api_keys_file");
-  h.allow_unauthenticated = s.flag("allow_unauthenticated");
-  h.admin_keys_env = s.text_or_empty("admin_keys_env");
-  h.admin_keys_file = s.text_or_empty("admin_keys_file");
-  h.admin_body_limit_bytes = static_cast<std::size_t>(s.integer("admin_body_limit_bytes", 1024, 1LL << 40));
-  h.admin_read_timeout_s = static_cast<int>(s.integer("admin_read_timeout_s", 1, 86400));
-  h.cors_allowed_origins = s.texts("cors_allowed_origins", is_cors_origin,
-                                   "an origin: http(s)://host[:port], no path or wildcard");
-  h.allowed_hosts = s.texts("allowed_hosts", is_host_entry,
-                            "\"*\" or a host name or address without port, path or space");
-  s.finish();
-  return h;
-}
-
 // The ego module owns these parameters' names, types and ranges.
-ego::Params read_ego(Section s) {
+ego::Params read_ego(SettingsSection s) {
   const ego::Params defaults;
   const json_input::Reader& values = s.require_all(wire::to_json(defaults));
   s.finish();
@@ -131,7 +33,7 @@ ego::Params read_ego(Section s) {
 }
 
 // One origin's limits for json_input::parse.
-json_input::Limits read_json_limits(Section s) {
+json_input::Limits read_json_limits(SettingsSection s) {
   json_input::Limits l;
   l.max_depth = static_cast<int>(s.integer("max_depth", 2, 100000));
   l.max_string_bytes = static_cast<std::size_t>(s.integer("max_string_bytes", 1, 1LL << 30));
@@ -141,7 +43,7 @@ json_input::Limits read_json_limits(Section s) {
   return l;
 }
 
-InputLimits read_limits(Section s) {
+InputLimits read_limits(SettingsSection s) {
   InputLimits l;
   l.request_json = read_json_limits(s.object("request_json"));
   l.model_json = read_json_limits(s.object("model_json"));
@@ -150,7 +52,7 @@ InputLimits read_limits(Section s) {
   return l;
 }
 
-LiveSettings read_live(Section s) {
+LiveSettings read_live(SettingsSection s) {
   LiveSettings l;
   l.data_dir = s.text_or_empty("data_dir");
   l.max_scene_bytes = static_cast<std::uintmax_t>(s.integer("max_scene_bytes", 1024, 1LL << 50));
@@ -179,7 +81,7 @@ LiveSettings read_live(Section s) {
   return l;
 }
 
-ModelSettings read_model(Section s) {
+ModelSettings read_model(SettingsSection s) {
   ModelSettings m;
   m.base_url = s.text("base_url");
   if (m.base_url.rfind("http://", 0) != 0 && m.base_url.rfind("https://", 0) != 0)
@@ -241,13 +143,13 @@ std::string flag_value(int argc, const char* const* argv, int& i) {
 
 Config parse_config(const json& document, const fs::path& file) {
   try {
-    Section root{json_input::Reader(document)};
+    SettingsSection root{json_input::Reader(document)};
     Config config;
     config.file = file;
-    config.http = read_http(root.object("server"));
-    for (std::string* key_file : {&config.http.api_keys_file, &config.http.admin_keys_file}) {
-      if (!key_file->empty() && fs::path(*key_file).is_relative()) *key_file = (file.parent_path() / *key_file).string();
-    }
+    SettingsSection server = root.object("server");
+    config.connection = read_connection_settings(server);
+    config.front_door = read_front_door_settings(server, file.parent_path());
+    server.finish();
     for (const fs::path& p : root.paths("scenes")) {
       config.scenes.push_back(p.is_relative() ? file.parent_path() / p : p);
     }
@@ -272,7 +174,7 @@ Config parse_config(const json& document, const fs::path& file) {
 }
 
 std::size_t worker_pool_size(const Config& config) {
-  return static_cast<std::size_t>(config.http.threads) +
+  return static_cast<std::size_t>(config.connection.threads) +
          static_cast<std::size_t>(config.model.max_concurrent) +
          static_cast<std::size_t>(config.model.max_queue);
 }
@@ -359,8 +261,8 @@ Config resolve_config(const CommandLine& command_line, const fs::path& default_c
   config.effective = std::move(document);
   if (!command_line.scenes.empty()) config.scenes = command_line.scenes;
   if (config.scenes.empty()) config.scenes = {sample_dir};
-  if (!command_line.host.empty()) config.http.host = command_line.host;
-  if (command_line.port >= 0) config.http.port = command_line.port;
+  if (!command_line.host.empty()) config.connection.host = command_line.host;
+  if (command_line.port >= 0) config.connection.port = command_line.port;
   return config;
 }
 

@@ -16,44 +16,10 @@
 #include "answer/answer.h"
 #include "bev/bev.h"
 #include "ego/ego.h"
+#include "front_door_settings.h"
+#include "http/connection_settings.h"
 
 namespace graft::server {
-
-// "server": the HTTP layer.
-struct HttpSettings {
-  std::string host;
-  int port = 0;               // 0 = any free port (the chosen one is printed)
-  // Workers for everything but model calls (which get their own, see
-  // worker_pool_size); a connection holds one only while its complete
-  // request is being answered (server/http/reactor.h).
-  int threads = 0;
-  std::size_t body_limit_bytes = 0;  // larger bodies (decoded or on the wire) get 413
-  std::size_t max_header_count = 0;  // more header fields get 431
-  std::size_t max_header_bytes = 0;  // a longer request line plus headers gets 431
-  int read_timeout_s = 0;            // the whole request (head and body) must arrive in it
-  int write_timeout_s = 0;
-  int keep_alive_max_count = 0;  // requests per connection before it is closed
-  int keep_alive_timeout_s = 0;  // idle seconds before a keep-alive connection is closed
-  int header_timeout_s = 0;      // the request line and headers must arrive in it
-  std::size_t max_connections = 0;              // beyond: the longest idle closed, else 503
-  std::size_t max_connections_per_address = 0;  // from one client address; beyond: 429
-  int drain_grace_s = 0;    // after SIGTERM: /ready is 503 and new connections still served
-  int drain_timeout_s = 0;  // after SIGTERM: the longest wait for requests in flight
-  bool access_log = true;        // one line per request on stderr
-  // Inbound API keys (api_keys.h): the NAME of the variable holding a
-  // comma-separated list, and a file of one key per line; "" = not used.
-  std::string api_keys_env;
-  std::string api_keys_file;
-  // Serve on an address other than loopback without keys (front_door.h).
-  bool allow_unauthenticated = false;
-  // Admin keys (scene writes and reload), read like the API keys; none = writes refused (403).
-  std::string admin_keys_env;
-  std::string admin_keys_file;
-  std::size_t admin_body_limit_bytes = 0;  // for admin routes instead of body_limit_bytes
-  int admin_read_timeout_s = 0;            // for admin routes instead of read_timeout_s
-  std::vector<std::string> cors_allowed_origins;  // cors.h; empty = no CORS
-  std::vector<std::string> allowed_hosts;         // host_check.h; empty = any (loopback names on loopback)
-};
 
 // "model": the OpenAI-compatible backbone.
 struct ModelSettings {
@@ -108,7 +74,9 @@ struct InputLimits {
 
 struct Config {
   std::filesystem::path file;  // where it was read from
-  HttpSettings http;
+  // "server", read in two parts by the components that use them.
+  ConnectionSettings connection;
+  FrontDoorSettings front_door;
   // Scene files or folders; relative ones are resolved against the config
   // file's folder. Empty: the bundled sample scene.
   std::vector<std::filesystem::path> scenes;

@@ -32,12 +32,14 @@ int pattern_index(const Router& router, const std::string& pattern) {
 
 }  // namespace
 
-FrontDoor::FrontDoor(const HttpSettings& settings, ApiKeys keys, ApiKeys admin_keys, const Router& router,
-                     ServerMetrics& metrics)
+FrontDoor::FrontDoor(const FrontDoorSettings& settings, const ConnectionSettings& connection, ApiKeys keys,
+                     ApiKeys admin_keys, const Router& router, ServerMetrics& metrics)
     : settings_(settings),
+      server_body_{connection.intake.body_limit_bytes, "server.body_limit_bytes", connection.intake.read_timeout_s,
+                   false},
       keys_(std::move(keys)),
       admin_keys_(std::move(admin_keys)),
-      hosts_(settings.allowed_hosts, is_loopback_address(settings.host)),
+      hosts_(settings.allowed_hosts, is_loopback_address(connection.host)),
       cors_(settings.cors_allowed_origins),
       router_(router),
       metrics_(metrics),
@@ -97,7 +99,7 @@ BodyRules FrontDoor::body_rules(const httplib::Request& head) const {
                        settings_.admin_read_timeout_s, true};
     }
   }
-  return BodyRules{settings_.body_limit_bytes, "server.body_limit_bytes", settings_.read_timeout_s, false};
+  return server_body_;
 }
 
 void FrontDoor::serve(httplib::Request& request, httplib::Response& response, std::exception_ptr refusal) const {
@@ -128,20 +130,20 @@ void FrontDoor::serve(httplib::Request& request, httplib::Response& response, st
                           std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
 }
 
-std::string check_exposure(const HttpSettings& settings, const ApiKeys& keys) {
+std::string check_exposure(const FrontDoorSettings& settings, const std::string& host, const ApiKeys& keys) {
   if (!keys.empty())
     return std::to_string(keys.size()) + " inbound API key(s) loaded; every route but /health and /ready needs one";
   std::string sources = settings.api_keys_env.empty() ? std::string("server.api_keys_env is empty")
                                                       : "server.api_keys_env names " + settings.api_keys_env +
                                                             ", which is unset or empty";
   sources += settings.api_keys_file.empty() ? ", server.api_keys_file is empty" : ", server.api_keys_file holds none";
-  if (is_loopback_address(settings.host))
-    return "no inbound API keys (" + sources + "): serving without authentication on loopback " + settings.host;
+  if (is_loopback_address(host))
+    return "no inbound API keys (" + sources + "): serving without authentication on loopback " + host;
   if (settings.allow_unauthenticated)
     return "WARNING: no inbound API keys and server.allow_unauthenticated is true: anyone who reaches " +
-           settings.host + " can spend model time";
+           host + " can spend model time";
   throw Error(ErrorKind::BadArgument,
-              "refusing to serve on " + settings.host + ", which is not a loopback address, without inbound API keys (" +
+              "refusing to serve on " + host + ", which is not a loopback address, without inbound API keys (" +
                   sources + "); give keys (server.api_keys_env or server.api_keys_file), or set "
                   "server.allow_unauthenticated: true when something in front authenticates");
 }

@@ -34,9 +34,10 @@
 #include <vector>
 
 #include "api_keys.h"
-#include "config.h"
+#include "front_door_settings.h"
 #include "cors.h"
 #include "host_check.h"
+#include "http/connection_settings.h"
 #include "http_intake.h"
 #include "metrics.h"
 #include "routes.h"
@@ -45,8 +46,10 @@ namespace graft::server {
 
 class FrontDoor {
  public:
-  FrontDoor(const HttpSettings& settings, ApiKeys keys, ApiKeys admin_keys, const Router& router,
-            ServerMetrics& metrics);
+  // `connection`: the address served (the Host allow-list's loopback names)
+  // and the body rules of every route but the admin ones.
+  FrontDoor(const FrontDoorSettings& settings, const ConnectionSettings& connection, ApiKeys keys,
+            ApiKeys admin_keys, const Router& router, ServerMetrics& metrics);
 
   // `refusal`: why the intake refused the request, or null.
   void serve(httplib::Request& request, httplib::Response& response, std::exception_ptr refusal) const;
@@ -64,7 +67,8 @@ class FrontDoor {
   void admit(const httplib::Request& request, const Router::Match& match) const;
   void admit_admin(const httplib::Request& request) const;
 
-  const HttpSettings& settings_;
+  const FrontDoorSettings& settings_;
+  const BodyRules server_body_;
   const ApiKeys keys_;
   const ApiKeys admin_keys_;
   const HostAllowList hosts_;
@@ -78,6 +82,6 @@ class FrontDoor {
 // The start-up rule for keys: on an address other than loopback, no keys is
 // refused unless server.allow_unauthenticated says so. Throws graft::Error
 // (BadArgument) saying what to set; returns the line to log at start-up.
-std::string check_exposure(const HttpSettings& settings, const ApiKeys& keys);
+std::string check_exposure(const FrontDoorSettings& settings, const std::string& host, const ApiKeys& keys);
 
 }  // namespace graft::server

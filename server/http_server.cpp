@@ -6,25 +6,10 @@ namespace graft::server {
 
 namespace {
 
-Reactor::Settings reactor_settings(const HttpSettings& s, std::size_t workers, const FrontDoor& front_door) {
-  Reactor::Settings r;
-  r.host = s.host;
-  r.port = s.port;
-  r.workers = workers;
-  r.intake.body_limit_bytes = s.body_limit_bytes;
-  r.intake.max_header_count = s.max_header_count;
-  r.intake.max_header_bytes = s.max_header_bytes;
-  r.intake.read_timeout_s = s.read_timeout_s;
-  r.intake.header_timeout_s = s.header_timeout_s;
-  r.intake.body_rules = [&front_door](const httplib::Request& head) { return front_door.body_rules(head); };
-  r.keep_alive_timeout = std::chrono::seconds(s.keep_alive_timeout_s);
-  r.keep_alive_max_count = static_cast<std::size_t>(s.keep_alive_max_count);
-  r.write_timeout = std::chrono::seconds(s.write_timeout_s);
-  r.max_connections = s.max_connections;
-  r.max_connections_per_address = s.max_connections_per_address;
-  r.drain_grace = std::chrono::seconds(s.drain_grace_s);
-  r.drain_timeout = std::chrono::seconds(s.drain_timeout_s);
-  return r;
+// The intake asks the front door for each request's body rules.
+ConnectionSettings with_body_rules(ConnectionSettings settings, const FrontDoor& front_door) {
+  settings.intake.body_rules = [&front_door](const httplib::Request& head) { return front_door.body_rules(head); };
+  return settings;
 }
 
 Reactor::Logger access_logger(AccessLog* log) {
@@ -40,11 +25,11 @@ Reactor::Logger access_logger(AccessLog* log) {
 
 }  // namespace
 
-HttpServer::HttpServer(const HttpSettings& settings, std::size_t workers, FrontDoor& front_door,
+HttpServer::HttpServer(const ConnectionSettings& settings, std::size_t workers, FrontDoor& front_door,
                        ServerMetrics& metrics)
     : front_door_(front_door),
       access_log_(settings.access_log ? std::make_unique<AccessLog>(stderr) : nullptr),
-      server_(reactor_settings(settings, workers, front_door),
+      server_(with_body_rules(settings, front_door), workers,
               // The front door and the router decide 404/405 themselves, so
               // every request goes to them.
               [&front_door](httplib::Request& req, httplib::Response& res, std::exception_ptr refusal) {

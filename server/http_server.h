@@ -1,5 +1,5 @@
 // The HTTP layer: the event loop (server/http/reactor.h) configured from
-// HttpSettings (body and header limits, deadlines, keep-alive, connection
+// ConnectionSettings (body and header limits, deadlines, keep-alive, connection
 // caps, the drain) with a fixed pool of `workers` (worker_pool_size(config)),
 // every request (refused ones included) handed to the FrontDoor, and an
 // access log line per request on stderr.
@@ -10,7 +10,6 @@
 #include <memory>
 
 #include "access_log.h"
-#include "config.h"
 #include "front_door.h"
 #include "http/reactor.h"
 #include "metrics.h"
@@ -19,7 +18,7 @@ namespace graft::server {
 
 class HttpServer {
  public:
-  HttpServer(const HttpSettings& settings, std::size_t workers, FrontDoor& front_door, ServerMetrics& metrics);
+  HttpServer(const ConnectionSettings& settings, std::size_t workers, FrontDoor& front_door, ServerMetrics& metrics);
 
   // Binds the socket (port 0 picks a free one) and returns the bound port;
   // throws graft::Error (Internal) when the address cannot be bound.

@@ -94,9 +94,9 @@ int main(int argc, char** argv) {
   metrics.set_routes(router.patterns());
   std::unique_ptr<FrontDoor> front_door;
   try {
-    ApiKeys keys = ApiKeys::load(config.http.api_keys_env, config.http.api_keys_file);
-    ApiKeys admin_keys = ApiKeys::load(config.http.admin_keys_env, config.http.admin_keys_file);
-    const std::string exposure = check_exposure(config.http, keys);
+    ApiKeys keys = ApiKeys::load(config.front_door.api_keys_env, config.front_door.api_keys_file);
+    ApiKeys admin_keys = ApiKeys::load(config.front_door.admin_keys_env, config.front_door.admin_keys_file);
+    const std::string exposure = check_exposure(config.front_door, config.connection.host, keys);
     std::fprintf(stderr, "graft-server: %s\n", exposure.c_str());
     std::fprintf(stderr, "graft-server: %s\n",
                  admin_keys.empty() ? "no admin keys: scene writes and reload are refused (403)"
@@ -104,13 +104,13 @@ int main(int argc, char** argv) {
                                        " admin key(s) loaded: scenes may be written, stored under " +
                                        uploads.data_dir.string())
                                           .c_str());
-    front_door = std::make_unique<FrontDoor>(config.http, std::move(keys), std::move(admin_keys), router, metrics);
+    front_door = std::make_unique<FrontDoor>(config.front_door, config.connection, std::move(keys), std::move(admin_keys), router, metrics);
   } catch (const Error& e) {
     std::fprintf(stderr, "graft-server: %s\n", e.what());
     return 2;
   }
   raise_open_file_limit();  // each connection is a descriptor
-  HttpServer http(config.http, worker_pool_size(config), *front_door, metrics);
+  HttpServer http(config.connection, worker_pool_size(config), *front_door, metrics);
 
   int port = 0;
   try {
@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "graft-server: %s\n", e.what());
     return 1;
   }
-  std::printf("graft-server listening on http://%s:%d\n", config.http.host.c_str(), port);
+  std::printf("graft-server listening on http://%s:%d\n", config.connection.host.c_str(), port);
   std::fflush(stdout);
 
   registry.start_loading(config.scenes);

@@ -115,7 +115,8 @@ void raise_open_file_limit() {
 
 class Reactor::Loop {
  public:
-  Loop(const Settings& settings, Handler handler, Logger logger, ConnectionStats& stats);
+  Loop(const ConnectionSettings& settings, std::size_t workers, Handler handler, Logger logger,
+       ConnectionStats& stats);
   ~Loop();
 
   int bind();
@@ -197,7 +198,8 @@ class Reactor::Loop {
   void arm(Connection& c, std::uint32_t events);
   void wake();
 
-  const Settings settings_;
+  const ConnectionSettings settings_;
+  const std::size_t workers_;
   const Handler handler_;
   const Logger logger_;
   ConnectionStats& stats_;
@@ -229,8 +231,10 @@ class Reactor::Loop {
   bool listener_closed_ = false;
 };
 
-Reactor::Loop::Loop(const Settings& settings, Handler handler, Logger logger, ConnectionStats& stats)
+Reactor::Loop::Loop(const ConnectionSettings& settings, std::size_t workers, Handler handler, Logger logger,
+                    ConnectionStats& stats)
     : settings_(settings),
+      workers_(workers),
       handler_(std::move(handler)),
       logger_(std::move(logger)),
       stats_(stats) {
@@ -296,7 +300,7 @@ void Reactor::Loop::wake() {
 // The calling thread keeps time (deadlines, the paused listener, the
 // drain) while the workers wait on the epoll set without a timeout.
 bool Reactor::Loop::run() {
-  for (std::size_t i = 0; i < std::max<std::size_t>(1, settings_.workers); ++i) threads_.emplace_back([this] { follow(); });
+  for (std::size_t i = 0; i < std::max<std::size_t>(1, workers_); ++i) threads_.emplace_back([this] { follow(); });
   std::vector<Connection*> serving;
   while (true) {
     std::this_thread::sleep_for(kTimerTick);
@@ -439,7 +443,7 @@ void Reactor::Loop::refuse_connection(Connection& c, const Error& error) {
   compose(c, none, res, After::Linger, false);
   if (logger_) logger_(none.request, res, std::chrono::duration<double>(0));
   c.state = State::Writing;
-  set_timer(c, Clock::now() + settings_.write_timeout, ConnectionStats::Closed::WriteTimeout);
+  set_timer(c, Clock::now() + std::chrono::seconds(settings_.write_timeout_s), ConnectionStats::Closed::WriteTimeout);
   // Armed for writing in admit(): the first event sends it.
 }
 
@@ -507,7 +511,7 @@ void Reactor::Loop::settle(Connection& c, State state, Clock::time_point at) {
       break;
     case State::Reading: set_request_timer(c); break;
     case State::Writing:
-      set_timer(c, at + settings_.write_timeout, ConnectionStats::Closed::WriteTimeout);
+      set_timer(c, at + std::chrono::seconds(settings_.write_timeout_s), ConnectionStats::Closed::WriteTimeout);
       break;
     case State::Lingering: return start_linger(c);
     case State::Closing: return close_connection(c);
@@ -579,7 +583,7 @@ void Reactor::Loop::enter_idle(Connection& c, Clock::time_point since) {
   while (at != idle_.begin() && connections_.at(*std::prev(at))->idle_since > since) --at;
   c.idle_at = idle_.insert(at, c.id);
   c.in_idle_list = true;
-  set_timer(c, since + settings_.keep_alive_timeout, ConnectionStats::Closed::KeepAliveTimeout);
+  set_timer(c, since + std::chrono::seconds(settings_.keep_alive_timeout_s), ConnectionStats::Closed::KeepAliveTimeout);
 }
 
 void Reactor::Loop::leave_idle(Connection& c) {
@@ -637,7 +641,7 @@ void Reactor::Loop::serve(Connection& c) {
     handler_(head.request, res, refusal);
     ++c.served;
     const bool keep_open =
-        !refusal && head.keep_alive && c.served < settings_.keep_alive_max_count && !draining_;
+        !refusal && head.keep_alive && c.served < static_cast<std::size_t>(settings_.keep_alive_max_count) && !draining_;
     compose(c, head, res, refusal ? After::Linger : keep_open ? After::KeepAlive : After::Close, keep_open);
     if (c.after != After::KeepAlive) {
       // Its last response: a client that reads it and connects again must
@@ -752,18 +756,19 @@ bool Reactor::Loop::drain_step(Clock::time_point now) {
     drain_started_ = now;
     close_idle(false);  // a new connection's first request may be on its way
   }
-  if (now < drain_started_ + settings_.drain_grace) return false;
+  if (now < drain_started_ + std::chrono::seconds(settings_.drain_grace_s)) return false;
   if (!listener_closed_) {
     if (!accept_paused_) epoll_ctl(epoll_, EPOLL_CTL_DEL, listener_, nullptr);
     close(listener_);
     listener_closed_ = true;
   }
   close_idle(true);
-  return connections_.empty() || now >= drain_started_ + settings_.drain_timeout;
+  return connections_.empty() || now >= drain_started_ + std::chrono::seconds(settings_.drain_timeout_s);
 }
 
-Reactor::Reactor(const Settings& settings, Handler handler, Logger logger, ConnectionStats& stats)
-    : loop_(std::make_unique<Loop>(settings, std::move(handler), std::move(logger), stats)) {}
+Reactor::Reactor(const ConnectionSettings& settings, std::size_t workers, Handler handler, Logger logger,
+                 ConnectionStats& stats)
+    : loop_(std::make_unique<Loop>(settings, workers, std::move(handler), std::move(logger), stats)) {}
 
 Reactor::~Reactor() = default;
 

@@ -36,6 +36,7 @@
 #include <memory>
 #include <string>
 
+#include "http/connection_settings.h"
 #include "http_intake.h"
 #include "metrics.h"
 
@@ -43,19 +44,6 @@ namespace graft::server {
 
 class Reactor {
  public:
-  struct Settings {
-    std::string host = "127.0.0.1";
-    int port = 0;  // 0: any free port
-    std::size_t workers = 1;  // threads serving requests (and waiting on the loop)
-    IntakeLimits intake;
-    std::chrono::seconds keep_alive_timeout{0};  // idle wait for the next request
-    std::size_t keep_alive_max_count = 0;        // requests per connection
-    std::chrono::seconds write_timeout{0};       // a response must leave in it
-    std::size_t max_connections = 0;
-    std::size_t max_connections_per_address = 0;
-    std::chrono::seconds drain_grace{0};    // accepting on after drain()
-    std::chrono::seconds drain_timeout{0};  // the longest drain() waits for requests in flight
-  };
   // Answers every request: `refusal` is null for a request read in full, else
   // why it was refused (the handler answers with it); the request then holds
   // what was read of it (method and path empty for a connection refused before
@@ -66,7 +54,10 @@ class Reactor {
   using Logger = std::function<void(const httplib::Request&, const httplib::Response&,
                                     std::chrono::duration<double> elapsed)>;
 
-  Reactor(const Settings& settings, Handler handler, Logger logger, ConnectionStats& stats);
+  // `workers`: threads serving requests (and waiting on the loop); the
+  // settings' intake.body_rules decides each request's body rules.
+  Reactor(const ConnectionSettings& settings, std::size_t workers, Handler handler, Logger logger,
+          ConnectionStats& stats);
   ~Reactor();
   Reactor(const Reactor&) = delete;
   Reactor& operator=(const Reactor&) = delete;

@@ -40,9 +40,9 @@ TEST(ConfigOverrides, EnvironmentAndFlagsSetTypedValues) {
                                  "GRAFT__SERVER__PORT=9090", "GRAFT__SCENES=[\"/scenes\"]",
                                  "GRAFT_MODEL_API_KEY=not-a-setting", "PATH=/bin"});
   EXPECT_EQ(c.model.base_url, "http://vllm:8000/v1");
-  EXPECT_EQ(c.http.port, 9090);
+  EXPECT_EQ(c.connection.port, 9090);
   EXPECT_DOUBLE_EQ(c.model.timeout_s, 12.5);
-  EXPECT_FALSE(c.http.access_log);
+  EXPECT_FALSE(c.connection.access_log);
   ASSERT_EQ(c.scenes.size(), 1u);
   EXPECT_EQ(c.scenes[0], "/scenes");
   EXPECT_EQ(c.effective["model"]["base_url"], "http://vllm:8000/v1");
@@ -50,7 +50,7 @@ TEST(ConfigOverrides, EnvironmentAndFlagsSetTypedValues) {
 
 TEST(ConfigOverrides, FlagsWinOverTheEnvironment) {
   const Config c = resolve_with({"server.threads=4"}, {"GRAFT__SERVER__THREADS=32"});
-  EXPECT_EQ(c.http.threads, 4);
+  EXPECT_EQ(c.connection.threads, 4);
 }
 
 TEST(ConfigOverrides, ValuesAreValidatedLikeTheFile) {

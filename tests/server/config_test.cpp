@@ -35,8 +35,8 @@ std::string problem_with(const json& patch) {
 
 TEST(Config, ProjectConfigHasThePaperDefaults) {
   const Config c = load_config(GRAFT_CONFIG_FILE);
-  EXPECT_EQ(c.http.host, "127.0.0.1");
-  EXPECT_GT(c.http.threads, 0);
+  EXPECT_EQ(c.connection.host, "127.0.0.1");
+  EXPECT_GT(c.connection.threads, 0);
   EXPECT_TRUE(c.scenes.empty());  // the bundled sample
   EXPECT_EQ(c.ego.d_min, 0.5);
   EXPECT_EQ(c.ego.d_max, 4.0);
@@ -68,7 +68,7 @@ TEST(Config, SynonymsMatchTheLibraryDefaults) {
 // Model calls get workers of their own beside server.threads, in flight and queued.
 TEST(Config, WorkerPoolHoldsEveryModelCallBesideTheThreads) {
   Config c = load_config(GRAFT_CONFIG_FILE);
-  c.http.threads = 10;
+  c.connection.threads = 10;
   c.model.max_concurrent = 3;
   c.model.max_queue = 5;
   EXPECT_EQ(worker_pool_size(c), 18u);
@@ -266,8 +266,8 @@ TEST(CommandLineArgs, OverridesConfigAndFallsBackToSample) {
   cl.port = 0;
   c = resolve_config(cl, GRAFT_CONFIG_FILE, "/sample");
   EXPECT_EQ(c.scenes, (std::vector<fs::path>{"x.json"}));
-  EXPECT_EQ(c.http.host, "0.0.0.0");
-  EXPECT_EQ(c.http.port, 0);
+  EXPECT_EQ(c.connection.host, "0.0.0.0");
+  EXPECT_EQ(c.connection.port, 0);
 }
 
 }  // namespace
