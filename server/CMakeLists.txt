@@ -1,10 +1,15 @@
 # Everything but main() is a library, so tests can check config parsing and
 # routing in process as well as through the real binary. Every server/*.cpp is
 # part of it: a module adds its routes_<module>.cpp without editing this file.
+# graft_settings: the config's section reader, which the model client reads its section with too.
+add_library(graft_settings STATIC settings_section.cpp)
+target_include_directories(graft_settings PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(graft_settings PUBLIC graft_common)
 add_subdirectory(model)
 file(GLOB GRAFT_SERVER_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp"
      "${CMAKE_CURRENT_SOURCE_DIR}/http/*.cpp")
-list(REMOVE_ITEM GRAFT_SERVER_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/main.cpp")
+list(REMOVE_ITEM GRAFT_SERVER_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/main.cpp"
+     "${CMAKE_CURRENT_SOURCE_DIR}/settings_section.cpp")
 add_library(graft_server_lib STATIC ${GRAFT_SERVER_SOURCES})
 target_include_directories(graft_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # graft_model: the model client (server/model), used by the answer route;

@@ -22,4 +22,8 @@ void return_freed_memory(std::size_t freed_nodes) {
 #endif
 }
 
+int read_malloc_arena_max(SettingsSection& live) {
+  return static_cast<int>(live.integer("malloc_arena_max", 0, 1024));
+}
+
 }  // namespace graft::server

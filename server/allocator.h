@@ -9,11 +9,15 @@
 
 #include <cstddef>
 
+#include "settings_section.h"
+
 namespace graft::server {
 
 // mallopt(M_ARENA_MAX) (live.malloc_arena_max); 0 keeps the library's default
 // (8 per core). Call once at start, before threads allocate.
 void limit_malloc_arenas(int arenas);
+// live.malloc_arena_max, checked (0 to 1024).
+int read_malloc_arena_max(SettingsSection& live);
 
 // Hands free memory in every arena back to the system (malloc_trim), when the
 // version just freed held at least kTrimAfterNodes objects and frames: small

@@ -1,15 +1,11 @@
 #include "config.h"
 
-#include <unistd.h>
-
 #include <fstream>
-#include <optional>
 #include <sstream>
 
 #include "common/error.h"
+#include "allocator.h"
 #include "config_overrides.h"
-#include "model/dialect.h"
-#include "scene_store_redis.h"
 #include "wire/wire.h"
 
 namespace graft::server {
@@ -52,83 +48,17 @@ InputLimits read_limits(SettingsSection s) {
   return l;
 }
 
-LiveSettings read_live(SettingsSection s) {
-  LiveSettings l;
-  l.data_dir = s.text_or_empty("data_dir");
-  l.max_scene_bytes = static_cast<std::uintmax_t>(s.integer("max_scene_bytes", 1024, 1LL << 50));
-  l.store = s.text("store");
-  if (l.store != "local" && l.store != "redis") s.fail("store", "must be \"local\" or \"redis\", got '" + l.store + "'");
-  l.redis_url = s.text_or_empty("redis_url");
-  if (l.store == "redis") {
-    try {
-      RedisStoreSettings::from_url(l.redis_url);
-    } catch (const Error& e) {
-      s.fail("redis_url", e.message());
-    }
-    // Redis holds a value (a scene's body) of at most proto-max-bulk-len, 512 MiB by default.
-    if (l.max_scene_bytes > (std::uintmax_t{512} << 20)) {
-      s.fail("max_scene_bytes", "must be at most 536870912 (512 MiB, Redis's largest value) with live.store \"redis\"");
-    }
+// The uploads, the allocator and the scene store each read their part; the
+// one rule across them stays here.
+void read_live(SettingsSection s, const fs::path& config_folder, Config& config) {
+  config.uploads = read_upload_settings(s, config_folder);
+  config.malloc_arena_max = read_malloc_arena_max(s);
+  config.scene_store = read_scene_store_settings(s);
+  // Redis holds a value (a scene's body) of at most proto-max-bulk-len, 512 MiB by default.
+  if (config.scene_store.shared && config.uploads.max_scene_bytes > (std::uintmax_t{512} << 20)) {
+    s.fail("max_scene_bytes", "must be at most 536870912 (512 MiB, Redis's largest value) with live.store \"redis\"");
   }
-  l.redis_password_env = s.text_or_empty("redis_password_env");
-  l.require_store = s.flag("require_store");
-  l.ready_while_store_down = s.flag("ready_while_store_down");
-  l.resync_s = s.number("resync_s", 0.1, 3600);
-  l.store_timeout_s = s.number("store_timeout_s", 0.05, 60);
-  l.reconnect_max_s = s.number("reconnect_max_s", 0.05, 60);
-  l.malloc_arena_max = static_cast<int>(s.integer("malloc_arena_max", 0, 1024));
   s.finish();
-  return l;
-}
-
-ModelSettings read_model(SettingsSection s) {
-  ModelSettings m;
-  m.base_url = s.text("base_url");
-  if (m.base_url.rfind("http://", 0) != 0 && m.base_url.rfind("https://", 0) != 0)
-    s.fail("base_url", "must start with http:// or https://");
-  m.model = s.text("model");
-  m.api_key_env = s.text("api_key_env");
-  m.timeout_s = s.number("timeout_s", 0.001, 3600);
-  m.attempt_timeout_s = s.number("attempt_timeout_s", 0.001, 3600);
-  m.retries = static_cast<int>(s.integer("retries", 0, 10));
-  m.max_images = static_cast<int>(s.integer("max_images", 0, 64));
-  m.dialect = s.text("dialect");
-  if (!mllm::find_dialect(m.dialect)) {
-    s.fail("dialect", "must be one of " + mllm::dialect_list() + ", got '" + m.dialect + "'");
-  }
-  m.max_tokens = static_cast<int>(s.integer("max_tokens", 1, 1000000));
-  m.context_tokens = static_cast<int>(s.integer("context_tokens", 0, 10000000));
-  m.tool_calls = s.flag("tool_calls");
-  m.check_ready = s.flag("check_ready");
-  m.check_interval_s = s.number("check_interval_s", 0.1, 3600);
-  m.max_concurrent = static_cast<int>(s.integer("max_concurrent", 1, 4096));
-  m.max_queue = static_cast<int>(s.integer("max_queue", 0, 4096));
-  m.connect_timeout_s = s.number("connect_timeout_s", 0.001, 3600);
-  m.backoff_base_s = s.number("backoff_base_s", 0, 3600);
-  m.backoff_max_s = s.number("backoff_max_s", 0, 3600);
-  m.max_reply_bytes = static_cast<std::size_t>(s.integer("max_reply_bytes", 1024, 1LL << 30));
-  if (m.attempt_timeout_s > m.timeout_s)
-    s.fail("attempt_timeout_s", "must be at most model.timeout_s (" + json(m.timeout_s).dump() +
-                                    "): one attempt cannot outlast the call it is part of");
-  s.finish();
-  return m;
-}
-
-// Why uploads could not be stored in `dir` (nothing when they can): it must
-// be a folder the server may write in, or be creatable in one.
-std::optional<std::string> data_dir_problem(const fs::path& dir) {
-  if (dir.empty()) return std::nullopt;  // the system's temporary directory
-  std::error_code ec;
-  fs::path existing = dir;
-  while (!existing.empty() && !fs::exists(existing, ec)) existing = existing.parent_path();
-  if (existing.empty()) existing = ".";
-  if (!fs::is_directory(existing, ec)) {
-    return existing == dir ? std::string("'") + dir.string() + "' is not a folder"
-                           : "'" + dir.string() + "' lies under '" + existing.string() + "', which is not a folder";
-  }
-  if (::access(existing.c_str(), W_OK | X_OK) != 0)
-    return "'" + existing.string() + "' is not a folder the server may write in";
-  return std::nullopt;
 }
 
 // A value that follows a flag, e.g. the H of `--host H`.
@@ -160,11 +90,14 @@ Config parse_config(const json& document, const fs::path& file) {
     config.ego = read_ego(root.object("ego"));
     config.bev = wire::read_bev_settings(root.module_section("bev"));
     config.answer = wire::read_budgets(root.module_section("answer"));
-    config.live = read_live(root.object("live"));
-    if (!config.live.data_dir.empty() && config.live.data_dir.is_relative())
-      config.live.data_dir = file.parent_path() / config.live.data_dir;
-    if (const auto problem = data_dir_problem(config.live.data_dir)) config_error(file, "/live/data_dir", *problem);
-    config.model = read_model(root.object("model"));
+    read_live(root.object("live"), file.parent_path(), config);
+    SettingsSection model = root.object("model");
+    config.model = mllm::read_model_settings(model);
+    const mllm::ClientConfig& client = config.model.client;
+    if (client.attempt_timeout_s > client.timeout_s)
+      model.fail("attempt_timeout_s", "must be at most model.timeout_s (" + json(client.timeout_s).dump() +
+                                          "): one attempt cannot outlast the call it is part of");
+    model.finish();
     config.limits = read_limits(root.object("limits"));
     root.finish();
     return config;

@@ -18,51 +18,11 @@
 #include "ego/ego.h"
 #include "front_door_settings.h"
 #include "http/connection_settings.h"
+#include "model/model_settings.h"
+#include "scene_store_redis.h"
+#include "scene_upload.h"
 
 namespace graft::server {
-
-// "model": the OpenAI-compatible backbone.
-struct ModelSettings {
-  std::string base_url;     // e.g. http://127.0.0.1:8000/v1
-  std::string model;
-  std::string api_key_env;  // name of the environment variable holding the key
-  double timeout_s = 0;          // the whole call: time queued at the gate, retries and waits included
-  double attempt_timeout_s = 0;  // one HTTP attempt (the call deadline still bounds it)
-  int retries = 0;
-  int max_images = 0;
-  std::string dialect;           // model/dialect.h: openai | openai-reasoning | vllm | llama.cpp | ollama
-  int max_tokens = 0;            // completion tokens asked for per call
-  int context_tokens = 0;        // ollama: options.num_ctx per call; 0 = the server's own context
-  bool tool_calls = true;        // tools offered as tools; false: routing by a JSON-in-text prompt
-  bool check_ready = false;      // /ready also asks the model server for its models
-  double check_interval_s = 0;   // how often that is asked (each ask within it)
-  int max_concurrent = 0;        // model calls in flight at once
-  int max_queue = 0;             // calls waiting for a place; beyond them 429
-  double connect_timeout_s = 0;  // to open the connection (within the attempt)
-  double backoff_base_s = 0;     // our own wait before the first retry, doubled per retry
-  double backoff_max_s = 0;      // the cap of our own wait (a server's Retry-After is waited as sent)
-  std::size_t max_reply_bytes = 0;  // a longer reply body is a 502
-};
-
-// "live": scenes changed while serving (scene_registry.h).
-struct LiveSettings {
-  // Where uploaded scenes and appended frame images are stored, one folder per
-  // version; "" = a graft-scenes folder in the system's temporary directory.
-  std::filesystem::path data_dir;
-  std::uintmax_t max_scene_bytes = 0;  // one scene's files together
-  // Where the API's scenes live: "local" (this process) or "redis" (shared by
-  // every replica, scene_store_redis.h), at redis_url with the password in
-  // the environment variable redis_password_env ("" = none).
-  std::string store;
-  std::string redis_url;
-  std::string redis_password_env;
-  bool require_store = false;          // /ready waits for the store's first read
-  bool ready_while_store_down = true;  // false: /ready is 503 while the store is down
-  double resync_s = 0;                 // full comparison with the store
-  double store_timeout_s = 0;          // connect and each command
-  double reconnect_max_s = 0;          // the reconnect backoff's cap
-  int malloc_arena_max = 0;            // allocator.h; 0 = the C library's default
-};
 
 // "limits": what the one JSON reader (json_input) accepts, per origin of the
 // bytes. The config file itself is read within json_input's built-in defaults.
@@ -88,8 +48,11 @@ struct Config {
   ego::Params ego;
   bev::Settings bev;        // "bev": checked by the BEV module
   answer::Budgets answer;   // "answer": checked by the orchestrator
-  LiveSettings live;
-  ModelSettings model;
+  // "live", read in three parts.
+  UploadSettings uploads;
+  SceneStoreSettings scene_store;
+  int malloc_arena_max = 0;  // allocator.h; 0 = the C library's default
+  mllm::ModelSettings model;  // "model": the OpenAI-compatible backbone
   InputLimits limits;
   // The document the settings were read from, overrides applied (--print-config).
   nlohmann::json effective;

@@ -60,11 +60,8 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  limit_malloc_arenas(config.live.malloc_arena_max);
-  UploadSettings uploads;
-  uploads.data_dir = config.live.data_dir.empty() ? std::filesystem::temp_directory_path() / "graft-scenes"
-                                                  : config.live.data_dir;
-  uploads.max_scene_bytes = config.live.max_scene_bytes;
+  limit_malloc_arenas(config.malloc_arena_max);
+  UploadSettings uploads = config.uploads;
   uploads.store.vocabulary = std::make_shared<scene::ClassVocabulary>(config.synonyms);
   uploads.store.json_limits = config.limits.scene_json;
   uploads.store.scenes_root = config.scenes_root;  // configured manifests; every upload gets its own
@@ -76,16 +73,14 @@ int main(int argc, char** argv) {
     return ego::extend_visible_frames(scene, first_new, params);
   };
   SceneRegistry registry(uploads);
-  if (config.live.store == "redis") {
-    RedisStoreSettings store = RedisStoreSettings::from_url(config.live.redis_url);  // checked with the config
-    const char* password = config.live.redis_password_env.empty() ? nullptr : std::getenv(config.live.redis_password_env.c_str());
+  if (config.scene_store.shared) {
+    RedisStoreSettings store = config.scene_store.redis;
+    const std::string& password_env = config.scene_store.redis_password_env;
+    const char* password = password_env.empty() ? nullptr : std::getenv(password_env.c_str());
     if (password) store.password = password;
-    store.timeout_s = config.live.store_timeout_s;
-    store.resync_s = config.live.resync_s;
-    store.reconnect_max_s = config.live.reconnect_max_s;
     std::fprintf(stderr, "graft-server: live scenes are shared through Redis at %s:%d/%d\n", store.host.c_str(),
                  store.port, store.db);
-    registry.use_store(std::make_unique<RedisSceneStore>(std::move(store)), config.live.require_store);
+    registry.use_store(std::make_unique<RedisSceneStore>(std::move(store)), config.scene_store.require_store);
   }
   ServerMetrics metrics;
   const ServerContext context{config, registry, metrics};

@@ -59,12 +59,10 @@ ServerMetrics::ModelOutcome outcome_of(const Error& e) {
 
 }  // namespace
 
-mllm::ClientConfig model_client_config(const ModelSettings& model, const json_input::Limits& reply_limits,
+mllm::ClientConfig model_client_config(const mllm::ModelSettings& model, const json_input::Limits& reply_limits,
                                        bool warn) {
-  mllm::ClientConfig c;
-  c.base_url = model.base_url;
-  c.model = model.model;
-  c.api_key_env = model.api_key_env;
+  mllm::ClientConfig c = model.client;
+  c.reply_limits = reply_limits;
   const char* key = c.api_key_env.empty() ? nullptr : std::getenv(c.api_key_env.c_str());
   if (!c.api_key_env.empty() && (key == nullptr || *key == '\0')) {
     if (warn) {
@@ -73,35 +71,22 @@ mllm::ClientConfig model_client_config(const ModelSettings& model, const json_in
     }
     c.api_key_env.clear();
   }
-  c.deadline_ms = static_cast<long>(model.timeout_s * 1000);
-  // Shorter attempts than the deadline leave room for the retry after a timeout.
-  c.request_timeout_ms = std::max(1L, static_cast<long>(model.attempt_timeout_s * 1000));
-  c.connect_timeout_ms = std::max(1L, static_cast<long>(model.connect_timeout_s * 1000));
-  c.max_retries = model.retries;
-  c.backoff_base_ms = static_cast<long>(model.backoff_base_s * 1000);
-  c.backoff_max_ms = static_cast<long>(model.backoff_max_s * 1000);
-  c.max_reply_bytes = model.max_reply_bytes;
-  c.max_images = model.max_images;
-  c.reply_limits = reply_limits;
-  c.dialect = model.dialect;
-  c.tool_calls = model.tool_calls;
-  c.context_tokens = model.context_tokens;
   return c;
 }
 
-std::shared_ptr<const ChatBackbone> make_chat_backbone(const ModelSettings& model,
+std::shared_ptr<const ChatBackbone> make_chat_backbone(const mllm::ModelSettings& model,
                                                        const json_input::Limits& reply_limits,
                                                        ServerMetrics& metrics) {
-  if (model.base_url.empty()) return nullptr;
+  if (model.client.base_url.empty()) return nullptr;
   auto gate = std::make_shared<ModelGate>(model.max_concurrent, model.max_queue);
   metrics.watch_model_gate(gate);
-  return std::make_shared<ChatBackbone>(model_client_config(model, reply_limits, true), model, std::move(gate),
+  return std::make_shared<ChatBackbone>(model_client_config(model, reply_limits, true), model.max_tokens, std::move(gate),
                                         metrics);
 }
 
 std::unique_ptr<answer::Backbone::Admission> ChatBackbone::admit() const {
   const auto started = ModelGate::Clock::now();
-  const auto deadline = started + std::chrono::milliseconds(client_.config().deadline_ms);
+  const auto deadline = started + client_.deadline();
   try {
     return std::make_unique<GateAdmission>(*gate_, deadline);
   } catch (const Error& e) {  // refused at the gate (429) or timed out in its queue (504): a model call not made
@@ -128,7 +113,7 @@ answer::ModelReply ChatBackbone::complete(const answer::ModelRequest& request) c
 }
 
 answer::ModelReply ChatBackbone::call(const answer::ModelRequest& request) const {
-  auto deadline = ModelGate::Clock::now() + std::chrono::milliseconds(client_.config().deadline_ms);
+  auto deadline = ModelGate::Clock::now() + client_.deadline();
   std::optional<ModelGate::Slot> own_place;
   if (held_place.gate == gate_.get()) {
     if (!held_place.deadline_used) deadline = held_place.deadline;

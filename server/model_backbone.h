@@ -10,25 +10,27 @@
 #include <memory>
 
 #include "answer/answer.h"
-#include "config.h"
+#include "common/json_input.h"
 #include "model/chat_client.h"
+#include "model/model_settings.h"
 #include "metrics.h"
 #include "model_gate.h"
 
 namespace graft::server {
 
-// The chat client's settings from the config's model section. A key variable
-// that is unset or empty (compose's `${KEY:-}`) means no Authorization header
-// (local servers need none); `warn` says so once, at start-up.
-mllm::ClientConfig model_client_config(const ModelSettings& model, const json_input::Limits& reply_limits,
+// The chat client's settings as the model section has them, with the reply
+// limits of limits.model_json. A key variable that is unset or empty
+// (compose's `${KEY:-}`) means no Authorization header (local servers need
+// none); `warn` says so once, at start-up.
+mllm::ClientConfig model_client_config(const mllm::ModelSettings& model, const json_input::Limits& reply_limits,
                                        bool warn);
 
 class ChatBackbone : public answer::Backbone {
  public:
   // Every call is counted in `metrics` by outcome, with its duration.
-  ChatBackbone(mllm::ClientConfig config, const ModelSettings& dialect, std::shared_ptr<ModelGate> gate,
-               ServerMetrics& metrics)
-      : client_(std::move(config)), max_tokens_(dialect.max_tokens), gate_(std::move(gate)), metrics_(metrics) {}
+  // `max_tokens`: the completion tokens each call asks for (model.max_tokens).
+  ChatBackbone(mllm::ClientConfig config, int max_tokens, std::shared_ptr<ModelGate> gate, ServerMetrics& metrics)
+      : client_(std::move(config)), max_tokens_(max_tokens), gate_(std::move(gate)), metrics_(metrics) {}
   answer::ModelReply complete(const answer::ModelRequest& request) const override;
   std::unique_ptr<Admission> admit() const override;
   std::string name() const override { return client_.config().model; }
@@ -45,7 +47,7 @@ class ChatBackbone : public answer::Backbone {
 
 // The configured model server, or none when no base_url is set; its gate's
 // load is what `metrics` reports as model calls in flight and queued.
-std::shared_ptr<const ChatBackbone> make_chat_backbone(const ModelSettings& model,
+std::shared_ptr<const ChatBackbone> make_chat_backbone(const mllm::ModelSettings& model,
                                                        const json_input::Limits& reply_limits,
                                                        ServerMetrics& metrics);
 

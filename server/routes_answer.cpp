@@ -15,7 +15,7 @@ answer::Settings answer_settings(const Config& config) {
   s.ego = config.ego;
   s.bev = config.bev;
   s.budgets = config.answer;
-  s.max_images = config.model.max_images;
+  s.max_images = config.model.client.max_images;
   return s;
 }
 

@@ -81,9 +81,9 @@ OperationHandler handlers::health() {
 }
 
 OperationHandler handlers::ready(const ServerContext& context) {
-  const ModelSettings& model = context.config.model;
+  const mllm::ModelSettings& model = context.config.model;
   std::shared_ptr<ModelReadiness> readiness;
-  if (model.check_ready && !model.base_url.empty()) {
+  if (model.check_ready && !model.client.base_url.empty()) {
     readiness = std::make_shared<ModelReadiness>(
         model_client_config(model, context.config.limits.model_json, false),
         std::chrono::milliseconds(std::max(1L, static_cast<long>(model.check_interval_s * 1000))));
@@ -91,7 +91,7 @@ OperationHandler handlers::ready(const ServerContext& context) {
   return [&context, readiness](const OperationCall&) {
     const auto catalog = context.registry.require_catalog();  // 503 while loading
     const auto store = context.registry.store_status();
-    if (store && !store->up && !context.config.live.ready_while_store_down) {
+    if (store && !store->up && !context.config.scene_store.ready_while_store_down) {
       throw Error(ErrorKind::Unavailable, "the scene store is down: " + store->error);
     }
     nlohmann::json body = {{"status", "ready"},

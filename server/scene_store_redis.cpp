@@ -96,6 +96,28 @@ Reply run_command(redisContext& context, const std::vector<std::string_view>& ar
 
 }  // namespace
 
+SceneStoreSettings read_scene_store_settings(SettingsSection& s) {
+  SceneStoreSettings out;
+  const std::string store = s.text("store");
+  if (store != "local" && store != "redis") s.fail("store", "must be \"local\" or \"redis\", got '" + store + "'");
+  out.shared = store == "redis";
+  const std::string url = s.text_or_empty("redis_url");
+  if (out.shared) {
+    try {
+      out.redis = RedisStoreSettings::from_url(url);
+    } catch (const Error& e) {
+      s.fail("redis_url", e.message());
+    }
+  }
+  out.redis_password_env = s.text_or_empty("redis_password_env");
+  out.require_store = s.flag("require_store");
+  out.ready_while_store_down = s.flag("ready_while_store_down");
+  out.redis.resync_s = s.number("resync_s", 0.1, 3600);
+  out.redis.timeout_s = s.number("store_timeout_s", 0.05, 60);
+  out.redis.reconnect_max_s = s.number("reconnect_max_s", 0.05, 60);
+  return out;
+}
+
 RedisStoreSettings RedisStoreSettings::from_url(const std::string& url) {
   const auto refuse = [&url](const std::string& why) {
     return Error(ErrorKind::BadArgument, "live.redis_url '" + url + "': " + why);

@@ -26,6 +26,8 @@
 #include <thread>
 #include <vector>
 
+#include "settings_section.h"
+
 struct redisContext;
 
 namespace graft::server {
@@ -44,6 +46,19 @@ struct RedisStoreSettings {
   // (BadArgument) for another scheme, a password in the URL or a bad part.
   static RedisStoreSettings from_url(const std::string& url);
 };
+
+// The scene store's part of the config's "live" section: where the API's
+// scenes live, and what /ready says of the store.
+struct SceneStoreSettings {
+  bool shared = false;             // live.store "redis" (every replica's), else "local" (this process's)
+  RedisStoreSettings redis;        // live.redis_url and the timeouts; used when shared
+  std::string redis_password_env;  // the variable the password is read from at start ("" = none)
+  bool require_store = false;          // /ready waits for the store's first read
+  bool ready_while_store_down = true;  // false: /ready is 503 while the store is down
+};
+
+// Reads the scene store's keys of `live` (the uploads and the allocator read the others).
+SceneStoreSettings read_scene_store_settings(SettingsSection& live);
 
 class RedisSceneStore {
  public:

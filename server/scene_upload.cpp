@@ -1,6 +1,9 @@
 #include "scene_upload.h"
 
+#include <unistd.h>
+
 #include <cerrno>
+#include <optional>
 #include <random>
 #include <set>
 
@@ -9,6 +12,37 @@
 #include "scene/tar_archive.h"
 
 namespace graft::server {
+
+namespace {
+
+// Why uploads could not be stored in `dir` (nothing when they can).
+std::optional<std::string> data_dir_problem(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::path existing = dir;
+  while (!existing.empty() && !std::filesystem::exists(existing, ec)) existing = existing.parent_path();
+  if (existing.empty()) existing = ".";
+  if (!std::filesystem::is_directory(existing, ec)) {
+    return existing == dir ? std::string("'") + dir.string() + "' is not a folder"
+                           : "'" + dir.string() + "' lies under '" + existing.string() + "', which is not a folder";
+  }
+  if (::access(existing.c_str(), W_OK | X_OK) != 0)
+    return "'" + existing.string() + "' is not a folder the server may write in";
+  return std::nullopt;
+}
+
+}  // namespace
+
+UploadSettings read_upload_settings(SettingsSection& s, const std::filesystem::path& config_folder) {
+  UploadSettings u;
+  u.data_dir = config_relative(s.text_or_empty("data_dir"), config_folder);
+  if (u.data_dir.empty()) {
+    u.data_dir = std::filesystem::temp_directory_path() / "graft-scenes";
+  } else if (const auto problem = data_dir_problem(u.data_dir)) {
+    s.fail("data_dir", *problem);
+  }
+  u.max_scene_bytes = static_cast<std::uintmax_t>(s.integer("max_scene_bytes", 1024, 1LL << 50));
+  return u;
+}
 
 namespace fs = std::filesystem;
 

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "scene/scene.h"
+#include "settings_section.h"
 
 namespace graft::server {
 
@@ -36,14 +37,21 @@ class SceneFolder {
   std::filesystem::path path_;
 };
 
+// The uploads' part of the config's "live" section (data_dir, max_scene_bytes),
+// and what the server adds to it at start (the loader's options, the ego gate).
 struct UploadSettings {
-  std::filesystem::path data_dir;
+  std::filesystem::path data_dir;      // live.data_dir; "" there: graft-scenes in the system's temporary directory
   std::uintmax_t max_scene_bytes = 0;  // a scene's files together (live.max_scene_bytes)
   scene::StoreOptions store;           // the loader's options: vocabulary, limits, completion
   // A scene's visible-frame sets extended to the frames appended from
   // `first_new` on (the ego module's extend_visible_frames); may be empty.
   std::function<SharedVector<scene::VisibleFrames>(const scene::Scene&, std::size_t first_new)> extend_scene;
 };
+
+// Reads the uploads' keys of `live` (the scene store and the allocator read
+// the others). A relative data_dir is taken from `config_folder`, and it must
+// be a folder the server may write in, or be creatable in one.
+UploadSettings read_upload_settings(SettingsSection& live, const std::filesystem::path& config_folder);
 
 struct StagedScene {
   scene::Scene scene;  // indexed, completed, id set to the path's id; version not set

@@ -88,11 +88,10 @@ Failure judge_status(const detail::HttpResult& r, const std::string& endpoint) {
 // A server's Retry-After wins when it sent one, whatever its size: the caller
 // gives up at once when it does not fit in the deadline (retrying sooner than
 // asked only earns another 429). Otherwise exponential backoff with equal
-// jitter, capped at backoff_max_ms, so many workers retrying at once spread out.
-long backoff_ms(const ClientConfig& config, int attempt, const std::optional<long>& retry_after_ms) {
+// jitter, capped at backoff_max_s, so many workers retrying at once spread out.
+long backoff_ms(long base_ms, long cap, int attempt, const std::optional<long>& retry_after_ms) {
   if (retry_after_ms) return std::clamp(*retry_after_ms, 0L, detail::kMaxRetryAfterMs);
-  const long cap = config.backoff_max_ms;
-  long full = std::min(cap, config.backoff_base_ms);
+  long full = std::min(cap, base_ms);
   for (int doubling = 1; doubling < attempt && full < cap; ++doubling) full = full > cap / 2 ? cap : 2 * full;
   thread_local std::mt19937 rng{std::random_device{}()};
   return full / 2 + std::uniform_int_distribution<long>(0, full - full / 2)(rng);
@@ -107,12 +106,18 @@ ChatClient::ChatClient(ClientConfig config)
   require(url.rfind("http://", 0) == 0 || url.rfind("https://", 0) == 0, "base_url",
           "must start with http:// or https://, got '" + url + "'");
   require(!config_.model.empty(), "model", "must not be empty");
-  require(config_.connect_timeout_ms > 0, "connect_timeout_ms", "must be positive");
-  require(config_.request_timeout_ms > 0, "request_timeout_ms", "must be positive");
-  require(config_.deadline_ms > 0, "deadline_ms", "must be positive");
-  require(config_.max_retries >= 0, "max_retries", "must not be negative");
-  require(config_.backoff_base_ms >= 0, "backoff_base_ms", "must not be negative");
-  require(config_.backoff_max_ms >= 0, "backoff_max_ms", "must not be negative");
+  require(config_.connect_timeout_s > 0, "connect_timeout_s", "must be positive");
+  require(config_.attempt_timeout_s > 0, "attempt_timeout_s", "must be positive");
+  require(config_.timeout_s > 0, "timeout_s", "must be positive");
+  require(config_.retries >= 0, "retries", "must not be negative");
+  require(config_.backoff_base_s >= 0, "backoff_base_s", "must not be negative");
+  require(config_.backoff_max_s >= 0, "backoff_max_s", "must not be negative");
+  deadline_ms_ = static_cast<long>(config_.timeout_s * 1000);
+  // Shorter attempts than the deadline leave room for the retry after a timeout.
+  attempt_ms_ = std::max(1L, static_cast<long>(config_.attempt_timeout_s * 1000));
+  connect_ms_ = std::max(1L, static_cast<long>(config_.connect_timeout_s * 1000));
+  backoff_base_ms_ = static_cast<long>(config_.backoff_base_s * 1000);
+  backoff_max_ms_ = static_cast<long>(config_.backoff_max_s * 1000);
   require(config_.max_images >= 0, "max_images", "must not be negative");
   require(config_.max_reply_bytes > 0, "max_reply_bytes", "must be positive");
   require(config_.context_tokens >= 0, "context_tokens", "must not be negative");
@@ -214,7 +219,7 @@ std::vector<std::string> ChatClient::list_models(long timeout_ms) const {
   const std::string url = base_url_ + "/models";
   detail::PostOptions options;
   options.total_timeout_ms = std::max(1L, timeout_ms);
-  options.connect_timeout_ms = std::min(config_.connect_timeout_ms, options.total_timeout_ms);
+  options.connect_timeout_ms = std::min(connect_ms_, options.total_timeout_ms);
   options.max_reply_bytes = config_.max_reply_bytes;
   const detail::HttpResult result = detail::http_get(pool_.get(), url, headers(), options);
   if (result.transport != detail::Transport::Ok) {
@@ -251,7 +256,7 @@ ChatReply ChatClient::complete(const ChatRequest& request) const {
   if (!request.request_id.empty() && visible) headers.push_back("X-Request-Id: " + request.request_id);
 
   const auto start = Clock::now();
-  const long deadline_ms = std::max(1L, std::min(config_.deadline_ms, request.deadline_ms.value_or(config_.deadline_ms)));
+  const long deadline_ms = std::max(1L, std::min(deadline_ms_, request.deadline_ms.value_or(deadline_ms_)));
   const auto deadline = start + std::chrono::milliseconds(deadline_ms);
   std::optional<Failure> last;
   std::vector<long> waits;
@@ -262,8 +267,8 @@ ChatReply ChatClient::complete(const ChatRequest& request) const {
     // At least 1 ms: libcurl reads a timeout of 0 as "wait forever".
     const long remaining = std::max(1L, ms_until(deadline));
     detail::PostOptions options;
-    options.total_timeout_ms = std::min(config_.request_timeout_ms, remaining);
-    options.connect_timeout_ms = std::min(config_.connect_timeout_ms, options.total_timeout_ms);
+    options.total_timeout_ms = std::min(attempt_ms_, remaining);
+    options.connect_timeout_ms = std::min(connect_ms_, options.total_timeout_ms);
     options.max_reply_bytes = config_.max_reply_bytes;
     const detail::HttpResult result = detail::http_post_json(pool_.get(), endpoint_, body, headers, options);
 
@@ -291,9 +296,9 @@ ChatReply ChatClient::complete(const ChatRequest& request) const {
       continue;
     }
     const bool refused = result.transport == detail::Transport::Refused;
-    if (!last->retryable || (!refused && retries >= config_.max_retries)) break;
+    if (!last->retryable || (!refused && retries >= config_.retries)) break;
     if (!refused) ++retries;
-    const long wait = backoff_ms(config_, refused ? std::min(attempt, 16) : retries, last->retry_after_ms);
+    const long wait = backoff_ms(backoff_base_ms_, backoff_max_ms_, refused ? std::min(attempt, 16) : retries, last->retry_after_ms);
     if (wait >= ms_until(deadline)) {  // sleeping would overrun the deadline: give up now
       if (last->retry_after_ms) {
         last->message += "; its Retry-After of " + std::to_string(*last->retry_after_ms) +

@@ -9,10 +9,11 @@
 // limit with nothing to read -> Upstream naming model.max_tokens, a request
 // that breaks our limits -> BadArgument (400) before anything is sent. A
 // refused connection (a server restarting) is retried until the deadline. A
-// call never takes longer than ClientConfig::deadline_ms, retries included.
+// call never takes longer than ClientConfig::timeout_s, retries included.
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -34,12 +35,14 @@ struct ClientConfig {
   // NAME of the environment variable holding the API key (the key itself is
   // never stored in config files or written to logs). Empty: no Authorization.
   std::string api_key_env;
-  long connect_timeout_ms = 2000;
-  long request_timeout_ms = 30000;  // one HTTP attempt (shorter than the deadline, so a retry fits)
-  long deadline_ms = 60000;         // the whole call, retries and backoff included
-  int max_retries = 2;              // extra attempts after 429, 5xx, timeouts, drops
-  long backoff_base_ms = 250;       // doubled per retry
-  long backoff_max_ms = 4000;       // cap for our own backoff (a server's Retry-After is honoured as sent)
+  // In seconds, as the config's model section states them; the client
+  // counts in whole milliseconds (attempts and connects at least 1).
+  double connect_timeout_s = 2;
+  double attempt_timeout_s = 30;  // one HTTP attempt (shorter than the call, so a retry fits)
+  double timeout_s = 60;          // the whole call, retries and backoff included
+  int retries = 2;                // extra attempts after 429, 5xx, timeouts, drops
+  double backoff_base_s = 0.25;   // doubled per retry
+  double backoff_max_s = 4;       // cap for our own backoff (a server's Retry-After is honoured as sent)
   int max_images = 8;               // image parts allowed in one request
   size_t max_reply_bytes = 16u << 20;
   json_input::Limits reply_limits;  // what a reply's JSON may hold (depth, sizes)
@@ -76,7 +79,7 @@ struct ChatRequest {
   nlohmann::json tool_choice;     // null, "auto", "none", "required" or {"type":"function",...}
   std::optional<double> temperature;
   std::optional<int> max_tokens;
-  // This call's own deadline, when shorter than ClientConfig::deadline_ms
+  // This call's own deadline, when shorter than ClientConfig::timeout_s
   // (e.g. what is left after waiting for a place to call).
   std::optional<long> deadline_ms;
   // Sent as X-Request-Id when not empty, so the model server's log can be
@@ -131,6 +134,8 @@ class ChatClient {
   std::vector<std::string> list_models(long timeout_ms) const;
 
   const ClientConfig& config() const { return config_; }
+  // The whole call's time (timeout_s).
+  std::chrono::milliseconds deadline() const { return std::chrono::milliseconds(deadline_ms_); }
   const std::string& endpoint() const { return endpoint_; }
   const Dialect& dialect() const { return *dialect_; }
 
@@ -140,6 +145,11 @@ class ChatClient {
   ChatReply read_reply(const std::string& body, const ChatRequest& request, bool tools_by_prompt) const;
 
   ClientConfig config_;
+  long deadline_ms_ = 0;      // timeout_s
+  long attempt_ms_ = 0;       // attempt_timeout_s
+  long connect_ms_ = 0;       // connect_timeout_s
+  long backoff_base_ms_ = 0;  // backoff_base_s
+  long backoff_max_ms_ = 0;   // backoff_max_s
   const Dialect* dialect_;
   std::unique_ptr<detail::ConnectionPool> pool_;  // null without reuse_connections
   mutable std::atomic<bool> tools_refused_{false};

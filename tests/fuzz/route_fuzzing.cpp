@@ -25,11 +25,11 @@ struct Server {
 
   Server() {
     config = load_config(GRAFT_DEFAULT_CONFIG);
-    config.model.base_url.clear();  // backbone "mllm" and routing "model" become 400s
+    config.model.client.base_url.clear();  // backbone "mllm" and routing "model" become 400s
     config.scenes = {GRAFT_SAMPLE_DIR};
     UploadSettings uploads;
     uploads.data_dir = std::filesystem::temp_directory_path() / "graft-fuzz-scenes";
-    uploads.max_scene_bytes = config.live.max_scene_bytes;
+    uploads.max_scene_bytes = config.uploads.max_scene_bytes;
     uploads.store.vocabulary = std::make_shared<scene::ClassVocabulary>(config.synonyms);
     uploads.store.complete_scene = [params = config.ego](const scene::Scene& s) { return ego::compute_visible_frames(s, params); };
     registry = std::make_unique<SceneRegistry>(uploads);

@@ -88,12 +88,12 @@ class ChatClientTest : public mock_model::MockSuite<ChatClientTest> {
     ClientConfig c;
     c.base_url = mock_->base_url();
     c.model = "test-vlm";
-    c.connect_timeout_ms = 1000;
-    c.request_timeout_ms = 5000;
-    c.deadline_ms = 10000;
-    c.max_retries = 2;
-    c.backoff_base_ms = 10;
-    c.backoff_max_ms = 200;
+    c.connect_timeout_s = 1;
+    c.attempt_timeout_s = 5;
+    c.timeout_s = 10;
+    c.retries = 2;
+    c.backoff_base_s = 0.01;
+    c.backoff_max_s = 0.2;
     return c;
   }
 
@@ -302,8 +302,8 @@ TEST_F(ChatClientTest, RejectedApiKeyIsAnUpstreamErrorNotRetried) {
 TEST_F(ChatClientTest, DelayBeyondTheTimeoutIs504WithinTheDeadline) {
   mock_->script(json::array({{{"fault", "delay"}, {"ms", 20000}, {"text", "late"}}}));
   ClientConfig c = config();
-  c.request_timeout_ms = 400;
-  c.deadline_ms = 400;
+  c.attempt_timeout_s = 0.4;
+  c.timeout_s = 0.4;
   const Error e = expect_error([&] { ChatClient(c).complete(question("Slow?")); });
   EXPECT_EQ(e.kind(), ErrorKind::UpstreamTimeout);
   EXPECT_EQ(e.kind(), graft::ErrorKind::UpstreamTimeout);
@@ -315,9 +315,9 @@ TEST_F(ChatClientTest, DelayBeyondTheTimeoutIs504WithinTheDeadline) {
 TEST_F(ChatClientTest, TimeoutsAreRetriedButNeverPastTheDeadline) {
   mock_->set_default({{"fault", "delay"}, {"ms", 20000}, {"text", "late"}});
   ClientConfig c = config();
-  c.request_timeout_ms = 300;
-  c.deadline_ms = 1000;
-  c.max_retries = 50;
+  c.attempt_timeout_s = 0.3;
+  c.timeout_s = 1;
+  c.retries = 50;
   const Error e = expect_error([&] { ChatClient(c).complete(question("Slow?")); });
   EXPECT_EQ(e.kind(), ErrorKind::UpstreamTimeout);
   const int attempts = e.details()["attempts"].get<int>();
@@ -355,8 +355,8 @@ TEST_F(ChatClientTest, RetryAfterIsHonouredAsSent) {
                              {{"fault", "status"}, {"status", 503}, {"retry_after", 3600}},
                              {{"text", "B"}}}));
   ClientConfig c = config();
-  c.backoff_base_ms = 1;
-  c.backoff_max_ms = 50;
+  c.backoff_base_s = 0.001;
+  c.backoff_max_s = 0.05;
   const ChatReply honoured = ChatClient(c).complete(question("Which?"));
   EXPECT_EQ(honoured.text, "A");
   // Waited the second the server asked for, not the 1 ms backoff nor the 50 ms cap.
@@ -388,7 +388,7 @@ TEST_F(ChatClientTest, ServerErrorsExhaustTheRetries) {
   EXPECT_LE(waits[0], 10);
   EXPECT_GE(waits[1], 10);
   EXPECT_LE(waits[1], 20);
-  EXPECT_EQ(mock_->chat_requests().size(), 3u);  // 1 + max_retries
+  EXPECT_EQ(mock_->chat_requests().size(), 3u);  // 1 + retries
 }
 
 TEST_F(ChatClientTest, ClientErrorsInBothShapesSurfaceTheirMessageWithoutRetry) {
@@ -451,7 +451,7 @@ TEST_F(ChatClientTest, DroppedConnectionIsRetried) {
 TEST_F(ChatClientTest, ConnectionDroppedEveryTimeIs502) {
   mock_->set_default({{"fault", "drop"}});
   ClientConfig c = config();
-  c.max_retries = 1;
+  c.retries = 1;
   const Error e = expect_error([&] { ChatClient(c).complete(question("Which?")); });
   EXPECT_EQ(e.kind(), ErrorKind::Upstream);
   EXPECT_NE(std::string(e.what()).find("closed the connection"), std::string::npos) << e.what();
@@ -462,15 +462,15 @@ TEST_F(ChatClientTest, ARefusedConnectionIsRetriedUntilTheDeadlineThen502NamingI
   const graft::testing::ClosedPort refused;  // held for the whole test
   ClientConfig c = config();
   c.base_url = "http://127.0.0.1:" + std::to_string(refused.port()) + "/v1";
-  c.deadline_ms = 300;
-  c.max_retries = 0;  // a refused connection is bounded by the deadline, not the retry count
+  c.timeout_s = 0.3;
+  c.retries = 0;  // a refused connection is bounded by the deadline, not the retry count
   const Error e = expect_error([&] { ChatClient(c).complete(question("Anyone?")); });
   EXPECT_EQ(e.kind(), ErrorKind::Upstream);
   EXPECT_EQ(e.kind(), graft::ErrorKind::Upstream);
   EXPECT_NE(std::string(e.what()).find(c.base_url + "/chat/completions"), std::string::npos) << e.what();
   EXPECT_NE(std::string(e.what()).find("connection refused"), std::string::npos) << e.what();
   EXPECT_GT(e.details()["attempts"].get<int>(), 1);
-  for (const long wait : backoff_of(e)) EXPECT_LE(wait, c.backoff_max_ms);
+  for (const long wait : backoff_of(e)) EXPECT_LE(wait, static_cast<long>(c.backoff_max_s * 1000));
 }
 
 TEST_F(ChatClientTest, AServerThatStartsListeningWithinTheDeadlineAnswers) {
@@ -482,7 +482,7 @@ TEST_F(ChatClientTest, AServerThatStartsListeningWithinTheDeadlineAnswers) {
   }
   ClientConfig c = config();
   c.base_url = "http://127.0.0.1:" + std::to_string(port) + "/v1";
-  c.max_retries = 0;
+  c.retries = 0;
   std::unique_ptr<mock_model::MockProcess> restarted;
   std::thread restart([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(400));
@@ -548,11 +548,11 @@ TEST(ChatClientConfig, BadSettingsNameTheField) {
   EXPECT_NE(std::string(e.what()).find("mllm.model"), std::string::npos);
 
   c.model = "m";
-  c.deadline_ms = 0;
+  c.timeout_s = 0;
   e = expect_error([&] { ChatClient client(c); });
-  EXPECT_NE(std::string(e.what()).find("mllm.deadline_ms"), std::string::npos);
+  EXPECT_NE(std::string(e.what()).find("mllm.timeout_s"), std::string::npos);
 
-  c.deadline_ms = 1000;
+  c.timeout_s = 1;
   EXPECT_EQ(ChatClient(c).endpoint(), "http://127.0.0.1:8000/v1/chat/completions");
 }
 

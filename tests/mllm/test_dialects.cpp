@@ -38,12 +38,12 @@ class DialectTest : public mock_model::MockSuite<DialectTest> {
     ClientConfig c;
     c.base_url = mock_->base_url();
     c.model = "served-vlm";
-    c.connect_timeout_ms = 1000;
-    c.request_timeout_ms = 5000;
-    c.deadline_ms = 8000;
-    c.max_retries = 2;
-    c.backoff_base_ms = 1;
-    c.backoff_max_ms = 20;  // our own backoff is tiny: any longer wait came from the server
+    c.connect_timeout_s = 1;
+    c.attempt_timeout_s = 5;
+    c.timeout_s = 8;
+    c.retries = 2;
+    c.backoff_base_s = 0.001;
+    c.backoff_max_s = 0.02;  // our own backoff is tiny: any longer wait came from the server
     return c;
   }
   static Error error_of_request(const ClientConfig& c, const ChatRequest& request) {
@@ -91,7 +91,7 @@ TEST_F(DialectTest, ARetryAfterBeyondTheDeadlineEndsTheCallAtOnceAndIsReported) 
 
 TEST_F(DialectTest, AnAttemptThatTimesOutLeavesRoomForTheRetry) {
   ClientConfig c = config();
-  c.request_timeout_ms = 400;  // per attempt, of a 8 s call
+  c.attempt_timeout_s = 0.4;  // per attempt, of a 8 s call
   mock_->script(json::array({{{"fault", "delay"}, {"ms", 3000}, {"text", "late"}}, {{"text", "D"}}}));
   const auto reply = ChatClient(c).complete(question());
   EXPECT_EQ(reply.text, "D");

@@ -26,12 +26,12 @@ class RetryAfterTest : public mock_model::MockSuite<RetryAfterTest> {
     ClientConfig c;
     c.base_url = mock_->base_url();
     c.model = "test-vlm";
-    c.connect_timeout_ms = 1000;
-    c.request_timeout_ms = 5000;
-    c.deadline_ms = 3000;
-    c.max_retries = 5;
-    c.backoff_base_ms = 1;
-    c.backoff_max_ms = backoff_max_ms;
+    c.connect_timeout_s = 1;
+    c.attempt_timeout_s = 5;
+    c.timeout_s = 3;
+    c.retries = 5;
+    c.backoff_base_s = 0.001;
+    c.backoff_max_s = backoff_max_ms / 1000.0;
     return c;
   }
 

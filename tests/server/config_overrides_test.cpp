@@ -39,9 +39,9 @@ TEST(ConfigOverrides, EnvironmentAndFlagsSetTypedValues) {
                                 {"GRAFT__MODEL__BASE_URL=http://vllm:8000/v1",
                                  "GRAFT__SERVER__PORT=9090", "GRAFT__SCENES=[\"/scenes\"]",
                                  "GRAFT_MODEL_API_KEY=not-a-setting", "PATH=/bin"});
-  EXPECT_EQ(c.model.base_url, "http://vllm:8000/v1");
+  EXPECT_EQ(c.model.client.base_url, "http://vllm:8000/v1");
   EXPECT_EQ(c.connection.port, 9090);
-  EXPECT_DOUBLE_EQ(c.model.timeout_s, 12.5);
+  EXPECT_DOUBLE_EQ(c.model.client.timeout_s, 12.5);
   EXPECT_FALSE(c.connection.access_log);
   ASSERT_EQ(c.scenes.size(), 1u);
   EXPECT_EQ(c.scenes[0], "/scenes");

@@ -51,11 +51,11 @@ TEST(Config, ProjectConfigHasThePaperDefaults) {
   EXPECT_EQ(c.bev.limits.max_height, 2048);
   EXPECT_EQ(c.answer.max_k, 32);
   EXPECT_EQ(c.answer.video_frames, 8);
-  EXPECT_EQ(c.model.connect_timeout_s, 2);
-  EXPECT_EQ(c.model.max_reply_bytes, 16u << 20);
-  EXPECT_EQ(c.model.api_key_env, "GRAFT_MODEL_API_KEY");
-  EXPECT_EQ(c.model.dialect, "openai");
-  EXPECT_EQ(c.model.context_tokens, 0);
+  EXPECT_EQ(c.model.client.connect_timeout_s, 2);
+  EXPECT_EQ(c.model.client.max_reply_bytes, 16u << 20);
+  EXPECT_EQ(c.model.client.api_key_env, "GRAFT_MODEL_API_KEY");
+  EXPECT_EQ(c.model.client.dialect, "openai");
+  EXPECT_EQ(c.model.client.context_tokens, 0);
 }
 
 // The served vocabulary must match the one the tools are tested with.
