@@ -3,8 +3,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "common/error.h"
 #include "allocator.h"
+#include "common/error.h"
 #include "config_overrides.h"
 #include "wire/wire.h"
 
@@ -80,12 +80,8 @@ Config parse_config(const json& document, const fs::path& file) {
     config.connection = read_connection_settings(server);
     config.front_door = read_front_door_settings(server, file.parent_path());
     server.finish();
-    for (const fs::path& p : root.paths("scenes")) {
-      config.scenes.push_back(p.is_relative() ? file.parent_path() / p : p);
-    }
-    config.scenes_root = root.text_or_empty("scenes_root");
-    if (!config.scenes_root.empty() && config.scenes_root.is_relative())
-      config.scenes_root = file.parent_path() / config.scenes_root;
+    for (const fs::path& p : root.paths("scenes")) config.scenes.push_back(config_relative(p, file.parent_path()));
+    config.scenes_root = config_relative(root.text_or_empty("scenes_root"), file.parent_path());
     config.synonyms = root.string_map("synonyms");
     config.ego = read_ego(root.object("ego"));
     config.bev = wire::read_bev_settings(root.module_section("bev"));
