@@ -61,11 +61,8 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  limit_malloc_arenas(config.live.malloc_arena_max);
-  UploadSettings uploads;
-  uploads.data_dir = config.live.data_dir.empty() ? std::filesystem::temp_directory_path() / "graft-scenes"
-                                                  : config.live.data_dir;
-  uploads.max_scene_bytes = config.live.max_scene_bytes;
+  limit_malloc_arenas(config.malloc_arena_max);
+  UploadSettings uploads = config.uploads;
   uploads.store.vocabulary = std::make_shared<scene::ClassVocabulary>(config.synonyms);
   uploads.store.json_limits = config.limits.scene_json;
   uploads.store.scenes_root = config.scenes_root;  // configured manifests; every upload gets its own
@@ -77,16 +74,14 @@ int main(int argc, char** argv) {
     return ego::extend_visible_frames(scene, first_new, params);
   };
   SceneRegistry registry(uploads);
-  if (config.live.store == "redis") {
-    RedisStoreSettings store = RedisStoreSettings::from_url(config.live.redis_url);  // checked with the config
-    const char* password = config.live.redis_password_env.empty() ? nullptr : std::getenv(config.live.redis_password_env.c_str());
+  if (config.scene_store.shared) {
+    RedisStoreSettings store = config.scene_store.redis;
+    const std::string& password_env = config.scene_store.redis_password_env;
+    const char* password = password_env.empty() ? nullptr : std::getenv(password_env.c_str());
     if (password) store.password = password;
-    store.timeout_s = config.live.store_timeout_s;
-    store.resync_s = config.live.resync_s;
-    store.reconnect_max_s = config.live.reconnect_max_s;
     std::fprintf(stderr, "graft-server: live scenes are shared through Redis at %s:%d/%d\n", store.host.c_str(),
                  store.port, store.db);
-    registry.use_store(std::make_unique<RedisSceneStore>(std::move(store)), config.live.require_store);
+    registry.use_store(std::make_unique<RedisSceneStore>(std::move(store)), config.scene_store.require_store);
   }
   ServerMetrics metrics;
   const ServerContext context{config, registry, metrics};
@@ -95,9 +90,9 @@ int main(int argc, char** argv) {
   metrics.set_routes(router.patterns());
   std::unique_ptr<FrontDoor> front_door;
   try {
-    ApiKeys keys = ApiKeys::load(config.http.api_keys_env, config.http.api_keys_file);
-    ApiKeys admin_keys = ApiKeys::load(config.http.admin_keys_env, config.http.admin_keys_file);
-    const std::string exposure = check_exposure(config.http, keys);
+    ApiKeys keys = ApiKeys::load(config.front_door.api_keys_env, config.front_door.api_keys_file);
+    ApiKeys admin_keys = ApiKeys::load(config.front_door.admin_keys_env, config.front_door.admin_keys_file);
+    const std::string exposure = check_exposure(config.front_door, config.connection.host, keys);
     std::fprintf(stderr, "graft-server: %s\n", exposure.c_str());
     std::fprintf(stderr, "graft-server: %s\n",
                  admin_keys.empty() ? "no admin keys: scene writes and reload are refused (403)"
@@ -105,13 +100,13 @@ int main(int argc, char** argv) {
                                        " admin key(s) loaded: scenes may be written, stored under " +
                                        uploads.data_dir.string())
                                           .c_str());
-    front_door = std::make_unique<FrontDoor>(config.http, std::move(keys), std::move(admin_keys), router, metrics);
+    front_door = std::make_unique<FrontDoor>(config.front_door, config.connection, std::move(keys), std::move(admin_keys), router, metrics);
   } catch (const Error& e) {
     std::fprintf(stderr, "graft-server: %s\n", e.what());
     return 2;
   }
   raise_open_file_limit();  // each connection is a descriptor
-  HttpServer http(config.http, worker_pool_size(config), *front_door, metrics);
+  HttpServer http(config.connection, worker_pool_size(config), *front_door, metrics);
 
   int port = 0;
   try {
@@ -120,7 +115,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "graft-server: %s\n", e.what());
     return 1;
   }
-  std::printf("graft-server listening on http://%s:%d\n", config.http.host.c_str(), port);
+  std::printf("graft-server listening on http://%s:%d\n", config.connection.host.c_str(), port);
   std::fflush(stdout);
 
   registry.start_loading(config.scenes);
