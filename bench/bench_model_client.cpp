@@ -11,8 +11,8 @@
 
 namespace {
 
-using graft::mllm::ChatClient;
-using graft::mllm::ClientConfig;
+using graft::model::ChatClient;
+using graft::model::ClientConfig;
 
 mock_model::MockProcess& mock() {
   static mock_model::MockProcess process({"--model", "bench-vlm"});
@@ -25,8 +25,8 @@ void BM_ChatCall(benchmark::State& state) {
   config.model = "bench-vlm";
   config.reuse_connections = state.range(0) != 0;
   const ChatClient client(config);
-  graft::mllm::ChatRequest request;
-  request.user = {graft::mllm::ContentPart::text("How many chairs are in this room?")};
+  graft::model::ChatRequest request;
+  request.user = {graft::model::ContentPart::text("How many chairs are in this room?")};
   request.max_tokens = 16;
   for (auto _ : state) benchmark::DoNotOptimize(client.complete(request));
   mock().reset();  // the mock records every request; keep its list short

@@ -88,8 +88,8 @@ Config parse_config(const json& document, const fs::path& file) {
     config.answer = wire::read_budgets(root.module_section("answer"));
     read_live(root.object("live"), file.parent_path(), config);
     SettingsSection model = root.object("model");
-    config.model = mllm::read_model_settings(model);
-    const mllm::ClientConfig& client = config.model.client;
+    config.model = model::read_model_settings(model);
+    const model::ClientConfig& client = config.model.client;
     if (client.attempt_timeout_s > client.timeout_s)
       model.fail("attempt_timeout_s", "must be at most model.timeout_s (" + json(client.timeout_s).dump() +
                                           "): one attempt cannot outlast the call it is part of");

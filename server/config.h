@@ -52,7 +52,7 @@ struct Config {
   UploadSettings uploads;
   SceneStoreSettings scene_store;
   int malloc_arena_max = 0;  // allocator.h; 0 = the C library's default
-  mllm::ModelSettings model;  // "model": the OpenAI-compatible backbone
+  model::ModelSettings model;  // "model": the OpenAI-compatible backbone
   InputLimits limits;
   // The document the settings were read from, overrides applied (--print-config).
   nlohmann::json effective;

@@ -9,15 +9,15 @@
 namespace graft::server {
 namespace {
 
-std::vector<mllm::ContentPart> parts_of(const answer::ModelMessage& message) {
-  std::vector<mllm::ContentPart> parts;
-  if (!message.text.empty()) parts.push_back(mllm::ContentPart::text(message.text));
-  for (const auto& image : message.images) parts.push_back(mllm::ContentPart::image(image.bytes, image.mime));
+std::vector<model::ContentPart> parts_of(const answer::ModelMessage& message) {
+  std::vector<model::ContentPart> parts;
+  if (!message.text.empty()) parts.push_back(model::ContentPart::text(message.text));
+  for (const auto& image : message.images) parts.push_back(model::ContentPart::image(image.bytes, image.mime));
   return parts;
 }
 
-std::vector<mllm::ToolCall> calls_of(const answer::ModelMessage& message) {
-  std::vector<mllm::ToolCall> calls;
+std::vector<model::ToolCall> calls_of(const answer::ModelMessage& message) {
+  std::vector<model::ToolCall> calls;
   // The arguments were serialized from what the model sent (below), so they parse.
   for (const auto& c : message.tool_calls) calls.push_back({c.id, c.name, nlohmann::json::parse(c.arguments)});
   return calls;
@@ -59,9 +59,9 @@ ServerMetrics::ModelOutcome outcome_of(const Error& e) {
 
 }  // namespace
 
-mllm::ClientConfig model_client_config(const mllm::ModelSettings& model, const json_input::Limits& reply_limits,
+model::ClientConfig model_client_config(const model::ModelSettings& model, const json_input::Limits& reply_limits,
                                        bool warn) {
-  mllm::ClientConfig c = model.client;
+  model::ClientConfig c = model.client;
   c.reply_limits = reply_limits;
   const char* key = c.api_key_env.empty() ? nullptr : std::getenv(c.api_key_env.c_str());
   if (!c.api_key_env.empty() && (key == nullptr || *key == '\0')) {
@@ -74,7 +74,7 @@ mllm::ClientConfig model_client_config(const mllm::ModelSettings& model, const j
   return c;
 }
 
-std::shared_ptr<const ChatBackbone> make_chat_backbone(const mllm::ModelSettings& model,
+std::shared_ptr<const ChatBackbone> make_chat_backbone(const model::ModelSettings& model,
                                                        const json_input::Limits& reply_limits,
                                                        ServerMetrics& metrics) {
   if (model.client.base_url.empty()) return nullptr;
@@ -121,7 +121,7 @@ answer::ModelReply ChatBackbone::call(const answer::ModelRequest& request) const
   } else {
     own_place.emplace(gate_->enter(deadline));
   }
-  mllm::ChatRequest chat;
+  model::ChatRequest chat;
   chat.deadline_ms = std::chrono::ceil<std::chrono::milliseconds>(deadline - ModelGate::Clock::now()).count();
   chat.temperature = 0.0;  // answers should be reproducible (dialects whose models refuse it send none)
   chat.max_tokens = max_tokens_;  // servers default to unbounded: a rambling reply would burn the deadline
@@ -142,14 +142,14 @@ answer::ModelReply ChatBackbone::call(const answer::ModelRequest& request) const
     } else if (i == last_user) {
       chat.user = parts_of(m);
     } else if (m.role == "user") {
-      chat.history.push_back(mllm::user_message(parts_of(m)));
+      chat.history.push_back(model::user_message(parts_of(m)));
     } else if (m.role == "assistant") {
-      chat.history.push_back(mllm::assistant_tool_calls_message(calls_of(m), m.text));
+      chat.history.push_back(model::assistant_tool_calls_message(calls_of(m), m.text));
     } else if (m.role == "tool") {
-      chat.history.push_back(mllm::tool_result_message(m.tool_call_id, m.text));
+      chat.history.push_back(model::tool_result_message(m.tool_call_id, m.text));
     }
   }
-  const mllm::ChatReply reply = client_.complete(chat);
+  const model::ChatReply reply = client_.complete(chat);
   answer::ModelReply out;
   out.text = reply.text;
   for (const auto& c : reply.tool_calls) out.tool_calls.push_back({c.id, c.name, c.arguments.dump()});

@@ -22,24 +22,24 @@ namespace graft::server {
 // limits of limits.model_json. A key variable that is unset or empty
 // (compose's `${KEY:-}`) means no Authorization header (local servers need
 // none); `warn` says so once, at start-up.
-mllm::ClientConfig model_client_config(const mllm::ModelSettings& model, const json_input::Limits& reply_limits,
+model::ClientConfig model_client_config(const model::ModelSettings& model, const json_input::Limits& reply_limits,
                                        bool warn);
 
 class ChatBackbone : public answer::Backbone {
  public:
   // Every call is counted in `metrics` by outcome, with its duration.
   // `max_tokens`: the completion tokens each call asks for (model.max_tokens).
-  ChatBackbone(mllm::ClientConfig config, int max_tokens, std::shared_ptr<ModelGate> gate, ServerMetrics& metrics)
+  ChatBackbone(model::ClientConfig config, int max_tokens, std::shared_ptr<ModelGate> gate, ServerMetrics& metrics)
       : client_(std::move(config)), max_tokens_(max_tokens), gate_(std::move(gate)), metrics_(metrics) {}
   answer::ModelReply complete(const answer::ModelRequest& request) const override;
   std::unique_ptr<Admission> admit() const override;
   std::string name() const override { return client_.config().model; }
-  const mllm::ChatClient& client() const { return client_; }
+  const model::ChatClient& client() const { return client_; }
 
  private:
   answer::ModelReply call(const answer::ModelRequest& request) const;
 
-  mllm::ChatClient client_;
+  model::ChatClient client_;
   int max_tokens_;
   std::shared_ptr<ModelGate> gate_;
   ServerMetrics& metrics_;
@@ -47,7 +47,7 @@ class ChatBackbone : public answer::Backbone {
 
 // The configured model server, or none when no base_url is set; its gate's
 // load is what `metrics` reports as model calls in flight and queued.
-std::shared_ptr<const ChatBackbone> make_chat_backbone(const mllm::ModelSettings& model,
+std::shared_ptr<const ChatBackbone> make_chat_backbone(const model::ModelSettings& model,
                                                        const json_input::Limits& reply_limits,
                                                        ServerMetrics& metrics);
 

@@ -19,7 +19,7 @@ namespace {
 // timeouts are often 1 s), and a probe storm never becomes a storm on it.
 class ModelReadiness {
  public:
-  ModelReadiness(const mllm::ClientConfig& config, std::chrono::milliseconds interval)
+  ModelReadiness(const model::ClientConfig& config, std::chrono::milliseconds interval)
       : client_(config), interval_(interval), checker_([this] { run(); }) {}
   ~ModelReadiness() {
     {
@@ -65,7 +65,7 @@ class ModelReadiness {
            (list.empty() ? "nothing" : list) + ")";
   }
 
-  const mllm::ChatClient client_;
+  const model::ChatClient client_;
   const std::chrono::milliseconds interval_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
@@ -81,7 +81,7 @@ OperationHandler handlers::health() {
 }
 
 OperationHandler handlers::ready(const ServerContext& context) {
-  const mllm::ModelSettings& model = context.config.model;
+  const model::ModelSettings& model = context.config.model;
   std::shared_ptr<ModelReadiness> readiness;
   if (model.check_ready && !model.client.base_url.empty()) {
     readiness = std::make_shared<ModelReadiness>(

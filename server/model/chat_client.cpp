@@ -14,7 +14,7 @@
 #include "http_post.h"
 #include "wire_format.h"
 
-namespace graft::mllm {
+namespace graft::model {
 
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
@@ -22,7 +22,7 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 void require(bool ok, const std::string& field, const std::string& problem) {
-  if (!ok) throw Error(ErrorKind::BadArgument, "mllm." + field + " " + problem);
+  if (!ok) throw Error(ErrorKind::BadArgument, "model." + field + " " + problem);
 }
 
 long ms_until(Clock::time_point t) {
@@ -153,7 +153,7 @@ json ChatClient::body_for(const ChatRequest& request, bool by_prompt) const {
   const int images = detail::count_images(messages);
   if (images > config_.max_images) {
     throw Error(ErrorKind::BadArgument,
-                "chat request carries " + std::to_string(images) + " images, more than mllm.max_images = " +
+                "chat request carries " + std::to_string(images) + " images, more than model.max_images = " +
                     std::to_string(config_.max_images),
                 {{"images", images}, {"max_images", config_.max_images}});
   }
@@ -322,4 +322,4 @@ ChatReply ChatClient::complete(const ChatRequest& request) const {
   throw Error(last->kind, message, details);
 }
 
-}  // namespace graft::mllm
+}  // namespace graft::model

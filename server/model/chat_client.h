@@ -23,7 +23,7 @@
 #include "common/json_input.h"
 #include "model/dialect.h"
 
-namespace graft::mllm {
+namespace graft::model {
 
 namespace detail {
 class ConnectionPool;
@@ -158,4 +158,4 @@ class ChatClient {
   std::string api_key_;
 };
 
-}  // namespace graft::mllm
+}  // namespace graft::model

@@ -2,7 +2,7 @@
 
 #include "common/error.h"
 
-namespace graft::mllm {
+namespace graft::model {
 namespace {
 
 // The one table. Every server's reasoning shape is read by every dialect
@@ -55,4 +55,4 @@ std::string dialect_list() {
   return names;
 }
 
-}  // namespace graft::mllm
+}  // namespace graft::model

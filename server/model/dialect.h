@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace graft::mllm {
+namespace graft::model {
 
 // How routing offers the model its module calls.
 enum class ToolRouting {
@@ -56,4 +56,4 @@ const Dialect& dialect_named(const std::string& name);
 // The known names, comma-separated in the table's order.
 std::string dialect_list();
 
-}  // namespace graft::mllm
+}  // namespace graft::model

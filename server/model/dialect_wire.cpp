@@ -5,7 +5,7 @@
 
 #include "common/error.h"
 
-namespace graft::mllm::detail {
+namespace graft::model::detail {
 
 using nlohmann::json;
 
@@ -213,4 +213,4 @@ json completion_from_ollama(const json& reply, const std::string& endpoint) {
   return completion;
 }
 
-}  // namespace graft::mllm::detail
+}  // namespace graft::model::detail

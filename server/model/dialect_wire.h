@@ -10,7 +10,7 @@
 #include "common/json_input.h"
 #include "model/chat_client.h"
 
-namespace graft::mllm::detail {
+namespace graft::model::detail {
 
 // Whether an upstream refusal of a request that carried tools is about the
 // tools (vLLM without --enable-auto-tool-choice, llama.cpp without --jinja,
@@ -47,4 +47,4 @@ nlohmann::json ollama_chat_request(const nlohmann::json& openai_body, const std:
 // Throws graft::Error(Upstream, "malformed reply from <endpoint>: ...").
 nlohmann::json completion_from_ollama(const nlohmann::json& reply, const std::string& endpoint);
 
-}  // namespace graft::mllm::detail
+}  // namespace graft::model::detail

@@ -10,7 +10,7 @@
 
 #include "common/text.h"
 
-namespace graft::mllm::detail {
+namespace graft::model::detail {
 namespace {
 
 // curl_global_init is not thread-safe, so it runs exactly once per process.
@@ -238,4 +238,4 @@ HttpResult http_get(ConnectionPool* pool, const std::string& url, const std::vec
   return perform(pool, url, nullptr, headers, options);
 }
 
-}  // namespace graft::mllm::detail
+}  // namespace graft::model::detail

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace graft::mllm::detail {
+namespace graft::model::detail {
 
 enum class Transport {
   Ok,           // an HTTP response arrived (any status)
@@ -70,4 +70,4 @@ HttpResult http_post_json(ConnectionPool* pool, const std::string& url, const st
 HttpResult http_get(ConnectionPool* pool, const std::string& url, const std::vector<std::string>& headers,
                     const PostOptions& options);
 
-}  // namespace graft::mllm::detail
+}  // namespace graft::model::detail

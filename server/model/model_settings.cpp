@@ -2,7 +2,7 @@
 
 #include "model/dialect.h"
 
-namespace graft::mllm {
+namespace graft::model {
 
 ModelSettings read_model_settings(server::SettingsSection& s) {
   ModelSettings m;
@@ -32,4 +32,4 @@ ModelSettings read_model_settings(server::SettingsSection& s) {
   return m;
 }
 
-}  // namespace graft::mllm
+}  // namespace graft::model

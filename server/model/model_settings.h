@@ -7,7 +7,7 @@
 #include "model/chat_client.h"
 #include "settings_section.h"
 
-namespace graft::mllm {
+namespace graft::model {
 
 struct ModelSettings {
   // base_url, model, api_key_env, timeout_s, attempt_timeout_s, retries,
@@ -25,4 +25,4 @@ struct ModelSettings {
 // Reads every key of `model`; the caller refuses the others (finish()).
 ModelSettings read_model_settings(server::SettingsSection& model);
 
-}  // namespace graft::mllm
+}  // namespace graft::model

@@ -3,7 +3,7 @@
 #include "common/base64.h"
 #include "common/error.h"
 
-namespace graft::mllm {
+namespace graft::model {
 
 using nlohmann::json;
 
@@ -269,4 +269,4 @@ void read_completion(const json& parsed, const std::string& endpoint, const Dial
 }
 
 }  // namespace detail
-}  // namespace graft::mllm
+}  // namespace graft::model

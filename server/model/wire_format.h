@@ -9,7 +9,7 @@
 #include "model/chat_client.h"
 #include "model/dialect.h"
 
-namespace graft::mllm::detail {
+namespace graft::model::detail {
 
 // Number of image_url parts anywhere in a messages array.
 int count_images(const nlohmann::json& messages);
@@ -52,4 +52,4 @@ nlohmann::json parse_body(const std::string& body, const std::string& endpoint, 
 void read_completion(const nlohmann::json& parsed, const std::string& endpoint, const Dialect& dialect,
                      ChatReply& reply, const json_input::Limits& limits = {});
 
-}  // namespace graft::mllm::detail
+}  // namespace graft::model::detail

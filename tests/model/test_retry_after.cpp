@@ -10,10 +10,10 @@
 
 using graft::Error;
 using graft::ErrorKind;
-using graft::mllm::ChatClient;
-using graft::mllm::ChatRequest;
-using graft::mllm::ClientConfig;
-using graft::mllm::ContentPart;
+using graft::model::ChatClient;
+using graft::model::ChatRequest;
+using graft::model::ClientConfig;
+using graft::model::ContentPart;
 using nlohmann::json;
 
 namespace {

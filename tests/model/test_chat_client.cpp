@@ -14,11 +14,11 @@
 
 using graft::Error;
 using graft::ErrorKind;
-using graft::mllm::ChatClient;
-using graft::mllm::ChatReply;
-using graft::mllm::ChatRequest;
-using graft::mllm::ClientConfig;
-using graft::mllm::ContentPart;
+using graft::model::ChatClient;
+using graft::model::ChatReply;
+using graft::model::ChatRequest;
+using graft::model::ClientConfig;
+using graft::model::ContentPart;
 using nlohmann::json;
 
 namespace {
@@ -182,9 +182,9 @@ TEST_F(ChatClientTest, SecondTurnCarriesToolCallAndResult) {
 
   ChatRequest second;
   second.system = first.system;
-  second.history = json::array({graft::mllm::user_message(first.user),
-                                graft::mllm::assistant_tool_calls_message(call.tool_calls),
-                                graft::mllm::tool_result_message(call.tool_calls[0].id,
+  second.history = json::array({graft::model::user_message(first.user),
+                                graft::model::assistant_tool_calls_message(call.tool_calls),
+                                graft::model::tool_result_message(call.tool_calls[0].id,
                                                                  R"({"class":"chair","count":4})")});
   second.tools = first.tools;
   const ChatReply answer = client.complete(second);
@@ -540,17 +540,17 @@ TEST(ChatClientConfig, BadSettingsNameTheField) {
   c.base_url = "127.0.0.1:8000/v1";
   Error e = expect_error([&] { ChatClient client(c); });
   EXPECT_EQ(e.kind(), ErrorKind::BadArgument);
-  EXPECT_NE(std::string(e.what()).find("mllm.base_url"), std::string::npos);
+  EXPECT_NE(std::string(e.what()).find("model.base_url"), std::string::npos);
 
   c.base_url = "http://127.0.0.1:8000/v1/";
   c.model = "";
   e = expect_error([&] { ChatClient client(c); });
-  EXPECT_NE(std::string(e.what()).find("mllm.model"), std::string::npos);
+  EXPECT_NE(std::string(e.what()).find("model.model"), std::string::npos);
 
   c.model = "m";
   c.timeout_s = 0;
   e = expect_error([&] { ChatClient client(c); });
-  EXPECT_NE(std::string(e.what()).find("mllm.timeout_s"), std::string::npos);
+  EXPECT_NE(std::string(e.what()).find("model.timeout_s"), std::string::npos);
 
   c.timeout_s = 1;
   EXPECT_EQ(ChatClient(c).endpoint(), "http://127.0.0.1:8000/v1/chat/completions");

@@ -16,10 +16,10 @@
 
 using graft::Error;
 using graft::ErrorKind;
-using graft::mllm::ChatClient;
-using graft::mllm::ChatRequest;
-using graft::mllm::ClientConfig;
-using graft::mllm::ContentPart;
+using graft::model::ChatClient;
+using graft::model::ChatRequest;
+using graft::model::ClientConfig;
+using graft::model::ContentPart;
 using nlohmann::json;
 
 namespace {
@@ -123,7 +123,7 @@ TEST_F(DialectTest, ThinkBlocksAreNotPartOfTheAnswer) {
 }
 
 TEST(ThinkBlocks, EveryBlockGoesAndTheRestIsKeptInOrder) {
-  using graft::mllm::detail::split_reasoning;
+  using graft::model::detail::split_reasoning;
   EXPECT_EQ(split_reasoning("B").answer, "B");
   EXPECT_EQ(split_reasoning("<think>a</think>B<think>c</think> and D").answer, "B and D");
   EXPECT_EQ(split_reasoning("<think>a</think>B<think>c</think> and D").reasoning, "ac");
@@ -324,9 +324,9 @@ TEST_F(DialectTest, PromptRoutingWritesEarlierToolTurnsAsText) {
   ClientConfig c = config();
   c.tool_calls = false;  // set, not learnt
   ChatRequest final_turn = DialectTest::question();
-  final_turn.history = json::array({graft::mllm::user_message({ContentPart::text("How many chairs?")}),
-                                    graft::mllm::assistant_tool_calls_message({{"call_7", "count", {{"class", "chair"}}}}),
-                                    graft::mllm::tool_result_message("call_7", "{\"count\": 4}")});
+  final_turn.history = json::array({graft::model::user_message({ContentPart::text("How many chairs?")}),
+                                    graft::model::assistant_tool_calls_message({{"call_7", "count", {{"class", "chair"}}}}),
+                                    graft::model::tool_result_message("call_7", "{\"count\": 4}")});
   mock_->script(json::array({{{"text", "4"}}}));
   EXPECT_EQ(ChatClient(c).complete(final_turn).text, "4");
   const json messages = mock_->chat_requests()[0]["body"]["messages"];
@@ -383,7 +383,7 @@ TEST_F(DialectTest, AnOllamaModelWithoutToolsIsRoutedByThePrompt) {
 }
 
 TEST(ToolCallInText, OnlyAnObjectNamingAnOfferedFunctionIsACall) {
-  using graft::mllm::detail::tool_call_in_text;
+  using graft::model::detail::tool_call_in_text;
   const json tools = routing_tools();
   EXPECT_FALSE(tool_call_in_text("B", tools, {}));
   EXPECT_FALSE(tool_call_in_text(R"({"name": "delete_everything", "arguments": {}})", tools, {}));

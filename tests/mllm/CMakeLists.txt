@@ -1,6 +1,0 @@
-# The model client against the real mock-model-server process.
-add_executable(mllm_client_tests test_chat_client.cpp test_mock_model.cpp test_retry_after.cpp test_dialects.cpp)
-target_link_libraries(mllm_client_tests PRIVATE graft_model GTest::gtest_main opencv_imgcodecs
-                                                 Threads::Threads)
-graft_use_mock_model(mllm_client_tests)
-gtest_discover_tests(mllm_client_tests DISCOVERY_TIMEOUT 30)
