@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "common/json_input.h"
+#include "wire/wire.h"
 
 namespace graft::server {
 using nlohmann::json;
@@ -53,10 +54,50 @@ const char* error_type(ErrorKind kind) {
   return "server_error";
 }
 
-json error_body(const Error& error) {
-  json body = {{"code", http_status(error.kind())}, {"type", error_type(error.kind())}, {"message", error.message()}};
-  if (!error.details().is_null()) body["details"] = error.details();
-  return {{"error", body}};
+ErrorReply error_reply(const Error& error) {
+  ErrorReply reply;
+  reply.status = http_status(error.kind());
+  json body = {{"code", reply.status}, {"type", error_type(error.kind())}, {"message", error.message()}};
+  if (!error.details().empty()) body["details"] = wire::to_json(error.details());
+  reply.body = {{"error", std::move(body)}};
+  // 429 and 503 may say when to come back (the model gate, the connection caps, the scene store).
+  const bool retryable = error.kind() == ErrorKind::RateLimited || error.kind() == ErrorKind::Unavailable ||
+                         error.kind() == ErrorKind::StoreUnavailable;
+  if (const DetailValue* after = error.details().find("retry_after_s"); retryable && after)
+    reply.headers.emplace_back("Retry-After", wire::to_json(*after).dump());
+  if (error.kind() == ErrorKind::Unauthenticated) reply.headers.emplace_back("WWW-Authenticate", "Bearer realm=\"graft\"");
+  return reply;
+}
+
+ErrorReply exception_reply(std::exception_ptr error, const std::string& request_id) {
+  // A fault of the server: the client gets the id to quote, the log the cause.
+  auto internal = [&](const std::string& cause) {
+    std::fprintf(stderr, "error: request %s: unhandled exception: %s\n", request_id.c_str(), cause.c_str());
+    return error_reply(Error(ErrorKind::Internal, "internal server error", Details{{"request_id", request_id}}));
+  };
+  try {
+    std::rethrow_exception(error);
+  } catch (const Error& e) {
+    return error_reply(e);
+  } catch (const json_input::InputError& e) {
+    // Request bytes the one reader refused; other origins (model replies,
+    // scene and config files) convert the refusal before it gets here.
+    return error_reply(Error(ErrorKind::BadArgument, e.what(), Details{{"field", e.where()}}));
+  } catch (const MethodNotAllowed& e) {
+    ErrorReply reply;
+    reply.status = 405;
+    reply.body = {{"error", {{"code", 405}, {"type", "method_not_allowed_error"}, {"message", e.what()}}}};
+    reply.headers.emplace_back("Allow", e.allow());
+    return reply;
+  } catch (const json::exception& e) {
+    // Request bodies are read by the bounded reader (InputError above): a
+    // JSON exception here is the server misreading its own values.
+    return internal(std::string("JSON: ") + e.what());
+  } catch (const std::exception& e) {
+    return internal(e.what());
+  } catch (...) {
+    return internal("a non-standard exception");
+  }
 }
 
 void send_json(httplib::Response& res, const json& body, int status) {
@@ -65,45 +106,13 @@ void send_json(httplib::Response& res, const json& body, int status) {
   res.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
 }
 
-void send_error(httplib::Response& res, const Error& error) {
-  send_json(res, error_body(error), http_status(error.kind()));
-  const json& details = error.details();
-  // 429 and 503 may say when to come back (the model gate, the connection caps, the scene store).
-  const bool retryable = error.kind() == ErrorKind::RateLimited || error.kind() == ErrorKind::Unavailable ||
-                         error.kind() == ErrorKind::StoreUnavailable;
-  if (retryable && details.is_object() && details.contains("retry_after_s"))
-    res.set_header("Retry-After", details["retry_after_s"].dump());
-  if (error.kind() == ErrorKind::Unauthenticated) res.set_header("WWW-Authenticate", "Bearer realm=\"graft\"");
+void send_reply(httplib::Response& res, const ErrorReply& reply) {
+  send_json(res, reply.body, reply.status);
+  for (const auto& [name, value] : reply.headers) res.set_header(name, value);
 }
 
 void send_exception(httplib::Response& res, std::exception_ptr error, const std::string& request_id) {
-  // A fault of the server: the client gets the id to quote, the log the cause.
-  auto internal = [&](const std::string& cause) {
-    std::fprintf(stderr, "error: request %s: unhandled exception: %s\n", request_id.c_str(), cause.c_str());
-    send_error(res, Error(ErrorKind::Internal, "internal server error", json{{"request_id", request_id}}));
-  };
-  try {
-    std::rethrow_exception(error);
-  } catch (const Error& e) {
-    send_error(res, e);
-  } catch (const json_input::InputError& e) {
-    // Request bytes the one reader refused; other origins (model replies,
-    // scene and config files) convert the refusal before it gets here.
-    send_error(res, Error(ErrorKind::BadArgument, e.what(), json{{"field", e.where()}}));
-  } catch (const MethodNotAllowed& e) {
-    json body = {{"error",
-                  {{"code", 405}, {"type", "method_not_allowed_error"}, {"message", e.what()}}}};
-    send_json(res, body, 405);
-    res.set_header("Allow", e.allow());
-  } catch (const json::exception& e) {
-    // Request bodies are read by the bounded reader (InputError above): a
-    // JSON exception here is the server misreading its own values.
-    internal(std::string("JSON: ") + e.what());
-  } catch (const std::exception& e) {
-    internal(e.what());
-  } catch (...) {
-    internal("a non-standard exception");
-  }
+  send_reply(res, exception_reply(std::move(error), request_id));
 }
 
 }  // namespace graft::server

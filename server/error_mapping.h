@@ -7,7 +7,9 @@
 #include "http.h"
 
 #include <exception>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/error.h"
@@ -29,16 +31,30 @@ class MethodNotAllowed : public std::runtime_error {
 // What each kind of error is in HTTP: its status, and the body's "type".
 int http_status(ErrorKind kind);
 const char* error_type(ErrorKind kind);
-// {"error": {"code", "type", "message", "details"?}}
-nlohmann::json error_body(const Error& error);
 
-// graft::Error -> its status and body; a refused request byte (the bounded
+// A failure as HTTP states it: its status, the one error shape
+// {"error": {"code", "type", "message", "details"?}}, and the headers that go
+// with it (Retry-After, WWW-Authenticate, Allow). REST sends it; MCP's
+// tools/call returns it as the tool's error result.
+struct ErrorReply {
+  int status = 500;
+  nlohmann::json body;
+  std::vector<std::pair<std::string, std::string>> headers;
+};
+
+// graft::Error -> its status and body (429 and 503 with Retry-After when
+// the details say retry_after_s; 401 with WWW-Authenticate).
+ErrorReply error_reply(const Error& error);
+// Any exception: a graft::Error as above; a refused request byte (the bounded
 // reader's InputError) -> 400 naming the field; MethodNotAllowed -> 405 with
 // Allow; anything else, a stray nlohmann::json exception included -> 500
-// server_error carrying `request_id` (the detail goes to the log, with the
+// server_error carrying `request_id` (the cause goes to the log, with the
 // id, not to the client).
+ErrorReply exception_reply(std::exception_ptr error, const std::string& request_id);
+
+// Writes a reply as the HTTP response.
+void send_reply(httplib::Response& res, const ErrorReply& reply);
 void send_exception(httplib::Response& res, std::exception_ptr error, const std::string& request_id);
-void send_error(httplib::Response& res, const Error& error);
 
 void send_json(httplib::Response& res, const nlohmann::json& body, int status = 200);
 

@@ -124,15 +124,14 @@ ChatRequest parse_chat_request(const json_input::Reader& body) {
 // The orchestrator names a refused field as /v1/answer's body holds it
 // ("/k"); here it is a member of the `graft` extension ("/graft/k").
 Error placed_in_chat(const Error& error) {
-  const json& details = error.details();
-  if (!details.is_object() || !details.contains("field") || !details["field"].is_string()) return error;
-  const std::string field = details["field"];
-  if (field.empty()) return error;
+  const DetailValue* named = error.details().find("field");
+  if (!named || !named->text() || named->text()->empty()) return error;
+  const std::string field = *named->text();
   const std::string name = field.substr(1, field.find('/', 1) - 1);
   const auto& names = answer_field_names();
   if (std::find(names.begin(), names.end(), name) == names.end()) return error;
-  json placed = details;
-  placed["field"] = "/graft" + field;
+  Details placed = error.details();
+  placed.set("field", "/graft" + field);
   return Error(error.kind(), error.message(), std::move(placed));
 }
 

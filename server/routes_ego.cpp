@@ -57,7 +57,8 @@ OperationHandler handlers::frame_image(const ServerContext& context) {
       return OperationReply::content(std::move(image.bytes), image.content_type, scene.get());
     } catch (const Error& e) {
       // A path that escapes the scene folder is an attack or a broken scene file: log it.
-      if (e.details().is_object() && e.details().value("reason", "") == "outside_scene_folder") {
+      const DetailValue* reason = e.details().find("reason");
+      if (reason && reason->text() && *reason->text() == "outside_scene_folder") {
         std::fprintf(stderr, "refused frame image outside scene folder: scene %s frame %d\n", scene->id().c_str(),
                      index);
       }

@@ -63,9 +63,8 @@ OperationReply run(const McpTool& tool, const OperationCall& call) {
     return tool.handler(call);
   } catch (...) {
     // The error as REST answers it: the one mapper writes the one shape.
-    httplib::Response res;
-    send_exception(res, std::current_exception(), call.request_id());
-    return OperationReply::json(json::parse(res.body), res.status);
+    ErrorReply error = exception_reply(std::current_exception(), call.request_id());
+    return OperationReply::json(std::move(error.body), error.status);
   }
 }
 

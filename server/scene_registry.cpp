@@ -173,14 +173,14 @@ const RegisteredScene* SceneRegistry::writable(const SceneCatalog& catalog, cons
     if (wanted != "*" && wanted != now) {
       throw Error(ErrorKind::VersionMismatch,
                   "If-Match: scene '" + scene_id + "' is at version " + now + ", not " + wanted,
-                  nlohmann::json{{"scene_version", now}});
+                  Details{{"scene_version", now}});
     }
   }
   if (found && found->owner == SceneOwner::File && !conditions.take_over) {
     throw Error(ErrorKind::Conflict,
                 "scene '" + scene_id + "' belongs to its file (a configured scene path): change the file "
                 "and reload, or send take_over=true to make it the API's",
-                nlohmann::json{{"owner", "file"}});
+                Details{{"owner", "file"}});
   }
   return found;
 }
@@ -263,7 +263,7 @@ SceneRegistry::Written SceneRegistry::append_frames(const std::string& scene_id,
       throw Error(ErrorKind::Conflict,
                   "frames can be appended to scenes the API owns; scene '" + scene_id +
                       "' belongs to its file: PUT it with take_over=true first",
-                  nlohmann::json{{"owner", "file"}});
+                  Details{{"owner", "file"}});
     }
     const std::uint64_t counter = next_counter(scene_id);
     // The images go into a folder of this version's own inside the scene's
@@ -498,7 +498,7 @@ void SceneRegistry::lost_race(const std::string& scene_id, const std::string& st
     throw Error(ErrorKind::StoreUnavailable,
                 "scene '" + scene_id + "' changed on other replicas during " + std::to_string(kCommitAttempts) +
                     " attempts to write it; retry",
-                nlohmann::json{{"retry_after_s", 1}});
+                Details{{"retry_after_s", 1}});
   }
   follow(scene_id, state);
 }

@@ -59,7 +59,7 @@ using Reply = std::unique_ptr<redisReply, ReplyFree>;
 
 Error unavailable(const std::string& why, int retry_after_s) {
   return Error(ErrorKind::StoreUnavailable, "the scene store (Redis) is unavailable: " + why,
-               nlohmann::json{{"retry_after_s", retry_after_s}});
+               Details{{"retry_after_s", retry_after_s}});
 }
 
 timeval to_timeval(double seconds) {

@@ -136,15 +136,15 @@ fs::path entry_point(const std::vector<scene::TarFile>& files, const fs::path& f
   throw Error(ErrorKind::BadArgument,
               "the archive must hold exactly one scene file (*.json or *.house) at its top level; it holds " +
                   (listed.empty() ? std::string("none") : (candidates.empty() ? "only " : "") + listed),
-              nlohmann::json{{"top_level_files", candidates.empty() ? top : candidates}});
+              Details{{"top_level_files", candidates.empty() ? top : candidates}});
 }
 
 }  // namespace
 
 Error load_refusal(const scene::LoadFailure& failure, const fs::path& folder) {
-  nlohmann::json details = {{"file", relative_text(failure.file, folder)}};
-  if (!failure.json_path.empty()) details["field"] = failure.json_path;
-  if (failure.line > 0) details["line"] = failure.line;
+  Details details = {{"file", relative_text(failure.file, folder)}};
+  if (!failure.json_path.empty()) details.set("field", failure.json_path);
+  if (failure.line > 0) details.set("line", failure.line);
   scene::LoadFailure shown = failure;
   shown.file = relative_text(failure.file, folder);
   shown.problem = without_folder(failure.problem, folder);

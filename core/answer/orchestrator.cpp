@@ -159,9 +159,9 @@ Gathered route_by_model(const scene::Scene& scene, const query::ParsedQuestion& 
                                          reply.text.substr(0, 200) + "')");
   }
   const ModelToolCall& chosen = reply.tool_calls.front();
-  auto model_fault = [&chosen](const std::string& why, nlohmann::json details) {
+  auto model_fault = [&chosen](const std::string& why, Details details) {
     // The arguments as the model sent them (serialized at the edge, so they parse).
-    details["call"] = {{"name", chosen.name}, {"arguments", nlohmann::json::parse(chosen.arguments)}};
+    details.set("call", Details{{"name", chosen.name}, {"arguments", JsonText{chosen.arguments}}});
     return Error(ErrorKind::Upstream, "the model's call '" + chosen.name + "' failed: " + why, std::move(details));
   };
   Gathered gathered;
@@ -175,7 +175,7 @@ Gathered route_by_model(const scene::Scene& scene, const query::ParsedQuestion& 
         e.kind() != ErrorKind::Unparseable) {
       throw;
     }
-    throw model_fault(e.what(), e.details().is_object() ? e.details() : nlohmann::json::object());
+    throw model_fault(e.what(), e.details());
   }
   gathered.evidence.model_call = chosen;
   return gathered;

@@ -210,7 +210,7 @@ void check_canvas(int width, int height, const CanvasLimits& limits) {
                                                  std::to_string(kMinCanvasSide) + " and " +
                                                  std::to_string(max) + " pixels (the limit " + setting +
                                                  "), got " + std::to_string(value),
-                  nlohmann::json{{"field", std::string("/") + field}, {"limit", setting}});
+                  Details{{"field", std::string("/") + field}, {"limit", setting}});
   };
   check("width", width, limits.max_width, "bev.max_width");
   check("height", height, limits.max_height, "bev.max_height");

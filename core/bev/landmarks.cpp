@@ -24,7 +24,7 @@ const scene::ObjectNode& resolve_single(const scene::Scene& scene, const std::st
   for (const scene::ObjectNode* o : instances)
     distinct = distinct || (o->box.center - instances.front()->box.center).norm() > kSamePositionM;
   if (distinct) {
-    nlohmann::json ids = nlohmann::json::array();
+    std::vector<std::string> ids;
     std::string list;
     for (const scene::ObjectNode* o : instances) {
       ids.push_back(o->id);

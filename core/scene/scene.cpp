@@ -189,7 +189,7 @@ bool Scene::has_class(const std::string& name) const { return !resolve_class_key
 std::vector<const ObjectNode*> Scene::instances_of(const std::string& name) const {
   const std::vector<std::string> keys = resolve_class_keys(name);
   if (keys.empty()) {
-    nlohmann::json classes = nlohmann::json::array();
+    std::vector<std::string> classes;
     for (const auto& [label, count] : class_counts()) classes.push_back(label);
     throw Error(ErrorKind::NotFound,
                 "class '" + name + "' is not in scene '" + id_ + "'; its classes are listed in details",
@@ -206,7 +206,7 @@ const ObjectNode& Scene::single_instance(const std::string& name_or_id) const {
   if (const ObjectNode* object = find_object(name_or_id)) return *object;
   const auto instances = instances_of(name_or_id);
   if (instances.size() > 1) {
-    nlohmann::json ids = nlohmann::json::array();
+    std::vector<std::string> ids;
     for (const auto* object : instances) ids.push_back(object->id);
     throw Error(ErrorKind::BadArgument,
                 "class '" + name_or_id + "' has " + std::to_string(instances.size()) +

@@ -145,7 +145,7 @@ RoomMeasure measure(const scene::RoomNode& room) {
 
 RoomResult room(const Scene& scene, const std::optional<std::string>& room_id) {
   auto room_ids = [&scene] {
-    nlohmann::json ids = nlohmann::json::array();
+    std::vector<std::string> ids;
     for (const auto& r : scene.rooms()) ids.push_back(r.id);
     return ids;
   };

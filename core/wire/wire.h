@@ -13,6 +13,7 @@
 
 #include "answer/answer.h"
 #include "bev/bev.h"
+#include "common/error.h"
 #include "common/json_input.h"
 #include "ego/ego.h"
 #include "metrics/metrics.h"
@@ -23,6 +24,13 @@
 #include "tools/tools.h"
 
 namespace graft::wire {
+
+// --------------------------------------------------------------- errors --
+
+// An error's details as a JSON object (an error body's "details"); JSON text
+// is written as the value it holds.
+nlohmann::json to_json(const Details& details);
+nlohmann::json to_json(const DetailValue& value);
 
 // ---------------------------------------------------------------- scene --
 

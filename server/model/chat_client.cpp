@@ -196,9 +196,9 @@ ChatReply ChatClient::read_reply(const std::string& body, const ChatRequest& req
   const std::string where = !nothing                  ? "mid-answer"
                             : reply.reasoning.empty() ? "before it answered"
                                                       : "while it was still thinking, before it answered";
-  json details = {{"endpoint", endpoint_}, {"finish_reason", "length"}, {"reasoning_chars", reply.reasoning.size()}};
-  if (request.max_tokens) details["max_tokens"] = *request.max_tokens;
-  if (reply.completion_tokens) details["completion_tokens"] = *reply.completion_tokens;
+  Details details = {{"endpoint", endpoint_}, {"finish_reason", "length"}, {"reasoning_chars", reply.reasoning.size()}};
+  if (request.max_tokens) details.set("max_tokens", *request.max_tokens);
+  if (reply.completion_tokens) details.set("completion_tokens", *reply.completion_tokens);
   throw Error(ErrorKind::Upstream,
               "the model's reply from " + endpoint_ + " was cut off at its token limit (finish_reason \"length\") " +
                   where + "; raise model.max_tokens (now " + limit + ")",
@@ -310,16 +310,16 @@ ChatReply ChatClient::complete(const ChatRequest& request) const {
     std::this_thread::sleep_for(std::chrono::milliseconds(wait));
   }
 
-  json details = {{"endpoint", endpoint_}, {"attempts", attempt}, {"backoff_ms", waits}};
+  Details details = {{"endpoint", endpoint_}, {"attempts", attempt}, {"backoff_ms", waits}};
   if (last->upstream_status) {
-    details["upstream_status"] = last->upstream_status;
-    details["upstream_message"] = last->upstream.message;
-    if (!last->upstream.type.empty()) details["upstream_type"] = last->upstream.type;
+    details.set("upstream_status", last->upstream_status);
+    details.set("upstream_message", last->upstream.message);
+    if (!last->upstream.type.empty()) details.set("upstream_type", last->upstream.type);
   }
-  if (last->retry_after_ms) details["retry_after_ms"] = *last->retry_after_ms;
+  if (last->retry_after_ms) details.set("retry_after_ms", *last->retry_after_ms);
   std::string message = last->message;
   if (attempt > 1) message += " (after " + std::to_string(attempt) + " attempts)";
-  throw Error(last->kind, message, details);
+  throw Error(last->kind, message, std::move(details));
 }
 
 }  // namespace graft::model

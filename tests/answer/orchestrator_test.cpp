@@ -265,8 +265,8 @@ TEST_F(OrchestratorTest, ModelCallsWithBadArgumentsAreUpstreamErrors) {
       reply_of(with_model_, sample(), r);
     } catch (const Error& e) {
       EXPECT_EQ(e.kind(), graft::ErrorKind::Upstream) << e.what();
-      EXPECT_EQ(e.details()["call"]["name"], name);
-      return std::make_pair(std::string(e.what()), e.details().value("field", std::string()));
+      EXPECT_EQ(graft::wire::to_json(e.details())["call"]["name"], name);
+      return std::make_pair(std::string(e.what()), graft::wire::to_json(e.details()).value("field", std::string()));
     }
     ADD_FAILURE() << "answered";
     return std::make_pair(std::string(), std::string());

@@ -3,6 +3,7 @@
 #include <set>
 
 #include "bev_test_util.h"
+#include "wire/wire.h"
 
 namespace graft::bev {
 namespace {
@@ -233,8 +234,8 @@ TEST(RelativeDirection, BadInputGetsTheRightError) {
     render(r);
     FAIL() << "an ambiguous target must be refused";
   } catch (const Error& e) {
-    EXPECT_EQ(e.details()["field"], "target");
-    EXPECT_EQ(e.details()["instance_ids"], nlohmann::json({"chair_1", "chair_2"}));
+    EXPECT_EQ(graft::wire::to_json(e.details())["field"], "target");
+    EXPECT_EQ(graft::wire::to_json(e.details())["instance_ids"], nlohmann::json({"chair_1", "chair_2"}));
   }
 }
 

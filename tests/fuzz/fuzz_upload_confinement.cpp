@@ -204,7 +204,7 @@ const server::UploadSettings& settings() {
 }
 
 // The error body as server/error_mapping sends it (bad UTF-8 replaced).
-std::string as_sent(const Error& e) { return graft::server::error_body(e).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
+std::string as_sent(const Error& e) { return graft::server::error_reply(e).body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
 
 // `body` is what the client sent: echoing it back (a parse error's context)
 // tells the client nothing new, so only text it did not send counts.

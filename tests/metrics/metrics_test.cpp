@@ -59,7 +59,7 @@ TEST(ScoreAnswer, BadQuestionDataIsInvalidRequest) {
     FAIL() << "non-numeric ground truth accepted";
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::BadArgument);
-    EXPECT_EQ(e.details()["field"], "ground_truth");
+    EXPECT_EQ(graft::wire::to_json(e.details())["field"], "ground_truth");
   }
   EXPECT_THROW(score_answer("object_rel_distance", "A", " "), Error);
   // The reference divides by the ground truth: a zero one cannot be scored.

@@ -7,6 +7,8 @@
 #include <set>
 #include <thread>
 
+// Before the mock (httplib brings resolv.h, whose _res macro breaks Eigen).
+#include "wire/wire.h"
 #include "closed_port.h"
 #include "common/error.h"
 #include "model/chat_client.h"
@@ -79,7 +81,7 @@ Error expect_error(F&& call) {
 
 // The backoff schedule a failed call reports in details.backoff_ms.
 std::vector<long> backoff_of(const Error& e) {
-  return e.details().value("backoff_ms", std::vector<long>{999999});
+  return graft::wire::to_json(e.details()).value("backoff_ms", std::vector<long>{999999});
 }
 
 class ChatClientTest : public mock_model::MockSuite<ChatClientTest> {
@@ -308,7 +310,7 @@ TEST_F(ChatClientTest, DelayBeyondTheTimeoutIs504WithinTheDeadline) {
   EXPECT_EQ(e.kind(), ErrorKind::UpstreamTimeout);
   EXPECT_EQ(e.kind(), graft::ErrorKind::UpstreamTimeout);
   EXPECT_NE(std::string(e.what()).find(mock_->base_url()), std::string::npos) << e.what();
-  EXPECT_EQ(e.details()["attempts"], 1);
+  EXPECT_EQ(graft::wire::to_json(e.details())["attempts"], 1);
   EXPECT_EQ(backoff_of(e), std::vector<long>{});
 }
 
@@ -320,7 +322,7 @@ TEST_F(ChatClientTest, TimeoutsAreRetriedButNeverPastTheDeadline) {
   c.retries = 50;
   const Error e = expect_error([&] { ChatClient(c).complete(question("Slow?")); });
   EXPECT_EQ(e.kind(), ErrorKind::UpstreamTimeout);
-  const int attempts = e.details()["attempts"].get<int>();
+  const int attempts = graft::wire::to_json(e.details())["attempts"].get<int>();
   EXPECT_GE(attempts, 2);  // a timeout is worth another try
   // But the deadline cuts the retries: every attempt but the last waits out
   // its whole 300 ms before timing out (load only makes attempts longer), so
@@ -365,8 +367,8 @@ TEST_F(ChatClientTest, RetryAfterIsHonouredAsSent) {
 
   // An hour does not fit in the call's deadline: no retry sooner than asked.
   const Error e = expect_error([&] { ChatClient(c).complete(question("Which?")); });
-  EXPECT_EQ(e.details()["attempts"], 1);
-  EXPECT_EQ(e.details()["upstream_status"], 503);
+  EXPECT_EQ(graft::wire::to_json(e.details())["attempts"], 1);
+  EXPECT_EQ(graft::wire::to_json(e.details())["upstream_status"], 503);
   EXPECT_EQ(mock_->chat_requests().size(), 3u);
 }
 
@@ -379,8 +381,8 @@ TEST_F(ChatClientTest, ServerErrorsExhaustTheRetries) {
   EXPECT_NE(message.find("HTTP 500"), std::string::npos) << message;
   EXPECT_NE(message.find("CUDA out of memory"), std::string::npos) << message;
   EXPECT_NE(message.find(mock_->base_url()), std::string::npos) << message;
-  EXPECT_EQ(e.details()["attempts"], 3);
-  EXPECT_EQ(e.details()["upstream_status"], 500);
+  EXPECT_EQ(graft::wire::to_json(e.details())["attempts"], 3);
+  EXPECT_EQ(graft::wire::to_json(e.details())["upstream_status"], 500);
   // No Retry-After: backoff from 10 ms, the second wait drawn from twice the first's range.
   const std::vector<long> waits = backoff_of(e);
   ASSERT_EQ(waits.size(), 2u);
@@ -469,7 +471,7 @@ TEST_F(ChatClientTest, ARefusedConnectionIsRetriedUntilTheDeadlineThen502NamingI
   EXPECT_EQ(e.kind(), graft::ErrorKind::Upstream);
   EXPECT_NE(std::string(e.what()).find(c.base_url + "/chat/completions"), std::string::npos) << e.what();
   EXPECT_NE(std::string(e.what()).find("connection refused"), std::string::npos) << e.what();
-  EXPECT_GT(e.details()["attempts"].get<int>(), 1);
+  EXPECT_GT(graft::wire::to_json(e.details())["attempts"].get<int>(), 1);
   for (const long wait : backoff_of(e)) EXPECT_LE(wait, static_cast<long>(c.backoff_max_s * 1000));
 }
 

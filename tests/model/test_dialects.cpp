@@ -4,6 +4,8 @@
 // upstream 4xx messages and types kept, reasoning models' <think> blocks, and
 // the model list a readiness check reads.
 #include <gtest/gtest.h>
+// Before httplib: its resolv.h defines _res, which breaks Eigen.
+#include "wire/wire.h"
 #include <httplib.h>
 
 #include <thread>
@@ -83,9 +85,9 @@ TEST_F(DialectTest, ARetryAfterBeyondTheDeadlineEndsTheCallAtOnceAndIsReported) 
   mock_->set_default({{"fault", "status"}, {"status", 429}, {"retry_after", 3600}, {"message", "quota"}});
   const Error e = error_of(config());
   EXPECT_EQ(e.kind(), graft::ErrorKind::Upstream);
-  EXPECT_EQ(e.details()["attempts"], 1);
-  EXPECT_EQ(e.details()["retry_after_ms"], 3600000);
-  EXPECT_EQ(e.details()["upstream_type"], "rate_limit_error");
+  EXPECT_EQ(graft::wire::to_json(e.details())["attempts"], 1);
+  EXPECT_EQ(graft::wire::to_json(e.details())["retry_after_ms"], 3600000);
+  EXPECT_EQ(graft::wire::to_json(e.details())["upstream_type"], "rate_limit_error");
   EXPECT_EQ(mock_->chat_requests().size(), 1u);
 }
 
@@ -102,16 +104,16 @@ TEST_F(DialectTest, UpstreamClientErrorsKeepTheirMessageAndTypeAndAreNotRetried)
   mock_->set_default({{"fault", "status"}, {"status", 400}, {"message", "At most 8 image(s) may be provided in one request."}});
   const Error e = error_of(config());
   EXPECT_EQ(e.kind(), graft::ErrorKind::Upstream);
-  EXPECT_EQ(e.details()["upstream_status"], 400);
-  EXPECT_EQ(e.details()["upstream_message"], "At most 8 image(s) may be provided in one request.");
-  EXPECT_EQ(e.details()["upstream_type"], "invalid_request_error");
+  EXPECT_EQ(graft::wire::to_json(e.details())["upstream_status"], 400);
+  EXPECT_EQ(graft::wire::to_json(e.details())["upstream_message"], "At most 8 image(s) may be provided in one request.");
+  EXPECT_EQ(graft::wire::to_json(e.details())["upstream_type"], "invalid_request_error");
   EXPECT_NE(std::string(e.what()).find("At most 8 image(s)"), std::string::npos) << e.what();
   EXPECT_EQ(mock_->chat_requests().size(), 1u);
   // vLLM's older top-level shape: the type is read from there.
   mock_->set_default({{"fault", "status"}, {"status", 400}, {"error_shape", "vllm"}, {"message", "bad model"}});
   const Error v = error_of(config());
-  EXPECT_EQ(v.details()["upstream_message"], "bad model");
-  EXPECT_EQ(v.details()["upstream_type"], "BadRequestError");
+  EXPECT_EQ(graft::wire::to_json(v.details())["upstream_message"], "bad model");
+  EXPECT_EQ(graft::wire::to_json(v.details())["upstream_type"], "BadRequestError");
 }
 
 TEST_F(DialectTest, ThinkBlocksAreNotPartOfTheAnswer) {
@@ -176,7 +178,7 @@ TEST(ModelList, WhatIsNotAModelListIsAnUpstreamErrorNamingTheUrl) {
     ADD_FAILURE() << "accepted a 404";
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), graft::ErrorKind::Upstream);
-    EXPECT_EQ(e.details()["upstream_status"], 404);
+    EXPECT_EQ(graft::wire::to_json(e.details())["upstream_status"], 404);
     EXPECT_NE(std::string(e.what()).find("no such route"), std::string::npos) << e.what();
   }
   server.stop();
@@ -235,11 +237,11 @@ TEST_F(DialectTest, ACutOffReplyWithNothingLeftIsA502NamingMaxTokens) {
   EXPECT_EQ(e.kind(), graft::ErrorKind::Upstream);
   EXPECT_NE(std::string(e.what()).find("model.max_tokens (now 64)"), std::string::npos) << e.what();
   EXPECT_NE(std::string(e.what()).find("still thinking"), std::string::npos) << e.what();
-  EXPECT_EQ(e.details()["finish_reason"], "length");
-  EXPECT_EQ(e.details()["max_tokens"], 64);
+  EXPECT_EQ(graft::wire::to_json(e.details())["finish_reason"], "length");
+  EXPECT_EQ(graft::wire::to_json(e.details())["max_tokens"], 64);
   // Without a parser: an unclosed <think> block, nothing after it.
   mock_->script(json::array({{{"text", "<think>First, the stove is"}, {"finish_reason", "length"}}}));
-  EXPECT_EQ(error_of_request(config(), bounded_question()).details()["finish_reason"], "length");
+  EXPECT_EQ(graft::wire::to_json(error_of_request(config(), bounded_question()).details())["finish_reason"], "length");
   // An answer that was cut short but is there is read in every dialect but openai-reasoning.
   mock_->script(json::array({{{"text", "B. Because the sofa"}, {"finish_reason", "length"}}}));
   EXPECT_EQ(ChatClient(config()).complete(bounded_question()).text, "B. Because the sofa");
@@ -369,7 +371,7 @@ TEST_F(DialectTest, OllamaSpeaksItsNativeApiWithTheContextSize) {
   EXPECT_EQ(called.tool_calls[0].arguments, json({{"class", "chair"}}));
   EXPECT_FALSE(mock_->chat_requests()[1]["body"]["options"].contains("num_ctx"));
   EXPECT_FALSE(mock_->chat_requests()[1]["body"].contains("tool_choice"));
-  EXPECT_EQ(error_of_request(c, bounded_question()).details()["finish_reason"], "length");
+  EXPECT_EQ(graft::wire::to_json(error_of_request(c, bounded_question()).details())["finish_reason"], "length");
 }
 
 TEST_F(DialectTest, AnOllamaModelWithoutToolsIsRoutedByThePrompt) {

@@ -4,6 +4,8 @@
 // left of the call's deadline ends the call at once with the upstream's status.
 #include <gtest/gtest.h>
 
+// Before the mock (httplib brings resolv.h, whose _res macro breaks Eigen).
+#include "wire/wire.h"
 #include "common/error.h"
 #include "model/chat_client.h"
 #include "mock_suite.h"
@@ -62,8 +64,8 @@ TEST_F(RetryAfterTest, WaitsBeyondTheDeadlineEndTheCallAtOnceWithTheUpstreamStat
     } catch (const Error& e) {
       EXPECT_EQ(e.kind(), ErrorKind::Upstream) << retry_after;
       EXPECT_EQ(e.kind(), graft::ErrorKind::Upstream) << retry_after;
-      EXPECT_EQ(e.details()["attempts"], 1) << retry_after;
-      EXPECT_EQ(e.details()["upstream_status"], 429) << retry_after;
+      EXPECT_EQ(graft::wire::to_json(e.details())["attempts"], 1) << retry_after;
+      EXPECT_EQ(graft::wire::to_json(e.details())["upstream_status"], 429) << retry_after;
       const std::string message = e.what();
       EXPECT_NE(message.find("HTTP 429"), std::string::npos) << message;
       EXPECT_NE(message.find("slow down"), std::string::npos) << message;

@@ -147,14 +147,14 @@ TEST_F(LoaderTest, IndexesClassesAndLabelsInstances) {
     FAIL() << "expected 400";
   } catch (const graft::Error& e) {
     EXPECT_EQ(e.kind(), graft::ErrorKind::BadArgument);
-    EXPECT_EQ(e.details()["instance_ids"], json({"chair_1", "chair_2"}));
+    EXPECT_EQ(graft::wire::to_json(e.details())["instance_ids"], json({"chair_1", "chair_2"}));
   }
   try {
     s.instances_of("piano");
     FAIL() << "expected 404";
   } catch (const graft::Error& e) {
     EXPECT_EQ(e.kind(), graft::ErrorKind::NotFound);
-    EXPECT_EQ(e.details()["classes"], json({"bed", "chair"}));
+    EXPECT_EQ(graft::wire::to_json(e.details())["classes"], json({"bed", "chair"}));
   }
 }
 

@@ -51,7 +51,7 @@ TEST(ErrorMapping, EachKindHasItsStatusAndType) {
       {ErrorKind::DiskFull, 507, "insufficient_storage_error"},
   };
   for (const auto& [kind, status, type] : expected) {
-    const auto [res, body] = sent(Error(kind, "it failed", json{{"field", "/k"}}));
+    const auto [res, body] = sent(Error(kind, "it failed", Details{{"field", "/k"}}));
     EXPECT_EQ(res.status, status) << type;
     EXPECT_EQ(body, json({{"error", {{"code", status}, {"type", type}, {"message", "it failed"},
                                      {"details", {{"field", "/k"}}}}}}))
@@ -60,11 +60,64 @@ TEST(ErrorMapping, EachKindHasItsStatusAndType) {
 }
 
 TEST(ErrorMapping, RetryAfterAndTheAuthenticationChallengeGoInHeaders) {
-  const auto [limited, limited_body] = sent(Error(ErrorKind::RateLimited, "busy", json{{"retry_after_s", 3}}));
+  const auto [limited, limited_body] = sent(Error(ErrorKind::RateLimited, "busy", Details{{"retry_after_s", 3}}));
   EXPECT_EQ(limited.get_header_value("Retry-After"), "3");
   const auto [refused, refused_body] = sent(Error(ErrorKind::Unauthenticated, "no key"));
   EXPECT_EQ(refused.get_header_value("WWW-Authenticate"), "Bearer realm=\"graft\"");
   EXPECT_FALSE(refused_body["error"].contains("details"));
+}
+
+// Details hold a few plain kinds; the body writes each as the JSON value it
+// is (JSON text as the value it holds), names in JSON's sorted order.
+TEST(ErrorMapping, DetailsOfEveryKindAreWrittenAsTheirJsonValues) {
+  const Details details = {
+      {"text", "a chair"},
+      {"negative", -3},
+      {"unsigned", static_cast<size_t>(7)},
+      {"ratio", 0.5},
+      {"flag", true},
+      {"names", std::vector<std::string>{"chair_1", "chair_2"}},
+      {"waits_ms", std::vector<long>{100, 200}},
+      {"call", Details{{"name", "count"}, {"arguments", JsonText{R"({"class":"chair","k":2})"}}}},
+      {"not_json", JsonText{"{cut"}},
+  };
+  const auto [res, body] = sent(Error(ErrorKind::Upstream, "it failed", details));
+  EXPECT_EQ(body["error"]["details"],
+            json::parse(R"({"call":{"arguments":{"class":"chair","k":2},"name":"count"},"flag":true,
+                            "names":["chair_1","chair_2"],"negative":-3,"not_json":"{cut","ratio":0.5,
+                            "text":"a chair","unsigned":7,"waits_ms":[100,200]})"));
+  EXPECT_NE(res.body.find(R"("details":{"call":{"arguments":{"class":"chair","k":2},"name":"count"},"flag":true,)"),
+            std::string::npos)
+      << res.body;
+}
+
+TEST(ErrorMapping, ADetailSetTwiceKeepsItsLastValue) {
+  Details details = {{"field", "/k"}, {"field", "/options"}};
+  details.set("field", "/graft/k");
+  ASSERT_EQ(details.entries().size(), 1u);
+  ASSERT_NE(details.find("field"), nullptr);
+  EXPECT_EQ(*details.find("field")->text(), "/graft/k");
+  EXPECT_EQ(details.find("missing"), nullptr);
+}
+
+// MCP's tools/call returns the reply as a value; REST sends the same one.
+TEST(ErrorMapping, TheReplyValueIsWhatRestSends) {
+  const Error busy(ErrorKind::RateLimited, "busy", Details{{"retry_after_s", 2}});
+  std::exception_ptr thrown;
+  try {
+    throw busy;
+  } catch (...) {
+    thrown = std::current_exception();
+  }
+  const ErrorReply reply = exception_reply(thrown, "req-9");
+  httplib::Response res;
+  send_exception(res, thrown, "req-9");
+  EXPECT_EQ(reply.status, 429);
+  EXPECT_EQ(res.status, reply.status);
+  EXPECT_EQ(json::parse(res.body), reply.body);
+  ASSERT_EQ(reply.headers.size(), 1u);
+  EXPECT_EQ(reply.headers.front(), std::make_pair(std::string("Retry-After"), std::string("2")));
+  EXPECT_EQ(res.get_header_value("Retry-After"), "2");
 }
 
 TEST(ErrorMapping, ARefusedRequestByteIsA400NamingTheField) {

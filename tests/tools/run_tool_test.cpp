@@ -26,8 +26,8 @@ class RunToolTest : public ::testing::Test {
     EXPECT_EQ(e.kind(), ErrorKind::BadArgument) << e.what();
     EXPECT_EQ(std::string(e.what()).rfind("tool '" + tool + "': ", 0), 0u) << e.what();
     EXPECT_NE(std::string(e.what()).find(problem), std::string::npos) << e.what();
-    EXPECT_EQ(e.details()["field"], pointer);
-    EXPECT_EQ(e.details()["tool"], tool);
+    EXPECT_EQ(graft::wire::to_json(e.details())["field"], pointer);
+    EXPECT_EQ(graft::wire::to_json(e.details())["tool"], tool);
   }
 };
 
@@ -103,7 +103,7 @@ TEST_F(RunToolTest, UnknownToolIsNotFoundListingTools) {
   const Error e = error_of([&] { wire::run_tool(scene, "volume", json::object()); });
   EXPECT_EQ(e.kind(), ErrorKind::NotFound);
   EXPECT_NE(std::string(e.what()).find("count, size, distance, proximity, room"), std::string::npos);
-  EXPECT_EQ(e.details()["tools"].size(), 5u);
+  EXPECT_EQ(graft::wire::to_json(e.details())["tools"].size(), 5u);
 }
 
 TEST_F(RunToolTest, ArgumentsMustBeAnObject) {
@@ -112,7 +112,7 @@ TEST_F(RunToolTest, ArgumentsMustBeAnObject) {
     EXPECT_EQ(e.kind(), ErrorKind::BadArgument);
     EXPECT_NE(std::string(e.what()).find("tool 'count': /: must be an object, got "), std::string::npos)
         << e.what();
-    EXPECT_EQ(e.details()["field"], "/");
+    EXPECT_EQ(graft::wire::to_json(e.details())["field"], "/");
   }
 }
 

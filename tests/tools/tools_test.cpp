@@ -5,6 +5,7 @@
 
 #include "test_scene.h"
 #include "tools/tools.h"
+#include "wire/wire.h"
 
 namespace graft::tools {
 namespace {
@@ -46,7 +47,7 @@ TEST_F(ToolsTest, CountUnknownClassIsNotFoundListingClasses) {
   const Error e = error_of([&] { count(scene, std::string("piano")); });
   EXPECT_EQ(e.kind(), ErrorKind::NotFound);
   EXPECT_NE(std::string(e.what()).find("'piano'"), std::string::npos);
-  EXPECT_EQ(e.details()["classes"].size(), 6u);
+  EXPECT_EQ(graft::wire::to_json(e.details())["classes"].size(), 6u);
 }
 
 TEST_F(ToolsTest, SizeOfASingleInstanceClassOrAnObjectId) {
@@ -64,7 +65,7 @@ TEST_F(ToolsTest, SizeOfASingleInstanceClassOrAnObjectId) {
 TEST_F(ToolsTest, SizeOfAClassWithSeveralInstancesListsTheIds) {
   const Error e = error_of([&] { size(scene, "chair"); });
   EXPECT_EQ(e.kind(), ErrorKind::BadArgument);
-  EXPECT_EQ(e.details()["instance_ids"], nlohmann::json({"chair_1", "chair_2", "chair_3"}));
+  EXPECT_EQ(graft::wire::to_json(e.details())["instance_ids"], nlohmann::json({"chair_1", "chair_2", "chair_3"}));
   EXPECT_EQ(error_of([&] { size(scene, "piano"); }).kind(), ErrorKind::NotFound);
 }
 
@@ -116,10 +117,10 @@ TEST_F(ToolsTest, DistanceAcceptsObjectIds) {
 TEST_F(ToolsTest, DistanceErrors) {
   const Error unknown = error_of([&] { distance(scene, "table", "piano"); });
   EXPECT_EQ(unknown.kind(), ErrorKind::NotFound);
-  EXPECT_TRUE(unknown.details()["classes"].is_array());
+  EXPECT_TRUE(graft::wire::to_json(unknown.details())["classes"].is_array());
   const Error same = error_of([&] { distance(scene, "table", "tables"); });
   EXPECT_EQ(same.kind(), ErrorKind::BadArgument);
-  EXPECT_EQ(same.details()["object_id"], "table_1");
+  EXPECT_EQ(graft::wire::to_json(same.details())["object_id"], "table_1");
 }
 
 TEST_F(ToolsTest, ProximityRanksByClosestDistance) {
@@ -165,7 +166,7 @@ TEST_F(ToolsTest, RoomPrefersPolygonThenGivenAreaThenBox) {
 TEST_F(ToolsTest, RoomErrors) {
   const Error unknown = error_of([&] { room(scene, std::string("garage")); });
   EXPECT_EQ(unknown.kind(), ErrorKind::NotFound);
-  EXPECT_EQ(unknown.details()["rooms"], nlohmann::json({"kitchen", "hall", "attic"}));
+  EXPECT_EQ(graft::wire::to_json(unknown.details())["rooms"], nlohmann::json({"kitchen", "hall", "attic"}));
   scene::SceneBuilder roomless(scene);
   roomless.rooms().clear();
   for (auto& object : roomless.objects()) object.room_id.clear();

@@ -7,11 +7,6 @@ if(NOT CORE_DIR OR NOT IS_DIRECTORY "${CORE_DIR}")
   message(FATAL_ERROR "CORE_DIR must name the core folder (got '${CORE_DIR}')")
 endif()
 
-# Files that still hold JSON, each until its own change moves it to the wire
-# layer; the list only shrinks.
-set(not_yet_moved
-  common/error.h)           # Error::details
-
 file(GLOB_RECURSE sources RELATIVE "${CORE_DIR}" "${CORE_DIR}/*.h" "${CORE_DIR}/*.hpp" "${CORE_DIR}/*.cpp")
 set(checked 0)
 set(offenders "")
@@ -21,11 +16,8 @@ foreach(source IN LISTS sources)
   endif()
   math(EXPR checked "${checked} + 1")
   file(STRINGS "${CORE_DIR}/${source}" includes REGEX "^[ \t]*#[ \t]*include[ \t]*[<\"]nlohmann/")
-  if(includes AND NOT source IN_LIST not_yet_moved)
+  if(includes)
     list(APPEND offenders "${source}")
-  endif()
-  if(NOT includes AND source IN_LIST not_yet_moved)
-    message(FATAL_ERROR "core/${source} no longer includes nlohmann: take it off not_yet_moved")
   endif()
 endforeach()
 
