@@ -731,11 +731,7 @@ paths:
           content:
             application/json:
               schema:
-                allOf:
-                  - $ref: '#/components/schemas/ToolCall'
-                  - properties:
-                      result:
-                        $ref: '#/components/schemas/CountResult'
+                $ref: '#/components/schemas/CountCall'
               example:
                 result:
                   classes:
@@ -793,11 +789,7 @@ paths:
           content:
             application/json:
               schema:
-                allOf:
-                  - $ref: '#/components/schemas/ToolCall'
-                  - properties:
-                      result:
-                        $ref: '#/components/schemas/SizeResult'
+                $ref: '#/components/schemas/SizeCall'
               example:
                 result:
                   depth: 0.9
@@ -860,11 +852,7 @@ paths:
           content:
             application/json:
               schema:
-                allOf:
-                  - $ref: '#/components/schemas/ToolCall'
-                  - properties:
-                      result:
-                        $ref: '#/components/schemas/DistanceResult'
+                $ref: '#/components/schemas/DistanceCall'
               example:
                 result:
                   class_a: sofa
@@ -924,11 +912,7 @@ paths:
           content:
             application/json:
               schema:
-                allOf:
-                  - $ref: '#/components/schemas/ToolCall'
-                  - properties:
-                      result:
-                        $ref: '#/components/schemas/ProximityResult'
+                $ref: '#/components/schemas/ProximityCall'
               example:
                 result:
                   anchor: sofa
@@ -998,11 +982,7 @@ paths:
           content:
             application/json:
               schema:
-                allOf:
-                  - $ref: '#/components/schemas/ToolCall'
-                  - properties:
-                      result:
-                        $ref: '#/components/schemas/RoomResult'
+                $ref: '#/components/schemas/RoomCall'
               example:
                 result:
                   rooms:
@@ -3045,6 +3025,42 @@ components:
         result:
           type: object
 
+    CountCall:
+      description: The count tool's reply.
+      allOf:
+        - $ref: '#/components/schemas/ToolCall'
+        - properties:
+            result:
+              $ref: '#/components/schemas/CountResult'
+    SizeCall:
+      description: The size tool's reply.
+      allOf:
+        - $ref: '#/components/schemas/ToolCall'
+        - properties:
+            result:
+              $ref: '#/components/schemas/SizeResult'
+    DistanceCall:
+      description: The distance tool's reply.
+      allOf:
+        - $ref: '#/components/schemas/ToolCall'
+        - properties:
+            result:
+              $ref: '#/components/schemas/DistanceResult'
+    ProximityCall:
+      description: The proximity tool's reply.
+      allOf:
+        - $ref: '#/components/schemas/ToolCall'
+        - properties:
+            result:
+              $ref: '#/components/schemas/ProximityResult'
+    RoomCall:
+      description: The room tool's reply.
+      allOf:
+        - $ref: '#/components/schemas/ToolCall'
+        - properties:
+            result:
+              $ref: '#/components/schemas/RoomResult'
+
     ClassName:
       type: string
       minLength: 1
@@ -3821,7 +3837,7 @@ components:
           additionalProperties: false
           properties:
             include_usage: {type: boolean, default: false}
-        n: {const: 1}
+        n: {type: integer, minimum: 1, maximum: 1, description: One answer per question.}
         graft:
           type: object
           additionalProperties: false

@@ -6,6 +6,7 @@ export function checker() {
   state.check = (ok, what) => {
     console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
     if (!ok) state.failures += 1;
+    return ok;
   };
   return state;
 }
@@ -16,10 +17,11 @@ export function resolveRef(spec, node) {
   return node;
 }
 
-// Types, enums, bounds, closedness; the items, properties and required
-// lists alike, nested. `ours` and `theirs` name the two sides in the messages.
-const LIMITS = ['type', 'enum', 'minimum', 'maximum', 'minLength', 'maxLength', 'minItems', 'maxItems',
-                'additionalProperties'];
+// Types, enums and constants, bounds, patterns and formats, closedness; the
+// items, properties, required lists and oneOf alternatives alike, nested.
+// `ours` and `theirs` name the two sides in the messages.
+const LIMITS = ['type', 'enum', 'const', 'minimum', 'maximum', 'minLength', 'maxLength', 'minItems', 'maxItems',
+                'pattern', 'format', 'additionalProperties'];
 export function sameSchema(spec, a, b, where, [ours, theirs]) {
   b = resolveRef(spec, b) ?? {};
   let ok = true;
@@ -27,6 +29,16 @@ export function sameSchema(spec, a, b, where, [ours, theirs]) {
     if (JSON.stringify(a[key]) !== JSON.stringify(b[key])) {
       console.log(`     ${where}.${key}: ${ours} ${JSON.stringify(a[key])}, ${theirs} ${JSON.stringify(b[key])}`);
       ok = false;
+    }
+  }
+  if (a.oneOf || b.oneOf) {
+    const x = a.oneOf ?? [], y = b.oneOf ?? [];
+    if (x.length !== y.length) {
+      console.log(`     ${where}.oneOf: ${ours} ${x.length} alternatives, ${theirs} ${y.length}`);
+      ok = false;
+    }
+    for (let i = 0; i < Math.min(x.length, y.length); i += 1) {
+      ok = sameSchema(spec, x[i], y[i], `${where}.oneOf[${i}]`, [ours, theirs]) && ok;
     }
   }
   if (a.items || b.items) ok = sameSchema(spec, a.items ?? {}, b.items ?? {}, `${where}.items`, [ours, theirs]) && ok;

@@ -1,11 +1,17 @@
 // The operation catalog: every operation the server offers, once. Each entry
 // says how REST reaches it (method, path pattern, who may call it), what its
-// request body is (a JSON Schema, with the config's limits filled in), the
-// handler that runs it, and how the other surfaces offer it: as an MCP tool
-// (POST /mcp), as a symbolic tool in GET /v1/tools, as a function the model
-// may route a question to. The router's routes, the MCP tool list and
-// /v1/tools are built from it; tests/server/catalog_test.cpp checks the
-// served OpenAPI document and the model's routing functions against it.
+// request body is (none, or its media types and, for JSON, its JSON Schema
+// with the config's limits filled in), what it answers on success (status,
+// media type, the OpenAPI schema named for it), the handler that runs it,
+// and how the other surfaces offer it: as an MCP tool (POST /mcp), as a
+// symbolic tool in GET /v1/tools, as a function the model may route a
+// question to. The router's routes, the MCP tool list and /v1/tools are built
+// from it. tests/server/catalog_test.cpp checks the served OpenAPI document
+// against it (the same operations, methods, paths, key classes, request
+// bodies with their schemas' types, enums and limits, and success replies
+// with their schemas) and the model's routing functions;
+// tests/server/openapi_responses_test.cpp validates the real replies against
+// the schemas it names.
 //
 // A handler takes an OperationCall and returns an OperationReply
 // (operation_call.h), whichever surface called it.
@@ -26,6 +32,20 @@ namespace graft::server {
 
 struct ServerContext;
 
+// Whether a request carries a body: none is read; one may be left out (an
+// empty body reads as {}); one must be sent.
+enum class Body { None, Optional, Required };
+
+// One reply an operation answers on success.
+struct SuccessReply {
+  int status = 200;
+  std::string media_type;  // without parameters; empty for a reply without a body (MCP's 202)
+  // The OpenAPI schema of a JSON reply: a components/schemas name
+  // ("SceneWritten") or a schema file ("./scene.schema.json"); empty for the
+  // other media types (an image, text).
+  std::string schema;
+};
+
 // Who may call an operation: anyone (no key; probes and the built-in files),
 // anyone the API keys admit, or only an admin key (front_door.h).
 enum class Access { Open, Api, Admin };
@@ -42,7 +62,14 @@ struct Operation {
   // Probes (kubelet, load balancers) use the pod's address as Host: the
   // Host allow-list is not applied to /health and /ready.
   bool checks_host = true;
-  nlohmann::json request_schema;  // the JSON body's schema; null when the body is not JSON or there is none
+  Body body = Body::None;
+  // The media types a body may have: application/json, and for the uploads
+  // application/x-tar besides; empty for Body::None.
+  std::vector<std::string> body_media_types;
+  // The JSON body's schema; for an MCP tool without a body, the arguments it
+  // takes (none); null otherwise.
+  nlohmann::json request_schema;
+  std::vector<SuccessReply> replies;  // what it answers on success
   OperationHandler handler;
   bool mcp_tool = false;     // offered by POST /mcp
   std::string description;   // the MCP tool's (and /v1/tools') description

@@ -131,4 +131,13 @@ OperationHandler delete_scene(const ServerContext& context);
 OperationHandler reload_scenes(const ServerContext& context);
 }  // namespace handlers
 
+// The schemas and media types of the catalog's entries that their modules
+// define, beside the readers and writers they describe.
+// routes_chat.cpp: the chat request body's JSON Schema, as the chat reader
+// reads it; its `graft` member is `answer_fields` (the answer request's
+// members besides scene_id and question).
+nlohmann::json chat_request_schema(nlohmann::json answer_fields);
+// routes_inspector.cpp: the Content-Type an embedded file is served with.
+std::string embedded_media_type(std::string_view file_name);
+
 }  // namespace graft::server

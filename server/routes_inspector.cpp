@@ -6,9 +6,8 @@
 #include "routes.h"
 
 namespace graft::server {
-namespace {
 
-std::string content_type(std::string_view file_name) {
+std::string embedded_media_type(std::string_view file_name) {
   auto ends_with = [file_name](std::string_view suffix) {
     return file_name.size() >= suffix.size() && file_name.substr(file_name.size() - suffix.size()) == suffix;
   };
@@ -18,6 +17,8 @@ std::string content_type(std::string_view file_name) {
   if (ends_with(".yaml")) return "application/yaml";
   return "application/octet-stream";
 }
+
+namespace {
 
 // The API description states the limits this server's config sets: the
 // answer request's k is at most answer.max_k. The document holds the default
@@ -47,7 +48,7 @@ std::string with_config_limits(std::string_view document, const Config& config) 
 OperationHandler handlers::embedded_file(const EmbeddedAsset& asset, const Config& config) {
   const bool api_description = asset.url == "/openapi.yaml";
   return [bytes = api_description ? with_config_limits(asset.bytes, config) : std::string(asset.bytes),
-          type = content_type(asset.file_name)](const OperationCall&) {
+          type = embedded_media_type(asset.file_name)](const OperationCall&) {
     OperationReply reply = OperationReply::content(bytes, type);
     // Same-origin only: the page loads nothing from elsewhere, and frames
     // and BEVs arrive as data: and blob: URLs.

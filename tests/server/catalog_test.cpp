@@ -1,6 +1,8 @@
 // The operation catalog (server/operations.h) is the only list of operations:
 // the served OpenAPI document holds exactly its operations, with the same
-// method, path, security and request schemas (openapi/catalog_check.mjs);
+// method, path, security, request bodies (presence, media types, schemas)
+// and success replies (statuses, media types, schemas)
+// (openapi/catalog_check.mjs);
 // the real binary's MCP tools/list and GET /v1/tools are the catalog's; the
 // functions the model may route a question to are each one operation's; and
 // a limit set in the config reaches the schemas.
@@ -11,6 +13,7 @@
 #include <set>
 
 #include "answer/module_call.h"
+#include "catalog_json.h"
 #include "wire/wire.h"
 #include "config.h"
 #include "fixtures.h"
@@ -30,43 +33,6 @@ namespace srv = graft::server;
 
 const fs::path kOpenApiDir = GRAFT_OPENAPI_DIR;
 const std::string kSampleScene = std::string(GRAFT_SAMPLE_DIR) + "/apartment/scene.json";
-
-// The catalog built from `config_file`, as the binary builds it at start.
-class InProcessCatalog {
- public:
-  explicit InProcessCatalog(const fs::path& config_file)
-      : config_(srv::load_config(config_file)), context_{config_, registry_, metrics_}, catalog_(context_) {}
-  const srv::Catalog& catalog() const { return catalog_; }
-
- private:
-  srv::Config config_;
-  srv::SceneRegistry registry_;
-  srv::ServerMetrics metrics_;
-  srv::ServerContext context_;
-  srv::Catalog catalog_;
-};
-
-std::string access_name(srv::Access access) {
-  switch (access) {
-    case srv::Access::Open: return "open";
-    case srv::Access::Api: return "api";
-    case srv::Access::Admin: return "admin";
-  }
-  return "";
-}
-
-json catalog_json(const srv::Catalog& catalog) {
-  json operations = json::array();
-  for (const srv::Operation& op : catalog.operations()) {
-    operations.push_back({{"name", op.name},
-                          {"operation_id", op.operation_id},
-                          {"method", op.method},
-                          {"path", op.documented_path()},
-                          {"access", access_name(op.access)},
-                          {"request_schema", op.request_schema}});
-  }
-  return {{"operations", std::move(operations)}};
-}
 
 json mcp_tools_of(const srv::Catalog& catalog) {
   json tools = json::array();
