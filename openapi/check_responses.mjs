@@ -1,6 +1,6 @@
 // Validates recorded HTTP exchanges of the real server against openapi.yaml.
 //
-//   node check_responses.mjs [--partial] openapi.yaml exchanges.json
+//   node check_responses.mjs [--partial] [--catalog catalog.json] openapi.yaml exchanges.json
 //
 // exchanges.json is an array of {method, path, status, expected_status,
 // content_type, headers, body, body_hex?}: `body` holds the text of a JSON
@@ -15,6 +15,11 @@
 // must carry that format's signature, an event stream whose content names an
 // `x-event-data` schema must hold events of it closed by `data: [DONE]`, and
 // required headers must be present.
+// With --catalog (the operation catalog as tests/server/catalog_json.h writes
+// it), each 2xx reply must also be one of the success replies the catalog
+// names for its operation (status and media type), and a JSON one must match
+// the schema the catalog names; catalog_check.mjs holds the spec's documented
+// success schemas to the same names.
 // Every operation must have at least one validated 2xx reply (not with
 // --partial, for a run that exercises only some operations), and every
 // `example` in the spec must match its own schema. Exit status 1 on any
@@ -30,8 +35,13 @@ const SPEC_ID = 'urn:graft:openapi';
 const args = process.argv.slice(2);
 const partial = args[0] === '--partial';
 if (partial) args.shift();
+let catalog = null;
+if (args[0] === '--catalog') {
+  catalog = JSON.parse(readFileSync(args[1], 'utf8'));
+  args.splice(0, 2);
+}
 if (args.length !== 2) {
-  console.error('usage: node check_responses.mjs [--partial] OPENAPI_YAML EXCHANGES_JSON');
+  console.error('usage: node check_responses.mjs [--partial] [--catalog CATALOG_JSON] OPENAPI_YAML EXCHANGES_JSON');
   process.exit(2);
 }
 const specFile = resolve(args[0]);
@@ -176,9 +186,33 @@ function eventStreamProblem(text, schema) {
   return null;
 }
 
+// Why a 2xx reply is not one the catalog names for `operationId`, or null.
+const catalogSchemas = new Map();
+function catalogSchema(name) {
+  if (!catalogSchemas.has(name)) catalogSchemas.set(name, { $ref: name.endsWith('.json') ? name : `#/components/schemas/${name}` });
+  return catalogSchemas.get(name);
+}
+function catalogProblem(exchange, operationId) {
+  const entries = catalog.operations.filter((e) => e.operation_id === operationId);
+  if (entries.length === 0) return `${operationId} is not an operation of the catalog`;
+  const mediaType = (exchange.content_type ?? '').split(';')[0].trim().toLowerCase();
+  const reply = entries.flatMap((e) => e.replies).find((r) => r.status === exchange.status && r.media_type === mediaType);
+  if (!reply) return `${exchange.status} ${mediaType || '(no body)'} is not a success reply the catalog names for ${operationId}`;
+  if (!reply.schema || exchange.method === 'HEAD') return null;
+  let value;
+  try {
+    value = JSON.parse(exchange.body ?? '');
+  } catch (e) {
+    return `the body is not JSON: ${e.message}`;
+  }
+  const validate = validatorFor(catalogSchema(reply.schema));
+  return validate(value) ? null : `the body does not match the catalog's ${reply.schema}: ${describeErrors(validate.errors)}`;
+}
+
 const operationsWith2xx = new Set();
 const exercised = new Set();
 let validated = 0;
+let catalogValidated = 0;
 
 for (const exchange of exchanges) {
   const where = `${exchange.method} ${exchange.path} -> ${exchange.status}`;
@@ -231,6 +265,15 @@ for (const exchange of exchanges) {
     fail(where, problem);
     continue;
   }
+  // The preflights are the front door's, no catalog operation's (catalog_check.mjs).
+  if (catalog && status.startsWith('2') && method !== 'options') {
+    const catalogMismatch = catalogProblem(exchange, operation.operationId);
+    if (catalogMismatch) {
+      fail(where, catalogMismatch);
+      continue;
+    }
+    catalogValidated += 1;
+  }
   validated += 1;
   if (status.startsWith('2')) operationsWith2xx.add(operationKey);
 }
@@ -273,6 +316,7 @@ for (const [template, pathItem] of Object.entries(spec.paths)) {
 }
 
 console.log(`validated ${validated} of ${exchanges.length} responses against ${specFile}`);
+if (catalog) console.log(`  ${catalogValidated} success replies validated against the schemas the catalog names`);
 console.log(`  ${operations.length} operations, ${exercised.size} (operation, status) pairs exercised, ${examples} examples checked`);
 if (unexercised.length > 0 && !partial) console.log(`  documented but not exercised: ${unexercised.join(', ')}`);
 for (const failure of failures) console.log(`FAILED ${failure}`);

@@ -103,7 +103,7 @@ gtest_discover_tests(access_matrix_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 
 # openapi/check_responses.mjs (node, pinned ajv + yaml: `npm ci --prefix openapi`);
 # skipped without them, failed under CI=true.
 add_executable(openapi_responses_test openapi_responses_test.cpp)
-target_link_libraries(openapi_responses_test PRIVATE graft_server_test_support)
+target_link_libraries(openapi_responses_test PRIVATE graft_server_test_support graft_server_lib)
 target_compile_definitions(openapi_responses_test PRIVATE
   GRAFT_SAMPLE_DIR="${GRAFT_SAMPLE_DIR}"
   GRAFT_OPENAPI_DIR="${PROJECT_SOURCE_DIR}/openapi"

@@ -7,12 +7,14 @@
 // packages (`npm ci --prefix openapi`) the test skips, and fails under CI=true.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <memory>
 #include <set>
 #include <string>
 
+#include "catalog_json.h"
 #include "fixtures.h"
 #include "http_helpers.h"
 #include "mock_process.h"
@@ -102,11 +104,15 @@ class Recorder {
   std::set<int> statuses_;
 };
 
-// Runs the checker (`partial`: without requiring a 2xx of every operation);
-// returns its exit status and what it printed.
-int check(const fs::path& exchanges_file, bool partial, std::string& output) {
-  return run_node((kOpenApiDir / "check_responses.mjs").string() + (partial ? " --partial " : " ") +
-                      (kOpenApiDir / "openapi.yaml").string() + " " + exchanges_file.string(),
+// Runs the checker (`partial`: without requiring a 2xx of every operation)
+// with the catalog the server built from `config`; returns its exit status
+// and what it printed.
+int check(const fs::path& exchanges_file, bool partial, const fs::path& config, std::string& output) {
+  const fs::path catalog_file = exchanges_file.parent_path() / "catalog.json";
+  std::ofstream(catalog_file) << catalog_json(InProcessCatalog(config).catalog()).dump(1);
+  return run_node((kOpenApiDir / "check_responses.mjs").string() + (partial ? " --partial" : "") + " --catalog " +
+                      catalog_file.string() + " " + (kOpenApiDir / "openapi.yaml").string() + " " +
+                      exchanges_file.string(),
                   output);
 }
 
@@ -375,10 +381,17 @@ TEST(OpenApiResponses, EveryOperationRepliesAsDocumented) {
   const fs::path exchanges_file = dir / "exchanges.json";
   std::ofstream(exchanges_file) << recorder.exchanges().dump(1);
   std::string output;
-  const int status = check(exchanges_file, /*partial=*/false, output);
+  const int status = check(exchanges_file, /*partial=*/false, dir / "graft.json", output);
   std::printf("%s", output.c_str());
   EXPECT_EQ(status, 0) << output;
   EXPECT_NE(output.find("validated " + std::to_string(recorder.exchanges().size()) + " of"), std::string::npos)
+      << output;
+  // Every success but the preflights (the front door's) is one of an operation's.
+  const auto successes = std::count_if(recorder.exchanges().begin(), recorder.exchanges().end(), [](const json& e) {
+    return e["status"].get<int>() / 100 == 2 && e["method"] != "OPTIONS";
+  });
+  EXPECT_NE(output.find(std::to_string(successes) + " success replies validated against the schemas the catalog names"),
+            std::string::npos)
       << output;
 }
 
@@ -387,7 +400,8 @@ TEST(OpenApiResponses, EveryOperationRepliesAsDocumented) {
 TEST(OpenApiResponses, KeyedRepliesAsDocumented) {
   GRAFT_REQUIRE_NODE_TOOLING(kOpenApiDir, "ajv", "yaml");
   const fs::path dir = make_temp_dir("openapi_keyed");
-  const auto server = start_ready_server(write_keyed_config(dir, "openapi-test-key-1"), kSampleScene, dir);
+  const fs::path config = write_keyed_config(dir, "openapi-test-key-1");
+  const auto server = start_ready_server(config, kSampleScene, dir);
   Recorder r(server->port());
   const std::string s = "/v1/scenes/apartment";
   r.send(200, "GET", "/health");
@@ -418,7 +432,7 @@ TEST(OpenApiResponses, KeyedRepliesAsDocumented) {
   const fs::path exchanges_file = dir / "exchanges.json";
   std::ofstream(exchanges_file) << r.exchanges().dump(1);
   std::string output;
-  EXPECT_EQ(check(exchanges_file, /*partial=*/true, output), 0) << output;
+  EXPECT_EQ(check(exchanges_file, /*partial=*/true, config, output), 0) << output;
   std::printf("%s", output.c_str());
 }
 
@@ -453,7 +467,7 @@ TEST(OpenApiResponses, LoadingRepliesAsDocumented) {
   const fs::path exchanges_file = dir / "exchanges.json";
   std::ofstream(exchanges_file) << recorder.exchanges().dump(1);
   std::string output;
-  EXPECT_EQ(check(exchanges_file, /*partial=*/true, output), 0) << output;
+  EXPECT_EQ(check(exchanges_file, /*partial=*/true, dir / "graft.json", output), 0) << output;
   std::printf("%s", output.c_str());
   EXPECT_NE(output.find("validated " + std::to_string(recorder.exchanges().size()) + " of"), std::string::npos)
       << output;
