@@ -141,6 +141,35 @@ TEST_F(CatalogTest, EveryRoutingFunctionIsOneOperationsAndTakesItsArguments) {
   }
 }
 
+// What the catalog says of each body holds at the real readers: where it is
+// optional, an empty body is a call (200); where it is required, an empty
+// body is refused (400); the admin uploads with the admin key as well.
+TEST(CatalogBodies, AnEmptyBodyIsACallExactlyWhereTheCatalogSaysTheBodyIsOptional) {
+  const fs::path dir = make_temp_dir("catalog-bodies");
+  const fs::path config = dir / "graft.json";
+  const std::string admin_key = "catalog-admin-key";
+  std::ofstream(dir / "admin.keys") << admin_key << "\n";
+  write_config(config, {{"server", {{"admin_keys_file", (dir / "admin.keys").string()}}},
+                        {"live", {{"data_dir", (dir / "live").string()}}}});
+  const auto server = start_ready_server(config, kSampleScene, dir);
+  InProcessCatalog in_process(config);
+  httplib::Client client("127.0.0.1", server->port());
+  const httplib::Headers admin = {{"Authorization", "Bearer " + admin_key}};
+  int checked = 0;
+  for (const srv::Operation& op : in_process.catalog().operations()) {
+    if (op.body == srv::Body::None) continue;
+    std::string path = op.documented_path();
+    if (const auto at = path.find("{scene_id}"); at != std::string::npos) path.replace(at, 10, "apartment");
+    const httplib::Headers headers = op.access == srv::Access::Admin ? admin : httplib::Headers{};
+    const Reply reply = to_reply(op.method == "PUT" ? client.Put(path, headers, "", "application/json")
+                                                    : client.Post(path, headers, "", "application/json"));
+    EXPECT_EQ(reply.status, op.body == srv::Body::Optional ? 200 : 400)
+        << op.method << " " << path << " with an empty body: " << reply.raw.substr(0, 300);
+    ++checked;
+  }
+  EXPECT_GE(checked, 14);  // the five tools, BEV, frames, answer, chat, MCP, the uploads
+}
+
 // answer.max_k may be raised to 1000: the answer tool's schema and the served
 // API description say what the running server accepts, not the default.
 TEST(CatalogLimits, TheConfigsMaxKReachesTheSchemas) {
