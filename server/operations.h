@@ -18,8 +18,10 @@
 //
 // Adding an operation: write its handler in the server/routes_<module>.cpp of
 // its module (declared in routes.h), add its entry to the table in
-// operations.cpp, and describe it in openapi/openapi.yaml (the catalog test
-// fails until the two agree).
+// operations.cpp (its body and request schema, built from the limits its
+// reader enforces, and its success replies), and describe it in
+// openapi/openapi.yaml with the same body and a components/schemas entry per
+// JSON reply (the catalog test fails until the two agree).
 #pragma once
 
 #include <nlohmann/json.hpp>

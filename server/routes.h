@@ -15,8 +15,9 @@
 //          };
 //        }
 //
-//   2. Add its entry (name, method, path, access, request schema, handler)
-//      to the table in operations.cpp; REST, MCP and the tests take it from there.
+//   2. Add its entry (name, method, path, access, body and request schema,
+//      success replies, handler) to the table in operations.cpp; REST, MCP
+//      and the tests take it from there.
 //
 // Rules for handlers:
 //   - Read the arguments with json_input::Reader (common/json_input.h): its
