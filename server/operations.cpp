@@ -5,6 +5,7 @@
 #include <cctype>
 
 #include "answer_fields.h"
+#include "bev/bev.h"
 #include "query/query.h"
 #include "routes.h"
 #include "tools/tools.h"
@@ -27,7 +28,9 @@ json strings(const std::string& description, bool at_least_one = false) {
 }
 
 json canvas_side(const std::string& which) {
-  return {{"type", "integer"}, {"minimum", 128}, {"description", "Canvas " + which + " in pixels (default 640 x 480)."}};
+  return {{"type", "integer"},
+          {"minimum", bev::kMinCanvasSide},
+          {"description", "Canvas " + which + " in pixels (default 640 x 480)."}};
 }
 
 json ego_params() {
@@ -169,7 +172,10 @@ Operation tool(std::string name, std::string operation_id, std::string method, s
   const bool posted = method == "POST";
   Operation op = rest_only(std::move(name), std::move(operation_id), std::move(method), std::move(path),
                            std::move(handler), std::move(replies));
-  if (posted) op = with_body(std::move(op), body, json());
+  if (posted) {
+    op.body = body;
+    op.body_media_types = {kJson};
+  }
   op.request_schema = std::move(request_schema);
   op.mcp_tool = true;
   op.description = std::move(description);
@@ -240,9 +246,11 @@ json Operation::mcp_input_schema() const {
 Catalog::Catalog(const ServerContext& context) {
   namespace h = handlers;
   auto& ops = operations_;
-  Operation health = rest_only("health", "getHealth", "GET", "/health", h::health(), {json_reply("Health")}, Access::Open);
+  Operation health =
+      rest_only("health", "getHealth", "GET", "/health", h::health(), {json_reply("Health")}, Access::Open);
   health.checks_host = false;
-  Operation ready = rest_only("ready", "getReady", "GET", "/ready", h::ready(context), {json_reply("Ready")}, Access::Open);
+  Operation ready =
+      rest_only("ready", "getReady", "GET", "/ready", h::ready(context), {json_reply("Ready")}, Access::Open);
   ready.checks_host = false;
   ops.push_back(std::move(health));
   ops.push_back(std::move(ready));
@@ -253,8 +261,8 @@ Catalog::Catalog(const ServerContext& context) {
   ops.push_back(tool("describe_scene", "getScene", "GET", "/v1/scenes/{scene_id}", h::describe_scene(context),
                      no_arguments(), "One scene: its rooms, and its classes with counts and instance ids.",
                      {json_reply("SceneDetail")}));
-  ops.push_back(rest_only("scene_graph", "getSceneGraph", "GET", "/v1/scenes/{scene_id}/graph", h::scene_graph(context),
-                          {json_reply("./scene.schema.json")}));
+  ops.push_back(rest_only("scene_graph", "getSceneGraph", "GET", "/v1/scenes/{scene_id}/graph",
+                          h::scene_graph(context), {json_reply("./scene.schema.json")}));
 
   // /v1/tools lists the symbolic tools below; its body is filled once they are.
   auto definitions = std::make_shared<json>();
@@ -288,8 +296,8 @@ Catalog::Catalog(const ServerContext& context) {
                             {json_reply("BevRouteResult"), bytes_reply("image/png")}),
                        "bev_route", Reply::Image));
 
-  ops.push_back(rest_only("list_frames", "listFrames", "GET", "/v1/scenes/{scene_id}/frames", h::list_frames(context),
-                          {json_reply("FramePage")}));
+  ops.push_back(rest_only("list_frames", "listFrames", "GET", "/v1/scenes/{scene_id}/frames",
+                          h::list_frames(context), {json_reply("FramePage")}));
   // A frame's image as its file is: the types ego's image reader serves.
   ops.push_back(rest_only("frame_image", "getFrameImage", "GET", "/v1/scenes/{scene_id}/frames/{index}/image",
                           h::frame_image(context),
@@ -325,7 +333,8 @@ Catalog::Catalog(const ServerContext& context) {
                                     {json_reply("ChatCompletion"), bytes_reply("text/event-stream")}),
                           Body::Required, chat_request_schema(answer_fields_schema(context.config))));
 
-  ops.push_back(rest_only("metrics", "getMetrics", "GET", "/metrics", h::metrics(context), {bytes_reply("text/plain")}));
+  ops.push_back(
+      rest_only("metrics", "getMetrics", "GET", "/metrics", h::metrics(context), {bytes_reply("text/plain")}));
   for (const EmbeddedAsset& asset : embedded_assets()) {
     ops.push_back(rest_only("file " + std::string(asset.url), file_operation_id(asset.url), "GET",
                             std::string(asset.url), h::embedded_file(asset, context.config),
@@ -340,7 +349,8 @@ Catalog::Catalog(const ServerContext& context) {
 
   // The uploads: a JSON document, or a tar archive of a folder format (the
   // front door lets archives through to the admin operations only).
-  ops.push_back(with_body(rest_only("put_scene", "putScene", "PUT", "/v1/scenes/{scene_id}", h::put_scene(context),
+  ops.push_back(with_body(rest_only("put_scene", "putScene", "PUT", "/v1/scenes/{scene_id}",
+                                    h::put_scene(context),
                                     {json_reply("SceneWritten"), json_reply("SceneWritten", 201)}, Access::Admin),
                           Body::Required, scene_document_schema(), {kJson, kTar}));
   ops.push_back(with_body(rest_only("append_frames", "appendFrames", "POST", "/v1/scenes/{scene_id}/frames",

@@ -216,10 +216,14 @@ json chat_request_schema(json answer_fields) {
       {"messages", {{"type", "array"}, {"minItems", 1}, {"items", chat_message_schema()}}},
       {"stream", {{"type", "boolean"}}},
       {"stream_options",
-       {{"type", "object"}, {"additionalProperties", false}, {"properties", {{"include_usage", {{"type", "boolean"}}}}}}},
+       {{"type", "object"},
+        {"additionalProperties", false},
+        {"properties", {{"include_usage", {{"type", "boolean"}}}}}}},
       {"n", {{"type", "integer"}, {"minimum", 1}, {"maximum", 1}}},
       {"graft", std::move(answer_fields)}};
-  for (const std::string_view name : kUnusedFields) properties[std::string(name)] = {{"description", "Accepted; not used."}};
+  for (const std::string_view name : kUnusedFields) {
+    properties[std::string(name)] = {{"description", "Accepted; not used."}};
+  }
   return {{"type", "object"},
           {"required", {"model", "messages"}},
           {"additionalProperties", false},

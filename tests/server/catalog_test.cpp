@@ -137,7 +137,9 @@ TEST_F(CatalogTest, EveryRoutingFunctionIsOneOperationsAndTakesItsArguments) {
     }
   }
   for (const srv::Operation& op : catalog_->catalog().operations()) {
-    if (!op.routing_function.empty()) EXPECT_EQ(routed.count(op.routing_function), 1u) << op.name;
+    if (!op.routing_function.empty()) {
+      EXPECT_EQ(routed.count(op.routing_function), 1u) << op.name;
+    }
   }
 }
 
