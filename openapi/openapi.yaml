@@ -1329,7 +1329,7 @@ paths:
           in: query
           required: false
           description: Frames per page.
-          schema: {type: integer, minimum: 1, maximum: 1000, default: 100}
+          schema: {$ref: '#/components/schemas/FramePageLimit'}
       responses:
         '200':
           description: One page of frames.
@@ -3235,10 +3235,9 @@ components:
         total_floor_area:
           type: number
 
-    BevCanvasSide:
-      type: integer
-      minimum: 128
-      description: Pixels; at most the configured `bev.max_width` / `bev.max_height`. Default from `bev.width` / `bev.height` (640 x 480).
+    # The server fills each maximum in from its config (bev.max_width, bev.max_height).
+    BevCanvasWidth: {type: integer, minimum: 128, maximum: 4096, description: 'Pixels; at most `bev.max_width`, `bev.width` by default.'}
+    BevCanvasHeight: {type: integer, minimum: 128, maximum: 4096, description: 'Pixels; at most `bev.max_height`, `bev.height` by default.'}
 
     BevRelativeDirectionRequest:
       type: object
@@ -3261,9 +3260,9 @@ components:
             $ref: '#/components/schemas/ClassName'
           example: [chair, table]
         width:
-          $ref: '#/components/schemas/BevCanvasSide'
+          $ref: '#/components/schemas/BevCanvasWidth'
         height:
-          $ref: '#/components/schemas/BevCanvasSide'
+          $ref: '#/components/schemas/BevCanvasHeight'
 
     BevRouteRequest:
       type: object
@@ -3288,9 +3287,9 @@ components:
           type: string
           minLength: 1
         width:
-          $ref: '#/components/schemas/BevCanvasSide'
+          $ref: '#/components/schemas/BevCanvasWidth'
         height:
-          $ref: '#/components/schemas/BevCanvasSide'
+          $ref: '#/components/schemas/BevCanvasHeight'
 
     BevImage:
       type: object
@@ -3496,9 +3495,9 @@ components:
         d_max: {type: number, description: 'Farthest object centre distance, metres (4); above d_min.'}
         cos_tau: {type: number, minimum: -1, maximum: 1, description: 'Minimum cosine between optical axis and object direction (0.5).'}
         min_corners: {type: integer, minimum: 0, maximum: 8, description: 'Box corners required in the image (2).'}
-        dedup_window: {type: integer, minimum: 0, description: 'Chronological positions around a chosen frame that are skipped (15).'}
+        dedup_window: {type: integer, minimum: 0, maximum: 2147483647, description: 'Chronological positions around a chosen frame that are skipped (15).'}
         visibility_threshold: {type: number, minimum: 0, description: 'Appearance order counts a frame when the score exceeds this (0).'}
-        k: {type: integer, minimum: 1, description: 'Frames returned (2).'}
+        k: {type: integer, minimum: 1, maximum: 2147483647, description: 'Frames returned (2).'}
 
     Frame:
       type: object
@@ -3535,6 +3534,9 @@ components:
             height: {type: integer}
         image: {type: string, description: 'Path relative to the scene file''s folder.'}
 
+    # The server fills the maximum in from the page reader's.
+    FramePageLimit: {type: integer, minimum: 1, maximum: 1000, default: 100}
+
     FramePage:
       type: object
       required: [scene_id, total, offset, limit, frames]
@@ -3558,7 +3560,7 @@ components:
         object_ids:
           type: array
           items: {type: string, minLength: 1}
-        k: {type: integer, minimum: 1}
+        k: {type: integer, minimum: 1, maximum: 1000000}
         params: {$ref: '#/components/schemas/EgoParams'}
 
     ViewScore:

@@ -27,10 +27,13 @@ json strings(const std::string& description, bool at_least_one = false) {
   return schema;
 }
 
-json canvas_side(const std::string& which) {
+// A canvas side: at least the renderer's minimum, at most the config's
+// maximum (bev.max_width, bev.max_height), the config's size by default.
+json canvas_side(const std::string& which, int maximum, int fallback) {
   return {{"type", "integer"},
           {"minimum", bev::kMinCanvasSide},
-          {"description", "Canvas " + which + " in pixels (default 640 x 480)."}};
+          {"maximum", maximum},
+          {"description", "Canvas " + which + " in pixels (default " + std::to_string(fallback) + ")."}};
 }
 
 json ego_params() {
@@ -42,40 +45,40 @@ json ego_params() {
             {"d_max", {{"type", "number"}}},
             {"cos_tau", {{"type", "number"}, {"minimum", -1}, {"maximum", 1}}},
             {"min_corners", {{"type", "integer"}, {"minimum", 0}, {"maximum", 8}}},
-            {"dedup_window", {{"type", "integer"}, {"minimum", 0}}},
+            {"dedup_window", {{"type", "integer"}, {"minimum", 0}, {"maximum", wire::kMaxEgoCount}}},
             {"visibility_threshold", {{"type", "number"}, {"minimum", 0}}},
-            {"k", {{"type", "integer"}, {"minimum", 1}}}}}};
+            {"k", {{"type", "integer"}, {"minimum", 1}, {"maximum", wire::kMaxEgoCount}}}}}};
 }
 
 json no_arguments() { return wire::object_schema(json::object(), json::array()); }
 
 json scene_id_property() { return wire::string_property("The scene, as list_scenes names it."); }
 
-json relative_direction_schema() {
+json relative_direction_schema(const bev::Settings& bev) {
   return wire::object_schema({{"standing", wire::string_property("Where the observer stands (class or object id).")},
                                {"facing", wire::string_property("What the observer faces.")},
                                {"target", wire::string_property("The object asked about.")},
                                {"classes", strings("Further classes to draw.")},
-                               {"width", canvas_side("width")},
-                               {"height", canvas_side("height")}},
+                               {"width", canvas_side("width", bev.limits.max_width, bev.canvas.width)},
+                               {"height", canvas_side("height", bev.limits.max_height, bev.canvas.height)}},
                               {"standing", "facing", "target"});
 }
 
-json route_schema() {
+json route_schema(const bev::Settings& bev) {
   return wire::object_schema({{"start", wire::string_property("Where the walk begins.")},
                                {"facing", wire::string_property("What the walker faces (or has at its back).")},
                                {"facing_mode", {{"type", "string"}, {"enum", {"toward", "back_to"}}}},
                                {"waypoints", strings("Landmarks in walking order.")},
                                {"target", wire::string_property("Where the walk ends.")},
-                               {"width", canvas_side("width")},
-                               {"height", canvas_side("height")}},
+                               {"width", canvas_side("width", bev.limits.max_width, bev.canvas.width)},
+                               {"height", canvas_side("height", bev.limits.max_height, bev.canvas.height)}},
                               {"start", "facing", "target"});
 }
 
 json rank_frames_schema() {
   return wire::object_schema({{"classes", strings("Classes whose instances are the targets.")},
                                {"object_ids", strings("Objects that are the targets.")},
-                               {"k", {{"type", "integer"}, {"minimum", 1}}},
+                               {"k", {{"type", "integer"}, {"minimum", 1}, {"maximum", wire::kMaxRequestedFrames}}},
                                {"params", ego_params()}},
                               json::array());
 }
@@ -112,12 +115,12 @@ json answer_fields_schema(const Config& config) {
   return wire::object_schema(std::move(properties), json::array());
 }
 
-// A JSON-RPC 2.0 message (POST /mcp): a request, a notification or a response.
+// A JSON-RPC message (POST /mcp): a request, a notification or a response.
 json json_rpc_message_schema() {
   return {{"type", "object"},
           {"required", {"jsonrpc"}},
           {"properties",
-           {{"jsonrpc", {{"const", "2.0"}}},
+           {{"jsonrpc", {{"const", kJsonRpcVersion}}},
             {"id", {{"type", {"string", "integer"}}}},
             {"method", {{"type", "string"}}},
             {"params", {{"type", "object"}}}}}};
@@ -284,13 +287,13 @@ Catalog::Catalog(const ServerContext& context) {
   ops.push_back(routed(
       tool("bev_relative_direction", "renderRelativeDirectionBev", "POST",
            "/v1/scenes/{scene_id}/bev/relative-direction", h::bev_relative_direction(context),
-           relative_direction_schema(),
+           relative_direction_schema(context.config.bev),
            "A heading-aligned bird's-eye view for 'standing by A, facing B, where is C?': the PNG (the observer at "
            "the centre, facing up), its key, and the direction read from the geometry.",
            {json_reply("BevRelativeDirectionResult"), bytes_reply("image/png")}),
       "bev_relative_direction", Reply::Image));
   ops.push_back(routed(tool("bev_route", "renderRouteBev", "POST", "/v1/scenes/{scene_id}/bev/route",
-                            h::bev_route(context), route_schema(),
+                            h::bev_route(context), route_schema(context.config.bev),
                             "A route bird's-eye view: start, heading, numbered landmarks in walking order and the "
                             "target, with the turn at each landmark read from the geometry.",
                             {json_reply("BevRouteResult"), bytes_reply("image/png")}),
@@ -299,9 +302,10 @@ Catalog::Catalog(const ServerContext& context) {
   ops.push_back(rest_only("list_frames", "listFrames", "GET", "/v1/scenes/{scene_id}/frames",
                           h::list_frames(context), {json_reply("FramePage")}));
   // A frame's image as its file is: the types ego's image reader serves.
+  std::vector<SuccessReply> frame_images;
+  for (const std::string& type : ego::frame_image_types()) frame_images.push_back(bytes_reply(type));
   ops.push_back(rest_only("frame_image", "getFrameImage", "GET", "/v1/scenes/{scene_id}/frames/{index}/image",
-                          h::frame_image(context),
-                          {bytes_reply("image/png"), bytes_reply("image/jpeg"), bytes_reply("image/webp")}));
+                          h::frame_image(context), std::move(frame_images)));
   // Neither classes nor object_ids is required alone, but one of them is: an empty body is refused.
   ops.push_back(routed(tool("rank_frames", "rankFrames", "POST", "/v1/scenes/{scene_id}/frames/rank",
                             h::rank_frames(context), rank_frames_schema(),

@@ -120,7 +120,7 @@ OperationHandler chat_completions(const ServerContext& context,
 // routes_metrics.cpp
 OperationHandler metrics(const ServerContext& context);
 // routes_inspector.cpp: one of the files built into the binary; the API
-// description with the config's limits filled in.
+// description with the limits this server enforces filled in.
 OperationHandler embedded_file(const EmbeddedAsset& asset, const Config& config);
 // routes_mcp.cpp: POST /mcp, offering `tools` (the catalog fills them once
 // it holds every operation).
@@ -138,6 +138,8 @@ OperationHandler reload_scenes(const ServerContext& context);
 // reads it; its `graft` member is `answer_fields` (the answer request's
 // members besides scene_id and question).
 nlohmann::json chat_request_schema(nlohmann::json answer_fields);
+// routes_mcp.cpp: the JSON-RPC version every MCP message carries.
+inline constexpr std::string_view kJsonRpcVersion = "2.0";
 // routes_inspector.cpp: the Content-Type an embedded file is served with.
 std::string embedded_media_type(std::string_view file_name);
 

@@ -29,17 +29,55 @@ using nlohmann::json;
 
 constexpr std::string_view kModelPrefix = "graft/";
 
-// The members a chat request may hold: those read, and the sampling ones,
+// Any message of a conversation: only the last user message's content is
+// read (question_of), a string or text parts; the others' contents are not.
+json chat_message_schema() {
+  const json part = {{"type", "object"},
+                     {"required", {"type"}},
+                     {"properties", {{"type", {{"type", "string"}}}, {"text", {{"type", "string"}}}}}};
+  return {{"type", "object"},
+          {"required", {"role"}},
+          {"properties",
+           {{"role", {{"type", "string"}, {"minLength", 1}}},
+            {"content",
+             {{"oneOf", {{{"type", "string"}}, {{"type", "array"}, {"items", part}}, {{"type", "null"}}}}}}}}};
+}
+
+// The members a chat request may hold: those read, each with its JSON Schema
+// (the `graft` member's is the answer fields' schema), and the sampling ones,
 // accepted so that a client's defaults do not fail, and not used: the answer
 // comes from the scene's evidence and the model settings of this server's config.
-const std::vector<std::string_view> kReadFields = {"model", "messages", "stream", "stream_options", "n", "graft"};
+struct ReadField {
+  std::string_view name;
+  bool required;
+  json (*schema)(const json& answer_fields);
+};
+const std::vector<ReadField> kReadFields = {
+    {"model", true,
+     [](const json&) -> json {
+       return {{"type", "string"},
+               {"pattern", "^" + std::string(kModelPrefix) + ".+$"},
+               {"description", "graft/<scene_id>, as GET /v1/models lists."}};
+     }},
+    {"messages", true,
+     [](const json&) -> json { return {{"type", "array"}, {"minItems", 1}, {"items", chat_message_schema()}}; }},
+    {"stream", false, [](const json&) -> json { return {{"type", "boolean"}}; }},
+    {"stream_options", false,
+     [](const json&) -> json {
+       return {{"type", "object"},
+               {"additionalProperties", false},
+               {"properties", {{"include_usage", {{"type", "boolean"}}}}}};
+     }},
+    {"n", false, [](const json&) -> json { return {{"type", "integer"}, {"minimum", 1}, {"maximum", 1}}; }},
+    {"graft", false, [](const json& answer_fields) { return answer_fields; }}};
 const std::vector<std::string_view> kUnusedFields = {
     "temperature", "top_p", "max_tokens", "max_completion_tokens", "presence_penalty", "frequency_penalty",
     "seed", "stop", "user", "metadata", "store", "reasoning_effort", "service_tier"};
 
 const std::vector<std::string_view>& chat_field_names() {
   static const std::vector<std::string_view> names = [] {
-    std::vector<std::string_view> all = kReadFields;
+    std::vector<std::string_view> all;
+    for (const ReadField& field : kReadFields) all.push_back(field.name);
     all.insert(all.end(), kUnusedFields.begin(), kUnusedFields.end());
     return all;
   }();
@@ -126,20 +164,6 @@ ChatRequest parse_chat_request(const json_input::Reader& body) {
   return chat;
 }
 
-// Any message of a conversation: only the last user message's content is
-// read (question_of), a string or text parts; the others' contents are not.
-json chat_message_schema() {
-  const json part = {{"type", "object"},
-                     {"required", {"type"}},
-                     {"properties", {{"type", {{"type", "string"}}}, {"text", {{"type", "string"}}}}}};
-  return {{"type", "object"},
-          {"required", {"role"}},
-          {"properties",
-           {{"role", {{"type", "string"}, {"minLength", 1}}},
-            {"content",
-             {{"oneOf", {{{"type", "string"}}, {{"type", "array"}, {"items", part}}, {{"type", "null"}}}}}}}}};
-}
-
 // The orchestrator names a refused field as /v1/answer's body holds it
 // ("/k"); here it is a member of the `graft` extension ("/graft/k").
 Error placed_in_chat(const Error& error) {
@@ -208,24 +232,17 @@ std::string chunk_stream(const json& head, const std::string& content, json graf
 }  // namespace
 
 json chat_request_schema(json answer_fields) {
-  json properties = {
-      {"model",
-       {{"type", "string"},
-        {"pattern", "^" + std::string(kModelPrefix) + ".+$"},
-        {"description", "graft/<scene_id>, as GET /v1/models lists."}}},
-      {"messages", {{"type", "array"}, {"minItems", 1}, {"items", chat_message_schema()}}},
-      {"stream", {{"type", "boolean"}}},
-      {"stream_options",
-       {{"type", "object"},
-        {"additionalProperties", false},
-        {"properties", {{"include_usage", {{"type", "boolean"}}}}}}},
-      {"n", {{"type", "integer"}, {"minimum", 1}, {"maximum", 1}}},
-      {"graft", std::move(answer_fields)}};
+  json properties = json::object();
+  json required = json::array();
+  for (const ReadField& field : kReadFields) {
+    properties[std::string(field.name)] = field.schema(answer_fields);
+    if (field.required) required.push_back(field.name);
+  }
   for (const std::string_view name : kUnusedFields) {
     properties[std::string(name)] = {{"description", "Accepted; not used."}};
   }
   return {{"type", "object"},
-          {"required", {"model", "messages"}},
+          {"required", std::move(required)},
           {"additionalProperties", false},
           {"properties", std::move(properties)}};
 }

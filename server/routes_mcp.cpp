@@ -45,7 +45,7 @@ std::string string_member(const json& object, const char* key) {
 }
 
 json rpc_error(const json& id, int code, const std::string& message) {
-  return {{"jsonrpc", "2.0"}, {"id", id}, {"error", {{"code", code}, {"message", message}}}};
+  return {{"jsonrpc", kJsonRpcVersion}, {"id", id}, {"error", {{"code", code}, {"message", message}}}};
 }
 
 json tool_listing(const std::vector<McpTool>& tools) {
@@ -113,8 +113,8 @@ class McpEndpoint {
  private:
   // The reply to one message; nothing for a notification or a response.
   std::optional<json> answer(const json& message, const httplib::Request& http) const {
-    if (string_member(message, "jsonrpc") != "2.0") {
-      return rpc_error(nullptr, kInvalidRequest, "not a JSON-RPC 2.0 message");
+    if (string_member(message, "jsonrpc") != kJsonRpcVersion) {
+      return rpc_error(nullptr, kInvalidRequest, "not a JSON-RPC " + std::string(kJsonRpcVersion) + " message");
     }
     const bool has_id = message.contains("id");
     const json id = has_id ? message["id"] : json(nullptr);
@@ -127,7 +127,7 @@ class McpEndpoint {
     if (!has_id) return std::nullopt;  // notifications/initialized and the like need no answer
     const json params = message.value("params", json::object());
     try {
-      return json{{"jsonrpc", "2.0"}, {"id", id}, {"result", result_of(method, params, http)}};
+      return json{{"jsonrpc", kJsonRpcVersion}, {"id", id}, {"result", result_of(method, params, http)}};
     } catch (const RpcError& e) {
       return rpc_error(id, e.code, e.message);
     }

@@ -139,11 +139,15 @@ void require_frames(const scene::Scene& scene);
 // BadArgument for a scene without frames.
 std::filesystem::path frame_image_file(const scene::Scene& scene, int frame_index);
 
+// The media types frame images are served in: those a model server takes in
+// an image part (OpenAI, vLLM, Ollama), image/png, image/jpeg and image/webp.
+const std::vector<std::string>& frame_image_types();
+
 // A frame's image, read through frame_image_file: the one reader of frame
 // images, for the image route and for the frames sent to a model, so both
-// agree on what is served. `content_type` is image/png, image/jpeg or
-// image/webp, from the extension (case-insensitive). Throws what
-// frame_image_file throws, and NotFound for another type or an unreadable file.
+// agree on what is served. `content_type` is one of frame_image_types(), from
+// the extension (case-insensitive). Throws what frame_image_file throws, and
+// NotFound for another type or an unreadable file.
 struct FrameImage {
   std::string bytes;
   std::string content_type;

@@ -46,19 +46,42 @@ fs::path frame_image_file(const scene::Scene& scene, int frame_index) {
 
 namespace {
 
-// The types a model server takes in an image part (OpenAI, vLLM, Ollama), by
-// extension, case-insensitively.
+// The served types by file extension (lower case).
+struct ImageExtension {
+  const char* extension;
+  const char* media_type;
+};
+constexpr ImageExtension kImageExtensions[] = {
+    {".png", "image/png"}, {".jpg", "image/jpeg"}, {".jpeg", "image/jpeg"}, {".webp", "image/webp"}};
+
+// "png, jpeg, webp": the served types, as a refusal names them.
+std::string type_names() {
+  std::string names;
+  for (const std::string& type : frame_image_types()) names += (names.empty() ? "" : ", ") + type.substr(type.find('/') + 1);
+  return names;
+}
+
+// The served type of `file`, by its extension, case-insensitively.
 std::string image_content_type(const fs::path& file) {
   std::string ext = file.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (ext == ".png") return "image/png";
-  if (ext == ".jpg" || ext == ".jpeg") return "image/jpeg";
-  if (ext == ".webp") return "image/webp";
+  for (const ImageExtension& known : kImageExtensions)
+    if (ext == known.extension) return known.media_type;
   throw Error(ErrorKind::NotFound, "frame image '" + file.filename().string() +
-                                       "' is not a served image type (png, jpeg, webp)");
+                                       "' is not a served image type (" + type_names() + ")");
 }
 
 }  // namespace
+
+const std::vector<std::string>& frame_image_types() {
+  static const std::vector<std::string> types = [] {
+    std::vector<std::string> distinct;
+    for (const ImageExtension& known : kImageExtensions)
+      if (std::find(distinct.begin(), distinct.end(), known.media_type) == distinct.end()) distinct.push_back(known.media_type);
+    return distinct;
+  }();
+  return types;
+}
 
 FrameImage read_frame_image(const scene::Scene& scene, int frame_index) {
   const fs::path file = frame_image_file(scene, frame_index);

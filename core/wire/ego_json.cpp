@@ -2,7 +2,6 @@
 // views of rankings and appearance orders, with every score component; and
 // pages of frame metadata.
 #include <algorithm>
-#include <limits>
 
 #include "wire/wire.h"
 
@@ -28,15 +27,14 @@ ego::Params read_ego_params(const json_input::Reader& overrides, const ego::Para
   if (overrides.value().is_null()) return base;
   overrides.allow_only({"d_min", "d_max", "cos_tau", "min_corners", "dedup_window",
                         "visibility_threshold", "k"});
-  constexpr long long kMaxInt = std::numeric_limits<int>::max();
   ego::Params p = base;
   if (auto v = overrides.optional("d_min")) p.d_min = v->number();
   if (auto v = overrides.optional("d_max")) p.d_max = v->number();
   if (auto v = overrides.optional("cos_tau")) p.cos_tau = v->number();
   if (auto v = overrides.optional("min_corners")) p.min_corners = static_cast<int>(v->integer(0, 8));
-  if (auto v = overrides.optional("dedup_window")) p.dedup_window = static_cast<int>(v->integer(0, kMaxInt));
+  if (auto v = overrides.optional("dedup_window")) p.dedup_window = static_cast<int>(v->integer(0, kMaxEgoCount));
   if (auto v = overrides.optional("visibility_threshold")) p.visibility_threshold = v->number();
-  if (auto v = overrides.optional("k")) p.k = static_cast<int>(v->integer(1, kMaxInt));
+  if (auto v = overrides.optional("k")) p.k = static_cast<int>(v->integer(1, kMaxEgoCount));
   p.validate(overrides.pointer());
   return p;
 }
@@ -44,7 +42,7 @@ ego::Params read_ego_params(const json_input::Reader& overrides, const ego::Para
 ego::Params read_ego_request_params(const json_input::Reader& body, const ego::Params& base) {
   ego::Params params = base;
   if (const auto overrides = body.optional("params")) params = read_ego_params(*overrides, base);
-  if (const auto k = body.optional("k")) params.k = static_cast<int>(k->integer(1, 1000000));
+  if (const auto k = body.optional("k")) params.k = static_cast<int>(k->integer(1, kMaxRequestedFrames));
   params.validate();
   return params;
 }

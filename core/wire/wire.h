@@ -6,6 +6,7 @@
 // throwing json_input::InputError with the pointer of the value at fault.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -80,9 +81,12 @@ nlohmann::json to_json(const bev::RouteResult& result);
 
 // `base` with the keys of `overrides` replaced (the JSON object a request
 // sends as "params", or the config's "ego" section; null means none).
+// "dedup_window" is in [0, kMaxEgoCount], "k" in [1, kMaxEgoCount].
+constexpr long long kMaxEgoCount = std::numeric_limits<int>::max();
 ego::Params read_ego_params(const json_input::Reader& overrides, const ego::Params& base);
 // A request body's "params" over `base`, then its top-level "k" (in
-// [1, 1000000]; checked against the frame count where frames are ranked).
+// [1, kMaxRequestedFrames]; checked against the frame count where frames are ranked).
+constexpr long long kMaxRequestedFrames = 1000000;
 ego::Params read_ego_request_params(const json_input::Reader& body, const ego::Params& base);
 nlohmann::json to_json(const ego::Params& params);
 

@@ -172,21 +172,57 @@ TEST(CatalogBodies, AnEmptyBodyIsACallExactlyWhereTheCatalogSaysTheBodyIsOptiona
   EXPECT_GE(checked, 14);  // the five tools, BEV, frames, answer, chat, MCP, the uploads
 }
 
-// answer.max_k may be raised to 1000: the answer tool's schema and the served
-// API description say what the running server accepts, not the default.
-TEST(CatalogLimits, TheConfigsMaxKReachesTheSchemas) {
-  const fs::path dir = make_temp_dir("catalog-max-k");
+// The schema of `tool`'s argument `name` in an MCP tools/list reply.
+json mcp_argument(const json& tools, const std::string& tool, const std::string& name) {
+  const auto found = std::find_if(tools.begin(), tools.end(), [&](const json& t) { return t["name"] == tool; });
+  if (found == tools.end()) return nullptr;
+  return (*found)["inputSchema"]["properties"].value(name, json());
+}
+
+// The served API description states the page reader's limit, whatever the config.
+void expect_frame_page_limit_stated(const ServerProcess& server) {
+  httplib::Client client("127.0.0.1", server.port());
+  const Reply served = to_reply(client.Get("/openapi.yaml"));
+  ASSERT_EQ(served.status, 200);
+  const std::string stated = "FramePageLimit: {type: integer, minimum: 1, maximum: " + std::to_string(wire::kMaxFramesPage) + ",";
+  EXPECT_NE(served.raw.find(stated), std::string::npos) << "the served openapi.yaml does not state: " << stated;
+}
+
+TEST_F(CatalogTest, TheServedOpenApiDocumentStatesTheFramePageLimit) { expect_frame_page_limit_stated(*server_); }
+
+// The limits a config sets (answer.max_k up to 1000, the BEV canvas maximum
+// up to 16384) and the readers' own (rank_frames k, the ego params, the
+// frame page): the MCP tools, /v1/tools, the catalog and the served API
+// description say what the running server accepts, not the defaults.
+TEST(CatalogLimits, TheConfigsLimitsReachTheSchemas) {
+  const fs::path dir = make_temp_dir("catalog-limits");
   const fs::path config = dir / "graft.json";
-  write_config(config, {{"answer", {{"max_k", 100}}}});
+  write_config(config, {{"answer", {{"max_k", 100}}}, {"bev", {{"max_width", 900}, {"max_height", 700}}}});
   const auto server = start_ready_server(config, kSampleScene, dir);
-  const json tools = list_mcp_tools(*server);
-  const auto answer_tool = std::find_if(tools.begin(), tools.end(), [](const json& t) { return t["name"] == "answer"; });
-  ASSERT_NE(answer_tool, tools.end()) << tools.dump();
-  EXPECT_EQ((*answer_tool)["inputSchema"]["properties"]["k"]["maximum"], 100);
   InProcessCatalog in_process(config);
-  const srv::Operation* answer = in_process.catalog().mcp_tool("answer");
-  ASSERT_NE(answer, nullptr);
-  EXPECT_EQ(answer->request_schema["properties"]["k"]["maximum"], 100);
+  const json tools = list_mcp_tools(*server);
+  EXPECT_EQ(tools, mcp_tools_of(in_process.catalog()));
+  EXPECT_EQ(mcp_argument(tools, "answer", "k")["maximum"], 100);
+  for (const std::string bev_tool : {"bev_relative_direction", "bev_route"}) {
+    EXPECT_EQ(mcp_argument(tools, bev_tool, "width")["maximum"], 900) << bev_tool;
+    EXPECT_EQ(mcp_argument(tools, bev_tool, "height")["maximum"], 700) << bev_tool;
+  }
+  EXPECT_EQ(mcp_argument(tools, "rank_frames", "k")["maximum"], wire::kMaxRequestedFrames);
+  for (const std::string ego_tool : {"rank_frames", "appearance_order"}) {
+    const json params = mcp_argument(tools, ego_tool, "params")["properties"];
+    EXPECT_EQ(params["k"]["maximum"], wire::kMaxEgoCount) << ego_tool;
+    EXPECT_EQ(params["dedup_window"]["maximum"], wire::kMaxEgoCount) << ego_tool;
+  }
+  for (const srv::Operation& op : in_process.catalog().operations()) {
+    if (op.name == "chat_completions") {
+      EXPECT_EQ(op.request_schema["properties"]["graft"]["properties"]["k"]["maximum"], 100);
+    }
+  }
+  httplib::Client client("127.0.0.1", server->port());
+  const Reply listed = to_reply(client.Get("/v1/tools"));
+  ASSERT_EQ(listed.status, 200);
+  EXPECT_EQ(listed.body["tools"], in_process.catalog().tool_definitions());
+  expect_frame_page_limit_stated(*server);
   GRAFT_REQUIRE_NODE_TOOLING(kOpenApiDir, "yaml");
   expect_openapi_matches(*server, in_process.catalog(), dir);
 }
