@@ -3236,8 +3236,8 @@ components:
           type: number
 
     # The server fills each maximum in from its config (bev.max_width, bev.max_height).
-    BevCanvasWidth: {type: integer, minimum: 128, maximum: 4096, description: 'Pixels; at most `bev.max_width`, `bev.width` by default.'}
-    BevCanvasHeight: {type: integer, minimum: 128, maximum: 4096, description: 'Pixels; at most `bev.max_height`, `bev.height` by default.'}
+    BevCanvasWidth: {type: integer, minimum: 128, maximum: 2048, description: 'Pixels; at most `bev.max_width`, `bev.width` by default.'}
+    BevCanvasHeight: {type: integer, minimum: 128, maximum: 2048, description: 'Pixels; at most `bev.max_height`, `bev.height` by default.'}
 
     BevRelativeDirectionRequest:
       type: object

@@ -219,6 +219,42 @@ TEST(CatalogLimits, TheConfigsLimitsReachTheSchemas) {
     }
   }
   httplib::Client client("127.0.0.1", server->port());
+  // What the schemas state is what the readers enforce: one past a stated
+  // maximum is refused, naming the field; the maximum itself is drawn.
+  const auto post = [&](const std::string& path, const json& body) {
+    return to_reply(client.Post(path, body.dump(), "application/json"));
+  };
+  const auto one_past = [](const json& schema) { return schema["maximum"].get<long long>() + 1; };
+  const auto with = [](json body, const json& more) {
+    body.update(more);
+    return body;
+  };
+  const std::string direction = "/v1/scenes/apartment/bev/relative-direction";
+  const json view = {{"standing", "table"}, {"facing", "sofa"}, {"target", "stove"}};
+  const json width = mcp_argument(tools, "bev_relative_direction", "width");
+  const json height = mcp_argument(tools, "bev_relative_direction", "height");
+  EXPECT_EQ(post(direction, with(view, {{"width", width["maximum"]}, {"height", height["maximum"]}})).status, 200);
+  const Reply wide = post(direction, with(view, {{"width", one_past(width)}}));
+  EXPECT_EQ(wide.status, 400);
+  EXPECT_NE(wide.raw.find("bev.max_width"), std::string::npos) << wide.raw;
+  const Reply tall = post(direction, with(view, {{"height", one_past(height)}}));
+  EXPECT_EQ(tall.status, 400);
+  EXPECT_NE(tall.raw.find("bev.max_height"), std::string::npos) << tall.raw;
+  const std::string rank = "/v1/scenes/apartment/frames/rank";
+  const json ego_params = mcp_argument(tools, "rank_frames", "params")["properties"];
+  const std::vector<std::pair<json, std::string>> refused = {
+      {{{"classes", {"sofa"}}, {"k", one_past(mcp_argument(tools, "rank_frames", "k"))}}, "/k"},
+      {{{"classes", {"sofa"}}, {"params", {{"k", one_past(ego_params["k"])}}}}, "/params/k"},
+      {{{"classes", {"sofa"}}, {"params", {{"dedup_window", one_past(ego_params["dedup_window"])}}}}, "/params/dedup_window"}};
+  for (const auto& [body, field] : refused) {
+    const Reply reply = post(rank, body);
+    EXPECT_EQ(reply.status, 400) << body.dump();
+    EXPECT_NE(reply.raw.find(field + ": must be an integer in ["), std::string::npos) << reply.raw;
+  }
+  const Reply many = post("/v1/answer", {{"scene_id", "apartment"}, {"question", "How many chairs are there?"},
+                                        {"k", one_past(mcp_argument(tools, "answer", "k"))}});
+  EXPECT_EQ(many.status, 400);
+  EXPECT_NE(many.raw.find("/k"), std::string::npos) << many.raw;
   const Reply listed = to_reply(client.Get("/v1/tools"));
   ASSERT_EQ(listed.status, 200);
   EXPECT_EQ(listed.body["tools"], in_process.catalog().tool_definitions());
