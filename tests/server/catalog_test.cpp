@@ -240,19 +240,29 @@ TEST(CatalogLimits, TheConfigsLimitsReachTheSchemas) {
   const Reply tall = post(direction, with(view, {{"height", one_past(height)}}));
   EXPECT_EQ(tall.status, 400);
   EXPECT_NE(tall.raw.find("bev.max_height"), std::string::npos) << tall.raw;
+  // The frame counts: the maximum passes the reader's range (a k above the
+  // scene's frames is then refused for that, naming the frames).
   const std::string rank = "/v1/scenes/apartment/frames/rank";
   const json ego_params = mcp_argument(tools, "rank_frames", "params")["properties"];
-  const std::vector<std::pair<json, std::string>> refused = {
-      {{{"classes", {"sofa"}}, {"k", one_past(mcp_argument(tools, "rank_frames", "k"))}}, "/k"},
-      {{{"classes", {"sofa"}}, {"params", {{"k", one_past(ego_params["k"])}}}}, "/params/k"},
-      {{{"classes", {"sofa"}}, {"params", {{"dedup_window", one_past(ego_params["dedup_window"])}}}}, "/params/dedup_window"}};
-  for (const auto& [body, field] : refused) {
-    const Reply reply = post(rank, body);
-    EXPECT_EQ(reply.status, 400) << body.dump();
-    EXPECT_NE(reply.raw.find(field + ": must be an integer in ["), std::string::npos) << reply.raw;
+  const json sofa = {{"classes", {"sofa"}}};
+  const std::vector<std::pair<std::string, json>> counts = {{"/k", mcp_argument(tools, "rank_frames", "k")},
+                                                            {"/params/k", ego_params["k"]},
+                                                            {"/params/dedup_window", ego_params["dedup_window"]}};
+  for (const auto& [field, schema] : counts) {
+    const std::string out_of_range = field + ": must be an integer in [";
+    json body = sofa;
+    body[json::json_pointer(field)] = schema["maximum"];
+    const Reply at_most = post(rank, body);
+    EXPECT_EQ(at_most.raw.find(out_of_range), std::string::npos) << at_most.raw;
+    body[json::json_pointer(field)] = one_past(schema);
+    const Reply past = post(rank, body);
+    EXPECT_EQ(past.status, 400) << body.dump();
+    EXPECT_NE(past.raw.find(out_of_range), std::string::npos) << past.raw;
   }
-  const Reply many = post("/v1/answer", {{"scene_id", "apartment"}, {"question", "How many chairs are there?"},
-                                        {"k", one_past(mcp_argument(tools, "answer", "k"))}});
+  const json question = {{"scene_id", "apartment"}, {"question", "How many chairs are there?"}};
+  const json answer_k = mcp_argument(tools, "answer", "k");
+  EXPECT_EQ(post("/v1/answer", with(question, {{"k", answer_k["maximum"]}})).status, 200);
+  const Reply many = post("/v1/answer", with(question, {{"k", one_past(answer_k)}}));
   EXPECT_EQ(many.status, 400);
   EXPECT_NE(many.raw.find("/k"), std::string::npos) << many.raw;
   const Reply listed = to_reply(client.Get("/v1/tools"));
