@@ -9,6 +9,7 @@
 
 #include "common/error.h"
 #include "scene/confined_path.h"
+#include "scene/scene_documents.h"  // parse_frames
 #include "scene/tar_archive.h"
 
 namespace graft::server {

@@ -16,40 +16,17 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "common/json_limits.h"  // Limits, InputError, pointer_append
+
 namespace graft::json_input {
-
-struct Limits {
-  int max_depth = 64;                       // nested arrays/objects, the root counting as 1
-  size_t max_string_bytes = 1 << 20;        // any string or key
-  size_t max_array_items = 1'000'000;       // per array
-  size_t max_object_members = 100'000;      // per object
-};
-
-// A refusal: where (RFC 6901 pointer, "" for the whole document) and why.
-class InputError : public std::runtime_error {
- public:
-  InputError(std::string pointer, std::string problem);
-  const std::string& pointer() const { return pointer_; }
-  const std::string& problem() const { return problem_; }
-  // The pointer as people read it: "/" for the whole document.
-  std::string where() const { return pointer_.empty() ? "/" : pointer_; }
-
- private:
-  std::string pointer_;
-  std::string problem_;
-};
 
 // Parses a whole document within limits; syntax errors, overflowing numbers
 // (1e400), and values beyond a limit all throw InputError.
 nlohmann::json parse(std::string_view text, const Limits& limits = {});
-
-// One pointer segment, escaped as RFC 6901 requires ("~" -> "~0", "/" -> "~1").
-std::string pointer_append(const std::string& pointer, std::string_view key);
 
 // Typed, validating view of one value of a parsed document. `null` is treated
 // as absent everywhere, as OpenAI's API does for optional fields.

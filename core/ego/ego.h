@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "common/error.h"
-#include "common/json_input.h"
+#include "common/json_limits.h"  // Params::validate throws InputError
 #include "geometry/geometry.h"
 #include "scene/scene.h"
 

@@ -16,7 +16,7 @@
 
 #include "common/error.h"
 #include "common/implicit_sharing.h"
-#include "common/json_input.h"
+#include "common/json_limits.h"  // scene files' Limits; frames refused with InputError
 #include "geometry/geometry.h"
 
 namespace graft::scene {
@@ -335,12 +335,6 @@ std::vector<Scene> load_scene_file(const std::filesystem::path& file,
 // graph the serialized-graph baseline gives a model. The whole document is
 // written by the wire layer (wire::to_json).
 std::string native_graph_text(const Scene& scene);
-
-// Posed frames in the native format's frame shape, from the array `frames`
-// (e.g. the "frames" of a request body): each frame's index must exceed the
-// one before it and its timestamp must not be earlier. Throws
-// json_input::InputError with the pointer of the value at fault.
-std::vector<Frame> parse_frames(const json_input::Reader& frames);
 
 // A new version of `base` with `frames` appended after its own, sharing
 // base's graph, frames, visible-frame sets and indexes (nothing is copied;

@@ -1,9 +1,12 @@
-// Private to core: the scene module's functions on whole JSON documents, the
-// parser that detects a document's format and the native format's writer. The
-// wire layer writes replies with them; core/scene's importers parse with them.
+// The scene module's functions on parsed JSON documents, kept out of scene.h
+// so that no public module header reaches JSON: the parser that detects a
+// document's format, the native format's writer and its frames reader.
+// core/scene's loaders parse with them; at the edge, the wire layer writes
+// replies and the server reads appended frames with them.
 #pragma once
 
 #include <filesystem>
+#include <vector>
 
 #include "common/json_input.h"  // the parsed documents these read and write
 #include "scene/scene.h"
@@ -19,5 +22,11 @@ ParsedFile parse_scenes(const nlohmann::json& document, const std::filesystem::p
 // The native format (graft.scene/1) of a scene, and of its perception.
 nlohmann::json to_native_json(const Scene& scene);
 nlohmann::json to_native_json(const Perception& perception);
+
+// Posed frames in the native format's frame shape, from the array `frames`
+// (e.g. the "frames" of a request body): each frame's index must exceed the
+// one before it and its timestamp must not be earlier. Throws
+// json_input::InputError with the pointer of the value at fault.
+std::vector<Frame> parse_frames(const json_input::Reader& frames);
 
 }  // namespace graft::scene

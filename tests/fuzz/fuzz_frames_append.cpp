@@ -9,6 +9,7 @@
 #include "common/json_input.h"
 #include "ego/ego.h"
 #include "fuzz_support.h"
+#include "scene/scene_documents.h"
 
 using namespace graft;
 using graft::fuzz::fail;

@@ -1,6 +1,24 @@
-# Fails when a core file outside the wire layer (core/wire) and the bounded
-# reader (core/common/json_input.*) includes nlohmann/json: the modules
+# Fails when JSON leaks out of its two places in core: the wire layer
+# (core/wire) and the bounded reader (core/common/json_input.*). The modules
 # compute on typed values, and JSON is read and written only at the edge.
+#
+# Two checks:
+# - no core file outside those two includes nlohmann/;
+# - no public module header reaches JSON through its includes: neither
+#   core/<module>/<module>.h (core/common, which has none, counts each of its
+#   headers but json_input.h) nor any core header those include, transitively,
+#   may include nlohmann/ or common/json_input.h. What they need of the reader
+#   without JSON (json_input::Limits, InputError) is in common/json_limits.h.
+#
+# The scene file parsers (JSON documents -> Scene: parse_scenes, the native
+# writer, parse_frames, the Spark-DSG, manifest and detection readers) stay in
+# the scene module, in its internal headers (scene/scene_documents.h, ...),
+# which include the bounded reader: loading a scene file is the scene module's
+# own work (SceneStore, load_scene_file, the clients that read files), the
+# wire layer sits above core and speaks requests and replies, and what the
+# rule forbids is a nlohmann include, not a reader of files. The second check
+# keeps those internal headers behind the module's .cpp files and the edge.
+#
 # Run as: cmake -DCORE_DIR=<repo>/core -P core_json_confined.cmake
 cmake_minimum_required(VERSION 3.16)
 if(NOT CORE_DIR OR NOT IS_DIRECTORY "${CORE_DIR}")
@@ -8,10 +26,13 @@ if(NOT CORE_DIR OR NOT IS_DIRECTORY "${CORE_DIR}")
 endif()
 
 # Files that still hold JSON, each until its own change moves it to the wire
-# layer; the list only shrinks.
+# layer; the list only shrinks. Public headers may still reach these.
 set(not_yet_moved
   common/error.h)           # Error::details
 
+set(include_line "^[ \t]*#[ \t]*include[ \t]*[<\"]")
+
+# ---- 1. No nlohmann include outside the wire layer and the bounded reader.
 file(GLOB_RECURSE sources RELATIVE "${CORE_DIR}" "${CORE_DIR}/*.h" "${CORE_DIR}/*.hpp" "${CORE_DIR}/*.cpp")
 set(checked 0)
 set(offenders "")
@@ -20,7 +41,7 @@ foreach(source IN LISTS sources)
     continue()
   endif()
   math(EXPR checked "${checked} + 1")
-  file(STRINGS "${CORE_DIR}/${source}" includes REGEX "^[ \t]*#[ \t]*include[ \t]*[<\"]nlohmann/")
+  file(STRINGS "${CORE_DIR}/${source}" includes REGEX "${include_line}nlohmann/")
   if(includes AND NOT source IN_LIST not_yet_moved)
     list(APPEND offenders "${source}")
   endif()
@@ -37,4 +58,81 @@ if(offenders)
   message(FATAL_ERROR "core files outside the wire layer include nlohmann/json "
                       "(move their JSON to core/wire):\n  core/${listed}")
 endif()
-message(STATUS "${checked} core files checked: JSON only in core/wire and core/common/json_input")
+
+# ---- 2. No public module header reaches JSON, transitively.
+set(public_headers "")
+file(GLOB modules RELATIVE "${CORE_DIR}" LIST_DIRECTORIES true "${CORE_DIR}/*")
+foreach(module IN LISTS modules)
+  if(NOT module STREQUAL "wire" AND EXISTS "${CORE_DIR}/${module}/${module}.h")
+    list(APPEND public_headers "${module}/${module}.h")
+  endif()
+endforeach()
+file(GLOB common_headers RELATIVE "${CORE_DIR}" "${CORE_DIR}/common/*.h")
+list(REMOVE_ITEM common_headers common/json_input.h)
+list(APPEND public_headers ${common_headers})
+list(LENGTH public_headers roots)
+if(roots LESS 10)
+  message(FATAL_ERROR "only ${roots} public headers found under ${CORE_DIR}: ${public_headers}")
+endif()
+
+# The include chain from a public header down to `header`, for the message.
+function(chain_to header out)
+  set(chain "core/${header}")
+  string(MAKE_C_IDENTIFIER "${header}" id)
+  while(NOT "${via_${id}}" STREQUAL "")
+    set(header "${via_${id}}")
+    set(chain "core/${header} -> ${chain}")
+    string(MAKE_C_IDENTIFIER "${header}" id)
+  endwhile()
+  set(${out} "${chain}" PARENT_SCOPE)
+endfunction()
+
+# Breadth first over the quoted includes that name core files (as core/...
+# or beside the including file); each file once.
+set(reached ${public_headers})
+set(queue ${public_headers})
+set(leaks "")
+while(queue)
+  list(POP_FRONT queue header)
+  file(STRINGS "${CORE_DIR}/${header}" includes REGEX "${include_line}")
+  get_filename_component(folder "${header}" DIRECTORY)
+  foreach(line IN LISTS includes)
+    string(REGEX REPLACE "${include_line}([^>\"]+)[>\"].*" "\\1" included "${line}")
+    if(included MATCHES "^nlohmann/")
+      if(NOT header IN_LIST not_yet_moved)
+        chain_to("${header}" chain)
+        list(APPEND leaks "${chain} -> <${included}>")
+      endif()
+      continue()
+    endif()
+    if(NOT line MATCHES "\"")
+      continue()
+    endif()
+    set(target "")
+    if(EXISTS "${CORE_DIR}/${included}")
+      set(target "${included}")
+    elseif(EXISTS "${CORE_DIR}/${folder}/${included}")
+      get_filename_component(absolute "${CORE_DIR}/${folder}/${included}" ABSOLUTE)
+      file(RELATIVE_PATH target "${CORE_DIR}" "${absolute}")
+    endif()
+    if(target STREQUAL "common/json_input.h")
+      chain_to("${header}" chain)
+      list(APPEND leaks "${chain} -> core/common/json_input.h")
+    elseif(target AND NOT target IN_LIST reached)
+      list(APPEND reached "${target}")
+      list(APPEND queue "${target}")
+      string(MAKE_C_IDENTIFIER "${target}" id)
+      set(via_${id} "${header}")
+    endif()
+  endforeach()
+endwhile()
+list(LENGTH reached walked)
+
+if(leaks)
+  list(JOIN leaks "\n  " listed)
+  message(FATAL_ERROR "public module headers reach JSON (include common/json_limits.h for Limits and "
+                      "InputError; move JSON-taking declarations to the module's internal headers or "
+                      "core/wire):\n  ${listed}")
+endif()
+message(STATUS "${checked} core files checked: JSON only in core/wire and core/common/json_input; "
+               "${walked} headers reached from ${roots} public ones, none reaching JSON")
