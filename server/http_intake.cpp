@@ -408,8 +408,8 @@ bool is_tar_media_type(const std::string& content_type) {
   return type == "application/x-tar" || type == "application/tar";
 }
 
-void read_head(ConnectionInput& in, const IntakeLimits& limits, Clock::time_point deadline,
-               RequestHead& head) {
+void read_head(ConnectionInput& in, const IntakeLimits& limits, const BodyRulesFor& body_rules,
+               Clock::time_point deadline, RequestHead& head) {
   std::size_t budget = limits.max_header_bytes;
   const auto too_long = [&] {
     return head_too_large("request line and headers", limits.max_header_bytes, "max_header_bytes");
@@ -430,9 +430,8 @@ void read_head(ConnectionInput& in, const IntakeLimits& limits, Clock::time_poin
       throw head_too_large("header count", limits.max_header_count, "max_header_count");
     parse_header_line(line, head.request.headers);
   }
-  head.body = limits.body_rules ? limits.body_rules(head.request)
-                                : BodyRules{limits.body_limit_bytes, "server.body_limit_bytes",
-                                            limits.read_timeout_s, false};
+  head.body = body_rules ? body_rules(head.request)
+                         : BodyRules{limits.body_limit_bytes, "server.body_limit_bytes", limits.read_timeout_s, false};
   check_head(head);
 }
 
@@ -475,13 +474,14 @@ void read_body(ConnectionInput& in, const IntakeLimits& limits, Clock::time_poin
   sink.finish();
 }
 
-PendingRequest::Progress PendingRequest::advance(ConnectionInput& in, const IntakeLimits& limits) {
+PendingRequest::Progress PendingRequest::advance(ConnectionInput& in, const IntakeLimits& limits,
+                                                const BodyRulesFor& body_rules) {
   in.set_buffered_only(true);
   if (!head_read_) {
     if (in.pending().empty()) return Progress::NeedMore;
     const std::size_t mark = in.mark();
     try {
-      read_head(in, limits, Clock::time_point::max(), head_);
+      read_head(in, limits, body_rules, Clock::time_point::max(), head_);
     } catch (const NeedMoreBytes&) {
       in.rewind(mark);
       head_ = RequestHead();

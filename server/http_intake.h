@@ -15,6 +15,8 @@
 #include <string>
 #include <string_view>
 
+#include "http/connection_settings.h"
+
 namespace graft::server {
 
 using Clock = std::chrono::steady_clock;
@@ -28,16 +30,10 @@ struct BodyRules {
   bool archives = false;                          // application/x-tar is accepted besides JSON
 };
 
-struct IntakeLimits {
-  std::size_t body_limit_bytes = 0;  // decoded and on the wire
-  std::size_t max_header_count = 0;
-  std::size_t max_header_bytes = 0;  // request line and header lines, CRLFs included
-  int read_timeout_s = 0;            // the whole request (head and body) must arrive in it
-  int header_timeout_s = 0;          // the request line and headers must arrive in it
-  // The rules for one request from its checked head; empty: the limits above
-  // and JSON bodies only. It may throw a refusal (a 401 before an upload is read).
-  std::function<BodyRules(const httplib::Request& head)> body_rules;
-};
+// The rules for one request from its checked head (the front door's); empty:
+// the IntakeLimits and JSON bodies only. It may throw a refusal (a 401 before
+// an upload is read).
+using BodyRulesFor = std::function<BodyRules(const httplib::Request& head)>;
 
 // One connection's input: bytes received and not yet parsed, bytes past the
 // current request kept for the next one (pipelining). The event loop receives
@@ -89,7 +85,7 @@ struct RequestHead {
   bool gzip = false;
   bool keep_alive = false;        // HTTP/1.1 without "close", or 1.0 asking keep-alive
   bool expects_continue = false;  // send "100 Continue" before reading the body
-  BodyRules body;                 // what the body may be (IntakeLimits::body_rules)
+  BodyRules body;                 // what the body may be (read_head's body_rules)
   bool archive = false;           // the body is a tar archive (Content-Type application/x-tar)
 };
 
@@ -101,8 +97,8 @@ bool is_tar_media_type(const std::string& content_type);
 // the request line is read, for the log). The body's deadline is
 // head.body.read_timeout_s after the request's start. Throws graft::Error for a refused
 // request, ConnectionLost when the peer goes away.
-void read_head(ConnectionInput& in, const IntakeLimits& limits, Clock::time_point deadline,
-               RequestHead& head);
+void read_head(ConnectionInput& in, const IntakeLimits& limits, const BodyRulesFor& body_rules,
+               Clock::time_point deadline, RequestHead& head);
 
 // Reads the body into head.request.body, decoded. Throws like read_head.
 void read_body(ConnectionInput& in, const IntakeLimits& limits, Clock::time_point deadline,
@@ -122,7 +118,7 @@ class PendingRequest {
   // Parses what `in` holds (buffered-only: it never waits). `started` is when
   // the request's first byte came. After the head is read, continue_due()
   // says a "100 Continue" is to be sent now.
-  Progress advance(ConnectionInput& in, const IntakeLimits& limits);
+  Progress advance(ConnectionInput& in, const IntakeLimits& limits, const BodyRulesFor& body_rules);
   // When the request must be complete: the header deadline until the head is
   // read, then the whole-request deadline (read_timeout_s, or the route's).
   Clock::time_point deadline(const IntakeLimits& limits) const;

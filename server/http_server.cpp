@@ -6,12 +6,6 @@ namespace graft::server {
 
 namespace {
 
-// The intake asks the front door for each request's body rules.
-ConnectionSettings with_body_rules(ConnectionSettings settings, const FrontDoor& front_door) {
-  settings.intake.body_rules = [&front_door](const httplib::Request& head) { return front_door.body_rules(head); };
-  return settings;
-}
-
 Reactor::Logger access_logger(AccessLog* log) {
   if (!log) return nullptr;
   return [log](const httplib::Request& req, const httplib::Response& res,
@@ -29,7 +23,9 @@ HttpServer::HttpServer(const ConnectionSettings& settings, std::size_t workers, 
                        ServerMetrics& metrics)
     : front_door_(front_door),
       access_log_(settings.access_log ? std::make_unique<AccessLog>(stderr) : nullptr),
-      server_(with_body_rules(settings, front_door), workers,
+      server_(settings, workers,
+              // The intake asks the front door for each request's body rules.
+              [&front_door](const httplib::Request& head) { return front_door.body_rules(head); },
               // The front door and the router decide 404/405 themselves, so
               // every request goes to them.
               [&front_door](httplib::Request& req, httplib::Response& res, std::exception_ptr refusal) {

@@ -8,10 +8,19 @@
 #include <cstddef>
 #include <string>
 
-#include "http_intake.h"
 #include "settings_section.h"
 
 namespace graft::server {
+
+// What any request may be, as the intake (http_intake.h) checks it; the front
+// door may allow a route's body more (BodyRules).
+struct IntakeLimits {
+  std::size_t body_limit_bytes = 0;  // decoded and on the wire
+  std::size_t max_header_count = 0;
+  std::size_t max_header_bytes = 0;  // request line and header lines, CRLFs included
+  int read_timeout_s = 0;            // the whole request (head and body) must arrive in it
+  int header_timeout_s = 0;          // the request line and headers must arrive in it
+};
 
 struct ConnectionSettings {
   std::string host;
@@ -22,8 +31,7 @@ struct ConnectionSettings {
   int threads = 0;
   // body_limit_bytes (larger bodies, decoded or on the wire, get 413),
   // max_header_count and max_header_bytes (beyond them 431), read_timeout_s
-  // (the whole request) and header_timeout_s (its head); body_rules is left
-  // to the server, which asks the front door.
+  // (the whole request) and header_timeout_s (its head).
   IntakeLimits intake;
   int write_timeout_s = 0;       // a response must leave in it
   int keep_alive_max_count = 0;  // requests per connection before it is closed

@@ -115,8 +115,8 @@ void raise_open_file_limit() {
 
 class Reactor::Loop {
  public:
-  Loop(const ConnectionSettings& settings, std::size_t workers, Handler handler, Logger logger,
-       ConnectionStats& stats);
+  Loop(const ConnectionSettings& settings, std::size_t workers, BodyRulesFor body_rules, Handler handler,
+       Logger logger, ConnectionStats& stats);
   ~Loop();
 
   int bind();
@@ -200,6 +200,7 @@ class Reactor::Loop {
 
   const ConnectionSettings settings_;
   const std::size_t workers_;
+  const BodyRulesFor body_rules_;
   const Handler handler_;
   const Logger logger_;
   ConnectionStats& stats_;
@@ -231,10 +232,11 @@ class Reactor::Loop {
   bool listener_closed_ = false;
 };
 
-Reactor::Loop::Loop(const ConnectionSettings& settings, std::size_t workers, Handler handler, Logger logger,
-                    ConnectionStats& stats)
+Reactor::Loop::Loop(const ConnectionSettings& settings, std::size_t workers, BodyRulesFor body_rules,
+                    Handler handler, Logger logger, ConnectionStats& stats)
     : settings_(settings),
       workers_(workers),
+      body_rules_(std::move(body_rules)),
       handler_(std::move(handler)),
       logger_(std::move(logger)),
       stats_(stats) {
@@ -472,7 +474,7 @@ void Reactor::Loop::read_available(Connection& c) {
       c.state = State::Reading;
     }
     if (!had_bytes && !c.request.head_read()) c.request.start(Clock::now());
-    const bool complete = c.request.advance(c.in, settings_.intake) == PendingRequest::Progress::Complete;
+    const bool complete = c.request.advance(c.in, settings_.intake, body_rules_) == PendingRequest::Progress::Complete;
     if (c.request.continue_due() && !send_continue(c)) return close_connection(c);
     if (complete) return dispatch(c);
   }
@@ -686,7 +688,7 @@ Reactor::Loop::Next Reactor::Loop::begin_next_request(Connection& c) {
   c.out_body.clear();
   if (c.in.pending().empty()) return Next::Idle;
   c.request.start(Clock::now());
-  const bool complete = c.request.advance(c.in, settings_.intake) == PendingRequest::Progress::Complete;
+  const bool complete = c.request.advance(c.in, settings_.intake, body_rules_) == PendingRequest::Progress::Complete;
   // A 100 Continue the socket does not take means the peer is gone, which
   // the next read tells.
   if (c.request.continue_due() && !send_continue(c)) return Next::Read;
@@ -766,9 +768,10 @@ bool Reactor::Loop::drain_step(Clock::time_point now) {
   return connections_.empty() || now >= drain_started_ + std::chrono::seconds(settings_.drain_timeout_s);
 }
 
-Reactor::Reactor(const ConnectionSettings& settings, std::size_t workers, Handler handler, Logger logger,
-                 ConnectionStats& stats)
-    : loop_(std::make_unique<Loop>(settings, workers, std::move(handler), std::move(logger), stats)) {}
+Reactor::Reactor(const ConnectionSettings& settings, std::size_t workers, BodyRulesFor body_rules, Handler handler,
+                 Logger logger, ConnectionStats& stats)
+    : loop_(std::make_unique<Loop>(settings, workers, std::move(body_rules), std::move(handler), std::move(logger),
+                                   stats)) {}
 
 Reactor::~Reactor() = default;
 

@@ -54,10 +54,10 @@ class Reactor {
   using Logger = std::function<void(const httplib::Request&, const httplib::Response&,
                                     std::chrono::duration<double> elapsed)>;
 
-  // `workers`: threads serving requests (and waiting on the loop); the
-  // settings' intake.body_rules decides each request's body rules.
-  Reactor(const ConnectionSettings& settings, std::size_t workers, Handler handler, Logger logger,
-          ConnectionStats& stats);
+  // `workers`: threads serving requests (and waiting on the loop);
+  // `body_rules` decides each request's body rules from its head.
+  Reactor(const ConnectionSettings& settings, std::size_t workers, BodyRulesFor body_rules, Handler handler,
+          Logger logger, ConnectionStats& stats);
   ~Reactor();
   Reactor(const Reactor&) = delete;
   Reactor& operator=(const Reactor&) = delete;

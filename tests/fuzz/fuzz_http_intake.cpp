@@ -64,7 +64,7 @@ std::vector<std::string> assemble(std::string_view bytes, std::size_t piece) {
   std::size_t sent = 0;
   bool refused = false;
   while (!refused) {
-    const auto progress = request.advance(in, l);
+    const auto progress = request.advance(in, l, {});  // no body rules: the limits, JSON only
     request.continue_due();
     if (progress == PendingRequest::Progress::Complete) {
       // Buffered-only: a request called complete never needs a byte more
