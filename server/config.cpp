@@ -48,17 +48,15 @@ InputLimits read_limits(SettingsSection s) {
   return l;
 }
 
-// The uploads, the allocator and the scene store each read their part; the
-// one rule across them stays here.
+// The uploads, the scene store (given the uploads' largest scene) and the
+// allocator each read their part, in the order the section's keys were always
+// checked; the data folder is looked at once they are all good.
 void read_live(SettingsSection s, const fs::path& config_folder, Config& config) {
   config.uploads = read_upload_settings(s, config_folder);
+  config.scene_store = read_scene_store_settings(s, config.uploads.max_scene_bytes);
   config.malloc_arena_max = read_malloc_arena_max(s);
-  config.scene_store = read_scene_store_settings(s);
-  // Redis holds a value (a scene's body) of at most proto-max-bulk-len, 512 MiB by default.
-  if (config.scene_store.shared && config.uploads.max_scene_bytes > (std::uintmax_t{512} << 20)) {
-    s.fail("max_scene_bytes", "must be at most 536870912 (512 MiB, Redis's largest value) with live.store \"redis\"");
-  }
   s.finish();
+  finish_upload_settings(s, config.uploads);
 }
 
 // A value that follows a flag, e.g. the H of `--host H`.
@@ -80,9 +78,7 @@ Config parse_config(const json& document, const fs::path& file) {
     config.connection = read_connection_settings(server);
     config.front_door = read_front_door_settings(server, file.parent_path());
     server.finish();
-    for (const fs::path& p : root.paths("scenes")) config.scenes.push_back(config_relative(p, file.parent_path()));
-    config.scenes_root = config_relative(root.text_or_empty("scenes_root"), file.parent_path());
-    config.synonyms = root.string_map("synonyms");
+    config.scene_loading = read_scene_loading_settings(root, file.parent_path());
     config.ego = read_ego(root.object("ego"));
     config.bev = wire::read_bev_settings(root.module_section("bev"));
     config.answer = wire::read_budgets(root.module_section("answer"));
@@ -188,8 +184,9 @@ Config resolve_config(const CommandLine& command_line, const fs::path& default_c
   apply_overrides(document, flags);
   Config config = parse_config(document, file);
   config.effective = std::move(document);
-  if (!command_line.scenes.empty()) config.scenes = command_line.scenes;
-  if (config.scenes.empty()) config.scenes = {sample_dir};
+  std::vector<fs::path>& scenes = config.scene_loading.scenes;
+  if (!command_line.scenes.empty()) scenes = command_line.scenes;
+  if (scenes.empty()) scenes = {sample_dir};
   if (!command_line.host.empty()) config.connection.host = command_line.host;
   if (command_line.port >= 0) config.connection.port = command_line.port;
   return config;

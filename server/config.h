@@ -7,7 +7,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
-#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -19,6 +18,7 @@
 #include "front_door_settings.h"
 #include "http/connection_settings.h"
 #include "model/model_settings.h"
+#include "scene_registry.h"
 #include "scene_store_redis.h"
 #include "scene_upload.h"
 
@@ -37,12 +37,7 @@ struct Config {
   // "server", read in two parts by the components that use them.
   ConnectionSettings connection;
   FrontDoorSettings front_door;
-  // Scene files or folders; relative ones are resolved against the config
-  // file's folder. Empty: the bundled sample scene.
-  std::vector<std::filesystem::path> scenes;
-  // Where a configured manifest may reach (scene_manifest.h); empty: its own folder.
-  std::filesystem::path scenes_root;
-  std::map<std::string, std::string> synonyms;  // alias -> canonical class name
+  SceneLoadingSettings scene_loading;  // "scenes", "scenes_root", "synonyms": the scene registry's
   // "ego": frame-retrieval defaults (paper Table A1), checked by the ego module
   // itself; requests override them with wire::read_ego_params(body, ego).
   ego::Params ego;

@@ -63,9 +63,9 @@ int main(int argc, char** argv) {
 
   limit_malloc_arenas(config.malloc_arena_max);
   UploadSettings uploads = config.uploads;
-  uploads.store.vocabulary = std::make_shared<scene::ClassVocabulary>(config.synonyms);
+  uploads.store.vocabulary = std::make_shared<scene::ClassVocabulary>(config.scene_loading.synonyms);
   uploads.store.json_limits = config.limits.scene_json;
-  uploads.store.scenes_root = config.scenes_root;  // configured manifests; every upload gets its own
+  uploads.store.scenes_root = config.scene_loading.scenes_root;  // configured manifests; every upload gets its own
   // Objects without visible-frame sets get them from the ego module's gate.
   uploads.store.complete_scene = [params = config.ego](const scene::Scene& scene) {
     return ego::compute_visible_frames(scene, params);
@@ -118,7 +118,7 @@ int main(int argc, char** argv) {
   std::printf("graft-server listening on http://%s:%d\n", config.connection.host.c_str(), port);
   std::fflush(stdout);
 
-  registry.start_loading(config.scenes);
+  registry.start_loading(config.scene_loading.scenes);
 
   std::atomic<bool> serving{true};
   std::thread watcher([&http, &registry, &serving, signals] {

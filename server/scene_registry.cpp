@@ -41,6 +41,14 @@ struct RemoveOnFailure {
 
 }  // namespace
 
+SceneLoadingSettings read_scene_loading_settings(SettingsSection& root, const std::filesystem::path& config_folder) {
+  SceneLoadingSettings s;
+  for (const std::filesystem::path& p : root.paths("scenes")) s.scenes.push_back(config_relative(p, config_folder));
+  s.scenes_root = config_relative(root.text_or_empty("scenes_root"), config_folder);
+  s.synonyms = root.string_map("synonyms");
+  return s;
+}
+
 const char* owner_name(SceneOwner owner) { return owner == SceneOwner::File ? "file" : "api"; }
 
 nlohmann::json ReloadReport::to_json() const {

@@ -43,6 +43,20 @@
 
 namespace graft::server {
 
+// The config's top-level scene keys, read here: the registry loads them.
+struct SceneLoadingSettings {
+  // "scenes": files or folders; relative ones are resolved against the
+  // config file's folder. Empty: the bundled sample scene (resolve_config).
+  std::vector<std::filesystem::path> scenes;
+  // "scenes_root": where a configured manifest may reach (scene_manifest.h); empty: its own folder.
+  std::filesystem::path scenes_root;
+  // "synonyms": alias -> canonical class name, the vocabulary every scene is read with.
+  std::map<std::string, std::string> synonyms;
+};
+
+// Reads those keys of the config's top level (the sections read the rest).
+SceneLoadingSettings read_scene_loading_settings(SettingsSection& root, const std::filesystem::path& config_folder);
+
 enum class SceneOwner { File, Api };
 const char* owner_name(SceneOwner owner);  // "file", "api"
 

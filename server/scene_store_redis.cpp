@@ -96,7 +96,7 @@ Reply run_command(redisContext& context, const std::vector<std::string_view>& ar
 
 }  // namespace
 
-SceneStoreSettings read_scene_store_settings(SettingsSection& s) {
+SceneStoreSettings read_scene_store_settings(SettingsSection& s, std::uintmax_t max_scene_bytes) {
   SceneStoreSettings out;
   const std::string store = s.text("store");
   if (store != "local" && store != "redis") s.fail("store", "must be \"local\" or \"redis\", got '" + store + "'");
@@ -107,6 +107,10 @@ SceneStoreSettings read_scene_store_settings(SettingsSection& s) {
       out.redis = RedisStoreSettings::from_url(url);
     } catch (const Error& e) {
       s.fail("redis_url", e.message());
+    }
+    // Redis holds a value (a scene's body) of at most proto-max-bulk-len, 512 MiB by default.
+    if (max_scene_bytes > (std::uintmax_t{512} << 20)) {
+      s.fail("max_scene_bytes", "must be at most 536870912 (512 MiB, Redis's largest value) with live.store \"redis\"");
     }
   }
   out.redis_password_env = s.text_or_empty("redis_password_env");

@@ -57,8 +57,10 @@ struct SceneStoreSettings {
   bool ready_while_store_down = true;  // false: /ready is 503 while the store is down
 };
 
-// Reads the scene store's keys of `live` (the uploads and the allocator read the others).
-SceneStoreSettings read_scene_store_settings(SettingsSection& live);
+// Reads the scene store's keys of `live` (the uploads and the allocator read the
+// others). `max_scene_bytes` (the uploads' live.max_scene_bytes): a shared
+// store holds a scene's body as one Redis value, so it refuses a larger limit.
+SceneStoreSettings read_scene_store_settings(SettingsSection& live, std::uintmax_t max_scene_bytes);
 
 class RedisSceneStore {
  public:

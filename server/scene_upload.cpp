@@ -36,13 +36,16 @@ std::optional<std::string> data_dir_problem(const std::filesystem::path& dir) {
 UploadSettings read_upload_settings(SettingsSection& s, const std::filesystem::path& config_folder) {
   UploadSettings u;
   u.data_dir = config_relative(s.text_or_empty("data_dir"), config_folder);
-  if (u.data_dir.empty()) {
-    u.data_dir = std::filesystem::temp_directory_path() / "graft-scenes";
-  } else if (const auto problem = data_dir_problem(u.data_dir)) {
-    s.fail("data_dir", *problem);
-  }
   u.max_scene_bytes = static_cast<std::uintmax_t>(s.integer("max_scene_bytes", 1024, 1LL << 50));
   return u;
+}
+
+void finish_upload_settings(const SettingsSection& live, UploadSettings& settings) {
+  if (settings.data_dir.empty()) {
+    settings.data_dir = std::filesystem::temp_directory_path() / "graft-scenes";
+  } else if (const auto problem = data_dir_problem(settings.data_dir)) {
+    live.fail("data_dir", *problem);
+  }
 }
 
 namespace fs = std::filesystem;

@@ -49,9 +49,12 @@ struct UploadSettings {
 };
 
 // Reads the uploads' keys of `live` (the scene store and the allocator read
-// the others). A relative data_dir is taken from `config_folder`, and it must
-// be a folder the server may write in, or be creatable in one.
+// the others). A relative data_dir is taken from `config_folder`.
 UploadSettings read_upload_settings(SettingsSection& live, const std::filesystem::path& config_folder);
+// Once every key of `live` is read and known (its disk is looked at last):
+// data_dir must be a folder the server may write in, or be creatable in one;
+// "" becomes graft-scenes in the system's temporary directory.
+void finish_upload_settings(const SettingsSection& live, UploadSettings& settings);
 
 struct StagedScene {
   scene::Scene scene;  // indexed, completed, id set to the path's id; version not set

@@ -27,17 +27,17 @@ struct Server {
   Server() {
     config = load_config(GRAFT_DEFAULT_CONFIG);
     config.model.client.base_url.clear();  // backbone "mllm" and routing "model" become 400s
-    config.scenes = {GRAFT_SAMPLE_DIR};
+    config.scene_loading.scenes = {GRAFT_SAMPLE_DIR};
     UploadSettings uploads;
     uploads.data_dir = std::filesystem::temp_directory_path() / "graft-fuzz-scenes";
     uploads.max_scene_bytes = config.uploads.max_scene_bytes;
-    uploads.store.vocabulary = std::make_shared<scene::ClassVocabulary>(config.synonyms);
+    uploads.store.vocabulary = std::make_shared<scene::ClassVocabulary>(config.scene_loading.synonyms);
     uploads.store.complete_scene = [params = config.ego](const scene::Scene& s) { return ego::compute_visible_frames(s, params); };
     registry = std::make_unique<SceneRegistry>(uploads);
     context = std::make_unique<ServerContext>(ServerContext{config, *registry, metrics});
     catalog = std::make_unique<Catalog>(*context);
     router = std::make_unique<Router>(*catalog, config.limits.request_json);
-    registry->start_loading(config.scenes);
+    registry->start_loading(config.scene_loading.scenes);
     for (int waited = 0; !registry->catalog(); ++waited) {
       if (waited > 6000) fail("the sample scene did not load within 60 s");
       std::this_thread::sleep_for(std::chrono::milliseconds(10));

@@ -43,8 +43,8 @@ TEST(ConfigOverrides, EnvironmentAndFlagsSetTypedValues) {
   EXPECT_EQ(c.connection.port, 9090);
   EXPECT_DOUBLE_EQ(c.model.client.timeout_s, 12.5);
   EXPECT_FALSE(c.connection.access_log);
-  ASSERT_EQ(c.scenes.size(), 1u);
-  EXPECT_EQ(c.scenes[0], "/scenes");
+  ASSERT_EQ(c.scene_loading.scenes.size(), 1u);
+  EXPECT_EQ(c.scene_loading.scenes[0], "/scenes");
   EXPECT_EQ(c.effective["model"]["base_url"], "http://vllm:8000/v1");
 }
 

@@ -37,7 +37,7 @@ TEST(Config, ProjectConfigHasThePaperDefaults) {
   const Config c = load_config(GRAFT_CONFIG_FILE);
   EXPECT_EQ(c.connection.host, "127.0.0.1");
   EXPECT_GT(c.connection.threads, 0);
-  EXPECT_TRUE(c.scenes.empty());  // the bundled sample
+  EXPECT_TRUE(c.scene_loading.scenes.empty());  // the bundled sample
   EXPECT_EQ(c.ego.d_min, 0.5);
   EXPECT_EQ(c.ego.d_max, 4.0);
   EXPECT_EQ(c.ego.cos_tau, 0.5);
@@ -61,7 +61,7 @@ TEST(Config, ProjectConfigHasThePaperDefaults) {
 // The served vocabulary must match the one the tools are tested with.
 TEST(Config, SynonymsMatchTheLibraryDefaults) {
   const Config c = load_config(GRAFT_CONFIG_FILE);
-  EXPECT_EQ(scene::ClassVocabulary(c.synonyms).synonyms(),
+  EXPECT_EQ(scene::ClassVocabulary(c.scene_loading.synonyms).synonyms(),
             scene::ClassVocabulary::with_default_synonyms().synonyms());
 }
 
@@ -229,9 +229,9 @@ TEST(Config, RelativeScenePathsFollowTheConfigFile) {
   json config = project_config();
   config["scenes"] = {"scenes/a.json", "/abs/b"};
   const Config c = parse_config(config, "/etc/graft/graft.json");
-  ASSERT_EQ(c.scenes.size(), 2u);
-  EXPECT_EQ(c.scenes[0], fs::path("/etc/graft/scenes/a.json"));
-  EXPECT_EQ(c.scenes[1], fs::path("/abs/b"));
+  ASSERT_EQ(c.scene_loading.scenes.size(), 2u);
+  EXPECT_EQ(c.scene_loading.scenes[0], fs::path("/etc/graft/scenes/a.json"));
+  EXPECT_EQ(c.scene_loading.scenes[1], fs::path("/abs/b"));
 }
 
 TEST(CommandLineArgs, ParsesEveryFlag) {
@@ -260,12 +260,12 @@ TEST(CommandLineArgs, RefusesBadArguments) {
 TEST(CommandLineArgs, OverridesConfigAndFallsBackToSample) {
   CommandLine cl;
   Config c = resolve_config(cl, GRAFT_CONFIG_FILE, "/sample");
-  EXPECT_EQ(c.scenes, (std::vector<fs::path>{"/sample"}));
+  EXPECT_EQ(c.scene_loading.scenes, (std::vector<fs::path>{"/sample"}));
   cl.scenes = {"x.json"};
   cl.host = "0.0.0.0";
   cl.port = 0;
   c = resolve_config(cl, GRAFT_CONFIG_FILE, "/sample");
-  EXPECT_EQ(c.scenes, (std::vector<fs::path>{"x.json"}));
+  EXPECT_EQ(c.scene_loading.scenes, (std::vector<fs::path>{"x.json"}));
   EXPECT_EQ(c.connection.host, "0.0.0.0");
   EXPECT_EQ(c.connection.port, 0);
 }
