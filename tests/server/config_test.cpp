@@ -168,6 +168,35 @@ TEST(Config, SettingsThatContradictEachOtherAreRefusedNamingBoth) {
 
 }
 
+// Three components read "live"; with two mistakes in it, the one named is
+// the one the section's key order names first, whoever reads which key.
+TEST(Config, LiveNamesTheFirstOfTwoProblemsInItsKeyOrder) {
+  const fs::path dir = graft::testing::make_temp_dir("config_live_order");
+  std::ofstream(dir / "a_file") << "x";
+  const std::string not_a_folder = (dir / "a_file").string();
+  const auto named = [](const json& live) {
+    const std::string problem = problem_with({{"live", live}});
+    const auto at = problem.find("/live/");
+    return at == std::string::npos ? problem : problem.substr(at, problem.find(':', at) - at);
+  };
+  // The data folder is looked at only once every key of the section is good.
+  EXPECT_EQ(named({{"data_dir", not_a_folder}, {"max_scene_bytes", 5}}), "/live/max_scene_bytes");
+  EXPECT_EQ(named({{"data_dir", not_a_folder}, {"malloc_arena_max", -1}}), "/live/malloc_arena_max");
+  EXPECT_EQ(named({{"data_dir", not_a_folder}, {"colour", "blue"}}), "/live/colour");
+  EXPECT_EQ(named({{"data_dir", not_a_folder}}), "/live/data_dir");
+  // The store's keys before the allocator's.
+  EXPECT_EQ(named({{"malloc_arena_max", -1}, {"store", "memcached"}}), "/live/store");
+  EXPECT_EQ(named({{"malloc_arena_max", 2000}, {"resync_s", 0}}), "/live/resync_s");
+  // Redis's largest value right after the store's URL, before its other keys.
+  const json huge = {{"store", "redis"}, {"max_scene_bytes", 1LL << 40}};
+  json with_password = huge;
+  with_password["redis_password_env"] = 5;
+  EXPECT_EQ(named(with_password), "/live/max_scene_bytes");
+  json bad_url = huge;
+  bad_url["redis_url"] = "http://redis";
+  EXPECT_EQ(named(bad_url), "/live/redis_url");
+}
+
 TEST(Config, UnreadableOrInvalidFileIsNamed) {
   const fs::path dir = testing::make_temp_dir("config");
   try {
