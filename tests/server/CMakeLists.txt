@@ -53,6 +53,9 @@ gtest_discover_tests(error_mapping_test)
 add_executable(server_config_test config_test.cpp)
 target_link_libraries(server_config_test PRIVATE graft_server_test_support graft_server_lib)
 gtest_discover_tests(server_config_test DISCOVERY_TIMEOUT 30)
+# config.h is plain settings: its includes never reach httplib.
+add_test(NAME server_config_plain
+         COMMAND ${CMAKE_COMMAND} -DREPO_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/config_plain.cmake)
 
 # Lints openapi/openapi.yaml with the pinned @redocly/cli; until
 # `npm ci --prefix openapi` has installed it: skipped (77), failed under CI=true.
