@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 
+#include "common/json_input.h"  // nlohmann::json, for the attributes' JSON text
 #include "scene/import_support.h"
 
 namespace graft::scene {
