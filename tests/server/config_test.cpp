@@ -37,7 +37,7 @@ TEST(Config, ProjectConfigHasThePaperDefaults) {
   const Config c = load_config(GRAFT_CONFIG_FILE);
   EXPECT_EQ(c.connection.host, "127.0.0.1");
   EXPECT_GT(c.connection.threads, 0);
-  EXPECT_TRUE(c.scenes.empty());  // the bundled sample
+  EXPECT_TRUE(c.scene_loading.scenes.empty());  // the bundled sample
   EXPECT_EQ(c.ego.d_min, 0.5);
   EXPECT_EQ(c.ego.d_max, 4.0);
   EXPECT_EQ(c.ego.cos_tau, 0.5);
@@ -61,7 +61,7 @@ TEST(Config, ProjectConfigHasThePaperDefaults) {
 // The served vocabulary must match the one the tools are tested with.
 TEST(Config, SynonymsMatchTheLibraryDefaults) {
   const Config c = load_config(GRAFT_CONFIG_FILE);
-  EXPECT_EQ(scene::ClassVocabulary(c.synonyms).synonyms(),
+  EXPECT_EQ(scene::ClassVocabulary(c.scene_loading.synonyms).synonyms(),
             scene::ClassVocabulary::with_default_synonyms().synonyms());
 }
 
@@ -168,6 +168,35 @@ TEST(Config, SettingsThatContradictEachOtherAreRefusedNamingBoth) {
 
 }
 
+// Three components read "live"; with two mistakes in it, the one named is
+// the one the section's key order names first, whoever reads which key.
+TEST(Config, LiveNamesTheFirstOfTwoProblemsInItsKeyOrder) {
+  const fs::path dir = graft::testing::make_temp_dir("config_live_order");
+  std::ofstream(dir / "a_file") << "x";
+  const std::string not_a_folder = (dir / "a_file").string();
+  const auto named = [](const json& live) {
+    const std::string problem = problem_with({{"live", live}});
+    const auto at = problem.find("/live/");
+    return at == std::string::npos ? problem : problem.substr(at, problem.find(':', at) - at);
+  };
+  // The data folder is looked at only once every key of the section is good.
+  EXPECT_EQ(named({{"data_dir", not_a_folder}, {"max_scene_bytes", 5}}), "/live/max_scene_bytes");
+  EXPECT_EQ(named({{"data_dir", not_a_folder}, {"malloc_arena_max", -1}}), "/live/malloc_arena_max");
+  EXPECT_EQ(named({{"data_dir", not_a_folder}, {"colour", "blue"}}), "/live/colour");
+  EXPECT_EQ(named({{"data_dir", not_a_folder}}), "/live/data_dir");
+  // The store's keys before the allocator's.
+  EXPECT_EQ(named({{"malloc_arena_max", -1}, {"store", "memcached"}}), "/live/store");
+  EXPECT_EQ(named({{"malloc_arena_max", 2000}, {"resync_s", 0}}), "/live/resync_s");
+  // Redis's largest value right after the store's URL, before its other keys.
+  const json huge = {{"store", "redis"}, {"max_scene_bytes", 1LL << 40}};
+  json with_password = huge;
+  with_password["redis_password_env"] = 5;
+  EXPECT_EQ(named(with_password), "/live/max_scene_bytes");
+  json bad_url = huge;
+  bad_url["redis_url"] = "http://redis";
+  EXPECT_EQ(named(bad_url), "/live/redis_url");
+}
+
 TEST(Config, UnreadableOrInvalidFileIsNamed) {
   const fs::path dir = testing::make_temp_dir("config");
   try {
@@ -229,9 +258,9 @@ TEST(Config, RelativeScenePathsFollowTheConfigFile) {
   json config = project_config();
   config["scenes"] = {"scenes/a.json", "/abs/b"};
   const Config c = parse_config(config, "/etc/graft/graft.json");
-  ASSERT_EQ(c.scenes.size(), 2u);
-  EXPECT_EQ(c.scenes[0], fs::path("/etc/graft/scenes/a.json"));
-  EXPECT_EQ(c.scenes[1], fs::path("/abs/b"));
+  ASSERT_EQ(c.scene_loading.scenes.size(), 2u);
+  EXPECT_EQ(c.scene_loading.scenes[0], fs::path("/etc/graft/scenes/a.json"));
+  EXPECT_EQ(c.scene_loading.scenes[1], fs::path("/abs/b"));
 }
 
 TEST(CommandLineArgs, ParsesEveryFlag) {
@@ -260,12 +289,12 @@ TEST(CommandLineArgs, RefusesBadArguments) {
 TEST(CommandLineArgs, OverridesConfigAndFallsBackToSample) {
   CommandLine cl;
   Config c = resolve_config(cl, GRAFT_CONFIG_FILE, "/sample");
-  EXPECT_EQ(c.scenes, (std::vector<fs::path>{"/sample"}));
+  EXPECT_EQ(c.scene_loading.scenes, (std::vector<fs::path>{"/sample"}));
   cl.scenes = {"x.json"};
   cl.host = "0.0.0.0";
   cl.port = 0;
   c = resolve_config(cl, GRAFT_CONFIG_FILE, "/sample");
-  EXPECT_EQ(c.scenes, (std::vector<fs::path>{"x.json"}));
+  EXPECT_EQ(c.scene_loading.scenes, (std::vector<fs::path>{"x.json"}));
   EXPECT_EQ(c.connection.host, "0.0.0.0");
   EXPECT_EQ(c.connection.port, 0);
 }

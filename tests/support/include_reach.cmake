@@ -1,0 +1,62 @@
+# include_reach(LEAKS <var> REACHED <var> ROOTS <file>... DIRS <folder>...
+#               FORBIDDEN <regex> [STOP_AT <file>...] [BASE <folder>])
+#
+# Walks the quoted includes from each root, breadth first and each file once;
+# an include is looked up in each of DIRS, then beside the including file.
+# Sets LEAKS to one line per include that names what may not be reached: an
+# include matching FORBIDDEN (e.g. "^nlohmann/"), or one of the STOP_AT files
+# (which are not walked into). Each line
+# is the chain from a root, its paths relative to BASE. REACHED: files walked.
+# All files are absolute paths.
+function(include_reach)
+  cmake_parse_arguments(PARSE_ARGV 0 arg "" "LEAKS;REACHED;FORBIDDEN;BASE" "ROOTS;DIRS;STOP_AT")
+  set(include_line "^[ \t]*#[ \t]*include[ \t]*[<\"]")
+  set(reached ${arg_ROOTS})
+  set(queue ${arg_ROOTS})
+  set(leaks "")
+  while(queue)
+    list(POP_FRONT queue header)
+    # The chain from a root to `header`, for a leak's line.
+    set(chain "")
+    set(at "${header}")
+    while(NOT at STREQUAL "")
+      file(RELATIVE_PATH shown "${arg_BASE}" "${at}")
+      set(chain "${shown}${chain}")
+      string(MAKE_C_IDENTIFIER "${at}" id)
+      set(at "${via_${id}}")
+      if(NOT at STREQUAL "")
+        set(chain " -> ${chain}")
+      endif()
+    endwhile()
+
+    file(STRINGS "${header}" includes REGEX "${include_line}")
+    get_filename_component(folder "${header}" DIRECTORY)
+    foreach(line IN LISTS includes)
+      string(REGEX REPLACE "${include_line}([^>\"]+)[>\"].*" "\\1" included "${line}")
+      if(included MATCHES "${arg_FORBIDDEN}")
+        list(APPEND leaks "${chain} -> <${included}>")
+        continue()
+      endif()
+      if(NOT line MATCHES "\"")
+        continue()
+      endif()
+      set(target "")
+      foreach(dir IN LISTS arg_DIRS folder)
+        if(NOT target AND EXISTS "${dir}/${included}" AND NOT IS_DIRECTORY "${dir}/${included}")
+          get_filename_component(target "${dir}/${included}" ABSOLUTE)
+        endif()
+      endforeach()
+      if(target IN_LIST arg_STOP_AT)
+        file(RELATIVE_PATH shown "${arg_BASE}" "${target}")
+        list(APPEND leaks "${chain} -> ${shown}")
+      elseif(target AND NOT target IN_LIST reached)
+        list(APPEND reached "${target}")
+        list(APPEND queue "${target}")
+        string(MAKE_C_IDENTIFIER "${target}" id)
+        set(via_${id} "${header}")
+      endif()
+    endforeach()
+  endwhile()
+  set(${arg_LEAKS} "${leaks}" PARENT_SCOPE)
+  set(${arg_REACHED} "${reached}" PARENT_SCOPE)
+endfunction()
