@@ -38,7 +38,7 @@
 #include "cors.h"
 #include "host_check.h"
 #include "http/connection_settings.h"
-#include "http_intake.h"
+#include "http/http_intake.h"
 #include "metrics.h"
 #include "router.h"
 

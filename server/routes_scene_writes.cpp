@@ -8,7 +8,7 @@
 // Each write is logged on stderr with the versions before and after.
 #include <cstdio>
 
-#include "http_intake.h"
+#include "http/http_intake.h"
 #include "routes.h"
 
 namespace graft::server {

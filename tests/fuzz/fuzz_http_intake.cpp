@@ -15,7 +15,7 @@
 #include "common/error.h"
 #include "error_mapping.h"
 #include "fuzz_support.h"
-#include "http_intake.h"
+#include "http/http_intake.h"
 
 using graft::fuzz::fail;
 using graft::server::ConnectionInput;

@@ -15,7 +15,7 @@
 #include <string>
 #include <string_view>
 
-#include "http/connection_settings.h"
+#include "connection_settings.h"
 
 namespace graft::server {
 
