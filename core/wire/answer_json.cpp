@@ -163,7 +163,7 @@ json module_call_definitions() {
   defs.push_back(function("ego_frames",
                           "Retrieve the egocentric video frames that show the given objects best. "
                           "For questions about what objects look like or where they are.",
-                          {{"classes", names}, {"k", {{"type", "integer"}, {"minimum", 1}}}},
+                          {{"classes", names}, {"k", {{"type", "integer"}, {"minimum", 1}, {"maximum", kMaxRequestedFrames}}}},
                           {"classes"}));
   defs.push_back(function("appearance_order",
                           "The order in which object categories first appear in the video.",

@@ -120,7 +120,7 @@ TEST_F(CatalogTest, TheToolsRouteListsTheCatalogsSymbolicTools) {
 
 // The functions the model may route a question to (core's list, offered
 // with routing "model") are each one catalog operation, taking arguments
-// that operation's request takes.
+// that operation's request takes, of its types, bounds and choices.
 TEST_F(CatalogTest, EveryRoutingFunctionIsOneOperationsAndTakesItsArguments) {
   std::set<std::string> routed;
   for (const json& definition : wire::module_call_definitions()) {
@@ -132,8 +132,14 @@ TEST_F(CatalogTest, EveryRoutingFunctionIsOneOperationsAndTakesItsArguments) {
     ASSERT_EQ(count, 1) << "routing function " << name;
     const srv::Operation& op = *std::find_if(ops.begin(), ops.end(), [&](const srv::Operation& o) { return o.routing_function == name; });
     for (const auto& [argument, schema] : function["parameters"]["properties"].items()) {
-      EXPECT_TRUE(op.request_schema["properties"].contains(argument))
+      ASSERT_TRUE(op.request_schema["properties"].contains(argument))
           << name << "." << argument << " is not an argument of " << op.name;
+      const json& taken = op.request_schema["properties"][argument];
+      for (const char* rule : {"type", "minimum", "maximum", "enum"}) {
+        if (taken.contains(rule)) {
+          EXPECT_EQ(schema.value(rule, json()), taken[rule]) << name << "." << argument << " " << rule;
+        }
+      }
     }
   }
   for (const srv::Operation& op : catalog_->catalog().operations()) {
