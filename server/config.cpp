@@ -49,8 +49,8 @@ InputLimits read_limits(SettingsSection s) {
 }
 
 // The uploads, the scene store (given the uploads' largest scene) and the
-// allocator each read their part, so that of two mistakes the one named is
-// the first in the section's key order; the data folder is looked at last.
+// allocator read their parts in that order, so that of two mistakes the one
+// named is the one met first in it; the data folder is looked at last.
 void read_live(SettingsSection s, const fs::path& config_folder, Config& config) {
   config.uploads = read_upload_settings(s, config_folder);
   config.scene_store = read_scene_store_settings(s, config.uploads.max_scene_bytes);

@@ -106,13 +106,18 @@ void send_json(httplib::Response& res, const json& body, int status) {
   res.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
 }
 
-void send_reply(httplib::Response& res, const ErrorReply& reply) {
+
+namespace {
+
+void send_error_reply(httplib::Response& res, const ErrorReply& reply) {
   send_json(res, reply.body, reply.status);
   for (const auto& [name, value] : reply.headers) res.set_header(name, value);
 }
 
+}  // namespace
+
 void send_exception(httplib::Response& res, std::exception_ptr error, const std::string& request_id) {
-  send_reply(res, exception_reply(std::move(error), request_id));
+  send_error_reply(res, exception_reply(std::move(error), request_id));
 }
 
 }  // namespace graft::server

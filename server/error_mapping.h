@@ -52,8 +52,6 @@ ErrorReply error_reply(const Error& error);
 // id, not to the client).
 ErrorReply exception_reply(std::exception_ptr error, const std::string& request_id);
 
-// Writes a reply as the HTTP response.
-void send_reply(httplib::Response& res, const ErrorReply& reply);
 void send_exception(httplib::Response& res, std::exception_ptr error, const std::string& request_id);
 
 void send_json(httplib::Response& res, const nlohmann::json& body, int status = 200);

@@ -96,7 +96,7 @@ BodyRules FrontDoor::body_rules(const httplib::Request& head) const {
     admit(head, match);
     if (router_.is_admin(match)) {
       return BodyRules{settings_.admin_body_limit_bytes, "server.admin_body_limit_bytes",
-                       settings_.admin_read_timeout_s, true};
+                       settings_.admin_read_timeout_s, router_.accepts_archive(match)};
     }
   }
   return server_body_;

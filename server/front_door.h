@@ -54,10 +54,10 @@ class FrontDoor {
   // `refusal`: why the intake refused the request, or null.
   void serve(httplib::Request& request, httplib::Response& response, std::exception_ptr refusal) const;
 
-  // The intake's rules for a request's body (IntakeLimits::body_rules), once
-  // a head with a body is admitted (it throws the refusal otherwise): the
-  // admin limit, deadline and tar archives for an admin route; the server's
-  // own for the rest.
+  // The intake's rules for a request's body (the reactor's BodyRulesFor),
+  // once a head with a body is admitted (it throws the refusal otherwise):
+  // the admin limit and deadline for an admin route, with tar archives where
+  // its catalog entry takes them; the server's own for the rest.
   BodyRules body_rules(const httplib::Request& head) const;
 
   // Safe from any thread: /ready answers 503 from now on.

@@ -2,6 +2,7 @@
 #include "operations.h"
 #include "wire/wire.h"
 
+#include <algorithm>
 #include <cctype>
 
 #include "answer_fields.h"
@@ -110,7 +111,7 @@ json answer_fields_schema(const Config& config) {
   const json answer = answer_schema(config);
   json properties = json::object();
   for (const std::string_view name : answer_field_names()) {
-    properties[std::string(name)] = answer["properties"][std::string(name)];
+    properties[std::string(name)] = answer.at("properties").at(std::string(name));
   }
   return wire::object_schema(std::move(properties), json::array());
 }
@@ -224,6 +225,10 @@ std::string bare_media_type(const std::string& media_type) { return media_type.s
 }  // namespace
 
 // ------------------------------------------------------------ operations --
+
+bool Operation::accepts_archive() const {
+  return std::find(body_media_types.begin(), body_media_types.end(), kTar) != body_media_types.end();
+}
 
 std::string Operation::documented_path() const {
   std::string out = path;

@@ -68,6 +68,8 @@ struct Operation {
   // The media types a body may have: application/json, and for the uploads
   // application/x-tar besides; empty for Body::None.
   std::vector<std::string> body_media_types;
+  // Its body may be a tar archive (application/x-tar is one of its media types).
+  bool accepts_archive() const;
   // The JSON body's schema; for an MCP tool without a body, the arguments it
   // takes (none); null otherwise.
   nlohmann::json request_schema;

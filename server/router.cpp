@@ -39,6 +39,10 @@ bool Router::is_admin(const Match& match) const {
   return match.route >= 0 && routes_[static_cast<size_t>(match.route)].operation->access == Access::Admin;
 }
 
+bool Router::accepts_archive(const Match& match) const {
+  return match.route >= 0 && routes_[static_cast<size_t>(match.route)].operation->accepts_archive();
+}
+
 bool Router::is_open(const Match& match) const {
   return match.pattern >= 0 && pattern_rules_[static_cast<size_t>(match.pattern)].open;
 }

@@ -34,6 +34,8 @@ class Router {
   std::string allow(const std::string& path) const;
   // The matched route is an admin operation.
   bool is_admin(const Match& match) const;
+  // The matched route's body may be a tar archive (Operation::accepts_archive).
+  bool accepts_archive(const Match& match) const;
   // Every operation of the matched path is open (any method on it needs no key).
   bool is_open(const Match& match) const;
   // The Host allow-list applies to the matched path (not to the probes').

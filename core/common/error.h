@@ -5,6 +5,7 @@
 // wire layer (wire::to_json).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <initializer_list>
 #include <memory>
@@ -59,6 +60,7 @@ class DetailValue {
   DetailValue(const char* text) : value_(std::string(text)) {}
   DetailValue(std::string text) : value_(std::move(text)) {}
   DetailValue(bool flag) : value_(flag) {}
+  DetailValue(std::nullptr_t) = delete;  // no null details: leave the name out
   template <typename Whole, std::enable_if_t<std::is_integral_v<Whole> && !std::is_same_v<Whole, bool>, int> = 0>
   DetailValue(Whole number) {
     if constexpr (std::is_signed_v<Whole>)

@@ -1,5 +1,5 @@
 # The mock model server: a real HTTP process for tests of anything that talks
-# to an OpenAI-compatible model (the mllm client, the orchestrator, the server).
+# to an OpenAI-compatible model (the model client, the orchestrator, the server).
 add_executable(mock-model-server mock_model_server.cpp mock_replies.cpp)
 target_link_libraries(mock-model-server PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
                                                 Threads::Threads)

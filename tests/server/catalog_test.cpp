@@ -219,11 +219,10 @@ TEST(CatalogLimits, TheConfigsLimitsReachTheSchemas) {
     EXPECT_EQ(params["k"]["maximum"], wire::kMaxEgoCount) << ego_tool;
     EXPECT_EQ(params["dedup_window"]["maximum"], wire::kMaxEgoCount) << ego_tool;
   }
-  for (const srv::Operation& op : in_process.catalog().operations()) {
-    if (op.name == "chat_completions") {
-      EXPECT_EQ(op.request_schema["properties"]["graft"]["properties"]["k"]["maximum"], 100);
-    }
-  }
+  const auto& ops = in_process.catalog().operations();
+  const auto chat = std::find_if(ops.begin(), ops.end(), [](const srv::Operation& op) { return op.name == "chat_completions"; });
+  ASSERT_NE(chat, ops.end());
+  EXPECT_EQ(chat->request_schema["properties"]["graft"]["properties"]["k"]["maximum"], 100);
   httplib::Client client("127.0.0.1", server->port());
   // What the schemas state is what the readers enforce: one past a stated
   // maximum is refused, naming the field; the maximum itself is drawn.

@@ -91,7 +91,7 @@ TEST(ErrorMapping, DetailsOfEveryKindAreWrittenAsTheirJsonValues) {
       << res.body;
 }
 
-TEST(ErrorMapping, ADetailSetTwiceKeepsItsLastValue) {
+TEST(ErrorDetails, ANameSetTwiceKeepsItsLastValue) {
   Details details = {{"field", "/k"}, {"field", "/options"}};
   details.set("field", "/graft/k");
   ASSERT_EQ(details.entries().size(), 1u);

@@ -207,6 +207,10 @@ TEST(LiveScenes, FolderFormatsTravelAsTarAndServeTheirImages) {
                "application/x-tar");
   expect_error(to_reply(c.Post("/v1/scenes/scan/tools/count", bytes, "application/x-tar")), 415,
                "unsupported_media_type_error", "must be JSON");
+  // ... and there only where the catalog says the body may be an archive:
+  // not on the admin reload, which takes no archive.
+  expect_error(to_reply(c.Post("/v1/admin/reload", kAdmin, bytes, "application/x-tar")), 415,
+               "unsupported_media_type_error", "must be JSON");
   EXPECT_EQ(get(c, "/v1/scenes/scan").body["version"], created.body["scene_version"]);
 }
 
